@@ -1,0 +1,27 @@
+"""lightmodel: the classic lighting model on VTK/PyVista meshes.
+
+Exactly the ambient + diffuse + specular model of the textbook, evaluated per
+vertex (Gouraud), per fragment (Phong) or per face (flat), on the GPU through
+VTK shader replacements or in NumPy, side by side with VTK's own lighting.
+
+>>> import lightmodel as lm
+>>> m = lm.Material(ambient=0.1, diffuse=0.6, specular=0.3, shininess=50)
+>>> lights = [lm.AmbientLight(), lm.PointLight((5, 5, 5))]
+"""
+
+from .model import shade, shade_terms
+from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight
+from .transforms import normal_matrix
+
+__all__ = [
+    "Material",
+    "Light",
+    "PointLight",
+    "DirectionalLight",
+    "AmbientLight",
+    "shade",
+    "shade_terms",
+    "normal_matrix",
+]
+
+__version__ = "0.1.0"

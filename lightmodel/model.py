@@ -1,0 +1,348 @@
+"""The lighting model in NumPy: the definition every backend is tested against.
+
+Defines
+-------
+shade
+    Colours of points with normals under a material and lights.
+shade_terms
+    The same, split into its view-independent part (ambient + diffuse, times
+    the point colours) and its view-dependent part (specular), unclamped, for
+    backends that cache the former while only the camera moves.
+
+The model, per point and RGB channel::
+
+    I = Σ_lights intensity·[ ka·La + kd·Ld·max(N·L, 0) + ks·Ls·max(V·R, 0)^ns ]
+
+with the specular term only where N·L > 0, N = unit(normal),
+L = unit(P_light − P) (point lights) or −unit(direction) (directional lights),
+V = unit(eye − P) or −unit(view_direction) (a viewer at infinity),
+R = 2(N·L)N − L, and the sum clamped to [0, 1]. Optional per-point colours c
+multiply ka and kd (as VTK applies scalar colours); ks is unchanged.
+
+Implementation notes
+--------------------
+* Work is done in chunks of :data:`CHUNK` points, component-wise on (3, m)
+  arrays, so the extra memory stays bounded (a few MB per chunk) whatever n.
+* Only the terms the scene needs are evaluated: no specular pass when every
+  ks·Ls·intensity is zero, no diffuse pass for lights with kd·Ld·intensity
+  zero, no per-point work for the ambient term (a constant) and no
+  per-point L for directional lights.
+* Degenerate input has a defined meaning, never NaN: a zero normal gives the
+  ambient part alone; a light exactly at the point drops its diffuse and
+  specular terms (L = 0); an eye exactly at the point gives V = 0, so
+  V·R = 0 and the specular factor is 0 for ns > 0 and 1 for ns = 0.
+* In float32, positions are made relative to the eye (or the first point
+  light) in float64 before rounding, so data far from the origin keeps its
+  precision, and all differences are taken between half-coordinates so they
+  cannot overflow.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .safemath import normalize_rows, specular_factor
+from .scene import AmbientLight, DirectionalLight, PointLight, as_lights, as_material
+
+__all__ = ["shade", "shade_terms", "CHUNK"]
+
+#: Points evaluated per chunk; keeps the working set in cache and memory bounded.
+CHUNK = 16384
+
+
+# --------------------------------------------------------------------------- validation
+def _as_points_array(a, name: str) -> np.ndarray:
+    if a is None:
+        raise TypeError(f"{name} must be an (n, 3) array, got None")
+    arr = np.asarray(a)
+    if arr.dtype == object or not (np.issubdtype(arr.dtype, np.integer) or np.issubdtype(arr.dtype, np.floating)):
+        raise TypeError(f"{name} must be a real numeric (n, 3) array, got dtype {arr.dtype}")
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError(f"{name} must have shape (n, 3), got shape {arr.shape}")
+    return arr
+
+
+def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False) -> None:
+    if not np.issubdtype(arr.dtype, np.floating):
+        if unit and arr.size and (arr.min() < 0 or arr.max() > 1):
+            raise ValueError(f"{name} must lie in [0, 1]; found values from {arr.min()} to {arr.max()}")
+        return
+    for s in range(0, len(arr), 4 * CHUNK):
+        c = arr[s : s + 4 * CHUNK]
+        ok = np.isfinite(c)
+        if not ok.all():
+            i, j = np.argwhere(~ok)[0]
+            raise ValueError(f"{name} must be finite; {name}[{s + i}, {j}] is {c[i, j]}")
+        if unit and (c.min() < 0 or c.max() > 1):
+            bad = np.argwhere((c < 0) | (c > 1))[0]
+            raise ValueError(
+                f"{name} must lie in [0, 1]; {name}[{s + bad[0]}, {bad[1]}] is {c[bad[0], bad[1]]}"
+            )
+
+
+def _as_vector(v, name: str, *, nonzero: bool = False) -> np.ndarray:
+    try:
+        arr = np.asarray(v, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{name} must be 3 real numbers, got {v!r}") from exc
+    if arr.shape != (3,):
+        raise ValueError(f"{name} must be 3 numbers (x, y, z), got {v!r}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {v!r}")
+    if nonzero and not np.any(arr):
+        raise ValueError(f"{name} must not be the zero vector, got {v!r}")
+    return arr
+
+
+def _validate(points, normals, material, lights, eye, view_direction, colors):
+    material = as_material(material)
+    lights = as_lights(lights)
+    points = _as_points_array(points, "points")
+    normals = _as_points_array(normals, "normals")
+    if len(points) != len(normals):
+        raise ValueError(f"points and normals must have the same length, got {len(points)} and {len(normals)}")
+    if colors is not None:
+        colors = _as_points_array(colors, "colors")
+        if len(colors) != len(points):
+            raise ValueError(f"colors must have one row per point ({len(points)}), got {len(colors)}")
+    if (eye is None) == (view_direction is None):
+        raise ValueError(
+            "give exactly one of eye (a camera position) and view_direction (a viewer at infinity), "
+            f"got eye={eye!r} and view_direction={view_direction!r}"
+        )
+    eye = None if eye is None else _as_vector(eye, "eye")
+    if view_direction is not None:
+        view_direction = _as_vector(view_direction, "view_direction", nonzero=True)
+    _check_finite_chunked(points, "points")
+    _check_finite_chunked(normals, "normals")
+    if colors is not None:
+        _check_finite_chunked(colors, "colors", unit=True)
+    return points, normals, material, lights, eye, view_direction, colors
+
+
+def _result_dtype(points: np.ndarray, normals: np.ndarray) -> np.dtype:
+    small = (np.float16, np.float32)
+    if points.dtype.type in small and normals.dtype.type in small:
+        return np.dtype(np.float32)
+    return np.dtype(np.float64)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.abs(v).max() / np.linalg.norm(v / np.abs(v).max())
+
+
+# --------------------------------------------------------------------------- evaluation
+class _Plan:
+    """What a scene needs evaluated, with every per-light constant folded in."""
+
+    def __init__(self, material, lights, eye, view_direction, dtype, has_colors):
+        self.dtype = dt = np.dtype(dtype)
+        ka, kd, ks = (np.asarray(c, dtype=np.float64) for c in (material.ka, material.kd, material.ks))
+        self.ns = material.ns
+        ambient = np.zeros(3)
+        self.lights = []  # (kind, vector in working coordinates, kd·Ld·i or None, ks·Ls·i or None)
+        point_positions = [np.asarray(l.position, float) for l in lights if isinstance(l, PointLight)]
+        # float32: positions relative to a float64 origin near the scene, rounded afterwards.
+        self.origin = None
+        if dt == np.float32:
+            if eye is not None:
+                self.origin = np.asarray(eye, dtype=np.float64)
+            elif point_positions:
+                self.origin = point_positions[0]
+        o = self.origin if self.origin is not None else np.zeros(3)
+        for light in lights:
+            i = light.intensity
+            ambient += i * np.asarray(light.La)
+            if isinstance(light, AmbientLight):
+                continue
+            d = kd * np.asarray(light.Ld) * i
+            s = ks * np.asarray(light.Ls) * i
+            d = d.astype(dt) if d.any() else None
+            s = s.astype(dt) if s.any() else None
+            if d is None and s is None:
+                continue
+            if isinstance(light, DirectionalLight):
+                vec = (-_unit(light.direction)).astype(dt)
+            else:
+                vec = ((np.asarray(light.position, float) - o) * 0.5).astype(dt)
+            self.lights.append((light.kind, vec, d, s))
+        self.ambient = (ka * ambient).astype(dt)
+        self.any_diffuse = any(l[2] is not None for l in self.lights)
+        self.any_specular = any(l[3] is not None for l in self.lights)
+        self.any_point = any(l[0] == "point" for l in self.lights)
+        self.eye_h = None if eye is None else ((np.asarray(eye, float) - o) * 0.5).astype(dt)
+        self.v_const = None if view_direction is None else (-_unit(view_direction)).astype(dt)
+        self.has_colors = has_colors
+
+    def needs_positions(self, terms: str) -> bool:
+        spec = terms != "view_independent" and self.any_specular
+        point_light_used = any(
+            l[0] == "point" and ((terms != "view_dependent" and l[2] is not None) or (spec and l[3] is not None))
+            for l in self.lights
+        )
+        return point_light_used or (spec and self.eye_h is not None)
+
+    def evaluate(self, P, N, C, terms: str, out: np.ndarray) -> None:
+        """Evaluate one chunk; P, N, C are (m, 3) views, out an (m, 3) view."""
+        dt = self.dtype
+        m = len(P)
+        want_ad = terms != "view_dependent"
+        want_s = terms != "view_independent" and self.any_specular
+        Nt = np.array(N.T, dtype=dt)  # (3, m) copy, normalised in place
+        normalize_rows(Nt)
+        Ph = None
+        if self.needs_positions(terms):
+            if self.origin is not None:
+                Ph = (P.T - self.origin[:, None]).astype(dt)
+            else:
+                Ph = np.array(P.T, dtype=dt)
+            Ph *= dt.type(0.5)  # half-coordinates: differences cannot overflow
+        V = None
+        if want_s:
+            if self.eye_h is not None:
+                V = normalize_rows(self.eye_h[:, None] - Ph)
+            else:
+                V = self.v_const[:, None]
+        AD = None
+        if want_ad:
+            AD = np.empty((3, m), dtype=dt)
+            AD[:] = self.ambient[:, None]
+        S = np.zeros((3, m), dtype=dt) if want_s else None
+        for kind, vec, d, s in self.lights:
+            use_d = want_ad and d is not None
+            use_s = want_s and s is not None
+            if not (use_d or use_s):
+                continue
+            if kind == "directional":
+                L = vec[:, None]
+                ndl = vec @ Nt
+            else:
+                L = normalize_rows(vec[:, None] - Ph)
+                ndl = Nt[0] * L[0]
+                ndl += Nt[1] * L[1]
+                ndl += Nt[2] * L[2]
+            if use_d:
+                AD += d[:, None] * np.maximum(ndl, 0)
+            if use_s:
+                # V - R with R = 2(N·L)N - L, then h = 1 - V·R = |V - R|²/2.
+                W = Nt * (-2 * ndl)
+                W += L
+                W += V
+                h = W[0] * W[0]
+                h += W[1] * W[1]
+                h += W[2] * W[2]
+                h *= dt.type(0.5)
+                S += s[:, None] * specular_factor(h, self.ns, ndl > 0)
+        if AD is not None and C is not None:
+            AD *= C.T
+        if AD is None:
+            res = S
+        elif S is None:
+            res = AD
+        else:
+            res = AD
+            res += S
+        if terms == "all":
+            np.clip(res, 0, 1, out=res)
+        out[...] = res.T
+
+
+def _run(points, normals, material, lights, eye, view_direction, colors, terms):
+    dtype = _result_dtype(points, normals)
+    plan = _Plan(material, lights, eye, view_direction, dtype, colors is not None)
+    n = len(points)
+    out = np.empty((n, 3), dtype=dtype)
+    if terms == "view_dependent" and not plan.any_specular:
+        out[:] = 0
+        return out
+    for s in range(0, n, CHUNK):
+        e = min(n, s + CHUNK)
+        plan.evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], terms, out[s:e])
+    return out
+
+
+def shade(points, normals, material, lights, eye=None, *, view_direction=None, colors=None):
+    """Evaluate the lighting model at points with normals.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        Surface positions P, in the same coordinates as the lights and eye
+        (world coordinates for lightmodel's lights).
+    normals : array_like, shape (n, 3)
+        Surface normals; any non-zero length is fine (they are normalised
+        robustly); an exactly zero normal gives the ambient part alone.
+    material : Material
+        ka, kd, ks and ns.
+    lights : Light or sequence of Light
+        Their contributions are summed.
+    eye : array_like, shape (3,), optional
+        Camera position; V = unit(eye − P).
+    view_direction : array_like, shape (3,), optional
+        For a viewer at infinity (parallel projection): the direction the
+        camera looks, V = −unit(view_direction). Give exactly one of ``eye``
+        and ``view_direction``.
+    colors : array_like, shape (n, 3), optional
+        Per-point colours in [0, 1] that multiply ka and kd (ks unchanged),
+        as VTK applies mapped scalar colours.
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+        RGB in [0, 1]; float32 when points and normals are float32, float64
+        otherwise. The inputs are not modified.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For wrong types, shapes, counts, NaN/Inf, colours outside [0, 1], both
+        or neither of ``eye`` and ``view_direction``; raised before any work.
+
+    Examples
+    --------
+    A point lit head-on by a white light at distance 1, viewer on the normal:
+
+    >>> import lightmodel as lm
+    >>> m = lm.Material(ambient=0.1, diffuse=0.5, specular=0.25, shininess=10)
+    >>> light = lm.PointLight((0, 0, 1), ambient=1.0)
+    >>> lm.shade([[0, 0, 0]], [[0, 0, 1]], m, light, eye=(0, 0, 5)).round(6).tolist()
+    [[0.85, 0.85, 0.85]]
+
+    The same light at 60 degrees from the normal, viewer at infinity:
+
+    >>> import numpy as np
+    >>> c = np.cos(np.pi / 3)
+    >>> lm.shade([[0, 0, 0]], [[0, 0, 1]], m.replace(specular=0), lm.DirectionalLight((-np.sin(np.pi / 3), 0, -c)),
+    ...          view_direction=(0, 0, -1)).round(6).tolist()
+    [[0.25, 0.25, 0.25]]
+    """
+    args = _validate(points, normals, material, lights, eye, view_direction, colors)
+    return _run(*args, terms="all")
+
+
+def shade_terms(points, normals, material, lights, eye=None, *, view_direction=None, colors=None, terms="all"):
+    """Evaluate part of the model: ``terms`` is ``"all"`` (clamped, as :func:`shade`),
+    ``"view_independent"`` (ambient + diffuse, times ``colors``, unclamped) or
+    ``"view_dependent"`` (specular, unclamped).
+
+    ``clip(view_independent + view_dependent, 0, 1)`` equals ``shade(...)`` up
+    to rounding. Backends use this to reuse the view-independent part while only
+    the camera moves.
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> m = lm.Material(diffuse=0.5, specular=0.5, shininess=1)
+    >>> args = ([[0, 0, 0]], [[0, 0, 1]], m, lm.PointLight((0, 0, 1)))
+    >>> a = shade_terms(*args, eye=(0, 0, 1), terms="view_independent")
+    >>> s = shade_terms(*args, eye=(0, 0, 1), terms="view_dependent")
+    >>> (a + s).tolist()
+    [[1.0, 1.0, 1.0]]
+    """
+    if terms not in ("all", "view_independent", "view_dependent"):
+        raise ValueError(f"terms must be 'all', 'view_independent' or 'view_dependent', got {terms!r}")
+    if terms == "view_independent" and eye is None and view_direction is None:
+        view_direction = (0.0, 0.0, -1.0)  # unused by these terms
+    args = _validate(points, normals, material, lights, eye, view_direction, colors)
+    return _run(*args, terms=terms)

@@ -1,0 +1,117 @@
+"""Safe arithmetic for the lighting model, named once and used everywhere.
+
+Defines
+-------
+normalize_rows
+    Unit vectors of the columns of a (3, m) array, robust for any non-zero
+    length (1e-30 to 1e30, float32 included) and exactly zero for zero input.
+specular_factor
+    ``max(V·R, 0)^ns`` computed from ``h = 1 - V·R = |V - R|²/2`` as
+    ``exp(ns·log1p(-h))``, with ``0^0 = 1`` and no NaN for any input.
+
+The GLSL templates in ``glsl/common.glsl`` mirror these functions term by term.
+
+Why ``|V - R|²/2``: near the centre of a highlight V·R is within a few ulp of 1,
+so ``(V·R)^ns`` computed from the dot product has an error of about
+``ns·eps``: for ns = 1e6 in float32 that is ~0.06, the whole 8-bit range of a
+highlight. With unit V and R, ``1 - V·R = |V - R|²/2`` exactly, and the
+difference ``V - R`` is small there and computed with small absolute error, so
+the error of the factor falls to about ``sqrt(2·ns)·eps`` (1e-4 at ns = 1e6).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["normalize_rows", "specular_factor", "log1p_accurate"]
+
+
+def normalize_rows(v: np.ndarray) -> np.ndarray:
+    """Normalise the columns of a (3, m) float array in place and return it.
+
+    The vector is first divided by its largest absolute component (so squaring
+    can neither overflow nor underflow, whatever the dtype), then by the length
+    of the result, which lies in [1, sqrt(3)]. An exactly zero vector stays zero.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> v = np.array([[3e-30, 0.0], [4e-30, 0.0], [0.0, 0.0]], dtype=np.float32)
+    >>> normalize_rows(v).T.tolist()
+    [[0.6000000238418579, 0.800000011920929, 0.0], [0.0, 0.0, 0.0]]
+    """
+    s = np.abs(v[0])
+    np.maximum(s, np.abs(v[1]), out=s)
+    np.maximum(s, np.abs(v[2]), out=s)
+    s[s == 0] = 1  # zero vectors: divide by 1, stay zero
+    v /= s
+    # After dividing by the largest component, that component is exactly +-1,
+    # so l2 is in [1, 3] for every non-zero vector and 0 for zero vectors.
+    l2 = v[0] * v[0]
+    l2 += v[1] * v[1]
+    l2 += v[2] * v[2]
+    np.maximum(l2, 1, out=l2)
+    np.sqrt(l2, out=l2)
+    v /= l2
+    return v
+
+
+def log1p_accurate(x: np.ndarray) -> np.ndarray:
+    """``log(1 + x)`` accurate for small ``x``, for x in [-1, 0].
+
+    Uses Goldberg's identity ``log1p(x) = log(u)·x/(u - 1)`` with ``u = 1 + x``
+    (exact ``x`` where ``u == 1``), which keeps NumPy's vectorised ``log``
+    instead of the slower scalar ``log1p``; the GLSL side uses the same identity
+    because GLSL has no ``log1p``. ``x = -1`` gives ``-inf``.
+    """
+    u = 1 + x
+    d = u - 1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.log(u)
+        exact = d == 0
+        d[exact] = 1
+        out *= x
+        out /= d
+    out[exact] = x[exact]
+    return out
+
+
+def specular_factor(h: np.ndarray, ns: float, lit: np.ndarray) -> np.ndarray:
+    """The specular factor ``max(V·R, 0)^ns`` where ``lit``, else 0.
+
+    Parameters
+    ----------
+    h : ndarray
+        ``1 - V·R``, computed as ``|V - R|²/2``; values >= 1 mean V·R <= 0.
+        Overwritten.
+    ns : float
+        Shininess, >= 0. ``ns = 0`` gives 1 wherever ``lit`` (``0^0 = 1``).
+    lit : ndarray of bool
+        Where N·L > 0 (the specular term exists only there).
+
+    Returns
+    -------
+    ndarray
+        In [0, 1], never NaN.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> h = np.array([0.0, 0.5, 1.0, 2.0])
+    >>> specular_factor(h.copy(), 2.0, np.array([True, True, True, True])).tolist()
+    [1.0, 0.25, 0.0, 0.0]
+    >>> specular_factor(h.copy(), 0.0, np.array([True, False, True, True])).tolist()
+    [1.0, 0.0, 1.0, 1.0]
+    """
+    if ns == 0:
+        return lit.astype(h.dtype)
+    np.minimum(h, 1, out=h)
+    np.negative(h, out=h)
+    f = log1p_accurate(h)
+    # A positive ns must stay positive in the working dtype (1e-50 would round
+    # to 0 in float32, and 0·log(0) is NaN): use at least the smallest normal.
+    f *= max(h.dtype.type(ns), np.finfo(h.dtype).tiny)
+    with np.errstate(under="ignore"):
+        np.exp(f, out=f)
+    f *= lit
+    return f
