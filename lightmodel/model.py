@@ -39,15 +39,18 @@ Implementation notes
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 
-from .safemath import normalize_rows, specular_factor
+from .safemath import _dot3, normalize_rows, specular_factor
 from .scene import AmbientLight, DirectionalLight, PointLight, as_lights, as_material
 
 __all__ = ["shade", "shade_terms", "CHUNK"]
 
 #: Points evaluated per chunk; keeps the working set in cache and memory bounded.
-CHUNK = 16384
+CHUNK = 65536
 
 
 # --------------------------------------------------------------------------- validation
@@ -133,6 +136,30 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------- evaluation
+class _LightGroup:
+    """Lights of one kind, batched: per-point work runs once for the whole group.
+
+    ``vec`` is (k, 3): half-coordinates of point lights (relative to the plan's
+    origin) or the unit vectors L = -unit(direction) of directional lights.
+    ``d`` and ``s`` are (3, k): kd·Ld·intensity and ks·Ls·intensity per light
+    (columns of zeros where a light has no such term); ``spec`` indexes the
+    lights that have a specular term.
+    """
+
+    def __init__(self, kind, vecs, ds, ss, dtype):
+        self.kind = kind
+        self.vec = np.array(vecs, dtype=dtype).reshape(-1, 3)
+        self.d = np.array(ds, dtype=dtype).reshape(-1, 3).T.copy()
+        s = np.array(ss, dtype=dtype).reshape(-1, 3)
+        self.spec = np.flatnonzero(s.any(axis=1))
+        self.all_spec = len(self.spec) == len(s)
+        self.s = s[self.spec].T.copy()
+        self.any_diffuse = bool(self.d.any())
+
+    def __len__(self):
+        return len(self.vec)
+
+
 class _Plan:
     """What a scene needs evaluated, with every per-light constant folded in."""
 
@@ -140,8 +167,6 @@ class _Plan:
         self.dtype = dt = np.dtype(dtype)
         ka, kd, ks = (np.asarray(c, dtype=np.float64) for c in (material.ka, material.kd, material.ks))
         self.ns = material.ns
-        ambient = np.zeros(3)
-        self.lights = []  # (kind, vector in working coordinates, kd·Ld·i or None, ks·Ls·i or None)
         point_positions = [np.asarray(l.position, float) for l in lights if isinstance(l, PointLight)]
         # float32: positions relative to a float64 origin near the scene, rounded afterwards.
         self.origin = None
@@ -151,6 +176,8 @@ class _Plan:
             elif point_positions:
                 self.origin = point_positions[0]
         o = self.origin if self.origin is not None else np.zeros(3)
+        ambient = np.zeros(3)
+        groups = {"point": ([], [], []), "directional": ([], [], [])}
         for light in lights:
             i = light.intensity
             ambient += i * np.asarray(light.La)
@@ -158,30 +185,29 @@ class _Plan:
                 continue
             d = kd * np.asarray(light.Ld) * i
             s = ks * np.asarray(light.Ls) * i
-            d = d.astype(dt) if d.any() else None
-            s = s.astype(dt) if s.any() else None
-            if d is None and s is None:
+            if not (d.any() or s.any()):
                 continue
             if isinstance(light, DirectionalLight):
-                vec = (-_unit(light.direction)).astype(dt)
+                vec = -_unit(light.direction)
             else:
-                vec = ((np.asarray(light.position, float) - o) * 0.5).astype(dt)
-            self.lights.append((light.kind, vec, d, s))
+                vec = (np.asarray(light.position, float) - o) * 0.5
+            g = groups[light.kind]
+            g[0].append(vec), g[1].append(d), g[2].append(s)
+        self.groups = [_LightGroup(k, *g, dt) for k, g in groups.items() if g[0]]
         self.ambient = (ka * ambient).astype(dt)
-        self.any_diffuse = any(l[2] is not None for l in self.lights)
-        self.any_specular = any(l[3] is not None for l in self.lights)
-        self.any_point = any(l[0] == "point" for l in self.lights)
+        self.any_specular = any(len(g.spec) for g in self.groups)
         self.eye_h = None if eye is None else ((np.asarray(eye, float) - o) * 0.5).astype(dt)
         self.v_const = None if view_direction is None else (-_unit(view_direction)).astype(dt)
         self.has_colors = has_colors
+        self.n_lights = sum(len(g) for g in self.groups)
 
-    def needs_positions(self, terms: str) -> bool:
-        spec = terms != "view_independent" and self.any_specular
-        point_light_used = any(
-            l[0] == "point" and ((terms != "view_dependent" and l[2] is not None) or (spec and l[3] is not None))
-            for l in self.lights
-        )
-        return point_light_used or (spec and self.eye_h is not None)
+    def chunk_size(self) -> int:
+        # Keep the (k, 3, m) working arrays of a chunk in cache.
+        return max(2048, CHUNK // max(1, self.n_lights))
+
+    def _needs_positions(self, want_ad: bool, want_s: bool) -> bool:
+        point_used = any(g.kind == "point" and ((want_ad and g.any_diffuse) or (want_s and len(g.spec))) for g in self.groups)
+        return point_used or (want_s and self.eye_h is not None)
 
     def evaluate(self, P, N, C, terms: str, out: np.ndarray) -> None:
         """Evaluate one chunk; P, N, C are (m, 3) views, out an (m, 3) view."""
@@ -189,10 +215,9 @@ class _Plan:
         m = len(P)
         want_ad = terms != "view_dependent"
         want_s = terms != "view_independent" and self.any_specular
-        Nt = np.array(N.T, dtype=dt)  # (3, m) copy, normalised in place
-        normalize_rows(Nt)
+        Nt = normalize_rows(np.array(N.T, dtype=dt))  # (3, m)
         Ph = None
-        if self.needs_positions(terms):
+        if self._needs_positions(want_ad, want_s):
             if self.origin is not None:
                 Ph = (P.T - self.origin[:, None]).astype(dt)
             else:
@@ -200,48 +225,36 @@ class _Plan:
             Ph *= dt.type(0.5)  # half-coordinates: differences cannot overflow
         V = None
         if want_s:
-            if self.eye_h is not None:
-                V = normalize_rows(self.eye_h[:, None] - Ph)
-            else:
-                V = self.v_const[:, None]
-        AD = None
-        if want_ad:
-            AD = np.empty((3, m), dtype=dt)
-            AD[:] = self.ambient[:, None]
+            V = normalize_rows(self.eye_h[:, None] - Ph) if self.eye_h is not None else self.v_const[:, None]
+        res = np.empty((3, m), dtype=dt)
+        res[:] = self.ambient[:, None] if want_ad else 0
         S = np.zeros((3, m), dtype=dt) if want_s else None
-        for kind, vec, d, s in self.lights:
-            use_d = want_ad and d is not None
-            use_s = want_s and s is not None
+        for g in self.groups:
+            use_d = want_ad and g.any_diffuse
+            use_s = want_s and len(g.spec) > 0
             if not (use_d or use_s):
                 continue
-            if kind == "directional":
-                L = vec[:, None]
-                ndl = vec @ Nt
+            if g.kind == "directional":
+                L = g.vec[:, :, None]  # (k, 3, 1)
+                ndl = g.vec @ Nt  # (k, m)
             else:
-                L = normalize_rows(vec[:, None] - Ph)
-                ndl = Nt[0] * L[0]
-                ndl += Nt[1] * L[1]
-                ndl += Nt[2] * L[2]
+                L = normalize_rows(g.vec[:, :, None] - Ph[None])  # (k, 3, m)
+                ndl = _dot3(L, Nt[None])
             if use_d:
-                AD += d[:, None] * np.maximum(ndl, 0)
+                res += g.d @ np.maximum(ndl, 0)
             if use_s:
+                if not g.all_spec:
+                    ndl, L = ndl[g.spec], L[g.spec]
                 # V - R with R = 2(N·L)N - L, then h = 1 - V·R = |V - R|²/2.
-                W = Nt * (-2 * ndl)
+                W = Nt[None] * (-2 * ndl)[:, None, :]
                 W += L
                 W += V
-                h = W[0] * W[0]
-                h += W[1] * W[1]
-                h += W[2] * W[2]
+                h = _dot3(W, W)
                 h *= dt.type(0.5)
-                S += s[:, None] * specular_factor(h, self.ns, ndl > 0)
-        if AD is not None and C is not None:
-            AD *= C.T
-        if AD is None:
-            res = S
-        elif S is None:
-            res = AD
-        else:
-            res = AD
+                S += g.s @ specular_factor(h, self.ns, ndl > 0)
+        if want_ad and C is not None:
+            res *= C.T
+        if S is not None:
             res += S
         if terms == "all":
             np.clip(res, 0, 1, out=res)
@@ -256,10 +269,36 @@ def _run(points, normals, material, lights, eye, view_direction, colors, terms):
     if terms == "view_dependent" and not plan.any_specular:
         out[:] = 0
         return out
-    for s in range(0, n, CHUNK):
-        e = min(n, s + CHUNK)
+    step = plan.chunk_size()
+    starts = range(0, n, step)
+
+    def work(s):
+        e = min(n, s + step)
         plan.evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], terms, out[s:e])
+
+    workers = min(_workers(), len(starts))
+    if workers > 1:
+        # NumPy releases the GIL inside ufuncs, so chunks evaluate in parallel;
+        # each writes its own rows of ``out``. Memory: one chunk per worker.
+        with ThreadPoolExecutor(workers) as pool:
+            for _ in pool.map(work, starts):
+                pass
+    else:
+        for s in starts:
+            work(s)
     return out
+
+
+def _workers() -> int:
+    """Threads for :func:`shade` (``LIGHTMODEL_THREADS``, default: the usable cores, at most 4)."""
+    env = os.environ.get("LIGHTMODEL_THREADS")
+    if env:
+        return max(1, int(env))
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(4, cores))
 
 
 def shade(points, normals, material, lights, eye=None, *, view_direction=None, colors=None):

@@ -26,12 +26,23 @@ import numpy as np
 __all__ = ["normalize_rows", "specular_factor", "log1p_accurate"]
 
 
-def normalize_rows(v: np.ndarray) -> np.ndarray:
-    """Normalise the columns of a (3, m) float array in place and return it.
+def _dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Dot products along axis -2 (of length 3) of two (..., 3, m) arrays."""
+    d = a[..., 0, :] * b[..., 0, :]
+    d += a[..., 1, :] * b[..., 1, :]
+    d += a[..., 2, :] * b[..., 2, :]
+    return d
 
-    The vector is first divided by its largest absolute component (so squaring
-    can neither overflow nor underflow, whatever the dtype), then by the length
-    of the result, which lies in [1, sqrt(3)]. An exactly zero vector stays zero.
+
+def normalize_rows(v: np.ndarray) -> np.ndarray:
+    """Normalise the columns of a (3, m) (or (k, 3, m)) float array in place and return it.
+
+    Fast path: when every squared length lies safely inside the dtype's range,
+    divide by the square root of the squared length. Otherwise (lengths below
+    about 1e-18 or above 1e18 in float32, zero vectors, subnormals) the robust
+    path first divides each vector by its largest absolute component (so
+    squaring can neither overflow nor underflow), then by the length of the
+    result, which lies in [1, sqrt(3)]. An exactly zero vector stays zero.
 
     Examples
     --------
@@ -40,19 +51,33 @@ def normalize_rows(v: np.ndarray) -> np.ndarray:
     >>> normalize_rows(v).T.tolist()
     [[0.6000000238418579, 0.800000011920929, 0.0], [0.0, 0.0, 0.0]]
     """
-    s = np.abs(v[0])
-    np.maximum(s, np.abs(v[1]), out=s)
-    np.maximum(s, np.abs(v[2]), out=s)
-    s[s == 0] = 1  # zero vectors: divide by 1, stay zero
-    v /= s
+    if v.size == 0:
+        return v
+    info = np.finfo(v.dtype)
+    with np.errstate(over="ignore", under="ignore"):
+        l2 = _dot3(v, v)
+    # Squares are exact to rounding only if neither they nor their sum left the
+    # normal range: require a margin of 2**10 on both sides.
+    if l2.min() > info.tiny * 1024 and l2.max() < info.max / 1024:
+        np.sqrt(l2, out=l2)
+        np.divide(1, l2, out=l2)
+        v *= l2[..., None, :]
+        return v
+    return _normalize_rows_robust(v)
+
+
+def _normalize_rows_robust(v: np.ndarray) -> np.ndarray:
+    s = np.abs(v[..., 0, :])
+    np.maximum(s, np.abs(v[..., 1, :]), out=s)
+    np.maximum(s, np.abs(v[..., 2, :]), out=s)
+    np.copyto(s, 1, where=s == 0)  # zero vectors: divide by 1, stay zero
+    v /= s[..., None, :]
     # After dividing by the largest component, that component is exactly +-1,
     # so l2 is in [1, 3] for every non-zero vector and 0 for zero vectors.
-    l2 = v[0] * v[0]
-    l2 += v[1] * v[1]
-    l2 += v[2] * v[2]
+    l2 = _dot3(v, v)
     np.maximum(l2, 1, out=l2)
     np.sqrt(l2, out=l2)
-    v /= l2
+    v /= l2[..., None, :]
     return v
 
 
@@ -66,13 +91,13 @@ def log1p_accurate(x: np.ndarray) -> np.ndarray:
     """
     u = 1 + x
     d = u - 1
+    exact = d == 0
+    np.copyto(d, 1, where=exact)
     with np.errstate(divide="ignore", invalid="ignore"):
         out = np.log(u)
-        exact = d == 0
-        d[exact] = 1
         out *= x
         out /= d
-    out[exact] = x[exact]
+    np.copyto(out, x, where=exact)
     return out
 
 
