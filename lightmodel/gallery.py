@@ -1,0 +1,1417 @@
+"""The gallery: lightmodel beside VTK's built-in lighting, as a static web page.
+
+Run ``python -m lightmodel.gallery [--out DIR] [--only NAMES] [--jobs N]``
+(``make gallery``) to render the scene scripts in ``gallery/`` and write
+``build/gallery/index.html`` with its PNG images.
+
+Defines
+-------
+Surface, Camera, View
+    What a panel shows: meshes with their material and model matrix, the
+    lights, the camera and the window size.
+vtk_equivalent
+    The vtkProperty values and VTK lights that reproduce a lightmodel material
+    and lights as closely as VTK's built-in lighting can, with notes on what it
+    cannot express.
+render_vtk, render_lightmodel, render_reference
+    Panel renderers: VTK's own lighting; ``lm.apply`` with the shader or NumPy
+    backend; and a NumPy reference that evaluates :func:`lightmodel.shade` per
+    pixel (Phong), per vertex (Gouraud) or per face (flat) from an ID buffer.
+Scene
+    Collects a scene's panels, their ΔE2000 heatmaps against the scene's
+    reference, statistics and frame times; a failing panel is recorded and
+    the others still render.
+extra_page
+    Decorator registering a page builder for the index (the "Trade-offs" page
+    from ``build/bench`` is one).
+main
+    The command line.
+
+How a scene script looks
+------------------------
+One file per scene in ``gallery/``, named ``NN_name.py``; its module docstring
+is the title (first line) and what it shows (the rest); it defines
+``build(scene)`` and ends with ``if __name__ == "__main__": run_script(__file__)``
+so it runs on its own (writing that one scene into the gallery folder).
+
+The NumPy reference renderer
+----------------------------
+A first pass renders each triangle's index as an exact unlit colour; for
+every covered pixel the ray through its centre is intersected with that
+triangle in world coordinates (float64), which gives the perspective-correct
+barycentric coordinates GL interpolates with. Positions, normals (moved by
+:func:`lightmodel.normal_matrix`, flipped on back faces as VTK does) and
+colours are interpolated with them and :func:`lightmodel.shade` is evaluated
+per pixel. Anti-aliasing is off in every panel, so pixels compare one to one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import dataclasses
+import hashlib
+import html
+import importlib.util
+import io
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+import traceback
+from pathlib import Path
+from typing import Callable, Sequence
+
+import numpy as np
+
+os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+
+from . import metrics  # noqa: E402
+from .model import shade  # noqa: E402
+from .scene import AmbientLight, DirectionalLight, Material, PointLight, as_lights  # noqa: E402
+from .transforms import normal_matrix  # noqa: E402
+
+__all__ = [
+    "Surface",
+    "Camera",
+    "View",
+    "Rendered",
+    "vtk_equivalent",
+    "render_vtk",
+    "render_lightmodel",
+    "render_reference",
+    "Scene",
+    "extra_page",
+    "run_script",
+    "main",
+    "DE_SCALE",
+    "WINDOW",
+]
+
+#: Default panel size in pixels (width, height): fixed, so re-runs give the same images.
+WINDOW = (320, 320)
+#: Background of every panel (RGB in [0, 1]).
+BACKGROUND = (0.13, 0.13, 0.15)
+#: Heatmaps map ΔE2000 from 0 to this value (and saturate above it).
+DE_SCALE = 10.0
+#: Frames timed per panel (median reported), after one untimed frame.
+TIMED_FRAMES = 7
+#: Seconds a scene may take before it is stopped and reported as failed.
+SCENE_TIMEOUT = 300
+
+SHADINGS = ("phong", "gouraud", "flat")
+ROOT = Path(__file__).resolve().parent.parent
+GALLERY_DIR = ROOT / "gallery"
+
+
+# =========================================================================== what a panel shows
+def _as_matrix(m) -> np.ndarray:
+    if m is None:
+        return np.eye(4)
+    a = np.asarray(m, dtype=np.float64)
+    if a.shape == (3, 3):
+        b = np.eye(4)
+        b[:3, :3] = a
+        a = b
+    if a.shape != (4, 4) or not np.all(np.isfinite(a)):
+        raise ValueError(f"matrix must be a finite 3×3 or 4×4 array, got shape {a.shape}")
+    return a
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Surface:
+    """A triangulated mesh with point normals, its material, model matrix and colours.
+
+    Parameters
+    ----------
+    mesh : pyvista.PolyData
+        Any surface; it is triangulated and given point normals (if it has
+        none) once, here.
+    material : Material
+    matrix : array_like (4, 4) or (3, 3), optional
+        The model matrix (the actor's ``user_matrix``).
+    colors : array_like (n_points, 3) or (n_cells, 3), optional
+        Per-point or per-cell colours (uint8, or floats in [0, 1], rounded to
+        uint8 as VTK does), multiplying ka and kd.
+    name : str, optional
+        Shown in the list of values.
+    """
+
+    mesh: object
+    material: Material
+    matrix: np.ndarray | None = None
+    colors: np.ndarray | None = None
+    name: str = "mesh"
+
+    def __post_init__(self):
+        import pyvista as pv
+
+        mesh = self.mesh
+        if not isinstance(mesh, pv.PolyData):
+            mesh = mesh.extract_surface()
+        if not mesh.is_all_triangles:
+            mesh = mesh.triangulate()
+        if mesh.point_data.active_normals is None:
+            mesh = mesh.compute_normals(cell_normals=False, split_vertices=False, auto_orient_normals=False)
+        object.__setattr__(self, "mesh", mesh)
+        object.__setattr__(self, "matrix", _as_matrix(self.matrix))
+        if not isinstance(self.material, Material):
+            raise TypeError(f"material must be a lightmodel.Material, got {self.material!r}")
+        if self.colors is not None:
+            c = np.asarray(self.colors)
+            if c.ndim != 2 or c.shape[1] != 3 or len(c) not in (mesh.n_points, mesh.n_cells):
+                raise ValueError(
+                    f"colors must have shape (n_points={mesh.n_points}, 3) or (n_cells={mesh.n_cells}, 3), got {c.shape}"
+                )
+            if not np.issubdtype(c.dtype, np.integer):
+                c = np.round(np.clip(c, 0, 1) * 255)
+            object.__setattr__(self, "colors", c.astype(np.uint8))
+
+    @property
+    def color_association(self) -> str | None:
+        if self.colors is None:
+            return None
+        return "point" if len(self.colors) == self.mesh.n_points else "cell"
+
+    @property
+    def triangles(self) -> np.ndarray:
+        return self.mesh.regular_faces
+
+    def world_points(self) -> np.ndarray:
+        m = self.matrix
+        return np.asarray(self.mesh.points, dtype=np.float64) @ m[:3, :3].T + m[:3, 3]
+
+    def world_normals(self, transform: str = "inverse-transpose") -> np.ndarray:
+        n = np.asarray(self.mesh.point_data.active_normals, dtype=np.float64)
+        if transform == "inverse-transpose":
+            return n @ normal_matrix(self.matrix).T
+        if transform == "model":
+            return n @ self.matrix[:3, :3].T
+        raise ValueError(f"transform must be 'inverse-transpose' or 'model', got {transform!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Camera:
+    """A perspective camera: position, focal point, view-up and vertical view angle (degrees)."""
+
+    position: tuple = (0.0, 0.0, 5.0)
+    focal_point: tuple = (0.0, 0.0, 0.0)
+    view_up: tuple = (0.0, 1.0, 0.0)
+    view_angle: float = 30.0
+
+    def apply(self, plotter) -> None:
+        cam = plotter.camera
+        cam.position = tuple(map(float, self.position))
+        cam.focal_point = tuple(map(float, self.focal_point))
+        cam.up = tuple(map(float, self.view_up))
+        cam.view_angle = float(self.view_angle)
+        plotter.renderer.ResetCameraClippingRange()
+
+
+@dataclasses.dataclass(frozen=True)
+class View:
+    """Surfaces under lights seen by a camera in a window of fixed size."""
+
+    surfaces: Sequence[Surface]
+    lights: Sequence
+    camera: Camera = Camera()
+    window_size: tuple = WINDOW
+    background: tuple = BACKGROUND
+
+    def __post_init__(self):
+        if isinstance(self.surfaces, Surface):
+            object.__setattr__(self, "surfaces", (self.surfaces,))
+        object.__setattr__(self, "surfaces", tuple(self.surfaces))
+        object.__setattr__(self, "lights", as_lights(self.lights))
+
+    def replace(self, **changes) -> "View":
+        return dataclasses.replace(self, **changes)
+
+
+@dataclasses.dataclass
+class Rendered:
+    """A rendered panel: the image, the median frame time and notes."""
+
+    image: np.ndarray
+    ms: float | None = None
+    ms_label: str = "frame"
+    notes: list = dataclasses.field(default_factory=list)
+    mask: np.ndarray | None = None
+
+
+# =========================================================================== VTK equivalents
+def _grey(c) -> float | None:
+    c = np.asarray(c, dtype=float)
+    return float(c[0]) if np.allclose(c, c[0]) else None
+
+
+def _fmt(v) -> str:
+    if isinstance(v, (tuple, list, np.ndarray)):
+        vals = [float(x) for x in v]
+        if len(set(vals)) == 1:
+            return f"{vals[0]:.6g}"
+        return "(" + ", ".join(f"{x:.6g}" for x in vals) + ")"
+    return f"{float(v):.6g}"
+
+
+def vtk_equivalent(material: Material, lights, *, scalar_colors: bool = False):
+    """vtkProperty values and VTK lights closest to a lightmodel material and lights.
+
+    VTK adds ``Ambient × AmbientColor`` once and lights each light with one
+    colour (its ``DiffuseColor × Intensity``, for diffuse and specular alike).
+    So every light's ``La·intensity`` is summed into the property's ambient
+    colour (``ka·ΣLa``), each light's colour is its ``Ld``, and the specular
+    power is ``min(ns, 128)``. With scalar colours shown, VTK replaces the
+    property's ambient and diffuse *colours* by the mapped colour, keeping the
+    scalar coefficients: ka and kd must then be grey.
+
+    Returns
+    -------
+    prop : dict
+        ``ambient, ambient_color, diffuse, diffuse_color, specular,
+        specular_color, specular_power``.
+    vtk_lights : list of dict
+        ``kind`` ('positional' or 'directional'), ``position``, ``focal_point``,
+        ``color`` and ``intensity``.
+    notes : list of str
+        Where the VTK configuration cannot reproduce the lightmodel one;
+        empty when the two are equivalent.
+    """
+    lights = as_lights(lights)
+    notes: list[str] = []
+    ka, kd, ks = (np.asarray(c, float) for c in (material.ka, material.kd, material.ks))
+    la_sum = np.zeros(3)
+    for light in lights:
+        la_sum += light.intensity * np.asarray(light.La)
+    amb = ka * la_sum
+    if np.any(amb > 1):
+        notes.append(f"ka·ΣLa = {_fmt(amb)} exceeds 1; vtkProperty clamps colours to [0, 1]")
+        amb = np.minimum(amb, 1)
+    prop = dict(specular=1.0, specular_color=tuple(ks))
+    if scalar_colors:
+        ga, gd = _grey(amb), _grey(kd)
+        if ga is None or gd is None:
+            notes.append("VTK replaces ambient and diffuse colours by the scalar colours: only grey ka·ΣLa and kd carry over")
+        prop.update(
+            ambient=float(amb.mean()) if ga is None else ga,
+            ambient_color=(1.0, 1.0, 1.0),
+            diffuse=float(kd.mean()) if gd is None else gd,
+            diffuse_color=(1.0, 1.0, 1.0),
+        )
+    else:
+        prop.update(ambient=1.0, ambient_color=tuple(amb), diffuse=1.0, diffuse_color=tuple(kd))
+    prop["specular_power"] = min(material.ns, 128.0)
+    if material.ns > 128:
+        notes.append(f"VTK clamps the specular power to 128 (ns = {material.ns:g})")
+    vtk_lights = []
+    for light in lights:
+        if isinstance(light, AmbientLight):
+            continue
+        if light.Ld != light.Ls and np.any(ks > 0):
+            notes.append(
+                f"VTK lights diffuse and specular with one colour: Ld = {_fmt(light.Ld)} is used, Ls = {_fmt(light.Ls)} is not"
+            )
+        if isinstance(light, PointLight):
+            p = np.asarray(light.position, float)
+            vtk_lights.append(
+                dict(kind="positional", position=tuple(p), focal_point=tuple(p - (0, 0, 1)), color=light.Ld,
+                     intensity=light.intensity)
+            )
+        elif isinstance(light, DirectionalLight):
+            d = np.asarray(light.direction, float)
+            vtk_lights.append(
+                dict(kind="directional", position=tuple(-d), focal_point=(0.0, 0.0, 0.0), color=light.Ld,
+                     intensity=light.intensity)
+            )
+    return prop, vtk_lights, notes
+
+
+def describe_vtk(prop: dict, vtk_lights: list) -> str:
+    """The VTK configuration as text, for the page."""
+    lines = [
+        "vtkProperty: "
+        + ", ".join(f"{k}={_fmt(v)}" for k, v in prop.items() if k != "specular_power")
+        + f", specular_power={prop['specular_power']:.6g}"
+    ]
+    for i, l in enumerate(vtk_lights):
+        where = f"position={_fmt(l['position'])}" if l["kind"] == "positional" else (
+            f"direction={_fmt(np.subtract(l['focal_point'], l['position']))}")
+        cone = ", cone_angle=90" if l["kind"] == "positional" else ""
+        lines.append(f"vtkLight {i}: {l['kind']} scene light, {where}, color={_fmt(l['color'])}, "
+                     f"intensity={l['intensity']:.6g}{cone}")
+    return "\n".join(lines)
+
+
+def _add_vtk_lights(plotter, vtk_lights) -> None:
+    import pyvista as pv
+
+    plotter.remove_all_lights()
+    for l in vtk_lights:
+        light = pv.Light(
+            position=l["position"], focal_point=l["focal_point"], color=l["color"], intensity=l["intensity"],
+            positional=l["kind"] == "positional", light_type="scene light",
+        )
+        if l["kind"] == "positional":
+            light.cone_angle = 90.0
+            light.attenuation_values = (1.0, 0.0, 0.0)
+        plotter.add_light(light)
+
+
+# =========================================================================== rendering helpers
+def _plotter(view: View):
+    import pyvista as pv
+
+    pl = pv.Plotter(off_screen=True, window_size=list(view.window_size), lighting="none")
+    with contextlib.suppress(Exception):
+        pl.disable_anti_aliasing()
+    pl.ren_win.SetMultiSamples(0)
+    pl.set_background(view.background)
+    return pl
+
+
+def _add_surface(plotter, surf: Surface, *, lit: bool = True, scalars=None, preference="point"):
+    import pyvista as pv
+
+    mesh = pv.PolyData(surf.mesh.points, faces=surf.mesh.faces)
+    mesh.point_data["Normals"] = surf.mesh.point_data.active_normals
+    mesh.point_data.active_normals_name = "Normals"
+    mesh.GetPointData().SetActiveScalars(None)  # normals are not colours
+    kwargs = {}
+    if scalars is None and surf.colors is not None:
+        scalars, preference = surf.colors, surf.color_association
+    if scalars is not None:
+        if preference == "cell":
+            mesh.cell_data["_rgb"] = scalars
+        else:
+            mesh.point_data["_rgb"] = scalars
+        kwargs = dict(scalars="_rgb", rgb=True, preference=preference)
+    actor = plotter.add_mesh(mesh, lighting=lit, show_scalar_bar=False, smooth_shading=False, **kwargs)
+    actor.user_matrix = surf.matrix
+    return actor
+
+
+def _configure_property(actor, prop: dict, shading: str) -> None:
+    p = actor.GetProperty()
+    p.SetAmbient(prop["ambient"])
+    p.SetAmbientColor(*prop["ambient_color"])
+    p.SetDiffuse(prop["diffuse"])
+    p.SetDiffuseColor(*prop["diffuse_color"])
+    p.SetSpecular(prop["specular"])
+    p.SetSpecularColor(*prop["specular_color"])
+    p.SetSpecularPower(prop["specular_power"])
+    {"phong": p.SetInterpolationToPhong, "gouraud": p.SetInterpolationToGouraud, "flat": p.SetInterpolationToFlat}[
+        shading
+    ]()
+
+
+def _screenshot(plotter) -> np.ndarray:
+    plotter.render()
+    img = plotter.screenshot(return_img=True)
+    return np.ascontiguousarray(np.asarray(img)[..., :3], dtype=np.uint8)
+
+
+def _time_frames(plotter, n: int = TIMED_FRAMES) -> float:
+    """Median ms per frame, the camera turning a little each frame (so view-dependent work reruns)."""
+    cam = plotter.camera
+    rw = plotter.ren_win
+    times = []
+    for i in range(n + 1):
+        cam.Azimuth(0.25 if i % 2 == 0 else -0.25)
+        t0 = time.perf_counter()
+        rw.Render()
+        rw.WaitForCompletion()
+        times.append(time.perf_counter() - t0)
+    return 1000.0 * float(np.median(times[1:]))
+
+
+def _check_shading(shading: str) -> None:
+    if shading not in SHADINGS:
+        raise ValueError(f"shading must be one of {SHADINGS}, got {shading!r}")
+
+
+def render_vtk(view: View, shading: str = "phong", *, time_it: bool = True) -> Rendered:
+    """VTK's built-in lighting, configured as close to the view's lightmodel values as VTK allows."""
+    _check_shading(shading)
+    pl = _plotter(view)
+    notes: list[str] = []
+    try:
+        vtk_lights = None
+        for surf in view.surfaces:
+            prop, vtk_lights, n = vtk_equivalent(surf.material, view.lights, scalar_colors=surf.colors is not None)
+            notes += [x for x in n if x not in notes]
+            actor = _add_surface(pl, surf)
+            _configure_property(actor, prop, shading)
+        _add_vtk_lights(pl, vtk_lights or [])
+        view.camera.apply(pl)
+        img = _screenshot(pl)
+        ms = _time_frames(pl) if time_it else None
+    finally:
+        pl.close()
+    return Rendered(img, ms, "frame", notes)
+
+
+def render_lightmodel(view: View, shading: str = "phong", backend: str = "shader", *, time_it: bool = True) -> Rendered:
+    """``lightmodel.apply`` on each surface (VTK lights kept on, configured equivalently)."""
+    import lightmodel as lm
+
+    _check_shading(shading)
+    if not hasattr(lm, "apply"):
+        raise NotImplementedError("lightmodel.apply is not available yet (the pyvista glue has not landed)")
+    pl = _plotter(view)
+    try:
+        vtk_lights = None
+        for surf in view.surfaces:
+            prop, vtk_lights, _ = vtk_equivalent(surf.material, view.lights, scalar_colors=surf.colors is not None)
+            actor = _add_surface(pl, surf)
+            _configure_property(actor, prop, "phong")
+            _add_vtk_lights(pl, vtk_lights or [])
+            lm.apply(actor, surf.material, list(view.lights), shading=shading, backend=backend)
+        if vtk_lights is None:
+            _add_vtk_lights(pl, [])
+        view.camera.apply(pl)
+        img = _screenshot(pl)
+        ms = _time_frames(pl) if time_it else None
+    finally:
+        pl.close()
+    return Rendered(img, ms, "frame")
+
+
+# --------------------------------------------------------------------------- NumPy reference
+@dataclasses.dataclass
+class _Fragments:
+    """Covered pixels of a view: which surface and triangle, barycentrics and world position."""
+
+    rows: np.ndarray
+    cols: np.ndarray
+    surface: np.ndarray
+    tri: np.ndarray
+    bary: np.ndarray  # (m, 3), perspective-correct
+    position: np.ndarray  # (m, 3) world
+    front: np.ndarray  # (m,) bool: front-facing in the window
+    eye: np.ndarray
+    shape: tuple
+
+
+def _encode_ids(ids: np.ndarray) -> np.ndarray:
+    return np.stack([ids & 255, (ids >> 8) & 255, (ids >> 16) & 255], axis=-1).astype(np.uint8)
+
+
+def rasterize(view: View) -> _Fragments:
+    """The ID-buffer pass of the reference renderer (see the module docstring)."""
+    counts = [s.mesh.n_cells for s in view.surfaces]
+    if sum(counts) >= 2**24 - 1:
+        raise ValueError("too many triangles for a 24-bit ID buffer")
+    pl = _plotter(view)
+    pl.set_background((0, 0, 0))
+    try:
+        offset = 0
+        for surf, n in zip(view.surfaces, counts):
+            ids = np.arange(offset + 1, offset + n + 1, dtype=np.int64)
+            offset += n
+            _add_surface(pl, surf, lit=False, scalars=_encode_ids(ids), preference="cell")
+        view.camera.apply(pl)
+        img = _screenshot(pl).astype(np.int64)
+        cam = pl.camera
+        w, h = view.window_size
+        proj = np.array(
+            [[cam.GetCompositeProjectionTransformMatrix(w / h, -1, 1).GetElement(i, j) for j in range(4)] for i in range(4)]
+        )
+        eye = np.asarray(cam.position, dtype=np.float64)
+    finally:
+        pl.close()
+    gid = img[..., 0] + 256 * img[..., 1] + 65536 * img[..., 2] - 1
+    rows, cols = np.nonzero(gid >= 0)
+    gid = gid[rows, cols]
+    starts = np.cumsum([0] + counts)
+    surface = np.searchsorted(starts, gid, side="right") - 1
+    tri = gid - starts[surface]
+    # Rays through pixel centres, unprojected from NDC (row 0 is the top of the image).
+    hgt, wid = img.shape[:2]
+    x = 2 * (cols + 0.5) / wid - 1
+    y = 1 - 2 * (rows + 0.5) / hgt
+    inv = np.linalg.inv(proj)
+
+    def unproject(z):
+        p = np.stack([x, y, np.full_like(x, z), np.ones_like(x)], axis=0)
+        q = inv @ p
+        return (q[:3] / q[3]).T
+
+    p0, p1 = unproject(-1.0), unproject(1.0)
+    d = p1 - p0
+    a = np.empty((len(rows), 3))
+    b = np.empty_like(a)
+    c = np.empty_like(a)
+    for k, surf in enumerate(view.surfaces):
+        sel = surface == k
+        if not sel.any():
+            continue
+        wp = surf.world_points()
+        t = surf.triangles[tri[sel]]
+        a[sel], b[sel], c[sel] = wp[t[:, 0]], wp[t[:, 1]], wp[t[:, 2]]
+    # Möller–Trumbore, for the barycentrics of the hit point.
+    e1, e2 = b - a, c - a
+    pv_ = np.cross(d, e2)
+    det = np.einsum("ij,ij->i", e1, pv_)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv_det = np.where(det != 0, 1.0 / det, 0.0)
+    tv = p0 - a
+    u = np.einsum("ij,ij->i", tv, pv_) * inv_det
+    qv = np.cross(tv, e1)
+    v = np.einsum("ij,ij->i", d, qv) * inv_det
+    tt = np.einsum("ij,ij->i", e2, qv) * inv_det
+    u, v = np.clip(u, 0, 1), np.clip(v, 0, 1)
+    over = u + v > 1
+    s = np.where(over, u + v, 1.0)
+    u, v = u / s, v / s
+    bary = np.stack([1 - u - v, u, v], axis=1)
+    position = np.where(det[:, None] != 0, p0 + tt[:, None] * d, bary[:, :1] * a + bary[:, 1:2] * b + bary[:, 2:] * c)
+    geo = np.cross(e1, e2)
+    front = np.einsum("ij,ij->i", geo, eye - a) >= 0
+    return _Fragments(rows, cols, surface, tri, bary, position, front, eye, (hgt, wid))
+
+
+def _interp(values: np.ndarray, tris: np.ndarray, bary: np.ndarray) -> np.ndarray:
+    return np.einsum("mk,mkc->mc", bary, values[tris])
+
+
+def render_reference(
+    view: View, shading: str = "phong", *, normal_transform: str = "inverse-transpose", two_sided: bool = True
+) -> Rendered:
+    """Evaluate :func:`lightmodel.shade` per pixel (phong), per vertex (gouraud) or per face (flat).
+
+    ``normal_transform='model'`` moves normals with the model matrix M instead
+    of its inverse-transpose (wrong on purpose, for the normal-transforms scene).
+    The reported time is that of the NumPy evaluation alone (the ID pass is
+    not counted).
+    """
+    _check_shading(shading)
+    fr = rasterize(view)
+    t0 = time.perf_counter()
+    hgt, wid = fr.shape
+    out = np.empty((hgt, wid, 3), dtype=np.float64)
+    out[:] = view.background
+    colours = np.zeros((len(fr.rows), 3))
+    for k, surf in enumerate(view.surfaces):
+        sel = np.nonzero(fr.surface == k)[0]
+        if not len(sel):
+            continue
+        tris = surf.triangles[fr.tri[sel]]
+        bary = fr.bary[sel]
+        normals_w = surf.world_normals(normal_transform)
+        pcol = None
+        if surf.colors is not None:
+            cf = surf.colors.astype(np.float64) / 255
+            pcol = cf[fr.tri[sel]] if surf.color_association == "cell" else _interp(cf, tris, bary)
+        if shading == "phong":
+            n = _interp(normals_w, tris, bary)
+            if two_sided:
+                n[~fr.front[sel]] *= -1
+            colours[sel] = shade(fr.position[sel], n, surf.material, view.lights, eye=fr.eye, colors=pcol)
+        elif shading == "gouraud":
+            wp = surf.world_points()
+            vcol = surf.colors.astype(np.float64) / 255 if surf.color_association == "point" else None
+            vc = shade(wp, normals_w, surf.material, view.lights, eye=fr.eye, colors=vcol)
+            c = _interp(vc, tris, bary)
+            if surf.color_association == "cell":
+                # Cell colours multiply ka and kd, which per-vertex lighting cannot split: shade with white
+                # and the colour applied to the whole (approximation, stated on the page where used).
+                c = c * pcol
+            colours[sel] = c
+        else:  # flat: one colour per face, at its centroid, with its geometric normal (outward, two-sided)
+            wp = surf.world_points()
+            ut, inverse = np.unique(fr.tri[sel], return_inverse=True)
+            t3 = surf.triangles[ut]
+            a, b, c = wp[t3[:, 0]], wp[t3[:, 1]], wp[t3[:, 2]]
+            g = np.cross(b - a, c - a)
+            avg = normals_w[t3].sum(axis=1)
+            g[np.einsum("ij,ij->i", g, avg) < 0] *= -1
+            centroid = (a + b + c) / 3
+            if two_sided:
+                g[np.einsum("ij,ij->i", g, fr.eye - centroid) < 0] *= -1
+            fcol = None
+            if surf.colors is not None:
+                cf = surf.colors.astype(np.float64) / 255
+                fcol = cf[ut] if surf.color_association == "cell" else cf[t3].mean(axis=1)
+            face = shade(centroid, g, surf.material, view.lights, eye=fr.eye, colors=fcol)
+            colours[sel] = face[inverse.ravel()]
+    out[fr.rows, fr.cols] = colours
+    ms = 1000 * (time.perf_counter() - t0)
+    img = np.round(np.clip(out, 0, 1) * 255).astype(np.uint8)
+    mask = np.zeros((hgt, wid), dtype=bool)
+    mask[fr.rows, fr.cols] = True
+    return Rendered(img, ms, "NumPy evaluation", mask=mask)
+
+
+# =========================================================================== images
+def _font(size: int = 11):
+    from PIL import ImageFont
+
+    try:
+        return ImageFont.load_default(size=size)
+    except TypeError:  # Pillow < 10.1
+        return ImageFont.load_default()
+
+
+def _colormap(name: str = "magma"):
+    import matplotlib
+
+    return matplotlib.colormaps[name]
+
+
+def save_png(img: np.ndarray, path: Path) -> None:
+    """Write an RGB uint8 image as PNG, deterministically (no timestamps)."""
+    from PIL import Image
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(np.ascontiguousarray(img)).save(path, format="PNG", optimize=False)
+
+
+def heatmap_image(de: np.ndarray, mask: np.ndarray, scale: float = DE_SCALE) -> np.ndarray:
+    """ΔE image through a colour map, outside-mask pixels dark grey, with a colour bar on the right."""
+    from PIL import Image, ImageDraw
+
+    cmap = _colormap()
+    h, w = de.shape
+    x = np.clip(np.nan_to_num(de, nan=scale) / scale, 0, 1)
+    rgb = (cmap(x)[..., :3] * 255).round().astype(np.uint8)
+    rgb[~mask] = (40, 40, 44)
+    bar_w = 58
+    canvas = Image.new("RGB", (w + bar_w, h), (255, 255, 255))
+    canvas.paste(Image.fromarray(rgb), (0, 0))
+    top, bottom = 10, h - 10
+    ramp = np.linspace(1, 0, bottom - top)[:, None].repeat(12, axis=1)
+    canvas.paste(Image.fromarray((cmap(ramp)[..., :3] * 255).round().astype(np.uint8)), (w + 6, top))
+    draw = ImageDraw.Draw(canvas)
+    font = _font(10)
+    for frac in (0, 0.25, 0.5, 0.75, 1):
+        yy = int(round(bottom - 1 - frac * (bottom - top - 1)))
+        draw.line([(w + 18, yy), (w + 21, yy)], fill=(0, 0, 0))
+        label = f"{frac * scale:g}" + ("+" if frac == 1 else "")
+        draw.text((w + 23, yy - 6), label, fill=(0, 0, 0), font=font)
+    draw.text((w + 4, 0), "ΔE00", fill=(0, 0, 0), font=font)
+    return np.asarray(canvas)
+
+
+def _is_blank(img: np.ndarray) -> bool:
+    a = np.asarray(img)[..., :3].reshape(-1, 3)
+    return bool((a == a[0]).all())
+
+
+# =========================================================================== scenes
+@dataclasses.dataclass
+class Panel:
+    key: str
+    label: str
+    section: int
+    image: str | None = None
+    heatmap: str | None = None
+    compare_to: str | None = None
+    stats: dict | None = None
+    ms: float | None = None
+    ms_label: str = "frame"
+    relation: str | None = None  # "reference", "equivalent", "differs" or None
+    note: str = ""
+    notes: list = dataclasses.field(default_factory=list)
+    error: str | None = None
+    error_detail: str | None = None
+
+
+@dataclasses.dataclass
+class Section:
+    title: str
+    text: str = ""
+    values: str = ""
+    reference: str | None = None
+    extra_html: str = ""
+
+
+class Scene:
+    """Builds one scene's panels into ``outdir`` and records what happened.
+
+    Scripts call :meth:`section`, then :meth:`panel` for each image; the first
+    panel of a section marked ``reference=True`` is what the others are
+    compared with (ΔE2000), unless a panel names ``compare_to``.
+    """
+
+    def __init__(self, name: str, outdir: Path, *, title: str = "", description: str = ""):
+        self.name = name
+        self.outdir = Path(outdir)
+        self.outdir.mkdir(parents=True, exist_ok=True)
+        self.title = title or name
+        self.description = description
+        self.sections: list[Section] = []
+        self.panels: list[Panel] = []
+        self._images: dict[str, tuple[np.ndarray, np.ndarray | None]] = {}
+        self.notes: list[str] = []
+        self.tables: list[dict] = []
+
+    # ----------------------------------------------------------------- structure
+    def section(self, title: str, text: str = "", *, views: Sequence[View] = ()) -> Section:
+        """Start a group of panels; ``views`` are listed with their exact values."""
+        s = Section(title, text, values=describe_views(views))
+        self.sections.append(s)
+        return s
+
+    def note(self, text: str) -> None:
+        self.notes.append(text)
+
+    def table(self, title: str, columns: Sequence[str], rows: Sequence[Sequence], note: str = "") -> None:
+        """A free-form table in the current section (e.g. shader sizes)."""
+        self._current().extra_html += _html_table(title, columns, rows, note)
+
+    def _current(self) -> Section:
+        if not self.sections:
+            self.section("")
+        return self.sections[-1]
+
+    # ----------------------------------------------------------------- panels
+    def panel(
+        self,
+        key: str,
+        label: str,
+        render: Callable[[], Rendered],
+        *,
+        reference: bool = False,
+        compare_to: str | None = None,
+        equivalent: bool = False,
+        differs: str | None = None,
+        note: str = "",
+    ) -> Panel:
+        """Render one panel (errors are caught and shown on the page).
+
+        Parameters
+        ----------
+        key : str
+            Unique within the scene; used for file names and ``compare_to``.
+        label : str
+            Caption.
+        render : callable
+            Returns a :class:`Rendered`; e.g. ``lambda: render_vtk(view)``.
+        reference : bool
+            This panel is what the section's other panels are compared with.
+        compare_to : str, optional
+            Compare with this panel instead of the section's reference.
+        equivalent : bool
+            Configured to be equivalent to what it is compared with: the page
+            states the ΔE as an agreement figure.
+        differs : str, optional
+            Differs on purpose; the reason is shown.
+        """
+        sec = self._current()
+        idx = len(self.sections) - 1
+        if any(p.key == key for p in self.panels):
+            raise ValueError(f"duplicate panel key {key!r}")
+        relation = "reference" if reference else ("equivalent" if equivalent else ("differs" if differs else None))
+        p = Panel(key, label, idx, relation=relation, note=differs or note)
+        self.panels.append(p)
+        try:
+            r = render()
+            img = np.ascontiguousarray(r.image[..., :3]).astype(np.uint8)
+            if _is_blank(img):
+                raise RuntimeError("the panel rendered blank (one colour everywhere)")
+            p.image = f"{key}.png"
+            save_png(img, self.outdir / p.image)
+            p.ms, p.ms_label, p.notes = r.ms, r.ms_label, list(r.notes)
+            self._images[key] = (img, r.mask)
+        except Exception as exc:  # noqa: BLE001 - reported on the page
+            p.error = f"{type(exc).__name__}: {exc}"
+            p.error_detail = traceback.format_exc(limit=6)
+            if reference:
+                sec.reference = key  # compared panels then report the missing reference
+            return p
+        if reference and sec.reference is None:
+            sec.reference = key
+            return p
+        target = compare_to or sec.reference
+        if target and target != key:
+            p.compare_to = target
+            if target not in self._images:
+                p.notes.append(f"no ΔE: the panel it is compared with ({target}) did not render")
+            else:
+                self._compare(p, target)
+        return p
+
+    def _compare(self, p: Panel, target: str) -> None:
+        img, mask_a = self._images[p.key]
+        ref, mask_b = self._images[target]
+        if img.shape != ref.shape:
+            p.notes.append(f"no ΔE: sizes differ ({img.shape} vs {ref.shape})")
+            return
+        bg = np.round(np.asarray(BACKGROUND) * 255).astype(np.uint8)
+        mask = metrics.covered_mask(img, ref, background=bg)
+        for m in (mask_a, mask_b):
+            if m is not None:
+                mask |= m
+        de = metrics.delta_e_image(img, ref)
+        p.stats = metrics.summarize(de, mask)
+        p.heatmap = f"{p.key}_de.png"
+        save_png(heatmap_image(de, mask), self.outdir / p.heatmap)
+
+    # ----------------------------------------------------------------- results
+    @property
+    def failed(self) -> bool:
+        return any(p.error for p in self.panels)
+
+    def result(self) -> dict:
+        return {
+            "name": self.name,
+            "title": self.title,
+            "description": self.description,
+            "status": "failed" if self.failed else "ok",
+            "error": None,
+            "notes": self.notes,
+            "sections": [dataclasses.asdict(s) for s in self.sections],
+            "panels": [dataclasses.asdict(p) for p in self.panels],
+        }
+
+
+def describe_views(views: Sequence[View]) -> str:
+    """Exact material and light values of views (lightmodel and the VTK equivalent), deduplicated."""
+    out: list[str] = []
+    seen = set()
+    for view in views:
+        lights_txt = "lights = [\n" + "".join(f"    {l!r},\n" for l in view.lights) + "]"
+        if lights_txt not in seen:
+            seen.add(lights_txt)
+            out.append(lights_txt)
+        for s in view.surfaces:
+            mat = f"{s.name}: {s.material!r}"
+            if not np.allclose(s.matrix, np.eye(4)):
+                mat += "\n  model matrix = " + np.array2string(s.matrix, precision=4, suppress_small=True).replace("\n", "\n                 ")
+            if s.colors is not None:
+                mat += f"\n  per-{s.color_association} colours ({len(s.colors)} of them) multiply ka and kd"
+            prop, vl, notes = vtk_equivalent(s.material, view.lights, scalar_colors=s.colors is not None)
+            mat += "\n  VTK: " + describe_vtk(prop, vl).replace("\n", "\n       ")
+            for n in notes:
+                mat += f"\n  VTK cannot match: {n}"
+            key = mat + lights_txt
+            if key not in seen:
+                seen.add(key)
+                out.append(mat)
+    return "\n".join(out)
+
+
+# =========================================================================== shared scene helpers
+def sphere(resolution: int = 32, radius: float = 1.0, center=(0.0, 0.0, 0.0)):
+    """A UV sphere with exact analytic point normals."""
+    import pyvista as pv
+
+    m = pv.Sphere(radius=radius, center=center, theta_resolution=resolution, phi_resolution=resolution)
+    m = m.triangulate()
+    n = np.asarray(m.points) - np.asarray(center, float)
+    m.point_data["Normals"] = n / np.linalg.norm(n, axis=1, keepdims=True)
+    m.point_data.active_normals_name = "Normals"
+    return m
+
+
+def rotation(axis, degrees: float) -> np.ndarray:
+    """A 4×4 rotation about ``axis`` (Rodrigues)."""
+    k = np.asarray(axis, float)
+    k = k / np.linalg.norm(k)
+    t = np.radians(degrees)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    m = np.eye(4)
+    m[:3, :3] = np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * K @ K
+    return m
+
+
+def scaling(sx, sy, sz) -> np.ndarray:
+    return np.diag([float(sx), float(sy), float(sz), 1.0])
+
+
+def translation(tx, ty, tz) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, 3] = (tx, ty, tz)
+    return m
+
+
+def fit_camera(surfaces: Sequence[Surface], direction=(0.3, 0.25, 1.0), view_up=(0, 1, 0), view_angle=30.0,
+               margin: float = 1.1, aspect: float = 1.0) -> Camera:
+    """A camera looking at the surfaces' world bounding sphere from ``direction``."""
+    pts = np.concatenate([s.world_points() for s in surfaces])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    c = (lo + hi) / 2
+    r = np.linalg.norm(hi - lo) / 2
+    half = np.radians(view_angle) / 2
+    if aspect < 1:
+        half = np.arctan(np.tan(half) * aspect)
+    dist = margin * r / np.sin(half)
+    d = np.asarray(direction, float)
+    d = d / np.linalg.norm(d)
+    return Camera(tuple(c + dist * d), tuple(c), tuple(view_up), view_angle)
+
+
+# =========================================================================== pages
+def _esc(s) -> str:
+    return html.escape(str(s))
+
+
+def _num(v, digits=2) -> str:
+    if v is None or (isinstance(v, float) and not np.isfinite(v)):
+        return "–"
+    return f"{v:.{digits}f}"
+
+
+def _html_table(title: str, columns, rows, note: str = "") -> str:
+    head = "".join(f"<th>{_esc(c)}</th>" for c in columns)
+    body = "".join("<tr>" + "".join(f"<td>{_esc(c)}</td>" for c in r) + "</tr>" for r in rows)
+    cap = f"<caption>{_esc(title)}</caption>" if title else ""
+    tail = f'<p class="note">{_esc(note)}</p>' if note else ""
+    return f'<table class="stats">{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>{tail}'
+
+
+CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;margin:0;background:#f6f6f4;color:#222}
+header{background:#1d2430;color:#eee;padding:18px 28px}
+header h1{margin:0 0 6px 0;font-size:24px} header p{margin:2px 0;color:#c8ccd4;max-width:70em}
+header a{color:#9cc7ff}
+nav{padding:8px 28px;background:#e8e8e4;border-bottom:1px solid #ccc;font-size:14px}
+nav a{margin-right:14px;color:#164a8a;text-decoration:none} nav a.failed{color:#b00020;font-weight:bold}
+main{padding:8px 28px 40px 28px}
+section.scene{background:#fff;border:1px solid #ddd;border-radius:6px;margin:20px 0;padding:8px 20px 16px 20px}
+section.scene.failed{border:2px solid #b00020}
+h2{font-size:20px;margin:12px 0 4px 0} h3{font-size:16px;margin:18px 0 4px 0;color:#333}
+p.desc{max-width:75em;white-space:pre-line;margin:4px 0}
+.grid{display:flex;flex-wrap:wrap;gap:14px;margin:10px 0}
+figure{margin:0;padding:6px;background:#fafafa;border:1px solid #e2e2e2;border-radius:4px;max-width:740px}
+figure.failed{background:#fff0f0;border-color:#e0a0a0}
+figure .imgs{display:flex;gap:4px} figure img{display:block;image-rendering:pixelated}
+figcaption{font-size:13px;margin-top:4px;max-width:700px}
+.badge{display:inline-block;font-size:11px;padding:1px 6px;border-radius:8px;margin-left:4px;color:#fff}
+.badge.reference{background:#555} .badge.equivalent{background:#2a7a2a} .badge.differs{background:#a66a00}
+.badge.failed{background:#b00020}
+.agree{background:#eaf6ea;border-left:4px solid #2a7a2a;padding:4px 10px;margin:6px 0;font-size:14px}
+.differ{background:#fff5e6;border-left:4px solid #a66a00;padding:4px 10px;margin:6px 0;font-size:14px}
+.error{background:#fff0f0;border-left:4px solid #b00020;padding:4px 10px;margin:6px 0;font-size:13px;white-space:pre-wrap;font-family:monospace}
+table.stats{border-collapse:collapse;font-size:13px;margin:8px 0}
+table.stats caption{text-align:left;font-weight:bold;padding:2px 0}
+table.stats th,table.stats td{border:1px solid #ccc;padding:3px 8px;text-align:right}
+table.stats th:first-child,table.stats td:first-child{text-align:left}
+pre.values{background:#f3f3f0;border:1px solid #ddd;padding:8px;font-size:12px;overflow-x:auto;max-width:100%}
+details summary{cursor:pointer;font-size:14px;color:#164a8a}
+p.note{font-size:13px;color:#444;max-width:75em}
+"""
+
+
+def _panel_html(p: dict, scene_dir: str) -> str:
+    badge = ""
+    if p["error"]:
+        badge = '<span class="badge failed">failed</span>'
+    elif p["relation"]:
+        badge = f'<span class="badge {p["relation"]}">{_esc(p["relation"])}</span>'
+    imgs = ""
+    if p["image"]:
+        imgs += f'<img src="{scene_dir}/{p["image"]}" alt="{_esc(p["label"])}">'
+    if p["heatmap"]:
+        imgs += f'<img src="{scene_dir}/{p["heatmap"]}" alt="ΔE2000 of {_esc(p["label"])} against {_esc(p["compare_to"])}">'
+    cap = f"<b>{_esc(p['label'])}</b>{badge}"
+    if p["stats"]:
+        s = p["stats"]
+        cap += (f"<br>ΔE00 against <i>{_esc(p['compare_to'])}</i>: mean {_num(s['mean'])}, "
+                f"p95 {_num(s['p95'])}, max {_num(s['max'])}")
+    if p["ms"] is not None:
+        cap += f"<br>{_num(p['ms'], 1)} ms per {_esc(p['ms_label'])}"
+    if p["note"]:
+        cap += f"<br>{_esc(p['note'])}"
+    for n in p["notes"]:
+        cap += f"<br><i>{_esc(n)}</i>"
+    if p["error"]:
+        cap += f'<div class="error">{_esc(p["error"])}</div>'
+    cls = ' class="failed"' if p["error"] else ""
+    return f'<figure{cls} id="{_esc(p["key"])}"><div class="imgs">{imgs}</div><figcaption>{cap}</figcaption></figure>'
+
+
+def _stats_table(panels: list) -> str:
+    rows = []
+    for p in panels:
+        s = p["stats"] or {}
+        rows.append([
+            p["label"],
+            p["compare_to"] or ("(reference)" if p["relation"] == "reference" else ""),
+            _num(s.get("mean")), _num(s.get("p95")), _num(s.get("max")),
+            (_num(p["ms"], 1) + (" (NumPy)" if p["ms_label"] != "frame" else "")) if p["ms"] is not None else "–",
+            "failed" if p["error"] else (p["relation"] or ""),
+        ])
+    return _html_table("", ["panel", "compared with", "mean ΔE", "p95 ΔE", "max ΔE", "ms/frame", ""], rows)
+
+
+def _agreement_html(panels: list) -> str:
+    out = ""
+    for p in panels:
+        s = p["stats"]
+        if p["relation"] == "equivalent" and s:
+            out += (f'<div class="agree">Configured equivalent — <b>{_esc(p["label"])}</b> against '
+                    f'<i>{_esc(p["compare_to"])}</i>: ΔE00 mean {_num(s["mean"])}, p95 {_num(s["p95"])}, '
+                    f'max {_num(s["max"])} over {s["pixels"]} pixels.</div>')
+        elif p["relation"] == "differs" and p["note"]:
+            fig = f" (ΔE00 mean {_num(s['mean'])}, p95 {_num(s['p95'])})" if s else ""
+            out += f'<div class="differ">Differs on purpose — <b>{_esc(p["label"])}</b>{fig}: {_esc(p["note"])}</div>'
+    return out
+
+
+def scene_html(res: dict, scene_dir: str) -> str:
+    """One scene's section of the index page."""
+    failed = res["status"] != "ok"
+    cls = "scene failed" if failed else "scene"
+    h = f'<section class="{cls}" id="{_esc(res["name"])}"><h2>{_esc(res["title"])}'
+    if failed:
+        h += ' <span class="badge failed">failed</span>'
+    if res.get("stale"):
+        h += ' <span class="badge reference">from an earlier run</span>'
+    h += "</h2>"
+    if res.get("description"):
+        h += f'<p class="desc">{_esc(res["description"])}</p>'
+    meta = []
+    if res.get("source"):
+        meta.append(f'<a href="{_esc(res["source"])}">scene script</a>')
+    if res.get("seconds") is not None:
+        meta.append(f"rendered in {res['seconds']:.1f} s")
+    if meta:
+        h += f'<p class="note">{" · ".join(meta)}</p>'
+    if res.get("error"):
+        h += f'<div class="error">{_esc(res["error"])}</div>'
+    for n in res.get("notes", []):
+        h += f'<p class="note">{_esc(n)}</p>'
+    panels = res.get("panels", [])
+    for i, sec in enumerate(res.get("sections", [])):
+        ps = [p for p in panels if p["section"] == i]
+        if sec["title"]:
+            h += f"<h3>{_esc(sec['title'])}</h3>"
+        if sec["text"]:
+            h += f'<p class="desc">{_esc(sec["text"])}</p>'
+        if ps:
+            h += '<div class="grid">' + "".join(_panel_html(p, scene_dir) for p in ps) + "</div>"
+            h += _agreement_html(ps)
+            h += _stats_table(ps)
+        h += sec.get("extra_html", "")
+        if sec["values"]:
+            h += f'<details><summary>Exact material and light values</summary><pre class="values">{_esc(sec["values"])}</pre></details>'
+    return h + "</section>"
+
+
+# --------------------------------------------------------------------------- extra pages (hook)
+#: Page builders: ``fn(out_dir: Path, bench_dir: Path) -> (link title, relative href) | None``.
+EXTRA_PAGES: list[Callable] = []
+
+
+def extra_page(fn: Callable) -> Callable:
+    """Register a page builder; it returns ``(title, href)`` when its page was written, else None."""
+    EXTRA_PAGES.append(fn)
+    return fn
+
+
+def _csv_table(path: Path, max_rows: int = 200) -> str:
+    import csv
+
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        return ""
+    note = f"first {max_rows} of {len(rows) - 1} rows" if len(rows) - 1 > max_rows else ""
+    return _html_table(path.name, rows[0], rows[1 : max_rows + 1], note)
+
+
+def _page(title: str, body: str, back: str = "index.html") -> str:
+    return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>{_esc(title)}</title>'
+            f"<style>{CSS}</style></head><body><header><h1>{_esc(title)}</h1>"
+            f'<p><a href="{back}">← gallery</a></p></header><main>{body}</main></body></html>')
+
+
+@extra_page
+def tradeoffs_page(out: Path, bench: Path):
+    """The "Trade-offs" page, when the benchmark has written ``pareto.png`` (and tables) in ``bench``."""
+    png = bench / "pareto.png"
+    if not png.is_file():
+        return None
+    dest = out / "tradeoffs"
+    dest.mkdir(parents=True, exist_ok=True)
+    body = ""
+    for img in sorted(bench.glob("*.png")):
+        shutil.copyfile(img, dest / img.name)
+        body += f'<figure><img src="tradeoffs/{_esc(img.name)}" alt="{_esc(img.stem)}" style="max-width:100%"><figcaption>{_esc(img.name)}</figcaption></figure>'
+    for csvf in sorted(bench.glob("*.csv")):
+        shutil.copyfile(csvf, dest / csvf.name)
+        body += _csv_table(csvf) + f'<p class="note"><a href="tradeoffs/{_esc(csvf.name)}">{_esc(csvf.name)}</a></p>'
+    for js in sorted(bench.glob("*.json")):
+        shutil.copyfile(js, dest / js.name)
+        body += f'<p class="note"><a href="tradeoffs/{_esc(js.name)}">{_esc(js.name)}</a></p>'
+    (out / "tradeoffs.html").write_text(_page("Trade-offs: speed against accuracy", body), encoding="utf-8")
+    return ("Trade-offs", "tradeoffs.html")
+
+
+def write_index(out: Path, results: list, *, bench: Path | None = None, elapsed: float | None = None) -> Path:
+    """Write ``index.html`` (and the extra pages) for scene results."""
+    out.mkdir(parents=True, exist_ok=True)
+    links = []
+    for fn in EXTRA_PAGES:
+        try:
+            link = fn(out, bench if bench is not None else ROOT / "build" / "bench")
+        except Exception as exc:  # noqa: BLE001 - a broken extra page must not break the gallery
+            print(f"gallery: extra page {fn.__name__} failed: {exc}", file=sys.stderr)
+            link = None
+        if link:
+            links.append(link)
+    nav = "".join(
+        f'<a href="#{_esc(r["name"])}"{" class=failed" if r["status"] != "ok" else ""}>{_esc(r["title"])}</a>'
+        for r in results
+    )
+    nav += "".join(f'<a href="{_esc(href)}"><b>{_esc(t)}</b></a>' for t, href in links)
+    n_failed = sum(r["status"] != "ok" for r in results)
+    summary = f"{len(results)} scenes, {n_failed} failed." if n_failed else f"{len(results)} scenes."
+    if elapsed is not None:
+        summary += f" Built in {elapsed:.0f} s."
+    intro = (
+        "<p>The classic ambient + diffuse + specular model, rendered by VTK's built-in lighting, by lightmodel "
+        "(GLSL shader replacement and NumPy backends) and by a NumPy per-pixel reference evaluating "
+        "<code>lightmodel.shade</code>. Heatmaps show CIEDE2000 (ΔE00) against each section's reference on a fixed "
+        f"scale of 0 to {DE_SCALE:g} (≈1 is a just-noticeable difference). Anti-aliasing is off so pixels compare "
+        f"one to one. Frame times are medians of {TIMED_FRAMES} offscreen frames on this machine's OpenGL "
+        "(on Mesa llvmpipe they are dominated by a fixed per-frame cost).</p>"
+        f"<p>{_esc(summary)}</p>"
+    )
+    body = "".join(scene_html(r, f"scenes/{r['name']}") for r in results)
+    page = (
+        '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>lightmodel gallery</title>'
+        f"<style>{CSS}</style></head><body><header><h1>lightmodel gallery</h1>{intro}</header>"
+        f"<nav>{nav}</nav><main>{body}</main></body></html>"
+    )
+    path = out / "index.html"
+    path.write_text(page, encoding="utf-8")
+    return path
+
+
+# =========================================================================== running scenes
+def discover(directory: Path = GALLERY_DIR) -> list[Path]:
+    """Scene scripts: ``gallery/*.py`` not starting with an underscore, sorted by name."""
+    return sorted(p for p in Path(directory).glob("*.py") if not p.name.startswith("_"))
+
+
+def _load_module(path: Path):
+    spec = importlib.util.spec_from_file_location(f"lightmodel_gallery_scene_{path.stem}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _doc_parts(doc: str | None) -> tuple[str, str]:
+    doc = (doc or "").strip()
+    if not doc:
+        return "", ""
+    title, _, rest = doc.partition("\n")
+    return title.strip().rstrip("."), rest.strip()
+
+
+def _source_page(script: Path, out: Path) -> str:
+    rel = f"src/{script.stem}.html"
+    (out / "src").mkdir(parents=True, exist_ok=True)
+    src = script.read_text(encoding="utf-8")
+    (out / rel).write_text(_page(script.name, f'<pre class="values">{_esc(src)}</pre>'), encoding="utf-8")
+    return rel
+
+
+def _hash(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()[:16]
+
+
+def render_scene(script: Path, out: Path) -> dict:
+    """Render one scene script into ``out/scenes/<name>`` (in this process) and return its result."""
+    script = Path(script).resolve()
+    name = script.stem
+    sdir = out / "scenes" / name
+    if sdir.exists():
+        shutil.rmtree(sdir)
+    sdir.mkdir(parents=True)
+    t0 = time.perf_counter()
+    title, desc = name, ""
+    try:
+        mod = _load_module(script)
+        title, desc = _doc_parts(mod.__doc__)
+        scene = Scene(name, sdir, title=title or name, description=desc)
+        if not hasattr(mod, "build"):
+            raise AttributeError(f"{script.name} defines no build(scene) function")
+        try:
+            mod.build(scene)
+            res = scene.result()
+        except Exception as exc:  # noqa: BLE001
+            res = scene.result()
+            res["status"] = "failed"
+            res["error"] = f"{type(exc).__name__}: {exc}\n\n{traceback.format_exc(limit=8)}"
+    except Exception as exc:  # noqa: BLE001 - import errors
+        res = Scene(name, sdir, title=title, description=desc).result()
+        res["status"] = "failed"
+        res["error"] = f"{type(exc).__name__}: {exc}\n\n{traceback.format_exc(limit=8)}"
+    res["seconds"] = time.perf_counter() - t0
+    res["script_hash"] = _hash(script)
+    res["source"] = _source_page(script, out)
+    (sdir / "result.json").write_text(json.dumps(res, indent=1, default=float), encoding="utf-8")
+    return res
+
+
+def _failed_result(script: Path, out: Path, error: str, seconds: float) -> dict:
+    title, desc = _doc_parts(_read_docstring(script))
+    return {
+        "name": script.stem, "title": title or script.stem, "description": desc, "status": "failed",
+        "error": error, "notes": [], "sections": [], "panels": [], "seconds": seconds,
+        "script_hash": _hash(script), "source": _source_page(script, out),
+    }
+
+
+def _read_docstring(script: Path) -> str:
+    import ast
+
+    try:
+        return ast.get_docstring(ast.parse(script.read_text(encoding="utf-8"))) or ""
+    except SyntaxError:
+        return ""
+
+
+def _progress(done: int, total: int, text: str) -> None:
+    width = 24
+    fill = int(round(width * done / total)) if total else width
+    print(f"gallery [{'#' * fill}{'-' * (width - fill)}] {done}/{total} {text}", file=sys.stderr, flush=True)
+
+
+def _run_workers(scripts: list[Path], out: Path, jobs: int, timeout: float) -> list[dict]:
+    """Each scene in its own Python process (a crash or hang fails that scene only)."""
+    results: dict[Path, dict] = {}
+    pending = list(scripts)
+    running: list[tuple[Path, subprocess.Popen, float, object]] = []
+    total = len(scripts)
+    _progress(0, total, "starting")
+    env = dict(os.environ)
+    env.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+    while pending or running:
+        while pending and len(running) < jobs:
+            s = pending.pop(0)
+            log = open(out / f".{s.stem}.log", "w+b")  # noqa: SIM115
+            proc = subprocess.Popen(
+                [sys.executable, "-m", "lightmodel.gallery", "--worker", str(s), "--out", str(out)],
+                stdout=log, stderr=subprocess.STDOUT, env=env, cwd=str(ROOT),
+            )
+            running.append((s, proc, time.perf_counter(), log))
+        time.sleep(0.05)
+        for item in list(running):
+            s, proc, t0, log = item
+            rc = proc.poll()
+            elapsed = time.perf_counter() - t0
+            if rc is None and elapsed < timeout:
+                continue
+            if rc is None:
+                proc.kill()
+                proc.wait()
+            running.remove(item)
+            log.seek(0)
+            tail = log.read().decode("utf-8", "replace")[-3000:]
+            log.close()
+            with contextlib.suppress(OSError):
+                os.unlink(log.name)
+            rj = out / "scenes" / s.stem / "result.json"
+            if rc == 0 and rj.is_file():
+                res = json.loads(rj.read_text(encoding="utf-8"))
+            else:
+                why = f"stopped after {timeout:.0f} s" if rc is None else f"the scene's process exited with status {rc}"
+                res = _failed_result(s, out, f"{why}\n\n{tail}", elapsed)
+                (out / "scenes" / s.stem).mkdir(parents=True, exist_ok=True)
+                rj.write_text(json.dumps(res, indent=1), encoding="utf-8")
+            results[s] = res
+            _progress(len(results), total, f"{s.stem} {res['status']} ({elapsed:.1f} s)")
+    return [results[s] for s in scripts]
+
+
+def _select(scripts: list[Path], only: Sequence[str] | None) -> list[Path]:
+    if not only:
+        return scripts
+    chosen = []
+    for token in only:
+        for t in token.split(","):
+            t = t.strip()
+            if not t:
+                continue
+            p = Path(t)
+            if p.suffix == ".py" and p.exists():
+                chosen.append(p.resolve())
+                continue
+            hits = [s for s in scripts if s.stem == t] or [s for s in scripts if t in s.stem]
+            if not hits:
+                names = ", ".join(s.stem for s in scripts)
+                raise SystemExit(f"gallery: no scene matches {t!r}; scenes are: {names}")
+            chosen += hits
+    seen, out = set(), []
+    for c in chosen:
+        if c not in seen:
+            seen.add(c)
+            out.append(c)
+    return out
+
+
+def _earlier_results(out: Path, scripts: list[Path], fresh: set) -> list[dict]:
+    """Results left in ``out`` by earlier runs, for scenes whose script is unchanged."""
+    keep = []
+    for s in scripts:
+        if s.stem in fresh:
+            continue
+        rj = out / "scenes" / s.stem / "result.json"
+        if not rj.is_file():
+            continue
+        with contextlib.suppress(ValueError, KeyError, OSError):
+            res = json.loads(rj.read_text(encoding="utf-8"))
+            if res.get("script_hash") == _hash(s):
+                res["stale"] = True
+                keep.append(res)
+    return keep
+
+
+def build(out: Path, *, only: Sequence[str] | None = None, jobs: int = 1, bench: Path | None = None,
+          scenes_dir: Path = GALLERY_DIR, timeout: float = SCENE_TIMEOUT, keep_earlier: bool = True) -> tuple[Path, list]:
+    """Render the selected scenes (each in a subprocess) and write the index; returns (index, results)."""
+    t0 = time.perf_counter()
+    out = Path(out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    everything = discover(scenes_dir)
+    scripts = _select(everything, only)
+    if not scripts:
+        raise SystemExit(f"gallery: no scene scripts found in {scenes_dir}")
+    results = _run_workers(scripts, out, max(1, jobs), timeout)
+    fresh = {r["name"] for r in results}
+    allres = results + (_earlier_results(out, everything, fresh) if keep_earlier else [])
+    order = {s.stem: i for i, s in enumerate(everything)}
+    allres.sort(key=lambda r: order.get(r["name"], 1 << 30))
+    index = write_index(out, allres, bench=bench, elapsed=time.perf_counter() - t0)
+    return index, results
+
+
+def run_script(path: str, argv: Sequence[str] | None = None) -> None:
+    """Entry point of a scene script run on its own: render that scene into the gallery folder."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    raise SystemExit(main(["--only", str(Path(path).resolve()), *args]))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m lightmodel.gallery", description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default=str(ROOT / "build" / "gallery"), help="output folder (default build/gallery)")
+    ap.add_argument("--only", action="append", help="scene names (or parts of names, or script paths), comma-separated")
+    ap.add_argument("--jobs", type=int, default=int(os.environ.get("GALLERY_JOBS", "1")),
+                    help="scenes rendered at once (default 1, so frame times are not disturbed)")
+    ap.add_argument("--bench", default=str(ROOT / "build" / "bench"), help="benchmark output for the Trade-offs page")
+    ap.add_argument("--scenes", default=str(GALLERY_DIR), help="folder of scene scripts (default gallery/)")
+    ap.add_argument("--timeout", type=float, default=SCENE_TIMEOUT, help="seconds per scene")
+    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    a = ap.parse_args(argv)
+    out = Path(a.out)
+    if a.worker:
+        res = render_scene(Path(a.worker), out.resolve())
+        return 0 if res is not None else 1
+    index, results = build(out, only=a.only, jobs=a.jobs, bench=Path(a.bench), scenes_dir=Path(a.scenes),
+                           timeout=a.timeout)
+    failed = [r["name"] for r in results if r["status"] != "ok"]
+    print(f"gallery: wrote {index}", file=sys.stderr)
+    if failed:
+        print(f"gallery: {len(failed)} scene(s) failed: {', '.join(failed)} (see the page)", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
