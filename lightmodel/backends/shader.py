@@ -1,0 +1,508 @@
+"""The shader backend: the lighting model inside VTK's OpenGL2 polydata mapper.
+
+Defines
+-------
+ShaderBackend
+    Attaches lightmodel's GLSL (see :mod:`lightmodel.variants`) to an actor as
+    shader replacements and custom uniforms, refreshes the view-dependent
+    uniforms before every render, and restores the actor on :meth:`detach`.
+add_replacement, clear_replacements
+    The one place that talks to pyvista's replacement registry
+    (``actor.add_shader_replacement(..., _feature_name="lightmodel")``,
+    pyvista >= 0.48), with a fallback to the raw ``vtkShaderProperty``.
+
+How it works
+------------
+* Structure is compiled, values are uniforms. The variant key (shading
+  mode, light kinds, which terms exist) selects the GLSL; light vectors in
+  view coordinates, colours, ka/kd/ks, ns, the normal matrix and the
+  projection flag are custom uniforms, so moving a light or changing a value
+  never recompiles (VTK rebuilds a program only when the shader property's
+  replacements or its *list* of uniforms change).
+* View coordinates come from VTK's own ``MCVCMatrix`` (which folds in the
+  actor's matrix and the shift/scale VTK applies to far-from-origin vertex
+  buffers), so positions stay accurate 1e7 units from the origin. Normals use
+  ``lm.normal_matrix`` of the actor's model-view matrix, uploaded as three
+  column vectors: unlike VTK's inverse-transpose it stays finite for singular
+  matrices (an actor scaled to 0 along an axis).
+* Per render, a renderer ``StartEvent`` observer converts the lights to view
+  coordinates with the active camera (eye at the origin; under parallel
+  projection V = (0, 0, 1), where VTK would use ``normalize(-vertexVC)``).
+* What the shader needs from VTK: VTK's lit shader path (a VTK light switched
+  on in the renderer, the property's lighting on) for ``vertexVC``, and, for
+  Phong and Gouraud, point normals in the vertex buffer. VTK uploads point
+  normals only when the property's interpolation is not flat, so a flat
+  property (pyvista's ``add_mesh`` default) is switched to Gouraud while
+  attached, and the property's lighting is switched on; both are restored by
+  :meth:`detach`. Flat shading needs neither: it takes the face normal from
+  ``cross(dFdx(vertexVC), dFdy(vertexVC))``.
+* Failure: VTK reports a program that does not compile through
+  ``vtkOutputWindow``; the backend watches those messages during its renders,
+  and on a failure of its own mapper warns once with the compiler log, calls
+  ``on_failure(log)`` (``lm.apply`` switches to the NumPy backend there) or
+  else detaches (back to VTK's lighting), and renders the window again, so no
+  frame is left with a black or missing actor.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+import weakref
+
+import numpy as np
+
+from ..scene import DirectionalLight, PointLight, as_lights, as_material
+from ..transforms import normal_matrix, vtk_to_numpy_matrix
+from ..variants import DEFAULT_LOOP, SHADINGS, assemble, contributing_lights, uniform_values, variant_key
+
+try:  # the lead's shared exception; defined here only until it lands
+    from . import BackendUnavailable  # type: ignore[attr-defined]
+except ImportError:  # pragma: no cover
+
+    class BackendUnavailable(RuntimeError):
+        """The backend cannot work for this actor or renderer."""
+
+
+__all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_replacements", "FEATURE"]
+
+#: The pyvista replacement-registry key of lightmodel's replacements.
+FEATURE = "lightmodel"
+
+_VTK_FLAT, _VTK_GOURAUD, _VTK_PBR = 0, 1, 3
+
+
+# --------------------------------------------------------------------------- replacements
+def add_replacement(actor, stage: str, tag: str, code: str, replace_first: bool = True) -> None:
+    """Register one shader replacement owned by lightmodel.
+
+    Uses pyvista's registry when the actor has one (conflicts with other
+    features raise ``ValueError`` there), else the raw vtkShaderProperty.
+    """
+    if hasattr(actor, "add_shader_replacement"):
+        actor.add_shader_replacement(stage, tag, code, replace_first=replace_first, replace_all=False,
+                                     _feature_name=FEATURE)
+        return
+    sp = actor.GetShaderProperty()
+    add = {"vertex": sp.AddVertexShaderReplacement, "fragment": sp.AddFragmentShaderReplacement,
+           "geometry": sp.AddGeometryShaderReplacement}[stage]
+    add(tag, replace_first, code, False)
+
+
+def clear_replacements(actor, replacements) -> None:
+    """Remove lightmodel's replacements only (others' are kept)."""
+    if hasattr(actor, "clear_shader_replacements"):
+        actor.clear_shader_replacements(_feature_name=FEATURE)
+        return
+    sp = actor.GetShaderProperty()
+    for r in replacements:
+        clear = {"vertex": sp.ClearVertexShaderReplacement, "fragment": sp.ClearFragmentShaderReplacement,
+                 "geometry": sp.ClearGeometryShaderReplacement}[r.stage]
+        clear(r.tag, r.replace_first)
+
+
+# --------------------------------------------------------------------------- VTK error watch
+class _ErrorWatch:
+    """Collects VTK error messages (compiler logs) from the vtkOutputWindow.
+
+    One observer for the process, added while any shader backend is attached;
+    each backend reads the messages that arrived during its own renders.
+    """
+
+    def __init__(self):
+        self.messages: list[str] = []
+        self.count = 0  # messages ever seen (index base of self.messages)
+        self._tag = None
+        self._users = 0
+
+    def acquire(self):
+        import vtk
+
+        self._users += 1
+        if self._tag is None:
+            ow = vtk.vtkOutputWindow.GetInstance()
+
+            @vtk.calldata_type(vtk.VTK_STRING)
+            def on_error(_obj, _event, text):
+                self.messages.append(str(text))
+                self.count += 1
+                if len(self.messages) > 200:
+                    del self.messages[:100]
+
+            self._callback = on_error
+            self._window = ow
+            self._tag = ow.AddObserver("ErrorEvent", on_error)
+
+    def release(self):
+        self._users -= 1
+        if self._users <= 0 and self._tag is not None:
+            self._window.RemoveObserver(self._tag)
+            self._tag = None
+            self._users = 0
+
+    def since(self, count: int) -> list[str]:
+        new = self.count - count
+        return self.messages[-new:] if new > 0 else []
+
+
+_WATCH = _ErrorWatch()
+
+
+def _address(obj) -> str:
+    m = re.search(r"0x[0-9a-fA-F]+", obj.GetAddressAsString("vtkObject"))
+    return m.group(0).lower() if m else ""
+
+
+# --------------------------------------------------------------------------- support checks
+def _poly_mapper_class_ok() -> bool:
+    import vtk
+
+    return vtk.vtkPolyDataMapper().GetClassName() == "vtkOpenGLPolyDataMapper"
+
+
+def _check_actor(actor, renderer, shading: str):
+    """Raise BackendUnavailable with the reason when the shader path cannot work."""
+    import vtk
+
+    if shading not in SHADINGS:
+        raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {shading!r}")
+    if not isinstance(actor, vtk.vtkActor):
+        raise BackendUnavailable(f"the shader backend needs a vtkActor, got {type(actor).__name__}")
+    sp = actor.GetShaderProperty()
+    if sp is None or not sp.IsA("vtkOpenGLShaderProperty"):
+        raise BackendUnavailable("this VTK build has no OpenGL2 shader property (vtkOpenGLShaderProperty)")
+    mapper = actor.GetMapper()
+    if mapper is None:
+        raise BackendUnavailable("the actor has no mapper")
+    cls = mapper.GetClassName()
+    if cls == "vtkDataSetMapper":
+        if not _poly_mapper_class_ok():
+            raise BackendUnavailable("this VTK build's polydata mapper does not take shader replacements "
+                                     f"({vtk.vtkPolyDataMapper().GetClassName()})")
+    elif cls != "vtkOpenGLPolyDataMapper":
+        raise BackendUnavailable(
+            f"the shader backend supports vtkOpenGLPolyDataMapper and vtkDataSetMapper, not {cls} "
+            "(composite datasets, glyph, point-gaussian and other specialised mappers are not supported)")
+    data = _mapper_input(mapper)
+    if data is not None and data.IsA("vtkCompositeDataSet"):
+        raise BackendUnavailable("composite datasets (MultiBlock) are not supported by the shader backend")
+    prop = actor.GetProperty()
+    if prop.GetInterpolation() == _VTK_PBR:
+        raise BackendUnavailable("PBR actors are not supported (lightmodel is the classic Phong model)")
+    if prop.GetRepresentation() == 0:  # VTK_POINTS
+        raise BackendUnavailable("points representation is not supported by the shader backend")
+    if prop.GetRenderPointsAsSpheres() or prop.GetRenderLinesAsTubes():
+        raise BackendUnavailable("points drawn as spheres and lines drawn as tubes are not supported")
+    if actor.GetTexture() is not None or prop.GetNumberOfTextures() > 0:
+        raise BackendUnavailable("textured actors are not supported by the shader backend")
+    if renderer is not None:
+        lights = renderer.GetLights()
+        n = lights.GetNumberOfItems()
+        on = any(lights.GetItemAsObject(i).GetSwitch() for i in range(n))
+        if not on and not (n == 0 and renderer.GetAutomaticLightCreation()):
+            raise BackendUnavailable(
+                "the renderer has no VTK light switched on, so VTK compiles an unlit shader without the view "
+                "coordinates lightmodel needs (keep one VTK light on; lightmodel's lights replace its effect "
+                "on this actor)")
+    if shading in ("phong", "gouraud"):
+        if data is None or data.GetPointData() is None or data.GetPointData().GetNormals() is None:
+            raise BackendUnavailable(
+                f"shading={shading!r} needs point normals and the mesh has none: compute them "
+                "(mesh.compute_normals() / pyvista's smooth_shading=True) or use shading='flat'")
+    return mapper
+
+
+def _mapper_input(mapper):
+    data = mapper.GetInputDataObject(0, 0)
+    if data is None and mapper.GetNumberOfInputConnections(0):
+        mapper.GetInputAlgorithm().Update()
+        data = mapper.GetInputDataObject(0, 0)
+    return data
+
+
+def _poly_mapper(mapper):
+    """The vtkOpenGLPolyDataMapper that draws (a vtkDataSetMapper's is made at its first render)."""
+    if mapper.GetClassName() == "vtkDataSetMapper":
+        return mapper.GetPolyDataMapper()
+    return mapper
+
+
+# --------------------------------------------------------------------------- backend
+class ShaderBackend:
+    """Lightmodel's lighting on an actor, as GLSL inside VTK's mapper.
+
+    Parameters
+    ----------
+    actor : vtkActor (or pyvista.Actor)
+        A surface actor drawn by vtkOpenGLPolyDataMapper (directly or through
+        vtkDataSetMapper, as pyvista does).
+    renderer : vtkRenderer
+        The renderer whose camera defines view coordinates.
+    material : Material
+    lights : Light or sequence of Light
+    shading : {"phong", "gouraud", "flat"}
+    on_failure : callable, optional
+        Called as ``on_failure(log)`` once, after a render in which the
+        program failed to compile; ``lm.apply`` switches to the NumPy backend
+        there. Without it the backend detaches (VTK's own lighting). Either way
+        a warning with the compiler log is issued and the window is rendered
+        again.
+    loop : {"unrolled", "loop"}
+        Light loop style of the generated GLSL.
+
+    Raises
+    ------
+    BackendUnavailable
+        When the actor, mapper or renderer cannot take the shader (the reason
+        is in the message).
+
+    Attributes
+    ----------
+    key : VariantKey
+        The variant in use.
+    compilations : int
+        Distinct shader programs seen drawing this actor since attaching (a
+        proxy for compilations: VTK caches programs by source).
+    """
+
+    name = "shader"
+
+    def __init__(self, actor, renderer, material, lights, shading="phong", *, on_failure=None,
+                 loop: str = DEFAULT_LOOP):
+        material = as_material(material)
+        lights = as_lights(lights)
+        self.mapper = _check_actor(actor, renderer, shading)
+        self.actor = actor
+        self.renderer = renderer
+        self.on_failure = on_failure
+        self.loop = loop
+        self.attached = False
+        self.failed = False
+        self._reps = []
+        self._uniform_names = {"vertex": set(), "fragment": set()}
+        self._observers = []
+        self._poly = None
+        self._poly_tag = None
+        self._programs: dict = {}
+        self._watch_mark = 0
+        self._need_recheck = False
+        prop = actor.GetProperty()
+        self._saved = {"interpolation": prop.GetInterpolation(), "lighting": prop.GetLighting()}
+        _WATCH.acquire()
+        self._watching = True
+        try:
+            self._install(material, lights, shading)
+            self._observe()
+        except BaseException:
+            self._teardown()
+            raise
+        self.attached = True
+
+    # ------------------------------------------------------------------ public API
+    @property
+    def compilations(self) -> int:
+        return len(self._programs)
+
+    def update(self, material, lights, shading=None) -> None:
+        """Apply new values in place: uniforms only, unless the structure changed.
+
+        Parameters
+        ----------
+        material, lights, shading
+            As for the constructor; ``shading=None`` keeps the current mode.
+        """
+        material = as_material(material)
+        lights = as_lights(lights)
+        shading = self.key.shading if shading is None else shading
+        if shading != self.key.shading:
+            _check_actor(self.actor, self.renderer, shading)
+        key = variant_key(material, lights, shading, loop=self.loop)
+        if key == self.key:
+            self.material, self.lights = material, lights
+            self._set_static_uniforms()
+            self._set_view_uniforms(self.renderer)
+            return
+        self._uninstall()
+        self._install(material, lights, shading)
+
+    def detach(self) -> None:
+        """Remove everything lightmodel added and restore the actor's property."""
+        if not self.attached:
+            return
+        self._teardown()
+        self.attached = False
+
+    # ------------------------------------------------------------------ install
+    def _install(self, material, lights, shading):
+        self.material, self.lights = material, lights
+        self.key = variant_key(material, lights, shading, loop=self.loop)
+        self._used = contributing_lights(material, lights)  # numbered as in the key
+        asm = assemble(self.key)
+        self._decl = asm["uniforms"]
+        prop = self.actor.GetProperty()
+        if not prop.GetLighting():
+            prop.SetLighting(True)
+        if shading in ("phong", "gouraud") and prop.GetInterpolation() == _VTK_FLAT:
+            prop.SetInterpolation(_VTK_GOURAUD)
+        elif shading == "flat" and prop.GetInterpolation() != self._saved["interpolation"]:
+            prop.SetInterpolation(self._saved["interpolation"])
+        # uniforms first (declarations), then replacements
+        self._set_static_uniforms(initial=True)
+        self._set_view_uniforms(self.renderer)
+        try:
+            for r in asm["replacements"]:
+                add_replacement(self.actor, r.stage, r.tag, r.code, r.replace_first)
+                self._reps.append(r)
+        except ValueError as exc:
+            raise BackendUnavailable(f"another shader feature on this actor conflicts with lightmodel: {exc}") from exc
+
+    def _uninstall(self):
+        if self._reps:
+            clear_replacements(self.actor, self._reps)
+            self._reps = []
+        sp = self.actor.GetShaderProperty()
+        for stage, uni in (("vertex", sp.GetVertexCustomUniforms()), ("fragment", sp.GetFragmentCustomUniforms())):
+            for name in self._uniform_names[stage]:
+                uni.RemoveUniform(name)
+            self._uniform_names[stage] = set()
+
+    def _teardown(self):
+        self._uninstall()
+        for obj, tag in self._observers:
+            obj.RemoveObserver(tag)
+        self._observers = []
+        if self._poly is not None and self._poly_tag is not None:
+            self._poly.RemoveObserver(self._poly_tag)
+        self._poly, self._poly_tag = None, None
+        prop = self.actor.GetProperty()
+        if prop.GetInterpolation() != self._saved["interpolation"]:
+            prop.SetInterpolation(self._saved["interpolation"])
+        if prop.GetLighting() != self._saved["lighting"]:
+            prop.SetLighting(self._saved["lighting"])
+        if self._watching:
+            _WATCH.release()
+            self._watching = False
+
+    # ------------------------------------------------------------------ uniforms
+    def _uniforms(self, stage):
+        sp = self.actor.GetShaderProperty()
+        return sp.GetVertexCustomUniforms() if stage == "vertex" else sp.GetFragmentCustomUniforms()
+
+    def _set(self, name, value):
+        for stage in ("vertex", "fragment"):
+            typ = self._decl[stage].get(name)
+            if typ is None:
+                continue
+            u = self._uniforms(stage)
+            if typ == "vec3":
+                u.SetUniform3f(name, [float(v) for v in value])
+            elif typ == "float":
+                u.SetUniformf(name, float(value))
+            elif typ == "int":
+                u.SetUniformi(name, int(value))
+            self._uniform_names[stage].add(name)
+
+    def _set_static_uniforms(self, initial=False):
+        vals = uniform_values(self.material, self.lights, self.key)
+        for name, v in vals.items():
+            self._set(name, v)
+        if initial:  # declare the per-render ones with placeholder values
+            for stage in ("vertex", "fragment"):
+                for name, typ in self._decl[stage].items():
+                    if name not in self._uniform_names[stage]:
+                        self._set(name, (0.0, 0.0, 0.0) if typ == "vec3" else 0)
+
+    def _set_view_uniforms(self, renderer):
+        if renderer is None:
+            return
+        cam = renderer.GetActiveCamera()
+        view = vtk_to_numpy_matrix(cam.GetViewTransformMatrix())
+        model = vtk_to_numpy_matrix(self.actor.GetMatrix())
+        nm = normal_matrix(view @ model)
+        s = np.abs(nm).max()
+        if s > 0:
+            nm = nm / s  # a positive scale keeps directions and float32 range
+        for j in range(3):
+            self._set(f"lm_nm{j}", nm[:, j])  # columns: mat3(c0, c1, c2)
+        r = view[:3, :3]
+        for i, light in enumerate(self._used):
+            if isinstance(light, PointLight):
+                vec = view @ np.append(np.asarray(light.position, float), 1.0)
+                vec = vec[:3]
+            else:
+                d = -np.asarray(light.direction, float)
+                d = r @ (d / np.abs(d).max())
+                vec = d / np.linalg.norm(d)
+            self._set(f"lm_light{i}_vec", vec)
+        self._set("lm_parallel", 1 if cam.GetParallelProjection() else 0)
+
+    # ------------------------------------------------------------------ observers
+    def _observe(self):
+        me = weakref.ref(self)
+
+        def start(obj, _event):
+            b = me()
+            if b is not None and b.attached:
+                b._on_start(obj)
+
+        def end(obj, _event):
+            b = me()
+            if b is not None and b.attached:
+                b._on_end(obj)
+
+        if self.renderer is not None:
+            self._observers.append((self.renderer, self.renderer.AddObserver("StartEvent", start)))
+            win = self.renderer.GetRenderWindow()
+            if win is not None:
+                self._observers.append((win, win.AddObserver("EndEvent", end)))
+        self._hook_poly_mapper()
+
+    def _hook_poly_mapper(self):
+        if self._poly is not None:
+            return
+        poly = _poly_mapper(self.mapper)
+        if poly is None:
+            return
+        import vtk
+
+        me = weakref.ref(self)
+
+        @vtk.calldata_type(vtk.VTK_OBJECT)
+        def on_shader(_obj, _event, program):
+            b = me()
+            if b is not None and program is not None:
+                b._programs.setdefault(_address(program), program.GetHandle())
+
+        self._poly = poly
+        self._poly_address = _address(poly)
+        self._poly_tag = poly.AddObserver(vtk.vtkCommand.UpdateShaderEvent, on_shader)
+
+    def _on_start(self, renderer):
+        self._watch_mark = _WATCH.count
+        self._set_view_uniforms(renderer)
+
+    def _on_end(self, window):
+        self._hook_poly_mapper()
+        if self._poly is None or self.failed:
+            return
+        msgs = _WATCH.since(self._watch_mark)
+        if not msgs:
+            return
+        failed_at = None
+        for i, m in enumerate(msgs):
+            if "Could not set shader program" in m and self._poly_address in m.lower():
+                failed_at = i
+                break
+        if failed_at is None:
+            return
+        log = "\n".join(m for m in msgs[:failed_at] if "vtkShaderProgram" in m) or msgs[failed_at]
+        self.failed = True
+        warnings.warn(
+            f"lightmodel: the shader for {self.key} did not compile; "
+            f"{'falling back' if self.on_failure else 'restoring VTK lighting'}. Compiler log:\n{log}",
+            RuntimeWarning, stacklevel=2)
+        callback = self.on_failure
+        self.detach()
+        if callback is not None:
+            callback(log)
+        window.Render()

@@ -1,0 +1,11 @@
+  // lightmodel: recover the colour c of scalar colouring. VTK's code below sets
+  // diffuseColor = diffuseIntensity * (c, or the property's diffuse colour);
+  // with these two names redefined it yields c itself, or a negative sentinel
+  // when no scalars are shown (the compiler folds the test away).
+#define diffuseIntensity 1.0
+#define diffuseColorUniform vec3(-1.0)
+//VTK::Color::Impl
+#undef diffuseIntensity
+#undef diffuseColorUniform
+  vec3 lm_c = (diffuseColor.r < 0.0) ? vec3(1.0) : diffuseColor;
+  diffuseColor = diffuseIntensity * ((diffuseColor.r < 0.0) ? diffuseColorUniform : diffuseColor);

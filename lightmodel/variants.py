@@ -1,0 +1,459 @@
+"""Shader variants: what a scene needs compiled, and its GLSL.
+
+Defines
+-------
+VariantKey
+    The structure of a scene as the shader sees it: shading mode, the kinds
+    of the lights in order, which terms (ambient, diffuse, specular) exist,
+    and whether lights are unrolled or looped. Two scenes with the same key
+    share one program; changing values (a light moving, kd, shininess,
+    intensity) only changes uniforms.
+variant_key
+    The key of a material, lights and shading mode.
+assemble, glsl
+    The shader replacements of a key, assembled from the templates in
+    ``lightmodel/glsl``; :func:`glsl` returns them as readable sources
+    (exported as ``lightmodel.glsl``).
+uniform_values
+    The values of a variant's uniforms that depend on the material and lights
+    only (the view-dependent ones are computed per render by the backend).
+
+Design (after three.js's shader chunks, see notes/style.md): a program is built
+per *lighting shape*. Light counts and kinds are literal constants, code for a
+term exists only if the term can be non-zero (no specular code, no ``exp`` or
+``log``, when every ks·Ls·intensity is zero), and every value is a uniform.
+
+The GLSL mirrors :func:`lightmodel.shade` term by term with the same names:
+``N``, ``L``, ``V``, ``R``, ``D`` (Σ Ld·i·max(N·L, 0)), ``S`` (Σ Ls·i·spec),
+``lm_ka``, ``lm_kd``, ``lm_ks``, ``lm_ns``, ``lm_La`` (Σ La·i), colour ``lm_c``::
+
+    I = clamp(c⊙(ka⊙ΣLa·i + kd⊙D) + ks⊙S, 0, 1)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from functools import lru_cache
+from pathlib import Path
+from string import Template
+
+import numpy as np
+
+from .scene import AmbientLight, DirectionalLight, PointLight, as_lights, as_material
+
+__all__ = ["VariantKey", "variant_key", "contributing_lights", "assemble", "glsl", "uniform_values", "SHADINGS", "Replacement"]
+
+#: The shading modes the shader backend implements.
+SHADINGS = ("phong", "gouraud", "flat")
+
+_GLSL_DIR = Path(__file__).with_name("glsl")
+
+#: Loop styles: "unrolled" writes each light out; "loop" uses one fixed-count
+#: loop per light kind over arrays built from the per-light uniforms.
+LOOPS = ("unrolled", "loop")
+
+#: Default loop style (see the benchmark in lightmodel/bench_render.py).
+DEFAULT_LOOP = "unrolled"
+
+
+@lru_cache(maxsize=None)
+def _template(name: str) -> Template:
+    return Template((_GLSL_DIR / f"{name}.glsl").read_text())
+
+
+def _chunk(name: str, **subs) -> str:
+    return _template(name).substitute(**subs)
+
+
+@dataclasses.dataclass(frozen=True)
+class VariantKey:
+    """The compile-time structure of a lightmodel shader.
+
+    Attributes
+    ----------
+    shading : str
+        ``"phong"``, ``"gouraud"`` or ``"flat"``.
+    lights : tuple of str
+        Kinds (``"point"`` / ``"directional"``) of the lights that contribute
+        diffuse or specular light, in order; their uniforms are numbered by
+        position in this tuple.
+    ambient, diffuse, specular : bool
+        Whether each term can be non-zero: ka·ΣLa·i, kd·Ld·i, ks·Ls·i.
+    loop : str
+        ``"unrolled"`` or ``"loop"``.
+    """
+
+    shading: str
+    lights: tuple
+    ambient: bool
+    diffuse: bool
+    specular: bool
+    loop: str = DEFAULT_LOOP
+
+    def __post_init__(self):
+        if self.shading not in SHADINGS:
+            raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {self.shading!r}")
+        if self.loop not in LOOPS:
+            raise ValueError(f"loop must be one of {', '.join(map(repr, LOOPS))}, got {self.loop!r}")
+        for k in self.lights:
+            if k not in ("point", "directional"):
+                raise ValueError(f"light kinds must be 'point' or 'directional', got {k!r}")
+
+    @property
+    def lit(self) -> bool:
+        """Whether any light contributes diffuse or specular light."""
+        return bool(self.lights) and (self.diffuse or self.specular)
+
+
+def _rgb(x) -> np.ndarray:
+    return np.asarray(x, dtype=np.float64)
+
+
+def _scene_lights(material, lights):
+    """The lights that contribute diffuse or specular light, with their folded colours.
+
+    Returns a list of ``(light, Ld·i, Ls·i)`` and the ambient sum ``Σ La·i``.
+    """
+    kd, ks = _rgb(material.kd), _rgb(material.ks)
+    out = []
+    la = np.zeros(3)
+    for light in lights:
+        i = light.intensity
+        la += i * _rgb(light.La)
+        if isinstance(light, AmbientLight):
+            continue
+        d = _rgb(light.Ld) * i
+        s = _rgb(light.Ls) * i
+        if (kd * d).any() or (ks * s).any():
+            out.append((light, d, s))
+    return out, la
+
+
+def contributing_lights(material, lights) -> list:
+    """The point and directional lights that add diffuse or specular light, in order.
+
+    Their uniforms are numbered by position in this list (``lm_light{i}_...``).
+    """
+    return [light for light, _, _ in _scene_lights(as_material(material), as_lights(lights))[0]]
+
+
+def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP) -> VariantKey:
+    """The variant a material, lights and shading mode need.
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> k = variant_key(lm.Material(diffuse=0.8), [lm.AmbientLight(0.1), lm.PointLight((0, 0, 5))])
+    >>> k.lights, k.ambient, k.diffuse, k.specular
+    (('point',), False, True, False)
+    """
+    material = as_material(material)
+    lights = as_lights(lights)
+    if shading not in SHADINGS:
+        raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {shading!r}")
+    used, la = _scene_lights(material, lights)
+    ka, kd, ks = _rgb(material.ka), _rgb(material.kd), _rgb(material.ks)
+    return VariantKey(
+        shading=shading,
+        lights=tuple(light.kind for light, _, _ in used),
+        ambient=bool((ka * la).any()),
+        diffuse=bool(kd.any() and any(d.any() for _, d, _ in used)),
+        specular=bool(ks.any() and any(s.any() for _, _, s in used)),
+        loop=loop,
+    )
+
+
+def uniform_values(material, lights, key: VariantKey) -> dict:
+    """Uniform values that follow from the material and lights alone.
+
+    Light vectors (``lm_light{i}_vec``: the position, or the unit vector
+    towards the light, in view coordinates), the normal matrix and the
+    projection flag change with the camera and are set per render by the
+    backend; everything else is here. The caller uploads only the names the
+    variant declares (see :func:`assemble`).
+
+    Returns
+    -------
+    dict
+        name -> float or 3-tuple.
+    """
+    used, la = _scene_lights(material, lights)
+    vals = {
+        "lm_ka": tuple(material.ka),
+        "lm_kd": tuple(material.kd),
+        "lm_ks": tuple(material.ks),
+        "lm_La": tuple(float(x) for x in la),
+        # a positive ns must stay positive in float32 (0 would mean 0^0 = 1)
+        "lm_ns": float(material.ns) if material.ns == 0 else max(float(material.ns), float(np.finfo(np.float32).tiny)),
+    }
+    for i, (_, d, s) in enumerate(used):
+        vals[f"lm_light{i}_Ld"] = tuple(float(x) for x in d)
+        vals[f"lm_light{i}_Ls"] = tuple(float(x) for x in s)
+    return vals
+
+
+# --------------------------------------------------------------------------- assembly
+@dataclasses.dataclass(frozen=True)
+class Replacement:
+    """One shader replacement: ``(stage, tag, code, replace_first)``."""
+
+    stage: str  # "vertex" | "fragment" | "geometry"
+    tag: str
+    code: str
+    replace_first: bool = True
+
+
+def _light_body(key: VariantKey, *, gouraud: bool, L: str, Ld: str, Ls: str) -> tuple[str, str]:
+    """The per-light accumulation: returns (comparison, body)."""
+    lines = []
+    if gouraud:
+        # both sides per vertex: N·L > 0 lights the front, N·L < 0 the back
+        front, back = [], []
+        if key.diffuse:
+            front.append(f"Df += NdotL * {Ld};")
+            back.append(f"Db -= NdotL * {Ld};")
+        if key.specular:
+            front.append(f"Sf += lm_specular(V, 2.0 * NdotL * N - L, lm_ns) * {Ls};")
+            back.append(f"Sb += lm_specular(V, 2.0 * NdotL * N - L, lm_ns) * {Ls};")
+        body = ("    " + "\n    ".join(front) + "\n  }\n  else if (NdotL < 0.0)\n  {\n    " + "\n    ".join(back))
+        return ">", body
+    if key.diffuse:
+        lines.append(f"D += NdotL * {Ld};")
+    if key.specular:
+        lines.append(f"S += lm_specular(V, 2.0 * NdotL * N - L, lm_ns) * {Ls};")
+    return ">", "    " + "\n    ".join(lines)
+
+
+def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
+    if not key.lit:
+        return "  // no diffuse or specular light in this scene"
+    L_of = {"point": "lm_normalize({v} - P)", "directional": "{v}"}
+    if key.loop == "unrolled":
+        parts = []
+        for i, kind in enumerate(key.lights):
+            cmp_, body = _light_body(
+                key, gouraud=gouraud, L=f"lm_light{i}_vec", Ld=f"lm_light{i}_Ld", Ls=f"lm_light{i}_Ls"
+            )
+            parts.append(_chunk("light_unrolled", i=i, kind=kind, L=L_of[kind].format(v=f"lm_light{i}_vec"),
+                                cmp=cmp_, body=body))
+        return "".join(parts).rstrip("\n")
+    parts = []
+    for kind in ("directional", "point"):
+        idx = [i for i, k in enumerate(key.lights) if k == kind]
+        if not idx:
+            continue
+        n = len(idx)
+        arrays = []
+        names = {"vec": f"lm_{kind}_vec", "Ld": f"lm_{kind}_Ld", "Ls": f"lm_{kind}_Ls"}
+        fields = ["vec"] + (["Ld"] if key.diffuse else []) + (["Ls"] if key.specular else [])
+        for f in fields:
+            elems = ", ".join(f"lm_light{i}_{f}" for i in idx)
+            arrays.append(f"  vec3 {names[f]}[{n}] = vec3[{n}]({elems});")
+        cmp_, body = _light_body(key, gouraud=gouraud, L="", Ld=f"{names['Ld']}[k]", Ls=f"{names['Ls']}[k]")
+        body = "\n".join("  " + ln if ln.strip() else ln for ln in body.split("\n"))
+        code = _chunk("light_loop", count=n, kind=kind, L=L_of[kind].format(v=f"{names['vec']}[k]"),
+                      cmp=cmp_, body=body)
+        parts.append("\n".join(arrays) + "\n" + code)
+    return "".join(parts).rstrip("\n")
+
+
+def _combine(key: VariantKey) -> str:
+    terms = []
+    inner = []
+    if key.ambient:
+        inner.append("lm_ka * lm_La")
+    if key.lit and key.diffuse:
+        inner.append("lm_kd * D")
+    if inner:
+        terms.append("lm_c * (" + " + ".join(inner) + ")")
+    if key.lit and key.specular:
+        terms.append("lm_ks * S")
+    return " + ".join(terms) if terms else "vec3(0.0)"
+
+
+def _uniforms(key: VariantKey) -> tuple[dict, dict]:
+    """Declared custom uniforms per stage: name -> GLSL type."""
+    vs, fs = {}, {}
+    per_light = {}
+    for i, _ in enumerate(key.lights):
+        per_light[f"lm_light{i}_vec"] = "vec3"
+        if key.diffuse:
+            per_light[f"lm_light{i}_Ld"] = "vec3"
+        if key.specular:
+            per_light[f"lm_light{i}_Ls"] = "vec3"
+    material = {}
+    if key.ambient:
+        material.update(lm_ka="vec3", lm_La="vec3")
+    if key.lit and key.diffuse:
+        material["lm_kd"] = "vec3"
+    if key.lit and key.specular:
+        material["lm_ks"] = "vec3"
+    if key.shading in ("phong", "gouraud"):
+        vs.update(lm_nm0="vec3", lm_nm1="vec3", lm_nm2="vec3")
+    if key.shading == "gouraud":
+        if key.lit:
+            vs.update(per_light)
+            vs["lm_parallel"] = "int"
+            if key.specular:
+                vs["lm_ns"] = "float"
+        fs.update(material)
+    else:
+        fs.update(material)
+        if key.lit:
+            fs.update(per_light)
+            fs["lm_parallel"] = "int"
+            if key.specular:
+                fs["lm_ns"] = "float"
+        if key.shading == "flat":
+            fs["lm_parallel"] = "int"  # orients the face normal towards the viewer
+    return vs, fs
+
+
+def _gouraud_varyings(key: VariantKey) -> list[str]:
+    names = []
+    if key.lit and key.diffuse:
+        names += ["lm_Df", "lm_Db"]
+    if key.lit and key.specular:
+        names += ["lm_Sf", "lm_Sb"]
+    return names
+
+
+def assemble(key: VariantKey) -> dict:
+    """The replacements and uniforms of a variant.
+
+    Returns
+    -------
+    dict
+        ``replacements``: list of :class:`Replacement`; ``uniforms``: dict
+        ``{"vertex": {name: type}, "fragment": {name: type}}``.
+
+    Notes
+    -----
+    How the code meets VTK's shaders (vtkOpenGLPolyDataMapper, VTK 9.4-9.7):
+
+    * FS ``//VTK::Color::Impl``: VTK's colour code is wrapped so that it
+      yields the scalar colour c (``lm_c``), or 1 without scalars.
+    * FS ``//VTK::Normal::Impl``: VTK's normal code is replaced; lightmodel
+      computes N itself (from VTK's interpolated varying, or from derivatives
+      of ``vertexVC`` for flat shading).
+    * FS ``//VTK::Light::Impl``: the lighting, writing ``fragOutput0``.
+    * VS ``//VTK::Light::Impl`` (after Normal::Impl and PositionVC::Impl):
+      the normal is re-transformed with lightmodel's normal matrix (finite for
+      singular model-view matrices), and Gouraud lighting runs there.
+    * Post-replacements detect what VTK emitted: a geometry shader (varyings
+      renamed ``...GSOutput``) and surface edges (``emix``, ``edgeColor``).
+    """
+    vs_u, fs_u = _uniforms(key)
+    reps: list[Replacement] = []
+    common = _chunk("common")
+    spec = _chunk("specular") if key.specular and key.lit else ""
+    var = _gouraud_varyings(key) if key.shading == "gouraud" else []
+
+    # ---- vertex shader
+    if key.shading in ("phong", "gouraud"):
+        vs_dec = ["//VTK::Light::Dec", "// lightmodel", common]
+        if key.shading == "gouraud":
+            vs_dec.append(spec)
+            vs_dec += [f"out vec3 {v}VSOutput;" for v in var]
+        vs_impl = ["  // lightmodel: normals through lm.normal_matrix of the model-view matrix",
+                   "  mat3 lm_NormalMatrix = mat3(lm_nm0, lm_nm1, lm_nm2);"]
+        if key.shading == "gouraud" and key.lit:
+            outputs = "\n".join(f"  {v}VSOutput = {v[3:]};" for v in var)
+            vs_impl.append(_chunk("gouraud_vs", lights=_lights_code(key, gouraud=True), outputs=outputs))
+        else:
+            vs_impl.append("  normalVCVSOutput = lm_NormalMatrix * normalMC;")
+        vs_impl.append("//VTK::Light::Impl")
+        reps.append(Replacement("vertex", "//VTK::Light::Dec", "\n".join(vs_dec)))
+        reps.append(Replacement("vertex", "//VTK::Light::Impl", "\n".join(vs_impl)))
+
+    # ---- geometry shader (only when VTK uses one, e.g. for surface edges)
+    if var:
+        reps.append(Replacement("geometry", "//VTK::Light::Dec", "//VTK::Light::Dec\n" + "\n".join(
+            f"in vec3 {v}VSOutput[];\nout vec3 {v}GSOutput;" for v in var)))
+        reps.append(Replacement("geometry", "//VTK::Light::Impl", "//VTK::Light::Impl\n" + "\n".join(
+            f"    {v}GSOutput = {v}VSOutput[i];" for v in var)))
+
+    # ---- fragment shader
+    fs_dec = ["//VTK::Light::Dec", "// lightmodel", common]
+    if key.shading != "gouraud":
+        fs_dec.append(spec)
+    for v in var:
+        fs_dec.append(f"#ifdef LM_GS\nin vec3 {v}GSOutput;\n#define {v} {v}GSOutput\n#else\n"
+                      f"in vec3 {v}VSOutput;\n#define {v} {v}VSOutput\n#endif")
+    reps.append(Replacement("fragment", "//VTK::Light::Dec", "\n".join(fs_dec)))
+    reps.append(Replacement("fragment", "//VTK::Color::Impl", _chunk("color_fs")))
+    if key.shading == "flat":
+        reps.append(Replacement("fragment", "//VTK::UniformFlow::Impl",
+                                "  vec3 lm_dPdx = dFdx(vertexVC.xyz);\n  vec3 lm_dPdy = dFdy(vertexVC.xyz);\n"
+                                "//VTK::UniformFlow::Impl"))
+    reps.append(Replacement("fragment", "//VTK::Normal::Impl", "  // lightmodel computes N in Light::Impl"))
+    finish = _chunk("finish_fs").rstrip("\n")
+    if key.shading == "gouraud":
+        S = ("gl_FrontFacing ? lm_Sf : lm_Sb") if (key.lit and key.specular) else "vec3(0.0)"
+        code = _chunk("gouraud_fs", S=S, combine=_combine(key), finish=finish)
+        if not (key.lit and key.diffuse):
+            code = code.replace("  vec3 D = gl_FrontFacing ? lm_Df : lm_Db;\n", "")
+    else:
+        if key.shading == "phong":
+            normal = ("#ifdef LM_GS\n  vec3 N = lm_normalize(normalVCGSOutput);\n#else\n"
+                      "  vec3 N = lm_normalize(normalVCVSOutput);\n#endif\n"
+                      "  if (!gl_FrontFacing) { N = -N; }  // two-sided, as VTK")
+        else:
+            normal = ("  // flat: the face normal from screen-space derivatives, towards the viewer\n"
+                      "  vec3 N = lm_normalize(cross(lm_dPdx, lm_dPdy));\n"
+                      "  if ((lm_parallel != 0) ? (N.z < 0.0) : (dot(N, P) > 0.0)) { N = -N; }")
+        code = _chunk("phong_fs", mode=key.shading, normal=normal, lights=_lights_code(key, gouraud=False),
+                      combine=_combine(key), finish=finish)
+        if not key.lit:
+            code = code.replace("  vec3 V = (lm_parallel != 0) ? vec3(0.0, 0.0, 1.0) : lm_normalize(-P);\n", "")
+    reps.append(Replacement("fragment", "//VTK::Light::Impl", code + "\n//VTK::Light::Impl"))
+    # post-replacements: react to what VTK emitted
+    reps.append(Replacement("fragment", "in vec4 vertexVCGSOutput;", "in vec4 vertexVCGSOutput;\n#define LM_GS 1",
+                            replace_first=False))
+    reps.append(Replacement("fragment", "uniform float edgeOpacity;", "uniform float edgeOpacity;\n#define LM_EDGES 1",
+                            replace_first=False))
+    return {"replacements": reps, "uniforms": {"vertex": vs_u, "fragment": fs_u}}
+
+
+def glsl(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP) -> dict:
+    """The GLSL lightmodel adds to VTK's shaders for a scene, readable.
+
+    Parameters
+    ----------
+    material : Material
+    lights : Light or sequence of Light
+    shading : {"phong", "gouraud", "flat"}
+    loop : {"unrolled", "loop"}
+
+    Returns
+    -------
+    dict
+        ``{"vertex": str, "fragment": str, "geometry": str, "key": VariantKey}``:
+        per stage, each replacement as a commented block
+        (``// ---- <tag> (before|after VTK)`` then the code), with the
+        declared custom uniforms first.
+
+    Examples
+    --------
+    A diffuse-only scene compiles no specular code:
+
+    >>> import lightmodel as lm
+    >>> src = glsl(lm.Material(diffuse=0.8), [lm.DirectionalLight((0, 0, -1))])
+    >>> "exp(" in src["fragment"] or "pow(" in src["fragment"]
+    False
+    """
+    key = variant_key(material, lights, shading, loop=loop)
+    a = assemble(key)
+    out = {"key": key}
+    for stage in ("vertex", "fragment", "geometry"):
+        blocks = []
+        decl = a["uniforms"].get(stage, {})
+        if decl:
+            blocks.append("// ---- custom uniforms (declared by VTK at //VTK::CustomUniforms::Dec)\n" + "\n".join(
+                f"uniform {t} {n};" for n, t in decl.items()))
+        for r in a["replacements"]:
+            if r.stage == stage:
+                when = "before" if r.replace_first else "after"
+                blocks.append(f"// ---- {r.tag} ({when} VTK)\n{r.code}")
+        out[stage] = "\n\n".join(blocks)
+    return out
