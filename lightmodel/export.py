@@ -1,0 +1,311 @@
+"""Sharing lightmodel scenes: bake the lighting into per-vertex colours.
+
+pyvista's client-side notebook rendering (trame with vtk.js) and its exports
+(``export_gltf``, ``export_html``, ``export_vtksz``) carry geometry, colours and
+VTK's own material settings, never shader replacements or Python observers. A
+lightmodel actor would arrive there lit by the viewer's lighting, not by
+lightmodel. This module evaluates the actor's *current* lighting with the
+NumPy model (:func:`lightmodel.shade`) and shows it as per-vertex RGB colours
+for the duration of an export, so what a user shares looks like what they saw.
+Server-side rendering (the VTK pipeline itself) keeps the shaders and needs
+none of this.
+
+Defines
+-------
+actor_colors
+    The colours an actor's points have right now (world-space points and
+    normals, the renderer's camera, its material and lights).
+baked
+    Context manager: every given lightmodel actor shows its baked colours,
+    unlit, and is restored exactly on exit.
+export_gltf
+    ``Plotter.export_gltf`` with lightmodel actors baked, their glTF
+    materials marked ``KHR_materials_unlit`` (white base colour) so viewers
+    show the baked colours as they are.
+
+Where baking is not exact
+-------------------------
+* Colours are per vertex and interpolated linearly by the viewer, as
+  Gouraud shading; Phong (per-fragment) highlights between vertices are
+  smoothed out and flat shading is shown smooth. Refine the mesh for
+  sharper highlights.
+* Two-sided lighting is decided per vertex: a vertex whose normal points away
+  from the eye is lit with the flipped normal (exact for open sheets seen from
+  one side, approximate where a triangle straddles the silhouette).
+* The lighting is frozen for the camera at export time: the viewer's camera
+  moves, the highlights don't.
+* Cell scalars are averaged to the points before lighting.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import warnings
+
+import numpy as np
+
+__all__ = ["actor_colors", "baked", "export_gltf", "BAKED_ARRAY", "warn_baking"]
+
+#: Name of the point array holding baked colours during an export.
+BAKED_ARRAY = "lightmodel_baked"
+
+# A base colour no user picks by chance: marks baked actors' glTF materials.
+_SENTINEL = (1.0, 1.0, 1.0 - 2.0**-19)
+
+_WARNED: set = set()
+
+
+def warn_baking(what: str) -> None:
+    """Warn, once per kind of export, that lightmodel lighting is baked."""
+    if what in _WARNED:
+        return
+    _WARNED.add(what)
+    warnings.warn(
+        f"lightmodel: {what} carries colours, not shaders: lightmodel actors are exported with their current "
+        "lighting baked into per-vertex colours (frozen for this camera)",
+        UserWarning,
+        stacklevel=3,
+    )
+
+
+def _mapped_point_colors(actor, data) -> np.ndarray | None:
+    """Per-point RGB in [0, 1] that the mapper's scalars give, or None."""
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    from .convert import scalars_shown
+
+    if not scalars_shown(actor):
+        return None
+    mapper = actor.GetMapper()
+    flag = vtk.reference(0)
+    arr = vtk.vtkAbstractMapper.GetScalars(
+        data, mapper.GetScalarMode(), mapper.GetArrayAccessMode(), mapper.GetArrayId(), mapper.GetArrayName(), flag
+    )
+    if mapper.GetColorMode() == 0 and arr.GetDataType() == vtk.VTK_UNSIGNED_CHAR:  # default mode, RGB(A) bytes
+        rgba = vtk_to_numpy(arr).reshape(arr.GetNumberOfTuples(), -1)
+        rgb = rgba[:, :3] / 255.0 if rgba.shape[1] >= 3 else np.repeat(rgba[:, :1] / 255.0, 3, axis=1)
+    else:
+        lut = mapper.GetLookupTable()
+        if lut is None:
+            return None
+        colours = lut.MapScalars(arr, mapper.GetColorMode(), -1)
+        rgb = vtk_to_numpy(colours)[:, :3] / 255.0
+    if int(flag):  # cell scalars: average to the points
+        import pyvista as pv
+
+        tmp = pv.wrap(data).copy(deep=False)
+        tmp.clear_data()
+        tmp.cell_data["_c"] = rgb
+        rgb = np.asarray(tmp.cell_data_to_point_data().point_data["_c"])
+    return np.clip(rgb, 0.0, 1.0)
+
+
+def actor_colors(actor, renderer, material=None, lights=None) -> np.ndarray:
+    """The colours of an actor's points under lightmodel, for the current camera.
+
+    Parameters
+    ----------
+    actor : pyvista.Actor or vtkActor
+        An actor with a dataset mapper.
+    renderer : pyvista.Renderer or vtkRenderer
+        Gives the camera and, when ``lights`` is None, the lights.
+    material : Material, optional
+        Default: the actor's property (:func:`lightmodel.convert.material_from_actor`).
+    lights : sequence of Light, optional
+        Default: the renderer's lights (:func:`lightmodel.convert.lights_from_renderer`).
+        Camera-frame lights are placed by the renderer's camera.
+
+    Returns
+    -------
+    ndarray, shape (n_points, 3)
+        RGB in [0, 1], for the points of the mapper's input.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> import lightmodel as lm
+    >>> pl = pv.Plotter(off_screen=True)
+    >>> actor = pl.add_mesh(pv.Sphere(), color="white")
+    >>> c = actor_colors(actor, pl.renderer, lights=[lm.DirectionalLight((0, 0, -1), frame="camera")])
+    >>> c.shape
+    (842, 3)
+    >>> pl.close()
+    """
+    import pyvista as pv
+
+    from . import shade
+    from .convert import lights_from_renderer, material_from_actor
+    from .frames import lights_in_world
+    from .transforms import normal_matrix, vtk_to_numpy_matrix
+
+    try:
+        from lightmodel_pyvista.accessor import point_normals
+    except ImportError:  # pragma: no cover - plugin not installed
+        point_normals = None
+
+    data = pv.wrap(actor.GetMapper().GetInput())
+    if material is None:
+        material = material_from_actor(actor)
+    if lights is None:
+        lights = lights_from_renderer(renderer)
+    camera = renderer.GetActiveCamera()
+    lights = lights_in_world(lights, camera)
+    m = vtk_to_numpy_matrix(actor.GetMatrix())
+    pts = np.asarray(data.points, dtype=np.float64) @ m[:3, :3].T + m[:3, 3]
+    normals = point_normals(data) if point_normals is not None else np.asarray(data.point_data.active_normals)
+    nrm = np.asarray(normals, dtype=np.float64) @ normal_matrix(m).T
+    if camera.GetParallelProjection():
+        view_direction = np.subtract(camera.GetFocalPoint(), camera.GetPosition())
+        eye = None
+        towards_eye = -view_direction[None, :]
+    else:
+        eye = np.asarray(camera.GetPosition(), dtype=float)
+        view_direction = None
+        towards_eye = eye - pts
+    back = np.einsum("ij,ij->i", nrm, towards_eye) < 0  # two-sided: flip normals facing away
+    nrm[back] *= -1
+    colours = _mapped_point_colors(actor, data)
+    return shade(pts, nrm, material, lights, eye, view_direction=view_direction, colors=colours)
+
+
+@contextlib.contextmanager
+def baked(actors, renderer_of=None):
+    """Show lightmodel actors with their current lighting baked into colours.
+
+    Parameters
+    ----------
+    actors : dict or sequence
+        ``{actor: (material, lights, renderer)}`` (material/lights None: from
+        the actor's property and the renderer's lights), or a sequence of
+        actors with ``renderer_of(actor)`` giving each one's renderer.
+    renderer_of : callable, optional
+        Needed when ``actors`` is a sequence.
+
+    While inside, each actor's mapper shows a copy of its input with a
+    ``lightmodel_baked`` RGB point array as direct colours, and its property is
+    unlit with a white base colour; everything (input, mapper settings,
+    property) is restored on exit, even after an exception.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> pl = pv.Plotter(off_screen=True)
+    >>> actor = pl.add_mesh(pv.Sphere())
+    >>> with baked([actor], lambda a: pl.renderer):
+    ...     actor.mapper.GetArrayName()
+    'lightmodel_baked'
+    >>> actor.mapper.GetArrayName() is None
+    True
+    >>> pl.close()
+    """
+    import pyvista as pv
+
+    if not isinstance(actors, dict):
+        actors = {a: (None, None, renderer_of(a)) for a in actors}
+    saved = []
+    try:
+        for actor, (material, lights, renderer) in actors.items():
+            mapper = actor.GetMapper()
+            prop = actor.GetProperty()
+            data = mapper.GetInput()
+            rgb = actor_colors(actor, renderer, material, lights)
+            copy = pv.wrap(data).copy(deep=False)
+            copy.point_data[BAKED_ARRAY] = np.round(rgb * 255).astype(np.uint8)
+            state = dict(
+                input=data,
+                scalar_visibility=mapper.GetScalarVisibility(),
+                scalar_mode=mapper.GetScalarMode(),
+                color_mode=mapper.GetColorMode(),
+                array_name=mapper.GetArrayName(),
+                array_access=mapper.GetArrayAccessMode(),
+                interpolate=mapper.GetInterpolateScalarsBeforeMapping(),
+                lighting=prop.GetLighting(),
+                diffuse_color=prop.GetDiffuseColor(),
+                ambient=prop.GetAmbient(),
+                diffuse=prop.GetDiffuse(),
+                specular=prop.GetSpecular(),
+            )
+            saved.append((actor, state))
+            mapper.SetInputData(copy)
+            mapper.ScalarVisibilityOn()
+            mapper.SetScalarModeToUsePointFieldData()
+            mapper.SelectColorArray(BAKED_ARRAY)
+            mapper.SetColorModeToDirectScalars()
+            mapper.InterpolateScalarsBeforeMappingOff()
+            prop.SetLighting(False)
+            prop.SetDiffuseColor(_SENTINEL)
+            prop.SetAmbient(0.0)
+            prop.SetDiffuse(1.0)
+            prop.SetSpecular(0.0)
+        yield
+    finally:
+        for actor, s in reversed(saved):
+            mapper, prop = actor.GetMapper(), actor.GetProperty()
+            mapper.SetInputData(s["input"])
+            mapper.SetScalarVisibility(s["scalar_visibility"])
+            mapper.SetScalarMode(s["scalar_mode"])
+            mapper.SetColorMode(s["color_mode"])
+            mapper.SetArrayName(s["array_name"])
+            mapper.SetArrayAccessMode(s["array_access"])
+            mapper.SetInterpolateScalarsBeforeMapping(s["interpolate"])
+            prop.SetLighting(s["lighting"])
+            prop.SetDiffuseColor(s["diffuse_color"])
+            prop.SetAmbient(s["ambient"])
+            prop.SetDiffuse(s["diffuse"])
+            prop.SetSpecular(s["specular"])
+
+
+def _mark_unlit(path) -> int:
+    """Mark the baked materials of a .gltf file unlit (white base colour); count them."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            doc = json.load(fh)
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):  # pragma: no cover - binary or unreadable
+        return 0
+    count = 0
+    for mat in doc.get("materials", []):
+        pbr = mat.get("pbrMetallicRoughness", {})
+        base = pbr.get("baseColorFactor")
+        if base and np.allclose(base[:3], _SENTINEL, rtol=0, atol=2.0**-22):
+            pbr["baseColorFactor"] = [1.0, 1.0, 1.0, base[3] if len(base) > 3 else 1.0]
+            pbr["metallicFactor"] = 0.0
+            pbr["roughnessFactor"] = 1.0
+            mat.setdefault("extensions", {})["KHR_materials_unlit"] = {}
+            count += 1
+    if count:
+        used = doc.setdefault("extensionsUsed", [])
+        if "KHR_materials_unlit" not in used:
+            used.append("KHR_materials_unlit")
+        with open(path, "w", encoding="utf-8") as fh:
+            json.dump(doc, fh)
+    return count
+
+
+def export_gltf(plotter, filename, actors, *, unlit: bool = True, original=None, **kwargs):
+    """Export a plotter to glTF with lightmodel actors baked.
+
+    Parameters
+    ----------
+    plotter : pyvista.Plotter
+    filename : str or path
+        The ``.gltf`` file (VTK's exporter writes glTF JSON).
+    actors : dict
+        ``{actor: (material, lights, renderer)}`` of the lightmodel actors.
+    unlit : bool, optional
+        Mark the baked materials ``KHR_materials_unlit`` with a white base
+        colour, so viewers show the baked colours without lighting them again.
+        Default True.
+    original : callable, optional
+        The export function to call (default ``type(plotter).export_gltf``).
+    **kwargs
+        Passed on (``inline_data``, ``rotate_scene``, ``save_normals``).
+    """
+    export = original if original is not None else (lambda *a, **k: type(plotter).export_gltf(plotter, *a, **k))
+    if actors:
+        warn_baking("glTF export")
+    with baked(actors):
+        export(filename, **kwargs)
+    if actors and unlit:
+        _mark_unlit(filename)
