@@ -224,8 +224,15 @@ class _Plan:
                 Ph = np.array(P.T, dtype=dt)
             Ph *= dt.type(0.5)  # half-coordinates: differences cannot overflow
         V = None
+        v_zero = None  # eye exactly at the point: V = 0, V·R = 0
         if want_s:
-            V = normalize_rows(self.eye_h[:, None] - Ph) if self.eye_h is not None else self.v_const[:, None]
+            if self.eye_h is not None:
+                V = normalize_rows(self.eye_h[:, None] - Ph)
+                v_zero = (V[0] == 0) & (V[1] == 0) & (V[2] == 0)
+                if not v_zero.any():
+                    v_zero = None
+            else:
+                V = self.v_const[:, None]
         res = np.empty((3, m), dtype=dt)
         res[:] = self.ambient[:, None] if want_ad else 0
         S = np.zeros((3, m), dtype=dt) if want_s else None
@@ -251,6 +258,9 @@ class _Plan:
                 W += V
                 h = _dot3(W, W)
                 h *= dt.type(0.5)
+                if v_zero is not None:
+                    # |V - R|²/2 = 1 - V·R holds for unit V only; V = 0 means V·R = 0.
+                    np.copyto(h, 1, where=v_zero)
                 S += g.s @ specular_factor(h, self.ns, ndl > 0)
         if want_ad and C is not None:
             res *= C.T
