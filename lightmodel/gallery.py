@@ -69,7 +69,7 @@ import numpy as np
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
 
 from . import metrics  # noqa: E402
-from .model import shade  # noqa: E402
+from .model import shade, shade_terms  # noqa: E402
 from .scene import AmbientLight, DirectionalLight, Material, PointLight, as_lights  # noqa: E402
 from .transforms import normal_matrix  # noqa: E402
 
@@ -83,6 +83,8 @@ __all__ = [
     "render_lightmodel",
     "render_reference",
     "Scene",
+    "standard_panels",
+    "vtk_relation",
     "extra_page",
     "run_script",
     "main",
@@ -579,7 +581,12 @@ def _interp(values: np.ndarray, tris: np.ndarray, bary: np.ndarray) -> np.ndarra
 def render_reference(
     view: View, shading: str = "phong", *, normal_transform: str = "inverse-transpose", two_sided: bool = True
 ) -> Rendered:
-    """Evaluate :func:`lightmodel.shade` per pixel (phong), per vertex (gouraud) or per face (flat).
+    """Evaluate the lighting model per pixel (phong), per vertex (gouraud) or with face normals (flat).
+
+    Phong: interpolated normals, lit per pixel. Gouraud: the ambient + diffuse
+    and the specular sums lit per vertex (both sides), interpolated, times the
+    colour and clamped per pixel. Flat: the geometric face normal (towards the
+    viewer), lit per pixel.
 
     ``normal_transform='model'`` moves normals with the model matrix M instead
     of its inverse-transpose (wrong on purpose, for the normal-transforms scene).
@@ -610,32 +617,35 @@ def render_reference(
                 n[~fr.front[sel]] *= -1
             colours[sel] = shade(fr.position[sel], n, surf.material, view.lights, eye=fr.eye, colors=pcol)
         elif shading == "gouraud":
+            # Per-vertex sums (ambient + diffuse, and specular), unclamped, for both sides (N and -N),
+            # interpolated, picked per side, times the colour and clamped per pixel: as lightmodel's
+            # Gouraud shader does.
             wp = surf.world_points()
-            vcol = surf.colors.astype(np.float64) / 255 if surf.color_association == "point" else None
-            vc = shade(wp, normals_w, surf.material, view.lights, eye=fr.eye, colors=vcol)
-            c = _interp(vc, tris, bary)
-            if surf.color_association == "cell":
-                # Cell colours multiply ka and kd, which per-vertex lighting cannot split: shade with white
-                # and the colour applied to the whole (approximation, stated on the page where used).
-                c = c * pcol
-            colours[sel] = c
-        else:  # flat: one colour per face, at its centroid, with its geometric normal (outward, two-sided)
+            front = fr.front[sel]
+            col = np.zeros((len(sel), 3))
+            for side, n_side in ((True, normals_w), (False, -normals_w)):
+                pick = front if side else ~front
+                if not two_sided and not side:
+                    continue
+                if not pick.any():
+                    continue
+                vi = shade_terms(wp, n_side, surf.material, view.lights, eye=fr.eye, terms="view_independent")
+                vd = shade_terms(wp, n_side, surf.material, view.lights, eye=fr.eye, terms="view_dependent")
+                a = _interp(vi, tris[pick], bary[pick])
+                if pcol is not None:
+                    a *= pcol[pick]
+                col[pick] = a + _interp(vd, tris[pick], bary[pick])
+            colours[sel] = np.clip(col, 0, 1)
+        else:
+            # flat: the geometric face normal, towards the viewer, lit per pixel (as the derivative-based
+            # normal of lightmodel's and VTK's flat shading).
             wp = surf.world_points()
-            ut, inverse = np.unique(fr.tri[sel], return_inverse=True)
-            t3 = surf.triangles[ut]
+            t3 = tris
             a, b, c = wp[t3[:, 0]], wp[t3[:, 1]], wp[t3[:, 2]]
             g = np.cross(b - a, c - a)
-            avg = normals_w[t3].sum(axis=1)
-            g[np.einsum("ij,ij->i", g, avg) < 0] *= -1
-            centroid = (a + b + c) / 3
-            if two_sided:
-                g[np.einsum("ij,ij->i", g, fr.eye - centroid) < 0] *= -1
-            fcol = None
-            if surf.colors is not None:
-                cf = surf.colors.astype(np.float64) / 255
-                fcol = cf[ut] if surf.color_association == "cell" else cf[t3].mean(axis=1)
-            face = shade(centroid, g, surf.material, view.lights, eye=fr.eye, colors=fcol)
-            colours[sel] = face[inverse.ravel()]
+            pos = fr.position[sel]
+            g[np.einsum("ij,ij->i", g, fr.eye - pos) < 0] *= -1
+            colours[sel] = shade(pos, g, surf.material, view.lights, eye=fr.eye, colors=pcol)
     out[fr.rows, fr.cols] = colours
     ms = 1000 * (time.perf_counter() - t0)
     img = np.round(np.clip(out, 0, 1) * 255).astype(np.uint8)
@@ -646,8 +656,13 @@ def render_reference(
 
 # =========================================================================== images
 def _font(size: int = 11):
+    """DejaVu Sans from matplotlib's data (it has Greek, for "ΔE"), else Pillow's default font."""
     from PIL import ImageFont
 
+    with contextlib.suppress(Exception):
+        import matplotlib
+
+        return ImageFont.truetype(str(Path(matplotlib.get_data_path()) / "fonts" / "ttf" / "DejaVuSans.ttf"), size)
     try:
         return ImageFont.load_default(size=size)
     except TypeError:  # Pillow < 10.1
@@ -677,20 +692,22 @@ def heatmap_image(de: np.ndarray, mask: np.ndarray, scale: float = DE_SCALE) -> 
     x = np.clip(np.nan_to_num(de, nan=scale) / scale, 0, 1)
     rgb = (cmap(x)[..., :3] * 255).round().astype(np.uint8)
     rgb[~mask] = (40, 40, 44)
-    bar_w = 58
+    k = max(1.0, w / 300)  # the page shows panels at most 300 px wide: keep the bar legible there
+    bar_w, fs = int(58 * k), int(round(10 * k))
     canvas = Image.new("RGB", (w + bar_w, h), (255, 255, 255))
     canvas.paste(Image.fromarray(rgb), (0, 0))
-    top, bottom = 10, h - 10
-    ramp = np.linspace(1, 0, bottom - top)[:, None].repeat(12, axis=1)
-    canvas.paste(Image.fromarray((cmap(ramp)[..., :3] * 255).round().astype(np.uint8)), (w + 6, top))
+    top, bottom = int(18 * k), h - int(8 * k)
+    ramp = np.linspace(1, 0, bottom - top)[:, None].repeat(int(12 * k), axis=1)
+    canvas.paste(Image.fromarray((cmap(ramp)[..., :3] * 255).round().astype(np.uint8)), (w + int(6 * k), top))
     draw = ImageDraw.Draw(canvas)
-    font = _font(10)
+    font = _font(fs)
+    x0 = w + int(18 * k)
     for frac in (0, 0.25, 0.5, 0.75, 1):
         yy = int(round(bottom - 1 - frac * (bottom - top - 1)))
-        draw.line([(w + 18, yy), (w + 21, yy)], fill=(0, 0, 0))
+        draw.line([(x0, yy), (x0 + int(3 * k), yy)], fill=(0, 0, 0))
         label = f"{frac * scale:g}" + ("+" if frac == 1 else "")
-        draw.text((w + 23, yy - 6), label, fill=(0, 0, 0), font=font)
-    draw.text((w + 4, 0), "ΔE00", fill=(0, 0, 0), font=font)
+        draw.text((x0 + int(5 * k), yy - fs // 2 - 1), label, fill=(0, 0, 0), font=font)
+    draw.text((w + int(6 * k), int(2 * k)), "ΔE00", fill=(0, 0, 0), font=font)
     return np.asarray(canvas)
 
 
@@ -927,20 +944,68 @@ def translation(tx, ty, tz) -> np.ndarray:
     return m
 
 
+def label_colors(labels, cmap: str = "tab20") -> np.ndarray:
+    """Colours (uint8 RGB) of integer labels through a categorical colour map: the i-th distinct label
+    (in increasing order) gets the colour map's i-th colour."""
+    labels = np.asarray(labels)
+    uniq = np.unique(labels)
+    cm = _colormap(cmap)
+    n = getattr(cm, "N", 256)
+    table = np.array([cm(i % n)[:3] for i in range(len(uniq))])
+    return np.round(table[np.searchsorted(uniq, labels)] * 255).astype(np.uint8)
+
+
 def fit_camera(surfaces: Sequence[Surface], direction=(0.3, 0.25, 1.0), view_up=(0, 1, 0), view_angle=30.0,
-               margin: float = 1.1, aspect: float = 1.0) -> Camera:
-    """A camera looking at the surfaces' world bounding sphere from ``direction``."""
+               margin: float = 1.15, aspect: float = 1.0) -> Camera:
+    """A camera looking from ``direction`` at the centre of the surfaces' bounds, just far enough
+    for every point to be in view (``aspect`` = window width / height)."""
     pts = np.concatenate([s.world_points() for s in surfaces])
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    c = (lo + hi) / 2
-    r = np.linalg.norm(hi - lo) / 2
-    half = np.radians(view_angle) / 2
-    if aspect < 1:
-        half = np.arctan(np.tan(half) * aspect)
-    dist = margin * r / np.sin(half)
+    c = (pts.min(axis=0) + pts.max(axis=0)) / 2
     d = np.asarray(direction, float)
     d = d / np.linalg.norm(d)
-    return Camera(tuple(c + dist * d), tuple(c), tuple(view_up), view_angle)
+    right = np.cross(-d, np.asarray(view_up, float))
+    right /= np.linalg.norm(right)
+    up = np.cross(right, -d)
+    q = pts - c
+    x, y, z = q @ right, q @ up, q @ d
+    tv = np.tan(np.radians(view_angle) / 2)
+    dist = float(np.max(np.maximum(z + np.abs(y) * margin / tv, z + np.abs(x) * margin / (tv * aspect))))
+    return Camera(tuple(c + dist * d), tuple(c), tuple(up), view_angle)
+
+
+NAMES = {"phong": "Phong", "gouraud": "Gouraud", "flat": "flat"}
+
+
+def vtk_relation(view: View, shading: str = "phong") -> dict:
+    """``equivalent=True`` or ``differs=<why>`` for VTK's built-in lighting of a view against the model."""
+    why = []
+    for s in view.surfaces:
+        for n in vtk_equivalent(s.material, view.lights, scalar_colors=s.colors is not None)[2]:
+            if n not in why:
+                why.append(n)
+    if shading == "gouraud":
+        why.insert(0, "VTK's 'Gouraud' lights per fragment like its Phong (there is no per-vertex lighting in "
+                      "VTK's OpenGL2 backend)")
+    return {"differs": "; ".join(why)} if why else {"equivalent": True}
+
+
+def standard_panels(scene: Scene, view: View, shading: str = "phong", *, prefix: str = "", vtk: bool = True,
+                    shader: bool = True, numpy: bool = True, reference: bool = True) -> None:
+    """The usual panels of a section, all with one shading: the NumPy reference (the section's
+    reference), VTK's built-in lighting, and lightmodel's shader and NumPy backends."""
+    name = NAMES[shading]
+    if reference:
+        scene.panel(f"{prefix}ref-{shading}", f"NumPy reference · {name}", lambda: render_reference(view, shading),
+                    reference=True)
+    if vtk:
+        scene.panel(f"{prefix}vtk-{shading}", f"VTK built-in · {name}", lambda: render_vtk(view, shading),
+                    **vtk_relation(view, shading))
+    if shader:
+        scene.panel(f"{prefix}lm-{shading}", f"lightmodel shader · {name}",
+                    lambda: render_lightmodel(view, shading, "shader"), equivalent=True)
+    if numpy:
+        scene.panel(f"{prefix}np-{shading}", f"lightmodel NumPy backend · {name}",
+                    lambda: render_lightmodel(view, shading, "numpy"), equivalent=True)
 
 
 # =========================================================================== pages
@@ -975,10 +1040,10 @@ section.scene.failed{border:2px solid #b00020}
 h2{font-size:20px;margin:12px 0 4px 0} h3{font-size:16px;margin:18px 0 4px 0;color:#333}
 p.desc{max-width:75em;white-space:pre-line;margin:4px 0}
 .grid{display:flex;flex-wrap:wrap;gap:14px;margin:10px 0}
-figure{margin:0;padding:6px;background:#fafafa;border:1px solid #e2e2e2;border-radius:4px;max-width:740px}
+figure{margin:0;padding:6px;background:#fafafa;border:1px solid #e2e2e2;border-radius:4px;max-width:680px}
 figure.failed{background:#fff0f0;border-color:#e0a0a0}
-figure .imgs{display:flex;gap:4px} figure img{display:block;image-rendering:pixelated}
-figcaption{font-size:13px;margin-top:4px;max-width:700px}
+figure .imgs{display:flex;gap:4px;align-items:flex-start} figure img{display:block;max-width:300px;height:auto} figure img.de{max-width:353px}
+figcaption{font-size:13px;margin-top:4px;max-width:660px}
 .badge{display:inline-block;font-size:11px;padding:1px 6px;border-radius:8px;margin-left:4px;color:#fff}
 .badge.reference{background:#555} .badge.equivalent{background:#2a7a2a} .badge.differs{background:#a66a00}
 .badge.failed{background:#b00020}
@@ -1003,9 +1068,12 @@ def _panel_html(p: dict, scene_dir: str) -> str:
         badge = f'<span class="badge {p["relation"]}">{_esc(p["relation"])}</span>'
     imgs = ""
     if p["image"]:
-        imgs += f'<img src="{scene_dir}/{p["image"]}" alt="{_esc(p["label"])}">'
+        src = f"{scene_dir}/{p['image']}"
+        imgs += f'<a href="{src}"><img src="{src}" alt="{_esc(p["label"])}"></a>'
     if p["heatmap"]:
-        imgs += f'<img src="{scene_dir}/{p["heatmap"]}" alt="ΔE2000 of {_esc(p["label"])} against {_esc(p["compare_to"])}">'
+        src = f"{scene_dir}/{p['heatmap']}"
+        imgs += (f'<a href="{src}"><img class="de" src="{src}" alt="ΔE2000 of {_esc(p["label"])} against '
+                 f'{_esc(p["compare_to"])}"></a>')
     cap = f"<b>{_esc(p['label'])}</b>{badge}"
     if p["stats"]:
         s = p["stats"]
