@@ -10,18 +10,27 @@ VTK shader replacements or in NumPy, side by side with VTK's own lighting.
 """
 
 from .model import shade, shade_terms
-from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight
+from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
+from .convert import lights_from_renderer, lights_from_vtk, material_from_property
+from .frames import lights_in_world
+from .color import temperature_to_rgb
 from .transforms import normal_matrix
 
 __all__ = [
     "Material",
     "Light",
     "PointLight",
+    "SpotLight",
     "DirectionalLight",
     "AmbientLight",
     "shade",
     "shade_terms",
     "normal_matrix",
+    "material_from_property",
+    "lights_from_vtk",
+    "lights_from_renderer",
+    "lights_in_world",
+    "temperature_to_rgb",
 ]
 
 __version__ = "0.1.0"

@@ -1,0 +1,347 @@
+"""The NumPy backend: lighting evaluated by :func:`lightmodel.shade`, shown as colours.
+
+Defines
+-------
+NumpyBackend
+    Per-vertex (``shading="gouraud"``) or per-face (``shading="flat"``)
+    colours computed in NumPy and drawn by VTK with its lighting off; no
+    shaders involved, so it works wherever VTK renders.
+
+How it draws
+------------
+While attached, the actor draws a shallow copy of its surface through an
+internal mapper, with an internal property whose lighting is off (VTK then
+shows ``(ambient + diffuse)·colour``, so the property has ambient 0 and
+diffuse 1) and back faces culled. A second, internal actor draws the back faces
+(front faces culled) with colours lit from the flipped normal, which is how
+VTK lights two-sided by default. Your mesh, its arrays and your property
+object are never changed: changes you make through ``actor.prop`` while
+attached are forwarded to your property, and :meth:`NumpyBackend.detach`
+puts your mapper and property back, so a render afterwards is pixel-identical
+to one that never had lightmodel.
+
+When it recomputes
+------------------
+On every render (a renderer ``StartEvent`` observer) it compares the actor's
+matrix, the camera, the lights, the material and the colours with the last
+render's: nothing changed, nothing is done; only the camera moved (and every
+light is in the world frame), only the view-dependent specular term is
+evaluated again and added to the cached ambient + diffuse part.
+
+Colours
+-------
+When the actor shows scalars, the colours VTK maps them to (its lookup table
+and settings, per point or per cell) multiply ka and kd, as in VTK. Per-vertex
+(gouraud) lighting uses per-point colours (cell colours are averaged to the
+points); per-face (flat) lighting uses per-cell colours (point colours are
+averaged over each face). pyvista's default ``interpolate_before_map`` samples
+colours per fragment on the GPU; here colours are per vertex.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import vtk
+from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+
+from ..frames import has_camera_lights, lights_in_world
+from ..model import shade_terms
+from ..scene import as_lights, as_material
+from ..transforms import normal_matrix, vtk_to_numpy_matrix
+from . import BackendUnavailable
+
+__all__ = ["NumpyBackend"]
+
+_FRONT, _BACK = "lightmodel_front", "lightmodel_back"
+# Property settings the user may change through actor.prop while attached;
+# forwarded to their property (everything else is the backend's).
+_FORWARDED = [
+    "Ambient", "Diffuse", "Specular", "SpecularPower", "AmbientColor", "DiffuseColor", "SpecularColor",
+    "Opacity", "EdgeVisibility", "EdgeColor", "LineWidth", "PointSize", "Representation",
+    "Interpolation", "Lighting", "BackfaceCulling", "FrontfaceCulling", "RenderLinesAsTubes",
+    "RenderPointsAsSpheres", "VertexVisibility", "VertexColor",
+]
+_OVERRIDES = {"Ambient": 0.0, "Diffuse": 1.0, "Specular": 0.0, "Lighting": False, "Interpolation": 0,
+              "BackfaceCulling": True, "FrontfaceCulling": False}
+
+
+def _copy_settings(src, dst, names):
+    for n in names:
+        getattr(dst, "Set" + n)(getattr(src, "Get" + n)())
+
+
+def _new_property_like(prop):
+    try:
+        import pyvista
+
+        if isinstance(prop, pyvista.Property):
+            return pyvista.Property()
+    except Exception:  # pragma: no cover - pyvista is a dependency
+        pass
+    return vtk.vtkProperty()
+
+
+def _surface_of(mapper):
+    """The polygonal surface a mapper draws (a new object; the input is not touched)."""
+    mapper.Update()
+    data = mapper.GetInputDataObject(0, 0) if mapper.GetNumberOfInputPorts() else None
+    if data is None:
+        data = mapper.GetInput()
+    if data is None:
+        raise BackendUnavailable("the actor's mapper has no input data")
+    if data.IsA("vtkCompositeDataSet"):
+        raise BackendUnavailable("composite datasets (MultiBlock) are not supported; add each block as its own mesh")
+    if data.IsA("vtkPolyData"):
+        surface = vtk.vtkPolyData()
+        surface.ShallowCopy(data)
+        return surface
+    geom = vtk.vtkDataSetSurfaceFilter()
+    geom.SetInputData(data)
+    geom.Update()
+    surface = vtk.vtkPolyData()
+    surface.ShallowCopy(geom.GetOutput())
+    return surface
+
+
+def _point_normals(surface):
+    n = surface.GetPointData().GetNormals()
+    if n is not None:
+        return vtk_to_numpy(n).astype(np.float64, copy=False)
+    f = vtk.vtkPolyDataNormals()
+    f.SetInputData(surface)
+    f.ComputePointNormalsOn(), f.ComputeCellNormalsOff(), f.SplittingOff()
+    f.ConsistencyOn(), f.AutoOrientNormalsOff()
+    f.Update()
+    out = f.GetOutput()
+    if out.GetNumberOfPoints() != surface.GetNumberOfPoints():  # pragma: no cover - splitting is off
+        raise BackendUnavailable("could not compute point normals")
+    return vtk_to_numpy(out.GetPointData().GetNormals()).astype(np.float64)
+
+
+def _cell_geometry(surface, points):
+    """Centroids and geometric normals (Newell's method) of each polygon, in cell order."""
+    polys = surface.GetPolys()
+    if surface.GetNumberOfCells() != polys.GetNumberOfCells():
+        raise BackendUnavailable("flat shading in the NumPy backend needs a surface of polygons only")
+    offsets = vtk_to_numpy(polys.GetOffsetsArray()).astype(np.int64)
+    conn = vtk_to_numpy(polys.GetConnectivityArray()).astype(np.int64)
+    sizes = np.diff(offsets)
+    cell_of = np.repeat(np.arange(len(sizes)), sizes)
+    nxt = np.arange(len(conn)) + 1
+    nxt[offsets[1:] - 1] = offsets[:-1]  # wrap around within each polygon
+    a, b = points[conn], points[conn[nxt]]
+    newell = np.stack([(a[:, 1] - b[:, 1]) * (a[:, 2] + b[:, 2]),
+                       (a[:, 2] - b[:, 2]) * (a[:, 0] + b[:, 0]),
+                       (a[:, 0] - b[:, 0]) * (a[:, 1] + b[:, 1])], axis=1)
+    normals = np.zeros((len(sizes), 3))
+    np.add.at(normals, cell_of, newell)
+    centroids = np.zeros((len(sizes), 3))
+    np.add.at(centroids, cell_of, points[conn])
+    centroids /= np.maximum(sizes, 1)[:, None]
+    return centroids, normals, conn, cell_of, sizes
+
+
+class NumpyBackend:
+    """Lighting computed in NumPy, shown as per-vertex or per-face colours.
+
+    Parameters
+    ----------
+    actor : vtkActor (or pyvista.Actor)
+    renderer : vtkRenderer
+        The renderer whose camera is the eye.
+    material : Material
+    lights : Light or sequence of Light
+    shading : {"gouraud", "flat"}
+        Per-vertex or per-face evaluation. ``"phong"`` (per fragment) is not a
+        NumPy-backend mode: ``lm.apply`` maps it to ``"gouraud"`` with a warning
+        when it falls back here.
+
+    Attributes
+    ----------
+    evaluations : dict
+        How many full and specular-only evaluations were done (for tests and
+        benchmarks).
+    """
+
+    name = "numpy"
+
+    def __init__(self, actor, renderer, material, lights, shading="gouraud", **_ignored):
+        if shading not in ("gouraud", "flat"):
+            raise ValueError(
+                f"shading={shading!r}: the NumPy backend evaluates per vertex ('gouraud') or per face ('flat')"
+            )
+        user_mapper = actor.GetMapper()
+        if user_mapper is None:
+            raise BackendUnavailable("the actor has no mapper")
+        self.actor, self.renderer = actor, renderer
+        self.material, self.lights, self.shading = as_material(material), as_lights(lights), shading
+        self.evaluations = {"full": 0, "specular": 0}
+        self._user_mapper = user_mapper
+        self._user_prop = actor.GetProperty()
+        self._surface = _surface_of(user_mapper)
+        self._build_geometry()
+        self._colors = self._mapped_colors()
+
+        self._mapper = self._make_mapper(_FRONT)
+        # A pyvista Property when the actor is pyvista's, so `actor.prop.diffuse = ...` keeps working.
+        self._prop = _new_property_like(self._user_prop)
+        self._sync_property(initial=True)
+        back_prop = vtk.vtkProperty()
+        self._back = vtk.vtkActor()
+        self._back.SetMapper(self._make_mapper(_BACK))
+        self._back.SetProperty(back_prop)
+        self._back.PickableOff()
+
+        self._cache = {}
+        self.actor.SetMapper(self._mapper)
+        self.actor.SetProperty(self._prop)
+        self.renderer.AddActor(self._back)
+        self._observer = renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render)
+        self.attached = True
+        self.refresh()
+
+    # ------------------------------------------------------------------ set-up
+    def _build_geometry(self):
+        s = self._surface
+        pts = vtk_to_numpy(s.GetPoints().GetData()).astype(np.float64) if s.GetPoints() else np.zeros((0, 3))
+        self._points = pts
+        if self.shading == "gouraud":
+            self._normals = _point_normals(s)
+            self._n = len(pts)
+        else:
+            self._centroids, self._face_normals, *_ = _cell_geometry(s, pts)
+            self._n = len(self._centroids)
+        self._mesh = vtk.vtkPolyData()
+        self._mesh.ShallowCopy(s)
+        self._arrays = {}
+        data = self._mesh.GetPointData() if self.shading == "gouraud" else self._mesh.GetCellData()
+        for name in (_FRONT, _BACK):
+            arr = np.zeros((self._n, 3), np.uint8)
+            varr = numpy_to_vtk(arr, deep=False)
+            varr.SetName(name)
+            data.AddArray(varr)
+            self._arrays[name] = (arr, varr)
+
+    def _mapped_colors(self):
+        """Colours the user's mapper shows (per point for gouraud, per cell for flat), or None."""
+        m = self._user_mapper
+        if not m.GetScalarVisibility():
+            return None
+        tmp = vtk.vtkPolyDataMapper()
+        tmp.ShallowCopy(m)
+        tmp.SetInputData(self._surface)
+        rgba = tmp.MapScalars(self._surface, 1.0)
+        if rgba is None or rgba.GetNumberOfTuples() == 0:
+            return None
+        c = vtk_to_numpy(rgba)[:, :3].astype(np.float64) / 255.0
+        per_point = len(c) == self._surface.GetNumberOfPoints() and tmp.GetScalarMode() != vtk.VTK_SCALAR_MODE_USE_CELL_DATA \
+            and tmp.GetScalarMode() != vtk.VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
+        if per_point and self._n == len(c) and self.shading == "gouraud":
+            return c
+        if self.shading == "flat" and not per_point and len(c) == self._n:
+            return c
+        # Mismatched association: average to what this mode lights.
+        *_, conn, cell_of, sizes = _cell_geometry(self._surface, self._points)
+        if self.shading == "gouraud":  # cell colours -> points
+            acc = np.zeros((len(self._points), 3))
+            cnt = np.zeros(len(self._points))
+            np.add.at(acc, conn, c[cell_of])
+            np.add.at(cnt, conn, 1)
+            return acc / np.maximum(cnt, 1)[:, None]
+        acc = np.zeros((len(sizes), 3))
+        np.add.at(acc, cell_of, c[conn])
+        return acc / np.maximum(sizes, 1)[:, None]
+
+    def _make_mapper(self, array):
+        m = vtk.vtkPolyDataMapper()
+        m.SetInputData(self._mesh)
+        m.ScalarVisibilityOn()
+        m.SetColorModeToDirectScalars()
+        if self.shading == "gouraud":
+            m.SetScalarModeToUsePointFieldData()
+        else:
+            m.SetScalarModeToUseCellFieldData()
+        m.SelectColorArray(array)
+        m.SetInterpolateScalarsBeforeMapping(False)
+        return m
+
+    def _sync_property(self, initial=False):
+        """Forward user edits of the internal property, then impose the backend's settings."""
+        if not initial and self._prop.GetMTime() > self._prop_mtime:
+            _copy_settings(self._prop, self._user_prop, [n for n in _FORWARDED if n not in _OVERRIDES])
+        _copy_settings(self._user_prop, self._prop, _FORWARDED)
+        for k, v in _OVERRIDES.items():
+            getattr(self._prop, "Set" + k)(v)
+        self._prop_mtime = self._prop.GetMTime()
+
+    # ------------------------------------------------------------------ per render
+    def _on_render(self, _obj, _event):
+        self.refresh()
+
+    def refresh(self):
+        """Bring the colours up to date with the camera, transform, lights and material."""
+        self._sync_property()
+        back = self._back
+        back.SetUserMatrix(self.actor.GetMatrix())
+        back.SetVisibility(self.actor.GetVisibility())
+        bp = back.GetProperty()
+        bp.DeepCopy(self._prop)
+        bp.BackfaceCullingOff(), bp.FrontfaceCullingOn()
+
+        cam = self.renderer.GetActiveCamera()
+        M = vtk_to_numpy_matrix(self.actor.GetMatrix())
+        parallel = bool(cam.GetParallelProjection())
+        view = tuple(cam.GetDirectionOfProjection()) if parallel else tuple(cam.GetPosition())
+        camera_lights = has_camera_lights(self.lights)
+        lights = lights_in_world(self.lights, cam) if camera_lights else self.lights
+        key_static = (M.tobytes(), self.material, lights)
+        c = self._cache
+        if c.get("static") != key_static:
+            P = self._points if self.shading == "gouraud" else self._centroids
+            N = self._normals if self.shading == "gouraud" else self._face_normals
+            c["P"] = P @ M[:3, :3].T + M[:3, 3]
+            c["N"] = N @ normal_matrix(M).T
+            c["ad"] = {side: shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_independent",
+                                         colors=self._colors)
+                       for side, sgn in ((_FRONT, 1.0), (_BACK, -1.0))}
+            c["static"], c["view"] = key_static, None
+            self.evaluations["full"] += 1
+        elif c.get("view") != (parallel, view):
+            self.evaluations["specular"] += 1
+        if c.get("view") != (parallel, view):
+            kw = {"view_direction": view} if parallel else {"eye": view}
+            for side, sgn in ((_FRONT, 1.0), (_BACK, -1.0)):
+                s = shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_dependent", **kw)
+                rgb = np.clip(c["ad"][side] + s, 0.0, 1.0)
+                arr, varr = self._arrays[side]
+                np.rint(rgb * 255.0, out=rgb)
+                arr[:] = rgb
+                varr.Modified()
+            c["view"] = (parallel, view)
+
+    # ------------------------------------------------------------------ interface
+    def update(self, material, lights, shading=None):
+        """Use new values; a change of shading rebuilds the geometry."""
+        self.material, self.lights = as_material(material), as_lights(lights)
+        if shading is not None and shading != self.shading:
+            if shading not in ("gouraud", "flat"):
+                raise ValueError(f"shading={shading!r}: the NumPy backend evaluates per vertex or per face")
+            self.shading = shading
+            self._build_geometry()
+            self._colors = self._mapped_colors()
+            self._mapper = self._make_mapper(_FRONT)
+            self._back.SetMapper(self._make_mapper(_BACK))
+            self.actor.SetMapper(self._mapper)
+        self._cache.clear()
+        self.refresh()
+
+    def detach(self):
+        """Put the user's mapper and property back and remove the internal actor."""
+        if not getattr(self, "attached", False):
+            return
+        self._sync_property()  # forward the last edits
+        self.renderer.RemoveObserver(self._observer)
+        self.renderer.RemoveActor(self._back)
+        self.actor.SetMapper(self._user_mapper)
+        self.actor.SetProperty(self._user_prop)
+        self.attached = False
