@@ -9,12 +9,15 @@ VTK shader replacements or in NumPy, side by side with VTK's own lighting.
 >>> lights = [lm.AmbientLight(), lm.PointLight((5, 5, 5))]
 """
 
+from .backends import BackendUnavailable
+from .lighting import Lighting, apply, lighting_of, remove
 from .model import shade, shade_terms
 from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
 from .convert import lights_from_renderer, lights_from_vtk, material_from_property
 from .frames import lights_in_world
 from .color import temperature_to_rgb
 from .transforms import normal_matrix
+from .variants import glsl
 
 __all__ = [
     "Material",
@@ -31,6 +34,12 @@ __all__ = [
     "lights_from_renderer",
     "lights_in_world",
     "temperature_to_rgb",
+    "apply",
+    "remove",
+    "Lighting",
+    "lighting_of",
+    "BackendUnavailable",
+    "glsl",
 ]
 
 __version__ = "0.1.0"

@@ -6,7 +6,7 @@ BackendUnavailable
     Raised by a backend that cannot work for an actor (the reason in words);
     ``lm.apply(..., backend="auto")`` then falls back to the NumPy backend.
 
-Every backend has the same small interface, used by :mod:`lightmodel.apply`::
+Every backend has the same small interface, used by :mod:`lightmodel.lighting`::
 
     backend = Backend(actor, renderer, material, lights, shading)
     backend.update(material, lights, shading)   # apply again, in place
