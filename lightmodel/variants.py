@@ -406,7 +406,8 @@ def assemble(key: VariantKey) -> dict:
                       combine=_combine(key), finish=finish)
         if not key.lit:
             code = code.replace("  vec3 V = (lm_parallel != 0) ? vec3(0.0, 0.0, 1.0) : lm_normalize(-P);\n", "")
-    reps.append(Replacement("fragment", "//VTK::Light::Impl", code + "\n//VTK::Light::Impl"))
+    # (the tag is not kept: VTK would put its own lighting after ours)
+    reps.append(Replacement("fragment", "//VTK::Light::Impl", code))
     # post-replacements: react to what VTK emitted
     reps.append(Replacement("fragment", "in vec4 vertexVCGSOutput;", "in vec4 vertexVCGSOutput;\n#define LM_GS 1",
                             replace_first=False))

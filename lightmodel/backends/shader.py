@@ -319,6 +319,7 @@ class ShaderBackend:
         key = variant_key(material, lights, shading, loop=self.loop)
         if key == self.key:
             self.material, self.lights = material, lights
+            self._used = contributing_lights(material, lights)
             self._set_static_uniforms()
             self._set_view_uniforms(self.renderer)
             return

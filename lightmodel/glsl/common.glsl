@@ -3,14 +3,7 @@
 // lm_normalize      unit vector, exactly zero for a zero vector (normalize(0) is
 //                   undefined in GLSL), scaled by the largest component first so
 //                   squaring can neither overflow nor underflow.
-// lm_log1p_neg(h)   log(1 - h) for h in [0, 1), accurate for small h (GLSL has no
-//                   log1p): a series below 1/16, log(1 - h) above, where
-//                   1 - h is exact enough (relative error of the result < 2 eps).
-// lm_specular(V,R)  max(V.R, 0)^ns from h = |V - R|^2 / 2 (= 1 - V.R for unit V, R)
-//                   as exp(ns * log1p(-h)): float32 error ~ sqrt(ns) eps near the
-//                   peak instead of ns eps; 0^0 = 1; V = 0 (eye at the point) means
-//                   V.R = 0. pow() is never called: it is undefined for x < 0, and
-//                   for x = 0 with y <= 0.
+// (specular.glsl, included only where a specular term exists, has the rest)
 
 vec3 lm_normalize(vec3 v)
 {

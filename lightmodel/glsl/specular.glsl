@@ -1,4 +1,13 @@
 
+// lm_log1p_neg(h)   log(1 - h) for h in [0, 1), accurate for small h (GLSL has no
+//                   log1p): a series below 1/16, log(1 - h) above, where
+//                   1 - h is exact enough (relative error of the result < 2 eps).
+// lm_specular(V,R)  max(V.R, 0)^ns from h = |V - R|^2 / 2 (= 1 - V.R for unit V, R)
+//                   as exp(ns * log1p(-h)): float32 error ~ sqrt(ns) eps near the
+//                   peak instead of ns eps; 0^0 = 1; V = 0 (eye at the point) means
+//                   V.R = 0. GLSL pow is never called: it is undefined for x < 0,
+//                   and for x = 0 with y <= 0.
+
 float lm_log1p_neg(float h)
 {
   if (h < 0.0625)

@@ -1,0 +1,664 @@
+"""Rendering tests of the shader backend (lightmodel/backends/shader.py).
+
+Every test renders offscreen through VTK's EGL path (Mesa llvmpipe in CI) with
+the shared ``plotter`` fixture / ``offscreen_plotter`` helper of conftest.py:
+under ``CI=true`` a missing OpenGL context fails, never skips.
+
+References
+----------
+* VTK's own lighting, set up equivalently (Phong acceptance).
+* ``lm.shade`` evaluated per vertex (Gouraud) or per face (flat) and drawn as
+  unlit colours by VTK: what a NumPy backend shows.
+* ``lm.shade`` evaluated per pixel on a plane whose pixel positions are known
+  exactly (extreme cases).
+
+Tolerances are derived in the docstrings of the tests that use them.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+import vtk
+
+import lightmodel as lm
+from conftest import offscreen_plotter
+from lightmodel.backends.shader import BackendUnavailable, ShaderBackend
+from lightmodel.metrics import covered_mask, delta_e_image, summarize
+from lightmodel.variants import assemble, glsl, variant_key
+
+pv = pytest.importorskip("pyvista")
+
+SIZE = (200, 200)
+
+
+# --------------------------------------------------------------------------- helpers
+def snap(pl) -> np.ndarray:
+    """Render now and return the RGB image."""
+    pl.render_window.Render()
+    return np.asarray(pl.screenshot(return_img=True))[..., :3].copy()
+
+
+def compare(a, b):
+    """(mean ΔE2000, fraction of covered pixels with max |ΔRGB| <= 2/255, max |ΔRGB|)."""
+    mask = covered_mask(a, b)
+    assert mask.sum() > 500, "the object covers too few pixels"
+    de = summarize(delta_e_image(a, b), mask)
+    d = np.abs(a.astype(int) - b.astype(int)).max(axis=-1)
+    return de["mean"], float((d[mask] <= 2).mean()), int(d[mask].max())
+
+
+def erode(mask, n=1):
+    """Pixels whose neighbours within n pixels (4-connected steps) are all in ``mask``."""
+    m = mask.copy()
+    for _ in range(n):
+        m[1:] &= m[:-1].copy()
+        m[:-1] &= m[1:].copy()
+        m[:, 1:] &= m[:, :-1].copy()
+        m[:, :-1] &= m[:, 1:].copy()
+    return m
+
+
+def vtk_lights(pl):
+    """Two coloured scene lights: directional and positional (cone 120: no spot)."""
+    pl.remove_all_lights()
+    l1 = pv.Light(position=(1, 1.5, 2), focal_point=(0, 0, 0), color=(1.0, 0.85, 0.6), intensity=0.8,
+                  light_type="scene light")
+    l2 = pv.Light(position=(-3, 1, 3), focal_point=(0, 0, 0), color=(0.55, 0.7, 1.0), intensity=0.7,
+                  positional=True, cone_angle=120, light_type="scene light")
+    l2.attenuation_values = (1, 0, 0)
+    pl.add_light(l1)
+    pl.add_light(l2)
+    return [l1, l2]
+
+
+def equivalent_lights(vlights):
+    """lightmodel lights equal to VTK's: Ld = Ls = colour, intensity, La = 0, + one AmbientLight."""
+    out = [lm.AmbientLight(1.0)]
+    for l in vlights:
+        rgb = l.diffuse_color.float_rgb
+        if l.positional:
+            out.append(lm.PointLight(l.position, diffuse=rgb, specular=rgb, intensity=l.intensity))
+        else:
+            d = np.subtract(l.focal_point, l.position)
+            out.append(lm.DirectionalLight(d, diffuse=rgb, specular=rgb, intensity=l.intensity))
+    return out
+
+
+def equivalent_material(prop, scalars=False):
+    p = prop
+    if scalars:  # VTK multiplies the coefficients by the mapped colour
+        return lm.Material(ambient=p.GetAmbient(), diffuse=p.GetDiffuse(),
+                           specular=p.GetSpecular() * np.array(p.GetSpecularColor()),
+                           shininess=p.GetSpecularPower())
+    return lm.Material(ambient=p.GetAmbient() * np.array(p.GetAmbientColor()),
+                       diffuse=p.GetDiffuse() * np.array(p.GetDiffuseColor()),
+                       specular=p.GetSpecular() * np.array(p.GetSpecularColor()),
+                       shininess=p.GetSpecularPower())
+
+
+MESH_KW = dict(color=(0.8, 0.55, 0.35), ambient=0.15, diffuse=0.65, specular=0.35, specular_power=40,
+               smooth_shading=True)
+
+
+def vtk_vs_lightmodel(build, shading="phong", scalars=False):
+    """Render ``build(pl) -> actor`` with VTK's lighting and with lightmodel's, same view."""
+    imgs = []
+    for use_lm in (False, True):
+        pl = offscreen_plotter(SIZE)
+        try:
+            vl = vtk_lights(pl)
+            actor = build(pl)
+            pl.camera_position = [(0.3, 0.4, 4.0), (0, 0, 0), (0, 1, 0)]
+            if use_lm:
+                ShaderBackend(actor, pl.renderer, equivalent_material(actor.GetProperty(), scalars),
+                              equivalent_lights(vl), shading)
+            imgs.append(snap(pl))
+        finally:
+            pl.close()
+    return imgs
+
+
+def sphere(res=60):
+    return pv.Sphere(radius=1.0, theta_resolution=res, phi_resolution=res)
+
+
+# --------------------------------------------------------------------------- Phong vs VTK
+class TestPhongMatchesVTK:
+    """Phong shader vs VTK's built-in lighting set up equivalently.
+
+    Acceptance: |ΔRGB| <= 2/255 on 99.5% of covered pixels, mean CIEDE2000 < 0.5.
+    """
+
+    @staticmethod
+    def check(imgs):
+        mean_de, frac, _ = compare(*imgs)
+        assert mean_de < 0.5, mean_de
+        assert frac >= 0.995, frac
+
+    def test_sphere(self):
+        self.check(vtk_vs_lightmodel(lambda pl: pl.add_mesh(sphere(), **MESH_KW)))
+
+    def test_scaled_rotated_actor(self):
+        def build(pl):
+            a = pl.add_mesh(sphere(), **MESH_KW)
+            a.scale = (1.4, 0.6, 1.0)
+            a.orientation = (25, -40, 10)
+            a.position = (0.1, -0.1, 0.2)
+            return a
+
+        self.check(vtk_vs_lightmodel(build))
+
+    @pytest.mark.parametrize("interpolate_before_map", [True, False])
+    def test_scalar_coloured(self, interpolate_before_map):
+        def build(pl):
+            m = sphere()
+            m["height"] = m.points[:, 1]
+            kw = dict(MESH_KW)
+            kw.pop("color")
+            return pl.add_mesh(m, scalars="height", cmap="viridis", show_scalar_bar=False,
+                               interpolate_before_map=interpolate_before_map, **kw)
+
+        self.check(vtk_vs_lightmodel(build, scalars=True))
+
+    def test_cell_scalars(self):
+        def build(pl):
+            m = sphere(30)
+            m.cell_data["id"] = np.arange(m.n_cells) % 7
+            kw = dict(MESH_KW)
+            kw.pop("color")
+            return pl.add_mesh(m, scalars="id", cmap="tab10", show_scalar_bar=False, **kw)
+
+        self.check(vtk_vs_lightmodel(build, scalars=True))
+
+    def test_translucent(self):
+        self.check(vtk_vs_lightmodel(lambda pl: pl.add_mesh(sphere(), opacity=0.5, **MESH_KW)))
+
+
+# --------------------------------------------------------------------------- vs the NumPy model
+def _camera(pl):
+    pl.camera_position = [(0.5, 0.8, 4.0), (0, 0, 0), (0, 1, 0)]
+    pl.camera.view_angle = 30.0
+
+
+def numpy_per_point_image(mesh, material, lights):
+    """What a NumPy per-point (Gouraud) backend shows: lm.shade at the vertices, drawn unlit."""
+    pl = offscreen_plotter(SIZE)
+    try:
+        _camera(pl)
+        eye = pl.camera.position
+        rgb = lm.shade(mesh.points, mesh.point_data["Normals"], material, lights, eye=eye)
+        m = mesh.copy()
+        m["rgb"] = (np.clip(rgb, 0, 1) * 255).round().astype(np.uint8)
+        pl.add_mesh(m, scalars="rgb", rgb=True, lighting=False, smooth_shading=True)
+        return snap(pl)
+    finally:
+        pl.close()
+
+
+def numpy_per_face_image(mesh, material, lights):
+    """What a NumPy flat backend shows: lm.shade at the face centres with face normals."""
+    pl = offscreen_plotter(SIZE)
+    try:
+        _camera(pl)
+        m = mesh.compute_normals(cell_normals=True, point_normals=False)
+        centres = m.cell_centers().points
+        rgb = lm.shade(centres, m.cell_data["Normals"], material, lights, eye=pl.camera.position)
+        m.cell_data["rgb"] = (np.clip(rgb, 0, 1) * 255).round().astype(np.uint8)
+        pl.add_mesh(m, scalars="rgb", rgb=True, lighting=False, preference="cell")
+        return snap(pl)
+    finally:
+        pl.close()
+
+
+def shader_image(mesh, material, lights, shading, **kw):
+    pl = offscreen_plotter(SIZE)
+    try:
+        _camera(pl)
+        actor = pl.add_mesh(mesh, **kw)
+        ShaderBackend(actor, pl.renderer, material, lights, shading)
+        return snap(pl)
+    finally:
+        pl.close()
+
+
+SCENE_MATERIAL = lm.Material(ambient=(0.1, 0.1, 0.12), diffuse=(0.55, 0.4, 0.3), specular=0.3, shininess=20)
+SCENE_LIGHTS = [lm.AmbientLight(0.5), lm.DirectionalLight((-1, -1, -2), diffuse=(1, 0.9, 0.8)),
+                lm.PointLight((3, 2, 4), diffuse=(0.5, 0.6, 0.8), specular=(0.6, 0.6, 0.6), intensity=0.8)]
+
+
+def test_gouraud_matches_numpy_per_point():
+    """Per-vertex lighting interpolated: the same as the NumPy per-point colours (mean ΔE < 0.5).
+
+    The only differences are rounding: NumPy's colours are rounded to 8 bits
+    per vertex before VTK interpolates them, the shader interpolates float sums.
+    """
+    mesh = sphere(40)
+    a = shader_image(mesh, SCENE_MATERIAL, SCENE_LIGHTS, "gouraud", color="white")
+    b = numpy_per_point_image(mesh, SCENE_MATERIAL, SCENE_LIGHTS)
+    mean_de, frac, _ = compare(a, b)
+    assert mean_de < 0.5, mean_de
+
+
+def test_flat_matches_numpy_flat_directional_diffuse():
+    """Flat with directional lights and ks = 0: exact on both sides (mean ΔE < 0.5)."""
+    mesh = sphere(24)
+    mat = SCENE_MATERIAL.replace(specular=0)
+    lights = [lm.AmbientLight(0.4), lm.DirectionalLight((-1, -1, -2)), lm.DirectionalLight((2, -0.5, -1), diffuse=0.5)]
+    a = shader_image(mesh, mat, lights, "flat", color="white")
+    b = numpy_per_face_image(mesh, mat, lights)
+    mean_de, _, _ = compare(a, b)
+    assert mean_de < 0.5, mean_de
+
+
+def test_flat_with_point_light_and_specular_differs_from_numpy_flat():
+    """With point lights and specular, L and V vary across a face: shown, not bounded."""
+    mesh = sphere(12)
+    a = shader_image(mesh, SCENE_MATERIAL, SCENE_LIGHTS, "flat", color="white")
+    b = numpy_per_face_image(mesh, SCENE_MATERIAL, SCENE_LIGHTS)
+    mean_de, _, _ = compare(a, b)
+    print(f"flat shader vs NumPy per-face, point light + specular: mean dE = {mean_de:.2f}")
+    assert mean_de > 0.05
+
+
+def test_gouraud_and_phong_differ_on_coarse_sphere():
+    """A tight highlight on a coarse sphere: per-vertex lighting misses or smears it."""
+    mesh = pv.Sphere(theta_resolution=10, phi_resolution=10)
+    mat = lm.Material(ambient=0.05, diffuse=0.5, specular=1.0, shininess=200)
+    lights = [lm.AmbientLight(1.0), lm.DirectionalLight((-0.3, -0.4, -1))]
+    g = shader_image(mesh, mat, lights, "gouraud", color="white")
+    p = shader_image(mesh, mat, lights, "phong", color="white")
+    mask = covered_mask(g, p)
+    de = summarize(delta_e_image(g, p), mask)
+    print(f"gouraud vs phong, coarse sphere, ns=200: mean dE {de['mean']:.2f}, max {de['max']:.1f}")
+    assert de["max"] > 20 and de["mean"] > 0.5
+
+
+# --------------------------------------------------------------------------- precision
+def test_far_from_origin_renders_like_at_origin():
+    """A mesh 1e7 from the origin (float64 points), camera following: mean ΔE < 1."""
+    offset = np.array([1e7, -2e7, 0.5e7])
+    imgs = []
+    for shift in (np.zeros(3), offset):
+        mesh = sphere(40)
+        mesh.points = mesh.points.astype(np.float64) + shift
+        lights = [lm.AmbientLight(0.3), lm.PointLight(shift + (3, 2, 4)), lm.DirectionalLight((-1, -1, -2))]
+        pl = offscreen_plotter(SIZE)
+        try:
+            actor = pl.add_mesh(mesh, color="white")
+            pl.camera_position = [tuple(shift + (0.5, 0.8, 4.0)), tuple(shift), (0, 1, 0)]
+            pl.camera.view_angle = 30
+            pl.renderer.ResetCameraClippingRange()
+            ShaderBackend(actor, pl.renderer, SCENE_MATERIAL, lights, "phong")
+            imgs.append(snap(pl))
+        finally:
+            pl.close()
+    mean_de, _, _ = compare(*imgs)
+    assert mean_de < 1.0, mean_de
+
+
+def test_zero_scale_axis_lit_like_a_disc():
+    """An actor scaled to 0 along z renders as evenly lit as a disc (mean ΔE < 2).
+
+    VTK's own normal matrix (inverse-transpose) is infinite here; lm.normal_matrix
+    maps every normal to ±z.
+    """
+    mat = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
+    lights = [lm.AmbientLight(0.5), lm.DirectionalLight((-0.5, -0.5, -1))]
+    imgs = []
+    for flattened in (True, False):
+        pl = offscreen_plotter(SIZE)
+        try:
+            if flattened:
+                actor = pl.add_mesh(sphere(60), color="white")
+                actor.scale = (1, 1, 0)
+            else:
+                disc = pv.Disc(inner=0, outer=1.0, r_res=30, c_res=120).compute_normals()
+                actor = pl.add_mesh(disc, color="white")
+            pl.camera_position = [(0, 0, 4), (0, 0, 0), (0, 1, 0)]
+            pl.enable_parallel_projection()
+            ShaderBackend(actor, pl.renderer, mat, lights, "phong")
+            imgs.append(snap(pl))
+        finally:
+            pl.close()
+    flat_img, disc_img = imgs
+    assert np.isfinite(flat_img).all()
+    mean_de, _, _ = compare(flat_img, disc_img)
+    assert mean_de < 2.0, mean_de
+    # evenly lit: no speckles (all interior pixels within a few levels of the median;
+    # the rim is antialiased)
+    px = flat_img[erode(covered_mask(flat_img, disc_img), 3)].astype(int)
+    assert np.abs(px - np.median(px, axis=0)).max() <= 3
+
+
+# --------------------------------------------------------------------------- detach
+@pytest.mark.parametrize("smooth", [False, True])
+@pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])
+def test_detach_restores_vtk_pixel_for_pixel(plotter, smooth, shading):
+    vtk_lights(plotter)
+    actor = plotter.add_mesh(sphere(30), smooth_shading=smooth, show_edges=False, color="tan", specular=0.3)
+    plotter.camera_position = [(0.3, 0.4, 4.0), (0, 0, 0), (0, 1, 0)]
+    before = snap(plotter)
+    interp = actor.GetProperty().GetInterpolation()
+    b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, shading)
+    during = snap(plotter)
+    assert (during != before).any()
+    b.detach()
+    after = snap(plotter)
+    assert actor.GetProperty().GetInterpolation() == interp
+    assert (after == before).all()
+
+
+# --------------------------------------------------------------------------- extremes
+def _plane_scene(normals_zero=False):
+    """A 2x2 plane z = 0 seen by a perspective camera at (0, 0, 3): positions per pixel are exact."""
+    plane = pv.Plane(center=(0, 0, 0), direction=(0, 0, 1), i_size=2.4, j_size=2.4, i_resolution=4, j_resolution=4)
+    plane = plane.triangulate().compute_normals()
+    if normals_zero:
+        plane.point_data["Normals"] = np.zeros((plane.n_points, 3), dtype=np.float32)
+    return plane
+
+
+def _pixel_points(pl, shape):
+    """World points on z = 0 under each pixel centre (the ray through it)."""
+    h, w = shape
+    cam = pl.camera
+    eye = np.array(cam.position)
+    view_angle = np.radians(cam.view_angle)
+    ys, xs = np.mgrid[0:h, 0:w]
+    # image rows are top-down; normalised device coordinates of pixel centres
+    ndc_x = (xs + 0.5) / w * 2 - 1
+    ndc_y = 1 - (ys + 0.5) / h * 2
+    t = np.tan(view_angle / 2)
+    d = np.stack([ndc_x * t * w / h, ndc_y * t, -np.ones_like(ndc_x, dtype=float)], axis=-1)
+    s = -eye[2] / d[..., 2]
+    return eye + d * s[..., None], eye
+
+
+@pytest.mark.parametrize(
+    "name,material,lights",
+    [
+        ("shininess 0", lm.Material(ambient=0.1, diffuse=0.4, specular=0.3, shininess=0),
+         [lm.AmbientLight(0.5), lm.PointLight((0.3, 0.2, 1.0))]),
+        ("shininess 1e6", lm.Material(ambient=0.1, diffuse=0.4, specular=1.0, shininess=1e6),
+         [lm.AmbientLight(0.5), lm.PointLight((0.0, 0.0, 2.0))]),
+        ("shininess 1e3", lm.Material(ambient=0.1, diffuse=0.4, specular=1.0, shininess=1e3),
+         [lm.AmbientLight(0.5), lm.PointLight((0.2, 0.1, 2.0))]),
+        ("grazing", lm.Material(ambient=0.1, diffuse=0.8, specular=0.5, shininess=10),
+         [lm.AmbientLight(0.5), lm.DirectionalLight((1, 0, -1e-3))]),
+        ("light on the surface", lm.Material(ambient=0.1, diffuse=0.8, specular=0.5, shininess=10),
+         [lm.AmbientLight(0.5), lm.PointLight((0.1, 0.05, 0.0))]),
+        ("zero normals", lm.Material(ambient=0.3, diffuse=0.8, specular=0.5, shininess=10),
+         [lm.AmbientLight(0.5), lm.PointLight((0.0, 0.0, 1.0))]),
+    ],
+)
+def test_extremes_match_shade_per_pixel(name, material, lights):
+    """Finite, no speckles, and within 2/255 of ``lm.shade`` at each pixel centre.
+
+    Tolerance: the framebuffer rounds to 8 bits (<= 0.5/255 against the float
+    reference rounded the same way, so 1 level where the exact value falls
+    near a rounding boundary); the float32 evaluation adds less than a quarter
+    level: positions interpolated in float32 carry ~1e-7 relative error and
+    the robust specular form keeps the factor's error near sqrt(ns)·eps
+    (6e-5 at ns = 1e6); llvmpipe's exp/log approximations are ~1e-6 relative.
+    So 1 level plus 1 for the exp/log and interpolation slack: 2/255. Pixels
+    within 1.5 px of the plane's edges (partial coverage) are left out, as
+    is, for ns = 1e6, the highlight itself: there the factor changes by its whole range
+    within 1/50 px, so a pixel's value depends on sub-ulp position error; it
+    is checked to be finite and within [0, 1].
+    """
+    zero = name == "zero normals"
+    pl = offscreen_plotter(SIZE)
+    try:
+        actor = pl.add_mesh(_plane_scene(zero), color="white")
+        pl.camera_position = [(0, 0, 3), (0, 0, 0), (0, 1, 0)]
+        pl.camera.view_angle = 40
+        ShaderBackend(actor, pl.renderer, material, lights, "phong")
+        img = snap(pl)
+        P, eye = _pixel_points(pl, img.shape[:2])
+    finally:
+        pl.close()
+    inside = (np.abs(P[..., 0]) < 1.2 - 0.04) & (np.abs(P[..., 1]) < 1.2 - 0.04)
+    normals = np.zeros_like(P) if zero else np.broadcast_to([0.0, 0.0, 1.0], P.shape)
+    ref = lm.shade(P[inside], normals[inside], material, lights, eye=eye)
+    ref8 = np.round(ref * 255)
+    got = img[inside].astype(float)
+    diff = np.abs(got - ref8).max(axis=-1)
+    if name == "shininess 1e6":
+        spec = lm.shade(P[inside], normals[inside], material.replace(specular=0), lights, eye=eye)
+        peak = np.abs(ref - spec).max(axis=-1) > 1e-3
+        diff = diff[~peak]
+    assert np.isfinite(img).all()
+    assert diff.max() <= 2, (name, diff.max())
+    if zero:  # ambient only everywhere: ka·ΣLa
+        assert (np.abs(got - round(0.3 * 0.5 * 255)) <= 1).all()
+
+
+# --------------------------------------------------------------------------- variants
+def test_pruned_variant_omits_specular_code():
+    diffuse_only = glsl(lm.Material(diffuse=0.8, specular=0.0), [lm.AmbientLight(0.2), lm.PointLight((1, 2, 3))])
+    full = glsl(lm.Material(diffuse=0.8, specular=0.5, shininess=10), [lm.PointLight((1, 2, 3))])
+    def code(src):  # without comments
+        return "\n".join(line.split("//")[0] for line in src.splitlines())
+
+    for stage in ("vertex", "fragment"):
+        for word in ("pow(", "exp(", "log(", "lm_specular", "lm_ks", "lm_ns"):
+            assert word not in code(diffuse_only[stage])
+    assert "exp(" in code(full["fragment"]) and "pow(" not in code(full["fragment"])
+    # a light whose every contribution is zero is not compiled in
+    k = variant_key(lm.Material(diffuse=0.8), [lm.PointLight((0, 0, 1)), lm.PointLight((0, 0, 1), intensity=0)])
+    assert k.lights == ("point",)
+
+
+def _program_count(actor):
+    return None
+
+
+def test_moving_light_does_not_recompile(plotter):
+    """100 frames with a light moved every frame: one program, and the image changes."""
+    actor = plotter.add_mesh(sphere(30), color="white")
+    mat = SCENE_MATERIAL
+    lights = [lm.AmbientLight(0.2), lm.PointLight((2, 2, 3))]
+    b = ShaderBackend(actor, plotter.renderer, mat, lights, "phong")
+    first = snap(plotter)
+    mtime = actor.GetShaderProperty().GetShaderMTime()
+    for i in range(100):
+        t = 2 * np.pi * i / 100
+        b.update(mat, [lights[0], lm.PointLight((3 * np.cos(t), 2, 3 * np.sin(t)))])
+        plotter.render_window.Render()
+    last = snap(plotter)
+    assert b.compilations == 1
+    assert actor.GetShaderProperty().GetShaderMTime() == mtime
+    assert (first != last).any()
+
+
+def test_structural_change_selects_another_variant(plotter):
+    actor = plotter.add_mesh(sphere(30), color="white")
+    b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL.replace(specular=0), [lm.PointLight((2, 2, 3))], "phong")
+    snap(plotter)
+    snap(plotter)
+    assert b.compilations == 1
+    b.update(SCENE_MATERIAL, [lm.PointLight((2, 2, 3))], "phong")  # specular appears
+    snap(plotter)
+    assert b.compilations == 2 and b.key.specular
+    b.update(SCENE_MATERIAL, [lm.PointLight((2, 2, 3)), lm.DirectionalLight((0, 0, -1))], "gouraud")
+    img = snap(plotter)
+    assert b.compilations == 3 and b.key.shading == "gouraud"
+    assert img.mean() > 5
+
+
+@pytest.mark.parametrize("loop", ["unrolled", "loop"])
+def test_loop_styles_render_the_same(loop):
+    lights = SCENE_LIGHTS + [lm.DirectionalLight((1, -1, -1), diffuse=0.3), lm.PointLight((-2, 1, 2), intensity=0.5)]
+    imgs = []
+    for style in ("unrolled", loop):
+        pl = offscreen_plotter(SIZE)
+        try:
+            _camera(pl)
+            actor = pl.add_mesh(sphere(30), color="white")
+            ShaderBackend(actor, pl.renderer, SCENE_MATERIAL, lights, "phong", loop=style)
+            imgs.append(snap(pl))
+        finally:
+            pl.close()
+    assert np.abs(imgs[0].astype(int) - imgs[1]).max() <= 1
+
+
+# --------------------------------------------------------------------------- coexistence
+def test_show_edges_and_gouraud_with_geometry_shader(plotter):
+    """Surface edges make VTK add a geometry shader: varyings are passed through."""
+    _camera(plotter)
+    actor = plotter.add_mesh(sphere(16), color="white", show_edges=True, edge_color="red")
+    for shading in ("phong", "gouraud", "flat"):
+        b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, shading)
+        img = snap(plotter).astype(int)
+        assert not b.failed
+        red = (img[..., 0] > 150) & (img[..., 1] < 60) & (img[..., 2] < 60)
+        assert red.sum() > 200, shading  # the edges are still drawn
+        lit = img[~red & covered_mask(img)]
+        assert lit.mean() > 30
+        b.detach()
+
+
+def test_picking_still_works(plotter):
+    _camera(plotter)
+    actor = plotter.add_mesh(sphere(30), color="white")
+    ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    snap(plotter)
+    picker = vtk.vtkCellPicker()
+    assert picker.Pick(100, 100, 0, plotter.renderer)
+    assert picker.GetActor() is actor
+    sel = vtk.vtkHardwareSelector()
+    sel.SetRenderer(plotter.renderer)
+    sel.SetArea(95, 95, 105, 105)
+    res = sel.Select()
+    assert res.GetNumberOfNodes() >= 1
+
+
+def test_several_actors_own_materials_and_several_renderers():
+    pl = offscreen_plotter((300, 150), shape=(1, 2))
+    try:
+        pl.set_background("black")
+        actors = []
+        for col, colour in enumerate([(1, 0.2, 0.2), (0.2, 0.3, 1.0)]):
+            pl.subplot(0, col)
+            a1 = pl.add_mesh(sphere(20).translate((-1.2, 0, 0)), color="white")
+            a2 = pl.add_mesh(sphere(20).translate((1.2, 0, 0)), color="white")
+            pl.camera_position = [(0, 0, 7), (0, 0, 0), (0, 1, 0)]
+            ShaderBackend(a1, pl.renderer, lm.Material(ambient=0.1, diffuse=colour), [lm.AmbientLight(0.5),
+                          lm.DirectionalLight((0, 0, -1))], "phong")
+            ShaderBackend(a2, pl.renderer, lm.Material(diffuse=0.3, specular=0.6, shininess=30),
+                          [lm.PointLight((0, 0, 5))], "gouraud")
+            actors += [a1, a2]
+        img = snap(pl).astype(int)
+        left, right = img[:, :150], img[:, 150:]
+        # renderer 0's first sphere is red, renderer 1's blue; second spheres grey
+        assert left[:, :75, 0].max() > 200 and left[:, :75, 2].max() < 120
+        assert right[:, :75, 2].max() > 200 and right[:, :75, 0].max() < 120
+        assert left[:, 75:].max() > 100 and np.ptp(left[:, 75:][left[:, 75:].sum(-1) > 0], axis=-1).max() <= 2
+    finally:
+        pl.close()
+
+
+def test_flat_pyvista_default_and_phong_on_flat_property(plotter):
+    """pyvista's add_mesh default (flat interpolation) works in every mode."""
+    _camera(plotter)
+    actor = plotter.add_mesh(sphere(20), color="white")  # smooth_shading=False
+    assert actor.GetProperty().GetInterpolation() == 0
+    for shading in ("flat", "phong", "gouraud"):
+        b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, shading)
+        img = snap(plotter)
+        assert not b.failed and img.mean() > 5
+        b.detach()
+        assert actor.GetProperty().GetInterpolation() == 0
+
+
+def test_plain_vtk_actor_and_mapper(plotter):
+    """A plain vtkActor with vtkPolyDataMapper: the raw vtkShaderProperty path."""
+    src = vtk.vtkSphereSource()
+    src.SetThetaResolution(30)
+    src.SetPhiResolution(30)
+    mapper = vtk.vtkPolyDataMapper()
+    mapper.SetInputConnection(src.GetOutputPort())
+    actor = vtk.vtkActor()
+    actor.SetMapper(mapper)
+    plotter.renderer.AddActor(actor)
+    _camera(plotter)
+    before = snap(plotter)
+    b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    img = snap(plotter)
+    assert (img != before).any() and img.mean() > 5
+    assert b.compilations >= 1
+    b.detach()
+    assert (snap(plotter) == before).all()
+
+
+# --------------------------------------------------------------------------- refusal and fallback
+def test_unsupported_actors_are_refused(plotter):
+    mb = pv.MultiBlock([sphere(10), sphere(10).translate((2, 0, 0))])
+    a = plotter.add_mesh(mb)
+    with pytest.raises(BackendUnavailable, match="composite|MultiBlock|mapper"):
+        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    a = plotter.add_mesh(sphere(10), style="points", render_points_as_spheres=True)
+    with pytest.raises(BackendUnavailable, match="points"):
+        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    a = plotter.add_mesh(sphere(10), pbr=True)
+    with pytest.raises(BackendUnavailable, match="PBR"):
+        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    tex = pv.numpy_to_texture(np.zeros((4, 4, 3), dtype=np.uint8))
+    a = plotter.add_mesh(sphere(10).texture_map_to_sphere(), texture=tex)
+    with pytest.raises(BackendUnavailable, match="textured"):
+        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    nonormals = pv.Sphere()
+    nonormals.point_data.clear()
+    a = plotter.add_mesh(nonormals)
+    with pytest.raises(BackendUnavailable, match="normals"):
+        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "flat")  # flat needs none
+    with pytest.raises(ValueError, match="shading"):
+        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "toon")
+
+
+def test_no_vtk_light_is_refused():
+    pl = offscreen_plotter(SIZE, lighting="none")
+    try:
+        a = pl.add_mesh(sphere(10))
+        with pytest.raises(BackendUnavailable, match="light"):
+            ShaderBackend(a, pl.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    finally:
+        pl.close()
+
+
+def test_compile_failure_warns_and_falls_back(plotter, monkeypatch):
+    """A program that does not compile: one warning with the log, on_failure(log), re-rendered."""
+    import lightmodel.backends.shader as shader_mod
+
+    real = shader_mod.assemble
+
+    def broken(key):
+        a = real(key)
+        for r in a["replacements"]:
+            if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
+                object.__setattr__(r, "code", r.code + "\n  this_does_not_compile;\n")
+        return a
+
+    monkeypatch.setattr(shader_mod, "assemble", broken)
+    _camera(plotter)
+    actor = plotter.add_mesh(sphere(20), color="white")
+    calls = []
+
+    def on_failure(log):
+        calls.append(log)
+        # what lm.apply does: another backend takes over (here: VTK's own lighting, already restored)
+
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong", on_failure=on_failure)
+        img = snap(plotter)
+    assert len(calls) == 1 and "this_does_not_compile" in calls[0]
+    msgs = [str(x.message) for x in w if "did not compile" in str(x.message)]
+    assert len(msgs) == 1
+    assert b.failed and not b.attached
+    assert img[covered_mask(img)].mean() > 20  # the actor is drawn (by VTK), not black or missing
+    assert not actor.GetShaderProperty().HasFragmentShaderCode()
