@@ -7,17 +7,47 @@ as_rgb
     string) to an RGB tuple in [0, 1], raising a clear error naming the
     parameter otherwise.
 
+temperature_to_rgb
+    The colour of a light of a given correlated colour temperature (CCT), as
+    sRGB display values normalised to a largest channel of 1.
+srgb_to_linear, linear_to_srgb
+    The sRGB transfer function (IEC 61966-2-1) and its inverse, for the
+    opt-in linear-light workflow.
+
 Colour names and hex strings are parsed with :class:`pyvista.Color`, so every
 name pyvista knows (``'tab:blue'``, ``'light_blue'``, ``'#ff8800'``) works here.
+
+References
+----------
+Kang, B., Moon, O., Hong, C., Lee, H., Cho, B., & Kim, Y. (2002). Design of
+advanced color temperature control system for HDTV applications. Journal of
+the Korean Physical Society, 41(6), 865-871 (the CCT → xy approximation of
+colour-science's ``CCT_to_xy(method="Kang 2002")``).
+IEC 61966-2-1:1999, Multimedia systems and equipment - Colour measurement and
+management - Part 2-1: Default RGB colour space - sRGB.
 """
 
 from __future__ import annotations
 
+import functools
 import numbers
+import warnings
 
 import numpy as np
 
-__all__ = ["as_rgb", "check_unit_interval", "check_finite_scalar"]
+__all__ = [
+    "as_rgb",
+    "check_unit_interval",
+    "check_finite_scalar",
+    "temperature_to_rgb",
+    "srgb_to_linear",
+    "linear_to_srgb",
+    "TEMPERATURE_RANGE",
+]
+
+#: Correlated colour temperatures (kelvin) that :func:`temperature_to_rgb` accepts
+#: (the domain of Kang et al.'s approximation of the Planckian locus).
+TEMPERATURE_RANGE = (1667.0, 25000.0)
 
 
 def _named_color(value: str, name: str) -> tuple[float, float, float]:
@@ -121,3 +151,88 @@ def as_rgb(value, name: str) -> tuple[float, float, float]:
         raise ValueError(f"{name} must be a single number or 3 numbers (RGB), got {value!r} with shape {arr.shape}")
     rgb = tuple(float(c) for c in arr)
     return check_unit_interval(rgb, name, value)
+
+
+def _colour():
+    with warnings.catch_warnings():
+        # colour-science warns on import when optional SciPy is missing; not needed here.
+        warnings.simplefilter("ignore")
+        import colour
+    return colour
+
+
+@functools.lru_cache(maxsize=256)
+def _temperature_rgb(cct: float) -> tuple[float, float, float]:
+    colour = _colour()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        xy = colour.temperature.CCT_to_xy(cct, method="Kang 2002")
+        rgb = np.asarray(colour.XYZ_to_RGB(colour.xy_to_XYZ(xy), "sRGB", apply_cctf_encoding=False), dtype=float)
+    rgb = np.clip(rgb, 0.0, None)  # warm temperatures lie outside the sRGB gamut (negative blue)
+    top = int(np.argmax(rgb))
+    rgb /= rgb[top]
+    enc = np.clip(linear_to_srgb(rgb), 0.0, 1.0)
+    enc[top] = 1.0  # exactly, not 1 - 1 ulp after encoding
+    return tuple(float(c) for c in enc)
+
+
+def temperature_to_rgb(temperature, name: str = "temperature") -> tuple[float, float, float]:
+    """The colour of a light of correlated colour temperature ``temperature``.
+
+    The chromaticity of the Planckian radiator at that temperature (Kang et
+    al. 2002, through colour-science) is converted to linear sRGB (D65, no
+    chromatic adaptation, so 6500 K is close to white and lower temperatures
+    are orange), clipped to the gamut, scaled so its largest channel is 1, and
+    encoded with the sRGB transfer function: display values, the same kind of
+    numbers as every other lightmodel colour.
+
+    Parameters
+    ----------
+    temperature : float
+        Kelvin, in :data:`TEMPERATURE_RANGE` (1667 to 25000).
+    name : str, optional
+        The parameter's name, for error messages.
+
+    Returns
+    -------
+    tuple of float
+        ``(r, g, b)`` in [0, 1], largest channel 1.
+
+    Examples
+    --------
+    >>> [round(c, 3) for c in temperature_to_rgb(3200)]
+    [1.0, 0.746, 0.478]
+    >>> max(temperature_to_rgb(10000))
+    1.0
+    """
+    t = check_finite_scalar(temperature, name)
+    lo, hi = TEMPERATURE_RANGE
+    if not lo <= t <= hi:
+        raise ValueError(f"{name} must be a colour temperature from {lo:g} K to {hi:g} K, got {temperature!r}")
+    return _temperature_rgb(t)
+
+
+def srgb_to_linear(values):
+    """Decode sRGB display values in [0, 1] to linear light (IEC 61966-2-1).
+
+    Examples
+    --------
+    >>> round(float(srgb_to_linear(0.5)), 6)
+    0.214041
+    >>> srgb_to_linear([0.0, 1.0]).tolist()
+    [0.0, 1.0]
+    """
+    v = np.asarray(values, dtype=float) if not isinstance(values, np.ndarray) else values
+    return np.where(v <= 0.04045, v / 12.92, ((np.maximum(v, 0.04045) + 0.055) / 1.055) ** 2.4)
+
+
+def linear_to_srgb(values):
+    """Encode linear light in [0, 1] to sRGB display values (IEC 61966-2-1).
+
+    Examples
+    --------
+    >>> round(float(linear_to_srgb(0.214041)), 4)
+    0.5
+    """
+    v = np.asarray(values, dtype=float) if not isinstance(values, np.ndarray) else values
+    return np.where(v <= 0.0031308, v * 12.92, 1.055 * np.maximum(v, 0.0031308) ** (1 / 2.4) - 0.055)

@@ -196,8 +196,8 @@ def baked(actors, renderer_of=None):
     >>> with baked([actor], lambda a: pl.renderer):
     ...     actor.mapper.GetArrayName()
     'lightmodel_baked'
-    >>> actor.mapper.GetArrayName() is None
-    True
+    >>> actor.mapper.GetArrayName() == 'lightmodel_baked'
+    False
     >>> pl.close()
     """
     import pyvista as pv

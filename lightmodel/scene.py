@@ -4,9 +4,14 @@ Defines
 -------
 Material
     Ambient, diffuse and specular reflection coefficients (RGB) and a shininess.
-Light, PointLight, DirectionalLight, AmbientLight
+Light, PointLight, SpotLight, DirectionalLight, AmbientLight
     Light sources with separate ambient, diffuse and specular colours (RGB) and
-    an intensity that scales all three.
+    an intensity that scales all three. Colours may instead be given by a
+    correlated colour temperature (``temperature=3200``). Point and spot lights
+    have VTK's attenuation ``1/(a0 + a1·d + a2·d²)``; spot lights a cone
+    (half-angle in degrees) and an exponent. Positioned lights live in the
+    ``"world"`` frame or, following the camera, in the ``"camera"`` frame
+    (see :mod:`lightmodel.frames`).
 
 Public keywords use plain words (``ambient``, ``diffuse``, ``specular``,
 ``shininess``); the notation of the field is available as aliases (``ka``,
@@ -20,7 +25,13 @@ import numpy as np
 
 from .color import as_rgb, check_finite_scalar
 
-__all__ = ["Material", "Light", "PointLight", "DirectionalLight", "AmbientLight", "as_lights"]
+__all__ = ["Material", "Light", "PointLight", "SpotLight", "DirectionalLight", "AmbientLight", "as_lights", "FRAMES"]
+
+#: The frames a light's position and direction can be given in.
+FRAMES = ("world", "camera")
+
+#: Attenuation of a light that does not fade with distance.
+NO_ATTENUATION = (1.0, 0.0, 0.0)
 
 
 def _vector(value, name: str, *, nonzero: bool = False) -> tuple[float, float, float]:
@@ -106,6 +117,39 @@ class Material(_Frozen):
         self._set("specular", as_rgb(specular, "specular"))
         self._set("shininess", check_finite_scalar(shininess, "shininess", minimum=0.0))
 
+    @classmethod
+    def from_property(cls, prop, *, scalars: bool = False) -> "Material":
+        """The material equivalent to a pyvista Property or vtkProperty.
+
+        See :func:`lightmodel.convert.material_from_property`.
+
+        Examples
+        --------
+        >>> import pyvista as pv
+        >>> import lightmodel as lm
+        >>> lm.Material.from_property(pv.Property(color="white", specular=0.5)).specular
+        (0.5, 0.5, 0.5)
+        """
+        from .convert import material_from_property
+
+        return material_from_property(prop, scalars=scalars)
+
+    @classmethod
+    def from_add_mesh_kwargs(cls, **kwargs) -> "Material":
+        """The material ``Plotter.add_mesh(**kwargs)`` would give.
+
+        See :func:`lightmodel.convert.material_from_add_mesh_kwargs`.
+
+        Examples
+        --------
+        >>> import lightmodel as lm
+        >>> lm.Material.from_add_mesh_kwargs(color="red", ambient=0.2).ambient
+        (0.2, 0.0, 0.0)
+        """
+        from .convert import material_from_add_mesh_kwargs
+
+        return material_from_add_mesh_kwargs(**kwargs)
+
     ka = property(lambda self: self.ambient, doc="Ambient coefficient ka (RGB).")
     kd = property(lambda self: self.diffuse, doc="Diffuse coefficient kd (RGB).")
     ks = property(lambda self: self.specular, doc="Specular coefficient ks (RGB).")
@@ -117,20 +161,97 @@ class Light(_Frozen):
 
     Every light has ambient, diffuse and specular colours La, Ld, Ls (RGB in
     [0, 1]) and an ``intensity`` (finite, >= 0) that scales all three.
+    ``temperature`` (kelvin, see :func:`lightmodel.color.temperature_to_rgb`),
+    when given, sets Ld and Ls (La for an :class:`AmbientLight`) instead;
+    giving both a temperature and those colours is an error.
     """
 
     __slots__ = ()
     kind = "light"
+    frame = "world"
+    temperature = None
+    _derived = ("diffuse", "specular")  # set by temperature when given
+    _quiet_defaults = {"frame": "world", "temperature": None, "attenuation": NO_ATTENUATION}
 
     La = property(lambda self: self.ambient, doc="Ambient colour La (RGB).")
     Ld = property(lambda self: self.diffuse, doc="Diffuse colour Ld (RGB).")
     Ls = property(lambda self: self.specular, doc="Specular colour Ls (RGB).")
 
-    def _set_colours(self, ambient, diffuse, specular, intensity):
+    def _set_colours(self, ambient, diffuse, specular, intensity, temperature=None):
         self._set("ambient", as_rgb(ambient, "ambient"))
-        self._set("diffuse", as_rgb(diffuse, "diffuse"))
-        self._set("specular", as_rgb(specular, "specular"))
+        if temperature is not None:
+            given = [n for n, v in (("diffuse", diffuse), ("specular", specular)) if v is not None]
+            if given:
+                raise ValueError(
+                    f"give either temperature or {' and '.join(given)} colour(s), not both "
+                    f"(temperature={temperature!r}, {given[0]}={diffuse if given[0] == 'diffuse' else specular!r})"
+                )
+            from .color import temperature_to_rgb
+
+            diffuse = specular = temperature_to_rgb(temperature)
+            self._set("temperature", check_finite_scalar(temperature, "temperature"))
+        else:
+            self._set("temperature", None)
+        self._set("diffuse", as_rgb(1.0 if diffuse is None else diffuse, "diffuse"))
+        self._set("specular", as_rgb(1.0 if specular is None else specular, "specular"))
         self._set("intensity", check_finite_scalar(intensity, "intensity", minimum=0.0))
+
+    def _set_frame(self, frame):
+        if frame not in FRAMES:
+            raise ValueError(f"frame must be one of {', '.join(map(repr, FRAMES))}, got {frame!r}")
+        self._set("frame", frame)
+
+    def _fields(self) -> dict:
+        fields = super()._fields()
+        if fields.get("temperature") is not None:
+            for name in self._derived:
+                fields.pop(name, None)
+        return fields
+
+    def replace(self, **changes):
+        """Return a copy with some parameters changed.
+
+        A new ``temperature`` replaces the colours it sets; a new colour
+        replaces the temperature.
+
+        Examples
+        --------
+        >>> import lightmodel as lm
+        >>> warm = lm.PointLight((0, 0, 5), temperature=3000)
+        >>> warm.replace(diffuse="white").temperature is None
+        True
+        >>> warm.replace(position=(1, 2, 3)).temperature
+        3000.0
+        """
+        fields = self._fields()
+        if changes.get("temperature") is not None:
+            for name in self._derived:
+                fields.pop(name, None)
+        elif any(name in changes for name in self._derived) and fields.get("temperature") is not None:
+            fields["temperature"] = None
+            for name in self._derived:
+                fields[name] = getattr(self, name)
+        fields.update(changes)
+        return type(self)(**fields)
+
+    def __repr__(self):
+        quiet = self._quiet_defaults
+        args = ", ".join(f"{k}={v!r}" for k, v in self._fields().items() if not (k in quiet and v == quiet[k]))
+        return f"{type(self).__name__}({args})"
+
+
+def _attenuation(value) -> tuple[float, float, float]:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"attenuation must be 3 real numbers (constant, linear, quadratic), got {value!r}") from exc
+    if arr.shape != (3,):
+        raise ValueError(f"attenuation must be 3 numbers (constant, linear, quadratic), got {value!r}")
+    if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+        raise ValueError(f"attenuation must be finite and >= 0, got {value!r}")
+    if not np.any(arr):
+        raise ValueError(f"attenuation must not be all zero (1/0 everywhere), got {value!r}")
+    return tuple(float(c) for c in arr)
 
 
 class PointLight(Light):
@@ -139,26 +260,100 @@ class PointLight(Light):
     Parameters
     ----------
     position : sequence of 3 floats
-        Position in world coordinates.
+        Position, in the light's ``frame``.
     ambient, diffuse, specular : float, sequence of 3 floats or str, optional
         La, Ld, Ls. Defaults 0, 1 and 1.
     intensity : float, optional
         Scales La, Ld and Ls. Default 1.
+    attenuation : sequence of 3 floats, optional
+        ``(a0, a1, a2)``: the diffuse and specular terms are divided by
+        ``a0 + a1·d + a2·d²`` at distance d (VTK's ``AttenuationValues``; the
+        ambient term ka·La is not attenuated, as in the textbook model).
+        Default ``(1, 0, 0)``: no fall-off, and no cost.
+    temperature : float, optional
+        Correlated colour temperature in kelvin, instead of diffuse/specular.
+    frame : {"world", "camera"}, optional
+        ``"camera"``: the position is in the camera frame and the light moves
+        with the camera (see :mod:`lightmodel.frames`). Default ``"world"``.
 
     Examples
     --------
     >>> import lightmodel as lm
     >>> lm.PointLight((0, 0, 10), diffuse="orange").Ld
     (1.0, 0.6470588235294118, 0.0)
+    >>> [round(c, 3) for c in lm.PointLight((0, 0, 10), temperature=3200).Ld]
+    [1.0, 0.746, 0.478]
     """
 
-    __slots__ = ("position", "ambient", "diffuse", "specular", "intensity")
+    __slots__ = ("position", "ambient", "diffuse", "specular", "intensity", "attenuation", "temperature", "frame")
     _field_names = __slots__
     kind = "point"
 
-    def __init__(self, position, ambient=0.0, diffuse=1.0, specular=1.0, intensity=1.0):
+    def __init__(
+        self, position, ambient=0.0, diffuse=None, specular=None, intensity=1.0, *,
+        attenuation=NO_ATTENUATION, temperature=None, frame="world",
+    ):
         self._set("position", _vector(position, "position"))
-        self._set_colours(ambient, diffuse, specular, intensity)
+        self._set_colours(ambient, diffuse, specular, intensity, temperature)
+        self._set("attenuation", _attenuation(attenuation))
+        self._set_frame(frame)
+
+
+class SpotLight(PointLight):
+    """A point light restricted to a cone, as VTK's positional lights with a
+    cone angle below 90 degrees.
+
+    At a surface point P, with u = unit(P − position) and the axis a =
+    unit(direction), the diffuse and specular terms are multiplied by
+    ``(u·a)^exponent`` where ``u·a >= cos(cone_angle)`` and by 0 outside (a
+    hard edge, as VTK), and divided by the attenuation.
+
+    Parameters
+    ----------
+    position : sequence of 3 floats
+        The apex of the cone, in the light's ``frame``.
+    direction : sequence of 3 floats
+        The axis of the cone, the way the light shines (VTK: focal point −
+        position); not zero.
+    ambient, diffuse, specular, intensity, attenuation, temperature, frame
+        As :class:`PointLight`.
+    cone_angle : float, optional
+        Half-angle of the cone in degrees, in [0, 90). Default 30 (VTK's).
+    exponent : float, optional
+        Fall-off towards the edge, >= 0. Default 1 (VTK's).
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> spot = lm.SpotLight((0, 0, 5), (0, 0, -1), cone_angle=20, exponent=2)
+    >>> spot.cone_angle, spot.kind
+    (20.0, 'spot')
+    """
+
+    __slots__ = ("direction", "cone_angle", "exponent")
+    _field_names = (
+        "position", "direction", "ambient", "diffuse", "specular", "intensity",
+        "cone_angle", "exponent", "attenuation", "temperature", "frame",
+    )
+    kind = "spot"
+
+    def __init__(
+        self, position, direction, ambient=0.0, diffuse=None, specular=None, intensity=1.0, *,
+        cone_angle=30.0, exponent=1.0, attenuation=NO_ATTENUATION, temperature=None, frame="world",
+    ):
+        super().__init__(
+            position, ambient, diffuse, specular, intensity,
+            attenuation=attenuation, temperature=temperature, frame=frame,
+        )
+        self._set("direction", _vector(direction, "direction", nonzero=True))
+        cone = check_finite_scalar(cone_angle, "cone_angle", minimum=0.0)
+        if cone >= 90.0:
+            raise ValueError(
+                f"cone_angle must be below 90 degrees (a half-angle), got {cone_angle!r}; "
+                "for a light shining everywhere use PointLight"
+            )
+        self._set("cone_angle", cone)
+        self._set("exponent", check_finite_scalar(exponent, "exponent", minimum=0.0))
 
 
 class DirectionalLight(Light):
@@ -172,6 +367,12 @@ class DirectionalLight(Light):
         La, Ld, Ls. Defaults 0, 1 and 1.
     intensity : float, optional
         Scales La, Ld and Ls. Default 1.
+    temperature : float, optional
+        Correlated colour temperature in kelvin, instead of diffuse/specular.
+    frame : {"world", "camera"}, optional
+        ``"camera"``: the direction is in the camera frame, so the light turns
+        with the camera; ``DirectionalLight((0, 0, -1), frame="camera")`` is a
+        headlight. Default ``"world"``.
 
     Examples
     --------
@@ -180,13 +381,16 @@ class DirectionalLight(Light):
     (0.0, 0.0, -1.0)
     """
 
-    __slots__ = ("direction", "ambient", "diffuse", "specular", "intensity")
+    __slots__ = ("direction", "ambient", "diffuse", "specular", "intensity", "temperature", "frame")
     _field_names = __slots__
     kind = "directional"
 
-    def __init__(self, direction, ambient=0.0, diffuse=1.0, specular=1.0, intensity=1.0):
+    def __init__(
+        self, direction, ambient=0.0, diffuse=None, specular=None, intensity=1.0, *, temperature=None, frame="world"
+    ):
         self._set("direction", _vector(direction, "direction", nonzero=True))
-        self._set_colours(ambient, diffuse, specular, intensity)
+        self._set_colours(ambient, diffuse, specular, intensity, temperature)
+        self._set_frame(frame)
 
 
 class AmbientLight(Light):
@@ -198,6 +402,8 @@ class AmbientLight(Light):
         La. Default 1 (white).
     intensity : float, optional
         Scales La. Default 1.
+    temperature : float, optional
+        Correlated colour temperature in kelvin, instead of ``ambient``.
 
     Examples
     --------
@@ -206,14 +412,24 @@ class AmbientLight(Light):
     (0.2, 0.2, 0.2)
     """
 
-    __slots__ = ("ambient", "intensity")
+    __slots__ = ("ambient", "intensity", "temperature")
     _field_names = __slots__
     kind = "ambient"
     diffuse = (0.0, 0.0, 0.0)
     specular = (0.0, 0.0, 0.0)
+    _derived = ("ambient",)
 
-    def __init__(self, ambient=1.0, intensity=1.0):
-        self._set("ambient", as_rgb(ambient, "ambient"))
+    def __init__(self, ambient=None, intensity=1.0, *, temperature=None):
+        if temperature is not None:
+            if ambient is not None:
+                raise ValueError(f"give either temperature or ambient, not both (temperature={temperature!r}, ambient={ambient!r})")
+            from .color import temperature_to_rgb
+
+            ambient = temperature_to_rgb(temperature)
+            self._set("temperature", check_finite_scalar(temperature, "temperature"))
+        else:
+            self._set("temperature", None)
+        self._set("ambient", as_rgb(1.0 if ambient is None else ambient, "ambient"))
         self._set("intensity", check_finite_scalar(intensity, "intensity", minimum=0.0))
 
 
@@ -234,7 +450,7 @@ def as_lights(lights, name: str = "lights") -> tuple[Light, ...]:
     for i, light in enumerate(out):
         if not isinstance(light, Light):
             raise TypeError(
-                f"{name}[{i}] must be a lightmodel light (PointLight, DirectionalLight, AmbientLight), got {light!r}"
+                f"{name}[{i}] must be a lightmodel light (PointLight, SpotLight, DirectionalLight, AmbientLight), got {light!r}"
             )
     return out
 
