@@ -579,14 +579,17 @@ def _interp(values: np.ndarray, tris: np.ndarray, bary: np.ndarray) -> np.ndarra
 
 
 def render_reference(
-    view: View, shading: str = "phong", *, normal_transform: str = "inverse-transpose", two_sided: bool = True
+    view: View, shading: str = "phong", *, normal_transform: str = "inverse-transpose", two_sided: bool = True,
+    per_face: bool = False,
 ) -> Rendered:
     """Evaluate the lighting model per pixel (phong), per vertex (gouraud) or with face normals (flat).
 
     Phong: interpolated normals, lit per pixel. Gouraud: the ambient + diffuse
     and the specular sums lit per vertex (both sides), interpolated, times the
     colour and clamped per pixel. Flat: the geometric face normal (towards the
-    viewer), lit per pixel.
+    viewer), lit per pixel (as lightmodel's shader does), or with
+    ``per_face=True`` lit once per face at its centroid, with the face's mean
+    colour for point colours (as lightmodel's NumPy backend does).
 
     ``normal_transform='model'`` moves normals with the model matrix M instead
     of its inverse-transpose (wrong on purpose, for the normal-transforms scene).
@@ -644,8 +647,22 @@ def render_reference(
             a, b, c = wp[t3[:, 0]], wp[t3[:, 1]], wp[t3[:, 2]]
             g = np.cross(b - a, c - a)
             pos = fr.position[sel]
-            g[np.einsum("ij,ij->i", g, fr.eye - pos) < 0] *= -1
-            colours[sel] = shade(pos, g, surf.material, view.lights, eye=fr.eye, colors=pcol)
+            if per_face:
+                ut, inverse = np.unique(fr.tri[sel], return_inverse=True)
+                first = np.zeros(len(ut), dtype=np.int64)
+                first[inverse.ravel()] = np.arange(len(sel))
+                t3 = surf.triangles[ut]
+                cen = (wp[t3[:, 0]] + wp[t3[:, 1]] + wp[t3[:, 2]]) / 3
+                gf = g[first]
+                gf[np.einsum("ij,ij->i", gf, fr.eye - cen) < 0] *= -1
+                fcol = None
+                if surf.colors is not None:
+                    cf = surf.colors.astype(np.float64) / 255
+                    fcol = cf[ut] if surf.color_association == "cell" else cf[t3].mean(axis=1)
+                colours[sel] = shade(cen, gf, surf.material, view.lights, eye=fr.eye, colors=fcol)[inverse.ravel()]
+            else:
+                g[np.einsum("ij,ij->i", g, fr.eye - pos) < 0] *= -1
+                colours[sel] = shade(pos, g, surf.material, view.lights, eye=fr.eye, colors=pcol)
     out[fr.rows, fr.cols] = colours
     ms = 1000 * (time.perf_counter() - t0)
     img = np.round(np.clip(out, 0, 1) * 255).astype(np.uint8)
@@ -992,7 +1009,8 @@ def vtk_relation(view: View, shading: str = "phong") -> dict:
 def standard_panels(scene: Scene, view: View, shading: str = "phong", *, prefix: str = "", vtk: bool = True,
                     shader: bool = True, numpy: bool = True, reference: bool = True) -> None:
     """The usual panels of a section, all with one shading: the NumPy reference (the section's
-    reference), VTK's built-in lighting, and lightmodel's shader and NumPy backends."""
+    reference), VTK's built-in lighting, and lightmodel's shader and NumPy backends (the NumPy
+    backend lights per vertex or per face only: it has no Phong panel)."""
     name = NAMES[shading]
     if reference:
         scene.panel(f"{prefix}ref-{shading}", f"NumPy reference · {name}", lambda: render_reference(view, shading),
@@ -1003,9 +1021,20 @@ def standard_panels(scene: Scene, view: View, shading: str = "phong", *, prefix:
     if shader:
         scene.panel(f"{prefix}lm-{shading}", f"lightmodel shader · {name}",
                     lambda: render_lightmodel(view, shading, "shader"), equivalent=True)
-    if numpy:
+    if numpy and shading == "gouraud":
         scene.panel(f"{prefix}np-{shading}", f"lightmodel NumPy backend · {name}",
-                    lambda: render_lightmodel(view, shading, "numpy"), equivalent=True)
+                    lambda: render_lightmodel(view, shading, "numpy"), equivalent=True,
+                    note="the NumPy backend interpolates colours clamped per vertex (8-bit vertex colours), the "
+                         "shader and the reference interpolate the unclamped sums and clamp per pixel: they part "
+                         "where a vertex saturates, in highlights")
+    if numpy and shading == "flat":
+        scene.panel(f"{prefix}ref-flat-face", "NumPy reference · flat, one colour per face",
+                    lambda: render_reference(view, "flat", per_face=True),
+                    differs="lit once per face at its centroid, where lightmodel's flat shader lights every "
+                            "fragment with the face normal (the specular term varies across a face)")
+        scene.panel(f"{prefix}np-{shading}", f"lightmodel NumPy backend · {name}",
+                    lambda: render_lightmodel(view, shading, "numpy"), compare_to=f"{prefix}ref-flat-face",
+                    equivalent=True, note="compared with the per-face reference")
 
 
 # =========================================================================== pages
