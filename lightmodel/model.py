@@ -19,6 +19,22 @@ V = unit(eye − P) or −unit(view_direction) (a viewer at infinity),
 R = 2(N·L)N − L, and the sum clamped to [0, 1]. Optional per-point colours c
 multiply ka and kd (as VTK applies scalar colours); ks is unchanged.
 
+Point and spot lights may fade: their diffuse and specular terms are
+multiplied by ``f = att·spot`` with ``att = 1/(a0 + a1·d + a2·d²)`` at distance
+d (ambient is not attenuated) and, for a :class:`~lightmodel.SpotLight` with
+axis a, ``spot = (−L·a)^exponent`` where ``−L·a >= cos(cone_angle)`` and 0
+outside: VTK's positional lights (``vtkGLSLModLight.cxx``). Lights without
+attenuation or cone cost nothing extra: they stay in the batched groups.
+
+``color_space="linear"`` (opt-in): every colour input (ka, kd, ks, La, Ld, Ls
+and the per-point colours) is decoded from sRGB to linear light, the model
+is evaluated and clamped in linear light, and the result is encoded back to
+sRGB. The default ``"srgb"`` lights display values directly, as VTK does.
+Intensities are not colours and are not decoded.
+
+Lights in ``frame="camera"`` must be placed first with
+:func:`lightmodel.frames.lights_in_world`.
+
 Implementation notes
 --------------------
 * Work is done in chunks of :data:`CHUNK` points, component-wise on (3, m)
@@ -47,7 +63,7 @@ import numpy as np
 from .safemath import _dot3, normalize_rows, specular_factor
 from .scene import AmbientLight, DirectionalLight, PointLight, as_lights, as_material
 
-__all__ = ["shade", "shade_terms", "CHUNK"]
+__all__ = ["shade", "shade_terms", "CHUNK", "COLOR_SPACES"]
 
 #: Points evaluated per chunk; keeps the working set in cache and memory bounded.
 CHUNK = 65536
@@ -100,6 +116,12 @@ def _as_vector(v, name: str, *, nonzero: bool = False) -> np.ndarray:
 def _validate(points, normals, material, lights, eye, view_direction, colors):
     material = as_material(material)
     lights = as_lights(lights)
+    for i, light in enumerate(lights):
+        if getattr(light, "frame", "world") != "world":
+            raise ValueError(
+                f"lights[{i}] is in frame={light.frame!r}: place camera lights in the world first with "
+                "lightmodel.lights_in_world(lights, camera)"
+            )
     points = _as_points_array(points, "points")
     normals = _as_points_array(normals, "normals")
     if len(points) != len(normals):
@@ -135,6 +157,18 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.abs(v).max() / np.linalg.norm(v / np.abs(v).max())
 
 
+def _extra(light):
+    """(attenuation or None, spot axis or None, cone angle, exponent), or None for a plain light."""
+    if light.kind not in ("point", "spot"):
+        return None
+    att = getattr(light, "attenuation", (1.0, 0.0, 0.0))
+    att = None if tuple(att) == (1.0, 0.0, 0.0) else tuple(att)
+    axis = getattr(light, "direction", None) if light.kind == "spot" else None
+    if att is None and axis is None:
+        return None
+    return att, axis, getattr(light, "cone_angle", None), getattr(light, "exponent", 1.0)
+
+
 # --------------------------------------------------------------------------- evaluation
 class _LightGroup:
     """Lights of one kind, batched: per-point work runs once for the whole group.
@@ -155,6 +189,33 @@ class _LightGroup:
         self.all_spec = len(self.spec) == len(s)
         self.s = s[self.spec].T.copy()
         self.any_diffuse = bool(self.d.any())
+        self.extra = None  # (attenuation or None, spot axis or None, cos(cone), exponent): one light
+
+    def falloff(self, D: np.ndarray, L: np.ndarray) -> np.ndarray:
+        """``att·spot`` per point, (1, m), from D = half(P_light − P) and L = unit(D)."""
+        att, axis, cos_cut, exponent = self.extra
+        dt = L.dtype
+        f = None
+        if att is not None:
+            a0, a1, a2 = (dt.type(a) for a in att)
+            dist = _dot3(D, L)  # |D|, D in half-coordinates
+            dist *= dt.type(2)
+            with np.errstate(over="ignore", divide="ignore"):
+                denom = a2 * dist
+                denom += a1
+                denom *= dist
+                denom += a0
+                f = np.divide(1, denom, out=np.zeros_like(denom), where=denom > 0)
+        if axis is not None:
+            cd = -_dot3(L, axis[None, :, None])  # cos of the angle between the axis and P - P_light
+            inside = cd >= cos_cut
+            spot = np.zeros_like(cd)
+            if exponent == 0:
+                spot[inside] = 1
+            else:
+                spot[inside] = np.power(cd[inside], dt.type(exponent))
+            f = spot if f is None else f * spot
+        return f
 
     def __len__(self):
         return len(self.vec)
@@ -178,6 +239,7 @@ class _Plan:
         o = self.origin if self.origin is not None else np.zeros(3)
         ambient = np.zeros(3)
         groups = {"point": ([], [], []), "directional": ([], [], [])}
+        extras = []  # point lights with attenuation or a cone: one group each
         for light in lights:
             i = light.intensity
             ambient += i * np.asarray(light.La)
@@ -191,9 +253,22 @@ class _Plan:
                 vec = -_unit(light.direction)
             else:
                 vec = (np.asarray(light.position, float) - o) * 0.5
+            extra = _extra(light)
+            if extra is not None:
+                extras.append((vec, d, s, extra))
+                continue
             g = groups[light.kind]
             g[0].append(vec), g[1].append(d), g[2].append(s)
         self.groups = [_LightGroup(k, *g, dt) for k, g in groups.items() if g[0]]
+        for vec, d, s, (att, axis, cone, exponent) in extras:
+            g = _LightGroup("point", [vec], [d], [s], dt)
+            g.extra = (
+                att,
+                None if axis is None else _unit(axis).astype(dt),
+                dt.type(np.cos(np.radians(cone))) if axis is not None else None,
+                exponent,
+            )
+            self.groups.append(g)
         self.ambient = (ka * ambient).astype(dt)
         self.any_specular = any(len(g.spec) for g in self.groups)
         self.eye_h = None if eye is None else ((np.asarray(eye, float) - o) * 0.5).astype(dt)
@@ -245,10 +320,15 @@ class _Plan:
                 L = g.vec[:, :, None]  # (k, 3, 1)
                 ndl = g.vec @ Nt  # (k, m)
             else:
-                L = normalize_rows(g.vec[:, :, None] - Ph[None])  # (k, 3, m)
+                D = g.vec[:, :, None] - Ph[None]  # (k, 3, m)
+                L = normalize_rows(D.copy() if g.extra is not None else D)
                 ndl = _dot3(L, Nt[None])
+            f = g.falloff(D, L) if g.extra is not None else None
             if use_d:
-                res += g.d @ np.maximum(ndl, 0)
+                lit = np.maximum(ndl, 0)
+                if f is not None:
+                    lit *= f
+                res += g.d @ lit
             if use_s:
                 if not g.all_spec:
                     ndl, L = ndl[g.spec], L[g.spec]
@@ -261,7 +341,10 @@ class _Plan:
                 if v_zero is not None:
                     # |V - R|²/2 = 1 - V·R holds for unit V only; V = 0 means V·R = 0.
                     np.copyto(h, 1, where=v_zero)
-                S += g.s @ specular_factor(h, self.ns, ndl > 0)
+                sf = specular_factor(h, self.ns, ndl > 0)
+                if f is not None:
+                    sf *= f
+                S += g.s @ sf
         if want_ad and C is not None:
             res *= C.T
         if S is not None:
@@ -311,7 +394,43 @@ def _workers() -> int:
     return max(1, min(4, cores))
 
 
-def shade(points, normals, material, lights, eye=None, *, view_direction=None, colors=None):
+COLOR_SPACES = ("srgb", "linear")
+
+
+def _check_color_space(color_space):
+    if color_space not in COLOR_SPACES:
+        raise ValueError(f"color_space must be one of {', '.join(map(repr, COLOR_SPACES))}, got {color_space!r}")
+
+
+def _to_linear(args):
+    """Decode every colour input from sRGB display values to linear light."""
+    from .color import srgb_to_linear
+    from .scene import AmbientLight
+
+    points, normals, material, lights, eye, view_direction, colors = args
+
+    def dec(rgb):
+        return tuple(float(c) for c in np.clip(srgb_to_linear(np.asarray(rgb, float)), 0, 1))
+
+    material = material.replace(ambient=dec(material.ka), diffuse=dec(material.kd), specular=dec(material.ks))
+    out = []
+    for light in lights:
+        if isinstance(light, AmbientLight):
+            out.append(AmbientLight(dec(light.La), light.intensity))
+        else:
+            out.append(light.replace(ambient=dec(light.La), diffuse=dec(light.Ld), specular=dec(light.Ls), temperature=None))
+    if colors is not None:
+        colors = srgb_to_linear(np.asarray(colors, dtype=np.float64)).clip(0, 1).astype(_result_dtype(points, normals))
+    return points, normals, material, tuple(out), eye, view_direction, colors
+
+
+def _encode(out: np.ndarray) -> np.ndarray:
+    from .color import linear_to_srgb
+
+    return np.clip(linear_to_srgb(out), 0, 1).astype(out.dtype, copy=False)
+
+
+def shade(points, normals, material, lights, eye=None, *, view_direction=None, colors=None, color_space="srgb"):
     """Evaluate the lighting model at points with normals.
 
     Parameters
@@ -335,6 +454,10 @@ def shade(points, normals, material, lights, eye=None, *, view_direction=None, c
     colors : array_like, shape (n, 3), optional
         Per-point colours in [0, 1] that multiply ka and kd (ks unchanged),
         as VTK applies mapped scalar colours.
+    color_space : {"srgb", "linear"}, optional
+        ``"srgb"`` (default): light the colour values as given (display
+        values), as VTK does. ``"linear"``: decode colours from sRGB, light in
+        linear RGB, encode the result to sRGB.
 
     Returns
     -------
@@ -365,15 +488,31 @@ def shade(points, normals, material, lights, eye=None, *, view_direction=None, c
     >>> lm.shade([[0, 0, 0]], [[0, 0, 1]], m.replace(specular=0), lm.DirectionalLight((-np.sin(np.pi / 3), 0, -c)),
     ...          view_direction=(0, 0, -1)).round(6).tolist()
     [[0.25, 0.25, 0.25]]
+
+    In linear light, a surface lit at 60 degrees is brighter on screen (half
+    the light, encoded), while a fully lit one keeps its colour:
+
+    >>> lm.shade([[0, 0, 0]], [[0, 0, 1]], m.replace(specular=0, ambient=0), lm.DirectionalLight((-np.sin(np.pi / 3), 0, -c)),
+    ...          view_direction=(0, 0, -1), color_space="linear").round(4).tolist()
+    [[0.3608, 0.3608, 0.3608]]
     """
+    _check_color_space(color_space)
     args = _validate(points, normals, material, lights, eye, view_direction, colors)
+    if color_space == "linear":
+        return _encode(_run(*_to_linear(args), terms="all"))
     return _run(*args, terms="all")
 
 
-def shade_terms(points, normals, material, lights, eye=None, *, view_direction=None, colors=None, terms="all"):
+def shade_terms(
+    points, normals, material, lights, eye=None, *, view_direction=None, colors=None, terms="all", color_space="srgb"
+):
     """Evaluate part of the model: ``terms`` is ``"all"`` (clamped, as :func:`shade`),
     ``"view_independent"`` (ambient + diffuse, times ``colors``, unclamped) or
     ``"view_dependent"`` (specular, unclamped).
+
+    With ``color_space="linear"`` the inputs are decoded from sRGB and the two
+    partial terms are returned in *linear* light (encode after summing:
+    ``linear_to_srgb(clip(a + s, 0, 1))``); ``terms="all"`` is encoded.
 
     ``clip(view_independent + view_dependent, 0, 1)`` equals ``shade(...)`` up
     to rounding. Backends use this to reuse the view-independent part while only
@@ -391,7 +530,11 @@ def shade_terms(points, normals, material, lights, eye=None, *, view_direction=N
     """
     if terms not in ("all", "view_independent", "view_dependent"):
         raise ValueError(f"terms must be 'all', 'view_independent' or 'view_dependent', got {terms!r}")
+    _check_color_space(color_space)
     if terms == "view_independent" and eye is None and view_direction is None:
         view_direction = (0.0, 0.0, -1.0)  # unused by these terms
     args = _validate(points, normals, material, lights, eye, view_direction, colors)
+    if color_space == "linear":
+        out = _run(*_to_linear(args), terms=terms)
+        return _encode(out) if terms == "all" else out
     return _run(*args, terms=terms)
