@@ -284,7 +284,11 @@ def remove(actor) -> None:
     >>> actor = pl.add_mesh(pv.Sphere())
     >>> before = pl.screenshot(return_img=True)
     >>> _ = lm.apply(actor, lm.Material(diffuse=0.5), lm.AmbientLight(), shading="flat", backend="numpy")
+    >>> pl.render()
+    >>> bool((pl.screenshot(return_img=True) == before).all())
+    False
     >>> lm.remove(actor)
+    >>> pl.render()
     >>> bool((pl.screenshot(return_img=True) == before).all())
     True
     >>> pl.close()

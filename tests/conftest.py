@@ -66,3 +66,14 @@ def plotter():
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261213)
+
+
+def grab(pl):
+    """Render ``pl`` now and return its image.
+
+    pyvista's ``screenshot`` returns the cached image once the plotter has been
+    shown, and ``render`` does nothing before the first show: doing both always
+    gives a fresh frame.
+    """
+    pl.render()
+    return pl.screenshot(return_img=True)

@@ -230,6 +230,7 @@ class NumpyBackend:
         tmp = vtk.vtkPolyDataMapper()
         tmp.ShallowCopy(m)
         tmp.SetInputData(self._surface)
+        tmp.SetInterpolateScalarsBeforeMapping(False)  # else VTK maps to texture coordinates, not colours
         rgba = tmp.MapScalars(self._surface, 1.0)
         if rgba is None or rgba.GetNumberOfTuples() == 0:
             return None
