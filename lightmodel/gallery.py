@@ -81,6 +81,9 @@ __all__ = [
     "vtk_equivalent",
     "render_vtk",
     "render_lightmodel",
+    "setup_vtk",
+    "setup_lightmodel",
+    "interleaved_frame_times",
     "render_reference",
     "Scene",
     "standard_panels",
@@ -433,29 +436,25 @@ def _check_shading(shading: str) -> None:
         raise ValueError(f"shading must be one of {SHADINGS}, got {shading!r}")
 
 
-def render_vtk(view: View, shading: str = "phong", *, time_it: bool = True) -> Rendered:
-    """VTK's built-in lighting, configured as close to the view's lightmodel values as VTK allows."""
+def setup_vtk(view: View, shading: str = "phong"):
+    """A plotter showing the view with VTK's built-in lighting (configured by :func:`vtk_equivalent`)."""
     _check_shading(shading)
     pl = _plotter(view)
-    notes: list[str] = []
     try:
-        vtk_lights = None
+        vtk_lights = vtk_equivalent(Material(), view.lights)[1]
         for surf in view.surfaces:
-            prop, vtk_lights, n = vtk_equivalent(surf.material, view.lights, scalar_colors=surf.colors is not None)
-            notes += [x for x in n if x not in notes]
-            actor = _add_surface(pl, surf)
-            _configure_property(actor, prop, shading)
-        _add_vtk_lights(pl, vtk_lights or [])
+            prop, vtk_lights, _ = vtk_equivalent(surf.material, view.lights, scalar_colors=surf.colors is not None)
+            _configure_property(_add_surface(pl, surf), prop, shading)
+        _add_vtk_lights(pl, vtk_lights)
         view.camera.apply(pl)
-        img = _screenshot(pl)
-        ms = _time_frames(pl) if time_it else None
-    finally:
+    except BaseException:
         pl.close()
-    return Rendered(img, ms, "frame", notes)
+        raise
+    return pl
 
 
-def render_lightmodel(view: View, shading: str = "phong", backend: str = "shader", *, time_it: bool = True) -> Rendered:
-    """``lightmodel.apply`` on each surface (VTK lights kept on, configured equivalently)."""
+def setup_lightmodel(view: View, shading: str = "phong", backend: str = "shader"):
+    """A plotter showing the view lit by ``lightmodel.apply`` (VTK's equivalent lights stay on)."""
     import lightmodel as lm
 
     _check_shading(shading)
@@ -463,21 +462,64 @@ def render_lightmodel(view: View, shading: str = "phong", backend: str = "shader
         raise NotImplementedError("lightmodel.apply is not available yet (the pyvista glue has not landed)")
     pl = _plotter(view)
     try:
-        vtk_lights = None
+        _add_vtk_lights(pl, vtk_equivalent(Material(), view.lights)[1])
         for surf in view.surfaces:
-            prop, vtk_lights, _ = vtk_equivalent(surf.material, view.lights, scalar_colors=surf.colors is not None)
+            prop, _, _ = vtk_equivalent(surf.material, view.lights, scalar_colors=surf.colors is not None)
             actor = _add_surface(pl, surf)
             _configure_property(actor, prop, "phong")
-            _add_vtk_lights(pl, vtk_lights or [])
-            lm.apply(actor, surf.material, list(view.lights), shading=shading, backend=backend)
-        if vtk_lights is None:
-            _add_vtk_lights(pl, [])
+            lit = lm.apply(actor, surf.material, list(view.lights), shading=shading, backend=backend)
+            got = getattr(lit, "backend", backend)
+            if got != backend:
+                raise RuntimeError(f"lm.apply used the {got!r} backend, not {backend!r}")
         view.camera.apply(pl)
+    except BaseException:
+        pl.close()
+        raise
+    return pl
+
+
+def _render_with(pl, time_it: bool) -> Rendered:
+    try:
         img = _screenshot(pl)
         ms = _time_frames(pl) if time_it else None
     finally:
         pl.close()
     return Rendered(img, ms, "frame")
+
+
+def render_vtk(view: View, shading: str = "phong", *, time_it: bool = True) -> Rendered:
+    """VTK's built-in lighting, configured as close to the view's lightmodel values as VTK allows."""
+    return _render_with(setup_vtk(view, shading), time_it)
+
+
+def render_lightmodel(view: View, shading: str = "phong", backend: str = "shader", *, time_it: bool = True) -> Rendered:
+    """``lightmodel.apply`` on each surface with the given shading and backend."""
+    return _render_with(setup_lightmodel(view, shading, backend), time_it)
+
+
+def interleaved_frame_times(setups: dict, rounds: int = 9) -> dict:
+    """Median ms per frame of several plotters, rendered in turn (A B C A B C ...) so drift hits all alike.
+
+    ``setups`` maps a name to a function returning a ready plotter (e.g. ``lambda: setup_vtk(view)``).
+    Returns ``{name: {"median": ms, "times": [...]}}``; each plotter renders once untimed first.
+    """
+    plotters = {}
+    try:
+        for name, make in setups.items():
+            plotters[name] = make()
+            _screenshot(plotters[name])
+        times = {name: [] for name in plotters}
+        for i in range(rounds):
+            for name, pl in plotters.items():
+                pl.camera.Azimuth(0.25 if i % 2 == 0 else -0.25)
+                t0 = time.perf_counter()
+                pl.ren_win.Render()
+                pl.ren_win.WaitForCompletion()
+                times[name].append(1000 * (time.perf_counter() - t0))
+    finally:
+        for pl in plotters.values():
+            pl.close()
+    return {n: {"median": float(np.median(t)), "times": t} for n, t in times.items()}
 
 
 # --------------------------------------------------------------------------- NumPy reference
@@ -847,7 +889,8 @@ class Scene:
                 raise RuntimeError("the panel rendered blank (one colour everywhere)")
             p.image = f"{key}.png"
             save_png(img, self.outdir / p.image)
-            p.ms, p.ms_label, p.notes = r.ms, r.ms_label, list(r.notes)
+            p.ms, p.ms_label = r.ms, r.ms_label
+            p.notes = [n for n in r.notes if n not in p.note]
             self._images[key] = (img, r.mask)
         except Exception as exc:  # noqa: BLE001 - reported on the page
             p.error = f"{type(exc).__name__}: {exc}"
