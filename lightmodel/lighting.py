@@ -17,6 +17,7 @@ lighting_of
 from __future__ import annotations
 
 import warnings
+import weakref
 
 import vtk
 
@@ -30,7 +31,10 @@ SHADINGS = ("phong", "gouraud", "flat")
 #: Backends: the shader where it works, else NumPy; or one of them explicitly.
 BACKENDS = ("auto", "shader", "numpy")
 
-_BINDINGS: dict = {}  # actor address -> Lighting
+# actor address -> weakref to its Lighting. The Lighting is kept alive by its own
+# renderer observer, so closing the plotter (pyvista removes every observer of its
+# renderers) frees it, the backend and their references to VTK objects.
+_BINDINGS: dict = {}
 
 
 def _key(actor) -> str:
@@ -105,6 +109,8 @@ class Lighting:
 
     def _on_render(self, _obj, _event):
         # Runs before the backend's own StartEvent observer (higher priority).
+        if self._material is not None and self._lights is not None:
+            return
         material, lights = self._resolve()
         if (material, lights) != (self.material, self.lights) and self._impl is not None:
             self.material, self.lights = material, lights
@@ -169,11 +175,8 @@ class Lighting:
         restart = self._impl is None or backend != getattr(self, "requested_backend", None)
         self.requested_backend = backend
         self.material, self.lights = self._resolve()
-        if self._observer is None and (material is None or lights is None):
+        if self._observer is None:
             self._observer = self.renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render, 10.0)
-        elif self._observer is not None and material is not None and lights is not None:
-            self.renderer.RemoveObserver(self._observer)
-            self._observer = None
         if not restart and self._impl is not None:
             try:
                 self._impl.update(self.material, self.lights, self._impl_shading())
@@ -257,18 +260,22 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
         renderer = _find_renderer(actor)
     elif not isinstance(renderer, vtk.vtkRenderer):
         raise TypeError(f"renderer must be a vtkRenderer, got {renderer!r}")
-    existing = _BINDINGS.get(_key(actor))
+    existing = lighting_of(actor)
     if existing is not None:
         existing.configure(material, lights, shading, backend)
         return existing
     lit = Lighting(actor, renderer, material, lights, shading, backend)
-    _BINDINGS[_key(actor)] = lit
+    _BINDINGS[_key(actor)] = weakref.ref(lit)
     return lit
 
 
 def lighting_of(actor):
     """The :class:`Lighting` lightmodel put on ``actor``, or None."""
-    return _BINDINGS.get(_key(actor))
+    ref = _BINDINGS.get(_key(actor))
+    lit = None if ref is None else ref()
+    if lit is None or lit.actor is not actor or lit._impl is None:
+        return None
+    return lit
 
 
 def remove(actor) -> None:
@@ -294,6 +301,6 @@ def remove(actor) -> None:
     >>> pl.close()
     """
     _check_actor(actor)
-    lit = _BINDINGS.get(_key(actor))
+    lit = lighting_of(actor)
     if lit is not None:
         lit.remove()

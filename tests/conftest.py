@@ -56,6 +56,18 @@ def offscreen_plotter(window_size=(200, 200), **kwargs):
     return pv.Plotter(off_screen=True, window_size=window_size, **kwargs)
 
 
+@pytest.fixture(autouse=True, scope="session")
+def _close_plotters_at_end():
+    """Close every plotter a test left open, while VTK is still alive (quiet exit)."""
+    yield
+    try:
+        import pyvista as pv
+
+        pv.close_all()
+    except Exception:  # pragma: no cover
+        pass
+
+
 @pytest.fixture
 def plotter():
     pl = offscreen_plotter()
