@@ -119,6 +119,7 @@ __all__ = [
     "material_from_add_mesh_kwargs",
     "material_from_actor",
     "scalars_shown",
+    "mapper_input",
     "lights_from_vtk",
     "lights_from_renderer",
     "ADD_MESH_MATERIAL_KEYWORDS",
@@ -260,11 +261,43 @@ def material_from_add_mesh_kwargs(**kwargs) -> Material:
     return material_from_property(prop, scalars=scalars)
 
 
-def scalars_shown(actor) -> bool:
+def _user_mapper(actor):
+    """The mapper the user gave the actor, also while a lightmodel backend has swapped in its own."""
+    try:
+        from .lighting import lighting_of
+    except ImportError:  # pragma: no cover - apply not available
+        return actor.GetMapper()
+    lit = lighting_of(actor)
+    mapper = getattr(getattr(lit, "implementation", None), "_user_mapper", None)
+    return mapper if mapper is not None else actor.GetMapper()
+
+
+def mapper_input(mapper):
+    """The dataset a mapper draws: pyvista's ``mapper.dataset`` when set (pyvista
+    0.49 feeds its mappers through a pipeline algorithm, so ``GetInput()`` may
+    be an empty, not yet updated output), else ``GetInput()``."""
+    data = getattr(mapper, "dataset", None)
+    if data is None:
+        data = mapper.GetInput()
+        if data is not None and data.GetNumberOfPoints() == 0 and mapper.GetInputAlgorithm() is not None:
+            mapper.GetInputAlgorithm().Update()
+            data = mapper.GetInput()
+    return data
+
+
+def scalars_shown(actor, mapper=None) -> bool:
     """Whether the actor's mapper colours the surface by scalars.
 
     True when scalar visibility is on and the mapper finds the array it is set
     to colour by (VTK's own rule, ``vtkAbstractMapper::GetScalars``).
+
+    Parameters
+    ----------
+    actor : vtkActor
+        The actor. While lightmodel's NumPy backend draws it through an
+        internal mapper, the user's own mapper is examined.
+    mapper : vtkMapper, optional
+        Examine this mapper instead.
 
     Examples
     --------
@@ -276,10 +309,10 @@ def scalars_shown(actor) -> bool:
     """
     import vtk
 
-    mapper = actor.GetMapper()
+    mapper = _user_mapper(actor) if mapper is None else mapper
     if mapper is None or not mapper.GetScalarVisibility():
         return False
-    data = mapper.GetInput()
+    data = mapper_input(mapper)
     if data is None:
         return False
     flag = vtk.reference(0)

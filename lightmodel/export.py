@@ -16,12 +16,32 @@ actor_colors
     The colours an actor's points have right now (world-space points and
     normals, the renderer's camera, its material and lights).
 baked
-    Context manager: every given lightmodel actor shows its baked colours,
-    unlit, and is restored exactly on exit.
+    Context manager: the given actors show baked colours, unlit, and are
+    restored exactly on exit.
+baked_plotter
+    Context manager: every lightmodel actor of a plotter (``lm.apply``) is
+    taken off lightmodel, shows its baked colours, and is put back on exit.
+lightmodel_actors
+    The actors of a plotter that lightmodel lights.
 export_gltf
     ``Plotter.export_gltf`` with lightmodel actors baked, their glTF
     materials marked ``KHR_materials_unlit`` (white base colour) so viewers
     show the baked colours as they are.
+install_export_hooks, uninstall_export_hooks
+    Make ``Plotter.export_gltf``, ``export_html`` and ``export_vtksz`` bake
+    lightmodel actors by themselves (a plotter without lightmodel actors
+    exports exactly as before). Installed when the pyvista plugin loads.
+
+Where to hook, and why there
+----------------------------
+Users call ``pl.export_gltf(...)``; a separate ``pl.lightmodel.export_gltf``
+alone would leave the ordinary call silently exporting unlit meshes, the
+surprise this module exists to prevent. So the plotter methods themselves
+are wrapped, at class level, once: the wrapper looks for lightmodel actors
+(:func:`lightmodel.lighting_of`) and, only when it finds some, bakes them for
+the duration of the call and warns once per kind of export. For pyvista's
+client-side notebook view, which has no export call to hook, use
+``with pl.lightmodel.baked(): pl.show(jupyter_backend="client")``.
 
 Where baking is not exact
 -------------------------
@@ -45,7 +65,18 @@ import warnings
 
 import numpy as np
 
-__all__ = ["actor_colors", "baked", "export_gltf", "BAKED_ARRAY", "warn_baking"]
+__all__ = [
+    "actor_colors",
+    "baked",
+    "baked_plotter",
+    "lightmodel_actors",
+    "current_colors",
+    "export_gltf",
+    "install_export_hooks",
+    "uninstall_export_hooks",
+    "BAKED_ARRAY",
+    "warn_baking",
+]
 
 #: Name of the point array holding baked colours during an export.
 BAKED_ARRAY = "lightmodel_baked"
@@ -136,7 +167,7 @@ def actor_colors(actor, renderer, material=None, lights=None) -> np.ndarray:
     import pyvista as pv
 
     from . import shade
-    from .convert import lights_from_renderer, material_from_actor
+    from .convert import lights_from_renderer, mapper_input, material_from_actor
     from .frames import lights_in_world
     from .transforms import normal_matrix, vtk_to_numpy_matrix
 
@@ -145,7 +176,7 @@ def actor_colors(actor, renderer, material=None, lights=None) -> np.ndarray:
     except ImportError:  # pragma: no cover - plugin not installed
         point_normals = None
 
-    data = pv.wrap(actor.GetMapper().GetInput())
+    data = pv.wrap(mapper_input(actor.GetMapper()))
     if material is None:
         material = material_from_actor(actor)
     if lights is None:
@@ -207,14 +238,20 @@ def baked(actors, renderer_of=None):
     saved = []
     try:
         for actor, (material, lights, renderer) in actors.items():
+            from .convert import mapper_input
+
             mapper = actor.GetMapper()
             prop = actor.GetProperty()
-            data = mapper.GetInput()
+            data = mapper_input(mapper)
             rgb = actor_colors(actor, renderer, material, lights)
             copy = pv.wrap(data).copy(deep=False)
             copy.point_data[BAKED_ARRAY] = np.round(rgb * 255).astype(np.uint8)
             state = dict(
                 input=data,
+                # keep the producer itself alive, not just its output port
+                producer=(mapper.GetInputAlgorithm(), mapper.GetInputConnection(0, 0).GetIndex())
+                if mapper.GetNumberOfInputConnections(0) and mapper.GetInputAlgorithm() is not None
+                else None,
                 scalar_visibility=mapper.GetScalarVisibility(),
                 scalar_mode=mapper.GetScalarMode(),
                 color_mode=mapper.GetColorMode(),
@@ -243,7 +280,11 @@ def baked(actors, renderer_of=None):
     finally:
         for actor, s in reversed(saved):
             mapper, prop = actor.GetMapper(), actor.GetProperty()
-            mapper.SetInputData(s["input"])
+            if s["producer"] is not None:
+                algorithm, port = s["producer"]
+                mapper.SetInputConnection(algorithm.GetOutputPort(port))
+            else:
+                mapper.SetInputData(s["input"])
             mapper.SetScalarVisibility(s["scalar_visibility"])
             mapper.SetScalarMode(s["scalar_mode"])
             mapper.SetColorMode(s["color_mode"])
@@ -283,29 +324,206 @@ def _mark_unlit(path) -> int:
     return count
 
 
-def export_gltf(plotter, filename, actors, *, unlit: bool = True, original=None, **kwargs):
-    """Export a plotter to glTF with lightmodel actors baked.
+def lightmodel_actors(plotter) -> dict:
+    """``{actor: Lighting}`` for the actors of ``plotter`` that lightmodel lights.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> pl = pv.Plotter(off_screen=True)
+    >>> _ = pl.add_mesh(pv.Sphere())
+    >>> lightmodel_actors(pl)
+    {}
+    >>> pl.close()
+    """
+    from .lighting import lighting_of
+
+    out = {}
+    for renderer in getattr(plotter, "renderers", []):
+        actors = renderer.GetActors()
+        actors.InitTraversal()
+        for _ in range(actors.GetNumberOfItems()):
+            actor = actors.GetNextActor()
+            lit = lighting_of(actor)
+            if lit is not None:
+                out[actor] = lit
+    return out
+
+
+@contextlib.contextmanager
+def baked_plotter(plotter):
+    """Every lightmodel actor of ``plotter`` shows its current lighting as colours.
+
+    Each actor is taken off lightmodel (:func:`lightmodel.remove`, which
+    restores the user's mapper and property), shows baked per-vertex colours
+    (:func:`baked`), and on exit gets lightmodel back with the settings it had
+    (material, lights, shading, backend). A plotter without lightmodel actors
+    is left alone.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> import lightmodel as lm
+    >>> pl = pv.Plotter(off_screen=True)
+    >>> actor = pl.add_mesh(pv.Sphere())
+    >>> _ = lm.apply(actor, backend="numpy", shading="gouraud")
+    >>> with baked_plotter(pl):
+    ...     lm.lighting_of(actor) is None
+    True
+    >>> lm.lighting_of(actor).backend
+    'numpy'
+    >>> pl.close()
+    """
+    from . import lighting as _lighting
+
+    found = lightmodel_actors(plotter)
+    settings = []
+    for actor, lit in found.items():
+        settings.append(
+            (
+                actor,
+                getattr(lit, "_material", None),
+                getattr(lit, "_lights", None),
+                lit.shading,
+                getattr(lit, "requested_backend", "auto"),
+                lit.renderer,
+            )
+        )
+        _lighting.remove(actor)
+    try:
+        with baked({a: (m, l, r) for a, m, l, _s, _b, r in settings}):
+            yield tuple(found)
+    finally:
+        for actor, material, lights, shading, backend, renderer in settings:
+            _lighting.apply(actor, material, lights, shading=shading, backend=backend, renderer=renderer)
+
+
+def current_colors(actor):
+    """The per-point colours lightmodel gives ``actor`` now (NumPy model, float RGB).
+
+    The actor must be lit by lightmodel (:func:`lightmodel.apply`); it is taken
+    off briefly to read the user's mapper and property, and put back.
+    """
+    from . import lighting as _lighting
+
+    lit = _lighting.lighting_of(actor)
+    if lit is None:
+        raise ValueError("the actor is not lit by lightmodel (call lightmodel.apply first)")
+    material, lights = getattr(lit, "_material", None), getattr(lit, "_lights", None)
+    shading, backend, renderer = lit.shading, getattr(lit, "requested_backend", "auto"), lit.renderer
+    _lighting.remove(actor)
+    try:
+        return actor_colors(actor, renderer, material, lights)
+    finally:
+        _lighting.apply(actor, material, lights, shading=shading, backend=backend, renderer=renderer)
+
+
+_ORIGINALS: dict = {}
+
+
+def _original(plotter, name):
+    import pyvista as pv
+
+    fn = _ORIGINALS.get(name)
+    if fn is None:
+        fn = getattr(pv.BasePlotter, name)
+    return fn
+
+
+def export_gltf(plotter, filename, *, unlit: bool = True, **kwargs):
+    """Export a plotter to glTF with its lightmodel actors baked.
 
     Parameters
     ----------
     plotter : pyvista.Plotter
     filename : str or path
         The ``.gltf`` file (VTK's exporter writes glTF JSON).
-    actors : dict
-        ``{actor: (material, lights, renderer)}`` of the lightmodel actors.
     unlit : bool, optional
-        Mark the baked materials ``KHR_materials_unlit`` with a white base
-        colour, so viewers show the baked colours without lighting them again.
-        Default True.
-    original : callable, optional
-        The export function to call (default ``type(plotter).export_gltf``).
+        Mark the baked actors' materials ``KHR_materials_unlit`` with a white
+        base colour, so viewers show the baked colours without lighting them
+        again. Default True.
     **kwargs
-        Passed on (``inline_data``, ``rotate_scene``, ``save_normals``).
+        ``Plotter.export_gltf``'s (``inline_data``, ``rotate_scene``,
+        ``save_normals``).
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> import pyvista as pv
+    >>> import lightmodel as lm
+    >>> pl = pv.Plotter(off_screen=True)
+    >>> actor = pl.add_mesh(pv.Sphere(), color="tan")
+    >>> _ = lm.apply(actor, backend="numpy", shading="gouraud")
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "scene.gltf"
+    >>> import warnings
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     export_gltf(pl, path)
+    >>> doc = json.loads(path.read_text())
+    >>> "COLOR_0" in doc["meshes"][0]["primitives"][0]["attributes"]
+    True
+    >>> pl.close()
     """
-    export = original if original is not None else (lambda *a, **k: type(plotter).export_gltf(plotter, *a, **k))
-    if actors:
-        warn_baking("glTF export")
-    with baked(actors):
-        export(filename, **kwargs)
-    if actors and unlit:
+    export = _original(plotter, "export_gltf")
+    if not lightmodel_actors(plotter):
+        return export(plotter, filename, **kwargs)
+    warn_baking("glTF export")
+    with baked_plotter(plotter):
+        result = export(plotter, filename, **kwargs)
+    if unlit:
         _mark_unlit(filename)
+    return result
+
+
+def _wrap(name, what):
+    original = _ORIGINALS[name]
+
+    def wrapper(self, *args, **kwargs):
+        if not lightmodel_actors(self):
+            return original(self, *args, **kwargs)
+        warn_baking(what)
+        with baked_plotter(self):
+            return original(self, *args, **kwargs)
+
+    wrapper.__name__ = name
+    wrapper.__doc__ = (original.__doc__ or "") + (
+        "\n\n        lightmodel: actors lit by lightmodel are exported with their current lighting baked "
+        "into per-vertex colours (see lightmodel.export).\n"
+    )
+    wrapper._lightmodel_original = original
+    return wrapper
+
+
+def install_export_hooks() -> None:
+    """Wrap ``pyvista.BasePlotter.export_gltf``, ``export_html`` and
+    ``export_vtksz`` so that they bake lightmodel actors (idempotent).
+
+    Plotters without lightmodel actors export exactly as before.
+    """
+    import pyvista as pv
+
+    if _ORIGINALS:
+        return
+    for name in ("export_gltf", "export_html", "export_vtksz"):
+        _ORIGINALS[name] = getattr(pv.BasePlotter, name)
+
+    def gltf(self, filename, *args, unlit=True, **kwargs):
+        if args:  # pyvista's positional inline_data, rotate_scene, save_normals
+            kwargs.update(zip(("inline_data", "rotate_scene", "save_normals"), args))
+        return export_gltf(self, filename, unlit=unlit, **kwargs)
+
+    gltf.__name__ = "export_gltf"
+    gltf.__doc__ = _ORIGINALS["export_gltf"].__doc__
+    gltf._lightmodel_original = _ORIGINALS["export_gltf"]
+    pv.BasePlotter.export_gltf = gltf
+    pv.BasePlotter.export_html = _wrap("export_html", "HTML export")
+    pv.BasePlotter.export_vtksz = _wrap("export_vtksz", "vtksz export")
+
+
+def uninstall_export_hooks() -> None:
+    """Put pyvista's own export methods back."""
+    import pyvista as pv
+
+    for name, fn in _ORIGINALS.items():
+        setattr(pv.BasePlotter, name, fn)
+    _ORIGINALS.clear()

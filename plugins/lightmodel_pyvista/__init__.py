@@ -9,9 +9,9 @@ After ``pip install lightmodel`` a pyvista script needs no ``import lightmodel``
   (:class:`lightmodel_pyvista.accessor.LightModelAccessor`), declared in the
   ``pyvista.accessors`` group.
 
-pyvista imports the submodule on first access of ``.lightmodel``; importing
-this package registers both explicitly as well (for environments without the
-installed metadata).
+pyvista imports the submodule on first access of ``.lightmodel``; without the
+installed metadata, ``import lightmodel_pyvista.component`` and
+``import lightmodel_pyvista.accessor`` register them explicitly.
 
 Examples
 --------

@@ -30,6 +30,7 @@ def point_normals(mesh) -> np.ndarray:
     --------
     >>> import pyvista as pv
     >>> mesh = pv.Plane()
+    >>> mesh.point_data.clear()
     >>> point_normals(mesh)[0].tolist()
     [0.0, 0.0, 1.0]
     >>> "Normals" in mesh.point_data

@@ -10,12 +10,12 @@ LightModelComponent
 
 Exports
 -------
-Once a plotter has a lightmodel actor (added through this component), its
-``export_gltf``, ``export_html`` and ``export_vtksz`` bake those actors' current
-lighting into per-vertex colours for the export and warn once (see
-:mod:`lightmodel.export`): what is shared looks like what was seen. Only that
-plotter's methods are wrapped (on the instance, not the class), and they are
-restored when the plotter closes or its last lightmodel actor is removed.
+Loading this plugin installs :func:`lightmodel.export.install_export_hooks`:
+``pl.export_gltf``, ``pl.export_html`` and ``pl.export_vtksz`` of a plotter
+with lightmodel actors bake those actors' current lighting into per-vertex
+colours for the export and warn once (see :mod:`lightmodel.export`), so what
+is shared looks like what was seen; plotters without lightmodel actors export
+as before. ``pl.lightmodel.export_gltf(...)`` is the same call.
 For pyvista's client-side notebook rendering use ``with pl.lightmodel.baked():
 pl.show(jupyter_backend="client")``.
 """
@@ -29,7 +29,6 @@ import pyvista as pv
 
 __all__ = ["LightModelComponent"]
 
-_EXPORTS = ("export_gltf", "export_html", "export_vtksz")
 
 
 def _specular_colour_kw(kwargs):
@@ -58,9 +57,10 @@ class LightModelComponent:
     """
 
     def __init__(self, plotter):
+        from lightmodel.export import install_export_hooks
+
+        install_export_hooks()
         self._plotter_ref = weakref.ref(plotter)
-        self._actors: dict = {}  # actor -> (material, lights, renderer)
-        self._wrapped = False
 
     # ------------------------------------------------------------------ helpers
     @property
@@ -73,7 +73,7 @@ class LightModelComponent:
     def _renderer_of(self, actor):
         pl = self._plotter
         for renderer in pl.renderers:
-            if renderer.HasViewProp(actor):
+            if renderer.GetActors().IsItemPresent(actor):
                 return renderer
         return pl.renderer
 
@@ -108,8 +108,8 @@ class LightModelComponent:
             actor.prop.specular_color = specular_color
         return self.apply(actor, material=material, lights=lights, shading=shading, backend=backend)
 
-    def apply(self, actor, material=None, lights=None, shading="phong", backend="auto", **options):
-        """Light an actor of this plotter with lightmodel (``lightmodel.apply``).
+    def apply(self, actor, material=None, lights=None, shading="phong", backend="auto"):
+        """Light an actor of this plotter with lightmodel (:func:`lightmodel.apply`).
 
         Calling it again on the same actor updates it in place.
 
@@ -120,24 +120,22 @@ class LightModelComponent:
         """
         import lightmodel as lm
 
-        lm.apply(actor, material=material, lights=lights, shading=shading, backend=backend, **options)
-        self._actors[actor] = (material, lights, self._renderer_of(actor))
-        self._wrap_exports()
+        lm.apply(actor, material=material, lights=lights, shading=shading, backend=backend,
+                 renderer=self._renderer_of(actor))
         return actor
 
     def remove(self, actor):
-        """Restore an actor to VTK's lighting (``lightmodel.remove``)."""
+        """Restore an actor to VTK's lighting (:func:`lightmodel.remove`)."""
         import lightmodel as lm
 
         lm.remove(actor)
-        self._actors.pop(actor, None)
-        if not self._actors:
-            self._unwrap_exports()
 
     @property
     def actors(self) -> tuple:
-        """The actors lit by lightmodel through this component."""
-        return tuple(self._actors)
+        """The actors of this plotter that lightmodel lights."""
+        from lightmodel.export import lightmodel_actors
+
+        return tuple(lightmodel_actors(self._plotter))
 
     @property
     def lights(self) -> tuple:
@@ -145,24 +143,31 @@ class LightModelComponent:
 
         As :func:`lightmodel.convert.lights_from_renderer`: a white
         ``AmbientLight`` first, camera lights and headlights in
-        ``frame="camera"``.
+        ``frame="camera"`` (place them with :meth:`world_lights`).
         """
         from lightmodel.convert import lights_from_renderer
 
         return lights_from_renderer(self._plotter.renderer)
 
-    def shade_actor(self, actor):
-        """The current per-point colours of a lightmodel actor (NumPy model)."""
-        from lightmodel.export import actor_colors
+    @property
+    def world_lights(self) -> tuple:
+        """:attr:`lights` placed in the world for the active camera."""
+        from lightmodel.frames import lights_in_world
 
-        material, lights, renderer = self._actors.get(actor, (None, None, self._renderer_of(actor)))
-        return actor_colors(actor, renderer, material, lights)
+        return lights_in_world(self.lights, self._plotter.renderer.GetActiveCamera())
+
+    def shade_actor(self, actor):
+        """The current per-point colours of a lightmodel actor (NumPy model), float RGB in [0, 1]."""
+        from lightmodel.export import current_colors
+
+        return current_colors(actor)
 
     @contextlib.contextmanager
     def baked(self):
         """Context manager: lightmodel actors show baked per-vertex colours.
 
-        For client-side rendering and exports that carry colours, not shaders.
+        For client-side rendering and exports that carry colours, not shaders
+        (see :func:`lightmodel.export.baked_plotter`).
 
         Examples
         --------
@@ -172,63 +177,27 @@ class LightModelComponent:
         ...     pass
         >>> pl.close()
         """
-        from lightmodel.export import baked
+        from lightmodel.export import baked_plotter
 
-        with baked(dict(self._actors)):
-            yield
+        with baked_plotter(self._plotter) as actors:
+            yield actors
 
-    # ------------------------------------------------------------------ exports
-    def export_gltf(self, filename, *args, unlit: bool = True, **kwargs):
-        """``Plotter.export_gltf`` with lightmodel actors baked (see :mod:`lightmodel.export`)."""
+    def export_gltf(self, filename, *, unlit: bool = True, **kwargs):
+        """``Plotter.export_gltf`` with lightmodel actors baked (see :func:`lightmodel.export.export_gltf`)."""
         from lightmodel.export import export_gltf
 
-        pl = self._plotter
-        original = lambda *a, **k: type(pl).export_gltf(pl, *a, **k)  # noqa: E731
-        export_gltf(pl, filename, dict(self._actors), unlit=unlit, original=lambda f, **k: original(f, *args, **k), **kwargs)
-
-    def _baked_call(self, name, *args, **kwargs):
-        from lightmodel.export import warn_baking
-
-        pl = self._plotter
-        if self._actors:
-            warn_baking(name.replace("export_", "") + " export")
-        with self.baked():
-            return getattr(type(pl), name)(pl, *args, **kwargs)
-
-    def export_html(self, *args, **kwargs):
-        """``Plotter.export_html`` with lightmodel actors baked."""
-        return self._baked_call("export_html", *args, **kwargs)
-
-    def export_vtksz(self, *args, **kwargs):
-        """``Plotter.export_vtksz`` with lightmodel actors baked."""
-        return self._baked_call("export_vtksz", *args, **kwargs)
-
-    def _wrap_exports(self):
-        if self._wrapped:
-            return
-        pl = self._plotter
-        for name in _EXPORTS:
-            pl.__dict__[name] = getattr(self, name)
-        self._wrapped = True
-
-    def _unwrap_exports(self):
-        if not self._wrapped:
-            return
-        pl = self._plotter_ref()
-        if pl is not None:
-            for name in _EXPORTS:
-                pl.__dict__.pop(name, None)
-        self._wrapped = False
+        return export_gltf(self._plotter, filename, unlit=unlit, **kwargs)
 
     # ------------------------------------------------------------------ lifecycle
     def __plotter_close__(self):
-        """Release lightmodel's observers and state before the plotter closes."""
+        """Take lightmodel off this plotter's actors, releasing its render observers."""
         import lightmodel as lm
 
-        for actor in list(self._actors):
+        pl = self._plotter_ref()
+        if pl is None:
+            return
+        for actor in self.actors:
             with contextlib.suppress(Exception):
                 lm.remove(actor)
-        self._actors.clear()
-        self._unwrap_exports()
 
     __plotter_deep_clean__ = __plotter_close__
