@@ -11,7 +11,7 @@ colour per light.
 import numpy as np
 
 import lightmodel as lm
-from lightmodel.gallery import Surface, View, fit_camera, label_colors, run_script, standard_panels
+from lightmodel.gallery import Surface, View, fit_camera, label_colors, render_lightmodel, run_script, standard_panels
 
 MATERIAL = lm.Material(ambient=0.22, diffuse=0.85, specular=0.35, shininess=40)
 
@@ -41,7 +41,11 @@ def build(scene):
     standard_panels(scene, view, "phong")
     scene.section("Gouraud on the same data", "Reference: the per-vertex model; 168k triangles make Gouraud "
                   "and Phong nearly indistinguishable here.", views=[view])
-    standard_panels(scene, view, "gouraud", prefix="g-", vtk=False)
+    standard_panels(scene, view, "gouraud", prefix="g-", vtk=False, numpy=False)
+    scene.panel("g-np-gouraud", "lightmodel NumPy backend · Gouraud", lambda: render_lightmodel(view, "gouraud", "numpy"),
+                differs="the NumPy backend lights per vertex with per-point colours, so each triangle's label colour "
+                        "is averaged to its vertices and blends across tissue boundaries; the shader keeps the "
+                        "per-cell colour per fragment")
 
 
 if __name__ == "__main__":

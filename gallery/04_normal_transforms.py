@@ -50,8 +50,10 @@ def build(scene):
     scene.panel("flat-vtk", "VTK built-in · Phong", lambda: render_vtk(flat, "phong"),
                 differs="VTK inverts the singular normal matrix: inf/NaN normals, rendered as noise or black")
     scene.panel("flat-lm", "lightmodel shader · Phong", lambda: render_lightmodel(flat, "phong"), equivalent=True)
-    scene.panel("flat-np", "lightmodel NumPy backend · Phong", lambda: render_lightmodel(flat, "phong", "numpy"),
-                equivalent=True)
+    scene.panel("flat-ref-gouraud", "NumPy reference · Gouraud", lambda: render_reference(flat, "gouraud"),
+                differs="per-vertex lighting (for the NumPy backend's comparison)")
+    scene.panel("flat-np", "lightmodel NumPy backend · Gouraud", lambda: render_lightmodel(flat, "gouraud", "numpy"),
+                compare_to="flat-ref-gouraud", equivalent=True, note="compared with the per-vertex reference")
 
 
 if __name__ == "__main__":

@@ -377,22 +377,35 @@ def _plotter(view: View):
 
 
 def _add_surface(plotter, surf: Surface, *, lit: bool = True, scalars=None, preference="point"):
+    """Add a surface as pyvista would, with its normals and, if any, direct RGB colours.
+
+    The colours are wired into the mapper here rather than through ``add_mesh(scalars=...)``,
+    which (for cell scalars) hands the mapper a copy without the point normals.
+    """
     import pyvista as pv
 
     mesh = pv.PolyData(surf.mesh.points, faces=surf.mesh.faces)
     mesh.point_data["Normals"] = surf.mesh.point_data.active_normals
     mesh.point_data.active_normals_name = "Normals"
     mesh.GetPointData().SetActiveScalars(None)  # normals are not colours
-    kwargs = {}
     if scalars is None and surf.colors is not None:
         scalars, preference = surf.colors, surf.color_association
     if scalars is not None:
+        data = mesh.cell_data if preference == "cell" else mesh.point_data
+        data["_rgb"] = scalars
+        mesh.GetPointData().SetActiveScalars(None)
+        mesh.GetCellData().SetActiveScalars(None)
+    actor = plotter.add_mesh(mesh, lighting=lit, show_scalar_bar=False, smooth_shading=False, color="white")
+    if scalars is not None:
+        mapper = actor.GetMapper()
+        mapper.SetInputData(mesh)
+        mapper.ScalarVisibilityOn()
+        mapper.SetColorModeToDirectScalars()
         if preference == "cell":
-            mesh.cell_data["_rgb"] = scalars
+            mapper.SetScalarModeToUseCellFieldData()
         else:
-            mesh.point_data["_rgb"] = scalars
-        kwargs = dict(scalars="_rgb", rgb=True, preference=preference)
-    actor = plotter.add_mesh(mesh, lighting=lit, show_scalar_bar=False, smooth_shading=False, **kwargs)
+            mapper.SetScalarModeToUsePointFieldData()
+        mapper.SelectColorArray("_rgb")
     actor.user_matrix = surf.matrix
     return actor
 
