@@ -1,0 +1,308 @@
+"""The gallery: a subset built into a temporary folder, its links and images, failure reporting,
+the Trade-offs hook, determinism, and the page as headless Chromium shows it."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
+import numpy as np
+import pytest
+
+from conftest import in_ci, require_gl
+
+from lightmodel import gallery as g
+
+SUBSET = ["05_separate_light_colours"]  # a quick scene that exercises every kind of panel
+
+TINY_SCENE = '''
+"""A tiny scene
+
+One sphere: the reference, VTK and the lightmodel shader.
+"""
+import lightmodel as lm
+from lightmodel.gallery import Camera, Surface, View, run_script, sphere, standard_panels
+
+VIEW = View([Surface(sphere(24), lm.Material(ambient=0.1, diffuse=(0.9, 0.4, 0.1), specular=0.5, shininess=30))],
+            [lm.AmbientLight(1.0), lm.PointLight((2, 3, 5))], Camera((0, 0, 4.5), (0, 0, 0)), window_size=(96, 96))
+
+
+def build(scene):
+    scene.section("sphere", views=[VIEW])
+    standard_panels(scene, VIEW, "phong", numpy=False)
+
+
+if __name__ == "__main__":
+    run_script(__file__)
+'''
+
+BROKEN_SCENE = '''
+"""A scene that raises"""
+
+
+def build(scene):
+    raise RuntimeError("this scene is broken on purpose")
+'''
+
+CRASHING_SCENE = '''
+"""A scene whose process dies"""
+import os
+
+
+def build(scene):
+    os._exit(3)
+'''
+
+
+class _Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.links: list[str] = []
+        self.images: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "img" and a.get("src"):
+            self.images.append(a["src"])
+            self.links.append(a["src"])
+        elif tag == "a" and a.get("href"):
+            self.links.append(a["href"])
+
+
+def _local_targets(page: Path, links):
+    out = []
+    for link in links:
+        u = urlparse(link)
+        if u.scheme or link.startswith("#"):
+            continue
+        out.append((link, (page.parent / unquote(u.path)).resolve()))
+    return out
+
+
+def _parse(page: Path) -> _Links:
+    p = _Links()
+    p.feed(page.read_text(encoding="utf-8"))
+    return p
+
+
+def _colourful_pixels(img: np.ndarray, min_saturation: float = 0.3) -> int:
+    rgb = img[..., :3].astype(float) / 255
+    mx, mn = rgb.max(axis=-1), rgb.min(axis=-1)
+    sat = np.where(mx > 0.05, (mx - mn) / np.maximum(mx, 1e-9), 0)
+    return int((sat > min_saturation).sum())
+
+
+def _read_png(path: Path) -> np.ndarray:
+    from PIL import Image
+
+    with Image.open(path) as im:
+        return np.asarray(im.convert("RGB"))
+
+
+# --------------------------------------------------------------------------- fixtures
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    require_gl()
+    out = tmp_path_factory.mktemp("gallery")
+    index, results = g.build(out, only=SUBSET, bench=out / "no-bench")
+    return index, results
+
+
+@pytest.fixture(scope="module")
+def scenes_dir(tmp_path_factory):
+    d = tmp_path_factory.mktemp("scenes")
+    (d / "01_tiny.py").write_text(TINY_SCENE)
+    (d / "02_broken.py").write_text(BROKEN_SCENE)
+    (d / "03_crash.py").write_text(CRASHING_SCENE)
+    return d
+
+
+# --------------------------------------------------------------------------- the built subset
+class TestBuiltSubset:
+    def test_scene_rendered(self, built):
+        index, results = built
+        assert index.is_file()
+        assert [r["name"] for r in results] == SUBSET
+        res = results[0]
+        assert res["status"] == "ok", res.get("error") or [p["error"] for p in res["panels"] if p["error"]]
+
+    def test_links_point_to_existing_files(self, built):
+        index, _ = built
+        parsed = _parse(index)
+        targets = _local_targets(index, parsed.links)
+        assert len(parsed.images) >= 5
+        missing = [link for link, path in targets if not path.is_file()]
+        assert not missing, f"the page links to files that do not exist: {missing}"
+        for link, path in targets:  # and nothing outside the gallery folder
+            assert index.parent.resolve() in path.parents, link
+
+    def test_images_are_png_and_not_blank(self, built):
+        index, _ = built
+        for link, path in _local_targets(index, _parse(index).images):
+            assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", link
+            img = _read_png(path)
+            flat = img.reshape(-1, 3)
+            assert (flat != flat[0]).any(axis=1).sum() > 100, f"{link} is blank"
+
+    def test_panels_colourful_and_heatmaps_present(self, built):
+        index, results = built
+        sdir = index.parent / "scenes" / SUBSET[0]
+        ref = _read_png(sdir / "ref-phong.png")
+        assert _colourful_pixels(ref) > 2000
+        panels = {p["key"]: p for p in results[0]["panels"]}
+        assert panels["lm-phong"]["heatmap"] and (sdir / panels["lm-phong"]["heatmap"]).is_file()
+
+    def test_page_states_agreement_and_reasons(self, built):
+        index, results = built
+        text = index.read_text(encoding="utf-8")
+        assert "Configured equivalent" in text
+        assert "Differs on purpose" in text and "Ls =" in text  # VTK ignores the specular colour
+        assert "Exact material and light values" in text and "PointLight(position=" in text
+        panels = {p["key"]: p for p in results[0]["panels"]}
+        assert panels["lm-phong"]["stats"]["p95"] < 1.0  # the shader agrees with the NumPy model
+        assert panels["vtk-phong"]["stats"]["max"] > 5.0  # VTK's one colour per light shows in highlights
+
+    def test_no_tradeoffs_link_without_bench(self, built):
+        index, _ = built
+        assert "tradeoffs.html" not in index.read_text(encoding="utf-8")
+
+
+# --------------------------------------------------------------------------- failures, determinism, hooks
+def test_failed_scenes_reported_and_others_render(scenes_dir, tmp_path):
+    require_gl()
+    out = tmp_path / "out"
+    rc = g.main(["--scenes", str(scenes_dir), "--out", str(out), "--bench", str(tmp_path / "none")])
+    assert rc == 1
+    text = (out / "index.html").read_text(encoding="utf-8")
+    assert "this scene is broken on purpose" in text
+    assert "exited with status 3" in text
+    assert text.count('class="scene failed"') == 2
+    assert (out / "scenes" / "01_tiny" / "ref-phong.png").is_file()
+    assert (out / "scenes" / "01_tiny" / "lm-phong_de.png").is_file()
+
+
+def test_exit_status_of_the_command(scenes_dir, tmp_path):
+    require_gl()
+    env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
+    cmd = [sys.executable, "-m", "lightmodel.gallery", "--scenes", str(scenes_dir), "--out", str(tmp_path)]
+    ok = subprocess.run(cmd + ["--only", "tiny"], env=env, capture_output=True, text=True, timeout=120)
+    assert ok.returncode == 0, ok.stderr
+    assert "1/1" in ok.stderr  # the progress bar
+    bad = subprocess.run(cmd + ["--only", "broken"], env=env, capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 1 and "02_broken" in bad.stderr
+
+
+def test_unknown_scene_name_lists_the_scenes(scenes_dir, tmp_path):
+    with pytest.raises(SystemExit, match="01_tiny"):
+        g.main(["--scenes", str(scenes_dir), "--out", str(tmp_path), "--only", "nosuchscene"])
+
+
+def test_rerun_gives_identical_images(scenes_dir, tmp_path):
+    require_gl()
+    a = g.render_scene(scenes_dir / "01_tiny.py", tmp_path / "a")
+    b = g.render_scene(scenes_dir / "01_tiny.py", tmp_path / "b")
+    files = sorted(p.name for p in (tmp_path / "a" / "scenes" / "01_tiny").glob("*.png"))
+    assert len(files) >= 4 and a["status"] == b["status"] == "ok"
+    for name in files:
+        ba = (tmp_path / "a" / "scenes" / "01_tiny" / name).read_bytes()
+        bb = (tmp_path / "b" / "scenes" / "01_tiny" / name).read_bytes()
+        assert ba == bb, f"{name} differs between two runs"
+
+
+def test_tradeoffs_page_when_bench_output_exists(tmp_path):
+    from PIL import Image
+
+    bench = tmp_path / "bench"
+    bench.mkdir()
+    Image.new("RGB", (40, 30), (200, 30, 30)).save(bench / "pareto.png")
+    (bench / "pareto.csv").write_text("backend,shading,ms,dE_p95\nshader,phong,12.5,0.1\nnumpy,gouraud,40,0.9\n")
+    out = tmp_path / "out"
+    index = g.write_index(out, [], bench=bench)
+    text = index.read_text(encoding="utf-8")
+    assert 'href="tradeoffs.html"' in text and "Trade-offs" in text
+    page = out / "tradeoffs.html"
+    links = _local_targets(page, _parse(page).links)
+    assert links and all(p.is_file() for _, p in links)
+    assert "shader" in page.read_text(encoding="utf-8")  # the table
+
+
+def test_extra_page_hook_is_extensible(tmp_path):
+    @g.extra_page
+    def _demo(out, bench):
+        (out / "demo.html").write_text("<p>demo</p>")
+        return ("Demo", "demo.html")
+
+    try:
+        text = g.write_index(tmp_path, [], bench=tmp_path / "none").read_text(encoding="utf-8")
+        assert 'href="demo.html"' in text
+    finally:
+        g.EXTRA_PAGES.remove(_demo)
+
+
+# --------------------------------------------------------------------------- the pieces
+def test_vtk_equivalent_folds_ambient_and_names_what_vtk_cannot_do():
+    import lightmodel as lm
+
+    m = lm.Material(ambient=0.5, diffuse=(0.2, 0.4, 0.6), specular=0.3, shininess=500)
+    lights = [lm.AmbientLight(0.4), lm.PointLight((0, 0, 5), ambient=0.2, diffuse="red", specular="blue")]
+    prop, vl, notes = g.vtk_equivalent(m, lights)
+    assert prop["ambient_color"] == pytest.approx((0.3, 0.3, 0.3))  # ka·ΣLa
+    assert prop["specular_power"] == 128
+    assert vl[0]["kind"] == "positional" and vl[0]["color"] == (1.0, 0.0, 0.0)
+    assert any("128" in n for n in notes) and any("Ls" in n for n in notes)
+    _, _, none = g.vtk_equivalent(m.replace(shininess=20), [lm.AmbientLight(), lm.DirectionalLight((0, 0, -1))])
+    assert none == []
+
+
+def test_reference_renderer_agrees_with_vtk():
+    require_gl()
+    import lightmodel as lm
+    from lightmodel import metrics
+
+    view = g.View([g.Surface(g.sphere(20), lm.Material(ambient=0.1, diffuse=0.7, specular=0.5, shininess=40))],
+                  [lm.AmbientLight(1.0), lm.PointLight((2, 3, 5)), lm.DirectionalLight((1, 0, -1), diffuse=0.3,
+                                                                                         specular=0.3)],
+                  g.Camera((0, 0, 4.5), (0, 0, 0)), window_size=(120, 120))
+    ref = g.render_reference(view, "phong")
+    vtk = g.render_vtk(view, "phong", time_it=False)
+    assert ref.mask.sum() > 3000
+    stats = metrics.summarize(metrics.delta_e_image(ref.image, vtk.image), ref.mask)
+    assert stats["p95"] < 0.5 and stats["max"] < 2.0
+
+
+# --------------------------------------------------------------------------- in a browser
+def _chromium() -> str | None:
+    for name in ("chromium", "chromium-browser"):
+        found = shutil.which(name)
+        if found:
+            return found
+    return "/usr/bin/chromium" if Path("/usr/bin/chromium").is_file() else None
+
+
+def test_page_in_headless_chromium(built, tmp_path):
+    exe = _chromium()
+    if exe is None:
+        msg = "Chromium not found: install it with `apt-get install chromium` (Debian) to run this test"
+        if in_ci():
+            pytest.fail(msg + " (CI=true: this test must run; .ci/run installs it)")
+        pytest.skip(msg)
+    index, _ = built
+    shot = tmp_path / "page.png"
+    cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+           "--disable-background-networking", "--disable-component-update", "--disable-sync", "--hide-scrollbars",
+           f"--user-data-dir={tmp_path / 'profile'}", f"--screenshot={shot}", "--window-size=1400,1800",
+           index.resolve().as_uri()]
+    run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert shot.is_file(), f"Chromium wrote no screenshot (exit {run.returncode}): {run.stderr[-2000:]}"
+    img = _read_png(shot)
+    flat = img.reshape(-1, 3)
+    assert (flat != flat[0]).any(axis=1).sum() > 10000, "the screenshot is blank"
+    # The rendered panels (orange/purple spheres and tori, magma heatmaps) must show: many saturated pixels,
+    # far more than the page's own coloured badges and links could give.
+    assert _colourful_pixels(img) > 20000, "the screenshot shows no images"
