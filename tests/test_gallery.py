@@ -177,7 +177,7 @@ class TestBuiltSubset:
 def test_failed_scenes_reported_and_others_render(scenes_dir, tmp_path):
     require_gl()
     out = tmp_path / "out"
-    rc = g.main(["--scenes", str(scenes_dir), "--out", str(out), "--bench", str(tmp_path / "none")])
+    rc = g.main(["--scenes", str(scenes_dir), "--out", str(out), "--bench", str(tmp_path / "none"), "--jobs", "3"])
     assert rc == 1
     text = (out / "index.html").read_text(encoding="utf-8")
     assert "this scene is broken on purpose" in text
@@ -188,14 +188,16 @@ def test_failed_scenes_reported_and_others_render(scenes_dir, tmp_path):
 
 
 def test_exit_status_of_the_command(scenes_dir, tmp_path):
-    require_gl()
     env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
     cmd = [sys.executable, "-m", "lightmodel.gallery", "--scenes", str(scenes_dir), "--out", str(tmp_path)]
-    ok = subprocess.run(cmd + ["--only", "tiny"], env=env, capture_output=True, text=True, timeout=120)
-    assert ok.returncode == 0, ok.stderr
-    assert "1/1" in ok.stderr  # the progress bar
     bad = subprocess.run(cmd + ["--only", "broken"], env=env, capture_output=True, text=True, timeout=120)
     assert bad.returncode == 1 and "02_broken" in bad.stderr
+    assert "1/1" in bad.stderr  # the progress bar
+
+
+def test_exit_status_zero_when_all_scenes_render(scenes_dir, tmp_path):
+    require_gl()
+    assert g.main(["--scenes", str(scenes_dir), "--out", str(tmp_path), "--only", "tiny"]) == 0
 
 
 def test_unknown_scene_name_lists_the_scenes(scenes_dir, tmp_path):
