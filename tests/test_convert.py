@@ -24,6 +24,7 @@ from conftest import offscreen_plotter
 
 
 def _snap(pl):
+    pl.render_window.Render()  # screenshot() alone does not re-render before show()
     return pl.screenshot(return_img=True)
 
 
