@@ -18,6 +18,8 @@ from .frames import lights_in_world
 from .color import temperature_to_rgb
 from .transforms import normal_matrix
 from .variants import glsl
+from .reference import Sphere, Superquadric, Torus, render_analytic, render_reference
+from .autoshade import choose_shading
 
 __all__ = [
     "Material",
@@ -40,6 +42,8 @@ __all__ = [
     "lighting_of",
     "BackendUnavailable",
     "glsl",
+    "render_reference", "render_analytic", "Sphere", "Torus", "Superquadric",
+    "choose_shading",
 ]
 
 __version__ = "0.1.0"

@@ -177,6 +177,33 @@ def _surface(mapper):
     return out
 
 
+def fan_triangles(surface):
+    """The triangles VTK's mapper draws for a polydata's polygons, and the cell each comes from.
+
+    Polygons are split into fans ``(0, i, i+1)``, as vtkOpenGLIndexBufferObject
+    does; cell indices count verts and lines first, as VTK orders cells.
+
+    Returns
+    -------
+    tris : ndarray, (m, 3) int64
+    cells : ndarray, (m,) int64
+    """
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    polys = surface.GetPolys()
+    if polys is None or polys.GetNumberOfCells() == 0:
+        return np.zeros((0, 3), dtype=np.int64), np.zeros(0, dtype=np.int64)
+    offsets = vtk_to_numpy(polys.GetOffsetsArray()).astype(np.int64)
+    conn = vtk_to_numpy(polys.GetConnectivityArray()).astype(np.int64)
+    sizes = np.diff(offsets)
+    ntri = np.maximum(sizes - 2, 0)
+    cell = np.repeat(np.arange(len(sizes)), ntri)
+    first = np.repeat(offsets[:-1], ntri)
+    k = np.arange(len(cell)) - np.repeat(np.cumsum(ntri) - ntri, ntri)
+    tris = np.stack([conn[first], conn[first + k + 1], conn[first + k + 2]], axis=1)
+    return tris, cell + surface.GetVerts().GetNumberOfCells() + surface.GetLines().GetNumberOfCells()
+
+
 class _Geometry:
     """An actor's triangles (the fans VTK draws), points, point normals and colours, in model coordinates."""
 
@@ -192,18 +219,7 @@ class _Geometry:
             self.tri_cell = np.zeros(0, dtype=np.int64)
             return
         self.points = vtk_to_numpy(surf.GetPoints().GetData()).astype(np.float64)
-        polys = surf.GetPolys()
-        offsets = vtk_to_numpy(polys.GetOffsetsArray()).astype(np.int64)
-        conn = vtk_to_numpy(polys.GetConnectivityArray()).astype(np.int64)
-        sizes = np.diff(offsets)
-        # Fans (0, i, i+1), as vtkOpenGLIndexBufferObject draws polygons.
-        ntri = np.maximum(sizes - 2, 0)
-        cell = np.repeat(np.arange(len(sizes)), ntri)
-        first = np.repeat(offsets[:-1], ntri)
-        k = np.arange(len(cell)) - np.repeat(np.cumsum(ntri) - ntri, ntri)
-        self.tris = np.stack([conn[first], conn[first + k + 1], conn[first + k + 2]], axis=1)
-        # Cell index among all cells (verts and lines come before polys in VTK's cell order).
-        self.tri_cell = cell + surf.GetVerts().GetNumberOfCells() + surf.GetLines().GetNumberOfCells()
+        self.tris, self.tri_cell = fan_triangles(surf)
         self.matrix = vtk_to_numpy_matrix(actor.GetMatrix())
 
     def world_points(self):
