@@ -47,3 +47,10 @@ __all__ = [
 ]
 
 __version__ = "0.1.0"
+
+# Exports of plotters with lightmodel actors (export_gltf, export_html,
+# export_vtksz) bake those actors' lighting into colours; plotters without
+# lightmodel actors export exactly as before. See lightmodel.export.
+from .export import install_export_hooks as _install_export_hooks
+
+_install_export_hooks()

@@ -49,9 +49,12 @@ Where baking is not exact
   Gouraud shading; Phong (per-fragment) highlights between vertices are
   smoothed out and flat shading is shown smooth. Refine the mesh for
   sharper highlights.
-* Two-sided lighting is decided per vertex: a vertex whose normal points away
-  from the eye is lit with the flipped normal (exact for open sheets seen from
-  one side, approximate where a triangle straddles the silhouette).
+* One colour per vertex cannot be two-sided: baked colours light the front
+  side (the normals as they are), so a viewer turning the model sees the far
+  side of a closed surface in shadow, as it should be; the back side of an
+  open sheet, which VTK lights with the flipped normal, is shaded as its
+  front. ``actor_colors(..., two_sided=True)`` instead flips, per vertex, the
+  normals facing away from the export-time eye.
 * The lighting is frozen for the camera at export time: the viewer's camera
   moves, the highlights don't.
 * Cell scalars are averaged to the points before lighting.
@@ -133,7 +136,7 @@ def _mapped_point_colors(actor, data) -> np.ndarray | None:
     return np.clip(rgb, 0.0, 1.0)
 
 
-def actor_colors(actor, renderer, material=None, lights=None) -> np.ndarray:
+def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool = False) -> np.ndarray:
     """The colours of an actor's points under lightmodel, for the current camera.
 
     Parameters
@@ -147,6 +150,10 @@ def actor_colors(actor, renderer, material=None, lights=None) -> np.ndarray:
     lights : sequence of Light, optional
         Default: the renderer's lights (:func:`lightmodel.convert.lights_from_renderer`).
         Camera-frame lights are placed by the renderer's camera.
+    two_sided : bool, optional
+        Flip the normals of vertices facing away from the eye (VTK lights
+        back faces that way); right for what the camera sees now, wrong once
+        a viewer turns the model. Default False.
 
     Returns
     -------
@@ -195,8 +202,9 @@ def actor_colors(actor, renderer, material=None, lights=None) -> np.ndarray:
         eye = np.asarray(camera.GetPosition(), dtype=float)
         view_direction = None
         towards_eye = eye - pts
-    back = np.einsum("ij,ij->i", nrm, towards_eye) < 0  # two-sided: flip normals facing away
-    nrm[back] *= -1
+    if two_sided:
+        back = np.einsum("ij,ij->i", nrm, towards_eye) < 0
+        nrm[back] *= -1
     colours = _mapped_point_colors(actor, data)
     return shade(pts, nrm, material, lights, eye, view_direction=view_direction, colors=colours)
 
