@@ -103,7 +103,7 @@ class SceneError(Exception):
             where = f"{where} {self.key}" if where else self.key
         if where:
             parts.append(where)
-        parts.append(self.problem)
+        parts.append(" ".join(str(self.problem).split()))  # always one line
         return ": ".join(parts)
 
 
@@ -256,6 +256,9 @@ def load_scene(path) -> dict:
             except ValueError:
                 line = None
             msg = msg.split(" (at line ", 1)[0]
+        elif "(at end of document)" in msg:
+            line = max(1, len(text.splitlines()))
+            msg = msg.replace(" (at end of document)", " at the end of the file")
         raise SceneError(path, f"TOML syntax error: {msg}", line=line) from None
 
     _check_keys(path, text, None, doc, _TOP_KEYS)
@@ -274,8 +277,9 @@ def load_scene(path) -> dict:
         import pyvista as pv
 
         pv.Color(bg)
-    except (ValueError, TypeError) as exc:
-        raise SceneError(path, f"not a colour: {exc}", key="background", line=_top_line(text, "background")) from None
+    except (ValueError, TypeError):
+        raise SceneError(path, f"not a colour pyvista knows: {bg!r}", key="background",
+                         line=_top_line(text, "background")) from None
     out["background"] = bg
 
     for table in ("mesh", "material", "camera"):
@@ -460,6 +464,12 @@ def main(argv=None) -> int:
 
         module = importlib.import_module("lightmodel.gallery" if argv[0] == "gallery" else "lightmodel.bench_cli")
         return int(module.main(argv[1:]) or 0)
+    import warnings
+
+    def one_line_warning(message, category, filename, lineno, file=None, line=None):
+        print(f"lightmodel: warning: {' '.join(str(message).split())}", file=sys.stderr)
+
+    warnings.showwarning = one_line_warning
     parser = _parser()
     try:
         args = parser.parse_args(argv)
