@@ -936,6 +936,8 @@ class Scene:
                 mask |= m
         de = metrics.delta_e_image(img, ref)
         p.stats = metrics.summarize(de, mask)
+        diff = np.abs(img.astype(np.int16) - ref.astype(np.int16))[mask]
+        p.stats["levels"] = int(diff.max()) if diff.size else 0  # largest difference, in 8-bit levels
         p.heatmap = f"{p.key}_de.png"
         save_png(heatmap_image(de, mask), self.outdir / p.heatmap)
 
@@ -1125,10 +1127,10 @@ section.scene.failed{border:2px solid #b00020}
 h2{font-size:20px;margin:12px 0 4px 0} h3{font-size:16px;margin:18px 0 4px 0;color:#333}
 p.desc{max-width:75em;white-space:pre-line;margin:4px 0}
 .grid{display:flex;flex-wrap:wrap;gap:14px;margin:10px 0}
-figure{margin:0;padding:6px;background:#fafafa;border:1px solid #e2e2e2;border-radius:4px;max-width:680px}
+figure{margin:0;padding:6px;background:#fafafa;border:1px solid #e2e2e2;border-radius:4px;max-width:650px}
 figure.failed{background:#fff0f0;border-color:#e0a0a0}
-figure .imgs{display:flex;gap:4px;align-items:flex-start} figure img{display:block;max-width:300px;height:auto} figure img.de{max-width:353px}
-figcaption{font-size:13px;margin-top:4px;max-width:660px}
+figure .imgs{display:flex;gap:4px;align-items:flex-start} figure img{display:block;max-width:290px;height:auto} figure img.de{max-width:346px}
+figcaption{font-size:13px;margin-top:4px;max-width:636px}
 .badge{display:inline-block;font-size:11px;padding:1px 6px;border-radius:8px;margin-left:4px;color:#fff}
 .badge.reference{background:#555} .badge.equivalent{background:#2a7a2a} .badge.differs{background:#a66a00}
 .badge.failed{background:#b00020}
@@ -1197,7 +1199,8 @@ def _agreement_html(panels: list) -> str:
         if p["relation"] == "equivalent" and s:
             out += (f'<div class="agree">Configured equivalent — <b>{_esc(p["label"])}</b> against '
                     f'<i>{_esc(p["compare_to"])}</i>: ΔE00 mean {_num(s["mean"])}, p95 {_num(s["p95"])}, '
-                    f'max {_num(s["max"])} over {s["pixels"]} pixels.</div>')
+                    f'max {_num(s["max"])} over {s["pixels"]} pixels'
+                    + (f'; largest difference {s["levels"]}/255 in a channel' if "levels" in s else "") + ".</div>")
         elif p["relation"] == "differs" and p["note"]:
             fig = f" (ΔE00 mean {_num(s['mean'])}, p95 {_num(s['p95'])})" if s else ""
             out += f'<div class="differ">Differs on purpose — <b>{_esc(p["label"])}</b>{fig}: {_esc(p["note"])}</div>'
@@ -1242,6 +1245,31 @@ def scene_html(res: dict, scene_dir: str) -> str:
         if sec["values"]:
             h += f'<details><summary>Exact material and light values</summary><pre class="values">{_esc(sec["values"])}</pre></details>'
     return h + "</section>"
+
+
+_GROUPS = (("VTK built-in", "VTK built-in"), ("lightmodel shader", "lightmodel shader"),
+           ("lightmodel NumPy backend", "NumPy backend"))
+
+
+def _summary_html(results: list) -> str:
+    """Agreement at a glance: per scene and renderer, the worst ΔE among panels configured equivalent."""
+    rows = []
+    for r in results:
+        eq = [p for p in r.get("panels", []) if p["relation"] == "equivalent" and p["stats"]]
+        row = [r["title"], r["status"]]
+        for prefix, _ in _GROUPS:
+            ps = [p for p in eq if p["label"].startswith(prefix)]
+            if ps:
+                row.append(" / ".join(_num(max(p["stats"][k] for p in ps)) for k in ("mean", "p95", "max")))
+            else:
+                row.append("–")
+        row.append(sum(p["relation"] == "differs" for p in r.get("panels", [])))
+        rows.append(row)
+    cols = ["scene", "status"] + [f"{name}: mean / p95 / max ΔE" for _, name in _GROUPS] + ["panels that differ on purpose"]
+    return ('<section class="scene"><h2>Agreement at a glance</h2>' + _html_table("", cols, rows)
+            + '<p class="note">ΔE00 against the NumPy model, over the panels configured to be equivalent (the worst '
+              'of each renderer in the scene). Panels that differ on purpose are not counted here; each says why.</p>'
+              '</section>')
 
 
 # --------------------------------------------------------------------------- extra pages (hook)
@@ -1324,7 +1352,7 @@ def write_index(out: Path, results: list, *, bench: Path | None = None, elapsed:
         "(on Mesa llvmpipe they are dominated by a fixed per-frame cost).</p>"
         f"<p>{_esc(summary)}</p>"
     )
-    body = "".join(scene_html(r, f"scenes/{r['name']}") for r in results)
+    body = _summary_html(results) + "".join(scene_html(r, f"scenes/{r['name']}") for r in results)
     page = (
         '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>lightmodel gallery</title>'
         f"<style>{CSS}</style></head><body><header><h1>lightmodel gallery</h1>{intro}</header>"
@@ -1550,12 +1578,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--bench", default=str(ROOT / "build" / "bench"), help="benchmark output for the Trade-offs page")
     ap.add_argument("--scenes", default=str(GALLERY_DIR), help="folder of scene scripts (default gallery/)")
     ap.add_argument("--timeout", type=float, default=SCENE_TIMEOUT, help="seconds per scene")
+    ap.add_argument("--page-only", action="store_true",
+                    help="render nothing: rewrite the pages from the scene results already in --out")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     out = Path(a.out)
     if a.worker:
         res = render_scene(Path(a.worker), out.resolve())
         return 0 if res is not None else 1
+    if a.page_only:
+        scripts = discover(Path(a.scenes))
+        results = _earlier_results(out.resolve(), _select(scripts, a.only), set())
+        for r in results:
+            r.pop("stale", None)
+        index = write_index(out.resolve(), results, bench=Path(a.bench))
+        print(f"gallery: wrote {index} from {len(results)} earlier scene results", file=sys.stderr)
+        return 0 if all(r["status"] == "ok" for r in results) else 1
     index, results = build(out, only=a.only, jobs=a.jobs, bench=Path(a.bench), scenes_dir=Path(a.scenes),
                            timeout=a.timeout)
     failed = [r["name"] for r in results if r["status"] != "ok"]
