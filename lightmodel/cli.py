@@ -469,7 +469,14 @@ def main(argv=None) -> int:
     def one_line_warning(message, category, filename, lineno, file=None, line=None):
         print(f"lightmodel: warning: {' '.join(str(message).split())}", file=sys.stderr)
 
-    warnings.showwarning = one_line_warning
+    previous, warnings.showwarning = warnings.showwarning, one_line_warning
+    try:
+        return _main(argv)
+    finally:
+        warnings.showwarning = previous
+
+
+def _main(argv) -> int:
     parser = _parser()
     try:
         args = parser.parse_args(argv)
