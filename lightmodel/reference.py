@@ -917,7 +917,7 @@ def render_analytic(plotter, surfaces, *, material=None, lights=None, return_inf
 
 
 # =========================================================================== comparison
-def compare(image, reference, mask=None, *, quantize=True):
+def compare(image, reference, mask=None, *, quantize=True, return_image=False):
     """CIEDE2000 of a render against a reference over the pixels both cover.
 
     Parameters
@@ -931,6 +931,8 @@ def compare(image, reference, mask=None, *, quantize=True):
     quantize : bool
         Round a float reference to 8 bits first, as the render was, so that
         identical lighting gives ΔE = 0.
+    return_image : bool
+        Also return the ΔE image under ``"de"``.
 
     Returns
     -------
@@ -965,5 +967,8 @@ def compare(image, reference, mask=None, *, quantize=True):
     s = summarize(de, mask)
     diff = np.abs(img8 - ref8).max(axis=-1)
     within = float((diff[mask] <= 2).mean()) if mask.any() else float("nan")
-    return {"de_mean": s["mean"], "de_p95": s["p95"], "de_max": s["max"], "pixels": s["pixels"],
-            "rgb_within_2": within}
+    out = {"de_mean": s["mean"], "de_p95": s["p95"], "de_max": s["max"], "pixels": s["pixels"],
+           "rgb_within_2": within}
+    if return_image:
+        out["de"] = de
+    return out
