@@ -214,7 +214,12 @@ def test_rerun_gives_identical_images(scenes_dir, tmp_path):
     for name in files:
         ba = (tmp_path / "a" / "scenes" / "01_tiny" / name).read_bytes()
         bb = (tmp_path / "b" / "scenes" / "01_tiny" / name).read_bytes()
-        assert ba == bb, f"{name} differs between two runs"
+        if ba != bb:
+            ia = _read_png(tmp_path / "a" / "scenes" / "01_tiny" / name).astype(int)
+            ib = _read_png(tmp_path / "b" / "scenes" / "01_tiny" / name).astype(int)
+            d = np.abs(ia - ib).max(axis=-1) if ia.shape == ib.shape else None
+            detail = "sizes differ" if d is None else f"{int((d > 0).sum())} pixels differ, by up to {int(d.max())} levels"
+            pytest.fail(f"{name} differs between two runs: {detail}")
 
 
 def test_tradeoffs_page_when_bench_output_exists(tmp_path):
