@@ -180,6 +180,11 @@ def material_from_property(prop, *, scalars: bool = False) -> Material:
     TypeError
         If ``prop`` is not a vtkProperty.
 
+    Notes
+    -----
+    Cheap on every render: the result is cached per property and rebuilt only
+    when the property's modification time changes.
+
     Examples
     --------
     >>> import pyvista as pv
@@ -193,6 +198,19 @@ def material_from_property(prop, *, scalars: bool = False) -> Material:
     (1.0, 1.0, 1.0)
     """
     prop = _check_property(prop)
+    key = (prop.GetMTime(), bool(scalars))
+    cached = _MATERIALS.get(prop)
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    material = _material_from_property(prop, scalars)
+    _MATERIALS[prop] = (key, material)
+    return material
+
+
+_MATERIALS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _material_from_property(prop, scalars):
     if prop.GetInterpolation() == 3:  # VTK_PBR
         _warn_once("lightmodel: a PBR property is converted with its Phong coefficients (ambient, diffuse, specular)")
     a, d, s = prop.GetAmbient(), prop.GetDiffuse(), prop.GetSpecular()
@@ -444,12 +462,13 @@ _CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
 def _renderer_key(renderer):
+    # GetItemAsObject, not InitTraversal/GetNextItem: this runs inside VTK's
+    # render, and the collection's shared iterator is not ours to move.
     lights = renderer.GetLights()
     items = []
-    lights.InitTraversal()
-    for _ in range(lights.GetNumberOfItems()):
-        light = lights.GetNextItem()
-        items.append((light.GetMTime(), id(light)))
+    for i in range(lights.GetNumberOfItems()):
+        light = lights.GetItemAsObject(i)
+        items.append((light.GetMTime(), light.GetAddressAsString("vtkObject")))
     return (lights.GetMTime(), bool(renderer.GetLightFollowCamera()), tuple(items))
 
 
@@ -503,9 +522,8 @@ def lights_from_renderer(renderer) -> tuple:
     follow = key[1]
     out = [AmbientLight(1.0)]
     lc = renderer.GetLights()
-    lc.InitTraversal()
-    for _ in range(lc.GetNumberOfItems()):
-        converted = lights_from_vtk(lc.GetNextItem(), follow_camera=follow)
+    for i in range(lc.GetNumberOfItems()):
+        converted = lights_from_vtk(lc.GetItemAsObject(i), follow_camera=follow)
         if converted is not None:
             out.append(converted)
     if len(out) == 1:

@@ -349,9 +349,8 @@ def lightmodel_actors(plotter) -> dict:
     out = {}
     for renderer in getattr(plotter, "renderers", []):
         actors = renderer.GetActors()
-        actors.InitTraversal()
-        for _ in range(actors.GetNumberOfItems()):
-            actor = actors.GetNextActor()
+        for i in range(actors.GetNumberOfItems()):
+            actor = actors.GetItemAsObject(i)
             lit = lighting_of(actor)
             if lit is not None:
                 out[actor] = lit
