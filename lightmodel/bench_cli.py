@@ -464,6 +464,15 @@ def render_case(case, window=64):
     from .scene import AmbientLight, DirectionalLight, Material, PointLight
 
     mesh = Sphere(1.0).mesh(400)
+    sc = np.abs(np.asarray(case["scale"], float))
+    if sc.min() < 1e-2 * sc.max():
+        # A closed surface squashed this thin has two layers closer than the depth buffer resolves: which one
+        # shows is decided by depth rounding and draw order, not lighting. Keep one layer (a hemisphere).
+        axis = np.eye(3)[int(np.argmin(sc))]
+        keep = mesh.points @ axis >= -1e-9
+        mesh = mesh.extract_points(keep, adjacent_cells=False).extract_surface(algorithm="dataset_surface")
+        mesh.point_data.active_normals_name = "Normals"
+        mesh.GetPointData().SetActiveScalars(None)
     M = _transform(case["scale"], case["angle"], case["axis"], case["offset"])
     wp = mesh.points @ M[:3, :3].T + M[:3, 3]
     center = M[:3, 3].copy()
