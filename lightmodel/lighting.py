@@ -26,8 +26,9 @@ from .scene import as_lights, as_material
 
 __all__ = ["apply", "remove", "Lighting", "lighting_of", "SHADINGS", "BACKENDS"]
 
-#: Shading modes: per fragment, per vertex, per face.
-SHADINGS = ("phong", "gouraud", "flat")
+#: Shading modes: per fragment, per vertex, per face; "auto" picks one of them per actor
+#: from a ΔE tolerance (:func:`lightmodel.autoshade.choose_shading`).
+SHADINGS = ("phong", "gouraud", "flat", "auto")
 #: Backends: the shader where it works, else NumPy; or one of them explicitly.
 BACKENDS = ("auto", "shader", "numpy")
 
@@ -79,26 +80,51 @@ class Lighting:
     actor, renderer
         Where it is.
     shading : str
-        The requested shading mode.
+        The shading mode in use (``"auto"`` resolved to one of the others).
+    requested_shading : str
+        What :func:`apply` was asked for.
     backend : str
         The backend in use: ``"shader"`` or ``"numpy"``.
     material, lights
         The values used at the last render (read from the actor's property and
         the renderer's lights on every render when :func:`apply` was given
         None).
+    given_material, given_lights
+        What :func:`apply` was given (None: follow the property / the renderer).
+    requested_backend : str
+        What :func:`apply` was asked for (``"auto"``, ``"shader"`` or ``"numpy"``).
+    user_property, user_mapper
+        The actor's own property and mapper, as they were before :func:`apply`
+        (the NumPy backend draws through internal ones while attached).
     """
 
-    def __init__(self, actor, renderer, material, lights, shading, backend):
+    def __init__(self, actor, renderer, material, lights, shading, backend, tolerance=1.0):
         self.actor, self.renderer = actor, renderer
         self._user_prop = actor.GetProperty()
+        self.user_mapper = actor.GetMapper()
         self._impl = None
         self._observer = None
-        self.configure(material, lights, shading, backend)
+        self.configure(material, lights, shading, backend, tolerance)
 
     # ----------------------------------------------------------------- resolving
+    @property
+    def user_property(self):
+        return self._user_prop
+
+    @property
+    def given_material(self):
+        return self._material
+
+    @property
+    def given_lights(self):
+        return self._lights
+
     def _resolve(self):
         from . import convert
 
+        sync = getattr(self._impl, "sync_property", None)
+        if sync is not None:
+            sync()  # edits made through actor.prop reach the user's property first
         material = self._material
         if material is None:
             material = convert.material_from_property(self._user_prop, scalars=convert.scalars_shown(self.actor))
@@ -167,14 +193,20 @@ class Lighting:
         """The backend object (ShaderBackend or NumpyBackend), for inspection."""
         return self._impl
 
-    def configure(self, material, lights, shading, backend):
+    def configure(self, material, lights, shading, backend, tolerance=1.0):
         """Apply new settings in place (what a second :func:`apply` call does)."""
         self._material = None if material is None else as_material(material)
         self._lights = None if lights is None else as_lights(lights)
-        self.shading = shading
         restart = self._impl is None or backend != getattr(self, "requested_backend", None)
         self.requested_backend = backend
+        self.requested_shading = shading
         self.material, self.lights = self._resolve()
+        if shading == "auto":
+            from .autoshade import choose_shading
+
+            shading = choose_shading(self.actor, self.material, self.lights, tolerance,
+                                     backend="numpy" if backend == "numpy" else "shader")
+        self.shading = shading
         if self._observer is None:
             self._observer = self.renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render, 10.0)
         if not restart and self._impl is not None:
@@ -203,7 +235,7 @@ class Lighting:
                 f"backend={self.backend!r}>")
 
 
-def apply(actor, material=None, lights=None, shading="phong", backend="auto", *, renderer=None):
+def apply(actor, material=None, lights=None, shading="phong", backend="auto", *, renderer=None, tolerance=1.0):
     """Light ``actor`` with lightmodel instead of VTK's built-in lighting.
 
     Parameters
@@ -215,14 +247,19 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
         render, so later pyvista changes (a slider on specular) show up.
     lights : Light or sequence of Light, optional
         None (default): the renderer's VTK lights, converted on every render.
-    shading : {"phong", "gouraud", "flat"}
+    shading : {"phong", "gouraud", "flat", "auto"}
         Per fragment (interpolated normals), per vertex (interpolated
-        colours) or per face.
+        colours) or per face. ``"auto"`` chooses the cheapest of flat, Gouraud
+        and Phong whose predicted error is within ``tolerance``
+        (:func:`lightmodel.autoshade.choose_shading`), once, when applied.
     backend : {"auto", "shader", "numpy"}
         ``"auto"`` uses the GLSL shader backend where it works and the NumPy
         backend otherwise (with a warning saying why).
     renderer : vtkRenderer, optional
         Where the actor is; found among open pyvista plotters by default.
+    tolerance : float, optional
+        Accepted error in CIEDE2000 for ``shading="auto"`` (default 1, about a
+        just-noticeable difference).
 
     Returns
     -------
@@ -252,6 +289,10 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
     _check_actor(actor)
     _check_choice(shading, "shading", SHADINGS)
     _check_choice(backend, "backend", BACKENDS)
+    if shading == "auto":
+        from .color import check_finite_scalar
+
+        check_finite_scalar(tolerance, "tolerance", minimum=0.0)
     if material is not None:
         material = as_material(material)
     if lights is not None:
@@ -262,9 +303,9 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
         raise TypeError(f"renderer must be a vtkRenderer, got {renderer!r}")
     existing = lighting_of(actor)
     if existing is not None:
-        existing.configure(material, lights, shading, backend)
+        existing.configure(material, lights, shading, backend, tolerance)
         return existing
-    lit = Lighting(actor, renderer, material, lights, shading, backend)
+    lit = Lighting(actor, renderer, material, lights, shading, backend, tolerance)
     _BINDINGS[_key(actor)] = weakref.ref(lit)
     return lit
 

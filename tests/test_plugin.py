@@ -110,10 +110,7 @@ class TestComponent:
         assert lights == (lm.AmbientLight(1.0), lm.DirectionalLight((0, 0, -5), 0.0, 1.0, 1.0, 0.5))
         assert plotter.lightmodel.world_lights == lights
 
-    @pytest.mark.parametrize("backend", ["shader", pytest.param("numpy", marks=pytest.mark.xfail(
-        reason="the NumPy backend draws with its own property and does not forward actor.prop edits to the "
-        "user's property that Lighting._resolve reads (lightmodel/backends/numpy.py; reported to the lead)",
-        strict=False))])
+    @pytest.mark.parametrize("backend", ["shader", "numpy"])
     def test_material_follows_property_changes(self, plotter, backend):
         actor = plotter.lightmodel.add_mesh(pv.Sphere(), color="white", shading="gouraud", backend=backend)
         plotter.screenshot(return_img=True)

@@ -266,14 +266,31 @@ class NumpyBackend:
         m.SetInterpolateScalarsBeforeMapping(False)
         return m
 
+    def sync_property(self):
+        """Forward edits made through ``actor.prop`` to the user's property now.
+
+        Called on every render; :class:`lightmodel.Lighting` calls it before it
+        reads the material from the user's property.
+        """
+        self._sync_property()
+
     def _sync_property(self, initial=False):
-        """Forward user edits of the internal property, then impose the backend's settings."""
-        if not initial and self._prop.GetMTime() > self._prop_mtime:
-            _copy_settings(self._prop, self._user_prop, [n for n in _FORWARDED if n not in _OVERRIDES])
+        """Forward user edits of the internal property, then impose the backend's settings.
+
+        An edit is a setting whose value differs from what this method left
+        there last time (overridden settings included: ``actor.prop.specular =
+        0.7`` reaches the user's property although the internal one draws with
+        specular 0).
+        """
+        if not initial:
+            for name, value in self._prop_snapshot.items():
+                now = getattr(self._prop, "Get" + name)()
+                if now != value:
+                    getattr(self._user_prop, "Set" + name)(now)
         _copy_settings(self._user_prop, self._prop, _FORWARDED)
         for k, v in _OVERRIDES.items():
             getattr(self._prop, "Set" + k)(v)
-        self._prop_mtime = self._prop.GetMTime()
+        self._prop_snapshot = {n: getattr(self._prop, "Get" + n)() for n in _FORWARDED}
 
     # ------------------------------------------------------------------ per render
     def _on_render(self, _obj, _event):
