@@ -47,7 +47,9 @@ What each column holds
 Timing method: all contenders of one (scene, tessellation) are actors of the
 same mesh in one window, only one visible at a time, programs compiled before
 timing; rounds visit every contender in turn (A B C ... A B C ...), each round
-one frame or evaluation per contender, and the median over rounds is kept.
+one frame or evaluation per contender, and the median over rounds is kept
+(5 rounds; 3 for meshes of 2e5 vertices and more). The first, untimed call of
+each contender compiles its program and measures ``peak_mb``.
 Nothing here asserts a time.
 
 Property sweeps
@@ -94,7 +96,7 @@ COLUMNS = [
     "reference", "predicted_de", "auto",
 ]
 
-FULL = dict(sizes=(100, 1_000, 10_000, 100_000, 1_000_000), shininess=(1, 10, 100, 1000), window=(256, 256),
+FULL = dict(sizes=(100, 1_000, 10_000, 100_000, 1_000_000), shininess=(1, 10, 100, 1000), window=(200, 200),
             rounds=5, scenes=("sphere", "torus", "superquadric", "airplane"), examples=25)
 QUICK = dict(sizes=(100, 2_000, 40_000), shininess=(10, 1000), window=(160, 160), rounds=3,
              scenes=("sphere", "torus"), examples=8)
@@ -253,7 +255,7 @@ def pareto_front(times, errors):
 
 
 # =========================================================================== one grid point
-def _measure_point(name, size, shininess_list, cfg, tolerance, log):
+def _measure_point(name, size, shininess_list, cfg, tolerance, log, cache):
     """All rows of one (scene, tessellation): every contender at every shininess."""
     import pyvista as pv
 
@@ -301,7 +303,10 @@ def _measure_point(name, size, shininess_list, cfg, tolerance, log):
         ref_img, ref_info = render_reference(pl, return_info=True)
         coverage = ref_info["mask"]
         if surf is not None:
-            truth, tinfo = render_analytic(pl, {actors[("phong", "shader")]: surf}, return_info=True)
+            key = (name, float(ns), (w, h))
+            if key not in cache:  # the camera and window are the same for every size of a scene
+                cache[key] = render_analytic(pl, {actors[("phong", "shader")]: surf}, return_info=True)
+            truth, tinfo = cache[key]
             tmask, ref_name = tinfo["mask"], "analytic"
         else:
             truth, tmask, ref_name = ref_img, coverage, "phong-per-fragment"
@@ -329,9 +334,10 @@ def _measure_point(name, size, shininess_list, cfg, tolerance, log):
                 return 1000 * (time.perf_counter() - t0)
             return _frame(pl)
 
-        for k in keys:  # warm-up: compile everything
-            step(k)
-        for _ in range(cfg["rounds"]):
+        # warm-up (compiles every program) doubles as the peak-memory measurement
+        peaks = {k: _peak_mb(lambda: step(k)) for k in keys}
+        rounds = cfg["rounds"] if mesh.n_points < 200_000 else max(3, cfg["rounds"] - 2)
+        for _ in range(rounds):
             for k in keys:
                 times[k].append(step(k))
         empty = float(np.median(times["empty"]))
@@ -341,7 +347,7 @@ def _measure_point(name, size, shininess_list, cfg, tolerance, log):
             if k == "empty":
                 continue
             shading, backend = k
-            peak = _peak_mb(lambda: step(k))
+            peak = peaks[k]
             if k == ("phong", "numpy"):
                 img = np.round(ref_img * 255).astype(np.uint8)
             else:
@@ -790,12 +796,13 @@ def run(out: Path, *, quick=False, sizes=None, shininess=None, scenes=None, wind
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     rows = []
+    cache = {}
     log(f"lightmodel bench: scenes {cfg['scenes']}, sizes {cfg['sizes']}, shininess {cfg['shininess']}, "
         f"window {cfg['window']}, {cfg['rounds']} interleaved rounds")
     for name in cfg["scenes"]:
         sizes_here = cfg["sizes"] if _surface_of(name) is not None else (None,)
         for size in sizes_here:
-            rows += _measure_point(name, size, cfg["shininess"], cfg, tolerance, log)
+            rows += _measure_point(name, size, cfg["shininess"], cfg, tolerance, log, cache)
     grid_s = time.perf_counter() - t0
     log("property sweeps (hypothesis):")
     extremes = extremes_sweep(cfg["examples"], log=log) if cfg["examples"] else {}
