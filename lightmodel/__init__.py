@@ -42,15 +42,12 @@ __all__ = [
     "lighting_of",
     "BackendUnavailable",
     "glsl",
-    "render_reference", "render_analytic", "Sphere", "Torus", "Superquadric",
+    "render_reference",
+    "render_analytic",
+    "Sphere",
+    "Torus",
+    "Superquadric",
     "choose_shading",
 ]
 
 __version__ = "0.1.0"
-
-# Exports of plotters with lightmodel actors (export_gltf, export_html,
-# export_vtksz) bake those actors' lighting into colours; plotters without
-# lightmodel actors export exactly as before. See lightmodel.export.
-from .export import install_export_hooks as _install_export_hooks
-
-_install_export_hooks()

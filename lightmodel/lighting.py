@@ -307,6 +307,11 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
         return existing
     lit = Lighting(actor, renderer, material, lights, shading, backend, tolerance)
     _BINDINGS[_key(actor)] = weakref.ref(lit)
+    # From the first lightmodel actor on, pyvista's export_gltf/export_html/export_vtksz
+    # bake lightmodel actors into colours (plotters without any export as before).
+    from .export import install_export_hooks
+
+    install_export_hooks()
     return lit
 
 
