@@ -25,9 +25,14 @@ term exists only if the term can be non-zero (no specular code, no ``exp`` or
 
 The GLSL mirrors :func:`lightmodel.shade` term by term with the same names:
 ``N``, ``L``, ``V``, ``R``, ``D`` (Σ Ld·i·max(N·L, 0)), ``S`` (Σ Ls·i·spec),
-``lm_ka``, ``lm_kd``, ``lm_ks``, ``lm_ns``, ``lm_La`` (Σ La·i), colour ``lm_c``::
+``lm_kd``, ``lm_ks``, ``lm_ns``, ``lm_kaLa`` (ka ⊙ Σ La·i), colour ``lm_c``::
 
     I = clamp(c⊙(ka⊙ΣLa·i + kd⊙D) + ks⊙S, 0, 1)
+
+Uniform reads are not free on llvmpipe (each is a load per fragment and light),
+so constants are folded on the CPU where that saves a read: ka⊙ΣLa·i is one
+uniform, and a light whose Ld equals its Ls (always, for lights converted from
+VTK) has one colour uniform.
 """
 
 from __future__ import annotations
@@ -81,6 +86,11 @@ class VariantKey:
         Whether each term can be non-zero: ka·ΣLa·i, kd·Ld·i, ks·Ls·i.
     loop : str
         ``"unrolled"`` or ``"loop"``.
+    shared_colour : bool
+        Every light has Ld == Ls (VTK's lights always do): one colour uniform
+        per light instead of two. Measured on llvmpipe, each uniform read per
+        light per fragment costs as much as a few arithmetic operations (an
+        extra vec3 per light made 8-light Phong 10% slower).
     """
 
     shading: str
@@ -89,6 +99,7 @@ class VariantKey:
     diffuse: bool
     specular: bool
     loop: str = DEFAULT_LOOP
+    shared_colour: bool = True
 
     def __post_init__(self):
         if self.shading not in SHADINGS:
@@ -160,6 +171,7 @@ def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT
         diffuse=bool(kd.any() and any(d.any() for _, d, _ in used)),
         specular=bool(ks.any() and any(s.any() for _, _, s in used)),
         loop=loop,
+        shared_colour=all(np.array_equal(d, s) for _, d, s in used),
     )
 
 
@@ -183,12 +195,15 @@ def uniform_values(material, lights, key: VariantKey) -> dict:
         "lm_kd": tuple(material.kd),
         "lm_ks": tuple(material.ks),
         "lm_La": tuple(float(x) for x in la),
+        "lm_kaLa": tuple(float(x) for x in _rgb(material.ka) * la),
         # a positive ns must stay positive in float32 (0 would mean 0^0 = 1)
         "lm_ns": float(material.ns) if material.ns == 0 else max(float(material.ns), float(np.finfo(np.float32).tiny)),
     }
     for i, (_, d, s) in enumerate(used):
         vals[f"lm_light{i}_Ld"] = tuple(float(x) for x in d)
         vals[f"lm_light{i}_Ls"] = tuple(float(x) for x in s)
+        if key.shared_colour:
+            vals[f"lm_light{i}_C"] = vals[f"lm_light{i}_Ld"] if key.diffuse else vals[f"lm_light{i}_Ls"]
     return vals
 
 
@@ -213,15 +228,28 @@ def _light_body(key: VariantKey, *, gouraud: bool, L: str, Ld: str, Ls: str) -> 
             front.append(f"Df += NdotL * {Ld};")
             back.append(f"Db -= NdotL * {Ld};")
         if key.specular:
-            front.append(f"Sf += lm_specular(V, 2.0 * NdotL * N - L, lm_ns) * {Ls};")
-            back.append(f"Sb += lm_specular(V, 2.0 * NdotL * N - L, lm_ns) * {Ls};")
+            front.append(f"Sf += lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow) * {Ls};")
+            back.append(f"Sb += lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow) * {Ls};")
         body = ("    " + "\n    ".join(front) + "\n  }\n  else if (NdotL < 0.0)\n  {\n    " + "\n    ".join(back))
         return ">", body
     if key.diffuse:
         lines.append(f"D += NdotL * {Ld};")
     if key.specular:
-        lines.append(f"S += lm_specular(V, 2.0 * NdotL * N - L, lm_ns) * {Ls};")
+        lines.append(f"S += lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow) * {Ls};")
     return ">", "    " + "\n    ".join(lines)
+
+
+def _colour_fields(key: VariantKey) -> list:
+    if key.shared_colour:
+        return ["C"]
+    return (["Ld"] if key.diffuse else []) + (["Ls"] if key.specular else [])
+
+
+def _colour_names(key: VariantKey, prefix: str) -> tuple[str, str]:
+    """GLSL names of a light's diffuse and specular colours (one uniform when shared)."""
+    if key.shared_colour:
+        return f"{prefix}_C", f"{prefix}_C"
+    return f"{prefix}_Ld", f"{prefix}_Ls"
 
 
 def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
@@ -231,9 +259,8 @@ def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
     if key.loop == "unrolled":
         parts = []
         for i, kind in enumerate(key.lights):
-            cmp_, body = _light_body(
-                key, gouraud=gouraud, L=f"lm_light{i}_vec", Ld=f"lm_light{i}_Ld", Ls=f"lm_light{i}_Ls"
-            )
+            Ld, Ls = _colour_names(key, f"lm_light{i}")
+            cmp_, body = _light_body(key, gouraud=gouraud, L=f"lm_light{i}_vec", Ld=Ld, Ls=Ls)
             parts.append(_chunk("light_unrolled", i=i, kind=kind, L=L_of[kind].format(v=f"lm_light{i}_vec"),
                                 cmp=cmp_, body=body))
         return "".join(parts).rstrip("\n")
@@ -244,9 +271,9 @@ def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
             continue
         n = len(idx)
         arrays = []
-        names = {"vec": f"lm_{kind}_vec", "Ld": f"lm_{kind}_Ld", "Ls": f"lm_{kind}_Ls"}
-        fields = ["vec"] + (["Ld"] if key.diffuse else []) + (["Ls"] if key.specular else [])
-        for f in fields:
+        Ld, Ls = _colour_names(key, f"lm_{kind}")
+        names = {"vec": f"lm_{kind}_vec", "Ld": Ld, "Ls": Ls, "C": Ld}
+        for f in ["vec"] + _colour_fields(key):
             elems = ", ".join(f"lm_light{i}_{f}" for i in idx)
             arrays.append(f"  vec3 {names[f]}[{n}] = vec3[{n}]({elems});")
         cmp_, body = _light_body(key, gouraud=gouraud, L="", Ld=f"{names['Ld']}[k]", Ls=f"{names['Ls']}[k]")
@@ -257,11 +284,27 @@ def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
     return "".join(parts).rstrip("\n")
 
 
+def _spec_setup(key: VariantKey) -> str:
+    if not (key.lit and key.specular):
+        return ""
+    return "  float lm_zero_pow = (lm_ns == 0.0) ? 1.0 : 0.0;  // the factor where V.R <= 0: 0^0 = 1\n"
+
+
+def _spec_mask(key: VariantKey, names) -> str:
+    """The eye exactly at the point (V = 0): specular terms drop for ns > 0 (once per fragment/vertex)."""
+    if not (key.lit and key.specular):
+        return ""
+    lines = ["  // V = 0 (eye at the point): no specular for ns > 0; ns = 0 keeps 0^0 = 1",
+             "  float lm_Vmask = (dot(V, V) > 0.0 || lm_ns == 0.0) ? 1.0 : 0.0;"]
+    lines += [f"  {n} *= lm_Vmask;" for n in names]
+    return "\n".join(lines) + "\n"
+
+
 def _combine(key: VariantKey) -> str:
     terms = []
     inner = []
     if key.ambient:
-        inner.append("lm_ka * lm_La")
+        inner.append("lm_kaLa")
     if key.lit and key.diffuse:
         inner.append("lm_kd * D")
     if inner:
@@ -277,13 +320,11 @@ def _uniforms(key: VariantKey) -> tuple[dict, dict]:
     per_light = {}
     for i, _ in enumerate(key.lights):
         per_light[f"lm_light{i}_vec"] = "vec3"
-        if key.diffuse:
-            per_light[f"lm_light{i}_Ld"] = "vec3"
-        if key.specular:
-            per_light[f"lm_light{i}_Ls"] = "vec3"
+        for f in _colour_fields(key):
+            per_light[f"lm_light{i}_{f}"] = "vec3"
     material = {}
     if key.ambient:
-        material.update(lm_ka="vec3", lm_La="vec3")
+        material["lm_kaLa"] = "vec3"  # ka ⊙ Σ La·i, folded on the CPU
     if key.lit and key.diffuse:
         material["lm_kd"] = "vec3"
     if key.lit and key.specular:
@@ -359,7 +400,8 @@ def assemble(key: VariantKey) -> dict:
                    "  mat3 lm_NormalMatrix = mat3(lm_nm0, lm_nm1, lm_nm2);"]
         if key.shading == "gouraud" and key.lit:
             outputs = "\n".join(f"  {v}VSOutput = {v[3:]};" for v in var)
-            vs_impl.append(_chunk("gouraud_vs", lights=_lights_code(key, gouraud=True), outputs=outputs))
+            vs_impl.append(_chunk("gouraud_vs", lights=_lights_code(key, gouraud=True), outputs=outputs,
+                                  spec_mask=_spec_mask(key, ("Sf", "Sb")), spec_setup=_spec_setup(key)))
         else:
             vs_impl.append("  normalVCVSOutput = lm_NormalMatrix * normalMC;")
         vs_impl.append("//VTK::Light::Impl")
@@ -403,6 +445,7 @@ def assemble(key: VariantKey) -> dict:
                       "  vec3 N = lm_normalize(cross(lm_dPdx, lm_dPdy));\n"
                       "  if ((lm_parallel != 0) ? (N.z < 0.0) : (dot(N, P) > 0.0)) { N = -N; }")
         code = _chunk("phong_fs", mode=key.shading, normal=normal, lights=_lights_code(key, gouraud=False),
+                      spec_mask=_spec_mask(key, ("S",)), spec_setup=_spec_setup(key),
                       combine=_combine(key), finish=finish)
         if not key.lit:
             code = code.replace("  vec3 V = (lm_parallel != 0) ? vec3(0.0, 0.0, 1.0) : lm_normalize(-P);\n", "")

@@ -383,7 +383,9 @@ def _pixel_points(pl, shape):
         ("shininess 0", lm.Material(ambient=0.1, diffuse=0.4, specular=0.3, shininess=0),
          [lm.AmbientLight(0.5), lm.PointLight((0.3, 0.2, 1.0))]),
         ("shininess 1e6", lm.Material(ambient=0.1, diffuse=0.4, specular=1.0, shininess=1e6),
-         [lm.AmbientLight(0.5), lm.PointLight((0.0, 0.0, 2.0))]),
+         [lm.AmbientLight(0.5), lm.PointLight((0.05, 0.03, 2.0))]),
+        ("shininess 1e5", lm.Material(ambient=0.1, diffuse=0.4, specular=1.0, shininess=1e5),
+         [lm.AmbientLight(0.5), lm.PointLight((0.05, 0.03, 2.0))]),
         ("shininess 1e3", lm.Material(ambient=0.1, diffuse=0.4, specular=1.0, shininess=1e3),
          [lm.AmbientLight(0.5), lm.PointLight((0.2, 0.1, 2.0))]),
         ("grazing", lm.Material(ambient=0.1, diffuse=0.8, specular=0.5, shininess=10),
@@ -404,17 +406,19 @@ def test_extremes_match_shade_per_pixel(name, material, lights):
     the robust specular form keeps the factor's error near sqrt(ns)·eps
     (6e-5 at ns = 1e6); llvmpipe's exp/log approximations are ~1e-6 relative.
     So 1 level plus 1 for the exp/log and interpolation slack: 2/255. Pixels
-    within 1.5 px of the plane's edges (partial coverage) are left out, as
-    is, for ns = 1e6, the highlight itself: there the factor changes by its whole range
-    within 1/50 px, so a pixel's value depends on sub-ulp position error; it
-    is checked to be finite and within [0, 1].
+    near the plane's edges (partial coverage) are left out.
+
+    For ns >= 1e5 the view is narrowed (10 degrees) so that the highlight
+    spans several pixels and is compared too; measured: at most 1 level off
+    everywhere, where ``pow(dot(V, R), ns)`` (VTK's form) is 13 levels off at
+    the peak for ns = 1e6 and 2 for ns = 1e5.
     """
     zero = name == "zero normals"
     pl = offscreen_plotter(SIZE)
     try:
         actor = pl.add_mesh(_plane_scene(zero), color="white")
         pl.camera_position = [(0, 0, 3), (0, 0, 0), (0, 1, 0)]
-        pl.camera.view_angle = 40
+        pl.camera.view_angle = 10 if material.ns >= 1e5 else 40
         ShaderBackend(actor, pl.renderer, material, lights, "phong")
         img = snap(pl)
         P, eye = _pixel_points(pl, img.shape[:2])
@@ -426,10 +430,9 @@ def test_extremes_match_shade_per_pixel(name, material, lights):
     ref8 = np.round(ref * 255)
     got = img[inside].astype(float)
     diff = np.abs(got - ref8).max(axis=-1)
-    if name == "shininess 1e6":
+    if material.ns >= 1e5:  # the highlight is resolved and compared
         spec = lm.shade(P[inside], normals[inside], material.replace(specular=0), lights, eye=eye)
-        peak = np.abs(ref - spec).max(axis=-1) > 1e-3
-        diff = diff[~peak]
+        assert (np.abs(ref - spec).max(axis=-1) > 0.02).sum() >= 3
     assert np.isfinite(img).all()
     assert diff.max() <= 2, (name, diff.max())
     if zero:  # ambient only everywhere: ka·ΣLa
@@ -444,9 +447,9 @@ def test_pruned_variant_omits_specular_code():
         return "\n".join(line.split("//")[0] for line in src.splitlines())
 
     for stage in ("vertex", "fragment"):
-        for word in ("pow(", "exp(", "log(", "lm_specular", "lm_ks", "lm_ns"):
+        for word in ("pow(", "exp", "log", "lm_specular", "lm_ks", "lm_ns"):
             assert word not in code(diffuse_only[stage])
-    assert "exp(" in code(full["fragment"]) and "pow(" not in code(full["fragment"])
+    assert "exp2(" in code(full["fragment"]) and "pow(" not in code(full["fragment"])
     # a light whose every contribution is zero is not compiled in
     k = variant_key(lm.Material(diffuse=0.8), [lm.PointLight((0, 0, 1)), lm.PointLight((0, 0, 1), intensity=0)])
     assert k.lights == ("point",)

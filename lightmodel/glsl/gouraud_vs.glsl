@@ -1,7 +1,7 @@
   // lightmodel: Gouraud lighting per vertex, in view coordinates, both sides
   // (front: N, back: -N; R = 2(N.L)N - L is the same for both).
   normalVCVSOutput = lm_NormalMatrix * normalMC;
-  vec3 P = vertexVCVSOutput.xyz / vertexVCVSOutput.w;
+  vec3 P = vertexVCVSOutput.xyz;  // MCVCMatrix is affine: w = 1
   vec3 N = lm_normalize(normalVCVSOutput);
   vec3 V = (lm_parallel != 0) ? vec3(0.0, 0.0, 1.0) : lm_normalize(-P);
   vec3 Df = vec3(0.0);
@@ -10,5 +10,5 @@
   vec3 Sb = vec3(0.0);
   vec3 L;
   float NdotL;
-${lights}
-${outputs}
+${spec_setup}${lights}
+${spec_mask}${outputs}

@@ -6,6 +6,6 @@ ${normal}
   vec3 S = vec3(0.0);
   vec3 L;
   float NdotL;
-${lights}
-  vec3 lm_rgb = ${combine};
+${spec_setup}${lights}
+${spec_mask}  vec3 lm_rgb = ${combine};
 ${finish}

@@ -1,0 +1,292 @@
+"""Frame-rate benchmark of the shader backend beside VTK's built-in lighting.
+
+Run ``python -m lightmodel.bench_render`` (full grid, bounded: about 10-15
+minutes on 2 cores with llvmpipe) or ``--quick`` (under 2 minutes). Not a
+test: nothing here asserts a time.
+
+Method (see notes/measuring.md)
+-------------------------------
+* One render window per (mesh size, window size). Every contender is its own
+  actor of the same mesh in that window; only one is visible at a time, so
+  all programs are compiled before timing starts and nothing is rebuilt.
+  The contenders: ``empty`` (nothing visible), ``vtk`` (VTK's Phong with the
+  same number of directional lights), ``phong``, ``gouraud`` and, where
+  asked, ``phong-diffuse`` (ks = 0), ``phong-loop`` (fixed-count loops
+  instead of unrolled lights) and ``phong-moving`` (a light moved every
+  frame through ``update``).
+* Interleaved: each run visits every contender in turn (A B C ... A B C ...);
+  a run renders one warm-up frame then ``--frames`` timed frames, each
+  followed by ``glFinish`` (``WaitForCompletion``) so llvmpipe's threads are done.
+* Shading cost = frame time − the empty-scene frame time of the same run.
+  For each contender the ratio cost / cost(vtk) is formed per run; the report
+  gives the median over ``--runs`` runs (at least 7) and a bootstrap 95 %
+  interval of that median (resampling runs, 2000 resamples).
+* Recompile cost at a structural transition: the time of the first frame
+  after an ``update`` that changes the variant (a new program is compiled:
+  VTK caches programs by source, so each transition goes to a source not seen
+  before), minus a steady frame.
+* Compilations over 100 frames with a moving light are counted with the
+  backend's program counter.
+
+Output: a table on stdout and, with ``--json PATH``, every number.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+
+import numpy as np
+
+__all__ = ["main", "bootstrap_median_ci", "run_grid_point"]
+
+
+def bootstrap_median_ci(x, n_boot: int = 2000, seed: int = 0):
+    """Median of ``x`` and a bootstrap 95 % interval of the median.
+
+    Examples
+    --------
+    >>> m, lo, hi = bootstrap_median_ci([1.0, 1.0, 1.0])
+    >>> (m, lo, hi)
+    (1.0, 1.0, 1.0)
+    """
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    if x.size == 0:
+        return float("nan"), float("nan"), float("nan")
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, x.size, size=(n_boot, x.size))
+    meds = np.median(x[idx], axis=1)
+    return float(np.median(x)), float(np.percentile(meds, 2.5)), float(np.percentile(meds, 97.5))
+
+
+def _sphere(n_vertices: int):
+    import pyvista as pv
+
+    r = max(4, int(round(np.sqrt(n_vertices))))
+    return pv.Sphere(theta_resolution=r, phi_resolution=r + 2)
+
+
+def _directions(n):
+    rng = np.random.default_rng(7)
+    d = rng.normal(size=(n, 3))
+    d[:, 2] = -np.abs(d[:, 2]) - 0.5  # towards the scene, from the camera's side
+    return d
+
+
+def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, log=print):
+    """Time the contenders on one mesh/window/light count; return per-run frame times (s)."""
+    import pyvista as pv
+
+    import lightmodel as lm
+    from lightmodel.backends.shader import ShaderBackend
+
+    mesh = _sphere(n_vertices)
+    pl = pv.Plotter(off_screen=True, window_size=window)
+    pl.remove_all_lights()
+    dirs = _directions(n_lights)
+    lights = [lm.AmbientLight(1.0)]
+    for i, d in enumerate(dirs):
+        col = (1.0, 0.9, 0.8)
+        pl.add_light(pv.Light(position=tuple(-d), focal_point=(0, 0, 0), color=col, intensity=0.6 / np.sqrt(n_lights),
+                              light_type="scene light"))
+        lights.append(lm.DirectionalLight(d, diffuse=col, specular=col, intensity=0.6 / np.sqrt(n_lights)))
+    kw = dict(color=(0.8, 0.6, 0.4), ambient=0.1, diffuse=0.7, specular=0.4, specular_power=30, smooth_shading=True)
+    mat = lm.Material(ambient=0.1 * np.array((0.8, 0.6, 0.4)), diffuse=0.7 * np.array((0.8, 0.6, 0.4)),
+                      specular=0.4, shininess=30)
+    actors, backends = {}, {}
+    for name in contenders:
+        if name == "empty":
+            continue
+        a = pl.add_mesh(mesh, **kw)
+        actors[name] = a
+        if name == "vtk":
+            continue
+        shading = "gouraud" if name.startswith("gouraud") else "phong"
+        m = mat.replace(specular=0) if name.endswith("diffuse") else mat
+        loop = "loop" if name.endswith("loop") else "unrolled"
+        backends[name] = ShaderBackend(a, pl.renderer, m, lights, shading, loop=loop)
+    pl.camera_position = [(0, 0, 3.2), (0, 0, 0), (0, 1, 0)]
+    win = pl.render_window
+    # compile everything once
+    for name in actors:
+        for a in actors.values():
+            a.SetVisibility(a is actors[name])
+        win.Render()
+    times = {name: [] for name in contenders}
+    angle = [0.0]
+
+    def step(name):
+        if name == "phong-moving":
+            angle[0] += 0.05
+            moved = list(lights)
+            moved[1] = lm.DirectionalLight((np.cos(angle[0]), np.sin(angle[0]), -1.0), diffuse=lights[1].Ld,
+                                           specular=lights[1].Ls, intensity=lights[1].intensity)
+            backends[name].update(backends[name].material, moved)
+        win.Render()
+        win.WaitForCompletion()
+
+    for _run in range(runs):
+        for name in contenders:
+            for key, a in actors.items():
+                a.SetVisibility(key == name)
+            step(name)  # warm-up
+            t0 = time.perf_counter()
+            for _ in range(frames):
+                step(name)
+            times[name].append((time.perf_counter() - t0) / frames)
+    comps = {name: b.compilations for name, b in backends.items()}
+    pl.close()
+    return times, comps
+
+
+def summarize_point(times, baseline="vtk"):
+    """Per contender: median frame (ms), cost (ms) and cost ratio to ``baseline`` with its 95 % interval."""
+    empty = np.asarray(times["empty"])
+    out = {"empty_ms": float(np.median(empty) * 1e3)}
+    base_cost = np.asarray(times[baseline]) - empty
+    for name, t in times.items():
+        if name == "empty":
+            continue
+        t = np.asarray(t)
+        cost = t - empty
+        entry = {"frame_ms": float(np.median(t) * 1e3), "cost_ms": float(np.median(cost) * 1e3)}
+        if name != baseline:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ratio = cost / base_cost
+            entry["ratio"], entry["ci_lo"], entry["ci_hi"] = bootstrap_median_ci(ratio)
+        out[name] = entry
+    return out
+
+
+def recompile_cost(window=(800, 600), n_vertices=10_000, transitions=6):
+    """Milliseconds of the first frame after a structural change, minus a steady frame."""
+    import pyvista as pv
+
+    import lightmodel as lm
+    from lightmodel.backends.shader import ShaderBackend
+
+    pl = pv.Plotter(off_screen=True, window_size=window)
+    a = pl.add_mesh(_sphere(n_vertices), smooth_shading=True)
+    mat = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
+    b = ShaderBackend(a, pl.renderer, mat, [lm.DirectionalLight((0, 0, -1))], "phong")
+    win = pl.render_window
+    win.Render()
+    costs, steady = [], []
+    for k in range(transitions):
+        for _ in range(3):
+            t0 = time.perf_counter()
+            win.Render()
+            win.WaitForCompletion()
+            steady.append(time.perf_counter() - t0)
+        # a new light count each time: a source VTK's program cache has not seen
+        lights = [lm.DirectionalLight((0.1 * j, 0, -1)) for j in range(k + 2)]
+        b.update(mat, lights)
+        t0 = time.perf_counter()
+        win.Render()
+        win.WaitForCompletion()
+        costs.append(time.perf_counter() - t0)
+    n = b.compilations
+    pl.close()
+    s = float(np.median(steady))
+    return {"first_frame_ms": [c * 1e3 for c in costs], "steady_ms": s * 1e3,
+            "recompile_ms_median": float(np.median(costs) - s) * 1e3, "programs": n}
+
+
+def moving_light_compilations(frames=100):
+    """Compilations over ``frames`` frames with a point light moved every frame."""
+    import pyvista as pv
+
+    import lightmodel as lm
+    from lightmodel.backends.shader import ShaderBackend
+
+    pl = pv.Plotter(off_screen=True, window_size=(400, 300))
+    a = pl.add_mesh(_sphere(10_000), smooth_shading=True)
+    mat = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
+    b = ShaderBackend(a, pl.renderer, mat, [lm.PointLight((2, 2, 2))], "phong")
+    pl.render_window.Render()
+    for i in range(frames):
+        t = 2 * np.pi * i / frames
+        b.update(mat, [lm.PointLight((3 * np.cos(t), 2, 3 * np.sin(t)))])
+        pl.render_window.Render()
+    n = b.compilations
+    pl.close()
+    return n
+
+
+def main(argv=None):
+    """Command line: ``python -m lightmodel.bench_render [--quick] [--json PATH]``."""
+    p = argparse.ArgumentParser(prog="python -m lightmodel.bench_render", description=__doc__.split("\n")[0])
+    p.add_argument("--quick", action="store_true", help="a small grid, under ~2 minutes")
+    p.add_argument("--runs", type=int, default=7, help="interleaved runs per grid point (>= 7)")
+    p.add_argument("--frames", type=int, default=None, help="timed frames per run and contender")
+    p.add_argument("--sizes", type=str, default=None, help="comma-separated vertex counts")
+    p.add_argument("--lights", type=str, default=None, help="comma-separated light counts")
+    p.add_argument("--windows", type=str, default=None, help="comma-separated WxH")
+    p.add_argument("--json", type=str, default=None, help="write all numbers here")
+    args = p.parse_args(argv)
+    runs = max(7, args.runs)
+    if args.quick:
+        sizes, lights, windows, frames = [1_000, 100_000, 1_000_000], [1, 8], [(800, 600)], 2
+    else:
+        sizes, lights, windows, frames = [1_000, 10_000, 100_000, 1_000_000], [1, 2, 4, 8], \
+            [(800, 600), (1920, 1080)], 3
+    if args.sizes:
+        sizes = [int(float(s)) for s in args.sizes.split(",")]
+    if args.lights:
+        lights = [int(s) for s in args.lights.split(",")]
+    if args.windows:
+        windows = [tuple(int(v) for v in w.split("x")) for w in args.windows.split(",")]
+    if args.frames:
+        frames = args.frames
+    t_start = time.perf_counter()
+    results = {"grid": [], "runs": runs, "frames": frames}
+    hdr = (f"{'verts':>8} {'window':>10} {'L':>2} {'empty':>7} {'vtk':>7}  "
+           f"{'phong/vtk [95% CI]':>22}  {'gouraud/vtk [95% CI]':>22}  {'diffuse/vtk':>12} {'loop/vtk':>10} "
+           f"{'moving/vtk':>10}")
+    print(hdr)
+    for window in windows:
+        for n in sizes:
+            for k in lights:
+                contenders = ["empty", "vtk", "phong", "gouraud"]
+                if k == max(lights):
+                    contenders += ["phong-diffuse", "phong-loop", "phong-moving"]
+                times, comps = run_grid_point(n, window, k, contenders, runs=runs, frames=frames)
+                s = summarize_point(times)
+                results["grid"].append({"vertices": n, "window": window, "lights": k, "summary": s,
+                                        "times_s": times, "compilations": comps})
+
+                def fmt(name, width=22):
+                    e = s.get(name)
+                    if not e:
+                        return " " * width
+                    if width < 20:
+                        return f"{e['ratio']:>{width}.2f}"
+                    return f"{e['ratio']:.2f} [{e['ci_lo']:.2f}, {e['ci_hi']:.2f}]".rjust(width)
+
+                print(f"{n:>8} {window[0]:>4}x{window[1]:<5} {k:>2} {s['empty_ms']:7.1f} {s['vtk']['frame_ms']:7.1f}  "
+                      f"{fmt('phong')}  {fmt('gouraud')}  {fmt('phong-diffuse', 12)} {fmt('phong-loop', 10)} "
+                      f"{fmt('phong-moving', 10)}", flush=True)
+    rc = recompile_cost()
+    results["recompile"] = rc
+    print(f"recompile at a structural transition: {rc['recompile_ms_median']:.0f} ms over a steady "
+          f"{rc['steady_ms']:.1f} ms frame (first frames {', '.join(f'{x:.0f}' for x in rc['first_frame_ms'])} ms)")
+    nmov = moving_light_compilations()
+    results["moving_light_compilations_100_frames"] = nmov
+    print(f"programs compiled over 100 frames with a light moving every frame: {nmov}")
+    results["elapsed_s"] = time.perf_counter() - t_start
+    print(f"elapsed {results['elapsed_s']:.0f} s; costs are frame minus empty-scene frame; ratios are medians of "
+          f"per-run cost ratios over {runs} interleaved runs, {frames} frames each")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(results, f, indent=1, default=float)
+    return results
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main(sys.argv[1:])
