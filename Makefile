@@ -18,11 +18,16 @@ install: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q
 
+# The trade-off page needs benchmark results: a quick run (a minute or two) when no
+# fuller ones are there (`lightmodel bench` writes the full grid to build/bench/).
 gallery: $(STAMP)
+	test -f build/bench/results.csv || $(PY) -m lightmodel.bench_cli --quick --out build/bench
 	$(PY) -m lightmodel.gallery
 
 bench: $(STAMP)
 	$(PY) -m lightmodel.bench shade
+	$(PY) -m lightmodel.bench_render --quick
+	$(PY) -m lightmodel.bench_cli --out build/bench
 
 clean:
 	rm -rf build

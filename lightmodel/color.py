@@ -153,17 +153,17 @@ def as_rgb(value, name: str) -> tuple[float, float, float]:
     return check_unit_interval(rgb, name, value)
 
 
-def _colour():
+def import_colour():
+    """colour-science, imported without its notice about optional SciPy features."""
     with warnings.catch_warnings():
-        # colour-science warns on import when optional SciPy is missing; not needed here.
-        warnings.simplefilter("ignore")
+        warnings.filterwarnings("ignore", message=".*SciPy.*")
         import colour
     return colour
 
 
 @functools.lru_cache(maxsize=256)
 def _temperature_rgb(cct: float) -> tuple[float, float, float]:
-    colour = _colour()
+    colour = import_colour()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         xy = colour.temperature.CCT_to_xy(cct, method="Kang 2002")
@@ -215,6 +215,8 @@ def temperature_to_rgb(temperature, name: str = "temperature") -> tuple[float, f
 def srgb_to_linear(values):
     """Decode sRGB display values in [0, 1] to linear light (IEC 61966-2-1).
 
+    colour-science's ``eotf_sRGB``; the dtype of an array input is kept.
+
     Examples
     --------
     >>> round(float(srgb_to_linear(0.5)), 6)
@@ -223,11 +225,13 @@ def srgb_to_linear(values):
     [0.0, 1.0]
     """
     v = np.asarray(values, dtype=float) if not isinstance(values, np.ndarray) else values
-    return np.where(v <= 0.04045, v / 12.92, ((np.maximum(v, 0.04045) + 0.055) / 1.055) ** 2.4)
+    return np.asarray(import_colour().models.eotf_sRGB(v), dtype=v.dtype)
 
 
 def linear_to_srgb(values):
     """Encode linear light in [0, 1] to sRGB display values (IEC 61966-2-1).
+
+    colour-science's ``eotf_inverse_sRGB``; the dtype of an array input is kept.
 
     Examples
     --------
@@ -235,4 +239,4 @@ def linear_to_srgb(values):
     0.5
     """
     v = np.asarray(values, dtype=float) if not isinstance(values, np.ndarray) else values
-    return np.where(v <= 0.0031308, v * 12.92, 1.055 * np.maximum(v, 0.0031308) ** (1 / 2.4) - 0.055)
+    return np.asarray(import_colour().models.eotf_inverse_sRGB(v), dtype=v.dtype)

@@ -14,17 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["delta_e_image", "summarize", "covered_mask", "to_float_rgb", "import_colour"]
+from .color import import_colour
 
-
-def import_colour():
-    """Import colour-science without its notice about optional SciPy features."""
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*SciPy.*")
-        import colour
-    return colour
+__all__ = ["delta_e_image", "summarize", "covered_mask", "to_float_rgb"]
 
 
 def to_float_rgb(img) -> np.ndarray:
