@@ -16,7 +16,14 @@ Method (see notes/measuring.md)
   frame through ``update``).
 * Interleaved: each run visits every contender in turn (A B C ... A B C ...);
   a run renders one warm-up frame then ``--frames`` timed frames, each
-  followed by ``glFinish`` (``WaitForCompletion``) so llvmpipe's threads are done.
+  followed by ``glFinish`` (``WaitForCompletion``).
+* Clock: by default llvmpipe rasterises in the calling thread
+  (``LP_NUM_THREADS=0``, set before the first context) and the process's CPU
+  time is measured. On a shared 2-core machine wall time drifted by ±30 %
+  between identical runs while CPU time stayed within ±2 %; ``--wall`` uses
+  wall time and llvmpipe's own threads instead. Multisampling is off
+  (``--msaa N`` to change): pyvista's default of 8 samples multiplies the
+  rasteriser's cost on llvmpipe for both contenders alike.
 * Shading cost = frame time − the empty-scene frame time of the same run.
   For each contender the ratio cost / cost(vtk) is formed per run; the report
   gives the median over ``--runs`` runs (at least 7) and a bootstrap 95 %
@@ -40,6 +47,8 @@ import sys
 import time
 
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+if "--wall" not in sys.argv:
+    os.environ.setdefault("LP_NUM_THREADS", "0")
 
 import numpy as np
 
@@ -79,8 +88,15 @@ def _directions(n):
     return d
 
 
-def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, log=print):
-    """Time the contenders on one mesh/window/light count; return per-run frame times (s)."""
+_clock = time.process_time
+
+
+def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, msaa=0):
+    """Time the contenders on one mesh/window/light count.
+
+    Returns per-run frame times (s) per contender, the backends' program
+    counts and the number of pixels the mesh covers.
+    """
     import pyvista as pv
 
     import lightmodel as lm
@@ -88,6 +104,8 @@ def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, l
 
     mesh = _sphere(n_vertices)
     pl = pv.Plotter(off_screen=True, window_size=window)
+    pl.render_window.SetMultiSamples(msaa)
+    pl.set_background("black")
     pl.remove_all_lights()
     dirs = _directions(n_lights)
     lights = [lm.AmbientLight(1.0)]
@@ -118,6 +136,10 @@ def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, l
         for a in actors.values():
             a.SetVisibility(a is actors[name])
         win.Render()
+    for key, a in actors.items():
+        a.SetVisibility(key == "vtk")
+    win.Render()
+    covered = int(np.any(np.asarray(pl.screenshot(return_img=True))[..., :3] > 0, axis=-1).sum())
     times = {name: [] for name in contenders}
     angle = [0.0]
 
@@ -136,13 +158,13 @@ def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, l
             for key, a in actors.items():
                 a.SetVisibility(key == name)
             step(name)  # warm-up
-            t0 = time.perf_counter()
+            t0 = _clock()
             for _ in range(frames):
                 step(name)
-            times[name].append((time.perf_counter() - t0) / frames)
+            times[name].append((_clock() - t0) / frames)
     comps = {name: b.compilations for name, b in backends.items()}
     pl.close()
-    return times, comps
+    return times, comps, covered
 
 
 def summarize_point(times, baseline="vtk"):
@@ -180,17 +202,17 @@ def recompile_cost(window=(800, 600), n_vertices=10_000, transitions=6):
     costs, steady = [], []
     for k in range(transitions):
         for _ in range(3):
-            t0 = time.perf_counter()
+            t0 = _clock()
             win.Render()
             win.WaitForCompletion()
-            steady.append(time.perf_counter() - t0)
+            steady.append(_clock() - t0)
         # a new light count each time: a source VTK's program cache has not seen
         lights = [lm.DirectionalLight((0.1 * j, 0, -1)) for j in range(k + 2)]
         b.update(mat, lights)
-        t0 = time.perf_counter()
+        t0 = _clock()
         win.Render()
         win.WaitForCompletion()
-        costs.append(time.perf_counter() - t0)
+        costs.append(_clock() - t0)
     n = b.compilations
     pl.close()
     s = float(np.median(steady))
@@ -229,10 +251,15 @@ def main(argv=None):
     p.add_argument("--lights", type=str, default=None, help="comma-separated light counts")
     p.add_argument("--windows", type=str, default=None, help="comma-separated WxH")
     p.add_argument("--json", type=str, default=None, help="write all numbers here")
+    p.add_argument("--wall", action="store_true", help="wall time with llvmpipe's threads (default: CPU time, "
+                   "LP_NUM_THREADS=0)")
+    p.add_argument("--msaa", type=int, default=0, help="multisamples of the render window (default 0)")
     args = p.parse_args(argv)
+    global _clock
+    _clock = time.perf_counter if args.wall else time.process_time
     runs = max(7, args.runs)
     if args.quick:
-        sizes, lights, windows, frames = [1_000, 100_000, 1_000_000], [1, 8], [(800, 600)], 2
+        sizes, lights, windows, frames = [1_000, 100_000], [1, 8], [(800, 600)], 1
     else:
         sizes, lights, windows, frames = [1_000, 10_000, 100_000, 1_000_000], [1, 2, 4, 8], \
             [(800, 600), (1920, 1080)], 3
@@ -246,7 +273,7 @@ def main(argv=None):
         frames = args.frames
     t_start = time.perf_counter()
     results = {"grid": [], "runs": runs, "frames": frames}
-    hdr = (f"{'verts':>8} {'window':>10} {'L':>2} {'empty':>7} {'vtk':>7}  "
+    hdr = (f"{'verts':>8} {'window':>10} {'pixels':>7} {'L':>2} {'empty':>7} {'vtk':>7}  "
            f"{'phong/vtk [95% CI]':>22}  {'gouraud/vtk [95% CI]':>22}  {'diffuse/vtk':>12} {'loop/vtk':>10} "
            f"{'moving/vtk':>10}")
     print(hdr)
@@ -256,10 +283,11 @@ def main(argv=None):
                 contenders = ["empty", "vtk", "phong", "gouraud"]
                 if k == max(lights):
                     contenders += ["phong-diffuse", "phong-loop", "phong-moving"]
-                times, comps = run_grid_point(n, window, k, contenders, runs=runs, frames=frames)
+                times, comps, covered = run_grid_point(n, window, k, contenders, runs=runs, frames=frames,
+                                                       msaa=args.msaa)
                 s = summarize_point(times)
-                results["grid"].append({"vertices": n, "window": window, "lights": k, "summary": s,
-                                        "times_s": times, "compilations": comps})
+                results["grid"].append({"vertices": n, "window": window, "lights": k, "covered_pixels": covered,
+                                        "summary": s, "times_s": times, "compilations": comps})
 
                 def fmt(name, width=22):
                     e = s.get(name)
@@ -269,7 +297,8 @@ def main(argv=None):
                         return f"{e['ratio']:>{width}.2f}"
                     return f"{e['ratio']:.2f} [{e['ci_lo']:.2f}, {e['ci_hi']:.2f}]".rjust(width)
 
-                print(f"{n:>8} {window[0]:>4}x{window[1]:<5} {k:>2} {s['empty_ms']:7.1f} {s['vtk']['frame_ms']:7.1f}  "
+                print(f"{n:>8} {window[0]:>4}x{window[1]:<5} {covered:>7} {k:>2} {s['empty_ms']:7.1f} "
+                      f"{s['vtk']['frame_ms']:7.1f}  "
                       f"{fmt('phong')}  {fmt('gouraud')}  {fmt('phong-diffuse', 12)} {fmt('phong-loop', 10)} "
                       f"{fmt('phong-moving', 10)}", flush=True)
     rc = recompile_cost()
@@ -280,8 +309,9 @@ def main(argv=None):
     results["moving_light_compilations_100_frames"] = nmov
     print(f"programs compiled over 100 frames with a light moving every frame: {nmov}")
     results["elapsed_s"] = time.perf_counter() - t_start
-    print(f"elapsed {results['elapsed_s']:.0f} s; costs are frame minus empty-scene frame; ratios are medians of "
-          f"per-run cost ratios over {runs} interleaved runs, {frames} frames each")
+    print(f"elapsed {results['elapsed_s']:.0f} s; costs are frame minus empty-scene frame "
+          f"({'wall' if args.wall else 'CPU'} time, ms); ratios are medians of "
+          f"per-run cost ratios over {runs} interleaved runs, {frames} frames each, [bootstrap 95% CI]")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=1, default=float)

@@ -173,6 +173,17 @@ class TestPhongMatchesVTK:
 
         self.check(vtk_vs_lightmodel(build, scalars=True))
 
+    def test_back_faces_lit_with_flipped_normal(self):
+        """Two-sided lighting: a plane seen from behind (normals pointing away)."""
+
+        def build(pl):
+            plane = pv.Plane(center=(0, 0, 0), direction=(0, 0, -1), i_size=2.5, j_size=2.5,
+                             i_resolution=20, j_resolution=20).triangulate().compute_normals()
+            assert plane.point_data["Normals"][:, 2].max() < 0  # facing away from the camera at +z
+            return pl.add_mesh(plane, **MESH_KW)
+
+        self.check(vtk_vs_lightmodel(build))
+
     def test_translucent(self):
         self.check(vtk_vs_lightmodel(lambda pl: pl.add_mesh(sphere(), opacity=0.5, **MESH_KW)))
 
@@ -229,16 +240,49 @@ SCENE_LIGHTS = [lm.AmbientLight(0.5), lm.DirectionalLight((-1, -1, -2), diffuse=
                 lm.PointLight((3, 2, 4), diffuse=(0.5, 0.6, 0.8), specular=(0.6, 0.6, 0.6), intensity=0.8)]
 
 
-def test_gouraud_matches_numpy_per_point():
-    """Per-vertex lighting interpolated: the same as the NumPy per-point colours (mean ΔE < 0.5).
+def numpy_backend_image(mesh, material, lights, shading, **kw):
+    """The lead's NumPy backend (lightmodel/backends/numpy.py) on the same view."""
+    from lightmodel.backends.numpy import NumpyBackend
 
-    The only differences are rounding: NumPy's colours are rounded to 8 bits
-    per vertex before VTK interpolates them, the shader interpolates float sums.
+    pl = offscreen_plotter(SIZE)
+    try:
+        _camera(pl)
+        actor = pl.add_mesh(mesh, **kw)
+        NumpyBackend(actor, pl.renderer, material, lights, shading)
+        return snap(pl)
+    finally:
+        pl.close()
+
+
+def test_gouraud_matches_numpy_per_point():
+    """Per-vertex lighting interpolated: the NumPy per-point backend's image (mean ΔE < 0.5).
+
+    Differences: NumPy's colours are rounded to 8 bits and clamped per vertex
+    before VTK interpolates them; the shader interpolates the unclamped light
+    sums and clamps per fragment (so that a colour c sampled per fragment can
+    multiply them). Where a channel exceeds 1 at a vertex (the red channel of
+    this highlight) the shader is brighter between vertices: measured mean
+    ΔE 0.25, max 13/255 at the highlight.
     """
     mesh = sphere(40)
     a = shader_image(mesh, SCENE_MATERIAL, SCENE_LIGHTS, "gouraud", color="white")
-    b = numpy_per_point_image(mesh, SCENE_MATERIAL, SCENE_LIGHTS)
-    mean_de, frac, _ = compare(a, b)
+    b = numpy_backend_image(mesh, SCENE_MATERIAL, SCENE_LIGHTS, "gouraud", color="white")
+    mean_de, _, _ = compare(a, b)
+    assert mean_de < 0.5, mean_de
+    # and the same against lm.shade drawn directly
+    mean_de, _, _ = compare(a, numpy_per_point_image(mesh, SCENE_MATERIAL, SCENE_LIGHTS))
+    assert mean_de < 0.5, mean_de
+
+
+def test_gouraud_scalar_colours_per_fragment_match_numpy():
+    """Colour-mapped (pyvista's default: colour per fragment from a texture) Gouraud vs NumPy per point."""
+    mesh = sphere(40)
+    mesh["h"] = mesh.points[:, 1]
+    kw = dict(scalars="h", cmap="coolwarm", show_scalar_bar=False, smooth_shading=True)
+    mat = SCENE_MATERIAL.replace(diffuse=0.6, ambient=0.15)
+    a = shader_image(mesh, mat, SCENE_LIGHTS, "gouraud", **kw)
+    b = numpy_backend_image(mesh, mat, SCENE_LIGHTS, "gouraud", **kw)
+    mean_de, _, _ = compare(a, b)
     assert mean_de < 0.5, mean_de
 
 
@@ -248,8 +292,10 @@ def test_flat_matches_numpy_flat_directional_diffuse():
     mat = SCENE_MATERIAL.replace(specular=0)
     lights = [lm.AmbientLight(0.4), lm.DirectionalLight((-1, -1, -2)), lm.DirectionalLight((2, -0.5, -1), diffuse=0.5)]
     a = shader_image(mesh, mat, lights, "flat", color="white")
-    b = numpy_per_face_image(mesh, mat, lights)
+    b = numpy_backend_image(mesh, mat, lights, "flat", color="white")
     mean_de, _, _ = compare(a, b)
+    assert mean_de < 0.5, mean_de
+    mean_de, _, _ = compare(a, numpy_per_face_image(mesh, mat, lights))
     assert mean_de < 0.5, mean_de
 
 
@@ -261,6 +307,21 @@ def test_flat_with_point_light_and_specular_differs_from_numpy_flat():
     mean_de, _, _ = compare(a, b)
     print(f"flat shader vs NumPy per-face, point light + specular: mean dE = {mean_de:.2f}")
     assert mean_de > 0.05
+
+
+def test_gouraud_back_faces_pick_the_back_side_sums():
+    """Gouraud two-sided: on a plane seen from behind with a directional diffuse light
+    (constant over the plane) Gouraud and Phong agree exactly."""
+    plane = pv.Plane(direction=(0, 0, -1), i_size=2, j_size=2, i_resolution=8, j_resolution=8)
+    plane = plane.triangulate().compute_normals()
+    mat = lm.Material(ambient=0.1, diffuse=0.7)
+    lights = [lm.AmbientLight(0.3), lm.DirectionalLight((0.3, 0.2, -1))]
+    g = shader_image(plane, mat, lights, "gouraud", color="white")
+    p = shader_image(plane, mat, lights, "phong", color="white")
+    mask = covered_mask(g, p)
+    assert np.abs(g.astype(int) - p)[mask].max() <= 1
+    # lit from the viewer's side, i.e. the flipped normal: brighter than ambient alone
+    assert g[mask].mean() > 255 * (0.1 * 0.3 + 0.3)
 
 
 def test_gouraud_and_phong_differ_on_coarse_sphere():
@@ -665,3 +726,44 @@ def test_compile_failure_warns_and_falls_back(plotter, monkeypatch):
     assert b.failed and not b.attached
     assert img[covered_mask(img)].mean() > 20  # the actor is drawn (by VTK), not black or missing
     assert not actor.GetShaderProperty().HasFragmentShaderCode()
+
+
+# --------------------------------------------------------------------------- through lm.apply
+def test_apply_auto_falls_back_to_numpy_on_compile_failure(plotter, monkeypatch):
+    """lm.apply(backend="auto"): the shader's on_failure hands over to the NumPy backend."""
+    import lightmodel.backends.shader as shader_mod
+
+    real = shader_mod.assemble
+
+    def broken(key):
+        a = real(key)
+        for r in a["replacements"]:
+            if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
+                object.__setattr__(r, "code", r.code + "\n  this_does_not_compile;\n")
+        return a
+
+    monkeypatch.setattr(shader_mod, "assemble", broken)
+    _camera(plotter)
+    actor = plotter.add_mesh(sphere(20), color="white", smooth_shading=True)
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        lit = lm.apply(actor, SCENE_MATERIAL, SCENE_LIGHTS, shading="gouraud", renderer=plotter.renderer)
+        assert lit.backend == "shader"
+        img = snap(plotter)
+    assert lit.backend == "numpy"
+    assert any("did not compile" in str(x.message) for x in w)
+    ref = numpy_backend_image(sphere(20), SCENE_MATERIAL, SCENE_LIGHTS, "gouraud", color="white",
+                              smooth_shading=True)
+    mean_de, _, _ = compare(img, ref)
+    assert mean_de < 0.5, mean_de
+
+
+def test_apply_and_remove_with_the_shader_backend(plotter):
+    _camera(plotter)
+    actor = plotter.add_mesh(sphere(20), color="white")
+    before = snap(plotter)
+    lit = lm.apply(actor, SCENE_MATERIAL, SCENE_LIGHTS, shading="phong", renderer=plotter.renderer)
+    assert lit.backend == "shader"
+    assert (snap(plotter) != before).any()
+    lm.remove(actor)
+    assert (snap(plotter) == before).all()

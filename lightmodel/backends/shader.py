@@ -213,11 +213,10 @@ def _check_actor(actor, renderer, shading: str):
 
 
 def _mapper_input(mapper):
-    data = mapper.GetInputDataObject(0, 0)
-    if data is None and mapper.GetNumberOfInputConnections(0):
+    """The dataset the mapper will draw, brought up to date (pyvista may feed it through filters)."""
+    if mapper.GetNumberOfInputConnections(0):
         mapper.GetInputAlgorithm().Update()
-        data = mapper.GetInputDataObject(0, 0)
-    return data
+    return mapper.GetInputDataObject(0, 0)
 
 
 def _poly_mapper(mapper):
