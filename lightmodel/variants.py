@@ -123,8 +123,15 @@ def _rgb(x) -> np.ndarray:
 def _scene_lights(material, lights):
     """The lights that contribute diffuse or specular light, with their folded colours.
 
-    Returns a list of ``(light, Ld·i, Ls·i)`` and the ambient sum ``Σ La·i``.
+    Returns a list of ``(light, Ld·i, Ls·i)`` and the ambient sum ``Σ La·i``
+    (cached: materials and lights are immutable and hashable; a light moved
+    every frame is a new light, so the cache stays small).
     """
+    return _scene_lights_cached(material, tuple(lights))
+
+
+@lru_cache(maxsize=32)
+def _scene_lights_cached(material, lights):
     kd, ks = _rgb(material.kd), _rgb(material.ks)
     out = []
     la = np.zeros(3)

@@ -279,6 +279,8 @@ class ShaderBackend:
         self.failed = False
         self._reps = []
         self._uniform_names = {"vertex": set(), "fragment": set()}
+        self._values = {}  # name -> last value set (unchanged values are not set again)
+        self._view_state = None
         self._observers = []
         self._poly = None
         self._poly_tag = None
@@ -320,7 +322,7 @@ class ShaderBackend:
             self.material, self.lights = material, lights
             self._used = contributing_lights(material, lights)
             self._set_static_uniforms()
-            self._set_view_uniforms(self.renderer)
+            self._view_state = None  # light vectors: recomputed before the next render
             return
         self._uninstall()
         self._install(material, lights, shading)
@@ -365,6 +367,8 @@ class ShaderBackend:
             for name in self._uniform_names[stage]:
                 uni.RemoveUniform(name)
             self._uniform_names[stage] = set()
+        self._values = {}
+        self._view_state = None
 
     def _teardown(self):
         self._uninstall()
@@ -389,13 +393,17 @@ class ShaderBackend:
         return sp.GetVertexCustomUniforms() if stage == "vertex" else sp.GetFragmentCustomUniforms()
 
     def _set(self, name, value):
+        value = tuple(float(v) for v in value) if np.ndim(value) else value
+        if self._values.get(name) == value:
+            return
+        self._values[name] = value
         for stage in ("vertex", "fragment"):
             typ = self._decl[stage].get(name)
             if typ is None:
                 continue
             u = self._uniforms(stage)
             if typ == "vec3":
-                u.SetUniform3f(name, [float(v) for v in value])
+                u.SetUniform3f(name, value)
             elif typ == "float":
                 u.SetUniformf(name, float(value))
             elif typ == "int":
@@ -418,6 +426,11 @@ class ShaderBackend:
         cam = renderer.GetActiveCamera()
         view = vtk_to_numpy_matrix(cam.GetViewTransformMatrix())
         model = vtk_to_numpy_matrix(self.actor.GetMatrix())
+        parallel = bool(cam.GetParallelProjection())
+        state = (view.tobytes(), model.tobytes(), parallel)
+        if state == self._view_state:
+            return  # nothing moved since the last render
+        self._view_state = state
         nm = normal_matrix(view @ model)
         s = np.abs(nm).max()
         if s > 0:
@@ -434,7 +447,7 @@ class ShaderBackend:
                 d = r @ (d / np.abs(d).max())
                 vec = d / np.linalg.norm(d)
             self._set(f"lm_light{i}_vec", vec)
-        self._set("lm_parallel", 1 if cam.GetParallelProjection() else 0)
+        self._set("lm_parallel", 1 if parallel else 0)
 
     # ------------------------------------------------------------------ observers
     def _observe(self):
