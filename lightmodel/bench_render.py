@@ -11,8 +11,8 @@ Method (see notes/measuring.md)
   all programs are compiled before timing starts and nothing is rebuilt.
   The contenders: ``empty`` (nothing visible), ``vtk`` (VTK's Phong with the
   same number of directional lights), ``phong``, ``gouraud`` and, where
-  asked, ``phong-diffuse`` (ks = 0), ``phong-loop`` (fixed-count loops
-  instead of unrolled lights) and ``phong-moving`` (a light moved every
+  asked, ``phong-diffuse`` (ks = 0), ``phong-unrolled`` (lights written
+  out instead of the default fixed-count loops) and ``phong-moving`` (a light moved every
   frame through ``update``).
 * Interleaved: each run visits every contender in turn (A B C ... A B C ...);
   a run renders one warm-up frame then ``--frames`` timed frames, each
@@ -127,7 +127,7 @@ def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, m
             continue
         shading = "gouraud" if name.startswith("gouraud") else "phong"
         m = mat.replace(specular=0) if name.endswith("diffuse") else mat
-        loop = "loop" if name.endswith("loop") else "unrolled"
+        loop = "unrolled" if name.endswith("unrolled") else "loop"
         backends[name] = ShaderBackend(a, pl.renderer, m, lights, shading, loop=loop)
     pl.camera_position = [(0, 0, 3.2), (0, 0, 0), (0, 1, 0)]
     win = pl.render_window
@@ -194,6 +194,7 @@ def recompile_cost(window=(800, 600), n_vertices=10_000, transitions=6):
     from lightmodel.backends.shader import ShaderBackend
 
     pl = pv.Plotter(off_screen=True, window_size=window)
+    pl.render_window.SetMultiSamples(0)
     a = pl.add_mesh(_sphere(n_vertices), smooth_shading=True)
     mat = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
     b = ShaderBackend(a, pl.renderer, mat, [lm.DirectionalLight((0, 0, -1))], "phong")
@@ -274,7 +275,7 @@ def main(argv=None):
     t_start = time.perf_counter()
     results = {"grid": [], "runs": runs, "frames": frames}
     hdr = (f"{'verts':>8} {'window':>10} {'pixels':>7} {'L':>2} {'empty':>7} {'vtk':>7}  "
-           f"{'phong/vtk [95% CI]':>22}  {'gouraud/vtk [95% CI]':>22}  {'diffuse/vtk':>12} {'loop/vtk':>10} "
+           f"{'phong/vtk [95% CI]':>22}  {'gouraud/vtk [95% CI]':>22}  {'diffuse/vtk':>12} {'unroll/vtk':>10} "
            f"{'moving/vtk':>10}")
     print(hdr)
     for window in windows:
@@ -282,7 +283,7 @@ def main(argv=None):
             for k in lights:
                 contenders = ["empty", "vtk", "phong", "gouraud"]
                 if k == max(lights):
-                    contenders += ["phong-diffuse", "phong-loop", "phong-moving"]
+                    contenders += ["phong-diffuse", "phong-unrolled", "phong-moving"]
                 times, comps, covered = run_grid_point(n, window, k, contenders, runs=runs, frames=frames,
                                                        msaa=args.msaa)
                 s = summarize_point(times)
@@ -299,7 +300,7 @@ def main(argv=None):
 
                 print(f"{n:>8} {window[0]:>4}x{window[1]:<5} {covered:>7} {k:>2} {s['empty_ms']:7.1f} "
                       f"{s['vtk']['frame_ms']:7.1f}  "
-                      f"{fmt('phong')}  {fmt('gouraud')}  {fmt('phong-diffuse', 12)} {fmt('phong-loop', 10)} "
+                      f"{fmt('phong')}  {fmt('gouraud')}  {fmt('phong-diffuse', 12)} {fmt('phong-unrolled', 10)} "
                       f"{fmt('phong-moving', 10)}", flush=True)
     rc = recompile_cost()
     results["recompile"] = rc

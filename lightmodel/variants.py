@@ -57,8 +57,11 @@ _GLSL_DIR = Path(__file__).with_name("glsl")
 #: loop per light kind over arrays built from the per-light uniforms.
 LOOPS = ("unrolled", "loop")
 
-#: Default loop style (see the benchmark in lightmodel/bench_render.py).
-DEFAULT_LOOP = "unrolled"
+#: Default loop style. Measured on llvmpipe (8 directional lights, 800x600,
+#: CPU time with LP_NUM_THREADS=0, 9 interleaved runs): the fixed-count loop's
+#: shading cost was 1.5-2 % below the unrolled code's for Phong (1.016-1.022
+#: vs 1.029-1.041 of VTK's) and equal for Gouraud; the loop is also shorter.
+DEFAULT_LOOP = "loop"
 
 
 @lru_cache(maxsize=None)
