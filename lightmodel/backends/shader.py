@@ -286,7 +286,6 @@ class ShaderBackend:
         self._poly_tag = None
         self._programs: dict = {}
         self._watch_mark = 0
-        self._need_recheck = False
         prop = actor.GetProperty()
         self._saved = {"interpolation": prop.GetInterpolation(), "lighting": prop.GetLighting()}
         _WATCH.acquire()

@@ -1,0 +1,161 @@
+"""Tests of the variant key and the GLSL assembly (lightmodel/variants.py); no OpenGL needed."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+import lightmodel as lm
+from lightmodel.variants import (
+    SHADINGS,
+    VariantKey,
+    assemble,
+    contributing_lights,
+    glsl,
+    uniform_values,
+    variant_key,
+)
+
+MAT = lm.Material(ambient=0.1, diffuse=(0.6, 0.5, 0.4), specular=0.3, shininess=20)
+LIGHTS = [lm.AmbientLight(0.2), lm.PointLight((1, 2, 3)), lm.DirectionalLight((0, 0, -1), diffuse=0.5)]
+
+
+def code_only(src: str) -> str:
+    return "\n".join(line.split("//")[0] for line in src.splitlines())
+
+
+class TestVariantKey:
+    def test_structure(self):
+        k = variant_key(MAT, LIGHTS, "phong")
+        assert k.lights == ("point", "directional")
+        assert k.ambient and k.diffuse and k.specular
+        assert k.shading == "phong"
+
+    def test_values_do_not_change_the_key(self):
+        k = variant_key(MAT, LIGHTS, "gouraud")
+        moved = [LIGHTS[0], lm.PointLight((-5, 0, 1), intensity=3), lm.DirectionalLight((1, 1, -1), diffuse=0.9)]
+        other = MAT.replace(shininess=500, diffuse=0.2)
+        assert variant_key(other, moved, "gouraud") == k
+
+    def test_terms_pruned(self):
+        assert not variant_key(MAT.replace(specular=0), LIGHTS).specular
+        assert not variant_key(MAT.replace(ambient=0), LIGHTS).ambient
+        assert not variant_key(MAT, [lm.PointLight((0, 0, 1), ambient=0)] ).ambient
+        only_ambient = variant_key(MAT, [lm.AmbientLight(1.0)])
+        assert only_ambient.lights == () and not only_ambient.lit
+        # a light with zero intensity, or whose colours meet zero coefficients, is left out
+        k = variant_key(MAT.replace(specular=0), [lm.PointLight((0, 0, 1), diffuse=0, specular=1)])
+        assert k.lights == ()
+        assert variant_key(MAT, [lm.PointLight((0, 0, 1), intensity=0)]).lights == ()
+
+    def test_shared_colour(self):
+        assert variant_key(MAT, LIGHTS).shared_colour is False  # the directional light has Ld != Ls
+        same = [lm.PointLight((1, 2, 3), diffuse=0.7, specular=0.7)]
+        assert variant_key(MAT, same).shared_colour
+
+    def test_bad_input(self):
+        with pytest.raises(ValueError, match="shading"):
+            variant_key(MAT, LIGHTS, "toon")
+        with pytest.raises(ValueError, match="loop"):
+            VariantKey("phong", (), True, True, False, loop="spiral")
+        with pytest.raises(TypeError):
+            variant_key("not a material", LIGHTS)
+
+    def test_contributing_lights_order(self):
+        used = contributing_lights(MAT, LIGHTS + [lm.PointLight((0, 0, 0), intensity=0)])
+        assert used == [LIGHTS[1], LIGHTS[2]]
+
+
+class TestAssembly:
+    @pytest.mark.parametrize("shading", SHADINGS)
+    @pytest.mark.parametrize("loop", ["unrolled", "loop"])
+    @pytest.mark.parametrize("material", [MAT, MAT.replace(specular=0), MAT.replace(diffuse=0), MAT.replace(ambient=0)])
+    def test_declared_uniforms_are_the_used_ones(self, shading, loop, material):
+        key = variant_key(material, LIGHTS, shading, loop=loop)
+        a = assemble(key)
+        vals = uniform_values(material, LIGHTS, key)
+        for stage in ("vertex", "fragment"):
+            code = code_only("\n".join(r.code for r in a["replacements"] if r.stage == stage))
+            used = set(re.findall(r"\blm_(?:light\d+_\w+|ka|kd|ks|ns|kaLa|La|parallel|nm\d)\b", code))
+            declared = set(a["uniforms"][stage])
+            assert used == declared, (stage, used ^ declared)
+            for name in declared:  # every declared uniform gets a value (static or per render)
+                assert name in vals or re.match(r"lm_(light\d+_vec|parallel|nm\d)$", name), name
+
+    def test_diffuse_only_has_no_transcendentals(self):
+        src = glsl(MAT.replace(specular=0), LIGHTS, "phong")
+        for stage in ("vertex", "fragment", "geometry"):
+            c = code_only(src[stage])
+            for word in ("pow(", "exp", "log", "lm_specular"):
+                assert word not in c
+
+    def test_no_pow_anywhere(self):
+        for shading in SHADINGS:
+            src = glsl(MAT, LIGHTS, shading)
+            assert all("pow(" not in code_only(src[s]) for s in ("vertex", "fragment", "geometry"))
+            assert "exp2(" in code_only(src["vertex" if shading == "gouraud" else "fragment"])
+
+    def test_gouraud_lights_in_the_vertex_shader(self):
+        src = glsl(MAT, LIGHTS, "gouraud")
+        vs, fs = code_only(src["vertex"]), code_only(src["fragment"])
+        assert "lm_specular(" in vs and "lm_specular(" not in fs
+        assert "gl_FrontFacing" in fs  # the side is picked per fragment
+        for v in ("lm_Df", "lm_Db", "lm_Sf", "lm_Sb"):
+            assert f"out vec3 {v}VSOutput" in vs
+        assert "lm_DfGSOutput" in src["geometry"]  # passed through VTK's edge geometry shader
+
+    def test_phong_and_flat_light_in_the_fragment_shader(self):
+        for shading in ("phong", "flat"):
+            src = glsl(MAT, LIGHTS, shading)
+            assert "lm_specular(" in code_only(src["fragment"])
+            assert "lm_specular(" not in code_only(src["vertex"])
+        assert "dFdx" in glsl(MAT, LIGHTS, "flat")["fragment"]
+
+    def test_unrolled_writes_each_light(self):
+        lights = [lm.DirectionalLight((0, 0, -1))] * 4
+        unrolled = code_only(glsl(MAT, lights, "phong", loop="unrolled")["fragment"])
+        looped = code_only(glsl(MAT, lights, "phong", loop="loop")["fragment"])
+        # one call per light, plus the function's definition
+        assert unrolled.count("lm_specular(") == 4 + 1
+        assert looped.count("lm_specular(") == 1 + 1 and "k < 4" in looped
+
+    def test_the_vtk_light_tag_is_consumed(self):
+        # VTK would put its own lighting after a kept //VTK::Light::Impl tag
+        for shading in SHADINGS:
+            for r in assemble(variant_key(MAT, LIGHTS, shading))["replacements"]:
+                if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
+                    assert "//VTK::Light::Impl" not in r.code
+
+
+def glsl_specular(h, ns):
+    """NumPy float32 transcription of lm_specular's formula (glsl/specular.glsl), from h."""
+    h = np.float32(h)
+    q = np.float32(2) * h
+    series = -q * (np.float32(0.72134752) + q * (np.float32(0.18033688) + q * np.float32(0.060112293)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        l2 = np.where(q < 0.0625, series, np.log2(np.maximum(np.float32(1) - np.float32(0.5) * q, np.float32(1e-30))))
+        f = np.exp2(np.float32(ns) * l2)
+    return np.where(q < 2.0, f, 1.0 if ns == 0 else 0.0).astype(np.float32)
+
+
+class TestSpecularFormula:
+    """The GLSL specular factor, transcribed to NumPy float32, against exact float64 (1-h)^ns."""
+
+    @pytest.mark.parametrize("ns", [0.0, 1e-3, 1.0, 20.0, 128.0, 1e3, 1e4, 1e6])
+    def test_accuracy(self, ns):
+        h = np.concatenate([np.geomspace(1e-12, 1, 4000, endpoint=False), np.linspace(0, 1.5, 3001)])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            exact = np.where(h < 1, np.exp(ns * np.log1p(-np.minimum(h, 1))), 1.0 if ns == 0 else 0.0)
+        got = glsl_specular(h, ns)
+        assert np.isfinite(got).all()
+        err = np.abs(got - exact)
+        # float32: the factor's error is bounded by ~(1 + sqrt(ns))·eps, plus the series' truncation
+        # (< ns·h^4/4·1.44 where q < 1/16) and log2's rounding (ns·1e-7 where 1 - h is used); the
+        # factor itself is below 1e-9 wherever ns·h > 21, so the error is capped by it too
+        assert err.max() < 1e-4, (ns, err.max(), h[err.argmax()])
+
+    def test_zero_pow_zero(self):
+        assert glsl_specular(np.array([0.0, 0.5, 1.0, 2.0]), 0.0).tolist() == [1.0, 1.0, 1.0, 1.0]
+        assert glsl_specular(np.array([1.0, 2.0]), 5.0).tolist() == [0.0, 0.0]
