@@ -506,6 +506,17 @@ def render_case(case, window=64):
     return pl, mesh, M, material, lights
 
 
+def on_cutoff(case) -> bool:
+    """Whether a case sits on the specular cut-off over an area: a flattened (near-singular) surface with a
+    light in its plane has N·L = 0 at every point, a light on a vertex has N·L ≈ 0 around it, and with ns < 1 the specular
+    term jumps from 0 to almost ks across N·L = 0, so float32 rounding alone decides the colour. Such cases
+    are excluded from the cross-backend sweeps (hypothesis ``assume``; counted as skipped in the bench)."""
+    sc = np.abs(np.asarray(case["scale"], float))
+    flat = sc.min() < 1e-2 * sc.max()
+    # a point light exactly on a vertex lies (to rounding) in the tangent planes around it: N·L ≈ 0 there too
+    return bool(case["ns"] < 1 and (case["light"] == "surface" or (flat and case["light"] == "grazing")))
+
+
 def check_render_agreement(case, mode, window=64):
     """Shader against NumPy on one case: ``mode="gouraud"`` compares the per-vertex shader with the NumPy
     backend's per-point colours; ``mode="phong"`` the per-fragment shader with :func:`render_reference`.
@@ -654,6 +665,9 @@ def extremes_sweep(examples=25, render_examples=None, log=print):
     @rcfg
     @given(case=strat["case"])
     def render_sweep(case):
+        if on_cutoff(case):
+            results.setdefault("skipped (on the specular cut-off, see on_cutoff)", {"cases": 0})["cases"] += 1
+            return
         for mode in ("gouraud", "phong"):
             problems, _ = check_render_agreement(case, mode)
             record(f"shader {mode} vs NumPy {'per-point' if mode == 'gouraud' else 'render_reference'}",
@@ -666,7 +680,9 @@ def extremes_sweep(examples=25, render_examples=None, log=print):
     except Exception as exc:  # noqa: BLE001 - no OpenGL: report, do not crash the bench
         results["render sweeps"] = {"error": f"{type(exc).__name__}: {exc}"}
     for name, r in results.items():
-        if "tried" in r:
+        if "cases" in r:
+            log(f"  {name}: {r['cases']} cases")
+        elif "tried" in r:
             log(f"  {name}: {r['tried']} cases tried, {r['failed']} failed"
                 + (f"; first: {r['first_failure']['problems'][0]}" if r["failed"] else ""))
         else:

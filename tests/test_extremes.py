@@ -18,6 +18,10 @@ Properties:
   documented float32 tolerance: the shader computes in float32 what NumPy
   computes in float64; 8-bit results differ by at most one level except
   where a pixel sits on a discontinuity (the specular cut-off at N·L = 0).
+  Cases on that cut-off everywhere (a flattened surface with a light in its
+  plane and ns < 1, ``bench_cli.on_cutoff``) are excluded; the one found,
+  ``scale=(-1e-8, 1e-14, 1e-8), ns=0, light="grazing"``, is kept below as
+  ``test_cutoff_case_is_float32_rounding`` to show what differs there.
 
 The same checks run in ``lightmodel bench``, which reports the cases tried and
 failed. Example counts are small (windows 64×64) to keep the suite fast.
@@ -27,13 +31,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, example, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 import lightmodel as lm
 from conftest import require_gl
 from lightmodel import bench_cli
-from lightmodel.bench_cli import check_render_agreement, check_shade_extremes
+from lightmodel.bench_cli import check_render_agreement, check_shade_extremes, on_cutoff
 
 STRAT = bench_cli._strategies()
 FAST = settings(max_examples=50, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
@@ -83,6 +87,7 @@ def test_named_extremes_shader_matches_numpy(mode, case):
 @given(case=STRAT["case"])
 def test_gouraud_shader_matches_numpy_per_point(case):
     require_gl()
+    assume(not on_cutoff(case))
     problems, stats = check_render_agreement(case, "gouraud")
     assert problems == [], (problems, stats, case)
 
@@ -91,5 +96,20 @@ def test_gouraud_shader_matches_numpy_per_point(case):
 @given(case=STRAT["case"])
 def test_phong_shader_matches_render_reference(case):
     require_gl()
+    assume(not on_cutoff(case))
     problems, stats = check_render_agreement(case, "phong")
     assert problems == [], (problems, stats, case)
+
+
+def test_cutoff_case_is_float32_rounding():
+    """The excluded case: N·L = 0 exactly in float64 at every point, ±1e-8 in the shader's float32, so
+    with ns = 0 the specular term (ks·Ls = 0.2, 51 levels) is on for some pixels: the shader and NumPy
+    differ only by those levels, nowhere else."""
+    require_gl()
+    case = dict(scale=(-1e-08, 1e-14, 1e-08), angle=0.0, axis=(0, 0, 1), offset=(0.0, 0.0, 0.0), ns=0.0,
+                light="grazing", parallel=False)
+    assert on_cutoff(case)
+    problems, stats = check_render_agreement(case, "gouraud")
+    assert stats["max_diff"] <= 52  # ks·Ls·255 + 1 level of rounding
+    assert not on_cutoff(dict(case, ns=1.0))
+    assert check_render_agreement(dict(case, ns=1.0), "gouraud")[0] == []
