@@ -281,6 +281,7 @@ class ShaderBackend:
         self._uniform_names = {"vertex": set(), "fragment": set()}
         self._values = {}  # name -> last value set (unchanged values are not set again)
         self._view_state = None
+        self._lights_state = None
         self._observers = []
         self._poly = None
         self._poly_tag = None
@@ -321,7 +322,7 @@ class ShaderBackend:
             self.material, self.lights = material, lights
             self._used = contributing_lights(material, lights)
             self._set_static_uniforms()
-            self._view_state = None  # light vectors: recomputed before the next render
+            # light vectors: recomputed before the next render (self._used is a new list)
             return
         self._uninstall()
         self._install(material, lights, shading)
@@ -368,6 +369,7 @@ class ShaderBackend:
             self._uniform_names[stage] = set()
         self._values = {}
         self._view_state = None
+        self._lights_state = None
 
     def _teardown(self):
         self._uninstall()
@@ -420,6 +422,11 @@ class ShaderBackend:
                         self._set(name, (0.0, 0.0, 0.0) if typ == "vec3" else 0)
 
     def _set_view_uniforms(self, renderer):
+        """Light vectors in view coordinates, the normal matrix and the projection flag.
+
+        Recomputed only for what changed since the last render: the camera and
+        the actor's matrix (normal matrix, lights), or the lights (``update``).
+        """
         if renderer is None:
             return
         cam = renderer.GetActiveCamera()
@@ -427,20 +434,22 @@ class ShaderBackend:
         model = vtk_to_numpy_matrix(self.actor.GetMatrix())
         parallel = bool(cam.GetParallelProjection())
         state = (view.tobytes(), model.tobytes(), parallel)
-        if state == self._view_state:
-            return  # nothing moved since the last render
-        self._view_state = state
-        nm = normal_matrix(view @ model)
-        s = np.abs(nm).max()
-        if s > 0:
-            nm = nm / s  # a positive scale keeps directions and float32 range
-        for j in range(3):
-            self._set(f"lm_nm{j}", nm[:, j])  # columns: mat3(c0, c1, c2)
+        if state != self._view_state:
+            self._view_state = state
+            self._lights_state = None
+            nm = normal_matrix(view @ model)
+            s = np.abs(nm).max()
+            if s > 0:
+                nm = nm / s  # a positive scale keeps directions and float32 range
+            for j in range(3):
+                self._set(f"lm_nm{j}", nm[:, j])  # columns: mat3(c0, c1, c2)
+        if self._lights_state is self._used:
+            return  # neither the camera nor the lights changed
+        self._lights_state = self._used
         r = view[:3, :3]
         for i, light in enumerate(self._used):
             if isinstance(light, PointLight):
-                vec = view @ np.append(np.asarray(light.position, float), 1.0)
-                vec = vec[:3]
+                vec = r @ np.asarray(light.position, float) + view[:3, 3]
             else:
                 d = -np.asarray(light.direction, float)
                 d = r @ (d / np.abs(d).max())
