@@ -382,13 +382,15 @@ def check_shade_extremes(points, normals, material, lights, eye=None, view_direc
     """Properties of :func:`lightmodel.shade` on extreme input; returns a list of failures (empty: passed).
 
     * float64 and float32 results are finite and in [0, 1];
-    * float32 agrees with float64 within :data:`F32_TOL` wherever the result
-      is continuous in the input: away from the specular cut-off N·L = 0
-      (|N·L| > 1e-3, where float32 rounding can decide the side) and from
-      L = 0 or V = 0 (a light or the eye exactly on the point in one
-      precision but not the other).
+    * float32 agrees with float64 within :func:`lightmodel.tolerance.shade_f32_tolerance`
+      at every point and channel: the bound rounding can explain there, from
+      the conditioning of each light and view vector, the shininess, the
+      coefficients and intensities (it admits the whole specular term where
+      float32 may put N·L on the other side of 0, and the whole term of a
+      light or eye exactly on the point).
     """
     from .model import shade
+    from .tolerance import shade_f32_tolerance
 
     problems = []
     kw = {"eye": eye} if eye is not None else {"view_direction": view_direction}
@@ -401,43 +403,14 @@ def check_shade_extremes(points, normals, material, lights, eye=None, view_direc
             problems.append(f"{name}: output outside [0, 1]: {out.min()}..{out.max()}")
     if problems:
         return problems
-    safe = _continuous_points(points, normals, lights, eye)
-    d = np.abs(out64 - out32.astype(np.float64)).max(axis=1)
-    bad = safe & (d > F32_TOL)
-    if bad.any():
-        i = int(np.argmax(np.where(bad, d, 0)))
-        problems.append(f"float32 differs from float64 by {d[i]:.3g} > {F32_TOL} at point {i}")
+    tol = shade_f32_tolerance(points, normals, material, lights, **kw)
+    d = np.abs(out64 - out32.astype(np.float64))
+    ratio = d / tol
+    if ratio.max() > 1:
+        i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+        problems.append(f"float32 differs from float64 by {d[i, j]:.3g} > tolerance {tol[i, j]:.3g} "
+                        f"at point {i}, channel {j}")
     return problems
-
-
-#: float32 against float64 in :func:`check_shade_extremes` (absolute, per channel): positions and normals
-#: rounded to float32 move the lobe by ~1e-7 rad, times its slope √ns·0.6 ≤ 600 for ns ≤ 1e6.
-F32_TOL = 1e-3
-
-
-def _continuous_points(points, normals, lights, eye):
-    from .scene import DirectionalLight, PointLight
-
-    P = np.asarray(points, np.float64)
-    N = np.asarray(normals, np.float64)
-    nl = np.linalg.norm(N, axis=1)
-    ok = nl > 1e-30
-    Nu = N / np.where(ok, nl, 1)[:, None]
-    scale = max(1.0, float(np.abs(P).max()))
-    for light in lights:
-        if isinstance(light, PointLight):
-            D = np.asarray(light.position, float) - P
-            dl = np.linalg.norm(D, axis=1)
-            ok &= dl > 1e-5 * scale
-            L = D / np.where(dl > 0, dl, 1)[:, None]
-        elif isinstance(light, DirectionalLight):
-            L = -np.asarray(light.direction, float)[None] / np.linalg.norm(light.direction)
-        else:
-            continue
-        ok &= np.abs(np.einsum("ij,ij->i", Nu, np.broadcast_to(L, Nu.shape))) > 1e-3
-    if eye is not None:
-        ok &= np.linalg.norm(np.asarray(eye, float) - P, axis=1) > 1e-5 * scale
-    return ok
 
 
 def _transform(scale, angle, axis, offset):
@@ -508,13 +481,64 @@ def render_case(case, window=64):
 
 def on_cutoff(case) -> bool:
     """Whether a case sits on the specular cut-off over an area: a flattened (near-singular) surface with a
-    light in its plane has N·L = 0 at every point, a light on a vertex has N·L ≈ 0 around it, and with ns < 1 the specular
-    term jumps from 0 to almost ks across N·L = 0, so float32 rounding alone decides the colour. Such cases
-    are excluded from the cross-backend sweeps (hypothesis ``assume``; counted as skipped in the bench)."""
+    light in its plane has N·L = 0 at every point, and with ns < 1 the specular term jumps from 0 to almost
+    ks across N·L = 0, so float32 rounding alone decides the colour of every pixel. Such cases are excluded
+    from the cross-backend sweeps (hypothesis ``assume``; counted as skipped in the bench).
+
+    A point light exactly on a vertex (``light="surface"``) is not excluded: it is singular at that vertex
+    only, whose pixels :func:`singular_pixels` takes out of the comparison."""
     sc = np.abs(np.asarray(case["scale"], float))
     flat = sc.min() < 1e-2 * sc.max()
-    # a point light exactly on a vertex lies (to rounding) in the tangent planes around it: N·L ≈ 0 there too
-    return bool(case["ns"] < 1 and (case["light"] == "surface" or (flat and case["light"] == "grazing")))
+    return bool(case["ns"] < 1 and flat and case["light"] == "grazing")
+
+
+def singular_pixels(pl, mesh, M, lights, shape):
+    """Pixels whose Gouraud colour depends on a vertex that carries a point light.
+
+    At a vertex exactly at a point light, L = unit(P_light − P) is undefined: the model (and the NumPy
+    backend, in float64) takes L = 0 there, no diffuse or specular term, while the shader's float32
+    P_light − P is rounding noise of about u·|P_view| (the two sides of the subtraction come from the CPU in
+    float64 and from the GPU's MCVCMatrix in float32), whose direction, hence N·L and the vertex colour,
+    rounding alone decides: up to kd·Ld·I + ks·Ls·I apart. Per-vertex shading spreads that colour over the
+    vertex's triangles (about 1 % of a 64×64 view of the 400-vertex sphere). Moving the light 1e-3 of the
+    radius off the vertex brings every pixel back within 1 level. Returns a boolean (H, W) mask of the
+    pixels those triangles cover (dilated by one pixel), empty when no light sits on a vertex.
+    """
+    from matplotlib.path import Path as MPath
+
+    from .scene import PointLight
+
+    h, w = shape
+    mask = np.zeros((h, w), bool)
+    wp = np.asarray(mesh.points, float) @ M[:3, :3].T + M[:3, 3]
+    faces = None
+    ren = pl.renderer
+    for light in lights:
+        if not isinstance(light, PointLight):
+            continue
+        on = np.flatnonzero(np.all(wp == np.asarray(light.position, float), axis=1))
+        if not len(on):
+            continue
+        if faces is None:
+            faces = mesh.faces.reshape(-1, 4)[:, 1:] if mesh.is_all_triangles else mesh.triangulate().faces.reshape(-1, 4)[:, 1:]
+        for tri in faces[np.isin(faces, on).any(axis=1)]:
+            xy = []
+            for p in wp[tri]:
+                ren.SetWorldPoint(*p, 1.0)
+                ren.WorldToDisplay()
+                x, y, _ = ren.GetDisplayPoint()
+                xy.append((x, h - 1 - y))  # image rows run top to bottom
+            cols, rows = np.meshgrid(np.arange(w), np.arange(h))
+            inside = MPath(xy).contains_points(np.c_[cols.ravel(), rows.ravel()], radius=1e-9).reshape(h, w)
+            mask |= inside
+    if mask.any():  # one pixel of margin: pixel centres against rasterisation rules
+        m = mask.copy()
+        m[1:] |= mask[:-1]
+        m[:-1] |= mask[1:]
+        m[:, 1:] |= mask[:, :-1]
+        m[:, :-1] |= mask[:, 1:]
+        mask = m
+    return mask
 
 
 def check_render_agreement(case, mode, window=64):
@@ -562,9 +586,15 @@ def check_render_agreement(case, mode, window=64):
         lmlight.remove(a)
         mask = covered_mask(shader_img, other, background=np.zeros(3, np.uint8))
         d = np.abs(shader_img.astype(int) - other.astype(int)).max(axis=-1)
+        singular = np.zeros_like(mask)
+        if mode == "gouraud":
+            singular = singular_pixels(pl, mesh, M, lights, mask.shape) & mask
+            mask &= ~singular
         n = int(mask.sum())
         within = float((d[mask] <= RENDER_TOL).mean()) if n else 1.0
-        stats = {"pixels": n, "within": within, "max_diff": int(d[mask].max()) if n else 0}
+        stats = {"pixels": n, "within": within, "max_diff": int(d[mask].max()) if n else 0,
+                 "singular_pixels": int(singular.sum()),
+                 "singular_max_diff": int(d[singular].max()) if singular.any() else 0}
         if n and within < RENDER_FRACTION:
             problems.append(f"{mode}: only {within:.4f} of {n} pixels within {RENDER_TOL}/255 "
                             f"(max {stats['max_diff']})")
@@ -573,11 +603,7 @@ def check_render_agreement(case, mode, window=64):
     return problems, stats
 
 
-#: Shader against NumPy: levels of 255 per channel, and the fraction of covered pixels that must be within.
-#: float32 in the shader against float64 in NumPy moves an 8-bit result by at most 1 level
-#: except where it crosses a discontinuity (the specular cut-off at N·L = 0) or a rounding boundary twice.
-RENDER_TOL = 2
-RENDER_FRACTION = 0.995
+from .tolerance import RENDER_FRACTION, RENDER_TOL  # noqa: E402  (documented there)
 
 
 def _strategies():
