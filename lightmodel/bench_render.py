@@ -36,6 +36,30 @@ Method (see notes/measuring.md)
   backend's program counter.
 
 Output: a table on stdout and, with ``--json PATH``, every number.
+
+Measured (2026-12-13, 2-core VM, Mesa llvmpipe, VTK 9.7.2; full grid,
+685 s; CPU time; sphere covering 98k px at 800x600 and 319k px at 1920x1080;
+directional lights; ratio = shading cost / VTK's, median [95 % CI])
+------------------------------------------------------------------------------
+* Phong vs VTK: 0.99-1.03 at every grid point (1e3-1e6 vertices, 1-8 lights,
+  both windows); every interval inside [0.94, 1.07].
+* Gouraud vs VTK: 0.31-0.96 while vertices <= covered pixels (cheaper the
+  more lights: 8 lights at 1e3 vertices 0.31-0.36); at 1e6 vertices 1.09-1.26
+  at 800x600 (10x more vertices than pixels) and 0.97-1.02 at 1920x1080 (3x).
+  Crossover: per-vertex lighting evaluates every vertex, both sides, front-
+  and back-facing (half the sphere is culled only after the vertex shader),
+  where per-fragment lighting evaluates each covered pixel once; Gouraud's
+  lighting work is ~2·V·(per-light cost) against ~P·(per-light cost), so it
+  overtakes Phong/VTK once V exceeds roughly 1-3 P (measured: even at
+  V ≈ 3P, costlier at V ≈ 10P).
+* Diffuse-only Phong (no specular code) vs full VTK: 0.60-0.87.
+* Unrolled vs the default fixed-count loop: 1.01-1.06 against 1.01-1.03.
+* A light moved every frame through ``update``: 1.01-1.07 on meshes of 1e4
+  vertices and more, 1.13 at 1e3 vertices (the ~0.7 ms of Python per frame
+  that builds the new light and refreshes its uniforms shows against a small
+  shading cost); 1 program compiled over 100 frames.
+* Recompile at a structural transition (800x600, 1e4 vertices): 139 ms
+  (median of 6 transitions, each to a new light count) on top of a 49 ms frame.
 """
 
 from __future__ import annotations

@@ -36,12 +36,33 @@ How it works
   attached, and the property's lighting is switched on; both are restored by
   :meth:`detach`. Flat shading needs neither: it takes the face normal from
   ``cross(dFdx(vertexVC), dFdy(vertexVC))``.
+* Gouraud: the light sums (diffuse and specular, each per side) are
+  interpolated and combined with the colour c per fragment, then clamped per
+  fragment: c may come from a colour-map texture sampled per fragment
+  (pyvista's default ``interpolate_before_map=True``), so the product can only
+  be formed there. A NumPy per-vertex backend clamps per vertex before
+  interpolation; where a channel exceeds 1 at a vertex the shader is brighter
+  between the vertices (ΔE 0.25 mean on the test scene).
 * Failure: VTK reports a program that does not compile through
   ``vtkOutputWindow``; the backend watches those messages during its renders,
   and on a failure of its own mapper warns once with the compiler log, calls
   ``on_failure(log)`` (``lm.apply`` switches to the NumPy backend there) or
   else detaches (back to VTK's lighting), and renders the window again, so no
   frame is left with a black or missing actor.
+
+Limitations
+-----------
+* While attached, a flat property reads Gouraud and an unlit one lit (both
+  put back by :meth:`detach`; a change the user makes to these two while
+  attached is overwritten by detach).
+* Flat shading takes the face normal from derivatives of the view position;
+  cell normals of the mesh are not used.
+* Only VTK's default scalar material mode (colour multiplies ambient and
+  diffuse) is mirrored.
+* A renderer with no VTK light switched on is refused (VTK then compiles an
+  unlit shader without view coordinates): keep one VTK light on.
+* Vectors shorter than ~1e-19 count as zero in the shader (float32), see
+  ``glsl/common.glsl``.
 """
 
 from __future__ import annotations
