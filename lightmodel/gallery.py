@@ -15,8 +15,8 @@ vtk_equivalent
     cannot express.
 render_vtk, render_lightmodel, render_reference
     Panel renderers: VTK's own lighting; ``lm.apply`` with the shader or NumPy
-    backend; and a NumPy reference that evaluates :func:`lightmodel.shade` per
-    pixel (Phong), per vertex (Gouraud) or per face (flat) from an ID buffer.
+    backend; and the NumPy reference, :func:`lightmodel.render_reference`
+    (Phong, Gouraud or flat) on the lightmodel plotter of the view.
 Scene
     Collects a scene's panels, their ΔE2000 heatmaps against the scene's
     reference, statistics and frame times; a failing panel is recorded and
@@ -34,15 +34,14 @@ is the title (first line) and what it shows (the rest); it defines
 ``build(scene)`` and ends with ``if __name__ == "__main__": run_script(__file__)``
 so it runs on its own (writing that one scene into the gallery folder).
 
-The NumPy reference renderer
-----------------------------
-A first pass renders each triangle's index as an exact unlit colour; for
-every covered pixel the ray through its centre is intersected with that
-triangle in world coordinates (float64), which gives the perspective-correct
-barycentric coordinates GL interpolates with. Positions, normals (moved by
-:func:`lightmodel.normal_matrix`, flipped on back faces as VTK does) and
-colours are interpolated with them and :func:`lightmodel.shade` is evaluated
-per pixel. Anti-aliasing is off in every panel, so pixels compare one to one.
+The NumPy reference
+-------------------
+The "NumPy reference" panels are :func:`lightmodel.render_reference` (an ID
+pass, exact ray–triangle intersection in float64, :func:`lightmodel.shade` per
+pixel, per vertex or with the face normal); the gallery adds only two
+variants it lacks: flat lit once per face at the centroid, and normals moved
+with M (wrong on purpose). Anti-aliasing is off in every panel, so pixels
+compare one to one.
 """
 
 from __future__ import annotations
@@ -69,9 +68,8 @@ import numpy as np
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
 
 from . import metrics  # noqa: E402
-from .model import shade, shade_terms  # noqa: E402
+from .model import shade  # noqa: E402
 from .scene import AmbientLight, DirectionalLight, Material, PointLight, as_lights  # noqa: E402
-from .transforms import normal_matrix  # noqa: E402
 
 __all__ = [
     "Surface",
@@ -187,14 +185,6 @@ class Surface:
     def world_points(self) -> np.ndarray:
         m = self.matrix
         return np.asarray(self.mesh.points, dtype=np.float64) @ m[:3, :3].T + m[:3, 3]
-
-    def world_normals(self, transform: str = "inverse-transpose") -> np.ndarray:
-        n = np.asarray(self.mesh.point_data.active_normals, dtype=np.float64)
-        if transform == "inverse-transpose":
-            return n @ normal_matrix(self.matrix).T
-        if transform == "model":
-            return n @ self.matrix[:3, :3].T
-        raise ValueError(f"transform must be 'inverse-transpose' or 'model', got {transform!r}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -536,194 +526,79 @@ def interleaved_frame_times(setups: dict, rounds: int = 9) -> dict:
 
 
 # --------------------------------------------------------------------------- NumPy reference
-@dataclasses.dataclass
-class _Fragments:
-    """Covered pixels of a view: which surface and triangle, barycentrics and world position."""
-
-    rows: np.ndarray
-    cols: np.ndarray
-    surface: np.ndarray
-    tri: np.ndarray
-    bary: np.ndarray  # (m, 3), perspective-correct
-    position: np.ndarray  # (m, 3) world
-    front: np.ndarray  # (m,) bool: front-facing in the window
-    eye: np.ndarray
-    shape: tuple
+def _normals_moved_with_model(view: View) -> View:
+    """The view with point normals n replaced by MᵀM·n, so :func:`lightmodel.render_reference`,
+    which moves normals with (M⁻¹)ᵀ (up to a positive scale), interpolates M·n: the wrong transform."""
+    surfaces = []
+    for s in view.surfaces:
+        a = s.matrix[:3, :3]
+        mesh = s.mesh.copy()
+        mesh.point_data["Normals"] = np.asarray(s.mesh.point_data.active_normals, np.float64) @ (a.T @ a)
+        mesh.point_data.active_normals_name = "Normals"
+        surfaces.append(dataclasses.replace(s, mesh=mesh))
+    return view.replace(surfaces=surfaces)
 
 
-def _encode_ids(ids: np.ndarray) -> np.ndarray:
-    return np.stack([ids & 255, (ids >> 8) & 255, (ids >> 16) & 255], axis=-1).astype(np.uint8)
+def _face_colours(view: View) -> View:
+    """The view with each face showing the model lit once at its centroid (face normal towards the
+    eye, the face's mean colour for point colours), as lightmodel's NumPy backend lights flat faces.
+
+    :func:`lightmodel.render_reference` has no such mode: the colours become cell colours of an
+    ambient-only material (ka = 1 under a unit ambient light), which it shows unchanged. The
+    directional light adds nothing (kd = ks = 0) but keeps a VTK light on, as ``lm.apply`` needs.
+    """
+    eye = np.asarray(view.camera.position, np.float64)
+    surfaces = []
+    for s in view.surfaces:
+        if s.mesh.n_cells == s.mesh.n_points:  # Surface would read the face colours as point colours
+            raise ValueError("per_face=True needs a mesh whose cell and point counts differ")
+        a, b, c = s.world_points()[s.triangles].transpose(1, 0, 2)
+        centre = (a + b + c) / 3
+        n = np.cross(b - a, c - a)
+        n[np.einsum("ij,ij->i", n, eye - centre) < 0] *= -1
+        colours = None
+        if s.colors is not None:
+            colours = s.colors.astype(np.float64) / 255
+            if s.color_association == "point":
+                colours = colours[s.triangles].mean(axis=1)
+        rgb = shade(centre, n, s.material, view.lights, eye=eye, colors=colours)
+        surfaces.append(dataclasses.replace(s, material=Material(ambient=1.0, diffuse=0.0), colors=rgb))
+    return view.replace(surfaces=surfaces, lights=[AmbientLight(1.0), DirectionalLight((0, 0, -1))])
 
 
-def rasterize(view: View) -> _Fragments:
-    """The ID-buffer pass of the reference renderer (see the module docstring)."""
-    counts = [s.mesh.n_cells for s in view.surfaces]
-    if sum(counts) >= 2**24 - 1:
-        raise ValueError("too many triangles for a 24-bit ID buffer")
-    pl = _plotter(view)
-    pl.set_background((0, 0, 0))
+def render_reference(view: View, shading: str = "phong", *, normal_transform: str = "inverse-transpose",
+                     per_face: bool = False) -> Rendered:
+    """:func:`lightmodel.render_reference` of the view, lit by ``lm.apply`` (see its documentation).
+
+    Phong: interpolated normals, lit per pixel. Gouraud: both sides lit per
+    vertex, the sums interpolated, times the colour, clamped per pixel. Flat:
+    the face normal (towards the viewer) lit per pixel, as lightmodel's shader
+    does, or with ``per_face=True`` lit once per face at its centroid, as
+    lightmodel's NumPy backend does. ``normal_transform='model'`` moves normals
+    with the model matrix M instead of its inverse-transpose (wrong on purpose,
+    for the normal-transforms scene). The time reported is that of the NumPy
+    evaluation (all but the ID pass).
+    """
+    import lightmodel as lm
+
+    _check_shading(shading)
+    t0 = time.perf_counter()
+    if normal_transform == "model":
+        view = _normals_moved_with_model(view)
+    elif normal_transform != "inverse-transpose":
+        raise ValueError(f"normal_transform must be 'inverse-transpose' or 'model', got {normal_transform!r}")
+    if per_face:
+        if shading != "flat":
+            raise ValueError(f"per_face=True is a flat reference, got shading={shading!r}")
+        view = _face_colours(view)
+    prep = 1000 * (time.perf_counter() - t0)
+    pl = setup_lightmodel(view, shading)
     try:
-        offset = 0
-        for surf, n in zip(view.surfaces, counts):
-            ids = np.arange(offset + 1, offset + n + 1, dtype=np.int64)
-            offset += n
-            _add_surface(pl, surf, lit=False, scalars=_encode_ids(ids), preference="cell")
-        view.camera.apply(pl)
-        img = _screenshot(pl).astype(np.int64)
-        cam = pl.camera
-        w, h = view.window_size
-        proj = np.array(
-            [[cam.GetCompositeProjectionTransformMatrix(w / h, -1, 1).GetElement(i, j) for j in range(4)] for i in range(4)]
-        )
-        eye = np.asarray(cam.position, dtype=np.float64)
+        img, info = lm.render_reference(pl, shading=shading, return_info=True)
     finally:
         pl.close()
-    gid = img[..., 0] + 256 * img[..., 1] + 65536 * img[..., 2] - 1
-    rows, cols = np.nonzero(gid >= 0)
-    gid = gid[rows, cols]
-    starts = np.cumsum([0] + counts)
-    surface = np.searchsorted(starts, gid, side="right") - 1
-    tri = gid - starts[surface]
-    # Rays through pixel centres, unprojected from NDC (row 0 is the top of the image).
-    hgt, wid = img.shape[:2]
-    x = 2 * (cols + 0.5) / wid - 1
-    y = 1 - 2 * (rows + 0.5) / hgt
-    inv = np.linalg.inv(proj)
-
-    def unproject(z):
-        p = np.stack([x, y, np.full_like(x, z), np.ones_like(x)], axis=0)
-        q = inv @ p
-        return (q[:3] / q[3]).T
-
-    p0, p1 = unproject(-1.0), unproject(1.0)
-    d = p1 - p0
-    a = np.empty((len(rows), 3))
-    b = np.empty_like(a)
-    c = np.empty_like(a)
-    for k, surf in enumerate(view.surfaces):
-        sel = surface == k
-        if not sel.any():
-            continue
-        wp = surf.world_points()
-        t = surf.triangles[tri[sel]]
-        a[sel], b[sel], c[sel] = wp[t[:, 0]], wp[t[:, 1]], wp[t[:, 2]]
-    # Möller–Trumbore, for the barycentrics of the hit point.
-    e1, e2 = b - a, c - a
-    pv_ = np.cross(d, e2)
-    det = np.einsum("ij,ij->i", e1, pv_)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inv_det = np.where(det != 0, 1.0 / det, 0.0)
-    tv = p0 - a
-    u = np.einsum("ij,ij->i", tv, pv_) * inv_det
-    qv = np.cross(tv, e1)
-    v = np.einsum("ij,ij->i", d, qv) * inv_det
-    tt = np.einsum("ij,ij->i", e2, qv) * inv_det
-    u, v = np.clip(u, 0, 1), np.clip(v, 0, 1)
-    over = u + v > 1
-    s = np.where(over, u + v, 1.0)
-    u, v = u / s, v / s
-    bary = np.stack([1 - u - v, u, v], axis=1)
-    position = np.where(det[:, None] != 0, p0 + tt[:, None] * d, bary[:, :1] * a + bary[:, 1:2] * b + bary[:, 2:] * c)
-    geo = np.cross(e1, e2)
-    front = np.einsum("ij,ij->i", geo, eye - a) >= 0
-    return _Fragments(rows, cols, surface, tri, bary, position, front, eye, (hgt, wid))
-
-
-def _interp(values: np.ndarray, tris: np.ndarray, bary: np.ndarray) -> np.ndarray:
-    return np.einsum("mk,mkc->mc", bary, values[tris])
-
-
-def render_reference(
-    view: View, shading: str = "phong", *, normal_transform: str = "inverse-transpose", two_sided: bool = True,
-    per_face: bool = False,
-) -> Rendered:
-    """Evaluate the lighting model per pixel (phong), per vertex (gouraud) or with face normals (flat).
-
-    Phong: interpolated normals, lit per pixel. Gouraud: the ambient + diffuse
-    and the specular sums lit per vertex (both sides), interpolated, times the
-    colour and clamped per pixel. Flat: the geometric face normal (towards the
-    viewer), lit per pixel (as lightmodel's shader does), or with
-    ``per_face=True`` lit once per face at its centroid, with the face's mean
-    colour for point colours (as lightmodel's NumPy backend does).
-
-    ``normal_transform='model'`` moves normals with the model matrix M instead
-    of its inverse-transpose (wrong on purpose, for the normal-transforms scene).
-    The reported time is that of the NumPy evaluation alone (the ID pass is
-    not counted).
-    """
-    _check_shading(shading)
-    fr = rasterize(view)
-    t0 = time.perf_counter()
-    hgt, wid = fr.shape
-    out = np.empty((hgt, wid, 3), dtype=np.float64)
-    out[:] = view.background
-    colours = np.zeros((len(fr.rows), 3))
-    for k, surf in enumerate(view.surfaces):
-        sel = np.nonzero(fr.surface == k)[0]
-        if not len(sel):
-            continue
-        tris = surf.triangles[fr.tri[sel]]
-        bary = fr.bary[sel]
-        normals_w = surf.world_normals(normal_transform)
-        pcol = None
-        if surf.colors is not None:
-            cf = surf.colors.astype(np.float64) / 255
-            pcol = cf[fr.tri[sel]] if surf.color_association == "cell" else _interp(cf, tris, bary)
-        if shading == "phong":
-            n = _interp(normals_w, tris, bary)
-            if two_sided:
-                n[~fr.front[sel]] *= -1
-            colours[sel] = shade(fr.position[sel], n, surf.material, view.lights, eye=fr.eye, colors=pcol)
-        elif shading == "gouraud":
-            # Per-vertex sums (ambient + diffuse, and specular), unclamped, for both sides (N and -N),
-            # interpolated, picked per side, times the colour and clamped per pixel: as lightmodel's
-            # Gouraud shader does.
-            wp = surf.world_points()
-            front = fr.front[sel]
-            col = np.zeros((len(sel), 3))
-            for side, n_side in ((True, normals_w), (False, -normals_w)):
-                pick = front if side else ~front
-                if not two_sided and not side:
-                    continue
-                if not pick.any():
-                    continue
-                vi = shade_terms(wp, n_side, surf.material, view.lights, eye=fr.eye, terms="view_independent")
-                vd = shade_terms(wp, n_side, surf.material, view.lights, eye=fr.eye, terms="view_dependent")
-                a = _interp(vi, tris[pick], bary[pick])
-                if pcol is not None:
-                    a *= pcol[pick]
-                col[pick] = a + _interp(vd, tris[pick], bary[pick])
-            colours[sel] = np.clip(col, 0, 1)
-        else:
-            # flat: the geometric face normal, towards the viewer, lit per pixel (as the derivative-based
-            # normal of lightmodel's and VTK's flat shading).
-            wp = surf.world_points()
-            t3 = tris
-            a, b, c = wp[t3[:, 0]], wp[t3[:, 1]], wp[t3[:, 2]]
-            g = np.cross(b - a, c - a)
-            pos = fr.position[sel]
-            if per_face:
-                ut, inverse = np.unique(fr.tri[sel], return_inverse=True)
-                first = np.zeros(len(ut), dtype=np.int64)
-                first[inverse.ravel()] = np.arange(len(sel))
-                t3 = surf.triangles[ut]
-                cen = (wp[t3[:, 0]] + wp[t3[:, 1]] + wp[t3[:, 2]]) / 3
-                gf = g[first]
-                gf[np.einsum("ij,ij->i", gf, fr.eye - cen) < 0] *= -1
-                fcol = None
-                if surf.colors is not None:
-                    cf = surf.colors.astype(np.float64) / 255
-                    fcol = cf[ut] if surf.color_association == "cell" else cf[t3].mean(axis=1)
-                colours[sel] = shade(cen, gf, surf.material, view.lights, eye=fr.eye, colors=fcol)[inverse.ravel()]
-            else:
-                g[np.einsum("ij,ij->i", g, fr.eye - pos) < 0] *= -1
-                colours[sel] = shade(pos, g, surf.material, view.lights, eye=fr.eye, colors=pcol)
-    out[fr.rows, fr.cols] = colours
-    ms = 1000 * (time.perf_counter() - t0)
-    img = np.round(np.clip(out, 0, 1) * 255).astype(np.uint8)
-    mask = np.zeros((hgt, wid), dtype=bool)
-    mask[fr.rows, fr.cols] = True
-    return Rendered(img, ms, "NumPy evaluation", mask=mask)
+    ms = prep + info["ms"]["total"] - info["ms"]["id_pass"]
+    return Rendered(np.round(img * 255).astype(np.uint8), ms, "NumPy evaluation", mask=info["mask"])
 
 
 # =========================================================================== images
