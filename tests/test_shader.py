@@ -767,3 +767,45 @@ def test_apply_and_remove_with_the_shader_backend(plotter):
     assert (snap(plotter) != before).any()
     lm.remove(actor)
     assert (snap(plotter) == before).all()
+
+
+# --------------------------------------------------------------------------- more coexistence
+def test_users_own_replacements_are_kept_and_conflicts_refused(plotter):
+    _camera(plotter)
+    actor = plotter.add_mesh(sphere(20), color="white")
+    # the user's own replacement on a tag lightmodel does not use
+    actor.add_shader_replacement("fragment", "//VTK::TCoord::Impl", "//VTK::TCoord::Impl\n  // user's\n")
+    b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    assert not b.failed and snap(plotter).mean() > 5
+    b.detach()
+    assert "_user" in actor._shader_replacements and "lightmodel" not in actor._shader_replacements
+    # a user's replacement of the lighting itself conflicts: refused, nothing of lightmodel left
+    actor.add_shader_replacement("fragment", "//VTK::Light::Impl", "//VTK::Light::Impl\n")
+    with pytest.raises(BackendUnavailable, match="conflicts"):
+        ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    assert "lightmodel" not in actor._shader_replacements
+    assert len(actor._shader_replacements["_user"]) == 2
+    assert actor.GetShaderProperty().GetFragmentCustomUniforms().GetNumberOfUniforms() == 0
+
+
+@pytest.mark.parametrize("shading", ["flat", "phong"])
+def test_parallel_projection_matches_vtk_diffuse(shading):
+    """Under parallel projection V = (0, 0, 1) (VTK keeps -vertexVC); without specular both agree."""
+
+    def build(pl):
+        pl.enable_parallel_projection()
+        kw = dict(MESH_KW, specular=0.0, smooth_shading=(shading == "phong"))
+        return pl.add_mesh(sphere(24), **kw)
+
+    mean_de, frac, _ = compare(*vtk_vs_lightmodel(build, shading=shading))
+    assert mean_de < 0.5 and frac >= 0.995, (mean_de, frac)
+
+
+def test_flat_matches_vtk_flat_with_specular_and_point_light():
+    """Flat per fragment is VTK's flat: face normal from derivatives, L and V per fragment."""
+
+    def build(pl):
+        return pl.add_mesh(sphere(16), **dict(MESH_KW, smooth_shading=False))
+
+    mean_de, frac, _ = compare(*vtk_vs_lightmodel(build, shading="flat"))
+    assert mean_de < 0.5 and frac >= 0.995, (mean_de, frac)
