@@ -44,9 +44,9 @@ from string import Template
 
 import numpy as np
 
-from .scene import AmbientLight, DirectionalLight, PointLight, as_lights, as_material
+from .scene import AmbientLight, as_lights, as_material
 
-__all__ = ["VariantKey", "variant_key", "contributing_lights", "assemble", "glsl", "uniform_values", "SHADINGS", "Replacement"]
+__all__ = ["VariantKey", "variant_key", "plan", "contributing_lights", "assemble", "glsl", "uniform_values", "SHADINGS", "Replacement"]
 
 #: The shading modes the shader backend implements.
 SHADINGS = ("phong", "gouraud", "flat")
@@ -119,35 +119,29 @@ class VariantKey:
         return bool(self.lights) and (self.diffuse or self.specular)
 
 
-def _rgb(x) -> np.ndarray:
-    return np.asarray(x, dtype=np.float64)
-
-
 def _scene_lights(material, lights):
     """The lights that contribute diffuse or specular light, with their folded colours.
 
-    Returns a list of ``(light, Ld·i, Ls·i)`` and the ambient sum ``Σ La·i``
-    (cached: materials and lights are immutable and hashable; a light moved
-    every frame is a new light, so the cache stays small).
+    Returns a list of ``(light, Ld·i, Ls·i)`` (RGB tuples) and the ambient sum
+    ``Σ La·i``. Plain Python on 3-tuples: this runs on every ``update`` (a light
+    moved every frame), where NumPy's per-call overhead on 3 elements dominated.
     """
-    return _scene_lights_cached(material, tuple(lights))
-
-
-@lru_cache(maxsize=32)
-def _scene_lights_cached(material, lights):
-    kd, ks = _rgb(material.kd), _rgb(material.ks)
+    kd, ks = material.kd, material.ks
     out = []
-    la = np.zeros(3)
+    la = [0.0, 0.0, 0.0]
     for light in lights:
         i = light.intensity
-        la += i * _rgb(light.La)
+        a = light.La
+        la[0] += i * a[0]
+        la[1] += i * a[1]
+        la[2] += i * a[2]
         if isinstance(light, AmbientLight):
             continue
-        d = _rgb(light.Ld) * i
-        s = _rgb(light.Ls) * i
-        if (kd * d).any() or (ks * s).any():
-            out.append((light, d, s))
-    return out, la
+        d = tuple(i * c for c in light.Ld)
+        sp = tuple(i * c for c in light.Ls)
+        if any(k * c for k, c in zip(kd, d)) or any(k * c for k, c in zip(ks, sp)):
+            out.append((light, d, sp))
+    return out, tuple(la)
 
 
 def contributing_lights(material, lights) -> list:
@@ -172,17 +166,38 @@ def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT
     lights = as_lights(lights)
     if shading not in SHADINGS:
         raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {shading!r}")
-    used, la = _scene_lights(material, lights)
-    ka, kd, ks = _rgb(material.ka), _rgb(material.kd), _rgb(material.ks)
+    return _key_of(material, _scene_lights(material, lights), shading, loop)
+
+
+def _key_of(material, plan, shading, loop) -> VariantKey:
+    used, la = plan
+    ka, kd, ks = material.ka, material.kd, material.ks
     return VariantKey(
         shading=shading,
         lights=tuple(light.kind for light, _, _ in used),
-        ambient=bool((ka * la).any()),
-        diffuse=bool(kd.any() and any(d.any() for _, d, _ in used)),
-        specular=bool(ks.any() and any(s.any() for _, _, s in used)),
+        ambient=any(k * a for k, a in zip(ka, la)),
+        diffuse=any(kd) and any(any(d) for _, d, _ in used),
+        specular=any(ks) and any(any(s) for _, _, s in used),
         loop=loop,
-        shared_colour=all(np.array_equal(d, s) for _, d, s in used),
+        shared_colour=all(d == s for _, d, s in used),
     )
+
+
+def plan(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP):
+    """Key, static uniform values and contributing lights in one pass (what ``update`` needs).
+
+    Returns
+    -------
+    tuple
+        ``(VariantKey, dict of uniform values, list of lights)``.
+    """
+    material = as_material(material)
+    lights = as_lights(lights)
+    if shading not in SHADINGS:
+        raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {shading!r}")
+    p = _scene_lights(material, lights)
+    key = _key_of(material, p, shading, loop)
+    return key, _values_of(material, p, key), [light for light, _, _ in p[0]]
 
 
 def uniform_values(material, lights, key: VariantKey) -> dict:
@@ -199,19 +214,23 @@ def uniform_values(material, lights, key: VariantKey) -> dict:
     dict
         name -> float or 3-tuple.
     """
-    used, la = _scene_lights(material, lights)
+    return _values_of(material, _scene_lights(as_material(material), as_lights(lights)), key)
+
+
+def _values_of(material, plan, key) -> dict:
+    used, la = plan
     vals = {
         "lm_ka": tuple(material.ka),
         "lm_kd": tuple(material.kd),
         "lm_ks": tuple(material.ks),
-        "lm_La": tuple(float(x) for x in la),
-        "lm_kaLa": tuple(float(x) for x in _rgb(material.ka) * la),
+        "lm_La": la,
+        "lm_kaLa": tuple(k * a for k, a in zip(material.ka, la)),
         # a positive ns must stay positive in float32 (0 would mean 0^0 = 1)
         "lm_ns": float(material.ns) if material.ns == 0 else max(float(material.ns), float(np.finfo(np.float32).tiny)),
     }
     for i, (_, d, s) in enumerate(used):
-        vals[f"lm_light{i}_Ld"] = tuple(float(x) for x in d)
-        vals[f"lm_light{i}_Ls"] = tuple(float(x) for x in s)
+        vals[f"lm_light{i}_Ld"] = d
+        vals[f"lm_light{i}_Ls"] = s
         if key.shared_colour:
             vals[f"lm_light{i}_C"] = vals[f"lm_light{i}_Ld"] if key.diffuse else vals[f"lm_light{i}_Ls"]
     return vals

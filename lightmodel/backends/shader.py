@@ -73,9 +73,9 @@ import weakref
 
 import numpy as np
 
-from ..scene import DirectionalLight, PointLight, as_lights, as_material
+from ..scene import PointLight, as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
-from ..variants import DEFAULT_LOOP, SHADINGS, assemble, contributing_lights, uniform_values, variant_key
+from ..variants import DEFAULT_LOOP, SHADINGS, assemble, contributing_lights, plan, uniform_values, variant_key
 
 try:  # the lead's shared exception; defined here only until it lands
     from . import BackendUnavailable  # type: ignore[attr-defined]
@@ -338,11 +338,12 @@ class ShaderBackend:
         shading = self.key.shading if shading is None else shading
         if shading != self.key.shading:
             _check_actor(self.actor, self.renderer, shading)
-        key = variant_key(material, lights, shading, loop=self.loop)
+        key, values, used = plan(material, lights, shading, loop=self.loop)
         if key == self.key:
             self.material, self.lights = material, lights
-            self._used = contributing_lights(material, lights)
-            self._set_static_uniforms()
+            self._used = used
+            for name, v in values.items():
+                self._set(name, v)
             # light vectors: recomputed before the next render (self._used is a new list)
             return
         self._uninstall()
@@ -415,7 +416,8 @@ class ShaderBackend:
         return sp.GetVertexCustomUniforms() if stage == "vertex" else sp.GetFragmentCustomUniforms()
 
     def _set(self, name, value):
-        value = tuple(float(v) for v in value) if np.ndim(value) else value
+        if isinstance(value, np.ndarray):
+            value = tuple(value.tolist())
         if self._values.get(name) == value:
             return
         self._values[name] = value
