@@ -55,11 +55,16 @@ directional lights; ratio = shading cost / VTK's, median [95 % CI])
 * Diffuse-only Phong (no specular code) vs full VTK: 0.60-0.87.
 * Unrolled vs the default fixed-count loop: 1.01-1.06 against 1.01-1.03.
 * A light moved every frame through ``update``: 1.01-1.07 on meshes of 1e4
-  vertices and more, 1.13 at 1e3 vertices (the ~0.7 ms of Python per frame
-  that builds the new light and refreshes its uniforms shows against a small
-  shading cost); 1 program compiled over 100 frames.
-* Recompile at a structural transition (800x600, 1e4 vertices): 139 ms
-  (median of 6 transitions, each to a new light count) on top of a 49 ms frame.
+  vertices and more, 1.13 at 1e3 vertices (Python per frame: building the new
+  light and ``update``, 0.7 ms then; after making ``update`` a single
+  plain-Python pass, 0.19 ms, re-measured at 1e3 vertices / 8 lights: moving
+  1.05 [1.04, 1.07] against static 1.01 [1.00, 1.02]); 1 program compiled
+  over 100 frames.
+* Recompile at a structural transition (800x600, 1e4 vertices): 139 and
+  166 ms in two runs (median of 6 transitions, each to a new light count
+  from 2 to 7 lights; it grows with the count, 117-219 ms) on top of a
+  46-49 ms frame, compiled cold; 8 ms when Mesa's on-disk shader cache has the source
+  already (``--mesa-cache``).
 """
 
 from __future__ import annotations
@@ -73,6 +78,10 @@ import time
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
 if "--wall" not in sys.argv:
     os.environ.setdefault("LP_NUM_THREADS", "0")
+if "--mesa-cache" not in sys.argv:
+    # Mesa's on-disk shader cache would turn a recompile into a lookup (8 ms
+    # instead of ~140 ms here) once the same source was compiled before
+    os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
 
 import numpy as np
 
@@ -279,6 +288,8 @@ def main(argv=None):
     p.add_argument("--wall", action="store_true", help="wall time with llvmpipe's threads (default: CPU time, "
                    "LP_NUM_THREADS=0)")
     p.add_argument("--msaa", type=int, default=0, help="multisamples of the render window (default 0)")
+    p.add_argument("--mesa-cache", action="store_true", help="keep Mesa's on-disk shader cache (default: "
+                   "disabled, so recompiles are measured cold)")
     args = p.parse_args(argv)
     global _clock
     _clock = time.perf_counter if args.wall else time.process_time
