@@ -1,19 +1,21 @@
 
-// lm_specular(V, R, ns)
-//   max(V.R, 0)^ns for unit V and R, from h = |V - R|^2 / 2 (= 1 - V.R exactly
-//   for unit vectors, and accurate where V.R is within a few ulp of 1), as
-//   exp2(ns * log2(1 - h)).
-//   Accuracy: log2 near 1 has an absolute error of ~1e-7 on llvmpipe (and
-//   1 - h rounds by 3e-8), which moves the factor by a relative ~ns * 1e-7:
-//   negligible (< 1e-3 of a highlight) for ns <= 4096, 7 % at ns = 1e6. So
-//   above ns = 4096 (a uniform, hence coherent, branch) log2(1 - h) is taken
-//   from the series h + h^2/2 + h^3/3 + h^4/4 below h = 1/16 (truncation
-//   < h^5/5, which moves the factor by < ns h^5/5 < 1e-4 where ns h < 25,
-//   i.e. wherever the factor exceeds 1e-11), and the error falls to
-//   ~ sqrt(ns) eps, as on the NumPy side. GLSL has no log1p; 1/ln 2 is folded
-//   into the coefficients.
-//   h >= 1 (V.R <= 0) gives 0, or 1 when ns = 0 (0^0 = 1). GLSL pow is never
-//   called: it is undefined for x < 0, and for x = 0 with y <= 0.
+// lm_specular(V, R, ns, zero_pow)
+//   max(V.R, 0)^ns for unit V and R, mirroring safemath.specular_factor:
+//   from q = |V - R|^2 = 2h (h = 1 - V.R exactly for unit vectors, and
+//   accurate where V.R is within a few ulp of 1, unlike 1 - dot(V, R)) as
+//   exp2(ns * log2(1 - h)). GLSL has no log1p, and llvmpipe's log2 near 1 has
+//   an absolute error of ~1e-7 (a relative ~ns * 1e-7 on the factor: 7 % at
+//   ns = 1e6), so below h = 1/32 log2(1 - h) comes from the series
+//   -(h + h^2/2 + h^3/3) / ln 2 (truncation < h^4/4, which moves the factor by
+//   < ns h^4 / 4 < 2e-4 wherever the factor is not negligible, ns h < 25).
+//   Above it log2(1 - h) loses nothing that matters (ns < 800 there).
+//   Both are computed and selected: branches cost both sides on llvmpipe.
+//   Measured (tests/test_variants.py, float32 transcription): error < 1e-4
+//   for ns from 0 to 1e6; rendered highlights within 1/255 of lm.shade up to
+//   ns = 1e6 (tests/test_shader.py), where pow(dot(V, R), ns) is 13/255 off.
+//   q >= 2 (V.R <= 0) gives zero_pow: 0, or 1 when ns = 0 (0^0 = 1); the
+//   caller computes it once. GLSL pow is never called: it is undefined for
+//   x < 0, and for x = 0 with y <= 0.
 //   The eye exactly at the point (V = 0) is handled once per fragment by the
 //   caller (lm_Vmask): V = 0 gives h = 1/2 and exp2(0) = 1 when ns = 0, as the
 //   model wants, and the caller zeroes the term for ns > 0.
