@@ -254,7 +254,10 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
         (:func:`lightmodel.autoshade.choose_shading`), once, when applied.
     backend : {"auto", "shader", "numpy"}
         ``"auto"`` uses the GLSL shader backend where it works and the NumPy
-        backend otherwise (with a warning saying why).
+        backend otherwise (with a warning saying why). If a shader fails to
+        compile at its first render, the shader backend warns once with the
+        compiler log and detaches itself, ``"auto"`` attaches the NumPy backend,
+        and the window is rendered again, so no frame is left black or unlit.
     renderer : vtkRenderer, optional
         Where the actor is; found among open pyvista plotters by default.
     tolerance : float, optional
