@@ -61,7 +61,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from .safemath import _dot3, normalize_rows, specular_factor
-from .scene import AmbientLight, DirectionalLight, PointLight, as_lights, as_material
+from .scene import AmbientLight, DirectionalLight, PointLight, _vector, as_lights, as_material
 
 __all__ = ["shade", "shade_terms", "CHUNK", "COLOR_SPACES"]
 
@@ -100,17 +100,7 @@ def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False) -> 
 
 
 def _as_vector(v, name: str, *, nonzero: bool = False) -> np.ndarray:
-    try:
-        arr = np.asarray(v, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be 3 real numbers, got {v!r}") from exc
-    if arr.shape != (3,):
-        raise ValueError(f"{name} must be 3 numbers (x, y, z), got {v!r}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {v!r}")
-    if nonzero and not np.any(arr):
-        raise ValueError(f"{name} must not be the zero vector, got {v!r}")
-    return arr
+    return np.array(_vector(v, name, nonzero=nonzero))
 
 
 def _validate(points, normals, material, lights, eye, view_direction, colors):
