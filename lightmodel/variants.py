@@ -4,8 +4,9 @@ Defines
 -------
 VariantKey
     The structure of a scene as the shader sees it: shading mode, the kinds
-    of the lights in order, which terms (ambient, diffuse, specular) exist,
-    and whether lights are unrolled or looped. Two scenes with the same key
+    of the lights in order (point, spot, directional), which lights fade with
+    distance, which terms (ambient, diffuse, specular) exist, the colour space
+    lighting happens in, and whether lights are unrolled or looped. Two scenes with the same key
     share one program; changing values (a light moving, kd, shininess,
     intensity) only changes uniforms.
 variant_key
@@ -24,10 +25,24 @@ term exists only if the term can be non-zero (no specular code, no ``exp`` or
 ``log``, when every ks·Ls·intensity is zero), and every value is a uniform.
 
 The GLSL mirrors :func:`lightmodel.shade` term by term with the same names:
-``N``, ``L``, ``V``, ``R``, ``D`` (Σ Ld·i·max(N·L, 0)), ``S`` (Σ Ls·i·spec),
+``N``, ``L``, ``V``, ``R``, ``D`` (Σ Ld·i·f·max(N·L, 0)), ``S`` (Σ Ls·i·f·spec),
 ``lm_kd``, ``lm_ks``, ``lm_ns``, ``lm_kaLa`` (ka ⊙ Σ La·i), colour ``lm_c``::
 
     I = clamp(c⊙(ka⊙ΣLa·i + kd⊙D) + ks⊙S, 0, 1)
+
+with ``f = att·spot`` for point and spot lights as :mod:`lightmodel.model`
+defines it (VTK's positional lights): ``att = 1/(a0 + a1·d + a2·d²)`` (0 where
+that denominator is not positive) and, for spot lights,
+``spot = (−L·axis)^exponent`` inside the cone, 0 outside (a hard edge). Code for
+f exists only for lights that need it (``VariantKey.attenuated`` and kind
+``"spot"``); a constant attenuation (a1 = a2 = 0) is folded into the light's
+colour on the CPU and costs nothing.
+
+``color_space="linear"``: the colour inputs (ka, kd, ks, La, Ld, Ls) are decoded
+from sRGB on the CPU before they become uniforms, the per-fragment scalar
+colour ``lm_c`` is decoded in GLSL, and the clamped result is encoded to sRGB
+per fragment (``glsl/color_space.glsl``, IEC 61966-2-1 as colour-science's
+``eotf_sRGB``); ``"srgb"`` (default) has no such code.
 
 Uniform reads are not free on llvmpipe (each is a load per fragment and light),
 so constants are folded on the CPU where that saves a read: ka⊙ΣLa·i is one
@@ -46,10 +61,17 @@ import numpy as np
 
 from .scene import AmbientLight, as_lights, as_material
 
-__all__ = ["VariantKey", "variant_key", "plan", "contributing_lights", "assemble", "glsl", "uniform_values", "SHADINGS", "Replacement"]
+__all__ = ["VariantKey", "variant_key", "plan", "contributing_lights", "assemble", "glsl", "uniform_values", "SHADINGS",
+           "Replacement", "COLOR_SPACES", "LIGHT_KINDS"]
 
 #: The shading modes the shader backend implements.
 SHADINGS = ("phong", "gouraud", "flat")
+
+#: Colour spaces lighting can happen in (as :func:`lightmodel.shade`'s ``color_space``).
+COLOR_SPACES = ("srgb", "linear")
+
+#: Light kinds a variant can hold (ambient lights only add to a uniform).
+LIGHT_KINDS = ("point", "spot", "directional")
 
 _GLSL_DIR = Path(__file__).with_name("glsl")
 
@@ -82,9 +104,9 @@ class VariantKey:
     shading : str
         ``"phong"``, ``"gouraud"`` or ``"flat"``.
     lights : tuple of str
-        Kinds (``"point"`` / ``"directional"``) of the lights that contribute
-        diffuse or specular light, in order; their uniforms are numbered by
-        position in this tuple.
+        Kinds (``"point"``, ``"spot"``, ``"directional"``) of the lights that
+        contribute diffuse or specular light, in order; their uniforms are
+        numbered by position in this tuple.
     ambient, diffuse, specular : bool
         Whether each term can be non-zero: ka·ΣLa·i, kd·Ld·i, ks·Ls·i.
     loop : str
@@ -94,6 +116,13 @@ class VariantKey:
         per light instead of two. Measured on llvmpipe, each uniform read per
         light per fragment costs as much as a few arithmetic operations (an
         extra vec3 per light made 8-light Phong 10% slower).
+    attenuated : tuple of int
+        Indices (into ``lights``) of the point and spot lights whose
+        attenuation varies with distance (a1 or a2 non-zero). Empty: no
+        attenuation code at all.
+    color_space : str
+        ``"srgb"`` (light display values, as VTK) or ``"linear"`` (decode the
+        per-fragment colour, encode the result).
     """
 
     shading: str
@@ -103,15 +132,27 @@ class VariantKey:
     specular: bool
     loop: str = DEFAULT_LOOP
     shared_colour: bool = True
+    attenuated: tuple = ()
+    color_space: str = "srgb"
 
     def __post_init__(self):
         if self.shading not in SHADINGS:
             raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {self.shading!r}")
         if self.loop not in LOOPS:
             raise ValueError(f"loop must be one of {', '.join(map(repr, LOOPS))}, got {self.loop!r}")
+        if self.color_space not in COLOR_SPACES:
+            raise ValueError(f"color_space must be one of {', '.join(map(repr, COLOR_SPACES))}, "
+                             f"got {self.color_space!r}")
         for k in self.lights:
-            if k not in ("point", "directional"):
-                raise ValueError(f"light kinds must be 'point' or 'directional', got {k!r}")
+            if k not in LIGHT_KINDS:
+                raise ValueError(f"light kinds must be one of {', '.join(map(repr, LIGHT_KINDS))}, got {k!r}")
+        for i in self.attenuated:
+            if not (0 <= i < len(self.lights)) or self.lights[i] == "directional":
+                raise ValueError(f"attenuated={self.attenuated!r}: index {i} is not a point or spot light")
+
+    def falloff(self, i: int) -> bool:
+        """Whether light ``i`` has per-point fall-off code (attenuation or a cone)."""
+        return self.lights[i] == "spot" or i in self.attenuated
 
     @property
     def lit(self) -> bool:
@@ -119,40 +160,74 @@ class VariantKey:
         return bool(self.lights) and (self.diffuse or self.specular)
 
 
-def _scene_lights(material, lights):
+@lru_cache(maxsize=1024)
+def _decoded(rgb: tuple) -> tuple:
+    """sRGB display values -> linear light, clipped to [0, 1] (as ``lightmodel.model``'s linear path)."""
+    from .color import srgb_to_linear
+
+    return tuple(float(c) for c in np.clip(srgb_to_linear(np.asarray(rgb, dtype=float)), 0.0, 1.0))
+
+
+def _check_color_space(color_space):
+    if color_space not in COLOR_SPACES:
+        raise ValueError(f"color_space must be one of {', '.join(map(repr, COLOR_SPACES))}, got {color_space!r}")
+
+
+def _in_space(material, color_space):
+    """The material's coefficients (ka, kd, ks) in the colour space lighting happens in."""
+    if color_space == "linear":
+        return _decoded(material.ka), _decoded(material.kd), _decoded(material.ks)
+    return material.ka, material.kd, material.ks
+
+
+def _varying_attenuation(light) -> bool:
+    att = getattr(light, "attenuation", None)
+    return att is not None and (att[1] != 0.0 or att[2] != 0.0)
+
+
+def _scene_lights(material, lights, color_space="srgb"):
     """The lights that contribute diffuse or specular light, with their folded colours.
 
-    Returns a list of ``(light, Ld·i, Ls·i)`` (RGB tuples) and the ambient sum
-    ``Σ La·i``. Plain Python on 3-tuples: this runs on every ``update`` (a light
-    moved every frame), where NumPy's per-call overhead on 3 elements dominated.
+    Returns a list of ``(light, Ld·i, Ls·i)`` (RGB tuples; decoded from sRGB
+    first in the linear colour space; divided by a0 for a constant
+    attenuation), the ambient sum ``Σ La·i`` and the coefficients
+    ``(ka, kd, ks)`` in the lighting colour space. Plain Python on 3-tuples:
+    this runs on every ``update`` (a light moved every frame), where NumPy's
+    per-call overhead on 3 elements dominated.
     """
-    kd, ks = material.kd, material.ks
+    linear = color_space == "linear"
+    coeffs = _in_space(material, color_space)
+    _, kd, ks = coeffs
     out = []
     la = [0.0, 0.0, 0.0]
     for light in lights:
         i = light.intensity
-        a = light.La
+        a = _decoded(light.La) if linear else light.La
         la[0] += i * a[0]
         la[1] += i * a[1]
         la[2] += i * a[2]
         if isinstance(light, AmbientLight):
             continue
-        d = tuple(i * c for c in light.Ld)
-        sp = tuple(i * c for c in light.Ls)
+        att = getattr(light, "attenuation", None)
+        if att is not None and not _varying_attenuation(light):
+            i = i / att[0]  # constant attenuation: 1/a0 (a0 > 0 here: not all zero)
+        d = tuple(i * c for c in (_decoded(light.Ld) if linear else light.Ld))
+        sp = tuple(i * c for c in (_decoded(light.Ls) if linear else light.Ls))
         if any(k * c for k, c in zip(kd, d)) or any(k * c for k, c in zip(ks, sp)):
             out.append((light, d, sp))
-    return out, tuple(la)
+    return out, tuple(la), coeffs
 
 
 def contributing_lights(material, lights) -> list:
-    """The point and directional lights that add diffuse or specular light, in order.
+    """The point, spot and directional lights that add diffuse or specular light, in order.
 
     Their uniforms are numbered by position in this list (``lm_light{i}_...``).
     """
     return [light for light, _, _ in _scene_lights(as_material(material), as_lights(lights))[0]]
 
 
-def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP) -> VariantKey:
+def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP,
+                color_space: str = "srgb") -> VariantKey:
     """The variant a material, lights and shading mode need.
 
     Examples
@@ -161,17 +236,24 @@ def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT
     >>> k = variant_key(lm.Material(diffuse=0.8), [lm.AmbientLight(0.1), lm.PointLight((0, 0, 5))])
     >>> k.lights, k.ambient, k.diffuse, k.specular
     (('point',), False, True, False)
+
+    Spot lights and attenuation that varies with distance get their own code:
+
+    >>> k = variant_key(lm.Material(), [lm.SpotLight((0, 0, 5), (0, 0, -1)),
+    ...                                 lm.PointLight((0, 0, 5), attenuation=(1, 0.2, 0))])
+    >>> k.lights, k.attenuated
+    (('spot', 'point'), (1,))
     """
     material = as_material(material)
     lights = as_lights(lights)
     if shading not in SHADINGS:
         raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {shading!r}")
-    return _key_of(material, _scene_lights(material, lights), shading, loop)
+    _check_color_space(color_space)
+    return _key_of(_scene_lights(material, lights, color_space), shading, loop, color_space)
 
 
-def _key_of(material, plan, shading, loop) -> VariantKey:
-    used, la = plan
-    ka, kd, ks = material.ka, material.kd, material.ks
+def _key_of(plan, shading, loop, color_space="srgb") -> VariantKey:
+    used, la, (ka, kd, ks) = plan
     return VariantKey(
         shading=shading,
         lights=tuple(light.kind for light, _, _ in used),
@@ -180,10 +262,12 @@ def _key_of(material, plan, shading, loop) -> VariantKey:
         specular=any(ks) and any(any(s) for _, _, s in used),
         loop=loop,
         shared_colour=all(d == s for _, d, s in used),
+        attenuated=tuple(i for i, (light, _, _) in enumerate(used) if _varying_attenuation(light)),
+        color_space=color_space,
     )
 
 
-def plan(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP):
+def plan(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, color_space: str = "srgb"):
     """Key, static uniform values and contributing lights in one pass (what ``update`` needs).
 
     Returns
@@ -195,8 +279,9 @@ def plan(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP):
     lights = as_lights(lights)
     if shading not in SHADINGS:
         raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {shading!r}")
-    p = _scene_lights(material, lights)
-    key = _key_of(material, p, shading, loop)
+    _check_color_space(color_space)
+    p = _scene_lights(material, lights, color_space)
+    key = _key_of(p, shading, loop, color_space)
     return key, _values_of(material, p, key), [light for light, _, _ in p[0]]
 
 
@@ -204,9 +289,10 @@ def uniform_values(material, lights, key: VariantKey) -> dict:
     """Uniform values that follow from the material and lights alone.
 
     Light vectors (``lm_light{i}_vec``: the position, or the unit vector
-    towards the light, in view coordinates), the normal matrix and the
-    projection flag change with the camera and are set per render by the
-    backend; everything else is here. The caller uploads only the names the
+    towards the light, in view coordinates), spot axes (``lm_light{i}_axis``),
+    the normal matrix and the projection flag change with the camera and are
+    set per render by the backend; everything else is here (in the key's
+    colour space). The caller uploads only the names the
     variant declares (see :func:`assemble`).
 
     Returns
@@ -214,25 +300,30 @@ def uniform_values(material, lights, key: VariantKey) -> dict:
     dict
         name -> float or 3-tuple.
     """
-    return _values_of(material, _scene_lights(as_material(material), as_lights(lights)), key)
+    return _values_of(material, _scene_lights(as_material(material), as_lights(lights), key.color_space), key)
 
 
 def _values_of(material, plan, key) -> dict:
-    used, la = plan
+    used, la, (ka, kd, ks) = plan
     vals = {
-        "lm_ka": tuple(material.ka),
-        "lm_kd": tuple(material.kd),
-        "lm_ks": tuple(material.ks),
+        "lm_ka": tuple(ka),
+        "lm_kd": tuple(kd),
+        "lm_ks": tuple(ks),
         "lm_La": la,
-        "lm_kaLa": tuple(k * a for k, a in zip(material.ka, la)),
+        "lm_kaLa": tuple(k * a for k, a in zip(ka, la)),
         # a positive ns must stay positive in float32 (0 would mean 0^0 = 1)
         "lm_ns": float(material.ns) if material.ns == 0 else max(float(material.ns), float(np.finfo(np.float32).tiny)),
     }
-    for i, (_, d, s) in enumerate(used):
+    for i, (light, d, s) in enumerate(used):
         vals[f"lm_light{i}_Ld"] = d
         vals[f"lm_light{i}_Ls"] = s
         if key.shared_colour:
             vals[f"lm_light{i}_C"] = vals[f"lm_light{i}_Ld"] if key.diffuse else vals[f"lm_light{i}_Ls"]
+        if i in key.attenuated:
+            vals[f"lm_light{i}_att"] = tuple(light.attenuation)
+        if key.lights[i] == "spot":
+            # (cos(cone angle), exponent): the cut-off compared with cos directly
+            vals[f"lm_light{i}_cone"] = (float(np.cos(np.radians(light.cone_angle))), float(light.exponent))
     return vals
 
 
@@ -247,25 +338,44 @@ class Replacement:
     replace_first: bool = True
 
 
-def _light_body(key: VariantKey, *, gouraud: bool, L: str, Ld: str, Ls: str) -> tuple[str, str]:
-    """The per-light accumulation: returns (comparison, body)."""
+def _light_body(key: VariantKey, *, gouraud: bool, L: str, Ld: str, Ls: str, f: str = "") -> tuple[str, str]:
+    """The per-light accumulation: returns (comparison, body); ``f`` a fall-off factor (GLSL name) or ""."""
     lines = []
+    nl = f"(NdotL * {f})" if f else "NdotL"
+    sp = "lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)"
+    if f:
+        sp = f"({sp} * {f})"
     if gouraud:
         # both sides per vertex: N·L > 0 lights the front, N·L < 0 the back
         front, back = [], []
         if key.diffuse:
-            front.append(f"Df += NdotL * {Ld};")
-            back.append(f"Db -= NdotL * {Ld};")
+            front.append(f"Df += {nl} * {Ld};")
+            back.append(f"Db -= {nl} * {Ld};")
         if key.specular:
-            front.append(f"Sf += lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow) * {Ls};")
-            back.append(f"Sb += lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow) * {Ls};")
+            front.append(f"Sf += {sp} * {Ls};")
+            back.append(f"Sb += {sp} * {Ls};")
         body = ("    " + "\n    ".join(front) + "\n  }\n  else if (NdotL < 0.0)\n  {\n    " + "\n    ".join(back))
         return ">", body
     if key.diffuse:
-        lines.append(f"D += NdotL * {Ld};")
+        lines.append(f"D += {nl} * {Ld};")
     if key.specular:
-        lines.append(f"S += lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow) * {Ls};")
+        lines.append(f"S += {sp} * {Ls};")
     return ">", "    " + "\n    ".join(lines)
+
+
+def _falloff_light(key: VariantKey, i: int, *, gouraud: bool) -> str:
+    """One point or spot light with per-point fall-off, written out (in either loop style)."""
+    p = f"lm_light{i}"
+    Ld, Ls = _colour_names(key, p)
+    terms = []
+    if i in key.attenuated:
+        terms.append(f"lm_attenuation(lm_toL, L, {p}_att)")
+    if key.lights[i] == "spot":
+        terms.append(f"lm_spot(L, {p}_axis, {p}_cone)")
+    cmp_, body = _light_body(key, gouraud=gouraud, L="L", Ld=Ld, Ls=Ls, f="lm_f")
+    what = " and ".join((["attenuated"] if i in key.attenuated else []) + (["cone"] if key.lights[i] == "spot" else []))
+    return _chunk("light_falloff", i=i, kind=f"{key.lights[i]}, {what}", vec=f"{p}_vec", f=" * ".join(terms),
+                  cmp=cmp_, body=body.replace("\n", "\n  "))
 
 
 def _colour_fields(key: VariantKey) -> list:
@@ -288,6 +398,9 @@ def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
     if key.loop == "unrolled":
         parts = []
         for i, kind in enumerate(key.lights):
+            if key.falloff(i):
+                parts.append(_falloff_light(key, i, gouraud=gouraud))
+                continue
             Ld, Ls = _colour_names(key, f"lm_light{i}")
             cmp_, body = _light_body(key, gouraud=gouraud, L=f"lm_light{i}_vec", Ld=Ld, Ls=Ls)
             parts.append(_chunk("light_unrolled", i=i, kind=kind, L=L_of[kind].format(v=f"lm_light{i}_vec"),
@@ -295,7 +408,7 @@ def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
         return "".join(parts).rstrip("\n")
     parts = []
     for kind in ("directional", "point"):
-        idx = [i for i, k in enumerate(key.lights) if k == kind]
+        idx = [i for i, k in enumerate(key.lights) if k == kind and not key.falloff(i)]
         if not idx:
             continue
         n = len(idx)
@@ -310,6 +423,8 @@ def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
         code = _chunk("light_loop", count=n, kind=kind, L=L_of[kind].format(v=f"{names['vec']}[k]"),
                       cmp=cmp_, body=body)
         parts.append("\n".join(arrays) + "\n" + code)
+    # lights with fall-off (attenuation, cones) are written out one by one after the loops
+    parts += [_falloff_light(key, i, gouraud=gouraud) for i in range(len(key.lights)) if key.falloff(i)]
     return "".join(parts).rstrip("\n")
 
 
@@ -347,10 +462,15 @@ def _uniforms(key: VariantKey) -> tuple[dict, dict]:
     """Declared custom uniforms per stage: name -> GLSL type."""
     vs, fs = {}, {}
     per_light = {}
-    for i, _ in enumerate(key.lights):
+    for i, kind in enumerate(key.lights):
         per_light[f"lm_light{i}_vec"] = "vec3"
         for f in _colour_fields(key):
             per_light[f"lm_light{i}_{f}"] = "vec3"
+        if i in key.attenuated:
+            per_light[f"lm_light{i}_att"] = "vec3"  # (a0, a1, a2)
+        if kind == "spot":
+            per_light[f"lm_light{i}_axis"] = "vec3"  # unit axis in view coordinates (per render)
+            per_light[f"lm_light{i}_cone"] = "vec2"  # (cos(cone angle), exponent)
     material = {}
     if key.ambient:
         material["lm_kaLa"] = "vec3"  # ka ⊙ Σ La·i, folded on the CPU
@@ -417,6 +537,9 @@ def assemble(key: VariantKey) -> dict:
     reps: list[Replacement] = []
     common = _chunk("common")
     spec = _chunk("specular") if key.specular and key.lit else ""
+    if key.lit and any(key.falloff(i) for i in range(len(key.lights))):
+        spec += _chunk("falloff")  # beside the light code (VS for Gouraud, FS otherwise)
+    linear = key.color_space == "linear"
     var = _gouraud_varyings(key) if key.shading == "gouraud" else []
 
     # ---- vertex shader
@@ -448,17 +571,21 @@ def assemble(key: VariantKey) -> dict:
     fs_dec = ["//VTK::Light::Dec", "// lightmodel", common]
     if key.shading != "gouraud":
         fs_dec.append(spec)
+    if linear:
+        fs_dec.append(_chunk("color_space"))
     for v in var:
         fs_dec.append(f"#ifdef LM_GS\nin vec3 {v}GSOutput;\n#define {v} {v}GSOutput\n#else\n"
                       f"in vec3 {v}VSOutput;\n#define {v} {v}VSOutput\n#endif")
     reps.append(Replacement("fragment", "//VTK::Light::Dec", "\n".join(fs_dec)))
-    reps.append(Replacement("fragment", "//VTK::Color::Impl", _chunk("color_fs")))
+    reps.append(Replacement("fragment", "//VTK::Color::Impl",
+                            _chunk("color_fs", c="lm_srgb_to_linear(diffuseColor)" if linear else "diffuseColor")))
     if key.shading == "flat":
         reps.append(Replacement("fragment", "//VTK::UniformFlow::Impl",
                                 "  vec3 lm_dPdx = dFdx(vertexVC.xyz);\n  vec3 lm_dPdy = dFdy(vertexVC.xyz);\n"
                                 "//VTK::UniformFlow::Impl"))
     reps.append(Replacement("fragment", "//VTK::Normal::Impl", "  // lightmodel computes N in Light::Impl"))
-    finish = _chunk("finish_fs").rstrip("\n")
+    encode = "  lm_rgb = lm_linear_to_srgb(clamp(lm_rgb, 0.0, 1.0));  // linear light -> sRGB, per fragment\n"
+    finish = _chunk("finish_fs", encode=encode if linear else "").rstrip("\n")
     if key.shading == "gouraud":
         S = ("gl_FrontFacing ? lm_Sf : lm_Sb") if (key.lit and key.specular) else "vec3(0.0)"
         code = _chunk("gouraud_fs", S=S, combine=_combine(key), finish=finish)
@@ -488,7 +615,7 @@ def assemble(key: VariantKey) -> dict:
     return {"replacements": reps, "uniforms": {"vertex": vs_u, "fragment": fs_u}}
 
 
-def glsl(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP) -> dict:
+def glsl(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, color_space: str = "srgb") -> dict:
     """The GLSL lightmodel adds to VTK's shaders for a scene, readable.
 
     Parameters
@@ -497,6 +624,7 @@ def glsl(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP) 
     lights : Light or sequence of Light
     shading : {"phong", "gouraud", "flat"}
     loop : {"unrolled", "loop"}
+    color_space : {"srgb", "linear"}
 
     Returns
     -------
@@ -515,7 +643,7 @@ def glsl(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP) 
     >>> "exp(" in src["fragment"] or "pow(" in src["fragment"]
     False
     """
-    key = variant_key(material, lights, shading, loop=loop)
+    key = variant_key(material, lights, shading, loop=loop, color_space=color_space)
     a = assemble(key)
     out = {"key": key}
     for stage in ("vertex", "fragment", "geometry"):

@@ -28,6 +28,18 @@ How it works
 * Per render, a renderer ``StartEvent`` observer converts the lights to view
   coordinates with the active camera (eye at the origin; under parallel
   projection V = (0, 0, 1), where VTK would use ``normalize(-vertexVC)``).
+  Lights in ``frame="camera"`` (headlights, pyvista's light kit) are first
+  placed in the world for the current camera with
+  :func:`lightmodel.frames.lights_in_world`; that runs only when the scene has
+  camera lights, and like the rest only when the camera (its view matrix or
+  its distance to the focal point, which scales camera-light positions), the
+  actor's matrix or the lights changed.
+* Point lights with attenuation and spot lights get per-light fall-off code
+  (``glsl/falloff.glsl``); the parameters are uniforms, the spot axis in view
+  coordinates is set per render like the light vectors.
+* ``color_space="linear"``: colours are decoded on the CPU before they become
+  uniforms, the scalar colour is decoded and the result encoded per fragment
+  (see :mod:`lightmodel.variants`).
 * What the shader needs from VTK: VTK's lit shader path (a VTK light switched
   on in the renderer, the property's lighting on) for ``vertexVC``, and, for
   Phong and Gouraud, point normals in the vertex buffer. VTK uploads point
@@ -73,9 +85,10 @@ import weakref
 
 import numpy as np
 
-from ..scene import PointLight, as_lights, as_material
+from ..frames import has_camera_lights, lights_in_world
+from ..scene import PointLight, SpotLight, as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
-from ..variants import DEFAULT_LOOP, SHADINGS, assemble, contributing_lights, plan, uniform_values, variant_key
+from ..variants import DEFAULT_LOOP, SHADINGS, _check_color_space, assemble, plan, uniform_values
 
 try:  # the lead's shared exception; defined here only until it lands
     from . import BackendUnavailable  # type: ignore[attr-defined]
@@ -247,6 +260,11 @@ def _poly_mapper(mapper):
     return mapper
 
 
+def _unit(v: np.ndarray) -> np.ndarray:
+    v = v / np.abs(v).max()  # scaled first: no overflow or underflow in the norm
+    return v / np.linalg.norm(v)
+
+
 # --------------------------------------------------------------------------- backend
 class ShaderBackend:
     """Lightmodel's lighting on an actor, as GLSL inside VTK's mapper.
@@ -269,6 +287,10 @@ class ShaderBackend:
         again.
     loop : {"unrolled", "loop"}
         Light loop style of the generated GLSL.
+    color_space : {"srgb", "linear"}
+        Light display values as given, as VTK does (default), or decode the
+        colours from sRGB, light in linear light and encode the result per
+        fragment (as :func:`lightmodel.shade`'s ``color_space``).
 
     Raises
     ------
@@ -288,9 +310,11 @@ class ShaderBackend:
     name = "shader"
 
     def __init__(self, actor, renderer, material, lights, shading="phong", *, on_failure=None,
-                 loop: str = DEFAULT_LOOP):
+                 loop: str = DEFAULT_LOOP, color_space: str = "srgb"):
         material = as_material(material)
         lights = as_lights(lights)
+        _check_color_space(color_space)
+        self.color_space = color_space
         self.mapper = _check_actor(actor, renderer, shading)
         self.actor = actor
         self.renderer = renderer
@@ -325,23 +349,27 @@ class ShaderBackend:
     def compilations(self) -> int:
         return len(self._programs)
 
-    def update(self, material, lights, shading=None) -> None:
+    def update(self, material, lights, shading=None, *, color_space=None) -> None:
         """Apply new values in place: uniforms only, unless the structure changed.
 
         Parameters
         ----------
-        material, lights, shading
-            As for the constructor; ``shading=None`` keeps the current mode.
+        material, lights, shading, color_space
+            As for the constructor; ``shading=None`` and ``color_space=None``
+            keep the current ones.
         """
         material = as_material(material)
         lights = as_lights(lights)
         shading = self.key.shading if shading is None else shading
+        if color_space is not None:
+            _check_color_space(color_space)
+            self.color_space = color_space
         if shading != self.key.shading:
             _check_actor(self.actor, self.renderer, shading)
-        key, values, used = plan(material, lights, shading, loop=self.loop)
+        key, values, used = plan(material, lights, shading, loop=self.loop, color_space=self.color_space)
         if key == self.key:
             self.material, self.lights = material, lights
-            self._used = used
+            self._set_used(used)
             for name, v in values.items():
                 self._set(name, v)
             # light vectors: recomputed before the next render (self._used is a new list)
@@ -357,10 +385,14 @@ class ShaderBackend:
         self.attached = False
 
     # ------------------------------------------------------------------ install
+    def _set_used(self, used):
+        self._used = used  # numbered as in the key
+        self._camera_lights = has_camera_lights(used)
+
     def _install(self, material, lights, shading):
         self.material, self.lights = material, lights
-        self.key = variant_key(material, lights, shading, loop=self.loop)
-        self._used = contributing_lights(material, lights)  # numbered as in the key
+        self.key, _, used = plan(material, lights, shading, loop=self.loop, color_space=self.color_space)
+        self._set_used(used)
         asm = assemble(self.key)
         self._decl = asm["uniforms"]
         prop = self.actor.GetProperty()
@@ -428,6 +460,8 @@ class ShaderBackend:
             u = self._uniforms(stage)
             if typ == "vec3":
                 u.SetUniform3f(name, value)
+            elif typ == "vec2":
+                u.SetUniform2f(name, value)
             elif typ == "float":
                 u.SetUniformf(name, float(value))
             elif typ == "int":
@@ -442,13 +476,15 @@ class ShaderBackend:
             for stage in ("vertex", "fragment"):
                 for name, typ in self._decl[stage].items():
                     if name not in self._uniform_names[stage]:
-                        self._set(name, (0.0, 0.0, 0.0) if typ == "vec3" else 0)
+                        self._set(name, {"vec3": (0.0, 0.0, 0.0), "vec2": (0.0, 0.0)}.get(typ, 0))
 
     def _set_view_uniforms(self, renderer):
-        """Light vectors in view coordinates, the normal matrix and the projection flag.
+        """Light vectors (and spot axes) in view coordinates, the normal matrix and the projection flag.
 
         Recomputed only for what changed since the last render: the camera and
         the actor's matrix (normal matrix, lights), or the lights (``update``).
+        Camera-frame lights are placed in the world for the current camera
+        (:func:`lightmodel.frames.lights_in_world`) only when there are any.
         """
         if renderer is None:
             return
@@ -456,7 +492,9 @@ class ShaderBackend:
         view = vtk_to_numpy_matrix(cam.GetViewTransformMatrix())
         model = vtk_to_numpy_matrix(self.actor.GetMatrix())
         parallel = bool(cam.GetParallelProjection())
-        state = (view.tobytes(), model.tobytes(), parallel)
+        # camera lights' positions scale with the distance to the focal point, which the
+        # view matrix does not hold
+        state = (view.tobytes(), model.tobytes(), parallel, cam.GetDistance() if self._camera_lights else None)
         if state != self._view_state:
             self._view_state = state
             self._lights_state = None
@@ -469,15 +507,16 @@ class ShaderBackend:
         if self._lights_state is self._used:
             return  # neither the camera nor the lights changed
         self._lights_state = self._used
+        used = lights_in_world(tuple(self._used), cam) if self._camera_lights else self._used
         r = view[:3, :3]
-        for i, light in enumerate(self._used):
+        for i, light in enumerate(used):
             if isinstance(light, PointLight):
                 vec = r @ np.asarray(light.position, float) + view[:3, 3]
             else:
-                d = -np.asarray(light.direction, float)
-                d = r @ (d / np.abs(d).max())
-                vec = d / np.linalg.norm(d)
+                vec = _unit(r @ -np.asarray(light.direction, float))
             self._set(f"lm_light{i}_vec", vec)
+            if isinstance(light, SpotLight):
+                self._set(f"lm_light{i}_axis", _unit(r @ np.asarray(light.direction, float)))
         self._set("lm_parallel", 1 if parallel else 0)
 
     # ------------------------------------------------------------------ observers

@@ -7,5 +7,5 @@
 //VTK::Color::Impl
 #undef diffuseIntensity
 #undef diffuseColorUniform
-  vec3 lm_c = (diffuseColor.r < 0.0) ? vec3(1.0) : diffuseColor;
+  vec3 lm_c = (diffuseColor.r < 0.0) ? vec3(1.0) : ${c};
   diffuseColor = diffuseIntensity * ((diffuseColor.r < 0.0) ? diffuseColorUniform : diffuseColor);
