@@ -31,6 +31,8 @@ __all__ = ["apply", "remove", "Lighting", "lighting_of", "SHADINGS", "BACKENDS"]
 SHADINGS = ("phong", "gouraud", "flat", "auto")
 #: Backends: the shader where it works, else NumPy; or one of them explicitly.
 BACKENDS = ("auto", "shader", "numpy")
+#: Colour spaces lighting happens in: display values as VTK ("srgb"), or linear light.
+COLOR_SPACES = ("srgb", "linear")
 
 # actor address -> weakref to its Lighting. The Lighting is kept alive by its own
 # renderer observer, so closing the plotter (pyvista removes every observer of its
@@ -96,15 +98,18 @@ class Lighting:
     user_property, user_mapper
         The actor's own property and mapper, as they were before :func:`apply`
         (the NumPy backend draws through internal ones while attached).
+    color_space : str
+        ``"srgb"`` or ``"linear"``: where lighting happens (see :func:`apply`).
     """
 
-    def __init__(self, actor, renderer, material, lights, shading, backend, tolerance=1.0):
+    def __init__(self, actor, renderer, material, lights, shading, backend, tolerance=1.0, color_space="srgb"):
         self.actor, self.renderer = actor, renderer
         self._user_prop = actor.GetProperty()
         self.user_mapper = actor.GetMapper()
         self._impl = None
         self._observer = None
-        self.configure(material, lights, shading, backend, tolerance)
+        self.color_space = color_space
+        self.configure(material, lights, shading, backend, tolerance, color_space=color_space)
 
     # ----------------------------------------------------------------- resolving
     @property
@@ -156,7 +161,7 @@ class Lighting:
             try:
                 self._impl = ShaderBackend(self.actor, self.renderer, material, lights, self.shading,
                                            on_failure=self._on_shader_failure if self.requested_backend == "auto"
-                                           else None)
+                                           else None, color_space=self.color_space)
                 return
             except BackendUnavailable as exc:
                 if self.requested_backend == "shader":
@@ -177,7 +182,8 @@ class Lighting:
                 )
             _warn("lightmodel: the NumPy backend lights per vertex; showing shading='gouraud' instead of 'phong'")
             shading = "gouraud"
-        self._impl = NumpyBackend(self.actor, self.renderer, self.material, self.lights, shading)
+        self._impl = NumpyBackend(self.actor, self.renderer, self.material, self.lights, shading,
+                                  color_space=self.color_space)
 
     def _on_shader_failure(self, log):
         self._impl = None
@@ -193,11 +199,13 @@ class Lighting:
         """The backend object (ShaderBackend or NumpyBackend), for inspection."""
         return self._impl
 
-    def configure(self, material, lights, shading, backend, tolerance=1.0):
+    def configure(self, material, lights, shading, backend, tolerance=1.0, color_space="srgb"):
         """Apply new settings in place (what a second :func:`apply` call does)."""
+        _check_choice(color_space, "color_space", COLOR_SPACES)
         self._material = None if material is None else as_material(material)
         self._lights = None if lights is None else as_lights(lights)
         restart = self._impl is None or backend != getattr(self, "requested_backend", None)
+        self.color_space = color_space
         self.requested_backend = backend
         self.requested_shading = shading
         self.material, self.lights = self._resolve()
@@ -211,7 +219,7 @@ class Lighting:
             self._observer = self.renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render, 10.0)
         if not restart and self._impl is not None:
             try:
-                self._impl.update(self.material, self.lights, self._impl_shading())
+                self._impl.update(self.material, self.lights, self._impl_shading(), color_space=color_space)
                 return
             except (BackendUnavailable, ValueError):
                 pass
@@ -235,7 +243,8 @@ class Lighting:
                 f"backend={self.backend!r}>")
 
 
-def apply(actor, material=None, lights=None, shading="phong", backend="auto", *, renderer=None, tolerance=1.0):
+def apply(actor, material=None, lights=None, shading="phong", backend="auto", *, renderer=None, tolerance=1.0,
+          color_space="srgb"):
     """Light ``actor`` with lightmodel instead of VTK's built-in lighting.
 
     Parameters
@@ -263,6 +272,13 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
     tolerance : float, optional
         Accepted error in CIEDE2000 for ``shading="auto"`` (default 1, about a
         just-noticeable difference).
+    color_space : {"srgb", "linear"}, optional
+        ``"srgb"`` (default): light the colour values as given (display
+        values), as VTK does. ``"linear"``: decode every colour input
+        (material coefficients, light colours, scalar colours) from sRGB,
+        light and clamp in linear light, and encode the result to sRGB (per
+        fragment on the shader backend, per vertex or face on the NumPy
+        backend), as :func:`lightmodel.shade` with ``color_space="linear"``.
 
     Returns
     -------
@@ -292,6 +308,7 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
     _check_actor(actor)
     _check_choice(shading, "shading", SHADINGS)
     _check_choice(backend, "backend", BACKENDS)
+    _check_choice(color_space, "color_space", COLOR_SPACES)
     if shading == "auto":
         from .color import check_finite_scalar
 
@@ -306,9 +323,9 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
         raise TypeError(f"renderer must be a vtkRenderer, got {renderer!r}")
     existing = lighting_of(actor)
     if existing is not None:
-        existing.configure(material, lights, shading, backend, tolerance)
+        existing.configure(material, lights, shading, backend, tolerance, color_space=color_space)
         return existing
-    lit = Lighting(actor, renderer, material, lights, shading, backend, tolerance)
+    lit = Lighting(actor, renderer, material, lights, shading, backend, tolerance, color_space=color_space)
     _BINDINGS[_key(actor)] = weakref.ref(lit)
     # From the first lightmodel actor on, pyvista's export_gltf/export_html/export_vtksz
     # bake lightmodel actors into colours (plotters without any export as before).

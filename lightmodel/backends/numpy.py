@@ -28,6 +28,10 @@ render's: nothing changed, nothing is done; only the camera moved (and every
 light is in the world frame), only the view-dependent specular term is
 evaluated again and added to the cached ambient + diffuse part.
 
+``color_space="linear"``: both parts come from :func:`lightmodel.shade_terms`
+in linear light; they are summed, clamped and encoded to sRGB per vertex (or
+face) before VTK draws them.
+
 Colours
 -------
 When the actor shows scalars, the colours VTK maps them to (its lookup table
@@ -44,8 +48,9 @@ import numpy as np
 import vtk
 from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 
+from ..color import linear_to_srgb
 from ..frames import has_camera_lights, lights_in_world
-from ..model import shade_terms
+from ..model import _check_color_space, shade_terms
 from ..scene import as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
 from . import BackendUnavailable
@@ -155,6 +160,9 @@ class NumpyBackend:
         Per-vertex or per-face evaluation. ``"phong"`` (per fragment) is not a
         NumPy-backend mode: ``lm.apply`` maps it to ``"gouraud"`` with a warning
         when it falls back here.
+    color_space : {"srgb", "linear"}
+        Light display values (default, as VTK) or linear light, encoded to
+        sRGB after summing (as :func:`lightmodel.shade`'s ``color_space``).
 
     Attributes
     ----------
@@ -165,7 +173,9 @@ class NumpyBackend:
 
     name = "numpy"
 
-    def __init__(self, actor, renderer, material, lights, shading="gouraud", **_ignored):
+    def __init__(self, actor, renderer, material, lights, shading="gouraud", *, color_space="srgb", **_ignored):
+        _check_color_space(color_space)
+        self.color_space = color_space
         if shading not in ("gouraud", "flat"):
             raise ValueError(
                 f"shading={shading!r}: the NumPy backend evaluates per vertex ('gouraud') or per face ('flat')"
@@ -320,7 +330,7 @@ class NumpyBackend:
             c["P"] = P @ M[:3, :3].T + M[:3, 3]
             c["N"] = N @ normal_matrix(M).T
             c["ad"] = {side: shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_independent",
-                                         colors=self._colors)
+                                         colors=self._colors, color_space=self.color_space)
                        for side, sgn in ((_FRONT, 1.0), (_BACK, -1.0))}
             c["static"], c["view"] = key_static, None
             self.evaluations["full"] += 1
@@ -329,8 +339,11 @@ class NumpyBackend:
         if c.get("view") != (parallel, view):
             kw = {"view_direction": view} if parallel else {"eye": view}
             for side, sgn in ((_FRONT, 1.0), (_BACK, -1.0)):
-                s = shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_dependent", **kw)
+                s = shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_dependent",
+                                color_space=self.color_space, **kw)
                 rgb = np.clip(c["ad"][side] + s, 0.0, 1.0)
+                if self.color_space == "linear":  # summed and clamped in linear light, then encoded
+                    rgb = np.clip(linear_to_srgb(rgb), 0.0, 1.0)
                 arr, varr = self._arrays[side]
                 np.rint(rgb * 255.0, out=rgb)
                 arr[:] = rgb
@@ -338,8 +351,11 @@ class NumpyBackend:
             c["view"] = (parallel, view)
 
     # ------------------------------------------------------------------ interface
-    def update(self, material, lights, shading=None):
-        """Use new values; a change of shading rebuilds the geometry."""
+    def update(self, material, lights, shading=None, *, color_space=None):
+        """Use new values; a change of shading rebuilds the geometry (None keeps shading / colour space)."""
+        if color_space is not None:
+            _check_color_space(color_space)
+            self.color_space = color_space
         self.material, self.lights = as_material(material), as_lights(lights)
         if shading is not None and shading != self.shading:
             if shading not in ("gouraud", "flat"):
