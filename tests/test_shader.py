@@ -809,3 +809,81 @@ def test_flat_matches_vtk_flat_with_specular_and_point_light():
 
     mean_de, frac, _ = compare(*vtk_vs_lightmodel(build, shading="flat"))
     assert mean_de < 0.5 and frac >= 0.995, (mean_de, frac)
+
+
+# --------------------------------------------------------------------------- camera-frame lights
+KIT_CAMERAS = [[(1.5, 2, 2.5), (0, 0, 0), (0, 0, 1)], [(-3.0, 0.5, 1.0), (0, 0, 0.2), (0, 0, 1)],
+               [(0.2, -1.2, -2.0), (0, 0, 0), (0, 1, 0)]]
+
+
+def _follow_camera(backend, setup=None, move=None):
+    """Images (one per camera of KIT_CAMERAS, or per step of ``move``) of one plotter with VTK's
+    lighting (backend None) or lm.apply reading the renderer's lights (camera lights included)."""
+    pl = offscreen_plotter(SIZE)
+    try:
+        if setup is not None:
+            setup(pl)
+        actor = pl.add_mesh(sphere(60), **MESH_KW)
+        pl.camera_position = KIT_CAMERAS[0]
+        lit = None
+        if backend is not None:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                lit = lm.apply(actor, shading="gouraud" if backend == "numpy" else "phong", backend=backend)
+        imgs = []
+        for step in (move or KIT_CAMERAS):
+            if move is None:
+                pl.camera_position = step
+            else:
+                step(pl.camera)
+            pl.renderer.ResetCameraClippingRange()
+            imgs.append(snap(pl))
+        return imgs, lit
+    finally:
+        pl.close()
+
+
+def test_light_kit_follows_the_camera_like_vtk():
+    """pyvista's default light kit (a headlight and four camera lights), camera moved twice:
+    |ΔRGB| <= 2/255 on 99.5 % of covered pixels at every position, one program (before camera
+    lights were placed per render: mean 5/255, max 81/255; measured now: max 0/255)."""
+    ref, _ = _follow_camera(None)
+    got, lit = _follow_camera("shader")
+    assert lit.backend == "shader" and lit.implementation.compilations == 1
+    assert all(l.frame == "camera" for l in lit.lights[1:])
+    for a, b in zip(ref, got):
+        mean_de, frac, worst = compare(a, b)
+        assert frac >= 0.995 and mean_de < 0.5, (mean_de, frac, worst)
+
+
+def test_numpy_backend_light_kit_follows_the_camera():
+    """The NumPy backend places camera lights per render too (lights_in_world): per vertex vs
+    VTK's per fragment, mean ΔE < 0.5 at every camera position (measured 0.25)."""
+    ref, _ = _follow_camera(None)
+    got, lit = _follow_camera("numpy")
+    assert lit.backend == "numpy"
+    for a, b in zip(ref, got):
+        mean_de, _, _ = compare(a, b)
+        assert mean_de < 0.5, mean_de
+    assert (got[0] != got[1]).any()
+
+
+def test_camera_light_positions_scale_with_the_camera_distance():
+    """A positional camera light (pyvista's "camera light", lengths in units of the distance to the
+    focal point): moving the focal point along the view axis leaves the view matrix unchanged but
+    moves the light; the shader follows as VTK does."""
+
+    def setup(pl):
+        pl.remove_all_lights()
+        pl.add_light(pv.Light(position=(0.4, 0.3, 0.9), focal_point=(0, 0, 0), positional=True, cone_angle=120,
+                              light_type="camera light"))
+
+    moves = [lambda cam: None, lambda cam: cam.SetDistance(cam.GetDistance() * 0.55),
+             lambda cam: cam.SetDistance(cam.GetDistance() * 3.0)]
+    ref, _ = _follow_camera(None, setup, moves)
+    got, lit = _follow_camera("shader", setup, moves)
+    assert isinstance(lit.lights[1], lm.PointLight) and lit.lights[1].frame == "camera"
+    assert (ref[0] != ref[1]).any()
+    for a, b in zip(ref, got):
+        mean_de, frac, worst = compare(a, b)
+        assert frac >= 0.995 and mean_de < 0.5, (mean_de, frac, worst)
