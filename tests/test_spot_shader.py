@@ -191,3 +191,23 @@ def test_moving_spot_and_camera_spot_do_not_recompile():
         assert (changed != turned).any() and b.compilations == 1
     finally:
         pl.close()
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])
+def test_loop_styles_with_falloff_lights_render_the_same(shading):
+    """Plain lights in loops, fall-off lights written out after them: same image as unrolled."""
+    lights = [lm.AmbientLight(0.2), lm.DirectionalLight((-1, -1, -2), diffuse=0.5), lm.PointLight((3, 2, 4)),
+              lm.SpotLight((1, 1.5, 3), (-1, -1.5, -3), cone_angle=20, attenuation=(0.5, 0.1, 0.05)),
+              lm.PointLight((-2, 1, 2), attenuation=(0.2, 0.0, 0.2))]
+    imgs = []
+    for loop in ("unrolled", "loop"):
+        pl = offscreen_plotter((120, 120))
+        try:
+            pl.camera_position = [(0.5, 0.8, 4.0), (0, 0, 0), (0, 1, 0)]
+            actor = pl.add_mesh(sphere(24), color="white", smooth_shading=True)
+            b = ShaderBackend(actor, pl.renderer, MAT, lights, shading, loop=loop)
+            imgs.append(snap(pl))
+            assert not b.failed
+        finally:
+            pl.close()
+    assert imgs[0].mean() > 20 and np.abs(imgs[0].astype(int) - imgs[1]).max() <= 1

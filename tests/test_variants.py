@@ -68,21 +68,47 @@ class TestVariantKey:
         assert used == [LIGHTS[1], LIGHTS[2]]
 
 
+#: LIGHTS with a spot (attenuated), an attenuated point light and a camera-frame spot
+FALLOFF_LIGHTS = LIGHTS + [
+    lm.SpotLight((0, 1, 4), (0, -1, -4), cone_angle=20, exponent=2, attenuation=(1, 0.1, 0.01)),
+    lm.PointLight((2, 0, 1), attenuation=(0.5, 0, 0.2)),
+    lm.SpotLight((0, 0, 1), (0, 0, -1), frame="camera"),
+]
+
+
 class TestAssembly:
     @pytest.mark.parametrize("shading", SHADINGS)
     @pytest.mark.parametrize("loop", ["unrolled", "loop"])
     @pytest.mark.parametrize("material", [MAT, MAT.replace(specular=0), MAT.replace(diffuse=0), MAT.replace(ambient=0)])
-    def test_declared_uniforms_are_the_used_ones(self, shading, loop, material):
-        key = variant_key(material, LIGHTS, shading, loop=loop)
+    @pytest.mark.parametrize("lights,color_space", [(LIGHTS, "srgb"), (FALLOFF_LIGHTS, "linear")])
+    def test_declared_uniforms_are_the_used_ones(self, shading, loop, material, lights, color_space):
+        key = variant_key(material, lights, shading, loop=loop, color_space=color_space)
         a = assemble(key)
-        vals = uniform_values(material, LIGHTS, key)
+        vals = uniform_values(material, lights, key)
         for stage in ("vertex", "fragment"):
             code = code_only("\n".join(r.code for r in a["replacements"] if r.stage == stage))
             used = set(re.findall(r"\blm_(?:light\d+_\w+|ka|kd|ks|ns|kaLa|La|parallel|nm\d)\b", code))
             declared = set(a["uniforms"][stage])
             assert used == declared, (stage, used ^ declared)
             for name in declared:  # every declared uniform gets a value (static or per render)
-                assert name in vals or re.match(r"lm_(light\d+_vec|parallel|nm\d)$", name), name
+                assert name in vals or re.match(r"lm_(light\d+_(vec|axis)|parallel|nm\d)$", name), name
+
+    def test_falloff_key(self):
+        key = variant_key(MAT, FALLOFF_LIGHTS, color_space="linear")
+        assert key.lights == ("point", "directional", "spot", "point", "spot")
+        assert key.attenuated == (2, 3) and key.color_space == "linear"
+        assert key.falloff(2) and key.falloff(3) and key.falloff(4) and not key.falloff(0)
+        with pytest.raises(ValueError, match="attenuated"):
+            VariantKey("phong", ("directional",), True, True, False, attenuated=(0,))
+        with pytest.raises(ValueError, match="color_space"):
+            VariantKey("phong", (), True, True, False, color_space="gamma")
+
+    @pytest.mark.parametrize("loop", ["unrolled", "loop"])
+    def test_falloff_lights_written_out_in_both_loop_styles(self, loop):
+        fs = code_only(glsl(MAT, FALLOFF_LIGHTS, "phong", loop=loop)["fragment"])
+        for i in (2, 3, 4):
+            assert f"vec3 lm_toL = lm_light{i}_vec - P;" in fs
+        assert "lm_light3_axis" not in fs and "lm_light4_att" not in fs
 
     def test_diffuse_only_has_no_transcendentals(self):
         src = glsl(MAT.replace(specular=0), LIGHTS, "phong")
