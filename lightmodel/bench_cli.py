@@ -49,7 +49,10 @@ same mesh in one window, only one visible at a time, programs compiled before
 timing; rounds visit every contender in turn (A B C ... A B C ...), each round
 one frame or evaluation per contender, and the median over rounds is kept
 (5 rounds; 3 for meshes of 2e5 vertices and more). The first, untimed call of
-each contender compiles its program and measures ``peak_mb``.
+each contender compiles its program and measures ``peak_mb``. Meshes of
+5e5 vertices and more (the 1e6 level) run at shininess 100 and 1000 only
+(``FULL["large_shininess"]``): there Gouraud has long converged for broad
+lobes, and one shininess costs ~35 s. The run prints its elapsed time.
 Nothing here asserts a time.
 
 Property sweeps
@@ -97,9 +100,14 @@ COLUMNS = [
 ]
 
 FULL = dict(sizes=(100, 1_000, 10_000, 100_000, 1_000_000), shininess=(1, 10, 100, 1000), window=(200, 200),
-            rounds=5, scenes=("sphere", "torus", "superquadric", "airplane"), examples=25)
+            rounds=5, scenes=("sphere", "torus", "superquadric", "airplane"), examples=25,
+            large=500_000, large_shininess=(100, 1000))
 QUICK = dict(sizes=(100, 2_000, 40_000), shininess=(10, 1000), window=(160, 160), rounds=3,
-             scenes=("sphere", "torus"), examples=8)
+             scenes=("sphere", "torus"), examples=8, large=None, large_shininess=None)
+#: ``large``/``large_shininess``: meshes of at least ``large`` vertices are measured at those shininess values
+#: only. At 1e6 vertices one shininess costs ~35 s (NumPy's flat and per-pixel evaluations take 1-4 s each,
+#: five times: warm-up and rounds), and Gouraud has converged there for ns <= 10 (the lobe, ~1/sqrt(ns) rad
+#: wide, spans tens of triangles from 1e5 vertices on): the largest size matters for the narrow lobes.
 
 CONTENDERS = [("flat", "shader"), ("gouraud", "shader"), ("phong", "shader"), ("flat", "numpy"),
               ("gouraud", "numpy"), ("phong", "numpy"), ("phong", "vtk")]
@@ -481,56 +489,119 @@ def render_case(case, window=64):
 
 def on_cutoff(case) -> bool:
     """Whether a case sits on the specular cut-off over an area: a flattened (near-singular) surface with a
-    light in its plane has N·L = 0 at every point, and with ns < 1 the specular term jumps from 0 to almost
-    ks across N·L = 0, so float32 rounding alone decides the colour of every pixel. Such cases are excluded
-    from the cross-backend sweeps (hypothesis ``assume``; counted as skipped in the bench).
+    light in its plane has N·L = 0 at every point, so float32 rounding alone decides at every pixel whether
+    that light's specular term ``ks·Ls·I·max(V·R, 0)^ns`` (R = −L there) is on. With a point light on one of
+    its vertices (``"surface"``) V·R = −V·L takes any value, so the jump is visible at any ns; with the
+    ``"grazing"`` light, perpendicular to the view, V·R ≈ 0 and the jump is visible for ns < 1 only
+    (``test_cutoff_case_is_float32_rounding``). Such cases are excluded from the cross-backend sweeps
+    (hypothesis ``assume``; counted as skipped in the bench).
 
-    A point light exactly on a vertex (``light="surface"``) is not excluded: it is singular at that vertex
-    only, whose pixels :func:`singular_pixels` takes out of the comparison."""
+    A point light on a vertex of a surface that is not flattened is not excluded: it is singular at that
+    vertex only (its neighbours see the light at N·L ≈ −0.1, well off the cut-off), whose pixels
+    :func:`singular_pixels` takes out of the Gouraud comparison."""
     sc = np.abs(np.asarray(case["scale"], float))
     flat = sc.min() < 1e-2 * sc.max()
-    return bool(case["ns"] < 1 and flat and case["light"] == "grazing")
+    return bool(flat and (case["light"] == "surface" or (case["light"] == "grazing" and case["ns"] < 1)))
 
 
-def singular_pixels(pl, mesh, M, lights, shape):
-    """Pixels whose Gouraud colour depends on a vertex that carries a point light.
+def needle(case) -> bool:
+    """Whether a case collapses the sphere onto a line (two axes under 1e-2 of the largest).
 
-    At a vertex exactly at a point light, L = unit(P_light − P) is undefined: the model (and the NumPy
-    backend, in float64) takes L = 0 there, no diffuse or specular term, while the shader's float32
-    P_light − P is rounding noise of about u·|P_view| (the two sides of the subtraction come from the CPU in
-    float64 and from the GPU's MCVCMatrix in float32), whose direction, hence N·L and the vertex colour,
-    rounding alone decides: up to kd·Ld·I + ks·Ls·I apart. Per-vertex shading spreads that colour over the
-    vertex's triangles (about 1 % of a 64×64 view of the 400-vertex sphere). Moving the light 1e-3 of the
-    radius off the vertex brings every pixel back within 1 level. Returns a boolean (H, W) mask of the
-    pixels those triangles cover (dilated by one pixel), empty when no light sits on a vertex.
+    Its triangles are then slivers (aspect down to 1e-6) covering a few pixels at most. The GPU computes
+    their barycentric coordinates in float32 with a relative error of about u/aspect (6e-2 at 1e-6), while
+    :func:`render_reference` intersects each pixel's ray with the triangle in float64, so interpolated
+    normals, hence per-fragment colours, differ by rounding alone (3 levels on the one pixel of
+    ``scale=(1e-8, 1e-14, 1e-14)``). Excluded from the per-fragment comparison only; the Gouraud one
+    interpolates colours with the same rasteriser on both sides and keeps them."""
+    sc = np.sort(np.abs(np.asarray(case["scale"], float)))
+    return bool(sc[1] < 1e-2 * sc[2])
+
+
+#: |N·L| (float64) below which the shader's float32 (normal matrix, normals, light vectors: a few u each,
+#: times the conditioning of a flattened normal matrix) may put a vertex on the other side of the cut-off.
+CUTOFF_NDL = 1e-5
+
+
+def singular_pixels(pl, mesh, M, lights, shape, material=None):
+    """Pixels whose Gouraud colour depends on a vertex at a discontinuity of the model, where rounding
+    alone decides its colour. Two kinds of vertex:
+
+    * a vertex exactly at a point light: L = unit(P_light − P) is undefined there. The model (and the
+      NumPy backend, in float64) takes L = 0, no diffuse or specular term, while the shader's float32
+      P_light − P is rounding noise of about u·|P_view| (the two sides of the subtraction come from the
+      CPU in float64 and from the GPU's MCVCMatrix in float32), whose direction, hence N·L and the vertex
+      colour, rounding decides: up to kd·Ld·I + ks·Ls·I apart. Moving the light 1e-3 of the radius off
+      the vertex brings every pixel back within 1 level (``test_light_on_a_vertex_is_singular_there_only``).
+    * a vertex on the specular cut-off, |N·L| < :data:`CUTOFF_NDL` in float64 (the poles of the sphere
+      under the ``"grazing"`` light, N·L = 2e-17): the specular term of that light, up to ks·Ls·I (all
+      of it at ns = 0), is on or off as float32 rounds N·L. Only where ks·Ls·I reaches 1/255.
+
+    Per-vertex shading spreads such a vertex's colour over its triangles (about 1 % of a 64×64 view of
+    the 400-vertex sphere). Returns a boolean (H, W) mask of the pixels those triangles cover (dilated by
+    one pixel), empty when no vertex is at a discontinuity.
     """
     from matplotlib.path import Path as MPath
 
-    from .scene import PointLight
+    from .scene import DirectionalLight, PointLight
+    from .transforms import normal_matrix
 
     h, w = shape
     mask = np.zeros((h, w), bool)
     wp = np.asarray(mesh.points, float) @ M[:3, :3].T + M[:3, 3]
-    faces = None
-    ren = pl.renderer
+    flagged = np.zeros(len(wp), bool)
+    normals = mesh.point_data.get("Normals")
+    N = None
+    if normals is not None:
+        N = np.asarray(normals, float) @ normal_matrix(M).T
+        n = np.linalg.norm(N, axis=1, keepdims=True)
+        N = np.divide(N, n, out=np.zeros_like(N), where=n > 0)
+    cam = pl.camera
+    if cam.parallel_projection:
+        V_all = -np.asarray(cam.direction, float)
+    else:
+        V_all = np.asarray(cam.position, float) - wp
+        V_all /= np.maximum(np.linalg.norm(V_all, axis=1, keepdims=True), 1e-300)
     for light in lights:
-        if not isinstance(light, PointLight):
+        if isinstance(light, PointLight):
+            D = np.asarray(light.position, float) - wp
+            flagged |= np.all(D == 0, axis=1)
+        elif isinstance(light, DirectionalLight):
+            D = np.broadcast_to(-np.asarray(light.direction, float), wp.shape)
+        else:
             continue
-        on = np.flatnonzero(np.all(wp == np.asarray(light.position, float), axis=1))
-        if not len(on):
+        if N is None:
             continue
-        if faces is None:
-            faces = mesh.faces.reshape(-1, 4)[:, 1:] if mesh.is_all_triangles else mesh.triangulate().faces.reshape(-1, 4)[:, 1:]
-        for tri in faces[np.isin(faces, on).any(axis=1)]:
-            xy = []
-            for p in wp[tri]:
-                ren.SetWorldPoint(*p, 1.0)
-                ren.WorldToDisplay()
-                x, y, _ = ren.GetDisplayPoint()
-                xy.append((x, h - 1 - y))  # image rows run top to bottom
-            cols, rows = np.meshgrid(np.arange(w), np.arange(h))
-            inside = MPath(xy).contains_points(np.c_[cols.ravel(), rows.ravel()], radius=1e-9).reshape(h, w)
-            mask |= inside
+        dl = np.linalg.norm(D, axis=1)
+        L = D / np.where(dl > 0, dl, 1)[:, None]
+        ndl = np.einsum("ij,ij->i", N, L)
+        near = (np.abs(ndl) < CUTOFF_NDL) & (dl > 0)
+        if not near.any():
+            continue
+        # the jump: ks·Ls·I·max(V·R, 0)^ns (0^0 = 1), in levels of 255
+        R = 2 * ndl[:, None] * N - L
+        V = V_all[near] if V_all.ndim == 2 else V_all[None]
+        vr = np.maximum(np.einsum("ij,ij->i", np.broadcast_to(V, R[near].shape), R[near]), 0)
+        ks = np.max(np.asarray(material.ks) * np.asarray(light.Ls)) if material is not None else 1.0
+        ns = material.ns if material is not None else 0.0
+        jump = 255 * light.intensity * ks * (np.ones_like(vr) if ns == 0 else vr**ns)
+        idx = np.flatnonzero(near)
+        flagged[idx[jump >= 1]] = True
+    on = np.flatnonzero(flagged)
+    if not len(on):
+        return mask
+    tri_mesh = mesh if mesh.is_all_triangles else mesh.triangulate()
+    faces = tri_mesh.faces.reshape(-1, 4)[:, 1:]
+    ren = pl.renderer
+    cols, rows = np.meshgrid(np.arange(w), np.arange(h))
+    centres = np.c_[cols.ravel(), rows.ravel()]
+    for tri in faces[np.isin(faces, on).any(axis=1)]:
+        xy = []
+        for p in wp[tri]:
+            ren.SetWorldPoint(*p, 1.0)
+            ren.WorldToDisplay()
+            x, y, _ = ren.GetDisplayPoint()
+            xy.append((x, h - 1 - y))  # image rows run top to bottom
+        mask |= MPath(xy).contains_points(centres, radius=1e-9).reshape(h, w)
     if mask.any():  # one pixel of margin: pixel centres against rasterisation rules
         m = mask.copy()
         m[1:] |= mask[:-1]
@@ -588,7 +659,7 @@ def check_render_agreement(case, mode, window=64):
         d = np.abs(shader_img.astype(int) - other.astype(int)).max(axis=-1)
         singular = np.zeros_like(mask)
         if mode == "gouraud":
-            singular = singular_pixels(pl, mesh, M, lights, mask.shape) & mask
+            singular = singular_pixels(pl, mesh, M, lights, mask.shape, material) & mask
             mask &= ~singular
         n = int(mask.sum())
         within = float((d[mask] <= RENDER_TOL).mean()) if n else 1.0
@@ -695,6 +766,9 @@ def extremes_sweep(examples=25, render_examples=None, log=print):
             results.setdefault("skipped (on the specular cut-off, see on_cutoff)", {"cases": 0})["cases"] += 1
             return
         for mode in ("gouraud", "phong"):
+            if mode == "phong" and needle(case):
+                results.setdefault("skipped phong (collapsed to a line, see needle)", {"cases": 0})["cases"] += 1
+                continue
             problems, _ = check_render_agreement(case, mode)
             record(f"shader {mode} vs NumPy {'per-point' if mode == 'gouraud' else 'render_reference'}",
                    problems, case)
@@ -787,13 +861,19 @@ def shape_summary(rows):
                     return float(r[key])
             return float("nan")
 
-        g_falls = [get("gouraud", sizes[-1], ns, "de_max") <= get("gouraud", sizes[0], ns, "de_max") for ns in nss]
-        g_rises = [get("gouraud", v, nss[-1], "de_max") >= get("gouraud", v, nss[0], "de_max") for v in sizes]
-        p_lower = [get("phong", v, ns, "de_max") <= get("gouraud", v, ns, "de_max") + 0.05 for v in sizes for ns in nss]
+        def measured(ns):  # sizes measured at this shininess (the largest meshes run fewer shininess values)
+            return [v for v in sizes if np.isfinite(get("gouraud", v, ns))]
+
+        g_falls = [get("gouraud", measured(ns)[-1], ns, "de_max") <= get("gouraud", measured(ns)[0], ns, "de_max")
+                   for ns in nss]
+        pair = [v for v in sizes if np.isfinite(get("gouraud", v, nss[-1])) and np.isfinite(get("gouraud", v, nss[0]))]
+        g_rises = [get("gouraud", v, nss[-1], "de_max") >= get("gouraud", v, nss[0], "de_max") for v in pair]
+        p_lower = [get("phong", v, ns, "de_max") <= get("gouraud", v, ns, "de_max") + 0.05
+                   for ns in nss for v in measured(ns)]
         table = {f"{shading}": {f"ns={ns:g}": [round(get(shading, v, ns, "de_max"), 2) for v in sizes] for ns in nss}
                  for shading in ("flat", "gouraud", "phong")}
         cost = [get("phong", v, ns, "ms_per_frame") / max(1e-9, get("gouraud", v, ns, "ms_per_frame"))
-                for v in sizes for ns in nss]
+                for ns in nss for v in measured(ns)]
         out[scene] = {
             "gouraud_error_falls_with_tessellation": f"{sum(g_falls)}/{len(g_falls)} shininess values",
             "gouraud_error_rises_with_shininess": f"{sum(g_rises)}/{len(g_rises)} sizes",
@@ -839,12 +919,16 @@ def run(out: Path, *, quick=False, sizes=None, shininess=None, scenes=None, wind
     t0 = time.perf_counter()
     rows = []
     cache = {}
-    log(f"lightmodel bench: scenes {cfg['scenes']}, sizes {cfg['sizes']}, shininess {cfg['shininess']}, "
-        f"window {cfg['window']}, {cfg['rounds']} interleaved rounds")
+    log(f"lightmodel bench: scenes {cfg['scenes']}, sizes {cfg['sizes']}, shininess {cfg['shininess']}"
+        + (f" (from {cfg['large']} vertices: {cfg['large_shininess']})" if cfg.get("large") else "")
+        + f", window {cfg['window']}, {cfg['rounds']} interleaved rounds")
     for name in cfg["scenes"]:
         sizes_here = cfg["sizes"] if _surface_of(name) is not None else (None,)
         for size in sizes_here:
-            rows += _measure_point(name, size, cfg["shininess"], cfg, tolerance, log, cache)
+            nss = cfg["shininess"]
+            if cfg.get("large") and cfg.get("large_shininess") and size is not None and size >= cfg["large"]:
+                nss = tuple(ns for ns in nss if ns in cfg["large_shininess"]) or nss
+            rows += _measure_point(name, size, nss, cfg, tolerance, log, cache)
     grid_s = time.perf_counter() - t0
     log("property sweeps (hypothesis):")
     extremes = extremes_sweep(cfg["examples"], log=log) if cfg["examples"] else {}
@@ -868,7 +952,10 @@ def run(out: Path, *, quick=False, sizes=None, shininess=None, scenes=None, wind
     (out / "results.json").write_text(json.dumps(result, indent=1, default=str), encoding="utf-8")
     log(f"shape: {json.dumps(result['shape'], indent=1)}")
     log(f"auto: {result['auto']}")
-    log(f"wrote {out / 'results.csv'} ({len(rows)} rows), results.json, pareto.png in {result['seconds']['total']} s")
+    total = result["seconds"]["total"]
+    log(f"wrote {out / 'results.csv'} ({len(rows)} rows), results.json, pareto.png")
+    log(f"elapsed: {total:.1f} s ({int(total // 60)} min {total % 60:.0f} s; grid {grid_s:.1f} s, "
+        f"property sweeps {extremes.get('seconds', 0) if isinstance(extremes, dict) else 0} s)")
     return result
 
 

@@ -22,7 +22,8 @@ Derivation (u = 2**-24, the unit roundoff of float32)
    made relative to the eye in float64 and rounded again (``u·|P − eye|``),
    half-coordinates are subtracted (``u·|D|``) and normalised (2u). So
    ``L = unit(P_light − P)`` moves by ``δL <= u·(4 + (|P| + |P − o| + |P_light − o|)/|P_light − P|)``
-   (o: the eye, or the first point light), V likewise, N by 3u. Far from
+   (o: the eye, or the first point light), V likewise, N by 3u. (Plain point and
+   directional lights; attenuation and spot factors, at most 1, are not bounded here.) Far from
    the origin (|P| = 1e4 with distances of 1) that is 1e-3 rad, not 1e-7:
    the input rounding, not the arithmetic, dominates.
 2. Diffuse ``max(N·L, 0)`` is 1-Lipschitz in the cosine: error ``<= kd·Ld·I·δ(N·L)``
@@ -94,12 +95,12 @@ def lobe_error(ns: float, delta, cos_angle=None):
 
     Examples
     --------
-    >>> lobe_error(0.0, 1e-3), round(float(lobe_error(0.5, 1e-6)), 6), round(float(lobe_error(1e6, 1e-7)), 6)
+    >>> float(lobe_error(0.0, 1e-3)), round(float(lobe_error(0.5, 1e-6)), 6), round(float(lobe_error(1e6, 1e-7)), 6)
     (0.0, 0.001, 6.1e-05)
     """
     delta = np.asarray(delta, float)
     if ns == 0:
-        return np.zeros(np.broadcast(delta, cos_angle if cos_angle is not None else 0).shape)[()] * 1.0
+        return np.zeros(np.broadcast(delta, 0.0 if cos_angle is None else np.asarray(cos_angle)).shape)[()]
     if cos_angle is None:
         d = np.minimum(delta, np.pi / 2)
         if ns < 1:

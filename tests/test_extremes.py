@@ -9,19 +9,33 @@ perspective cameras.
 Properties:
 
 * :func:`lightmodel.shade` output is finite and in [0, 1] in float32 and
-  float64, and float32 agrees with float64 within ``bench_cli.F32_TOL`` where
-  the model is continuous (see ``check_shade_extremes``).
+  float64, and float32 agrees with float64 at every point and channel within
+  :func:`lightmodel.tolerance.shade_f32_tolerance` (derived in
+  ``lightmodel/tolerance.py`` from the conditioning of L and V, the
+  shininess, the coefficients and intensities; ``check_shade_extremes``).
+  There is no exclusion: where float32 may put N·L on the other side of 0,
+  or a light or the eye sits on the point, the bound admits the terms that
+  can switch, and nothing more.
 * The per-vertex shader (``shading="gouraud"``) agrees with the NumPy
   backend's per-point colours, and the per-fragment shader (``"phong"``) with
   :func:`lightmodel.render_reference`: at least ``RENDER_FRACTION`` (99.5 %)
-  of covered pixels within ``RENDER_TOL`` (2) levels of 255. That is the
-  documented float32 tolerance: the shader computes in float32 what NumPy
-  computes in float64; 8-bit results differ by at most one level except
-  where a pixel sits on a discontinuity (the specular cut-off at N·L = 0).
-  Cases on that cut-off everywhere (a flattened surface with a light in its
-  plane and ns < 1, ``bench_cli.on_cutoff``) are excluded; the one found,
-  ``scale=(-1e-8, 1e-14, 1e-8), ns=0, light="grazing"``, is kept below as
-  ``test_cutoff_case_is_float32_rounding`` to show what differs there.
+  of covered pixels within ``RENDER_TOL`` (2) levels of 255
+  (``lightmodel.tolerance``). The shader computes in float32 what NumPy
+  computes in float64; 8-bit results differ by at most one level except on
+  a discontinuity. Two classes of discontinuity are handled explicitly:
+
+  - the specular cut-off N·L = 0 over a whole flattened surface with a light
+    in its plane and ns < 1 (``bench_cli.on_cutoff``): excluded; the case
+    found is kept as ``test_cutoff_case_is_float32_rounding``;
+  - a point light exactly on a vertex (``light="surface"``): L is undefined
+    at that vertex (0 in float64, rounding noise in the shader's float32),
+    so its Gouraud colour is decided by rounding; the pixels of its
+    triangles (``bench_cli.singular_pixels``) are left out of the gouraud
+    comparison, every other pixel is still held to the tolerance. The case
+    found is kept as ``test_light_on_a_vertex_is_singular_there_only``;
+  - a sphere collapsed onto a line (``bench_cli.needle``): sliver triangles
+    whose float32 barycentrics on the GPU are off by ~u/aspect; excluded
+    from the per-fragment comparison only.
 
 The same checks run in ``lightmodel bench``, which reports the cases tried and
 failed. Example counts are small (windows 64×64) to keep the suite fast.
@@ -37,11 +51,12 @@ from hypothesis import strategies as st
 import lightmodel as lm
 from conftest import require_gl
 from lightmodel import bench_cli
-from lightmodel.bench_cli import check_render_agreement, check_shade_extremes, on_cutoff
+from lightmodel.bench_cli import check_render_agreement, check_shade_extremes, needle, on_cutoff
+from lightmodel.tolerance import lobe_error, lobe_lipschitz, shade_f32_tolerance
 
 STRAT = bench_cli._strategies()
-FAST = settings(max_examples=50, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
-RENDER = settings(max_examples=25, deadline=None, database=None,
+FAST = settings(max_examples=200, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
+RENDER = settings(max_examples=60, deadline=None, database=None,
                   suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
 MIRRORED = dict(scale=(1.0, -1.0, 1.0), angle=0.4, axis=(0, 0, 1), offset=(0.0, 0.0, 0.0), ns=50.0, light="far",
@@ -56,6 +71,8 @@ TINY = dict(MIRRORED, scale=(1e-8, 1e-8, -1e-8), offset=(1e-2, 0.0, 0.0), ns=0.0
        grazing=st.floats(-1e-3, 1e-3), seed=st.integers(0, 2**31 - 1), at_infinity=st.booleans())
 @example(ns=1e6, coord=1e8, scale=1e-3, grazing=0.0, seed=1, at_infinity=False)
 @example(ns=0.0, coord=-1e8, scale=1e-8, grazing=1e-300, seed=2, at_infinity=True)
+@example(ns=0.5, coord=1e4, scale=1.0, grazing=0.0, seed=190, at_infinity=False)  # 1.04e-3 where the bound is 6.5e-3
+@example(ns=1e-3, coord=0.0, scale=1e-8, grazing=0.0, seed=901614005, at_infinity=False)  # eye on a point, ns -> 0
 def test_shade_is_finite_in_range_and_float32_matches_float64(ns, coord, scale, grazing, seed, at_infinity):
     rng = np.random.default_rng(seed)
     n = 48
@@ -83,8 +100,14 @@ def test_named_extremes_shader_matches_numpy(mode, case):
     assert stats["pixels"] > 200
 
 
+SINGULAR = dict(scale=(-1e-8, 1e-8, 1e-8), angle=2.125, axis=(0.2, -0.5, 0.8), offset=(0.0, 0.0, 0.0), ns=1.0,
+                light="surface", parallel=False)
+
+
 @RENDER
 @given(case=STRAT["case"])
+@example(case=SINGULAR)
+@example(case=dict(SINGULAR, scale=(1e-8, 1e-8, 1e-8), angle=0.0, axis=(0, 0, 1)))
 def test_gouraud_shader_matches_numpy_per_point(case):
     require_gl()
     assume(not on_cutoff(case))
@@ -97,6 +120,7 @@ def test_gouraud_shader_matches_numpy_per_point(case):
 def test_phong_shader_matches_render_reference(case):
     require_gl()
     assume(not on_cutoff(case))
+    assume(not needle(case))  # sliver triangles: float32 barycentrics on the GPU (see bench_cli.needle)
     problems, stats = check_render_agreement(case, "phong")
     assert problems == [], (problems, stats, case)
 
@@ -113,3 +137,71 @@ def test_cutoff_case_is_float32_rounding():
     assert stats["max_diff"] <= 52  # ks·Ls·255 + 1 level of rounding
     assert not on_cutoff(dict(case, ns=1.0))
     assert check_render_agreement(dict(case, ns=1.0), "gouraud")[0] == []
+
+
+def test_light_on_a_vertex_is_singular_there_only():
+    """A point light exactly on a vertex: the model's L = unit(P_light − P) is undefined there (0 in the NumPy
+    backend's float64, rounding noise of ~u·|P_view| in the shader's float32), so that vertex's Gouraud colour
+    differs (4 levels here, 107 at another rotation) over its triangles, ~1 % of the pixels. Outside them the
+    tolerance holds, and moving the light 1e-3 of the radius off the vertex brings every pixel within 1 level:
+    float32 rounding at a singularity, not a bug of either backend or of the mirrored normal matrix."""
+    require_gl()
+    from lightmodel import bench_cli as bc
+    from lightmodel.scene import PointLight
+
+    problems, stats = check_render_agreement(SINGULAR, "gouraud")
+    assert problems == [] and stats["max_diff"] <= 1
+    assert 0 < stats["singular_pixels"] < 0.15 * stats["pixels"] and stats["singular_max_diff"] > 2
+    orig = bc.render_case
+
+    def moved(case, window=64):
+        pl, mesh, M, material, lights = orig(case, window)
+        c, p = M[:3, 3], np.asarray(lights[1].position)
+        lights[1] = PointLight(tuple(c + (p - c) * (1 + 1e-3)), intensity=lights[1].intensity)
+        return pl, mesh, M, material, lights
+
+    bc.render_case = moved
+    try:
+        problems, stats = check_render_agreement(SINGULAR, "gouraud")
+    finally:
+        bc.render_case = orig
+    assert problems == [] and stats["singular_pixels"] == 0 and stats["max_diff"] <= 1
+
+
+def test_lobe_error_bounds():
+    """The shininess part of the float32 tolerance: the closed-form worst cases against a dense sample."""
+    alpha = np.r_[np.linspace(0, np.pi, 200001), np.pi / 2 - np.geomspace(1e-12, 1e-2, 2001)]
+
+    def lobe(a):
+        c = np.cos(a)
+        return np.where(c > 0, np.maximum(c, 0) ** ns, 0.0)
+
+    for ns in (0.001, 0.5, 1.0, 3.0, 128.0, 1e4):
+        for delta in (1e-6, 1e-3):
+            sampled = np.abs(lobe(alpha + delta) - lobe(alpha)).max()
+            worst = float(lobe_error(ns, delta))
+            assert sampled <= worst * (1 + 1e-6) + 1e-12
+            exact = float(np.max(lobe_error(ns, delta, np.cos(alpha[::97]))))
+            assert exact <= worst * (1 + 1e-6) + 1e-12
+    assert lobe_error(0.0, 1.0) == 0.0
+    assert lobe_lipschitz(1.0) == 1.0
+    assert abs(lobe_lipschitz(1e6) - np.sqrt(1e6 / np.e)) < 1e-3
+    assert abs(float(lobe_error(0.5, 1e-6)) - 1e-3) < 1e-8  # (sin δ)^ns: unbounded slope at V·R -> 0
+
+
+def test_f32_tolerance_is_tight_where_well_conditioned():
+    """The tolerance is not a blanket: for a unit scene at the origin it is ~1e-6 (ns = 10) to ~1e-4
+    (ns = 1e6), and float32 stays within it; 1e4 from the origin (distances of ~8) it grows ~100-fold."""
+    rng = np.random.default_rng(7)
+    P = rng.normal(size=(200, 3))
+    N = rng.normal(size=(200, 3))
+    lights = [lm.AmbientLight(0.3), lm.PointLight((3.0, 4.0, 5.0), intensity=0.6),
+              lm.DirectionalLight((1.0, -1.0, -1.0), intensity=0.4)]
+    for ns, hi in ((10.0, 1e-5), (1e6, 1e-3)):
+        m = lm.Material(ambient=0.2, diffuse=0.6, specular=0.3, shininess=ns)
+        tol = shade_f32_tolerance(P, N, m, lights, eye=(0.0, 0.0, 8.0))
+        far = shade_f32_tolerance(P + 1e4, N, m, [lights[0], lm.PointLight((1e4 + 3, 1e4 + 4, 1e4 + 5), intensity=0.6),
+                                                  lights[2]], eye=(1e4, 1e4, 1e4 + 8))
+        assert np.median(tol) < hi
+        assert np.median(far) > 30 * np.median(tol)
+        assert check_shade_extremes(P, N, m, lights, eye=(0.0, 0.0, 8.0)) == []
