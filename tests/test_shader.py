@@ -887,3 +887,28 @@ def test_camera_light_positions_scale_with_the_camera_distance():
     for a, b in zip(ref, got):
         mean_de, frac, worst = compare(a, b)
         assert frac >= 0.995 and mean_de < 0.5, (mean_de, frac, worst)
+
+
+def test_camera_lights_placed_only_when_needed(plotter, monkeypatch):
+    """lights_in_world runs only for scenes with camera lights, and only when the camera moved."""
+    import lightmodel.backends.shader as shader_mod
+
+    calls = []
+    real = shader_mod.lights_in_world
+    monkeypatch.setattr(shader_mod, "lights_in_world", lambda lights, cam: calls.append(1) or real(lights, cam))
+    _camera(plotter)
+    actor = plotter.add_mesh(sphere(20), color="white", smooth_shading=True)
+    b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")  # world lights only
+    for _ in range(3):
+        snap(plotter)
+    plotter.camera.azimuth = 30
+    snap(plotter)
+    assert calls == []
+    b.update(SCENE_MATERIAL, SCENE_LIGHTS + [lm.DirectionalLight((0, 0, -1), frame="camera")])
+    for _ in range(3):
+        snap(plotter)
+    assert len(calls) == 1  # once after the update; unchanged camera: nothing
+    plotter.camera.azimuth = 60
+    snap(plotter)
+    snap(plotter)
+    assert len(calls) == 2

@@ -75,6 +75,14 @@ Limitations
   unlit shader without view coordinates): keep one VTK light on.
 * Vectors shorter than ~1e-19 count as zero in the shader (float32), see
   ``glsl/common.glsl``.
+* Attenuation distances are measured in view coordinates, as VTK does: equal
+  to world distances for the usual rigid camera (a camera with a scaling
+  model transform would scale them).
+* Gouraud with ``color_space="linear"`` interpolates linear light sums and
+  encodes per fragment, where the NumPy backend encodes per vertex and VTK
+  interpolates display values: they differ most where neighbouring vertices
+  differ most (a spot cone's hard edge on a coarse mesh: mean ΔE 0.5 on a
+  40×40 sphere, 0.2 elsewhere; ``tests/test_color_space.py``).
 """
 
 from __future__ import annotations
