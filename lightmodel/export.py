@@ -136,7 +136,8 @@ def _mapped_point_colors(actor, data) -> np.ndarray | None:
     return np.clip(rgb, 0.0, 1.0)
 
 
-def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool = False) -> np.ndarray:
+def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool = False,
+                 color_space: str = "srgb") -> np.ndarray:
     """The colours of an actor's points under lightmodel, for the current camera.
 
     Parameters
@@ -154,6 +155,8 @@ def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool
         Flip the normals of vertices facing away from the eye (VTK lights
         back faces that way); right for what the camera sees now, wrong once
         a viewer turns the model. Default False.
+    color_space : {"srgb", "linear"}, optional
+        As :func:`lightmodel.shade`; the actor's own setting when baking.
 
     Returns
     -------
@@ -206,7 +209,8 @@ def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool
         back = np.einsum("ij,ij->i", nrm, towards_eye) < 0
         nrm[back] *= -1
     colours = _mapped_point_colors(actor, data)
-    return shade(pts, nrm, material, lights, eye, view_direction=view_direction, colors=colours)
+    return shade(pts, nrm, material, lights, eye, view_direction=view_direction, colors=colours,
+                 color_space=color_space)
 
 
 @contextlib.contextmanager
@@ -245,13 +249,14 @@ def baked(actors, renderer_of=None):
         actors = {a: (None, None, renderer_of(a)) for a in actors}
     saved = []
     try:
-        for actor, (material, lights, renderer) in actors.items():
+        for actor, (material, lights, renderer, *rest) in actors.items():
+            color_space = rest[0] if rest else "srgb"
             from .convert import mapper_input
 
             mapper = actor.GetMapper()
             prop = actor.GetProperty()
             data = mapper_input(mapper)
-            rgb = actor_colors(actor, renderer, material, lights)
+            rgb = actor_colors(actor, renderer, material, lights, color_space=color_space)
             copy = pv.wrap(data).copy(deep=False)
             copy.point_data[BAKED_ARRAY] = np.round(rgb * 255).astype(np.uint8)
             state = dict(
@@ -386,23 +391,16 @@ def baked_plotter(plotter):
     found = lightmodel_actors(plotter)
     settings = []
     for actor, lit in found.items():
-        settings.append(
-            (
-                actor,
-                getattr(lit, "_material", None),
-                getattr(lit, "_lights", None),
-                lit.shading,
-                getattr(lit, "requested_backend", "auto"),
-                lit.renderer,
-            )
-        )
+        settings.append((actor, lit.given_material, lit.given_lights, lit.requested_shading,
+                         lit.requested_backend, lit.renderer, lit.color_space))
         _lighting.remove(actor)
     try:
-        with baked({a: (m, l, r) for a, m, l, _s, _b, r in settings}):
+        with baked({a: (m, l, r, c) for a, m, l, _s, _b, r, c in settings}):
             yield tuple(found)
     finally:
-        for actor, material, lights, shading, backend, renderer in settings:
-            _lighting.apply(actor, material, lights, shading=shading, backend=backend, renderer=renderer)
+        for actor, material, lights, shading, backend, renderer, color_space in settings:
+            _lighting.apply(actor, material, lights, shading=shading, backend=backend, renderer=renderer,
+                            color_space=color_space)
 
 
 def current_colors(actor):
@@ -416,13 +414,14 @@ def current_colors(actor):
     lit = _lighting.lighting_of(actor)
     if lit is None:
         raise ValueError("the actor is not lit by lightmodel (call lightmodel.apply first)")
-    material, lights = getattr(lit, "_material", None), getattr(lit, "_lights", None)
-    shading, backend, renderer = lit.shading, getattr(lit, "requested_backend", "auto"), lit.renderer
+    material, lights = lit.given_material, lit.given_lights
+    shading, backend, renderer, space = lit.requested_shading, lit.requested_backend, lit.renderer, lit.color_space
     _lighting.remove(actor)
     try:
-        return actor_colors(actor, renderer, material, lights)
+        return actor_colors(actor, renderer, material, lights, color_space=space)
     finally:
-        _lighting.apply(actor, material, lights, shading=shading, backend=backend, renderer=renderer)
+        _lighting.apply(actor, material, lights, shading=shading, backend=backend, renderer=renderer,
+                        color_space=space)
 
 
 _ORIGINALS: dict = {}

@@ -155,3 +155,27 @@ def test_actor_colors_two_sided(plotter):
     assert actor_colors(actor, plotter.renderer, material, lights).max() == 0  # front side only
     colours = actor_colors(actor, plotter.renderer, material, lights, two_sided=True)
     assert colours.min() > 0.45  # lit with the flipped normal, as VTK does
+
+
+def test_gltf_bakes_in_the_actors_colour_space(plotter, tmp_path):
+    plotter.camera_position = [(0, -4, 2), (0, 0, 0), (0, 0, 1)]
+    actor = plotter.add_mesh(pv.Sphere(theta_resolution=24, phi_resolution=24), smooth_shading=True)
+    lm.apply(actor, MATERIAL, LIGHTS, shading="gouraud", backend="shader", color_space="linear")
+    plotter.render_window.Render()
+    mesh = pv.Sphere(theta_resolution=24, phi_resolution=24)
+    cam = plotter.camera
+    want = lm.shade(mesh.points, mesh.point_data["Normals"], MATERIAL, lm.lights_in_world(LIGHTS, cam),
+                    eye=cam.position, color_space="linear")
+    srgb = lm.shade(mesh.points, mesh.point_data["Normals"], MATERIAL, lm.lights_in_world(LIGHTS, cam),
+                    eye=cam.position)
+    assert np.abs(want - srgb).max() > 0.05  # the two really differ
+    path = tmp_path / "linear.gltf"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        plotter.export_gltf(str(path))
+    doc = json.loads(path.read_text())
+    prim = doc["meshes"][0]["primitives"][0]
+    colours = _gltf_accessor(doc, prim["attributes"]["COLOR_0"], path)[:, :3].astype(float) / 255
+    assert np.abs(colours - want).max() <= 0.5 / 255 + 1e-6
+    lit = lm.lighting_of(actor)
+    assert lit is not None and lit.color_space == "linear" and lit.backend == "shader"
