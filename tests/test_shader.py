@@ -29,7 +29,7 @@ from lightmodel.backends.shader import BackendUnavailable, ShaderBackend
 from lightmodel.metrics import covered_mask, delta_e_image, summarize
 from lightmodel.variants import assemble, glsl, variant_key
 
-pv = pytest.importorskip("pyvista")
+import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 
 SIZE = (200, 200)
 
