@@ -802,7 +802,7 @@ def plot(rows, path: Path, tolerance: float):
 
     colours = {"flat": "tab:orange", "gouraud": "tab:blue", "phong": "tab:green"}
     markers = {"shader": "o", "numpy": "s", "vtk": "^"}
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.2))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6.0))
     ax = axes[0]
     rs = [r for r in rows if r["reference"] == "analytic"] or rows
     t = np.array([float(r["ms_per_frame"]) for r in rs])
@@ -813,7 +813,8 @@ def plot(rows, path: Path, tolerance: float):
             ax.scatter(t[sel], e[sel], c=colours[shading], marker=markers[backend], s=18, alpha=0.65,
                        label=f"{shading} / {backend}")
     front = pareto_front(t, e)
-    ax.step(t[front], e[front], where="post", color="k", lw=1.2, label="Pareto front")
+    ax.step(t[front], e[front], where="post", color="k", lw=1.4, zorder=5, label="Pareto front")
+    ax.scatter(t[front], e[front], marker="D", facecolors="none", edgecolors="k", s=28, lw=0.9, zorder=5)
     auto = [i for i, r in enumerate(rs) if r["auto"] in (True, "True")]
     ax.scatter(t[auto], e[auto], facecolors="none", edgecolors="red", s=70, lw=1.2,
                label=f"shading='auto' (tol. ΔE {tolerance:g})")
@@ -821,7 +822,7 @@ def plot(rows, path: Path, tolerance: float):
     ax.set_xlabel("ms per frame (shader, vtk) or per evaluation (numpy)")
     ax.set_ylabel("ΔE2000, max over pixels both cover, vs analytic surface")
     ax.set_title("Speed against accuracy (all scenes, sizes, shininess)")
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=4)  # below: hides no point
     ax.grid(True, which="both", alpha=0.25)
     ax = axes[1]
     shader = [r for r in rs if r["backend"] == "shader" and r["scene"] == rs[0]["scene"]]
