@@ -10,7 +10,7 @@ from conftest import grab, offscreen_plotter
 from lightmodel.autoshade import ORDER, angular_size, choose_shading, predict_error
 from lightmodel.reference import Sphere, compare, render_analytic, render_reference
 
-pv = pytest.importorskip("pyvista")
+import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 
 LIGHTS = [lm.AmbientLight(0.5), lm.PointLight((4, 5, 6), intensity=0.6), lm.DirectionalLight((1, -0.6, -1), intensity=0.4)]
 

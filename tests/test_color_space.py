@@ -19,7 +19,7 @@ from lightmodel.variants import assemble, glsl, uniform_values, variant_key
 from test_shader import SCENE_LIGHTS, SCENE_MATERIAL, _camera, compare, snap, sphere
 from test_spot_shader import plane_differences
 
-pv = pytest.importorskip("pyvista")
+import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 
 MAT = lm.Material(ambient=(0.1, 0.1, 0.12), diffuse=(0.7, 0.45, 0.3), specular=0.4, shininess=25)
 PLANE_LIGHTS = [lm.AmbientLight(0.3), lm.PointLight((0.3, 0.2, 1.2), diffuse=(1.0, 0.85, 0.6)),

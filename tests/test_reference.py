@@ -15,7 +15,7 @@ import lightmodel as lm
 from conftest import grab, offscreen_plotter
 from lightmodel.reference import Sphere, Superquadric, Torus, compare, fan_triangles, render_analytic, render_reference
 
-pv = pytest.importorskip("pyvista")
+import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 
 MATERIAL = lm.Material(ambient=0.15, diffuse=(0.7, 0.5, 0.35), specular=0.45, shininess=60)
 LIGHTS = [lm.AmbientLight(0.8), lm.PointLight((3, 4, 5), intensity=0.7), lm.DirectionalLight((1, -1, -1), intensity=0.4)]

@@ -20,7 +20,7 @@ from lightmodel.convert import lights_from_renderer, material_from_actor
 from lightmodel.variants import glsl, uniform_values, variant_key
 from test_shader import _pixel_points, _plane_scene, compare, snap, sphere
 
-pv = pytest.importorskip("pyvista")
+import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 
 
 def code_only_src(src: str) -> str:
