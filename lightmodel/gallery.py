@@ -1175,6 +1175,49 @@ def _page(title: str, body: str, back: str = "index.html") -> str:
             f'<p><a href="{back}">← gallery</a></p></header><main>{body}</main></body></html>')
 
 
+def _bench_findings(results: dict) -> str:
+    """The benchmark's measured findings (``results.json``) as an HTML summary."""
+    settings = results.get("settings", {})
+    rows = []
+    for scene, shape in results.get("shape", {}).items():
+        if not shape:
+            continue
+        rows.append([scene, shape.get("gouraud_error_falls_with_tessellation", "-"),
+                     shape.get("gouraud_error_rises_with_shininess", "-"),
+                     shape.get("phong_error_at_most_gouraud", "-"),
+                     _num(shape.get("phong_over_gouraud_frame_time_median"))])
+    html = ("<p>Every point of the grid below is one measurement: a scene, a shading mode, a backend, a "
+            "tessellation and a shininess, timed (median of interleaved frames for the shader and VTK, of "
+            "evaluations for NumPy) and compared with the reference (CIEDE2000 over covered pixels: the "
+            "analytic surface for the sphere, torus and superquadric; per-fragment Phong for real meshes, "
+            "which have no ground truth). The left plot is time against the worst pixel's error with the "
+            "Pareto front; red circles are what <code>shading=\"auto\"</code> chose. The right plot is "
+            "the error of each mode against tessellation: Gouraud's falls with tessellation and rises with "
+            "shininess, Phong's does not depend on shininess. The floor near ΔE 1 is silhouette pixels, "
+            "which no shading mode removes.</p>")
+    if settings:
+        html += (f'<p class="note">Grid: sizes {_esc(settings.get("sizes"))}, shininess '
+                 f'{_esc(settings.get("shininess"))}, window {_esc(settings.get("window"))}, scenes '
+                 f'{_esc(settings.get("scenes"))}{" (quick run)" if settings.get("quick") else ""}; '
+                 f'{_num(results.get("seconds", {}).get("total"), 0)} s.</p>')
+    if rows:
+        html += _html_table("Expected shape, checked", ["scene", "Gouraud error falls with tessellation",
+                                                       "Gouraud error rises with shininess",
+                                                       "Phong error ≤ Gouraud's", "Phong / Gouraud frame time"],
+                            rows)
+    auto = results.get("auto")
+    if auto:
+        html += (f'<p><code>shading="auto"</code> (tolerance ΔE {_num(auto.get("tolerance_de_max"))}): '
+                 f'{auto.get("choice_within_tolerance_or_phong")} of {auto.get("points")} choices within the '
+                 f'tolerance or Phong; a cheaper mode was within the tolerance in '
+                 f'{auto.get("a_cheaper_mode_was_within_tolerance")} cases.</p>')
+    ext = {k: v for k, v in results.get("extremes", {}).items() if isinstance(v, dict) and "tried" in v}
+    if ext:
+        html += _html_table("Property-based sweeps at the extremes (hypothesis)", ["sweep", "tried", "failed"],
+                            [[k, v["tried"], v["failed"]] for k, v in ext.items()])
+    return html
+
+
 @extra_page
 def tradeoffs_page(out: Path, bench: Path):
     """The "Trade-offs" page, when the benchmark has written ``pareto.png`` (and tables) in ``bench``."""
@@ -1184,15 +1227,22 @@ def tradeoffs_page(out: Path, bench: Path):
     dest = out / "tradeoffs"
     dest.mkdir(parents=True, exist_ok=True)
     body = ""
+    js = bench / "results.json"
+    if js.is_file():
+        try:
+            body += _bench_findings(json.loads(js.read_text(encoding="utf-8")))
+        except (ValueError, KeyError, TypeError) as exc:  # a partial file: say so, keep the page
+            body += f'<p class="note">results.json could not be summarised: {_esc(exc)}</p>'
     for img in sorted(bench.glob("*.png")):
         shutil.copyfile(img, dest / img.name)
-        body += f'<figure><img src="tradeoffs/{_esc(img.name)}" alt="{_esc(img.stem)}" style="max-width:100%"><figcaption>{_esc(img.name)}</figcaption></figure>'
+        body += (f'<figure style="max-width:1440px"><img src="tradeoffs/{_esc(img.name)}" alt="{_esc(img.stem)}" '
+                 f'style="width:100%;max-width:1440px"><figcaption>{_esc(img.name)}</figcaption></figure>')
     for csvf in sorted(bench.glob("*.csv")):
         shutil.copyfile(csvf, dest / csvf.name)
         body += _csv_table(csvf) + f'<p class="note"><a href="tradeoffs/{_esc(csvf.name)}">{_esc(csvf.name)}</a></p>'
-    for js in sorted(bench.glob("*.json")):
-        shutil.copyfile(js, dest / js.name)
-        body += f'<p class="note"><a href="tradeoffs/{_esc(js.name)}">{_esc(js.name)}</a></p>'
+    for jsf in sorted(bench.glob("*.json")):
+        shutil.copyfile(jsf, dest / jsf.name)
+        body += f'<p class="note"><a href="tradeoffs/{_esc(jsf.name)}">{_esc(jsf.name)}</a></p>'
     (out / "tradeoffs.html").write_text(_page("Trade-offs: speed against accuracy", body), encoding="utf-8")
     return ("Trade-offs", "tradeoffs.html")
 
