@@ -16,7 +16,7 @@ import numpy as np
 
 from .color import import_colour
 
-__all__ = ["delta_e_image", "summarize", "covered_mask", "to_float_rgb"]
+__all__ = ["delta_e_image", "summarize", "covered_mask", "erode", "to_float_rgb"]
 
 
 def to_float_rgb(img) -> np.ndarray:
@@ -73,3 +73,24 @@ def summarize(de: np.ndarray, mask=None) -> dict:
         "max": float(vals.max()),
         "pixels": int(vals.size),
     }
+
+
+def erode(mask, n: int = 1) -> np.ndarray:
+    """Pixels of ``mask`` whose 4-connected neighbours within ``n`` steps are all in it.
+
+    Leaves out silhouette pixels, where coverage differs between renderers.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> m = np.zeros((5, 5), bool); m[1:4, 1:4] = True
+    >>> int(erode(m).sum())
+    1
+    """
+    m = np.asarray(mask, dtype=bool).copy()
+    for _ in range(n):
+        m[1:] &= m[:-1].copy()
+        m[:-1] &= m[1:].copy()
+        m[:, 1:] &= m[:, :-1].copy()
+        m[:, :-1] &= m[:, 1:].copy()
+    return m

@@ -9,6 +9,7 @@ import lightmodel as lm
 from conftest import grab, offscreen_plotter
 from lightmodel.autoshade import ORDER, angular_size, choose_shading, predict_error
 from lightmodel.reference import Sphere, compare, render_analytic, render_reference
+from lightmodel.metrics import erode
 
 import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 
@@ -91,15 +92,6 @@ def test_bad_input():
         choose_shading("sphere", material(1), LIGHTS)
 
 
-def erode(mask, n):
-    """Pixels whose 4-neighbours within n steps are all in ``mask`` (the prediction excludes silhouettes)."""
-    m = mask.copy()
-    for _ in range(n):
-        m[1:] &= m[:-1].copy()
-        m[:-1] &= m[1:].copy()
-        m[:, 1:] &= m[:, :-1].copy()
-        m[:, :-1] &= m[:, 1:].copy()
-    return m
 
 
 @pytest.mark.parametrize("size, ns", [(300, 10), (3000, 100), (30000, 1000)])

@@ -26,7 +26,7 @@ import vtk
 import lightmodel as lm
 from conftest import offscreen_plotter
 from lightmodel.backends.shader import BackendUnavailable, ShaderBackend
-from lightmodel.metrics import covered_mask, delta_e_image, summarize
+from lightmodel.metrics import covered_mask, delta_e_image, erode, summarize
 from lightmodel.variants import assemble, glsl, variant_key
 
 import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
@@ -50,15 +50,6 @@ def compare(a, b):
     return de["mean"], float((d[mask] <= 2).mean()), int(d[mask].max())
 
 
-def erode(mask, n=1):
-    """Pixels whose neighbours within n pixels (4-connected steps) are all in ``mask``."""
-    m = mask.copy()
-    for _ in range(n):
-        m[1:] &= m[:-1].copy()
-        m[:-1] &= m[1:].copy()
-        m[:, 1:] &= m[:, :-1].copy()
-        m[:, :-1] &= m[:, 1:].copy()
-    return m
 
 
 def vtk_lights(pl):
@@ -694,8 +685,9 @@ def test_no_vtk_light_is_refused():
         pl.close()
 
 
-def test_compile_failure_warns_and_falls_back(plotter, monkeypatch):
-    """A program that does not compile: one warning with the log, on_failure(log), re-rendered."""
+@pytest.fixture
+def broken_fragment_shader(monkeypatch):
+    """Every variant's fragment lighting gets a line that does not compile."""
     import lightmodel.backends.shader as shader_mod
 
     real = shader_mod.assemble
@@ -708,6 +700,10 @@ def test_compile_failure_warns_and_falls_back(plotter, monkeypatch):
         return a
 
     monkeypatch.setattr(shader_mod, "assemble", broken)
+
+
+def test_compile_failure_warns_and_falls_back(plotter, broken_fragment_shader):
+    """A program that does not compile: one warning with the log, on_failure(log), re-rendered."""
     _camera(plotter)
     actor = plotter.add_mesh(sphere(20), color="white")
     calls = []
@@ -729,20 +725,8 @@ def test_compile_failure_warns_and_falls_back(plotter, monkeypatch):
 
 
 # --------------------------------------------------------------------------- through lm.apply
-def test_apply_auto_falls_back_to_numpy_on_compile_failure(plotter, monkeypatch):
+def test_apply_auto_falls_back_to_numpy_on_compile_failure(plotter, broken_fragment_shader):
     """lm.apply(backend="auto"): the shader's on_failure hands over to the NumPy backend."""
-    import lightmodel.backends.shader as shader_mod
-
-    real = shader_mod.assemble
-
-    def broken(key):
-        a = real(key)
-        for r in a["replacements"]:
-            if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
-                object.__setattr__(r, "code", r.code + "\n  this_does_not_compile;\n")
-        return a
-
-    monkeypatch.setattr(shader_mod, "assemble", broken)
     _camera(plotter)
     actor = plotter.add_mesh(sphere(20), color="white", smooth_shading=True)
     with warnings.catch_warnings(record=True) as w:
