@@ -109,7 +109,11 @@ class Lighting:
         self._impl = None
         self._observer = None
         self.color_space = color_space
-        self.configure(material, lights, shading, backend, tolerance, color_space=color_space)
+        try:
+            self.configure(material, lights, shading, backend, tolerance, color_space=color_space)
+        except BaseException:
+            self.remove()  # leave no observer behind when no backend could attach
+            raise
 
     # ----------------------------------------------------------------- resolving
     @property

@@ -78,3 +78,15 @@ def test_bad_tolerance():
     with pytest.raises(ValueError, match="tolerance must be >= 0"):
         lm.apply(actor, MAT, LIGHTS, shading="auto", tolerance=-1)
     pl.close()
+
+
+def test_failed_apply_leaves_no_observer():
+    pl = offscreen_plotter()
+    pl.remove_all_lights()  # the shader backend refuses a renderer with no VTK light
+    actor = pl.add_mesh(pv.Sphere(), smooth_shading=True)
+    before = pl.renderer.HasObserver("StartEvent")
+    with pytest.raises(lm.BackendUnavailable):
+        lm.apply(actor, MAT, LIGHTS, backend="shader")
+    assert pl.renderer.HasObserver("StartEvent") == before
+    assert lm.lighting_of(actor) is None
+    pl.close()
