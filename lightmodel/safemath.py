@@ -130,7 +130,24 @@ def specular_factor(h: np.ndarray, ns: float, lit: np.ndarray) -> np.ndarray:
     """
     if ns == 0:
         return lit.astype(h.dtype)
+    # The factor is 0 outside the lit side and where V·R <= 0 (h >= 1): evaluate
+    # log and exp only where it is not, when that is a minority of the points.
+    where = lit & (h < 1)
+    count = int(np.count_nonzero(where))
+    if count < 0.6 * where.size:
+        out = np.zeros(h.shape, dtype=h.dtype)
+        if count:
+            idx = np.flatnonzero(where)
+            out.flat[idx] = _lobe(h.ravel()[idx], ns)
+        return out
     np.minimum(h, 1, out=h)
+    f = _lobe(h, ns)
+    f *= lit
+    return f
+
+
+def _lobe(h: np.ndarray, ns: float) -> np.ndarray:
+    """``(1 - h)^ns`` for h in [0, 1] and ns > 0, as ``exp(ns·log1p(-h))``; h is overwritten."""
     np.negative(h, out=h)
     f = log1p_accurate(h)
     # A positive ns must stay positive in the working dtype (1e-50 would round
@@ -138,5 +155,4 @@ def specular_factor(h: np.ndarray, ns: float, lit: np.ndarray) -> np.ndarray:
     f *= max(h.dtype.type(ns), np.finfo(h.dtype).tiny)
     with np.errstate(under="ignore"):
         np.exp(f, out=f)
-    f *= lit
     return f
