@@ -386,21 +386,16 @@ def baked_plotter(plotter):
     'numpy'
     >>> pl.close()
     """
-    from . import lighting as _lighting
-
     found = lightmodel_actors(plotter)
-    settings = []
-    for actor, lit in found.items():
-        settings.append((actor, lit.given_material, lit.given_lights, lit.requested_shading,
-                         lit.requested_backend, lit.renderer, lit.color_space))
-        _lighting.remove(actor)
+    for lit in found.values():
+        lit.suspend()  # the same Lighting comes back: handles the user holds stay valid
     try:
-        with baked({a: (m, l, r, c) for a, m, l, _s, _b, r, c in settings}):
+        with baked({a: (lit.given_material, lit.given_lights, lit.renderer, lit.color_space)
+                    for a, lit in found.items()}):
             yield tuple(found)
     finally:
-        for actor, material, lights, shading, backend, renderer, color_space in settings:
-            _lighting.apply(actor, material, lights, shading=shading, backend=backend, renderer=renderer,
-                            color_space=color_space)
+        for lit in found.values():
+            lit.resume()
 
 
 def current_colors(actor):
@@ -414,14 +409,11 @@ def current_colors(actor):
     lit = _lighting.lighting_of(actor)
     if lit is None:
         raise ValueError("the actor is not lit by lightmodel (call lightmodel.apply first)")
-    material, lights = lit.given_material, lit.given_lights
-    shading, backend, renderer, space = lit.requested_shading, lit.requested_backend, lit.renderer, lit.color_space
-    _lighting.remove(actor)
+    lit.suspend()
     try:
-        return actor_colors(actor, renderer, material, lights, color_space=space)
+        return actor_colors(actor, lit.renderer, lit.given_material, lit.given_lights, color_space=lit.color_space)
     finally:
-        _lighting.apply(actor, material, lights, shading=shading, backend=backend, renderer=renderer,
-                        color_space=space)
+        lit.resume()
 
 
 _ORIGINALS: dict = {}

@@ -109,6 +109,7 @@ class Lighting:
         self._impl = None
         self._observer = None
         self.color_space = color_space
+        self.tolerance = tolerance
         try:
             self.configure(material, lights, shading, backend, tolerance, color_space=color_space)
         except BaseException:
@@ -212,6 +213,7 @@ class Lighting:
         self.color_space = color_space
         self.requested_backend = backend
         self.requested_shading = shading
+        self.tolerance = tolerance
         self.material, self.lights = self._resolve()
         if shading == "auto":
             from .autoshade import choose_shading
@@ -232,15 +234,32 @@ class Lighting:
             self._impl = None
         self._start()
 
-    def remove(self):
-        """Restore VTK's own rendering of the actor (same as :func:`remove`)."""
+    def suspend(self):
+        """Take the lighting off the actor for a while (VTK's own rendering), keeping this object.
+
+        :meth:`resume` puts it back with the same settings; exports use this to
+        show baked colours. :func:`lighting_of` gives None meanwhile.
+        """
         if self._observer is not None:
             self.renderer.RemoveObserver(self._observer)
             self._observer = None
         if self._impl is not None:
             self._impl.detach()
             self._impl = None
-        _BINDINGS.pop(_key(self.actor), None)
+
+    def resume(self):
+        """Put the lighting back after :meth:`suspend`, with the settings it had."""
+        if self._impl is None:
+            self.configure(self._material, self._lights, self.requested_shading, self.requested_backend,
+                           self.tolerance, color_space=self.color_space)
+            _BINDINGS[_key(self.actor)] = weakref.ref(self)
+
+    def remove(self):
+        """Restore VTK's own rendering of the actor (same as :func:`remove`)."""
+        self.suspend()
+        ref = _BINDINGS.get(_key(self.actor))
+        if ref is not None and ref() in (self, None):
+            del _BINDINGS[_key(self.actor)]
 
     def __repr__(self):
         return (f"<lightmodel.Lighting on {type(self.actor).__name__} {_key(self.actor)}: shading={self.shading!r}, "
@@ -341,8 +360,11 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
 
 def lighting_of(actor):
     """The :class:`Lighting` lightmodel put on ``actor``, or None."""
-    ref = _BINDINGS.get(_key(actor))
+    key = _key(actor)
+    ref = _BINDINGS.get(key)
     lit = None if ref is None else ref()
+    if ref is not None and lit is None:
+        del _BINDINGS[key]  # its plotter was closed
     if lit is None or lit.actor is not actor or lit._impl is None:
         return None
     return lit

@@ -179,3 +179,17 @@ def test_gltf_bakes_in_the_actors_colour_space(plotter, tmp_path):
     assert np.abs(colours - want).max() <= 0.5 / 255 + 1e-6
     lit = lm.lighting_of(actor)
     assert lit is not None and lit.color_space == "linear" and lit.backend == "shader"
+
+
+def test_handle_stays_valid_across_an_export(plotter, tmp_path):
+    actor = plotter.add_mesh(pv.Sphere(), smooth_shading=True, color="tan")
+    vtk_img = plotter.screenshot(return_img=True).copy()
+    lit = lm.apply(actor, MATERIAL, LIGHTS, shading="gouraud", backend="numpy")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        plotter.export_gltf(str(tmp_path / "s.gltf"))
+    assert lm.lighting_of(actor) is lit and lit.backend == "numpy"
+    lit.remove()
+    assert lm.lighting_of(actor) is None and actor.GetMapper() is lit.user_mapper
+    plotter.render()
+    assert np.array_equal(plotter.screenshot(return_img=True), vtk_img)
