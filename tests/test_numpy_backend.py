@@ -230,3 +230,40 @@ class TestBadInput:
 
         with pytest.raises(ValueError, match="not in any open pyvista Plotter"):
             lm.apply(vtk.vtkActor(), MAT, LIGHTS)
+
+
+def test_follows_changes_of_scalars_range_and_points():
+    pl = offscreen_plotter()
+    mesh = _analytic_sphere(12)
+    mesh.point_data["z"] = mesh.points[:, 2]
+    actor = pl.add_mesh(mesh, scalars="z", smooth_shading=True, clim=(-0.5, 0.5))
+    lit = lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend="numpy")
+    grab(pl)
+    first = _front_colors(lit).copy()
+    # While the NumPy backend is attached the actor draws through an internal mapper: the user's is
+    # lit.user_mapper (what pyvista's clim / update_scalar_bar_range change).
+    lit.user_mapper.scalar_range = (0.0, 5.0)
+    grab(pl)
+    assert np.abs(_front_colors(lit) - first).max() > 0.1
+    second = _front_colors(lit).copy()
+    mesh.points[:] = mesh.points * 2 + 1.0  # moved in place, then marked modified as VTK needs
+    mesh.Modified()
+    grab(pl)
+    moved = lm.shade(mesh.points, mesh.point_data["Normals"], MAT, LIGHTS, eye=pl.camera.position,
+                     colors=None)
+    assert np.abs(_front_colors(lit) - second).max() > 0.01
+    assert _front_colors(lit).shape == moved.shape
+    pl.close()
+
+
+def test_idle_render_modifies_nothing():
+    pl = offscreen_plotter()
+    actor = pl.add_mesh(_analytic_sphere(12), smooth_shading=True)
+    lit = lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend="numpy")
+    grab(pl)
+    grab(pl)
+    impl = lit.implementation
+    times = (impl._prop.GetMTime(), impl._back.GetProperty().GetMTime(), impl._back.GetMTime())
+    pl.render()
+    assert (impl._prop.GetMTime(), impl._back.GetProperty().GetMTime(), impl._back.GetMTime()) == times
+    pl.close()

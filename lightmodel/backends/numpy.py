@@ -14,19 +14,26 @@ internal mapper, with an internal property whose lighting is off (VTK then
 shows ``(ambient + diffuse)·colour``, so the property has ambient 0 and
 diffuse 1) and back faces culled. A second, internal actor draws the back faces
 (front faces culled) with colours lit from the flipped normal, which is how
-VTK lights two-sided by default. Your mesh, its arrays and your property
-object are never changed: changes you make through ``actor.prop`` while
-attached are forwarded to your property, and :meth:`NumpyBackend.detach`
+VTK lights two-sided by default. Your mesh, its arrays and your mapper and
+property objects are never changed: changes you make through ``actor.prop``
+while attached are forwarded to your property (except setting one of the
+values the internal property draws with, ambient 0, specular 0, lighting off
+or flat interpolation, which cannot be told from no change: set those on
+``lm.lighting_of(actor).user_property``); ``actor.mapper`` is the internal
+mapper while attached, yours is ``lm.lighting_of(actor).user_mapper``
+(pyvista's ``update_scalar_bar_range`` uses yours). :meth:`NumpyBackend.detach`
 puts your mapper and property back, so a render afterwards is pixel-identical
 to one that never had lightmodel.
 
 When it recomputes
 ------------------
 On every render (a renderer ``StartEvent`` observer) it compares the actor's
-matrix, the camera, the lights, the material and the colours with the last
-render's: nothing changed, nothing is done; only the camera moved (and every
-light is in the world frame), only the view-dependent specular term is
-evaluated again and added to the cached ambient + diffuse part.
+matrix, the camera, the lights and the material with the last render's, and
+the modification times of your mesh, mapper and lookup table (a changed scalar
+range or mesh rebuilds geometry and colours): nothing changed, nothing is done
+(no VTK object is modified); only the camera moved (and every light is in the
+world frame), only the view-dependent specular term is evaluated again and
+added to the cached ambient + diffuse part.
 
 ``color_space="linear"``: both parts come from :func:`lightmodel.shade_terms`
 in linear light; they are summed, clamped and encoded to sRGB per vertex (or
@@ -71,8 +78,11 @@ _OVERRIDES = {"Ambient": 0.0, "Diffuse": 1.0, "Specular": 0.0, "Lighting": False
 
 
 def _copy_settings(src, dst, names):
+    """Copy settings, writing only those that differ (no needless modification times)."""
     for n in names:
-        getattr(dst, "Set" + n)(getattr(src, "Get" + n)())
+        value = getattr(src, "Get" + n)()
+        if getattr(dst, "Get" + n)() != value:
+            getattr(dst, "Set" + n)(value)
 
 
 def _new_property_like(prop):
@@ -203,6 +213,8 @@ class NumpyBackend:
         self._back.PickableOff()
 
         self._cache = {}
+        self._data_mtime = self._data_key()
+        self._back_prop_source = None
         self.actor.SetMapper(self._mapper)
         self.actor.SetProperty(self._prop)
         self.renderer.AddActor(self._back)
@@ -297,9 +309,10 @@ class NumpyBackend:
                 now = getattr(self._prop, "Get" + name)()
                 if now != value:
                     getattr(self._user_prop, "Set" + name)(now)
-        _copy_settings(self._user_prop, self._prop, _FORWARDED)
+        _copy_settings(self._user_prop, self._prop, [n for n in _FORWARDED if n not in _OVERRIDES])
         for k, v in _OVERRIDES.items():
-            getattr(self._prop, "Set" + k)(v)
+            if getattr(self._prop, "Get" + k)() != v:
+                getattr(self._prop, "Set" + k)(v)
         self._prop_snapshot = {n: getattr(self._prop, "Get" + n)() for n in _FORWARDED}
 
     # ------------------------------------------------------------------ per render
@@ -309,12 +322,17 @@ class NumpyBackend:
     def refresh(self):
         """Bring the colours up to date with the camera, transform, lights and material."""
         self._sync_property()
+        self._follow_data()
         back = self._back
-        back.SetUserMatrix(self.actor.GetMatrix())
-        back.SetVisibility(self.actor.GetVisibility())
-        bp = back.GetProperty()
-        bp.DeepCopy(self._prop)
-        bp.BackfaceCullingOff(), bp.FrontfaceCullingOn()
+        if back.GetUserMatrix() is not self.actor.GetMatrix():
+            back.SetUserMatrix(self.actor.GetMatrix())
+        if back.GetVisibility() != self.actor.GetVisibility():
+            back.SetVisibility(self.actor.GetVisibility())
+        if self._prop.GetMTime() != self._back_prop_source:
+            bp = back.GetProperty()
+            bp.DeepCopy(self._prop)
+            bp.BackfaceCullingOff(), bp.FrontfaceCullingOn()
+            self._back_prop_source = self._prop.GetMTime()
 
         cam = self.renderer.GetActiveCamera()
         M = vtk_to_numpy_matrix(self.actor.GetMatrix())
@@ -349,6 +367,25 @@ class NumpyBackend:
                 arr[:] = rgb
                 varr.Modified()
             c["view"] = (parallel, view)
+
+    def _data_key(self):
+        m = self._user_mapper
+        lut = m.GetLookupTable() if m.GetScalarVisibility() else None
+        data = m.GetInputDataObject(0, 0) if m.GetNumberOfInputPorts() else None
+        return (m.GetMTime(), None if lut is None else lut.GetMTime(), None if data is None else data.GetMTime())
+
+    def _follow_data(self):
+        """Rebuild geometry and colours when the user's mesh, mapper or lookup table changed."""
+        key = self._data_key()
+        if key == self._data_mtime:
+            return
+        self._surface = _surface_of(self._user_mapper)
+        self._build_geometry()
+        self._colors = self._mapped_colors()
+        self._mapper.SetInputData(self._mesh)
+        self._back.GetMapper().SetInputData(self._mesh)
+        self._cache.clear()
+        self._data_mtime = self._data_key()
 
     # ------------------------------------------------------------------ interface
     def update(self, material, lights, shading=None, *, color_space=None):
