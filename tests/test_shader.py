@@ -896,3 +896,21 @@ def test_camera_lights_placed_only_when_needed(plotter, monkeypatch):
     snap(plotter)
     snap(plotter)
     assert len(calls) == 2
+
+
+def test_closing_the_plotter_releases_the_error_watch():
+    """A plotter closed with lightmodel still applied frees the backend and its VTK error observer."""
+    import gc
+
+    import lightmodel.backends.shader as shader_mod
+
+    before = shader_mod._WATCH._users
+    pl = pv.Plotter(off_screen=True, window_size=(64, 64))
+    actor = pl.add_mesh(sphere(10), smooth_shading=True)
+    lm.apply(actor, SCENE_MATERIAL, SCENE_LIGHTS, backend="shader")
+    pl.screenshot(return_img=True)
+    assert shader_mod._WATCH._users == before + 1
+    pl.close()
+    del actor, pl
+    gc.collect()
+    assert shader_mod._WATCH._users == before

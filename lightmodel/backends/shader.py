@@ -343,6 +343,8 @@ class ShaderBackend:
         prop = actor.GetProperty()
         self._saved = {"interpolation": prop.GetInterpolation(), "lighting": prop.GetLighting()}
         _WATCH.acquire()
+        # Released at detach, or when this backend is collected (its plotter closed without detaching).
+        self._watch_release = weakref.finalize(self, _WATCH.release)
         self._watching = True
         try:
             self._install(material, lights, shading)
@@ -447,7 +449,7 @@ class ShaderBackend:
         if prop.GetLighting() != self._saved["lighting"]:
             prop.SetLighting(self._saved["lighting"])
         if self._watching:
-            _WATCH.release()
+            self._watch_release()  # at most once
             self._watching = False
 
     # ------------------------------------------------------------------ uniforms
