@@ -90,3 +90,16 @@ def test_failed_apply_leaves_no_observer():
     assert pl.renderer.HasObserver("StartEvent") == before
     assert lm.lighting_of(actor) is None
     pl.close()
+
+
+def test_prop_edit_to_an_internal_override_value_reaches_the_user():
+    pl = offscreen_plotter()
+    actor = pl.add_mesh(pv.Sphere(), smooth_shading=True, specular=0.8, ambient=0.2)
+    lit = lm.apply(actor, shading="gouraud", backend="numpy")
+    grab(pl)
+    actor.prop.specular = 0.0  # the internal property already draws with specular 0
+    actor.prop.ambient = 0.0
+    grab(pl)
+    assert lit.user_property.GetSpecular() == 0.0 and lit.user_property.GetAmbient() == 0.0
+    assert lit.material.ks == (0.0, 0.0, 0.0) and lit.material.ka == (0.0, 0.0, 0.0)
+    pl.close()

@@ -16,10 +16,11 @@ diffuse 1) and back faces culled. A second, internal actor draws the back faces
 (front faces culled) with colours lit from the flipped normal, which is how
 VTK lights two-sided by default. Your mesh, its arrays and your mapper and
 property objects are never changed: changes you make through ``actor.prop``
-while attached are forwarded to your property (except setting one of the
-values the internal property draws with, ambient 0, specular 0, lighting off
-or flat interpolation, which cannot be told from no change: set those on
-``lm.lighting_of(actor).user_property``); ``actor.mapper`` is the internal
+while attached are forwarded to your property (pyvista-level settings such as
+``actor.prop.specular = 0`` directly; VTK-level ``SetSpecular`` calls at the
+next render, except setting one of the values the internal property draws
+with, ambient 0, specular 0, lighting off or flat interpolation, which cannot
+be told from no change); ``actor.mapper`` is the internal
 mapper while attached, yours is ``lm.lighting_of(actor).user_mapper``
 (pyvista's ``update_scalar_bar_range`` uses yours). :meth:`NumpyBackend.detach`
 puts your mapper and property back, so a render afterwards is pixel-identical
@@ -86,14 +87,24 @@ def _copy_settings(src, dst, names):
 
 
 def _new_property_like(prop):
-    try:
-        import pyvista
+    """The internal property: for a pyvista Property, one whose pyvista-level settings
+    (``actor.prop.specular = 0``) go straight to the user's property."""
+    import pyvista
 
-        if isinstance(prop, pyvista.Property):
-            return pyvista.Property()
-    except Exception:  # pragma: no cover - pyvista is a dependency
-        pass
-    return vtk.vtkProperty()
+    if not isinstance(prop, pyvista.Property):
+        return vtk.vtkProperty()
+
+    class _ForwardingProperty(pyvista.Property):
+        def __setattr__(self, name, value):
+            user = self.__dict__.get("_lm_user")
+            if user is not None and not name.startswith("_") and hasattr(type(user), name):
+                setattr(user, name, value)  # drawn from the next render on (sync_property)
+                return
+            super().__setattr__(name, value)
+
+    internal = _ForwardingProperty()
+    object.__setattr__(internal, "_lm_user", prop)
+    return internal
 
 
 def _surface_of(mapper):
