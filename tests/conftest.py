@@ -13,6 +13,13 @@ os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
 
 import numpy as np
 import pytest
+from hypothesis import settings as _hypothesis_settings
+
+# CI runs every property-based test on a fixed, reproducible sequence of examples; on a
+# developer's machine they explore new ones on every run.
+_hypothesis_settings.register_profile("ci", derandomize=True, database=None)
+if os.environ.get("CI", "").lower() in ("1", "true", "yes"):
+    _hypothesis_settings.load_profile("ci")
 
 _GL_STATE: dict = {}
 
