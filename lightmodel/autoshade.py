@@ -85,13 +85,14 @@ ORDER = ("flat", "gouraud", "phong")
 def _polydata_and_matrix(mesh_or_actor):
     import vtk
 
-    from .reference import _surface
+    from .plumbing import NoSurface, surface_of, user_mapper
     from .transforms import vtk_to_numpy_matrix
 
     if isinstance(mesh_or_actor, vtk.vtkActor):
-        surf = _surface(mesh_or_actor.GetMapper())
-        if surf is None:
-            raise ValueError("the actor's mapper has no input data")
+        try:
+            surf = surface_of(user_mapper(mesh_or_actor))
+        except NoSurface as exc:
+            raise ValueError(str(exc)) from exc
         return surf, vtk_to_numpy_matrix(mesh_or_actor.GetMatrix())
     if isinstance(mesh_or_actor, vtk.vtkPolyData):
         return mesh_or_actor, np.eye(4)
@@ -270,14 +271,15 @@ def choose_shading(mesh_or_actor, material=None, lights=None, tolerance=1.0, *, 
         if not isinstance(mesh_or_actor, vtk.vtkActor):
             raise ValueError("give material and lights, or an actor to read them from")
         from . import convert
-        from .lighting import _find_renderer, lighting_of
+        from .lighting import lighting_of
+        from .plumbing import renderer_of
 
         lit = lighting_of(mesh_or_actor)
         if material is None:
             material = lit.material if lit is not None else convert.material_from_property(
                 mesh_or_actor.GetProperty(), scalars=convert.scalars_shown(mesh_or_actor))
         if lights is None:
-            lights = lit.lights if lit is not None else convert.lights_from_renderer(_find_renderer(mesh_or_actor))
+            lights = lit.lights if lit is not None else convert.lights_from_renderer(renderer_of(mesh_or_actor))
     e = predict_error(mesh_or_actor, material, lights)
     order = ORDER if backend == "shader" else ORDER[:2]
     for mode in order:

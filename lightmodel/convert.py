@@ -62,10 +62,10 @@ Where the conversion is not exact
    reflection vector too, and the conversion is exact.
 2. **No light switched on**: VTK (with pyvista's ``AutomaticLightCreationOff``)
    draws surfaces *unlit*, ``Ambient·AmbientColor + Diffuse·DiffuseColor``,
-   independent of normals. lightmodel does not imitate that: it lights with
-   the ambient term alone (``lights_from_renderer`` returns only the white
-   ``AmbientLight``) and warns once. Add a light, or pass ``lights=`` explicitly.
-   The same holds for a property with ``lighting = False``.
+   independent of normals, and so does ``lm.apply`` (the shader skips its
+   lighting wherever VTK compiled the unlit path: no light on, the property's
+   ``lighting`` off, points or lines without normals). The conversion itself
+   returns only the white ``AmbientLight``.
 3. **VTK's clamps** ``max(1e-5, R·V)`` and (headlight) ``max(1e-6, N_z)``: with
    ``SpecularPower = 0`` VTK's factor is 1 also where ``R·V ≤ 0``, as is
    lightmodel's (``0^0 = 1``); for positive powers the difference is below
@@ -112,9 +112,11 @@ import weakref
 import numpy as np
 
 from . import scene as _scene
+from .plumbing import mapper_input, user_mapper
 from .scene import AmbientLight, DirectionalLight, Material, PointLight
 
 __all__ = [
+    "renderer_light_indices",
     "material_from_property",
     "material_from_add_mesh_kwargs",
     "material_from_actor",
@@ -279,30 +281,6 @@ def material_from_add_mesh_kwargs(**kwargs) -> Material:
     return material_from_property(prop, scalars=scalars)
 
 
-def _user_mapper(actor):
-    """The mapper the user gave the actor, also while a lightmodel backend has swapped in its own."""
-    try:
-        from .lighting import lighting_of
-    except ImportError:  # pragma: no cover - apply not available
-        return actor.GetMapper()
-    lit = lighting_of(actor)
-    mapper = getattr(getattr(lit, "implementation", None), "_user_mapper", None)
-    return mapper if mapper is not None else actor.GetMapper()
-
-
-def mapper_input(mapper):
-    """The dataset a mapper draws: pyvista's ``mapper.dataset`` when set (pyvista
-    0.49 feeds its mappers through a pipeline algorithm, so ``GetInput()`` may
-    be an empty, not yet updated output), else ``GetInput()``."""
-    data = getattr(mapper, "dataset", None)
-    if data is None:
-        data = mapper.GetInput()
-        if data is not None and data.GetNumberOfPoints() == 0 and mapper.GetInputAlgorithm() is not None:
-            mapper.GetInputAlgorithm().Update()
-            data = mapper.GetInput()
-    return data
-
-
 def scalars_shown(actor, mapper=None) -> bool:
     """Whether the actor's mapper colours the surface by scalars.
 
@@ -327,7 +305,7 @@ def scalars_shown(actor, mapper=None) -> bool:
     """
     import vtk
 
-    mapper = _user_mapper(actor) if mapper is None else mapper
+    mapper = user_mapper(actor) if mapper is None else mapper
     if mapper is None or not mapper.GetScalarVisibility():
         return False
     data = mapper_input(mapper)
@@ -488,8 +466,8 @@ def lights_from_renderer(renderer) -> tuple:
         lights and headlights come in ``frame="camera"`` when the renderer's
         ``LightFollowCamera`` is on: pass the tuple through
         :func:`lightmodel.frames.lights_in_world` with the renderer's camera
-        before shading. With no VTK light on, only the ambient light
-        (and a warning, once): see "Where the conversion is not exact".
+        before shading. With no VTK light on, only the ambient light: see
+        "Where the conversion is not exact".
 
     Notes
     -----
@@ -511,6 +489,31 @@ def lights_from_renderer(renderer) -> tuple:
     ('camera', (0.0, 0.0, -1.0), 0.25)
     >>> pl.close()
     """
+    return _converted(renderer)[0]
+
+
+def renderer_light_indices(renderer) -> list:
+    """For each light of :func:`lights_from_renderer`, its index in ``renderer.GetLights()``.
+
+    None for the ambient light (first). VTK's shadow pass names each light's
+    shadow factor by this index (switched-off lights are counted).
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from lightmodel.convert import renderer_light_indices
+    >>> pl = pv.Plotter(off_screen=True, lighting="none")
+    >>> pl.add_light(pv.Light(position=(0, 0, 1), light_type="scene light"))
+    >>> off = pv.Light(light_type="scene light"); off.switch_off(); pl.add_light(off)
+    >>> pl.add_light(pv.Light(position=(1, 0, 0), light_type="scene light"))
+    >>> renderer_light_indices(pl.renderer)
+    [None, 0, 2]
+    >>> pl.close()
+    """
+    return list(_converted(renderer)[1])
+
+
+def _converted(renderer):
     import vtk
 
     if not isinstance(renderer, vtk.vtkRenderer):
@@ -521,16 +524,13 @@ def lights_from_renderer(renderer) -> tuple:
         return cached[1]
     follow = key[1]
     out = [AmbientLight(1.0)]
+    index = [None]
     lc = renderer.GetLights()
     for i in range(lc.GetNumberOfItems()):
         converted = lights_from_vtk(lc.GetItemAsObject(i), follow_camera=follow)
         if converted is not None:
             out.append(converted)
-    if len(out) == 1:
-        _warn_once(
-            "lightmodel: no VTK light is switched on, where VTK draws surfaces unlit; "
-            "lightmodel lights them with the ambient term alone (add a light or pass lights=)"
-        )
-    result = tuple(out)
+            index.append(i)
+    result = (tuple(out), tuple(index))
     _CACHE[renderer] = (key, result)
     return result

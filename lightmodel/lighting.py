@@ -12,65 +12,62 @@ Lighting
     the material and lights of the last render.
 lighting_of
     The :class:`Lighting` on an actor, or None.
+
+How it works
+------------
+A :class:`Lighting` holds one backend (:mod:`lightmodel.backends`): the
+shader backend, the NumPy backend, or VTK's own rendering (``"vtk"``, for the
+kinds lightmodel leaves alone: PBR actors, volumes, point-gaussian and other
+mappers; one warning names the kind). Attaching a backend either completes or
+undoes everything it did, so a failed :func:`apply` leaves the actor, its
+mapper and property, the renderer and its observers exactly as they were, and a
+failed second :func:`apply` keeps the lighting that was there.
+
+A renderer ``StartEvent`` observer follows VTK's state on every render where
+:func:`apply` was told to (``material=None``, ``lights=None``,
+``shading="vtk"``): the property, the renderer's lights (switched, added,
+removed), the property's interpolation. It also notices an actor that left its
+renderer (``pl.remove_actor``, ``pl.clear``) and takes lightmodel off it.
 """
 
 from __future__ import annotations
 
 import warnings
 import weakref
+from typing import Any, Sequence
 
 import vtk
 
-from .backends import BackendUnavailable
-from .scene import as_lights, as_material
+from .backends import BackendUnavailable, VtkBackend
+from .options import BACKENDS, COLOR_SPACES, SHADINGS, Backend, ColorSpace, Shading, check_choice
+from .plumbing import holds, renderer_of
+from .scene import Light, Material, as_lights, as_material
 
-__all__ = ["apply", "remove", "Lighting", "lighting_of", "SHADINGS", "BACKENDS"]
+__all__ = ["apply", "remove", "Lighting", "lighting_of", "SHADINGS", "BACKENDS", "COLOR_SPACES"]
 
-#: Shading modes: per fragment, per vertex, per face; "auto" picks one of them per actor
-#: from a ΔE tolerance (:func:`lightmodel.autoshade.choose_shading`).
-SHADINGS = ("phong", "gouraud", "flat", "auto")
-#: Backends: the shader where it works, else NumPy; or one of them explicitly.
-BACKENDS = ("auto", "shader", "numpy")
-#: Colour spaces lighting happens in: display values as VTK ("srgb"), or linear light.
-COLOR_SPACES = ("srgb", "linear")
+_VTK_FLAT, _VTK_PBR = 0, 3
 
 # actor address -> weakref to its Lighting. The Lighting is kept alive by its own
 # renderer observer, so closing the plotter (pyvista removes every observer of its
 # renderers) frees it, the backend and their references to VTK objects.
-_BINDINGS: dict = {}
+_BINDINGS: dict[str, weakref.ref] = {}
+_WARNED: set[str] = set()
 
 
-def _key(actor) -> str:
+def _key(actor: Any) -> str:
     return actor.GetAddressAsString("vtkObject")
 
 
-def _check_actor(actor):
-    if not isinstance(actor, vtk.vtkActor):
+def _check_actor(actor: Any) -> None:
+    if not isinstance(actor, vtk.vtkProp3D):
         raise TypeError(f"actor must be a pyvista or VTK actor (vtkActor), got {actor!r} ({type(actor).__name__})")
 
 
-def _find_renderer(actor):
-    """The renderer holding ``actor``, looked up among live pyvista plotters."""
-    try:
-        from pyvista.plotting.plotter import _ALL_PLOTTERS
-    except ImportError:  # pragma: no cover - pyvista moved it
-        _ALL_PLOTTERS = {}
-    for plotter in list(_ALL_PLOTTERS.values()):
-        for ren in getattr(plotter, "renderers", []):
-            if ren.GetActors().IsItemPresent(actor) or ren.GetViewProps().IsItemPresent(actor):
-                return ren
-    raise ValueError(
-        f"actor {actor.GetAddressAsString('vtkObject')} is not in any open pyvista Plotter; "
-        "add it first (pl.add_mesh) or pass renderer="
-    )
-
-
-def _check_choice(value, name, options):
-    if value not in options:
-        raise ValueError(f"{name}={value!r} is not one of {', '.join(map(repr, options))}")
-
-
-def _warn(message):
+def _warn(message: str, *, once: bool = False) -> None:
+    if once:
+        if message in _WARNED:
+            return
+        _WARNED.add(message)
     warnings.warn(message, RuntimeWarning, stacklevel=3)
 
 
@@ -82,11 +79,14 @@ class Lighting:
     actor, renderer
         Where it is.
     shading : str
-        The shading mode in use (``"auto"`` resolved to one of the others).
+        The shading mode in use (``"auto"`` resolved to one of the others;
+        ``"vtk"`` is drawn per fragment with VTK's normal on the shader
+        backend).
     requested_shading : str
         What :func:`apply` was asked for.
     backend : str
-        The backend in use: ``"shader"`` or ``"numpy"``.
+        The backend in use: ``"shader"``, ``"numpy"``, or ``"vtk"`` where
+        lightmodel leaves the actor to VTK's own rendering.
     material, lights
         The values used at the last render (read from the actor's property and
         the renderer's lights on every render when :func:`apply` was given
@@ -102,34 +102,34 @@ class Lighting:
         ``"srgb"`` or ``"linear"``: where lighting happens (see :func:`apply`).
     """
 
-    def __init__(self, actor, renderer, material, lights, shading, backend, tolerance=1.0, color_space="srgb"):
+    def __init__(self, actor: Any, renderer: vtk.vtkRenderer, material: Material | None,
+                 lights: tuple[Light, ...] | None, shading: str, backend: str, tolerance: float = 1.0,
+                 color_space: str = "srgb") -> None:
         self.actor, self.renderer = actor, renderer
-        self._user_prop = actor.GetProperty()
+        self._user_prop = actor.GetProperty() if isinstance(actor, vtk.vtkActor) else None
         self.user_mapper = actor.GetMapper()
-        self._impl = None
-        self._observer = None
-        self.color_space = color_space
-        self.tolerance = tolerance
-        try:
-            self.configure(material, lights, shading, backend, tolerance, color_space=color_space)
-        except BaseException:
-            self.remove()  # leave no observer behind when no backend could attach
-            raise
+        self._impl: Any = None
+        self._observer: int | None = None
+        self._settings: tuple | None = None
+        self.material: Material | None = None
+        self.lights: tuple[Light, ...] = ()
+        self.shading = shading
+        self.configure(material, lights, shading, backend, tolerance, color_space=color_space)
 
     # ----------------------------------------------------------------- resolving
     @property
-    def user_property(self):
+    def user_property(self) -> Any:
         return self._user_prop
 
     @property
-    def given_material(self):
+    def given_material(self) -> Material | None:
         return self._material
 
     @property
-    def given_lights(self):
+    def given_lights(self) -> tuple[Light, ...] | None:
         return self._lights
 
-    def _resolve(self):
+    def _resolve(self) -> tuple[Material, tuple[Light, ...]]:
         from . import convert
 
         sync = getattr(self._impl, "sync_property", None)
@@ -143,30 +143,64 @@ class Lighting:
             lights = convert.lights_from_renderer(self.renderer)
         return material, lights
 
-    def _on_render(self, _obj, _event):
+    def _shadow_index(self) -> list[int | None] | None:
+        if self._lights is not None:
+            return None  # lights given to apply have no shadow map
+        from . import convert
+
+        return convert.renderer_light_indices(self.renderer)
+
+    def _drawn_shading(self, name: str) -> str:
+        """The shading the backend ``name`` draws for the requested one (``"vtk"`` resolved for NumPy)."""
+        shading = self.shading
+        if name == "numpy":
+            if shading == "vtk":
+                flat = self._user_prop is not None and self._user_prop.GetInterpolation() == _VTK_FLAT
+                return "flat" if flat else "gouraud"
+            if shading == "phong":
+                return "gouraud"
+        return shading
+
+    def _impl_name(self) -> str | None:
+        return None if self._impl is None else self._impl.name
+
+    def _on_render(self, _obj: Any, _event: str) -> None:
         # Runs before the backend's own StartEvent observer (higher priority).
-        if self._material is not None and self._lights is not None:
+        if not holds(self.renderer, self.actor):
+            self.remove()  # pl.remove_actor / pl.clear: nothing of lightmodel's stays behind
+            return
+        if self._impl is None or self._impl.name == "vtk":
+            return
+        following = self._material is None or self._lights is None or self.shading == "vtk"
+        if not following:
             return
         material, lights = self._resolve()
-        if (material, lights) != (self.material, self.lights) and self._impl is not None:
+        shading = self._drawn_shading(self._impl.name)
+        if (material, lights, shading) != (self.material, self.lights, self._impl_shading):
             self.material, self.lights = material, lights
-            self._impl.update(material, lights, self._impl_shading())
+            self._update_impl(shading)
+
+    def _update_impl(self, shading: str) -> None:
+        kw: dict[str, Any] = {}
+        if self._impl.name == "shader":
+            kw["shadow_index"] = self._shadow_index()
+        self._impl.update(self.material, self.lights, shading, **kw)
+        self._impl_shading = shading
 
     # ----------------------------------------------------------------- backends
-    def _impl_shading(self):
-        if self._impl is not None and self._impl.name == "numpy" and self.shading == "phong":
-            return "gouraud"
-        return self.shading
+    def _start(self) -> None:
+        """Attach the backend the settings ask for (``self._impl`` set only when attached)."""
+        from .backends.shader import ShaderBackend, unsupported_kind
 
-    def _start(self):
-        material, lights = self.material, self.lights
+        kind = unsupported_kind(self.actor)
+        if kind is not None:
+            _warn(f"lightmodel: {kind} is drawn by VTK's own lighting, unchanged", once=True)
+            self._attach("vtk", VtkBackend, kind)
+            return
         if self.requested_backend in ("auto", "shader"):
-            from .backends.shader import ShaderBackend
-
             try:
-                self._impl = ShaderBackend(self.actor, self.renderer, material, lights, self.shading,
-                                           on_failure=self._on_shader_failure if self.requested_backend == "auto"
-                                           else None, color_space=self.color_space)
+                self._attach("shader", ShaderBackend, on_failure=self._on_shader_failure,
+                             vtk_material=self._material is None, shadow_index=self._shadow_index())
                 return
             except BackendUnavailable as exc:
                 if self.requested_backend == "shader":
@@ -174,11 +208,19 @@ class Lighting:
                 _warn(f"lightmodel: the shader backend is unavailable ({exc}); using the NumPy backend")
         self._start_numpy()
 
-    def _start_numpy(self):
+    def _attach(self, name: str, cls: Any, *args: Any, **kw: Any) -> None:
+        shading = self._drawn_shading(name)
+        if name == "vtk":
+            self._impl = cls(self.actor, *args)
+        else:
+            self._impl = cls(self.actor, self.renderer, self.material, self.lights, shading,
+                             color_space=self.color_space, **kw)
+        self._impl_shading = shading
+
+    def _start_numpy(self) -> None:
         from .backends.numpy import NumpyBackend
 
-        shading = self.shading
-        if shading == "phong":
+        if self.shading == "phong":
             if self.requested_backend == "numpy":
                 raise ValueError(
                     "shading='phong' lights per fragment, which the NumPy backend does not do: use "
@@ -186,34 +228,75 @@ class Lighting:
                     "per-pixel NumPy image"
                 )
             _warn("lightmodel: the NumPy backend lights per vertex; showing shading='gouraud' instead of 'phong'")
-            shading = "gouraud"
-        self._impl = NumpyBackend(self.actor, self.renderer, self.material, self.lights, shading,
-                                  color_space=self.color_space)
+        self._attach("numpy", NumpyBackend)
 
-    def _on_shader_failure(self, log):
+    def _on_shader_failure(self, log: str) -> None:
+        """The shader did not link at its first render: NumPy, else VTK's own rendering."""
         self._impl = None
-        self._start_numpy()
+        try:
+            self._start_numpy()
+        except (BackendUnavailable, ValueError) as exc:
+            _warn(f"lightmodel: the NumPy backend cannot draw this actor either ({exc}); "
+                  "it is drawn by VTK's own lighting")
+            self._attach("vtk", VtkBackend, "an actor whose shader did not compile")
 
     # ----------------------------------------------------------------- public
     @property
-    def backend(self) -> str:
-        return None if self._impl is None else self._impl.name
+    def backend(self) -> str | None:
+        return self._impl_name()
 
     @property
-    def implementation(self):
-        """The backend object (ShaderBackend or NumpyBackend), for inspection."""
+    def implementation(self) -> Any:
+        """The backend object (ShaderBackend, NumpyBackend or VtkBackend), for inspection."""
         return self._impl
 
-    def configure(self, material, lights, shading, backend, tolerance=1.0, color_space="srgb"):
-        """Apply new settings in place (what a second :func:`apply` call does)."""
-        _check_choice(color_space, "color_space", COLOR_SPACES)
-        self._material = None if material is None else as_material(material)
-        self._lights = None if lights is None else as_lights(lights)
-        restart = self._impl is None or backend != getattr(self, "requested_backend", None)
+    def configure(self, material: Material | None, lights: tuple[Light, ...] | None, shading: str, backend: str,
+                  tolerance: float = 1.0, color_space: str = "srgb") -> None:
+        """Apply new settings in place (what a second :func:`apply` call does).
+
+        Either the new settings take effect, or the lighting stays as it was
+        and the error is raised.
+        """
+        check_choice(color_space, "color_space", COLOR_SPACES)
+        old = self._settings
+        new = (None if material is None else as_material(material), None if lights is None else as_lights(lights),
+               shading, backend, tolerance, color_space)
+        try:
+            self._configure(*new)
+        except BaseException:
+            if old is None:
+                self.suspend()  # the first apply: leave nothing behind
+            else:
+                self._restore(old)
+            raise
+        self._settings = new
+
+    def _restore(self, old: tuple) -> None:
+        """Put back the settings of the last successful :meth:`configure` (after a failed one)."""
+        if self._impl is not None:
+            self._impl.detach()
+            self._impl = None
+        self._configure(*old)
+
+    def _configure(self, material: Material | None, lights: tuple[Light, ...] | None, shading: str, backend: str,
+                   tolerance: float, color_space: str) -> None:
+        restart = self._impl is None or backend != getattr(self, "requested_backend", None) \
+            or color_space != getattr(self, "color_space", None) or (material is None) != (
+                getattr(self, "_material", None) is None)
+        self._material, self._lights = material, lights
         self.color_space = color_space
         self.requested_backend = backend
         self.requested_shading = shading
         self.tolerance = tolerance
+        from .backends.shader import unsupported_kind
+
+        if unsupported_kind(self.actor) is not None:
+            self.shading = shading
+            if self._impl is not None:
+                self._impl.detach()
+                self._impl = None
+            self._start()
+            return
         self.material, self.lights = self._resolve()
         if shading == "auto":
             from .autoshade import choose_shading
@@ -223,18 +306,15 @@ class Lighting:
         self.shading = shading
         if self._observer is None:
             self._observer = self.renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render, 10.0)
-        if not restart and self._impl is not None:
-            try:
-                self._impl.update(self.material, self.lights, self._impl_shading(), color_space=color_space)
-                return
-            except (BackendUnavailable, ValueError):
-                pass
+        if not restart and self._impl is not None and self._impl.name != "vtk":
+            self._update_impl(self._drawn_shading(self._impl.name))
+            return
         if self._impl is not None:
             self._impl.detach()
             self._impl = None
         self._start()
 
-    def suspend(self):
+    def suspend(self) -> None:
         """Take the lighting off the actor for a while (VTK's own rendering), keeping this object.
 
         :meth:`resume` puts it back with the same settings; exports use this to
@@ -247,49 +327,68 @@ class Lighting:
             self._impl.detach()
             self._impl = None
 
-    def resume(self):
+    def resume(self) -> None:
         """Put the lighting back after :meth:`suspend`, with the settings it had."""
-        if self._impl is None:
-            self.configure(self._material, self._lights, self.requested_shading, self.requested_backend,
-                           self.tolerance, color_space=self.color_space)
+        if self._impl is None and self._settings is not None:
+            self.configure(*self._settings)
             _BINDINGS[_key(self.actor)] = weakref.ref(self)
 
-    def remove(self):
+    def remove(self) -> None:
         """Restore VTK's own rendering of the actor (same as :func:`remove`)."""
         self.suspend()
         ref = _BINDINGS.get(_key(self.actor))
         if ref is not None and ref() in (self, None):
             del _BINDINGS[_key(self.actor)]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"<lightmodel.Lighting on {type(self.actor).__name__} {_key(self.actor)}: shading={self.shading!r}, "
                 f"backend={self.backend!r}>")
 
 
-def apply(actor, material=None, lights=None, shading="phong", backend="auto", *, renderer=None, tolerance=1.0,
-          color_space="srgb"):
+def apply(actor: Any, material: Material | None = None, lights: Light | Sequence[Light] | None = None,
+          shading: Shading = "vtk", backend: Backend = "auto", *, renderer: vtk.vtkRenderer | None = None,
+          tolerance: float = 1.0, color_space: ColorSpace = "srgb") -> Lighting:
     """Light ``actor`` with lightmodel instead of VTK's built-in lighting.
+
+    With its defaults, ``apply(actor)`` keeps VTK's picture: the material is
+    the actor's property, the lights are the renderer's, and the shading is
+    what VTK draws for the property's interpolation, all read again on every
+    render. Each keyword is a deliberate change from it.
 
     Parameters
     ----------
     actor : pyvista.Actor or vtkActor
         An actor already added to a pyvista Plotter (or pass ``renderer``).
+        Kinds lightmodel does not light (PBR actors, volumes, point-gaussian
+        and other mappers) are left to VTK's own rendering with one warning
+        naming the kind.
     material : Material, optional
-        ka, kd, ks, ns. None (default): read from the actor's property on every
-        render, so later pyvista changes (a slider on specular) show up.
+        ka, kd, ks, ns. None (default): VTK's own colours per fragment (the
+        property with its scalars, textures, edges and backface property), read
+        on every render, so later pyvista changes (a slider on specular) show
+        up. A Material sets them instead (and allows shininess past 128).
     lights : Light or sequence of Light, optional
-        None (default): the renderer's VTK lights, converted on every render.
-    shading : {"phong", "gouraud", "flat", "auto"}
-        Per fragment (interpolated normals), per vertex (interpolated
-        colours) or per face. ``"auto"`` chooses the cheapest of flat, Gouraud
-        and Phong whose predicted error is within ``tolerance``
+        None (default): the renderer's VTK lights, converted on every render
+        (lights switched, added or removed later are followed; shadows of
+        ``pl.enable_shadows()`` are kept). Lights given here replace them on
+        this actor and cast no shadows.
+    shading : {"vtk", "phong", "gouraud", "flat", "auto"}
+        ``"vtk"`` (default): what VTK draws for the property's interpolation:
+        flat → per face, Gouraud and Phong → per fragment (VTK's OpenGL2
+        mapper lights both per fragment), with VTK's own normal (point, cell,
+        face, or the impostor normal of points drawn as spheres and lines
+        drawn as tubes). ``"phong"``: per fragment with interpolated point
+        normals; ``"gouraud"``: true per-vertex lighting (interpolated
+        colours); ``"flat"``: per face. ``"auto"`` chooses the cheapest of
+        flat, Gouraud and Phong whose predicted error is within ``tolerance``
         (:func:`lightmodel.autoshade.choose_shading`), once, when applied.
     backend : {"auto", "shader", "numpy"}
         ``"auto"`` uses the GLSL shader backend where it works and the NumPy
         backend otherwise (with a warning saying why). If a shader fails to
         compile at its first render, the shader backend warns once with the
-        compiler log and detaches itself, ``"auto"`` attaches the NumPy backend,
-        and the window is rendered again, so no frame is left black or unlit.
+        compiler log and detaches itself, ``"auto"`` attaches the NumPy backend
+        (or leaves VTK's rendering where that cannot draw the actor), and the
+        window is rendered again, so no frame is left black or unlit.
     renderer : vtkRenderer, optional
         Where the actor is; found among open pyvista plotters by default.
     tolerance : float, optional
@@ -311,8 +410,9 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
     Raises
     ------
     TypeError, ValueError
-        For an actor that is not a vtkActor, an unknown shading or backend, a
-        material or lights of the wrong type; before any rendering.
+        For an actor that is not a VTK actor, an unknown shading or backend, a
+        material or lights of the wrong type; before any rendering. A failed
+        call leaves everything as it was.
 
     Examples
     --------
@@ -320,6 +420,8 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
     >>> import lightmodel as lm
     >>> pl = pv.Plotter(off_screen=True, window_size=(100, 100))
     >>> actor = pl.add_mesh(pv.Sphere(), smooth_shading=True)
+    >>> lm.apply(actor).shading
+    'vtk'
     >>> lit = lm.apply(actor, lm.Material(diffuse="tab:blue", specular=0.4, shininess=30),
     ...                [lm.AmbientLight(0.1), lm.PointLight((2, 2, 2))], shading="gouraud", backend="numpy")
     >>> lit.backend
@@ -329,9 +431,9 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
     >>> pl.close()
     """
     _check_actor(actor)
-    _check_choice(shading, "shading", SHADINGS)
-    _check_choice(backend, "backend", BACKENDS)
-    _check_choice(color_space, "color_space", COLOR_SPACES)
+    check_choice(shading, "shading", SHADINGS)
+    check_choice(backend, "backend", BACKENDS)
+    check_choice(color_space, "color_space", COLOR_SPACES)
     if shading == "auto":
         from .color import check_finite_scalar
 
@@ -341,7 +443,7 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
     if lights is not None:
         lights = as_lights(lights)
     if renderer is None:
-        renderer = _find_renderer(actor)
+        renderer = renderer_of(actor)
     elif not isinstance(renderer, vtk.vtkRenderer):
         raise TypeError(f"renderer must be a vtkRenderer, got {renderer!r}")
     existing = lighting_of(actor)
@@ -358,8 +460,12 @@ def apply(actor, material=None, lights=None, shading="phong", backend="auto", *,
     return lit
 
 
-def lighting_of(actor):
-    """The :class:`Lighting` lightmodel put on ``actor``, or None."""
+def lighting_of(actor: Any) -> Lighting | None:
+    """The :class:`Lighting` lightmodel put on ``actor``, or None.
+
+    Its ``backend`` is the one really drawing: ``"shader"``, ``"numpy"``, or
+    ``"vtk"`` (left to VTK's own rendering).
+    """
     key = _key(actor)
     ref = _BINDINGS.get(key)
     lit = None if ref is None else ref()
@@ -370,7 +476,7 @@ def lighting_of(actor):
     return lit
 
 
-def remove(actor) -> None:
+def remove(actor: Any) -> None:
     """Take lightmodel off ``actor``: the next render is VTK's own, pixel for pixel.
 
     Removing an actor lightmodel is not on does nothing.

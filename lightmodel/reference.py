@@ -34,7 +34,8 @@ How :func:`render_reference` finds each pixel's surface point
 3. *Shade.* Normals are interpolated in model coordinates, moved with
    :func:`lightmodel.normal_matrix` of the actor's matrix and flipped on
    back-facing triangles (VTK's two-sided lighting: ``gl_FrontFacing``, here
-   the world-space winding seen from the eye), then :func:`lightmodel.shade`
+   the world-space winding seen from the eye, reversed for an actor whose
+   matrix mirrors, so that its outer side is lit as the outer side), then :func:`lightmodel.shade`
    runs on all pixels of an actor at once, with the lights placed in the
    world (:func:`lightmodel.lights_in_world`) and the camera as the eye (or
    its direction of projection for a parallel camera).
@@ -156,25 +157,17 @@ def _read_window(win) -> np.ndarray:
 
 
 # =========================================================================== geometry of actors
-def _surface(mapper):
-    """The polygonal surface a mapper draws (new object, input untouched)."""
-    import vtk
+def _surface(actor):
+    """The polygonal surface the user's mapper of ``actor`` draws, or None (no input data)."""
+    from .plumbing import NoSurface, surface_of, user_mapper
 
-    if mapper.GetNumberOfInputConnections(0):
-        mapper.GetInputAlgorithm().Update()
-    data = mapper.GetInputDataObject(0, 0)
-    if data is None:
+    try:
+        return surface_of(user_mapper(actor))
+    except NoSurface as exc:
+        if "composite" in str(exc):
+            raise ValueError("composite datasets (MultiBlock) are not supported; add each block as its own mesh") \
+                from exc
         return None
-    if data.IsA("vtkCompositeDataSet"):
-        raise ValueError("composite datasets (MultiBlock) are not supported; add each block as its own mesh")
-    if not data.IsA("vtkPolyData"):
-        f = vtk.vtkDataSetSurfaceFilter()
-        f.SetInputData(data)
-        f.Update()
-        data = f.GetOutput()
-    out = vtk.vtkPolyData()
-    out.ShallowCopy(data)
-    return out
 
 
 def fan_triangles(surface):
@@ -211,7 +204,7 @@ class _Geometry:
         from vtk.util.numpy_support import vtk_to_numpy
 
         self.actor = actor
-        surf = _surface(actor.GetMapper())
+        surf = _surface(actor)
         self.surface = surf
         if surf is None or surf.GetNumberOfPoints() == 0 or surf.GetPolys().GetNumberOfCells() == 0:
             self.points = np.zeros((0, 3))
@@ -245,7 +238,9 @@ class _Geometry:
         import vtk
         from vtk.util.numpy_support import vtk_to_numpy
 
-        m = self.actor.GetMapper()
+        from .plumbing import user_mapper
+
+        m = user_mapper(self.actor)
         if not m.GetScalarVisibility():
             return None
         tmp = vtk.vtkPolyDataMapper()
@@ -473,6 +468,10 @@ def render_reference(plotter, *, shading="phong", others="render", return_info=F
         a, b, c = wp[tris[:, 0]], wp[tris[:, 1]], wp[tris[:, 2]]
         pos, bary = _intersect(p0[sel], d[sel], a, b, c)
         front = view.facing(np.cross(b - a, c - a), a)
+        if np.linalg.slogdet(g.matrix[:3, :3])[0] < 0:
+            # a mirroring matrix reverses the winding: what gl_FrontFacing calls front is the
+            # inner side, and lightmodel lights the outer one (as the shader's mirror correction)
+            front = ~front
         colors = g.colors()
         pcol = None
         if colors is not None:

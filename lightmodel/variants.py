@@ -59,16 +59,14 @@ from string import Template
 
 import numpy as np
 
+from .options import COLOR_SPACES, DRAWN_SHADINGS
 from .scene import AmbientLight, as_lights, as_material
 
 __all__ = ["VariantKey", "variant_key", "plan", "contributing_lights", "assemble", "glsl", "uniform_values", "SHADINGS",
            "Replacement", "COLOR_SPACES", "LIGHT_KINDS"]
 
-#: The shading modes the shader backend implements.
-SHADINGS = ("phong", "gouraud", "flat")
-
-#: Colour spaces lighting can happen in (as :func:`lightmodel.shade`'s ``color_space``).
-COLOR_SPACES = ("srgb", "linear")
+#: The shading modes the shader backend implements (``"vtk"``: per fragment with VTK's own normal).
+SHADINGS = DRAWN_SHADINGS
 
 #: Light kinds a variant can hold (ambient lights only add to a uniform).
 LIGHT_KINDS = ("point", "spot", "directional")
@@ -102,7 +100,9 @@ class VariantKey:
     Attributes
     ----------
     shading : str
-        ``"phong"``, ``"gouraud"`` or ``"flat"``.
+        ``"vtk"`` (per fragment, with the normal VTK computed: interpolated,
+        cell, face or impostor normal), ``"phong"`` (per fragment, interpolated
+        point normals), ``"gouraud"`` or ``"flat"``.
     lights : tuple of str
         Kinds (``"point"``, ``"spot"``, ``"directional"``) of the lights that
         contribute diffuse or specular light, in order; their uniforms are
@@ -123,6 +123,18 @@ class VariantKey:
     color_space : str
         ``"srgb"`` (light display values, as VTK) or ``"linear"`` (decode the
         per-fragment colour, encode the result).
+    vtk_material : bool
+        Take ka, kd, ks and ns from the colours VTK computes per fragment
+        (``ambientColor``, ``diffuseColor``, ``specularColor``,
+        ``specularPower``): the property's, with scalars, textures used as
+        colours, edges and the backface property exactly as VTK combines them.
+        Used when the material follows the actor's property (``material=None``)
+        in the sRGB colour space, per fragment. Otherwise the material is
+        uniforms, times the scalar colour recovered from VTK's colour code.
+    shadows : tuple of int
+        For each light in ``lights``, its index among the renderer's lights
+        (VTK's shadow pass names its factors ``factor<index>``), or -1 for a
+        light with no shadow map. Empty: no light casts shadows.
     """
 
     shading: str
@@ -134,6 +146,8 @@ class VariantKey:
     shared_colour: bool = True
     attenuated: tuple = ()
     color_space: str = "srgb"
+    vtk_material: bool = False
+    shadows: tuple = ()
 
     def __post_init__(self):
         if self.shading not in SHADINGS:
@@ -149,6 +163,10 @@ class VariantKey:
         for i in self.attenuated:
             if not (0 <= i < len(self.lights)) or self.lights[i] == "directional":
                 raise ValueError(f"attenuated={self.attenuated!r}: index {i} is not a point or spot light")
+        if self.shadows and len(self.shadows) != len(self.lights):
+            raise ValueError(f"shadows={self.shadows!r} must give one index per light ({len(self.lights)})")
+        if self.vtk_material and (self.shading == "gouraud" or self.color_space != "srgb"):
+            raise ValueError("vtk_material needs per-fragment shading in the srgb colour space")
 
     def falloff(self, i: int) -> bool:
         """Whether light ``i`` has per-point fall-off code (attenuation or a cone)."""
@@ -188,7 +206,7 @@ def _varying_attenuation(light) -> bool:
 def _scene_lights(material, lights, color_space="srgb"):
     """The lights that contribute diffuse or specular light, with their folded colours.
 
-    Returns a list of ``(light, Ld·i, Ls·i)`` (RGB tuples; decoded from sRGB
+    Returns a list of ``(light, Ld·i, Ls·i, position in lights)`` (RGB tuples; decoded from sRGB
     first in the linear colour space; divided by a0 for a constant
     attenuation), the ambient sum ``Σ La·i`` and the coefficients
     ``(ka, kd, ks)`` in the lighting colour space. Plain Python on 3-tuples:
@@ -200,7 +218,7 @@ def _scene_lights(material, lights, color_space="srgb"):
     _, kd, ks = coeffs
     out = []
     la = [0.0, 0.0, 0.0]
-    for light in lights:
+    for n, light in enumerate(lights):
         i = light.intensity
         a = _decoded(light.La) if linear else light.La
         la[0] += i * a[0]
@@ -214,7 +232,7 @@ def _scene_lights(material, lights, color_space="srgb"):
         d = tuple(i * c for c in (_decoded(light.Ld) if linear else light.Ld))
         sp = tuple(i * c for c in (_decoded(light.Ls) if linear else light.Ls))
         if any(k * c for k, c in zip(kd, d)) or any(k * c for k, c in zip(ks, sp)):
-            out.append((light, d, sp))
+            out.append((light, d, sp, n))
     return out, tuple(la), coeffs
 
 
@@ -223,12 +241,19 @@ def contributing_lights(material, lights) -> list:
 
     Their uniforms are numbered by position in this list (``lm_light{i}_...``).
     """
-    return [light for light, _, _ in _scene_lights(as_material(material), as_lights(lights))[0]]
+    return [light for light, *_ in _scene_lights(as_material(material), as_lights(lights))[0]]
 
 
 def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP,
-                color_space: str = "srgb") -> VariantKey:
+                color_space: str = "srgb", vtk_material: bool = False, shadow_index=None) -> VariantKey:
     """The variant a material, lights and shading mode need.
+
+    Parameters
+    ----------
+    material, lights, shading, loop, color_space
+        As for :func:`plan`.
+    vtk_material, shadow_index
+        As for :func:`plan`.
 
     Examples
     --------
@@ -244,31 +269,50 @@ def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT
     >>> k.lights, k.attenuated
     (('spot', 'point'), (1,))
     """
-    material = as_material(material)
-    lights = as_lights(lights)
-    if shading not in SHADINGS:
-        raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {shading!r}")
-    _check_color_space(color_space)
-    return _key_of(_scene_lights(material, lights, color_space), shading, loop, color_space)
+    return plan(material, lights, shading, loop=loop, color_space=color_space, vtk_material=vtk_material,
+                shadow_index=shadow_index)[0]
 
 
-def _key_of(plan, shading, loop, color_space="srgb") -> VariantKey:
+def _key_of(plan, shading, loop, color_space="srgb", vtk_material=False, shadow_index=None) -> VariantKey:
     used, la, (ka, kd, ks) = plan
+    shadows = ()
+    if shadow_index is not None and shading != "gouraud":
+        shadows = tuple(int(shadow_index[n]) if shadow_index[n] is not None else -1 for *_, n in used)
+        if not any(j >= 0 for j in shadows):
+            shadows = ()
     return VariantKey(
         shading=shading,
-        lights=tuple(light.kind for light, _, _ in used),
+        lights=tuple(light.kind for light, *_ in used),
         ambient=any(k * a for k, a in zip(ka, la)),
-        diffuse=any(kd) and any(any(d) for _, d, _ in used),
-        specular=any(ks) and any(any(s) for _, _, s in used),
+        diffuse=any(kd) and any(any(d) for _, d, _, _ in used),
+        specular=any(ks) and any(any(s) for _, _, s, _ in used),
         loop=loop,
-        shared_colour=all(d == s for _, d, s in used),
-        attenuated=tuple(i for i, (light, _, _) in enumerate(used) if _varying_attenuation(light)),
+        shared_colour=all(d == s for _, d, s, _ in used),
+        attenuated=tuple(i for i, (light, *_) in enumerate(used) if _varying_attenuation(light)),
         color_space=color_space,
+        vtk_material=vtk_material,
+        shadows=shadows,
     )
 
 
-def plan(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, color_space: str = "srgb"):
+def plan(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, color_space: str = "srgb",
+         vtk_material: bool = False, shadow_index=None):
     """Key, static uniform values and contributing lights in one pass (what ``update`` needs).
+
+    Parameters
+    ----------
+    material : Material
+        With ``vtk_material=True`` only which of its terms are non-zero
+        matters (the values come from VTK per fragment).
+    lights : Light or sequence of Light
+    shading : {"vtk", "phong", "gouraud", "flat"}
+    loop : {"unrolled", "loop"}
+    color_space : {"srgb", "linear"}
+    vtk_material : bool
+        See :class:`VariantKey`.
+    shadow_index : sequence of int or None, optional
+        For each of ``lights``, its index among the renderer's lights (None or
+        -1: it casts no shadow). None: no shadows.
 
     Returns
     -------
@@ -280,9 +324,11 @@ def plan(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, 
     if shading not in SHADINGS:
         raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {shading!r}")
     _check_color_space(color_space)
+    if shadow_index is not None and len(shadow_index) != len(lights):
+        raise ValueError(f"shadow_index must give one index per light ({len(lights)}), got {len(shadow_index)}")
     p = _scene_lights(material, lights, color_space)
-    key = _key_of(p, shading, loop, color_space)
-    return key, _values_of(material, p, key), [light for light, _, _ in p[0]]
+    key = _key_of(p, shading, loop, color_space, vtk_material, shadow_index)
+    return key, _values_of(material, p, key), [light for light, *_ in p[0]]
 
 
 def uniform_values(material, lights, key: VariantKey) -> dict:
@@ -314,7 +360,7 @@ def _values_of(material, plan, key) -> dict:
         # a positive ns must stay positive in float32 (0 would mean 0^0 = 1)
         "lm_ns": float(material.ns) if material.ns == 0 else max(float(material.ns), float(np.finfo(np.float32).tiny)),
     }
-    for i, (light, d, s) in enumerate(used):
+    for i, (light, d, s, _) in enumerate(used):
         vals[f"lm_light{i}_Ld"] = d
         vals[f"lm_light{i}_Ls"] = s
         if key.shared_colour:
@@ -372,10 +418,27 @@ def _falloff_light(key: VariantKey, i: int, *, gouraud: bool) -> str:
         terms.append(f"lm_attenuation(lm_toL, L, {p}_att)")
     if key.lights[i] == "spot":
         terms.append(f"lm_spot(L, {p}_axis, {p}_cone)")
+    if _shadowed(key, i):
+        terms.append(f"lm_sh{i}")
     cmp_, body = _light_body(key, gouraud=gouraud, L="L", Ld=Ld, Ls=Ls, f="lm_f")
     what = " and ".join((["attenuated"] if i in key.attenuated else []) + (["cone"] if key.lights[i] == "spot" else []))
     return _chunk("light_falloff", i=i, kind=f"{key.lights[i]}, {what}", vec=f"{p}_vec", f=" * ".join(terms),
                   cmp=cmp_, body=body.replace("\n", "\n  "))
+
+
+def _shadowed(key: VariantKey, i: int) -> bool:
+    """Whether light ``i`` is scaled by a shadow factor (where VTK's shadow pass runs)."""
+    return bool(key.shadows) and key.shadows[i] >= 0
+
+
+def _shadow_code(key: VariantKey) -> str:
+    """``lm_sh<i>``: VTK's shadow factor of light i where the shadow pass computed one, else 1."""
+    idx = [i for i in range(len(key.lights)) if _shadowed(key, i)]
+    if not idx:
+        return ""
+    on = "\n".join(f"  float lm_sh{i} = factor{key.shadows[i]}.r;" for i in idx)
+    off = "\n".join(f"  float lm_sh{i} = 1.0;" for i in idx)
+    return f"#ifdef LM_SHADOWS\n{on}\n#else\n{off}\n#endif\n"
 
 
 def _colour_fields(key: VariantKey) -> list:
@@ -402,7 +465,8 @@ def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
                 parts.append(_falloff_light(key, i, gouraud=gouraud))
                 continue
             Ld, Ls = _colour_names(key, f"lm_light{i}")
-            cmp_, body = _light_body(key, gouraud=gouraud, L=f"lm_light{i}_vec", Ld=Ld, Ls=Ls)
+            cmp_, body = _light_body(key, gouraud=gouraud, L=f"lm_light{i}_vec", Ld=Ld, Ls=Ls,
+                                     f=f"lm_sh{i}" if _shadowed(key, i) else "")
             parts.append(_chunk("light_unrolled", i=i, kind=kind, L=L_of[kind].format(v=f"lm_light{i}_vec"),
                                 cmp=cmp_, body=body))
         return "".join(parts).rstrip("\n")
@@ -418,7 +482,12 @@ def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
         for f in ["vec"] + _colour_fields(key):
             elems = ", ".join(f"lm_light{i}_{f}" for i in idx)
             arrays.append(f"  vec3 {names[f]}[{n}] = vec3[{n}]({elems});")
-        cmp_, body = _light_body(key, gouraud=gouraud, L="", Ld=f"{names['Ld']}[k]", Ls=f"{names['Ls']}[k]")
+        sh = ""
+        if any(_shadowed(key, i) for i in idx):
+            elems = ", ".join(f"lm_sh{i}" if _shadowed(key, i) else "1.0" for i in idx)
+            arrays.append(f"  float lm_{kind}_sh[{n}] = float[{n}]({elems});")
+            sh = f"lm_{kind}_sh[k]"
+        cmp_, body = _light_body(key, gouraud=gouraud, L="", Ld=f"{names['Ld']}[k]", Ls=f"{names['Ls']}[k]", f=sh)
         body = "\n".join("  " + ln if ln.strip() else ln for ln in body.split("\n"))
         code = _chunk("light_loop", count=n, kind=kind, L=L_of[kind].format(v=f"{names['vec']}[k]"),
                       cmp=cmp_, body=body)
@@ -431,7 +500,9 @@ def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
 def _spec_setup(key: VariantKey) -> str:
     if not (key.lit and key.specular):
         return ""
-    return "  float lm_zero_pow = (lm_ns == 0.0) ? 1.0 : 0.0;  // the factor where V.R <= 0: 0^0 = 1\n"
+    ns = "  float lm_ns = specularPower;  // VTK's, per fragment (the backface property's on back faces)\n" \
+        if key.vtk_material else ""
+    return ns + "  float lm_zero_pow = (lm_ns == 0.0) ? 1.0 : 0.0;  // the factor where V.R <= 0: 0^0 = 1\n"
 
 
 def _spec_mask(key: VariantKey, names) -> str:
@@ -445,16 +516,25 @@ def _spec_mask(key: VariantKey, names) -> str:
 
 
 def _combine(key: VariantKey) -> str:
+    """``c⊙(ka⊙ΣLa·i + kd⊙D) + ks⊙S`` with only the terms the variant has.
+
+    With ``key.vtk_material`` the coefficients times the colour are VTK's own
+    per-fragment ``ambientColor``, ``diffuseColor`` and ``specularColor``.
+    """
+    if key.vtk_material:
+        ka, kd, ks, c = "ambientColor * lm_La", "diffuseColor * D", "specularColor * S", None
+    else:
+        ka, kd, ks, c = "lm_kaLa", "lm_kd * D", "lm_ks * S", "lm_c"
     terms = []
     inner = []
     if key.ambient:
-        inner.append("lm_kaLa")
+        inner.append(ka)
     if key.lit and key.diffuse:
-        inner.append("lm_kd * D")
+        inner.append(kd)
     if inner:
-        terms.append("lm_c * (" + " + ".join(inner) + ")")
+        terms.append(f"{c} * (" + " + ".join(inner) + ")" if c else " + ".join(inner))
     if key.lit and key.specular:
-        terms.append("lm_ks * S")
+        terms.append(ks)
     return " + ".join(terms) if terms else "vec3(0.0)"
 
 
@@ -472,14 +552,18 @@ def _uniforms(key: VariantKey) -> tuple[dict, dict]:
             per_light[f"lm_light{i}_axis"] = "vec3"  # unit axis in view coordinates (per render)
             per_light[f"lm_light{i}_cone"] = "vec2"  # (cos(cone angle), exponent)
     material = {}
-    if key.ambient:
-        material["lm_kaLa"] = "vec3"  # ka ⊙ Σ La·i, folded on the CPU
-    if key.lit and key.diffuse:
-        material["lm_kd"] = "vec3"
-    if key.lit and key.specular:
-        material["lm_ks"] = "vec3"
-    if key.shading in ("phong", "gouraud"):
-        vs.update(lm_nm0="vec3", lm_nm1="vec3", lm_nm2="vec3")
+    if key.vtk_material:
+        if key.ambient:
+            material["lm_La"] = "vec3"  # Σ La·i; ka⊙c is VTK's ambientColor
+    else:
+        if key.ambient:
+            material["lm_kaLa"] = "vec3"  # ka ⊙ Σ La·i, folded on the CPU
+        if key.lit and key.diffuse:
+            material["lm_kd"] = "vec3"
+        if key.lit and key.specular:
+            material["lm_ks"] = "vec3"
+    fs["lm_mirror"] = "int"  # the actor's matrix mirrors (det < 0): see glsl/mirror_fs.glsl
+    vs.update(lm_nm0="vec3", lm_nm1="vec3", lm_nm2="vec3")
     if key.shading == "gouraud":
         if key.lit:
             vs.update(per_light)
@@ -492,7 +576,7 @@ def _uniforms(key: VariantKey) -> tuple[dict, dict]:
         if key.lit:
             fs.update(per_light)
             fs["lm_parallel"] = "int"
-            if key.specular:
+            if key.specular and not key.vtk_material:
                 fs["lm_ns"] = "float"
         if key.shading == "flat":
             fs["lm_parallel"] = "int"  # orients the face normal towards the viewer
@@ -519,19 +603,33 @@ def assemble(key: VariantKey) -> dict:
 
     Notes
     -----
-    How the code meets VTK's shaders (vtkOpenGLPolyDataMapper, VTK 9.4-9.7):
+    How the code meets VTK's shaders (vtkOpenGLPolyDataMapper, VTK 9.4-9.7).
+    VTK builds a program in this order: replacements with ``replace_first``,
+    each render pass's pre step, VTK's own code, each pass's post step, then
+    the replacements without ``replace_first``. lightmodel keeps every tag it
+    touches, so the passes (shadows, SSAO, depth peeling) find theirs:
 
-    * FS ``//VTK::Color::Impl``: VTK's colour code is wrapped so that it
-      yields the scalar colour c (``lm_c``), or 1 without scalars.
-    * FS ``//VTK::Normal::Impl``: VTK's normal code is replaced; lightmodel
-      computes N itself (from VTK's interpolated varying, or from derivatives
-      of ``vertexVC`` for flat shading).
-    * FS ``//VTK::Light::Impl``: the lighting, writing ``fragOutput0``.
+    * FS ``//VTK::Light::Impl``, *after* VTK: the lighting, writing
+      ``fragOutput0``. VTK's own lighting stays before it (dead code); its
+      normal ``normalVCVSOutput`` (interpolated, cell, face-derived, or the
+      sphere and tube impostor normal, flipped for back faces), its position
+      ``vertexVC`` and, with ``vtk_material``, its colours are what lightmodel
+      lights. The whole block is skipped (``LM_UNLIT``) where VTK draws the
+      primitive unlit: lighting off, no light on, points or lines without
+      normals. The texture code (``TCoord::Impl``) and the SSAO G-buffer come
+      after it, as with VTK's lighting.
+    * FS ``//VTK::Normal::Dec``: ``gl_FrontFacing`` is corrected for mirroring
+      actor matrices (``glsl/mirror_fs.glsl``).
+    * FS ``//VTK::Color::Impl`` (material given as uniforms): VTK's colour code
+      is wrapped so that it yields the scalar colour c (``lm_c``), or 1.
     * VS ``//VTK::Light::Impl`` (after Normal::Impl and PositionVC::Impl):
-      the normal is re-transformed with lightmodel's normal matrix (finite for
-      singular model-view matrices), and Gouraud lighting runs there.
-    * Post-replacements detect what VTK emitted: a geometry shader (varyings
-      renamed ``...GSOutput``) and surface edges (``emix``, ``edgeColor``).
+      where VTK uploads point normals, they are re-transformed with
+      lightmodel's normal matrix (finite for singular model-view matrices),
+      and Gouraud lighting runs there.
+    * Post-replacements detect what VTK emitted, as ``#define``: the unlit
+      colour (``LM_UNLIT``), point normals in the VS (``LM_VS_NORMALS``), a
+      geometry shader (``LM_GS``), surface edges (``LM_EDGES``) and the shadow
+      pass (``LM_SHADOWS``: its ``calcShadow``).
     """
     vs_u, fs_u = _uniforms(key)
     reps: list[Replacement] = []
@@ -540,25 +638,28 @@ def assemble(key: VariantKey) -> dict:
     if key.lit and any(key.falloff(i) for i in range(len(key.lights))):
         spec += _chunk("falloff")  # beside the light code (VS for Gouraud, FS otherwise)
     linear = key.color_space == "linear"
-    var = _gouraud_varyings(key) if key.shading == "gouraud" else []
+    gouraud = key.shading == "gouraud"
+    var = _gouraud_varyings(key) if gouraud else []
 
     # ---- vertex shader
-    if key.shading in ("phong", "gouraud"):
-        vs_dec = ["//VTK::Light::Dec", "// lightmodel", common]
-        if key.shading == "gouraud":
-            vs_dec.append(spec)
-            vs_dec += [f"out vec3 {v}VSOutput;" for v in var]
-        vs_impl = ["  // lightmodel: normals through lm.normal_matrix of the model-view matrix",
-                   "  mat3 lm_NormalMatrix = mat3(lm_nm0, lm_nm1, lm_nm2);"]
-        if key.shading == "gouraud" and key.lit:
-            outputs = "\n".join(f"  {v}VSOutput = {v[3:]};" for v in var)
-            vs_impl.append(_chunk("gouraud_vs", lights=_lights_code(key, gouraud=True), outputs=outputs,
-                                  spec_mask=_spec_mask(key, ("Sf", "Sb")), spec_setup=_spec_setup(key)))
-        else:
-            vs_impl.append("  normalVCVSOutput = lm_NormalMatrix * normalMC;")
-        vs_impl.append("//VTK::Light::Impl")
-        reps.append(Replacement("vertex", "//VTK::Light::Dec", "\n".join(vs_dec)))
-        reps.append(Replacement("vertex", "//VTK::Light::Impl", "\n".join(vs_impl)))
+    vs_dec = ["//VTK::Light::Dec", "// lightmodel", common]
+    if gouraud:
+        vs_dec.append(spec)
+        vs_dec += [f"out vec3 {v}VSOutput;" for v in var]
+    vs_impl = ["#ifdef LM_VS_NORMALS",
+               "  // lightmodel: normals through lm.normal_matrix of the model-view matrix",
+               "  mat3 lm_NormalMatrix = mat3(lm_nm0, lm_nm1, lm_nm2);"]
+    if gouraud and key.lit:
+        outputs = "\n".join(f"  {v}VSOutput = {v[3:]};" for v in var)
+        vs_impl.append(_chunk("gouraud_vs", lights=_lights_code(key, gouraud=True), outputs=outputs,
+                              spec_mask=_spec_mask(key, ("Sf", "Sb")), spec_setup=_spec_setup(key)))
+    else:
+        vs_impl.append("  normalVCVSOutput = lm_NormalMatrix * normalMC;")
+    vs_impl += ["#endif", "//VTK::Light::Impl"]
+    reps.append(Replacement("vertex", "//VTK::Light::Dec", "\n".join(vs_dec)))
+    reps.append(Replacement("vertex", "//VTK::Light::Impl", "\n".join(vs_impl)))
+    reps.append(Replacement("vertex", "in vec3 normalMC;", "in vec3 normalMC;\n#define LM_VS_NORMALS 1",
+                            replace_first=False))
 
     # ---- geometry shader (only when VTK uses one, e.g. for surface edges)
     if var:
@@ -569,7 +670,9 @@ def assemble(key: VariantKey) -> dict:
 
     # ---- fragment shader
     fs_dec = ["//VTK::Light::Dec", "// lightmodel", common]
-    if key.shading != "gouraud":
+    if key.vtk_material:
+        fs_dec.append("#define LM_VTK_MATERIAL 1  // ka, kd, ks, ns: VTK's per-fragment colours")
+    if not gouraud:
         fs_dec.append(spec)
     if linear:
         fs_dec.append(_chunk("color_space"))
@@ -577,41 +680,46 @@ def assemble(key: VariantKey) -> dict:
         fs_dec.append(f"#ifdef LM_GS\nin vec3 {v}GSOutput;\n#define {v} {v}GSOutput\n#else\n"
                       f"in vec3 {v}VSOutput;\n#define {v} {v}VSOutput\n#endif")
     reps.append(Replacement("fragment", "//VTK::Light::Dec", "\n".join(fs_dec)))
-    reps.append(Replacement("fragment", "//VTK::Color::Impl",
-                            _chunk("color_fs", c="lm_srgb_to_linear(diffuseColor)" if linear else "diffuseColor")))
+    reps.append(Replacement("fragment", "//VTK::Normal::Dec", _chunk("mirror_fs").rstrip("\n")))
+    if not key.vtk_material:
+        reps.append(Replacement("fragment", "//VTK::Color::Impl",
+                                _chunk("color_fs", c="lm_srgb_to_linear(diffuseColor)" if linear else "diffuseColor")))
     if key.shading == "flat":
+        # VTK's scaled derivatives (as its own face normal): no underflow at tiny scene scales
         reps.append(Replacement("fragment", "//VTK::UniformFlow::Impl",
-                                "  vec3 lm_dPdx = dFdx(vertexVC.xyz);\n  vec3 lm_dPdy = dFdy(vertexVC.xyz);\n"
+                                "  float lm_dscale = 1.0 / max(length(fwidth(vertexVC.xyz)), 1e-30);\n"
+                                "  vec3 lm_dPdx = dFdx(vertexVC.xyz) * lm_dscale;\n"
+                                "  vec3 lm_dPdy = dFdy(vertexVC.xyz) * lm_dscale;\n"
                                 "//VTK::UniformFlow::Impl"))
-    reps.append(Replacement("fragment", "//VTK::Normal::Impl", "  // lightmodel computes N in Light::Impl"))
     encode = "  lm_rgb = lm_linear_to_srgb(clamp(lm_rgb, 0.0, 1.0));  // linear light -> sRGB, per fragment\n"
     finish = _chunk("finish_fs", encode=encode if linear else "").rstrip("\n")
-    if key.shading == "gouraud":
+    if gouraud:
         S = ("gl_FrontFacing ? lm_Sf : lm_Sb") if (key.lit and key.specular) else "vec3(0.0)"
-        code = _chunk("gouraud_fs", S=S, combine=_combine(key), finish=finish)
-        if not (key.lit and key.diffuse):
-            code = code.replace("  vec3 D = gl_FrontFacing ? lm_Df : lm_Db;\n", "")
+        D = ("gl_FrontFacing ? lm_Df : lm_Db") if (key.lit and key.diffuse) else "vec3(0.0)"
+        code = _chunk("gouraud_fs", D=D, S=S, combine=_combine(key), finish=finish)
     else:
-        if key.shading == "phong":
-            normal = ("#ifdef LM_GS\n  vec3 N = lm_normalize(normalVCGSOutput);\n#else\n"
-                      "  vec3 N = lm_normalize(normalVCVSOutput);\n#endif\n"
-                      "  if (!gl_FrontFacing) { N = -N; }  // two-sided, as VTK")
-        else:
-            normal = ("  // flat: the face normal from screen-space derivatives, towards the viewer\n"
+        if key.shading == "flat":
+            normal = ("  // flat: the face normal from screen-space derivatives, towards the viewer;\n"
+                      "  // VTK's normal where there is no face (lines, points)\n"
                       "  vec3 N = lm_normalize(cross(lm_dPdx, lm_dPdy));\n"
-                      "  if ((lm_parallel != 0) ? (N.z < 0.0) : (dot(N, P) > 0.0)) { N = -N; }")
+                      "  if ((lm_parallel != 0) ? (N.z < 0.0) : (dot(N, P) > 0.0)) { N = -N; }\n"
+                      "  if (dot(N, N) == 0.0) { N = lm_normalize(normalVCVSOutput); }")
+        else:
+            normal = "  vec3 N = lm_normalize(normalVCVSOutput);  // VTK's normal, two-sided"
         code = _chunk("phong_fs", mode=key.shading, normal=normal, lights=_lights_code(key, gouraud=False),
-                      spec_mask=_spec_mask(key, ("S",)), spec_setup=_spec_setup(key),
+                      shadows=_shadow_code(key), spec_mask=_spec_mask(key, ("S",)), spec_setup=_spec_setup(key),
                       combine=_combine(key), finish=finish)
-        if not key.lit:
-            code = code.replace("  vec3 V = (lm_parallel != 0) ? vec3(0.0, 0.0, 1.0) : lm_normalize(-P);\n", "")
-    # (the tag is not kept: VTK would put its own lighting after ours)
-    reps.append(Replacement("fragment", "//VTK::Light::Impl", code))
+    reps.append(Replacement("fragment", "//VTK::Light::Impl", code.rstrip("\n"), replace_first=False))
     # post-replacements: react to what VTK emitted
+    reps.append(Replacement("fragment", "vec4(ambientColor + diffuseColor, opacity)",
+                            "vec4(ambientColor + diffuseColor, opacity)\n#define LM_UNLIT 1\n", replace_first=False))
     reps.append(Replacement("fragment", "in vec4 vertexVCGSOutput;", "in vec4 vertexVCGSOutput;\n#define LM_GS 1",
                             replace_first=False))
     reps.append(Replacement("fragment", "uniform float edgeOpacity;", "uniform float edgeOpacity;\n#define LM_EDGES 1",
                             replace_first=False))
+    if key.shadows:
+        reps.append(Replacement("fragment", "vec2 calcShadow(", "#define LM_SHADOWS 1\nvec2 calcShadow(",
+                                replace_first=False))
     return {"replacements": reps, "uniforms": {"vertex": vs_u, "fragment": fs_u}}
 
 

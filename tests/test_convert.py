@@ -208,10 +208,8 @@ class TestLightsFromRenderer:
     def test_no_lights(self):
         pl = offscreen_plotter(lighting="none")
         try:
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
-                assert lights_from_renderer(pl.renderer) == (lm.AmbientLight(1.0),)
-            assert any("unlit" in str(w.message) for w in caught)
+            # only VTK's ambient term (lm.apply draws such a renderer's actors unlit, as VTK)
+            assert lights_from_renderer(pl.renderer) == (lm.AmbientLight(1.0),)
         finally:
             pl.close()
 

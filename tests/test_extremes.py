@@ -156,7 +156,9 @@ def test_light_on_a_vertex_is_singular_there_only():
 
     problems, stats = check_render_agreement(SINGULAR, "gouraud")
     assert problems == [] and stats["max_diff"] <= 1
-    assert 0 < stats["singular_pixels"] < 0.15 * stats["pixels"] and stats["singular_max_diff"] > 2
+    # (this mirrored case used to light its inner side; lit outside, as since the mirror
+    # correction, the singular vertex's pixels may differ by any amount, here by at most a level)
+    assert 0 < stats["singular_pixels"] < 0.15 * stats["pixels"]
     orig = bc.render_case
 
     def moved(case, window=64):

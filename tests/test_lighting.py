@@ -82,11 +82,12 @@ def test_bad_tolerance():
 
 def test_failed_apply_leaves_no_observer():
     pl = offscreen_plotter()
-    pl.remove_all_lights()  # the shader backend refuses a renderer with no VTK light
-    actor = pl.add_mesh(pv.Sphere(), smooth_shading=True)
+    mesh = pv.Sphere()
+    mesh.point_data.clear()  # per-fragment Phong on the shader backend needs point normals
+    actor = pl.add_mesh(mesh)
     before = pl.renderer.HasObserver("StartEvent")
     with pytest.raises(lm.BackendUnavailable):
-        lm.apply(actor, MAT, LIGHTS, backend="shader")
+        lm.apply(actor, MAT, LIGHTS, shading="phong", backend="shader")
     assert pl.renderer.HasObserver("StartEvent") == before
     assert lm.lighting_of(actor) is None
     pl.close()

@@ -650,39 +650,47 @@ def test_plain_vtk_actor_and_mapper(plotter):
 
 
 # --------------------------------------------------------------------------- refusal and fallback
-def test_unsupported_actors_are_refused(plotter):
+def test_which_actors_the_shader_backend_takes(plotter):
+    """Every kind pyvista draws with VTK's polydata mappers is taken; PBR is refused."""
     mb = pv.MultiBlock([sphere(10), sphere(10).translate((2, 0, 0))])
     a = plotter.add_mesh(mb)
-    with pytest.raises(BackendUnavailable, match="composite|MultiBlock|mapper"):
-        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "vtk").detach()
     a = plotter.add_mesh(sphere(10), style="points", render_points_as_spheres=True)
-    with pytest.raises(BackendUnavailable, match="points"):
-        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
-    a = plotter.add_mesh(sphere(10), pbr=True)
-    with pytest.raises(BackendUnavailable, match="PBR"):
-        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong").detach()
     tex = pv.numpy_to_texture(np.zeros((4, 4, 3), dtype=np.uint8))
     a = plotter.add_mesh(sphere(10).texture_map_to_sphere(), texture=tex)
-    with pytest.raises(BackendUnavailable, match="textured"):
+    ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong").detach()
+    a = plotter.add_mesh(sphere(10), pbr=True)
+    with pytest.raises(BackendUnavailable, match="PBR"):
         ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
     nonormals = pv.Sphere()
     nonormals.point_data.clear()
     a = plotter.add_mesh(nonormals)
     with pytest.raises(BackendUnavailable, match="normals"):
         ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
-    ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "flat")  # flat needs none
+    ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "flat").detach()  # flat needs none
+    ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "vtk").detach()  # VTK's normal
     with pytest.raises(ValueError, match="shading"):
         ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "toon")
 
 
-def test_no_vtk_light_is_refused():
-    pl = offscreen_plotter(SIZE, lighting="none")
-    try:
-        a = pl.add_mesh(sphere(10))
-        with pytest.raises(BackendUnavailable, match="light"):
-            ShaderBackend(a, pl.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
-    finally:
-        pl.close()
+def test_no_vtk_light_draws_unlit_as_vtk():
+    """With no VTK light on, VTK compiles its unlit path; lightmodel's code is skipped there."""
+    imgs = []
+    for use in (False, True):
+        pl = offscreen_plotter(SIZE, lighting="none")
+        try:
+            a = pl.add_mesh(sphere(10), color="tan", ambient=0.2)
+            if use:
+                b = ShaderBackend(a, pl.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "vtk")
+            pl.render()
+            imgs.append(snap(pl))
+            if use:
+                assert not b.failed
+                b.detach()
+        finally:
+            pl.close()
+    assert imgs[0].mean() > 5 and np.array_equal(imgs[0], imgs[1])
 
 
 @pytest.fixture
@@ -763,8 +771,8 @@ def test_users_own_replacements_are_kept_and_conflicts_refused(plotter):
     assert not b.failed and snap(plotter).mean() > 5
     b.detach()
     assert "_user" in actor._shader_replacements and "lightmodel" not in actor._shader_replacements
-    # a user's replacement of the lighting itself conflicts: refused, nothing of lightmodel left
-    actor.add_shader_replacement("fragment", "//VTK::Light::Impl", "//VTK::Light::Impl\n")
+    # a user's replacement after VTK's lighting conflicts with lightmodel's: refused, nothing left
+    actor.add_shader_replacement("fragment", "//VTK::Light::Impl", "//VTK::Light::Impl\n", replace_first=False)
     with pytest.raises(BackendUnavailable, match="conflicts"):
         ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
     assert "lightmodel" not in actor._shader_replacements

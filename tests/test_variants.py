@@ -87,11 +87,11 @@ class TestAssembly:
         vals = uniform_values(material, lights, key)
         for stage in ("vertex", "fragment"):
             code = code_only("\n".join(r.code for r in a["replacements"] if r.stage == stage))
-            used = set(re.findall(r"\blm_(?:light\d+_\w+|ka|kd|ks|ns|kaLa|La|parallel|nm\d)\b", code))
+            used = set(re.findall(r"\blm_(?:light\d+_\w+|ka|kd|ks|ns|kaLa|La|parallel|mirror|nm\d)\b", code))
             declared = set(a["uniforms"][stage])
             assert used == declared, (stage, used ^ declared)
             for name in declared:  # every declared uniform gets a value (static or per render)
-                assert name in vals or re.match(r"lm_(light\d+_(vec|axis)|parallel|nm\d)$", name), name
+                assert name in vals or re.match(r"lm_(light\d+_(vec|axis)|parallel|mirror|nm\d)$", name), name
 
     def test_falloff_key(self):
         key = variant_key(MAT, FALLOFF_LIGHTS, color_space="linear")
@@ -147,12 +147,18 @@ class TestAssembly:
         assert unrolled.count("lm_specular(") == 4 + 1
         assert looped.count("lm_specular(") == 1 + 1 and "k < 4" in looped
 
-    def test_the_vtk_light_tag_is_consumed(self):
-        # VTK would put its own lighting after a kept //VTK::Light::Impl tag
+    def test_the_vtk_light_tag_is_kept_and_lighting_goes_after_vtk(self):
+        # render passes (shadows, SSAO) hook //VTK::Light::Impl: lightmodel keeps the tag and
+        # puts its lighting after VTK's (replace_first=False), keeping VTK's normal code
         for shading in SHADINGS:
-            for r in assemble(variant_key(MAT, LIGHTS, shading))["replacements"]:
-                if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
-                    assert "//VTK::Light::Impl" not in r.code
+            reps = assemble(variant_key(MAT, LIGHTS, shading))["replacements"]
+            light = [r for r in reps if r.stage == "fragment" and r.tag == "//VTK::Light::Impl"]
+            assert len(light) == 1 and not light[0].replace_first
+            assert light[0].code.startswith("//VTK::Light::Impl\n")
+            assert not any(r.tag in ("//VTK::Normal::Impl", "//VTK::Depth::Impl") for r in reps)
+            for r in reps:  # every tag lightmodel replaces first is kept for VTK and the passes
+                if r.replace_first and r.tag.startswith("//VTK::"):
+                    assert r.tag in r.code, (shading, r.tag)
 
 
 def glsl_specular(h, ns):

@@ -58,7 +58,9 @@ from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 
 from ..color import linear_to_srgb
 from ..frames import has_camera_lights, lights_in_world
-from ..model import _check_color_space, shade_terms
+from ..model import shade_terms
+from ..options import COLOR_SPACES, check_choice
+from ..plumbing import NoSurface, draw_through, mapper_input, point_normals, stop_drawing_through, surface_of
 from ..scene import as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
 from . import BackendUnavailable
@@ -86,6 +88,29 @@ def _copy_settings(src, dst, names):
             getattr(dst, "Set" + n)(value)
 
 
+_FORWARDING_CLASS = None
+
+
+def _forwarding_class():
+    """The internal-property class, defined once (not once per attach)."""
+    global _FORWARDING_CLASS
+    if _FORWARDING_CLASS is None:
+        import pyvista
+
+        class _ForwardingProperty(pyvista.Property):
+            """A pyvista Property whose pyvista-level settings go straight to the user's property."""
+
+            def __setattr__(self, name, value):
+                user = self.__dict__.get("_lm_user")
+                if user is not None and not name.startswith("_") and hasattr(type(user), name):
+                    setattr(user, name, value)  # drawn from the next render on (sync_property)
+                    return
+                super().__setattr__(name, value)
+
+        _FORWARDING_CLASS = _ForwardingProperty
+    return _FORWARDING_CLASS
+
+
 def _new_property_like(prop):
     """The internal property: for a pyvista Property, one whose pyvista-level settings
     (``actor.prop.specular = 0``) go straight to the user's property."""
@@ -93,55 +118,23 @@ def _new_property_like(prop):
 
     if not isinstance(prop, pyvista.Property):
         return vtk.vtkProperty()
-
-    class _ForwardingProperty(pyvista.Property):
-        def __setattr__(self, name, value):
-            user = self.__dict__.get("_lm_user")
-            if user is not None and not name.startswith("_") and hasattr(type(user), name):
-                setattr(user, name, value)  # drawn from the next render on (sync_property)
-                return
-            super().__setattr__(name, value)
-
-    internal = _ForwardingProperty()
+    internal = _forwarding_class()()
     object.__setattr__(internal, "_lm_user", prop)
     return internal
 
 
 def _surface_of(mapper):
-    """The polygonal surface a mapper draws (a new object; the input is not touched)."""
-    mapper.Update()
-    data = mapper.GetInputDataObject(0, 0) if mapper.GetNumberOfInputPorts() else None
-    if data is None:
-        data = mapper.GetInput()
-    if data is None:
-        raise BackendUnavailable("the actor's mapper has no input data")
-    if data.IsA("vtkCompositeDataSet"):
-        raise BackendUnavailable("composite datasets (MultiBlock) are not supported; add each block as its own mesh")
-    if data.IsA("vtkPolyData"):
-        surface = vtk.vtkPolyData()
-        surface.ShallowCopy(data)
-        return surface
-    geom = vtk.vtkDataSetSurfaceFilter()
-    geom.SetInputData(data)
-    geom.Update()
-    surface = vtk.vtkPolyData()
-    surface.ShallowCopy(geom.GetOutput())
-    return surface
+    try:
+        return surface_of(mapper)
+    except NoSurface as exc:
+        raise BackendUnavailable(str(exc)) from exc
 
 
 def _point_normals(surface):
-    n = surface.GetPointData().GetNormals()
-    if n is not None:
-        return vtk_to_numpy(n).astype(np.float64, copy=False)
-    f = vtk.vtkPolyDataNormals()
-    f.SetInputData(surface)
-    f.ComputePointNormalsOn(), f.ComputeCellNormalsOff(), f.SplittingOff()
-    f.ConsistencyOn(), f.AutoOrientNormalsOff()
-    f.Update()
-    out = f.GetOutput()
-    if out.GetNumberOfPoints() != surface.GetNumberOfPoints():  # pragma: no cover - splitting is off
-        raise BackendUnavailable("could not compute point normals")
-    return vtk_to_numpy(out.GetPointData().GetNormals()).astype(np.float64)
+    try:
+        return point_normals(surface)
+    except NoSurface as exc:  # pragma: no cover - splitting is off
+        raise BackendUnavailable(str(exc)) from exc
 
 
 def _cell_geometry(surface, points):
@@ -193,11 +186,12 @@ class NumpyBackend:
     """
 
     name = "numpy"
+    shadings = ("gouraud", "flat")
 
     def __init__(self, actor, renderer, material, lights, shading="gouraud", *, color_space="srgb", **_ignored):
-        _check_color_space(color_space)
+        check_choice(color_space, "color_space", COLOR_SPACES)
         self.color_space = color_space
-        if shading not in ("gouraud", "flat"):
+        if shading not in self.shadings:
             raise ValueError(
                 f"shading={shading!r}: the NumPy backend evaluates per vertex ('gouraud') or per face ('flat')"
             )
@@ -207,31 +201,52 @@ class NumpyBackend:
         self.actor, self.renderer = actor, renderer
         self.material, self.lights, self.shading = as_material(material), as_lights(lights), shading
         self.evaluations = {"full": 0, "specular": 0}
+        self.attached = False
         self._user_mapper = user_mapper
         self._user_prop = actor.GetProperty()
+        # Everything is built and evaluated before the actor is touched: a failure here
+        # (no surface, a NaN point or normal, an overflowing matrix) leaves it as it was.
         self._surface = _surface_of(user_mapper)
         self._build_geometry()
         self._colors = self._mapped_colors()
-
         self._mapper = self._make_mapper(_FRONT)
         # A pyvista Property when the actor is pyvista's, so `actor.prop.diffuse = ...` keeps working.
         self._prop = _new_property_like(self._user_prop)
         self._sync_property(initial=True)
-        back_prop = vtk.vtkProperty()
         self._back = vtk.vtkActor()
         self._back.SetMapper(self._make_mapper(_BACK))
-        self._back.SetProperty(back_prop)
+        self._back.SetProperty(vtk.vtkProperty())
         self._back.PickableOff()
-
         self._cache = {}
         self._data_mtime = self._data_key()
         self._back_prop_source = None
-        self.actor.SetMapper(self._mapper)
-        self.actor.SetProperty(self._prop)
-        self.renderer.AddActor(self._back)
-        self._observer = renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render)
-        self.attached = True
-        self.refresh()
+        self._observer = None
+        self._evaluate()
+        self._swap_in()
+
+    def _swap_in(self):
+        """The one step that changes the actor and the renderer; undone whole if any part fails."""
+        try:
+            draw_through(self.actor, self._user_mapper)
+            self.actor.SetMapper(self._mapper)
+            self.actor.SetProperty(self._prop)
+            self.renderer.AddActor(self._back)
+            self._observer = self.renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render)
+            self.attached = True
+            self.refresh()
+        except BaseException:
+            self._swap_out()
+            raise
+
+    def _swap_out(self):
+        if self._observer is not None:
+            self.renderer.RemoveObserver(self._observer)
+            self._observer = None
+        self.renderer.RemoveActor(self._back)
+        self.actor.SetMapper(self._user_mapper)
+        self.actor.SetProperty(self._user_prop)
+        stop_drawing_through(self.actor)
+        self.attached = False
 
     # ------------------------------------------------------------------ set-up
     def _build_geometry(self):
@@ -334,6 +349,10 @@ class NumpyBackend:
         """Bring the colours up to date with the camera, transform, lights and material."""
         self._sync_property()
         self._follow_data()
+        self._sync_back()
+        self._evaluate()
+
+    def _sync_back(self):
         back = self._back
         if back.GetUserMatrix() is not self.actor.GetMatrix():
             back.SetUserMatrix(self.actor.GetMatrix())
@@ -345,6 +364,13 @@ class NumpyBackend:
             bp.BackfaceCullingOff(), bp.FrontfaceCullingOn()
             self._back_prop_source = self._prop.GetMTime()
 
+    def _evaluate(self):
+        """The colours of both sides (only the view-dependent part when only the camera moved).
+
+        A mirroring matrix (det < 0) reverses the winding of every face, so the
+        side VTK rasterises as front is the surface's inner side: its colours
+        are lit from the flipped normal, and the back side's from the normal.
+        """
         cam = self.renderer.GetActiveCamera()
         M = vtk_to_numpy_matrix(self.actor.GetMatrix())
         parallel = bool(cam.GetParallelProjection())
@@ -356,18 +382,20 @@ class NumpyBackend:
         if c.get("static") != key_static:
             P = self._points if self.shading == "gouraud" else self._centroids
             N = self._normals if self.shading == "gouraud" else self._face_normals
+            mirror = -1.0 if np.linalg.slogdet(M[:3, :3])[0] < 0 else 1.0
+            c["sides"] = ((_FRONT, mirror), (_BACK, -mirror))
             c["P"] = P @ M[:3, :3].T + M[:3, 3]
             c["N"] = N @ normal_matrix(M).T
             c["ad"] = {side: shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_independent",
                                          colors=self._colors, color_space=self.color_space)
-                       for side, sgn in ((_FRONT, 1.0), (_BACK, -1.0))}
+                       for side, sgn in c["sides"]}
             c["static"], c["view"] = key_static, None
             self.evaluations["full"] += 1
         elif c.get("view") != (parallel, view):
             self.evaluations["specular"] += 1
         if c.get("view") != (parallel, view):
             kw = {"view_direction": view} if parallel else {"eye": view}
-            for side, sgn in ((_FRONT, 1.0), (_BACK, -1.0)):
+            for side, sgn in c["sides"]:
                 s = shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_dependent",
                                 color_space=self.color_space, **kw)
                 rgb = np.clip(c["ad"][side] + s, 0.0, 1.0)
@@ -382,7 +410,7 @@ class NumpyBackend:
     def _data_key(self):
         m = self._user_mapper
         lut = m.GetLookupTable() if m.GetScalarVisibility() else None
-        data = m.GetInputDataObject(0, 0) if m.GetNumberOfInputPorts() else None
+        data = mapper_input(m)
         return (m.GetMTime(), None if lut is None else lut.GetMTime(), None if data is None else data.GetMTime())
 
     def _follow_data(self):
@@ -402,7 +430,7 @@ class NumpyBackend:
     def update(self, material, lights, shading=None, *, color_space=None):
         """Use new values; a change of shading rebuilds the geometry (None keeps shading / colour space)."""
         if color_space is not None:
-            _check_color_space(color_space)
+            check_choice(color_space, "color_space", COLOR_SPACES)
             self.color_space = color_space
         self.material, self.lights = as_material(material), as_lights(lights)
         if shading is not None and shading != self.shading:
@@ -419,11 +447,7 @@ class NumpyBackend:
 
     def detach(self):
         """Put the user's mapper and property back and remove the internal actor."""
-        if not getattr(self, "attached", False):
+        if not self.attached:
             return
         self._sync_property()  # forward the last edits
-        self.renderer.RemoveObserver(self._observer)
-        self.renderer.RemoveActor(self._back)
-        self.actor.SetMapper(self._user_mapper)
-        self.actor.SetProperty(self._user_prop)
-        self.attached = False
+        self._swap_out()

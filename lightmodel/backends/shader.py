@@ -94,19 +94,15 @@ import weakref
 import numpy as np
 
 from ..frames import has_camera_lights, lights_in_world
-from ..scene import PointLight, SpotLight, as_lights, as_material
+from ..plumbing import mapper_input
+from ..scene import Material, PointLight, SpotLight, as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
 from ..variants import DEFAULT_LOOP, SHADINGS, _check_color_space, assemble, plan, uniform_values
 
-try:  # the lead's shared exception; defined here only until it lands
-    from . import BackendUnavailable  # type: ignore[attr-defined]
-except ImportError:  # pragma: no cover
+from . import BackendUnavailable
 
-    class BackendUnavailable(RuntimeError):
-        """The backend cannot work for this actor or renderer."""
-
-
-__all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_replacements", "FEATURE"]
+__all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_replacements", "FEATURE",
+           "unsupported_kind"]
 
 #: The pyvista replacement-registry key of lightmodel's replacements.
 FEATURE = "lightmodel"
@@ -202,6 +198,50 @@ def _poly_mapper_class_ok() -> bool:
     return vtk.vtkPolyDataMapper().GetClassName() == "vtkOpenGLPolyDataMapper"
 
 
+#: Mappers whose shaders take lightmodel's replacements (a vtkDataSetMapper draws through a
+#: vtkOpenGLPolyDataMapper; a composite mapper through batched OpenGL polydata mappers).
+_MAPPERS = ("vtkOpenGLPolyDataMapper", "vtkDataSetMapper", "vtkCompositePolyDataMapper",
+            "vtkCompositePolyDataMapper2")
+
+
+def unsupported_kind(actor) -> str | None:
+    """What makes an actor a kind lightmodel leaves to VTK (PBR, other mappers), or None.
+
+    These are drawn exactly as VTK draws them: :func:`lightmodel.apply` warns once,
+    naming the kind, and attaches nothing.
+    """
+    import vtk
+
+    if not isinstance(actor, vtk.vtkActor):
+        return f"{type(actor).__name__} (not a surface actor)"
+    prop = actor.GetProperty()
+    if prop is not None and prop.GetInterpolation() == _VTK_PBR:
+        return "a PBR actor (physically based rendering is not the classic model)"
+    mapper = actor.GetMapper()
+    if mapper is None:
+        return "an actor without a mapper"
+    cls = mapper.GetClassName()
+    if cls not in _MAPPERS:
+        return f"an actor drawn by {cls}"
+    return None
+
+
+def _has_point_normals(mapper) -> bool:
+    data = mapper_input(mapper)
+    if data is None:
+        return False
+    if data.IsA("vtkCompositeDataSet"):
+        it = data.NewIterator()
+        it.InitTraversal()
+        while not it.IsDoneWithTraversal():
+            block = it.GetCurrentDataObject()
+            if block is not None and block.GetNumberOfPoints() and block.GetPointData().GetNormals() is None:
+                return False
+            it.GoToNextItem()
+        return True
+    return data.GetPointData() is not None and data.GetPointData().GetNormals() is not None
+
+
 def _check_actor(actor, renderer, shading: str):
     """Raise BackendUnavailable with the reason when the shader path cannot work."""
     import vtk
@@ -213,59 +253,29 @@ def _check_actor(actor, renderer, shading: str):
     sp = actor.GetShaderProperty()
     if sp is None or not sp.IsA("vtkOpenGLShaderProperty"):
         raise BackendUnavailable("this VTK build has no OpenGL2 shader property (vtkOpenGLShaderProperty)")
+    kind = unsupported_kind(actor)
+    if kind is not None:
+        raise BackendUnavailable(f"the shader backend does not light {kind}")
     mapper = actor.GetMapper()
-    if mapper is None:
-        raise BackendUnavailable("the actor has no mapper")
-    cls = mapper.GetClassName()
-    if cls == "vtkDataSetMapper":
-        if not _poly_mapper_class_ok():
-            raise BackendUnavailable("this VTK build's polydata mapper does not take shader replacements "
-                                     f"({vtk.vtkPolyDataMapper().GetClassName()})")
-    elif cls != "vtkOpenGLPolyDataMapper":
+    if mapper.GetClassName() == "vtkDataSetMapper" and not _poly_mapper_class_ok():
+        raise BackendUnavailable("this VTK build's polydata mapper does not take shader replacements "
+                                 f"({vtk.vtkPolyDataMapper().GetClassName()})")
+    if shading in ("phong", "gouraud") and not _has_point_normals(mapper):
         raise BackendUnavailable(
-            f"the shader backend supports vtkOpenGLPolyDataMapper and vtkDataSetMapper, not {cls} "
-            "(composite datasets, glyph, point-gaussian and other specialised mappers are not supported)")
-    data = _mapper_input(mapper)
-    if data is not None and data.IsA("vtkCompositeDataSet"):
-        raise BackendUnavailable("composite datasets (MultiBlock) are not supported by the shader backend")
-    prop = actor.GetProperty()
-    if prop.GetInterpolation() == _VTK_PBR:
-        raise BackendUnavailable("PBR actors are not supported (lightmodel is the classic Phong model)")
-    if prop.GetRepresentation() == 0:  # VTK_POINTS
-        raise BackendUnavailable("points representation is not supported by the shader backend")
-    if prop.GetRenderPointsAsSpheres() or prop.GetRenderLinesAsTubes():
-        raise BackendUnavailable("points drawn as spheres and lines drawn as tubes are not supported")
-    if actor.GetTexture() is not None or prop.GetNumberOfTextures() > 0:
-        raise BackendUnavailable("textured actors are not supported by the shader backend")
-    if renderer is not None:
-        lights = renderer.GetLights()
-        n = lights.GetNumberOfItems()
-        on = any(lights.GetItemAsObject(i).GetSwitch() for i in range(n))
-        if not on and not (n == 0 and renderer.GetAutomaticLightCreation()):
-            raise BackendUnavailable(
-                "the renderer has no VTK light switched on, so VTK compiles an unlit shader without the view "
-                "coordinates lightmodel needs (keep one VTK light on; lightmodel's lights replace its effect "
-                "on this actor)")
-    if shading in ("phong", "gouraud"):
-        if data is None or data.GetPointData() is None or data.GetPointData().GetNormals() is None:
-            raise BackendUnavailable(
-                f"shading={shading!r} needs point normals and the mesh has none: compute them "
-                "(mesh.compute_normals() / pyvista's smooth_shading=True) or use shading='flat'")
+            f"shading={shading!r} needs point normals and the mesh has none: compute them "
+            "(mesh.compute_normals() / pyvista's smooth_shading=True), or use the default shading='vtk'")
     return mapper
-
-
-def _mapper_input(mapper):
-    """The dataset the mapper will draw, brought up to date (pyvista may feed it through filters)."""
-    if mapper.GetNumberOfInputConnections(0):
-        mapper.GetInputAlgorithm().Update()
-    return mapper.GetInputDataObject(0, 0)
 
 
 def _poly_mapper(mapper):
-    """The vtkOpenGLPolyDataMapper that draws (a vtkDataSetMapper's is made at its first render)."""
+    """The mapper whose shader programs draw (a vtkDataSetMapper's is made at its first render)."""
     if mapper.GetClassName() == "vtkDataSetMapper":
         return mapper.GetPolyDataMapper()
     return mapper
+
+
+def _top(a: tuple, b: tuple) -> tuple:
+    return tuple(max(x, y) for x, y in zip(a, b))
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -316,9 +326,11 @@ class ShaderBackend:
     """
 
     name = "shader"
+    shadings = SHADINGS
 
-    def __init__(self, actor, renderer, material, lights, shading="phong", *, on_failure=None,
-                 loop: str = DEFAULT_LOOP, color_space: str = "srgb"):
+    def __init__(self, actor, renderer, material, lights, shading="vtk", *, on_failure=None,
+                 loop: str = DEFAULT_LOOP, color_space: str = "srgb", vtk_material: bool = False,
+                 shadow_index=None):
         material = as_material(material)
         lights = as_lights(lights)
         _check_color_space(color_space)
@@ -328,6 +340,8 @@ class ShaderBackend:
         self.renderer = renderer
         self.on_failure = on_failure
         self.loop = loop
+        self.vtk_material = bool(vtk_material)
+        self.shadow_index = shadow_index
         self.attached = False
         self.failed = False
         self._reps = []
@@ -341,7 +355,7 @@ class ShaderBackend:
         self._programs: dict = {}
         self._watch_mark = 0
         prop = actor.GetProperty()
-        self._saved = {"interpolation": prop.GetInterpolation(), "lighting": prop.GetLighting()}
+        self._saved = {"interpolation": prop.GetInterpolation()}
         _WATCH.acquire()
         # Released at detach, or when this backend is collected (its plotter closed without detaching).
         self._watch_release = weakref.finalize(self, _WATCH.release)
@@ -359,24 +373,30 @@ class ShaderBackend:
     def compilations(self) -> int:
         return len(self._programs)
 
-    def update(self, material, lights, shading=None, *, color_space=None) -> None:
+    def update(self, material, lights, shading=None, *, color_space=None, vtk_material=None,
+               shadow_index=None) -> None:
         """Apply new values in place: uniforms only, unless the structure changed.
 
         Parameters
         ----------
-        material, lights, shading, color_space
-            As for the constructor; ``shading=None`` and ``color_space=None``
-            keep the current ones.
+        material, lights, shading, color_space, vtk_material
+            As for the constructor; ``None`` keeps the current one.
+        shadow_index
+            As for the constructor (None: no shadows).
         """
         material = as_material(material)
         lights = as_lights(lights)
         shading = self.key.shading if shading is None else shading
         if color_space is not None:
             _check_color_space(color_space)
-            self.color_space = color_space
         if shading != self.key.shading:
             _check_actor(self.actor, self.renderer, shading)
-        key, values, used = plan(material, lights, shading, loop=self.loop, color_space=self.color_space)
+        if color_space is not None:
+            self.color_space = color_space
+        if vtk_material is not None:
+            self.vtk_material = bool(vtk_material)
+        self.shadow_index = shadow_index
+        key, values, used = self._plan(material, lights, shading)
         if key == self.key:
             self.material, self.lights = material, lights
             self._set_used(used)
@@ -399,18 +419,32 @@ class ShaderBackend:
         self._used = used  # numbered as in the key
         self._camera_lights = has_camera_lights(used)
 
+    def _plan(self, material, lights, shading):
+        vtk_material = self.vtk_material and shading != "gouraud" and self.color_space == "srgb"
+        back = self.actor.GetBackfaceProperty()
+        if vtk_material and back is not None:
+            # VTK's colours light each side with its own property: the variant needs every
+            # term that either side has
+            from ..convert import material_from_property, scalars_shown
+
+            b = material_from_property(back, scalars=scalars_shown(self.actor))
+            material = Material(ambient=_top(material.ka, b.ka), diffuse=_top(material.kd, b.kd),
+                                specular=_top(material.ks, b.ks), shininess=material.ns)
+        return plan(material, lights, shading, loop=self.loop, color_space=self.color_space,
+                    vtk_material=vtk_material, shadow_index=self.shadow_index)
+
     def _install(self, material, lights, shading):
         self.material, self.lights = material, lights
-        self.key, _, used = plan(material, lights, shading, loop=self.loop, color_space=self.color_space)
+        self.key, _, used = self._plan(material, lights, shading)
         self._set_used(used)
         asm = assemble(self.key)
         self._decl = asm["uniforms"]
         prop = self.actor.GetProperty()
-        if not prop.GetLighting():
-            prop.SetLighting(True)
+        # "vtk" and "flat" draw with the property as it is; per-fragment and per-vertex lighting
+        # need VTK to upload point normals, which it does for a non-flat interpolation only.
         if shading in ("phong", "gouraud") and prop.GetInterpolation() == _VTK_FLAT:
             prop.SetInterpolation(_VTK_GOURAUD)
-        elif shading == "flat" and prop.GetInterpolation() != self._saved["interpolation"]:
+        elif shading in ("vtk", "flat") and prop.GetInterpolation() != self._saved["interpolation"]:
             prop.SetInterpolation(self._saved["interpolation"])
         # uniforms first (declarations), then replacements
         self._set_static_uniforms(initial=True)
@@ -446,8 +480,6 @@ class ShaderBackend:
         prop = self.actor.GetProperty()
         if prop.GetInterpolation() != self._saved["interpolation"]:
             prop.SetInterpolation(self._saved["interpolation"])
-        if prop.GetLighting() != self._saved["lighting"]:
-            prop.SetLighting(self._saved["lighting"])
         if self._watching:
             self._watch_release()  # at most once
             self._watching = False
@@ -508,7 +540,9 @@ class ShaderBackend:
         if state != self._view_state:
             self._view_state = state
             self._lights_state = None
-            nm = normal_matrix(view @ model)
+            mv = view @ model
+            self._set("lm_mirror", 1 if np.linalg.slogdet(mv[:3, :3])[0] < 0 else 0)
+            nm = normal_matrix(mv)
             s = np.abs(nm).max()
             if s > 0:
                 nm = nm / s  # a positive scale keeps directions and float32 range

@@ -1,4 +1,4 @@
-${encode}#ifdef LM_EDGES
-  lm_rgb = mix(lm_rgb, edgeColor, emix * edgeOpacity);
+${encode}#if defined(LM_EDGES) && !defined(LM_VTK_MATERIAL)
+  lm_rgb = mix(lm_rgb, edgeColor, emix * edgeOpacity);  // (VTK's colours already carry the edges)
 #endif
   fragOutput0 = vec4(clamp(lm_rgb, 0.0, 1.0), opacity);

@@ -1,0 +1,168 @@
+"""VTK plumbing shared by every backend: where an actor is, and what its mapper draws.
+
+Defines
+-------
+renderer_of
+    The renderer of an open pyvista Plotter that holds an actor.
+holds
+    Whether a renderer really holds an actor (as an actor or a view prop).
+mapper_input
+    The dataset a mapper draws, brought up to date.
+surface_of
+    The polygonal surface a mapper draws, as a new shallow copy.
+point_normals
+    The point normals of a surface: its own, or computed as pyvista's
+    ``smooth_shading`` does, on a copy.
+user_mapper, draw_through, stop_drawing_through
+    The mapper the user gave an actor, also while a backend draws the actor
+    through an internal one (the NumPy backend registers it here).
+
+Every module that needs one of these facts asks here; none keeps its own
+copy. This module imports VTK and pyvista, nothing of lightmodel's above the
+values layer.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+__all__ = ["renderer_of", "holds", "mapper_input", "surface_of", "point_normals", "NoSurface", "user_mapper",
+           "draw_through", "stop_drawing_through"]
+
+# actor address -> the user's mapper, while a backend draws the actor through its own
+_USER_MAPPERS: dict[str, Any] = {}
+
+
+def user_mapper(actor: Any) -> Any:
+    """The mapper the user gave ``actor`` (its current one unless a backend swapped in its own)."""
+    return _USER_MAPPERS.get(actor.GetAddressAsString("vtkObject"), actor.GetMapper())
+
+
+def draw_through(actor: Any, mapper: Any) -> None:
+    """Record that ``actor`` now draws through an internal mapper; ``mapper`` is the user's."""
+    _USER_MAPPERS[actor.GetAddressAsString("vtkObject")] = mapper
+
+
+def stop_drawing_through(actor: Any) -> None:
+    """The actor draws through the user's mapper again."""
+    _USER_MAPPERS.pop(actor.GetAddressAsString("vtkObject"), None)
+
+
+class NoSurface(ValueError):
+    """The mapper draws nothing lightmodel can light as a surface (the message says why)."""
+
+
+def holds(renderer: vtk.vtkRenderer, actor: vtk.vtkProp) -> bool:
+    """Whether ``renderer`` draws ``actor`` (in its actors or its view props).
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> pl = pv.Plotter(off_screen=True)
+    >>> actor = pl.add_mesh(pv.Sphere())
+    >>> holds(pl.renderer, actor)
+    True
+    >>> _ = pl.remove_actor(actor)
+    >>> holds(pl.renderer, actor)
+    False
+    >>> pl.close()
+    """
+    return bool(renderer.GetActors().IsItemPresent(actor) or renderer.GetViewProps().IsItemPresent(actor))
+
+
+def renderer_of(actor: vtk.vtkProp) -> vtk.vtkRenderer:
+    """The renderer holding ``actor``, looked up among the open pyvista plotters.
+
+    Raises
+    ------
+    ValueError
+        When no open plotter's renderer holds it.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> pl = pv.Plotter(off_screen=True, shape=(1, 2))
+    >>> pl.subplot(0, 1)
+    >>> actor = pl.add_mesh(pv.Sphere())
+    >>> renderer_of(actor) is pl.renderers[1]
+    True
+    >>> pl.close()
+    """
+    from pyvista.plotting.plotter import _ALL_PLOTTERS
+
+    for plotter in list(_ALL_PLOTTERS.values()):
+        for ren in getattr(plotter, "renderers", []):
+            if holds(ren, actor):
+                return ren
+    raise ValueError(
+        f"actor {actor.GetAddressAsString('vtkObject')} is not in any open pyvista Plotter; "
+        "add it first (pl.add_mesh) or pass renderer="
+    )
+
+
+def mapper_input(mapper: vtk.vtkMapper) -> Any:
+    """The dataset ``mapper`` draws, brought up to date (pyvista feeds mappers through filters).
+
+    The mapper's input with its producing algorithm updated first (so its
+    modification time follows the user's mesh); pyvista's ``mapper.dataset``
+    or ``GetInput()`` for a mapper without an input connection.
+    """
+    if mapper.GetNumberOfInputPorts() and mapper.GetNumberOfInputConnections(0):
+        mapper.GetInputAlgorithm().Update()
+        return mapper.GetInputDataObject(0, 0)
+    data = getattr(mapper, "dataset", None)
+    if data is not None:
+        return data
+    return mapper.GetInput() if hasattr(mapper, "GetInput") else None
+
+
+def surface_of(mapper: vtk.vtkMapper) -> vtk.vtkPolyData:
+    """The polygonal surface ``mapper`` draws, as a new object (the input is not touched).
+
+    Raises
+    ------
+    NoSurface
+        Without input data, or for a composite dataset (MultiBlock).
+    """
+    data = mapper_input(mapper)
+    if data is None:
+        raise NoSurface("the actor's mapper has no input data")
+    if data.IsA("vtkCompositeDataSet"):
+        raise NoSurface("composite datasets (MultiBlock) have no single surface")
+    surface = vtk.vtkPolyData()
+    if data.IsA("vtkPolyData"):
+        surface.ShallowCopy(data)
+        return surface
+    geom = vtk.vtkDataSetSurfaceFilter()
+    geom.SetInputData(data)
+    geom.Update()
+    surface.ShallowCopy(geom.GetOutput())
+    return surface
+
+
+def point_normals(surface: vtk.vtkPolyData) -> np.ndarray:
+    """Point normals of ``surface`` as float64 (n, 3): its own, else computed on a copy.
+
+    Computed as pyvista's ``smooth_shading`` does (``vtkPolyDataNormals``
+    without splitting, so the points stay the same), never stored on
+    ``surface``.
+    """
+    n = surface.GetPointData().GetNormals()
+    if n is not None:
+        return vtk_to_numpy(n).astype(np.float64, copy=False)
+    f = vtk.vtkPolyDataNormals()
+    f.SetInputData(surface)
+    f.ComputePointNormalsOn()
+    f.ComputeCellNormalsOff()
+    f.SplittingOff()
+    f.ConsistencyOn()
+    f.AutoOrientNormalsOff()
+    f.Update()
+    out = f.GetOutput()
+    if out.GetNumberOfPoints() != surface.GetNumberOfPoints():  # pragma: no cover - splitting is off
+        raise NoSurface("could not compute point normals")
+    return vtk_to_numpy(out.GetPointData().GetNormals()).astype(np.float64)
