@@ -283,7 +283,8 @@ def _key_of(plan, shading, loop, color_space="srgb", vtk_material=False, shadow_
     return VariantKey(
         shading=shading,
         lights=tuple(light.kind for light, *_ in used),
-        ambient=any(k * a for k, a in zip(ka, la)),
+        # VTK's ambientColor also carries what VTK mixes into it (surface edges), whatever ka is
+        ambient=any(la) if vtk_material else any(k * a for k, a in zip(ka, la)),
         diffuse=any(kd) and any(any(d) for _, d, _, _ in used),
         specular=any(ks) and any(any(s) for _, _, s, _ in used),
         loop=loop,
