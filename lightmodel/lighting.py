@@ -200,7 +200,8 @@ class Lighting:
         if self.requested_backend in ("auto", "shader"):
             try:
                 self._attach("shader", ShaderBackend, on_failure=self._on_shader_failure,
-                             vtk_material=self._material is None, shadow_index=self._shadow_index())
+                             vtk_material=self._material is None, shadow_index=self._shadow_index(),
+                             own_lights=self._lights is not None)
                 return
             except BackendUnavailable as exc:
                 if self.requested_backend == "shader":

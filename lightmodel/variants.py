@@ -628,7 +628,8 @@ def assemble(key: VariantKey) -> dict:
       lightmodel's normal matrix (finite for singular model-view matrices),
       and Gouraud lighting runs there.
     * Post-replacements detect what VTK emitted, as ``#define``: the unlit
-      colour (``LM_UNLIT``), point normals in the VS (``LM_VS_NORMALS``), a
+      colour (``LM_UNLIT``), the view position (``LM_VERTEX_VC``), point
+      normals in the VS (``LM_VS_NORMALS``), a
       geometry shader (``LM_GS``), surface edges (``LM_EDGES``) and the shadow
       pass (``LM_SHADOWS``: its ``calcShadow``).
     """
@@ -688,10 +689,14 @@ def assemble(key: VariantKey) -> dict:
     if key.shading == "flat":
         # VTK's scaled derivatives (as its own face normal): no underflow at tiny scene scales
         reps.append(Replacement("fragment", "//VTK::UniformFlow::Impl",
+                                "#ifdef LM_VERTEX_VC\n"
                                 "  float lm_dscale = 1.0 / max(length(fwidth(vertexVC.xyz)), 1e-30);\n"
                                 "  vec3 lm_dPdx = dFdx(vertexVC.xyz) * lm_dscale;\n"
                                 "  vec3 lm_dPdy = dFdy(vertexVC.xyz) * lm_dscale;\n"
+                                "#endif\n"
                                 "//VTK::UniformFlow::Impl"))
+        reps.append(Replacement("fragment", "vec4 vertexVC = vertexVC", "\n#define LM_VERTEX_VC 1\n"
+                                "  vec4 vertexVC = vertexVC", replace_first=False))
     encode = "  lm_rgb = lm_linear_to_srgb(clamp(lm_rgb, 0.0, 1.0));  // linear light -> sRGB, per fragment\n"
     finish = _chunk("finish_fs", encode=encode if linear else "").rstrip("\n")
     if gouraud:

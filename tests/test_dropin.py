@@ -249,3 +249,89 @@ def test_default_shading_follows_the_property_interpolation():
         assert de["flat"] < 1.0 < de["phong"], shots
     assert shots["phong"][0]["phong"] < 1.0 < shots["phong"][0]["flat"], shots
     pl.close()
+
+
+# --------------------------------------------------------------------------- mirrored actors
+MIRROR_CASES = [("shader", "vtk"), ("shader", "phong"), ("shader", "gouraud"), ("shader", "flat"),
+                ("numpy", "gouraud"), ("numpy", "flat"), ("reference", "phong"), ("reference", "gouraud"),
+                ("reference", "flat")]
+
+
+def _mirror_scene(mirror, backend, shading):
+    """A sphere lit from a light in the mirror plane x = 0, seen along -z: mirroring it about x = 0 gives
+    the same sphere, so its image is the unmirrored image mirrored left-right."""
+    pl = offscreen_plotter((160, 160))  # a VTK light on: lightmodel's own lights replace its effect
+    try:
+        pl.background_color = "black"
+        pl.camera_position = [(0.0, 0.0, 5.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
+        mesh = pv.Sphere(theta_resolution=48, phi_resolution=48).rotate_x(23)  # rotate_x keeps x -> -x symmetry
+        actor = pl.add_mesh(mesh, smooth_shading=True)
+        actor.scale = (-1.0, 1.0, 1.0) if mirror else (1.0, 1.0, 1.0)
+        material = lm.Material(ambient=0.1, diffuse=0.7, specular=0.4, shininess=30)
+        lights = [lm.AmbientLight(0.2), lm.PointLight((0.0, 2.0, 5.0))]
+        lit = lm.apply(actor, material, lights, shading="phong" if backend == "reference" else shading,
+                       backend="shader" if backend == "reference" else backend)
+        assert lit.backend == ("shader" if backend == "reference" else backend)
+        pl.render()
+        if backend == "reference":
+            return np.round(lm.render_reference(pl, shading=shading) * 255).astype(np.uint8)
+        return pl.screenshot(return_img=True)
+    finally:
+        pl.close()
+
+
+@pytest.mark.parametrize("backend,shading", MIRROR_CASES)
+def test_mirrored_sphere_is_the_same_sphere(backend, shading):
+    """det(M) < 0 flips which side faces the viewer; lightmodel still lights the outside (VTK does not)."""
+    plain = _mirror_scene(False, backend, shading)
+    mirrored = _mirror_scene(True, backend, shading)
+    back = plain[:, ::-1]
+    cp, cm = plain.sum(2) > 0, mirrored.sum(2) > 0
+    assert cp.sum() > 1000 and plain[cp].std() > 20  # lit, not flat-coloured
+    assert abs(plain[cp].mean() - mirrored[cm].mean()) <= 2.0, (plain[cp].mean(), mirrored[cm].mean())
+    mask = covered_mask(back, mirrored, background=np.zeros(3, np.uint8))
+    de = summarize(delta_e_image(back, mirrored), mask)
+    assert de["mean"] < 1.0, de
+
+
+def test_vtk_itself_lights_a_mirrored_sphere_from_inside():
+    """What the invariance above goes beyond: VTK's own image of the mirrored sphere is far darker."""
+    means = []
+    for mirror in (False, True):
+        pl = offscreen_plotter((160, 160))
+        pl.background_color = "black"
+        actor = pl.add_mesh(pv.Sphere(theta_resolution=48, phi_resolution=48), smooth_shading=True)
+        actor.scale = (-1.0, 1.0, 1.0) if mirror else (1.0, 1.0, 1.0)
+        pl.render()
+        img = pl.screenshot(return_img=True)
+        means.append(img[img.sum(2) > 0].mean())
+        pl.close()
+    assert means[1] < 0.5 * means[0], means
+
+
+# --------------------------------------------------------------------------- render passes
+def _pass_scene(pl, passes):
+    pl.camera_position = [(3.0, 2.0, 4.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
+    pl.add_light(pv.Light(position=(1, 2, 4), focal_point=(0, 0, 0), light_type="scene light", positional=True,
+                          cone_angle=50))
+    if "shadows" in passes:
+        pl.enable_shadows()
+    if "ssao" in passes:
+        pl.enable_ssao(radius=0.5)
+    return [pl.add_mesh(_sphere(), smooth_shading=True), pl.add_mesh(pv.Plane(center=(0, 0, -1), i_size=5, j_size=5))]
+
+
+@pytest.mark.parametrize("passes", ["shadows", "ssao"])
+def test_render_passes_still_show_under_lightmodel(passes):
+    """The pass changes the picture (shadow, occlusion), and it still does with lightmodel's lighting."""
+    imgs = {}
+    for with_pass in (False, True):
+        pl = offscreen_plotter(SIZE, lighting="none")
+        actors = _pass_scene(pl, passes if with_pass else "")
+        for a in actors:
+            assert lm.apply(a).backend == "shader"
+        pl.render()
+        imgs[with_pass] = pl.screenshot(return_img=True).astype(float)
+        pl.close()
+    changed = np.abs(imgs[True] - imgs[False]).max(axis=2) > 20
+    assert changed.mean() > 0.01, changed.mean()

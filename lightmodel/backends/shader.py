@@ -242,7 +242,14 @@ def _has_point_normals(mapper) -> bool:
     return data.GetPointData() is not None and data.GetPointData().GetNormals() is not None
 
 
-def _check_actor(actor, renderer, shading: str):
+def _vtk_light_on(renderer) -> bool:
+    lights = renderer.GetLights()
+    n = lights.GetNumberOfItems()
+    return any(lights.GetItemAsObject(i).GetSwitch() for i in range(n)) or (
+        n == 0 and bool(renderer.GetAutomaticLightCreation()))
+
+
+def _check_actor(actor, renderer, shading: str, own_lights: bool = False):
     """Raise BackendUnavailable with the reason when the shader path cannot work."""
     import vtk
 
@@ -260,6 +267,11 @@ def _check_actor(actor, renderer, shading: str):
     if mapper.GetClassName() == "vtkDataSetMapper" and not _poly_mapper_class_ok():
         raise BackendUnavailable("this VTK build's polydata mapper does not take shader replacements "
                                  f"({vtk.vtkPolyDataMapper().GetClassName()})")
+    if own_lights and renderer is not None and not _vtk_light_on(renderer):
+        raise BackendUnavailable(
+            "the renderer has no VTK light switched on, so VTK compiles an unlit shader without the view "
+            "coordinates lightmodel's own lights need (keep one VTK light on; lightmodel's lights replace its "
+            "effect on this actor)")
     if shading in ("phong", "gouraud") and not _has_point_normals(mapper):
         raise BackendUnavailable(
             f"shading={shading!r} needs point normals and the mesh has none: compute them "
@@ -295,8 +307,11 @@ class ShaderBackend:
     renderer : vtkRenderer
         The renderer whose camera defines view coordinates.
     material : Material
+        With ``vtk_material`` only which terms exist matters: the values are
+        VTK's own per-fragment colours.
     lights : Light or sequence of Light
-    shading : {"phong", "gouraud", "flat"}
+    shading : {"vtk", "phong", "gouraud", "flat"}
+        ``"vtk"``: per fragment with VTK's own normal, the property untouched.
     on_failure : callable, optional
         Called as ``on_failure(log)`` once, after a render in which the
         program failed to compile; ``lm.apply`` switches to the NumPy backend
@@ -309,6 +324,18 @@ class ShaderBackend:
         Light display values as given, as VTK does (default), or decode the
         colours from sRGB, light in linear light and encode the result per
         fragment (as :func:`lightmodel.shade`'s ``color_space``).
+    vtk_material : bool
+        Light VTK's own per-fragment colours (``material=None`` in
+        :func:`lightmodel.apply`): scalars, textures, edges and the backface
+        property exactly as VTK combines them.
+    shadow_index : sequence of int or None
+        Each light's index among the renderer's lights, for the shadow pass's
+        factors (None: lights of the caller's own, no shadows).
+    own_lights : bool
+        The lights are the caller's, not the renderer's: a renderer with no
+        VTK light on is then refused (VTK's unlit shader has no view
+        coordinates to light them with); with the renderer's lights the actor
+        is drawn unlit there, as VTK draws it.
 
     Raises
     ------
@@ -330,12 +357,13 @@ class ShaderBackend:
 
     def __init__(self, actor, renderer, material, lights, shading="vtk", *, on_failure=None,
                  loop: str = DEFAULT_LOOP, color_space: str = "srgb", vtk_material: bool = False,
-                 shadow_index=None):
+                 shadow_index=None, own_lights: bool = True):
         material = as_material(material)
         lights = as_lights(lights)
         _check_color_space(color_space)
         self.color_space = color_space
-        self.mapper = _check_actor(actor, renderer, shading)
+        self.mapper = _check_actor(actor, renderer, shading, own_lights)
+        self.own_lights = own_lights
         self.actor = actor
         self.renderer = renderer
         self.on_failure = on_failure
@@ -390,7 +418,7 @@ class ShaderBackend:
         if color_space is not None:
             _check_color_space(color_space)
         if shading != self.key.shading:
-            _check_actor(self.actor, self.renderer, shading)
+            _check_actor(self.actor, self.renderer, shading, self.own_lights)
         if color_space is not None:
             self.color_space = color_space
         if vtk_material is not None:
