@@ -40,7 +40,7 @@ import vtk
 
 from .backends import BackendUnavailable, VtkBackend
 from .options import BACKENDS, COLOR_SPACES, SHADINGS, Backend, ColorSpace, Shading, check_choice
-from .plumbing import holds, renderer_of
+from .plumbing import holds, plotter_of, renderer_of
 from .scene import Light, Material, as_lights, as_material
 
 __all__ = ["apply", "remove", "Lighting", "lighting_of", "SHADINGS", "BACKENDS", "COLOR_SPACES"]
@@ -167,7 +167,7 @@ class Lighting:
     def _on_render(self, _obj: Any, _event: str) -> None:
         # Runs before the backend's own StartEvent observer (higher priority).
         if not holds(self.renderer, self.actor):
-            self.remove()  # pl.remove_actor / pl.clear: nothing of lightmodel's stays behind
+            self._left_renderer()
             return
         if self._impl is None or self._impl.name == "vtk":
             return
@@ -179,6 +179,21 @@ class Lighting:
         if (material, lights, shading) != (self.material, self.lights, self._impl_shading):
             self.material, self.lights = material, lights
             self._update_impl(shading)
+
+    def _left_renderer(self) -> None:
+        """The actor was removed (``pl.remove_actor``, ``pl.clear``): nothing of lightmodel's stays.
+
+        pyvista removed the scalar bar of the mapper the actor drew through; while
+        the NumPy backend drew it that was an internal one, so the user's mapper's
+        scalar bar is removed here, once the user's mapper is back on the actor.
+        """
+        drew_through = self._impl is not None and self._impl.name == "numpy"
+        self.remove()
+        if drew_through:
+            plotter = plotter_of(self.renderer)
+            bars = getattr(plotter, "scalar_bars", None)
+            if bars is not None:
+                bars._remove_mapper_from_plotter(self.actor)
 
     def _update_impl(self, shading: str) -> None:
         kw: dict[str, Any] = {}
@@ -268,7 +283,11 @@ class Lighting:
             if old is None:
                 self.suspend()  # the first apply: leave nothing behind
             else:
-                self._restore(old)
+                try:
+                    self._restore(old)
+                except BaseException:
+                    self.suspend()  # the old settings fail now too: leave nothing behind
+                    raise
             raise
         self._settings = new
 

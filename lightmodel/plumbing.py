@@ -2,8 +2,9 @@
 
 Defines
 -------
-renderer_of
-    The renderer of an open pyvista Plotter that holds an actor.
+renderer_of, plotter_of
+    The renderer of an open pyvista Plotter that holds an actor; the plotter
+    of a renderer.
 holds
     Whether a renderer really holds an actor (as an actor or a view prop).
 mapper_input
@@ -24,22 +25,25 @@ values layer.
 
 from __future__ import annotations
 
+import weakref
 from typing import Any
 
 import numpy as np
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
-__all__ = ["renderer_of", "holds", "mapper_input", "surface_of", "point_normals", "NoSurface", "user_mapper",
+__all__ = ["renderer_of", "plotter_of", "holds", "mapper_input", "surface_of", "point_normals", "NoSurface", "user_mapper",
            "draw_through", "stop_drawing_through"]
 
 # actor address -> the user's mapper, while a backend draws the actor through its own
-_USER_MAPPERS: dict[str, Any] = {}
+# (weak: a closed plotter's mappers are not kept alive here)
+_USER_MAPPERS: "weakref.WeakValueDictionary[str, Any]" = weakref.WeakValueDictionary()
 
 
 def user_mapper(actor: Any) -> Any:
     """The mapper the user gave ``actor`` (its current one unless a backend swapped in its own)."""
-    return _USER_MAPPERS.get(actor.GetAddressAsString("vtkObject"), actor.GetMapper())
+    mapper = _USER_MAPPERS.get(actor.GetAddressAsString("vtkObject"))
+    return actor.GetMapper() if mapper is None else mapper
 
 
 def draw_through(actor: Any, mapper: Any) -> None:
@@ -102,6 +106,16 @@ def renderer_of(actor: vtk.vtkProp) -> vtk.vtkRenderer:
         f"actor {actor.GetAddressAsString('vtkObject')} is not in any open pyvista Plotter; "
         "add it first (pl.add_mesh) or pass renderer="
     )
+
+
+def plotter_of(renderer: vtk.vtkRenderer) -> Any:
+    """The open pyvista Plotter one of whose renderers is ``renderer``, or None."""
+    from pyvista.plotting.plotter import _ALL_PLOTTERS
+
+    for plotter in list(_ALL_PLOTTERS.values()):
+        if any(ren is renderer for ren in getattr(plotter, "renderers", [])):
+            return plotter
+    return None
 
 
 def mapper_input(mapper: vtk.vtkMapper) -> Any:

@@ -177,6 +177,7 @@ class _ErrorWatch:
             self._window.RemoveObserver(self._tag)
             self._tag = None
             self._users = 0
+            self._window = self._callback = None  # keep no VTK object alive once unused
 
     def since(self, count: int) -> list[str]:
         new = self.count - count
@@ -432,8 +433,14 @@ class ShaderBackend:
                 self._set(name, v)
             # light vectors: recomputed before the next render (self._used is a new list)
             return
+        was = (self.material, self.lights, self.key.shading)
         self._uninstall()
-        self._install(material, lights, shading)
+        try:
+            self._install(material, lights, shading)
+        except BaseException:
+            self._uninstall()
+            self._install(*was)  # the variant that was there
+            raise
 
     def detach(self) -> None:
         """Remove everything lightmodel added and restore the actor's property."""

@@ -1,0 +1,249 @@
+"""A lifecycle that cannot leak: attach completes or undoes everything, detach leaves nothing.
+
+Failures are injected at each step of attaching and updating both backends; the
+plotter must then be exactly as it was: the actor's mapper and property (and its
+interpolation), the renderer's actors and view props, the observers of the
+renderer, its window and the mapper, the actor's shader replacements and custom
+uniforms. After ``pl.remove_actor``, ``pl.clear`` and ``pl.close`` nothing of
+lightmodel's is left, in the style of pyvista's own garbage-collection check.
+"""
+
+from __future__ import annotations
+
+import gc
+import warnings
+
+import numpy as np
+import pytest
+import pyvista as pv
+
+import lightmodel as lm
+from conftest import offscreen_plotter
+
+MAT = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
+LIGHTS = [lm.AmbientLight(0.2), lm.PointLight((2.0, 3.0, 4.0))]
+
+
+def observers(obj) -> int:
+    """How many observers ``obj`` has (VTK tags count up from 1; removed ones answer None)."""
+    probe = obj.AddObserver("NoEvent", lambda *a: None)
+    obj.RemoveObserver(probe)
+    return sum(obj.GetCommand(t) is not None for t in range(1, probe))
+
+
+def state(pl, actor) -> dict:
+    ren = pl.renderer
+    sp = actor.GetShaderProperty()
+    mapper = actor.GetMapper()
+    return {
+        "mapper": mapper.GetAddressAsString("vtkObject"),
+        "property": actor.GetProperty().GetAddressAsString("vtkObject"),
+        "interpolation": actor.GetProperty().GetInterpolation(),
+        "lighting": actor.GetProperty().GetLighting(),
+        "actors": ren.GetActors().GetNumberOfItems(),
+        "view props": ren.GetViewProps().GetNumberOfItems(),
+        "renderer observers": observers(ren),
+        "window observers": observers(pl.ren_win),
+        "mapper observers": observers(mapper),
+        "uniforms": sp.GetFragmentCustomUniforms().GetNumberOfUniforms()
+        + sp.GetVertexCustomUniforms().GetNumberOfUniforms(),
+        "replacements": {k: len(v) for k, v in getattr(actor, "_shader_replacements", {}).items() if v},
+        "lighting_of": lm.lighting_of(actor),
+    }
+
+
+def _scene():
+    pl = offscreen_plotter((96, 96))
+    actor = pl.add_mesh(pv.Sphere(theta_resolution=16, phi_resolution=16), smooth_shading=True)
+    pl.render()
+    return pl, actor
+
+
+class Boom(RuntimeError):
+    pass
+
+
+SHADER_STEPS = ["_check_actor", "plan", "assemble", "add_replacement", "ShaderBackend._set_view_uniforms",
+                "ShaderBackend._observe", "ShaderBackend._hook_poly_mapper"]
+NUMPY_STEPS = ["_surface_of", "NumpyBackend._build_geometry", "NumpyBackend._mapped_colors",
+               "NumpyBackend._make_mapper", "NumpyBackend._sync_property", "NumpyBackend._evaluate",
+               "NumpyBackend.refresh", "draw_through"]
+
+
+def _inject(monkeypatch, module, step, when=None):
+    """Make ``module.step`` raise (only for calls where ``when(*args)`` holds, if given)."""
+    target = module
+    name = step
+    if "." in step:
+        cls, name = step.split(".")
+        target = getattr(module, cls)
+    real = getattr(target, name)
+
+    def boom(*a, **k):
+        if when is None or when(*a, **k):
+            raise Boom(step)
+        return real(*a, **k)
+
+    monkeypatch.setattr(target, name, boom)
+
+
+def _flat(*a, **k):
+    """The call is for the new (flat) settings: a shading argument, or a backend whose shading is flat."""
+    return "flat" in a or getattr(a[0], "shading", None) == "flat" if a else False
+
+
+@pytest.mark.parametrize("step", SHADER_STEPS)
+def test_a_failed_shader_attach_leaves_the_plotter_as_it_was(monkeypatch, step):
+    import lightmodel.backends.shader as mod
+
+    pl, actor = _scene()
+    before = state(pl, actor)
+    _inject(monkeypatch, mod, step)
+    with pytest.raises(Boom):
+        lm.apply(actor, MAT, LIGHTS, backend="shader")
+    assert state(pl, actor) == before
+    monkeypatch.undo()
+    lm.apply(actor, MAT, LIGHTS, backend="shader")  # and it works afterwards
+    pl.render()
+    lm.remove(actor)
+    assert state(pl, actor) == before
+    pl.close()
+
+
+@pytest.mark.parametrize("step", NUMPY_STEPS)
+def test_a_failed_numpy_attach_leaves_the_plotter_as_it_was(monkeypatch, step):
+    import lightmodel.backends.numpy as mod
+
+    pl, actor = _scene()
+    before = state(pl, actor)
+    _inject(monkeypatch, mod, step)
+    with pytest.raises(Boom):
+        lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend="numpy")
+    assert state(pl, actor) == before
+    pl.close()
+
+
+@pytest.mark.parametrize("backend,step", [("shader", "ShaderBackend._install"), ("shader", "plan"),
+                                          ("numpy", "NumpyBackend._evaluate"),
+                                          ("numpy", "NumpyBackend._build_geometry")])
+def test_a_failed_update_keeps_the_lighting_that_was_there(monkeypatch, backend, step):
+    import lightmodel.backends.numpy as npmod
+    import lightmodel.backends.shader as shmod
+
+    pl, actor = _scene()
+    lit = lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend=backend)
+    pl.render()
+    img = pl.screenshot(return_img=True)
+    attached = state(pl, actor)
+    _inject(monkeypatch, shmod if backend == "shader" else npmod, step, when=_flat)
+    with pytest.raises(Boom):  # a structural change (shading) goes through the failing step
+        lm.apply(actor, MAT.replace(specular=0.9), LIGHTS, shading="flat", backend=backend)
+    monkeypatch.undo()
+    assert lm.lighting_of(actor) is lit and lit.backend == backend and lit.shading == "gouraud"
+    after = state(pl, actor)
+    for k in ("actors", "view props", "renderer observers", "window observers", "uniforms", "replacements"):
+        assert after[k] == attached[k], k
+    pl.render()
+    assert np.array_equal(pl.screenshot(return_img=True), img)
+    pl.close()
+
+
+def test_a_nan_point_on_the_numpy_backend_is_refused_cleanly():
+    pl = offscreen_plotter((96, 96))
+    mesh = pv.Sphere()
+    mesh.points[3] = np.nan
+    actor = pl.add_mesh(mesh, smooth_shading=True)
+    pl.render()
+    before = state(pl, actor)
+    with pytest.raises(ValueError, match="points"):
+        lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend="numpy")
+    assert state(pl, actor) == before
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        pl.render()  # no Traceback from an observer left behind
+    pl.close()
+
+
+@pytest.mark.parametrize("backend", ["shader", "numpy"])
+@pytest.mark.parametrize("how", ["remove_actor", "clear"])
+def test_a_removed_actor_leaves_nothing_behind(backend, how):
+    pl = offscreen_plotter((96, 96))
+    mesh = pv.Sphere()
+    mesh["z"] = mesh.points[:, 2]
+    actor = pl.add_mesh(mesh, scalars="z", smooth_shading=True)
+    pl.render()
+    empty_observers = observers(pl.renderer)
+    lit = lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend=backend)
+    pl.ren_win.Render()
+    assert pl.scalar_bars
+    if how == "remove_actor":
+        pl.remove_actor(actor)
+    else:
+        pl.clear()
+    pl.ren_win.Render()  # (pyvista's render() does nothing before the first show)
+    assert lm.lighting_of(actor) is None and lit.backend is None
+    assert pl.renderer.GetActors().GetNumberOfItems() == 0  # no ghost back-face actor
+    assert observers(pl.renderer) <= empty_observers
+    assert not pl.scalar_bars  # the scalar bar followed the user's mapper
+    assert actor.GetMapper() is lit.user_mapper
+    pl.close()
+
+
+@pytest.mark.parametrize("backend", ["shader", "numpy"])
+def test_closing_the_plotter_keeps_no_vtk_object_alive(backend):
+    """pyvista's own check: after close and a collection, no VTK object made since is still referenced."""
+
+    def is_vtk(o):
+        try:
+            return type(o).__name__.startswith("vtk")
+        except ReferenceError:  # pragma: no cover
+            return False
+
+    gc.collect()
+    before = {id(o) for o in gc.get_objects() if is_vtk(o)}
+    pl = offscreen_plotter((96, 96))
+    actor = pl.add_mesh(pv.Sphere(), smooth_shading=True)
+    lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend=backend)
+    lm.apply(pl.add_mesh(pv.Cube(center=(2, 0, 0))))
+    pl.render()
+    pl.close()
+    del actor, pl
+    gc.collect()
+    after = [type(o).__name__ for o in gc.get_objects() if is_vtk(o) and id(o) not in before]
+    assert after == []
+
+
+def test_no_class_per_apply():
+    pl, actor = _scene()
+    classes = set()
+    for k in range(20):
+        lit = lm.apply(actor, MAT.replace(shininess=10 + k), LIGHTS, shading="gouraud", backend="numpy")
+        classes.add(type(lit.implementation._prop))
+        lm.remove(actor)
+    assert len(classes) == 1
+    pl.close()
+
+
+def test_a_link_failure_moves_the_actor_and_lighting_of_says_where(monkeypatch):
+    """A shader that does not link at its first render: NumPy draws it, and lighting_of says so."""
+    import lightmodel.backends.shader as shader_mod
+
+    real = shader_mod.assemble
+
+    def broken(key):
+        a = real(key)
+        for r in a["replacements"]:
+            if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
+                object.__setattr__(r, "code", r.code + "\n  this_does_not_compile;\n")
+        return a
+
+    monkeypatch.setattr(shader_mod, "assemble", broken)
+    pl, actor = _scene()
+    lit = lm.apply(actor, MAT, LIGHTS, shading="gouraud")
+    assert lit.backend == "shader"
+    with pytest.warns(RuntimeWarning, match="did not compile"):
+        pl.ren_win.Render()
+    assert lm.lighting_of(actor) is lit and lit.backend == "numpy"
+    img = pl.screenshot(return_img=True)
+    assert img.mean() > 5
+    pl.close()
