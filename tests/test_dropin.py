@@ -335,3 +335,51 @@ def test_render_passes_still_show_under_lightmodel(passes):
         pl.close()
     changed = np.abs(imgs[True] - imgs[False]).max(axis=2) > 20
     assert changed.mean() > 0.01, changed.mean()
+
+
+def test_a_lone_headlight_with_specular_differs_on_purpose():
+    """VTK's lone headlight has specular pow(N_z, P) (lighting complexity 1); lightmodel keeps the classic
+    max(V·R, 0)^P, a narrower highlight. Within pyvista's threshold, above ΔE 1: listed in the README with
+    these figures; lightmodel's image is the model's (its per-pixel reference)."""
+    imgs, ref = [], None
+    for use in (False, True):
+        pl = offscreen_plotter(SIZE, lighting="none")
+        pl.add_light(pv.Light(light_type="headlight"))
+        pl.camera_position = [(3.0, 2.0, 4.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
+        a = pl.add_mesh(_sphere(), smooth_shading=True, specular=0.5, specular_power=20)
+        if use:
+            lm.apply(a)
+        pl.ren_win.Render()
+        imgs.append(pl.screenshot(return_img=True))
+        if use:
+            ref = np.round(lm.render_reference(pl) * 255).astype(np.uint8)
+        pl.close()
+    mask = covered_mask(*imgs)
+    vs_vtk = summarize(delta_e_image(imgs[0], imgs[1]), mask)
+    assert pv.compare_images(imgs[0], imgs[1]) < PYVISTA_ERROR
+    assert 1.0 < vs_vtk["mean"] < 3.0, vs_vtk  # README: mean 2.0, p95 9.7
+    vs_model = summarize(delta_e_image(ref, imgs[1]), erode(mask, 2))
+    assert vs_model["mean"] < 0.5, vs_model
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud"])
+def test_smooth_shading_on_a_mesh_without_normals_computes_them_on_a_copy(shading):
+    """As pyvista's smooth_shading: point normals computed once, on an internal copy; the model's image."""
+    mesh = _no_normals(_sphere(24))
+    pl = offscreen_plotter(SIZE)
+    pl.camera_position = [(3.0, 2.0, 4.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
+    actor = pl.add_mesh(mesh)
+    user = actor.GetMapper()
+    with pytest.warns(RuntimeWarning, match="internal copy"):
+        lit = lm.apply(actor, lm.Material(diffuse=0.8, specular=0.4, shininess=20), lm.PointLight((2, 3, 4)),
+                       shading=shading)
+    assert lit.backend == "shader" and lit.user_mapper is user
+    pl.ren_win.Render()
+    img = pl.screenshot(return_img=True)
+    ref = np.round(lm.render_reference(pl, shading=shading) * 255).astype(np.uint8)
+    de = summarize(delta_e_image(img, ref), erode(covered_mask(img, ref), 2))
+    assert de["mean"] < 0.5, de
+    assert len(mesh.point_data) == 0  # the user's mesh is untouched
+    lm.remove(actor)
+    assert actor.GetMapper() is user
+    pl.close()

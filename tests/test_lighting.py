@@ -81,13 +81,11 @@ def test_bad_tolerance():
 
 
 def test_failed_apply_leaves_no_observer():
-    pl = offscreen_plotter()
-    mesh = pv.Sphere()
-    mesh.point_data.clear()  # per-fragment Phong on the shader backend needs point normals
-    actor = pl.add_mesh(mesh)
+    pl = offscreen_plotter(lighting="none")  # lightmodel's own lights need a VTK light on (lit path)
+    actor = pl.add_mesh(pv.Sphere(), smooth_shading=True)
     before = pl.renderer.HasObserver("StartEvent")
     with pytest.raises(lm.BackendUnavailable):
-        lm.apply(actor, MAT, LIGHTS, shading="phong", backend="shader")
+        lm.apply(actor, MAT, LIGHTS, backend="shader")
     assert pl.renderer.HasObserver("StartEvent") == before
     assert lm.lighting_of(actor) is None
     pl.close()

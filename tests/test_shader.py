@@ -666,8 +666,12 @@ def test_which_actors_the_shader_backend_takes(plotter):
     nonormals = pv.Sphere()
     nonormals.point_data.clear()
     a = plotter.add_mesh(nonormals)
-    with pytest.raises(BackendUnavailable, match="normals"):
-        ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    user = a.GetMapper()
+    with pytest.warns(RuntimeWarning, match="computed them on an internal copy"):
+        b = ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
+    assert a.GetMapper() is not user and "Normals" not in nonormals.point_data  # the user's mesh untouched
+    b.detach()
+    assert a.GetMapper() is user
     ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "flat").detach()  # flat needs none
     ShaderBackend(a, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "vtk").detach()  # VTK's normal
     with pytest.raises(ValueError, match="shading"):

@@ -273,11 +273,34 @@ def _check_actor(actor, renderer, shading: str, own_lights: bool = False):
             "the renderer has no VTK light switched on, so VTK compiles an unlit shader without the view "
             "coordinates lightmodel's own lights need (keep one VTK light on; lightmodel's lights replace its "
             "effect on this actor)")
-    if shading in ("phong", "gouraud") and not _has_point_normals(mapper):
+    if shading in ("phong", "gouraud") and not _has_point_normals(mapper) and mapper.GetClassName() not in (
+            "vtkOpenGLPolyDataMapper", "vtkDataSetMapper"):
         raise BackendUnavailable(
-            f"shading={shading!r} needs point normals and the mesh has none: compute them "
+            f"shading={shading!r} needs point normals and the composite dataset has none: compute them "
             "(mesh.compute_normals() / pyvista's smooth_shading=True), or use the default shading='vtk'")
     return mapper
+
+
+def _normals_mapper(user):
+    """A polydata mapper drawing the user's data with point normals computed as pyvista's
+    ``smooth_shading`` computes them, through a pipeline (it follows the user's mesh); every
+    mapper setting (scalars, lookup table, range) copied from the user's mapper."""
+    import vtk
+
+    src = vtk.vtkDataSetSurfaceFilter()
+    if user.GetNumberOfInputConnections(0):
+        src.SetInputConnection(user.GetInputConnection(0, 0))
+    else:
+        src.SetInputData(mapper_input(user))
+    normals = vtk.vtkPolyDataNormals()
+    normals.SetInputConnection(src.GetOutputPort())
+    normals.ComputePointNormalsOn()
+    normals.ComputeCellNormalsOff()
+    normals.SplittingOff()
+    internal = vtk.vtkPolyDataMapper()
+    internal.ShallowCopy(user)
+    internal.SetInputConnection(normals.GetOutputPort())
+    return internal
 
 
 def _poly_mapper(mapper):
@@ -364,6 +387,7 @@ class ShaderBackend:
         _check_color_space(color_space)
         self.color_space = color_space
         self.mapper = _check_actor(actor, renderer, shading, own_lights)
+        self.user_mapper = self.mapper
         self.own_lights = own_lights
         self.actor = actor
         self.renderer = renderer
@@ -390,12 +414,37 @@ class ShaderBackend:
         self._watch_release = weakref.finalize(self, _WATCH.release)
         self._watching = True
         try:
+            self._ensure_normals(shading)
             self._install(material, lights, shading)
             self._observe()
         except BaseException:
             self._teardown()
             raise
         self.attached = True
+
+    def _ensure_normals(self, shading):
+        """Phong and Gouraud interpolate point normals: where the mesh has none they are computed
+        once, on an internal copy drawn through an internal mapper (the user's mesh and mapper are
+        untouched; ``lm.lighting_of(actor).user_mapper`` is the user's)."""
+        from ..plumbing import draw_through, stop_drawing_through
+
+        need = shading in ("phong", "gouraud") and not _has_point_normals(self.user_mapper)
+        if need and self.mapper is self.user_mapper:
+            warnings.warn(f"lightmodel: shading={shading!r} interpolates point normals and the mesh has none: "
+                          "computed them on an internal copy, as pyvista's smooth_shading does", RuntimeWarning,
+                          stacklevel=4)
+            self.mapper = _normals_mapper(self.user_mapper)
+            draw_through(self.actor, self.user_mapper)
+            self.actor.SetMapper(self.mapper)
+        elif not need and self.mapper is not self.user_mapper:
+            self.actor.SetMapper(self.user_mapper)
+            stop_drawing_through(self.actor)
+            self.mapper = self.user_mapper
+        else:
+            return
+        if self._poly is not None and self._poly_tag is not None:  # watch the mapper now drawing
+            self._poly.RemoveObserver(self._poly_tag)
+            self._poly, self._poly_tag = None, None
 
     # ------------------------------------------------------------------ public API
     @property
@@ -420,6 +469,7 @@ class ShaderBackend:
             _check_color_space(color_space)
         if shading != self.key.shading:
             _check_actor(self.actor, self.renderer, shading, self.own_lights)
+            self._ensure_normals(shading)
         if color_space is not None:
             self.color_space = color_space
         if vtk_material is not None:
@@ -515,6 +565,12 @@ class ShaderBackend:
         prop = self.actor.GetProperty()
         if prop.GetInterpolation() != self._saved["interpolation"]:
             prop.SetInterpolation(self._saved["interpolation"])
+        if self.actor.GetMapper() is not self.user_mapper:
+            from ..plumbing import stop_drawing_through
+
+            self.actor.SetMapper(self.user_mapper)
+            stop_drawing_through(self.actor)
+            self.mapper = self.user_mapper
         if self._watching:
             self._watch_release()  # at most once
             self._watching = False
