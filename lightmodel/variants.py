@@ -63,7 +63,7 @@ from .options import COLOR_SPACES, DRAWN_SHADINGS
 from .scene import AmbientLight, as_lights, as_material
 
 __all__ = ["VariantKey", "variant_key", "plan", "contributing_lights", "assemble", "glsl", "uniform_values", "SHADINGS",
-           "Replacement", "COLOR_SPACES", "LIGHT_KINDS"]
+           "Replacement", "COLOR_SPACES", "LIGHT_KINDS", "LAYOUT", "light_groups", "light_uniform"]
 
 #: The shading modes the shader backend implements (``"vtk"``: per fragment with VTK's own normal).
 SHADINGS = DRAWN_SHADINGS
@@ -350,6 +350,30 @@ def uniform_values(material, lights, key: VariantKey) -> dict:
     return _values_of(material, _scene_lights(as_material(material), as_lights(lights), key.color_space), key)
 
 
+#: How lights reach the shader: one uniform array of mat4 per group of lights, so that the
+#: source and the number of uniforms do not grow with the light count (a fixed-count loop per
+#: group). Columns (GLSL ``m[0]`` .. ``m[3]``), in view coordinates:
+#:
+#: ``lm_dir[k]``   directional: m[0].xyz unit vector towards the light (per render);
+#:                 m[1].rgb Ld·i; m[2].rgb Ls·i.
+#: ``lm_pt[k]``    point, constant attenuation (folded into the colours): m[0].xyz position
+#:                 (per render); m[1], m[2] as above.
+#: ``lm_fo[2k]``   point and spot lights with per-point fall-off: m[0].xyz position (per
+#:                 render), m[0].w cos(cone angle) (-2: no cone); m[1].rgb Ld·i, m[1].w the spot
+#:                 exponent (0: no cone); m[2].rgb Ls·i; m[3].xyz attenuation (a0, a1, a2).
+#: ``lm_fo[2k+1]`` m[0].xyz the spot axis (per render).
+LAYOUT = {"dir": ("directional", 1), "pt": ("point", 1), "fo": ("fall-off", 2)}
+
+
+def light_groups(key: VariantKey) -> dict:
+    """The lights of a variant by uniform array: ``{"dir": [i, ...], "pt": [...], "fo": [...]}``
+    (indices into ``key.lights``, in order; see :data:`LAYOUT`)."""
+    groups: dict = {"dir": [], "pt": [], "fo": []}
+    for i, kind in enumerate(key.lights):
+        groups["dir" if kind == "directional" else "fo" if key.falloff(i) else "pt"].append(i)
+    return groups
+
+
 def _values_of(material, plan, key) -> dict:
     used, la, (ka, kd, ks) = plan
     vals = {
@@ -361,17 +385,36 @@ def _values_of(material, plan, key) -> dict:
         # a positive ns must stay positive in float32 (0 would mean 0^0 = 1)
         "lm_ns": float(material.ns) if material.ns == 0 else max(float(material.ns), float(np.finfo(np.float32).tiny)),
     }
-    for i, (light, d, s, _) in enumerate(used):
-        vals[f"lm_light{i}_Ld"] = d
-        vals[f"lm_light{i}_Ls"] = s
-        if key.shared_colour:
-            vals[f"lm_light{i}_C"] = vals[f"lm_light{i}_Ld"] if key.diffuse else vals[f"lm_light{i}_Ls"]
-        if i in key.attenuated:
-            vals[f"lm_light{i}_att"] = tuple(light.attenuation)
-        if key.lights[i] == "spot":
-            # (cos(cone angle), exponent): the cut-off compared with cos directly
-            vals[f"lm_light{i}_cone"] = (float(np.cos(np.radians(light.cone_angle))), float(light.exponent))
+    for group, idx in light_groups(key).items():
+        if not idx:
+            continue
+        per = LAYOUT[group][1]
+        m = np.zeros((len(idx) * per, 4, 4))  # [matrix, column, row]
+        for k, i in enumerate(idx):
+            light, d, sp, _ = used[i]
+            col = m[k * per]
+            col[1, :3], col[2, :3] = d, sp
+            if group == "fo":
+                col[0, 3], col[1, 3] = -2.0, 0.0  # no cone: the spot factor is 1
+                col[3, :3] = light.attenuation if i in key.attenuated else (1.0, 0.0, 0.0)
+                if key.lights[i] == "spot":
+                    # (cos(cone angle), exponent): the cut-off compared with cos directly
+                    col[0, 3], col[1, 3] = float(np.cos(np.radians(light.cone_angle))), float(light.exponent)
+        vals[f"lm_{group}"] = m
     return vals
+
+
+def light_uniform(values: dict, key: VariantKey, i: int) -> dict:
+    """Light ``i``'s static values as the shader sees them: ``Ld``, ``Ls`` and, with fall-off,
+    ``att`` and ``cone`` (cos(cone angle), exponent; (-2, 0) without a cone)."""
+    for group, idx in light_groups(key).items():
+        if i in idx:
+            m = values[f"lm_{group}"][idx.index(i) * LAYOUT[group][1]]
+            out = {"Ld": tuple(m[1, :3]), "Ls": tuple(m[2, :3])}
+            if group == "fo":
+                out.update(att=tuple(m[3, :3]), cone=(m[0, 3], m[1, 3]))
+            return out
+    raise IndexError(f"light {i} is not in the variant ({len(key.lights)} lights)")
 
 
 # --------------------------------------------------------------------------- assembly
@@ -385,46 +428,49 @@ class Replacement:
     replace_first: bool = True
 
 
-def _light_body(key: VariantKey, *, gouraud: bool, L: str, Ld: str, Ls: str, f: str = "") -> tuple[str, str]:
-    """The per-light accumulation: returns (comparison, body); ``f`` a fall-off factor (GLSL name) or ""."""
-    lines = []
+def _light_code(key: VariantKey, group: str, idx: list, *, gouraud: bool) -> str:
+    """The loop (or, unrolled, the blocks) over one group's uniform array."""
+    arr = f"lm_{group}"
+    shadowed = any(_shadowed(key, i) for i in idx)
+    if group == "dir":
+        fetch = [f"    mat4 lm_m = {arr}[k];", "    L = lm_m[0].xyz;"]
+    elif group == "pt":
+        fetch = [f"    mat4 lm_m = {arr}[k];", "    L = lm_normalize(lm_m[0].xyz - P);"]
+    else:
+        fetch = [f"    mat4 lm_m = {arr}[2 * k];", "    vec3 lm_toL = lm_m[0].xyz - P;", "    L = lm_normalize(lm_toL);",
+                 "    float lm_f = lm_attenuation(lm_toL, L, lm_m[3].xyz)"
+                 f" * lm_spot(L, {arr}[2 * k + 1][0].xyz, vec2(lm_m[0].w, lm_m[1].w));"]
+    f = "lm_f" if group == "fo" else ""
+    if shadowed:
+        if group == "fo":
+            fetch.append(f"    lm_f *= {arr}_sh[k];")
+        else:
+            fetch.append(f"    float lm_f = {arr}_sh[k];")
+            f = "lm_f"
+    Ld = "lm_m[1].rgb"
+    Ls = Ld if key.shared_colour else "lm_m[2].rgb"
     nl = f"(NdotL * {f})" if f else "NdotL"
     sp = "lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)"
     if f:
         sp = f"({sp} * {f})"
-    if gouraud:
-        # both sides per vertex: N·L > 0 lights the front, N·L < 0 the back
-        front, back = [], []
-        if key.diffuse:
-            front.append(f"Df += {nl} * {Ld};")
-            back.append(f"Db -= {nl} * {Ld};")
-        if key.specular:
-            front.append(f"Sf += {sp} * {Ls};")
-            back.append(f"Sb += {sp} * {Ls};")
-        body = ("    " + "\n    ".join(front) + "\n  }\n  else if (NdotL < 0.0)\n  {\n    " + "\n    ".join(back))
-        return ">", body
+    front, back = [], []
     if key.diffuse:
-        lines.append(f"D += {nl} * {Ld};")
+        front.append(f"D{'f' if gouraud else ''} += {nl} * {Ld};")
+        back.append(f"Db -= {nl} * {Ld};")
     if key.specular:
-        lines.append(f"S += {sp} * {Ls};")
-    return ">", "    " + "\n    ".join(lines)
-
-
-def _falloff_light(key: VariantKey, i: int, *, gouraud: bool) -> str:
-    """One point or spot light with per-point fall-off, written out (in either loop style)."""
-    p = f"lm_light{i}"
-    Ld, Ls = _colour_names(key, p)
-    terms = []
-    if i in key.attenuated:
-        terms.append(f"lm_attenuation(lm_toL, L, {p}_att)")
-    if key.lights[i] == "spot":
-        terms.append(f"lm_spot(L, {p}_axis, {p}_cone)")
-    if _shadowed(key, i):
-        terms.append(f"lm_sh{i}")
-    cmp_, body = _light_body(key, gouraud=gouraud, L="L", Ld=Ld, Ls=Ls, f="lm_f")
-    what = " and ".join((["attenuated"] if i in key.attenuated else []) + (["cone"] if key.lights[i] == "spot" else []))
-    return _chunk("light_falloff", i=i, kind=f"{key.lights[i]}, {what}", vec=f"{p}_vec", f=" * ".join(terms),
-                  cmp=cmp_, body=body.replace("\n", "\n  "))
+        front.append(f"S{'f' if gouraud else ''} += {sp} * {Ls};")
+        back.append(f"Sb += {sp} * {Ls};")
+    subs = dict(array=arr, kind=LAYOUT[group][0], fetch="\n".join(fetch),
+                front="\n".join("      " + x for x in front), back="\n".join("      " + x for x in back))
+    parts = []
+    if shadowed:
+        elems = ", ".join(f"lm_sh{i}" if _shadowed(key, i) else "1.0" for i in idx)
+        parts.append(f"  float {arr}_sh[{len(idx)}] = float[{len(idx)}]({elems});\n")
+    if key.loop == "unrolled":
+        parts += [_chunk("light_unrolled", index=k, **subs) for k in range(len(idx))]
+    else:
+        parts.append(_chunk("light_loop", count=len(idx), **subs))
+    return "".join(parts)
 
 
 def _shadowed(key: VariantKey, i: int) -> bool:
@@ -442,60 +488,11 @@ def _shadow_code(key: VariantKey) -> str:
     return f"#ifdef LM_SHADOWS\n{on}\n#else\n{off}\n#endif\n"
 
 
-def _colour_fields(key: VariantKey) -> list:
-    if key.shared_colour:
-        return ["C"]
-    return (["Ld"] if key.diffuse else []) + (["Ls"] if key.specular else [])
-
-
-def _colour_names(key: VariantKey, prefix: str) -> tuple[str, str]:
-    """GLSL names of a light's diffuse and specular colours (one uniform when shared)."""
-    if key.shared_colour:
-        return f"{prefix}_C", f"{prefix}_C"
-    return f"{prefix}_Ld", f"{prefix}_Ls"
-
-
 def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
     if not key.lit:
         return "  // no diffuse or specular light in this scene"
-    L_of = {"point": "lm_normalize({v} - P)", "directional": "{v}"}
-    if key.loop == "unrolled":
-        parts = []
-        for i, kind in enumerate(key.lights):
-            if key.falloff(i):
-                parts.append(_falloff_light(key, i, gouraud=gouraud))
-                continue
-            Ld, Ls = _colour_names(key, f"lm_light{i}")
-            cmp_, body = _light_body(key, gouraud=gouraud, L=f"lm_light{i}_vec", Ld=Ld, Ls=Ls,
-                                     f=f"lm_sh{i}" if _shadowed(key, i) else "")
-            parts.append(_chunk("light_unrolled", i=i, kind=kind, L=L_of[kind].format(v=f"lm_light{i}_vec"),
-                                cmp=cmp_, body=body))
-        return "".join(parts).rstrip("\n")
-    parts = []
-    for kind in ("directional", "point"):
-        idx = [i for i, k in enumerate(key.lights) if k == kind and not key.falloff(i)]
-        if not idx:
-            continue
-        n = len(idx)
-        arrays = []
-        Ld, Ls = _colour_names(key, f"lm_{kind}")
-        names = {"vec": f"lm_{kind}_vec", "Ld": Ld, "Ls": Ls, "C": Ld}
-        for f in ["vec"] + _colour_fields(key):
-            elems = ", ".join(f"lm_light{i}_{f}" for i in idx)
-            arrays.append(f"  vec3 {names[f]}[{n}] = vec3[{n}]({elems});")
-        sh = ""
-        if any(_shadowed(key, i) for i in idx):
-            elems = ", ".join(f"lm_sh{i}" if _shadowed(key, i) else "1.0" for i in idx)
-            arrays.append(f"  float lm_{kind}_sh[{n}] = float[{n}]({elems});")
-            sh = f"lm_{kind}_sh[k]"
-        cmp_, body = _light_body(key, gouraud=gouraud, L="", Ld=f"{names['Ld']}[k]", Ls=f"{names['Ls']}[k]", f=sh)
-        body = "\n".join("  " + ln if ln.strip() else ln for ln in body.split("\n"))
-        code = _chunk("light_loop", count=n, kind=kind, L=L_of[kind].format(v=f"{names['vec']}[k]"),
-                      cmp=cmp_, body=body)
-        parts.append("\n".join(arrays) + "\n" + code)
-    # lights with fall-off (attenuation, cones) are written out one by one after the loops
-    parts += [_falloff_light(key, i, gouraud=gouraud) for i in range(len(key.lights)) if key.falloff(i)]
-    return "".join(parts).rstrip("\n")
+    return "".join(_light_code(key, g, idx, gouraud=gouraud)
+                   for g, idx in light_groups(key).items() if idx).rstrip("\n")
 
 
 def _spec_setup(key: VariantKey) -> str:
@@ -540,18 +537,9 @@ def _combine(key: VariantKey) -> str:
 
 
 def _uniforms(key: VariantKey) -> tuple[dict, dict]:
-    """Declared custom uniforms per stage: name -> GLSL type."""
+    """Declared custom uniforms per stage: name -> GLSL type (``"mat4[n]"`` for a light array)."""
     vs, fs = {}, {}
-    per_light = {}
-    for i, kind in enumerate(key.lights):
-        per_light[f"lm_light{i}_vec"] = "vec3"
-        for f in _colour_fields(key):
-            per_light[f"lm_light{i}_{f}"] = "vec3"
-        if i in key.attenuated:
-            per_light[f"lm_light{i}_att"] = "vec3"  # (a0, a1, a2)
-        if kind == "spot":
-            per_light[f"lm_light{i}_axis"] = "vec3"  # unit axis in view coordinates (per render)
-            per_light[f"lm_light{i}_cone"] = "vec2"  # (cos(cone angle), exponent)
+    per_light = {f"lm_{g}": f"mat4[{len(idx) * LAYOUT[g][1]}]" for g, idx in light_groups(key).items() if idx}
     material = {}
     if key.vtk_material:
         if key.ambient:
@@ -646,6 +634,7 @@ def assemble(key: VariantKey) -> dict:
     # ---- vertex shader
     vs_dec = ["//VTK::Light::Dec", "// lightmodel", common]
     if gouraud:
+        vs_dec.append("#define LM_BOTH_SIDES 1  // per vertex: N.L > 0 lights the front, N.L < 0 the back")
         vs_dec.append(spec)
         vs_dec += [f"out vec3 {v}VSOutput;" for v in var]
     vs_impl = ["#ifdef LM_VS_NORMALS",
@@ -765,7 +754,7 @@ def glsl(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, 
         decl = a["uniforms"].get(stage, {})
         if decl:
             blocks.append("// ---- custom uniforms (declared by VTK at //VTK::CustomUniforms::Dec)\n" + "\n".join(
-                f"uniform {t} {n};" for n, t in decl.items()))
+                f"uniform {t.split('[')[0]} {n}{'[' + t.split('[')[1] if '[' in t else ''};" for n, t in decl.items()))
         for r in a["replacements"]:
             if r.stage == stage:
                 when = "before" if r.replace_first else "after"

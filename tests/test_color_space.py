@@ -15,7 +15,7 @@ import lightmodel as lm
 from conftest import offscreen_plotter
 from lightmodel.backends.numpy import NumpyBackend
 from lightmodel.backends.shader import ShaderBackend
-from lightmodel.variants import assemble, glsl, uniform_values, variant_key
+from lightmodel.variants import assemble, glsl, light_uniform, uniform_values, variant_key
 from test_shader import SCENE_LIGHTS, SCENE_MATERIAL, _camera, compare, snap, sphere
 from test_spot_shader import plane_differences
 
@@ -90,7 +90,7 @@ class TestVariant:
         assert vals["lm_kd"] == pytest.approx(tuple(dec(np.array(MAT.kd))))
         assert vals["lm_kaLa"] == pytest.approx(tuple(dec(np.array(MAT.ka)) * dec(np.array([0.5] * 3))))
         # intensities are not colours: not decoded
-        assert vals["lm_light1_Ld"] == pytest.approx(tuple(0.8 * dec(np.array((0.5, 0.6, 0.8)))))
+        assert light_uniform(vals, key, 1)["Ld"] == pytest.approx(tuple(0.8 * dec(np.array((0.5, 0.6, 0.8)))))
 
     def test_same_uniforms_as_srgb(self):
         a = assemble(variant_key(MAT, SCENE_LIGHTS, "phong"))["uniforms"]

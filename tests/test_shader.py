@@ -686,7 +686,7 @@ def test_no_vtk_light_draws_unlit_as_vtk():
         try:
             a = pl.add_mesh(sphere(10), color="tan", ambient=0.2)
             if use:
-                b = ShaderBackend(a, pl.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "vtk")
+                b = ShaderBackend(a, pl.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "vtk", own_lights=False)
             pl.render()
             imgs.append(snap(pl))
             if use:

@@ -17,7 +17,7 @@ from conftest import offscreen_plotter
 from lightmodel.backends.numpy import NumpyBackend
 from lightmodel.backends.shader import ShaderBackend
 from lightmodel.convert import lights_from_renderer, material_from_actor
-from lightmodel.variants import glsl, uniform_values, variant_key
+from lightmodel.variants import glsl, light_groups, light_uniform, uniform_values, variant_key
 from test_shader import _pixel_points, _plane_scene, compare, snap, sphere
 
 import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
@@ -49,23 +49,26 @@ class TestVariant:
             src = glsl(MAT, plain, shading)
             for stage in ("vertex", "fragment", "geometry"):
                 c = code_only_src(src[stage])
-                for word in ("lm_attenuation", "lm_spot", "_att", "_axis", "_cone", "pow("):
+                for word in ("lm_attenuation", "lm_spot", "lm_fo", "pow("):
                     assert word not in c, (shading, stage, word)
 
     def test_constant_attenuation_is_folded(self):
         lights = [lm.PointLight((0, 1, 2), diffuse=0.8, attenuation=(2.0, 0.0, 0.0))]
-        vals = uniform_values(MAT, lights, variant_key(MAT, lights))
-        assert vals["lm_light0_Ld"] == pytest.approx((0.4, 0.4, 0.4))
-        assert vals["lm_light0_Ls"] == pytest.approx((0.5, 0.5, 0.5))
+        key = variant_key(MAT, lights)
+        vals = uniform_values(MAT, lights, key)
+        assert light_uniform(vals, key, 0)["Ld"] == pytest.approx((0.4, 0.4, 0.4))
+        assert light_uniform(vals, key, 0)["Ls"] == pytest.approx((0.5, 0.5, 0.5))
 
     def test_only_the_lights_that_need_it(self):
         key = variant_key(MAT, LIGHTS)
         assert key.lights == ("spot", "point", "spot") and key.attenuated == (0, 1)
         for shading, stage in (("phong", "fragment"), ("flat", "fragment"), ("gouraud", "vertex")):
             c = code_only_src(glsl(MAT, LIGHTS, shading)[stage])
-            assert c.count("lm_attenuation(") == 2 + 1  # two lights + the definition
-            assert c.count("lm_spot(") == 2 + 1
-            assert "lm_light2_att" not in c  # the second spot has no attenuation
+            assert c.count("lm_attenuation(") == 1 + 1  # the fall-off loop + the definition
+            assert c.count("lm_spot(") == 1 + 1
+        assert light_groups(key) == {"dir": [], "pt": [], "fo": [0, 1, 2]}
+        vals = uniform_values(MAT, LIGHTS, key)
+        assert light_uniform(vals, key, 2)["att"] == (1.0, 0.0, 0.0)  # the second spot has no attenuation
 
     def test_structure_in_the_key_values_in_uniforms(self):
         k = variant_key(MAT, LIGHTS)

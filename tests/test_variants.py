@@ -14,6 +14,8 @@ from lightmodel.variants import (
     assemble,
     contributing_lights,
     glsl,
+    light_groups,
+    light_uniform,
     uniform_values,
     variant_key,
 )
@@ -87,11 +89,14 @@ class TestAssembly:
         vals = uniform_values(material, lights, key)
         for stage in ("vertex", "fragment"):
             code = code_only("\n".join(r.code for r in a["replacements"] if r.stage == stage))
-            used = set(re.findall(r"\blm_(?:light\d+_\w+|ka|kd|ks|ns|kaLa|La|parallel|mirror|nm\d)\b", code))
+            used = set(re.findall(r"\blm_(?:dir|pt|fo|ka|kd|ks|ns|kaLa|La|parallel|mirror|nm\d)\b", code))
             declared = set(a["uniforms"][stage])
             assert used == declared, (stage, used ^ declared)
             for name in declared:  # every declared uniform gets a value (static or per render)
-                assert name in vals or re.match(r"lm_(light\d+_(vec|axis)|parallel|mirror|nm\d)$", name), name
+                assert name in vals or re.match(r"lm_(parallel|mirror|nm\d)$", name), name
+                typ = a["uniforms"][stage][name]
+                if typ.startswith("mat4["):  # a light array: one mat4 per light, two per fall-off light
+                    assert vals[name].shape == (int(typ[5:-1]), 4, 4)
 
     def test_falloff_key(self):
         key = variant_key(MAT, FALLOFF_LIGHTS, color_space="linear")
@@ -104,11 +109,21 @@ class TestAssembly:
             VariantKey("phong", (), True, True, False, color_space="gamma")
 
     @pytest.mark.parametrize("loop", ["unrolled", "loop"])
-    def test_falloff_lights_written_out_in_both_loop_styles(self, loop):
+    def test_falloff_lights_get_the_falloff_array_in_both_loop_styles(self, loop):
+        key = variant_key(MAT, FALLOFF_LIGHTS, "phong", loop=loop)
+        assert light_groups(key) == {"dir": [1], "pt": [0], "fo": [2, 3, 4]}
         fs = code_only(glsl(MAT, FALLOFF_LIGHTS, "phong", loop=loop)["fragment"])
-        for i in (2, 3, 4):
-            assert f"vec3 lm_toL = lm_light{i}_vec - P;" in fs
-        assert "lm_light3_axis" not in fs and "lm_light4_att" not in fs
+        assert "vec3 lm_toL = lm_m[0].xyz - P;" in fs and "lm_attenuation(" in fs and "lm_spot(" in fs
+        vals = uniform_values(MAT, FALLOFF_LIGHTS, key)
+        assert light_uniform(vals, key, 3)["cone"] == (-2.0, 0.0)  # a point light: no cone
+        assert light_uniform(vals, key, 4)["att"] == (1.0, 0.0, 0.0)  # a spot of constant attenuation
+
+    def test_the_source_does_not_grow_with_the_light_count(self):
+        """Lights are uniform arrays read in fixed-count loops: 500 lights compile the same code as 5."""
+        few = [lm.PointLight((i, 1.0, 2.0)) for i in range(5)]
+        many = [lm.PointLight((i, 1.0, 2.0)) for i in range(500)]
+        a, b = (code_only(glsl(MAT, ls, s)["fragment"]) for ls, s in ((few, "phong"), (many, "phong")))
+        assert re.sub(r"(?<![.\w])5\b", "N", a) == re.sub(r"(?<![.\w])500\b", "N", b)
 
     def test_diffuse_only_has_no_transcendentals(self):
         src = glsl(MAT.replace(specular=0), LIGHTS, "phong")
@@ -144,8 +159,9 @@ class TestAssembly:
         unrolled = code_only(glsl(MAT, lights, "phong", loop="unrolled")["fragment"])
         looped = code_only(glsl(MAT, lights, "phong", loop="loop")["fragment"])
         # one call per light, plus the function's definition
-        assert unrolled.count("lm_specular(") == 4 + 1
-        assert looped.count("lm_specular(") == 1 + 1 and "k < 4" in looped
+        # (twice: the back-side branch exists under LM_BOTH_SIDES, defined in Gouraud's vertex shader only)
+        assert unrolled.count("lm_specular(") == 2 * 4 + 1 and "const int k = 3;" in unrolled
+        assert looped.count("lm_specular(") == 2 * 1 + 1 and "k < 4" in looped
 
     def test_the_vtk_light_tag_is_kept_and_lighting_goes_after_vtk(self):
         # render passes (shadows, SSAO) hook //VTK::Light::Impl: lightmodel keeps the tag and

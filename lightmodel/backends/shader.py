@@ -97,7 +97,7 @@ from ..frames import has_camera_lights, lights_in_world
 from ..plumbing import mapper_input
 from ..scene import Material, PointLight, SpotLight, as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
-from ..variants import DEFAULT_LOOP, SHADINGS, _check_color_space, assemble, plan, uniform_values
+from ..variants import DEFAULT_LOOP, LAYOUT, SHADINGS, _check_color_space, assemble, light_groups, plan, uniform_values
 
 from . import BackendUnavailable
 
@@ -479,9 +479,13 @@ class ShaderBackend:
         if key == self.key:
             self.material, self.lights = material, lights
             self._set_used(used)
+            arrays = ("lm_dir", "lm_pt", "lm_fo")
             for name, v in values.items():
-                self._set(name, v)
-            # light vectors: recomputed before the next render (self._used is a new list)
+                if name not in arrays:
+                    self._set(name, v)
+            # the light arrays: completed with the view-dependent columns before the next render
+            self._light_arrays = {name: v for name, v in values.items() if name in arrays}
+            self._lights_state = None
             return
         was = (self.material, self.lights, self.key.shading)
         self._uninstall()
@@ -582,7 +586,8 @@ class ShaderBackend:
 
     def _set(self, name, value):
         if isinstance(value, np.ndarray):
-            value = tuple(value.tolist())
+            # a light array: (n, 4, 4) as [matrix, column, row], uploaded column-major as GLSL reads it
+            value = tuple(value.ravel().tolist()) if value.ndim == 3 else tuple(value.tolist())
         if self._values.get(name) == value:
             return
         self._values[name] = value
@@ -591,7 +596,9 @@ class ShaderBackend:
             if typ is None:
                 continue
             u = self._uniforms(stage)
-            if typ == "vec3":
+            if typ.startswith("mat4["):
+                u.SetUniformMatrix4x4v(name, len(value) // 16, list(value))
+            elif typ == "vec3":
                 u.SetUniform3f(name, value)
             elif typ == "vec2":
                 u.SetUniform2f(name, value)
@@ -605,6 +612,8 @@ class ShaderBackend:
         vals = uniform_values(self.material, self.lights, self.key)
         for name, v in vals.items():
             self._set(name, v)
+        self._light_arrays = {name: v for name, v in vals.items() if name in ("lm_dir", "lm_pt", "lm_fo")}
+        self._lights_state = None  # the arrays' per-render columns are filled before the next render
         if initial:  # declare the per-render ones with placeholder values
             for stage in ("vertex", "fragment"):
                 for name, typ in self._decl[stage].items():
@@ -644,14 +653,20 @@ class ShaderBackend:
         self._lights_state = self._used
         used = lights_in_world(tuple(self._used), cam) if self._camera_lights else self._used
         r = view[:3, :3]
-        for i, light in enumerate(used):
-            if isinstance(light, PointLight):
-                vec = r @ np.asarray(light.position, float) + view[:3, 3]
-            else:
-                vec = _unit(r @ -np.asarray(light.direction, float))
-            self._set(f"lm_light{i}_vec", vec)
-            if isinstance(light, SpotLight):
-                self._set(f"lm_light{i}_axis", _unit(r @ np.asarray(light.direction, float)))
+        for group, idx in light_groups(self.key).items():
+            if not idx:
+                continue
+            m = self._light_arrays[f"lm_{group}"].copy()
+            per = LAYOUT[group][1]
+            for k, i in enumerate(idx):
+                light = used[i]
+                if isinstance(light, PointLight):
+                    m[k * per, 0, :3] = r @ np.asarray(light.position, float) + view[:3, 3]
+                else:
+                    m[k * per, 0, :3] = _unit(r @ -np.asarray(light.direction, float))
+                if isinstance(light, SpotLight):
+                    m[k * per + 1, 0, :3] = _unit(r @ np.asarray(light.direction, float))
+            self._set(f"lm_{group}", m)
         self._set("lm_parallel", 1 if parallel else 0)
 
     # ------------------------------------------------------------------ observers

@@ -1,10 +1,16 @@
-  // ${count} ${kind} light(s), fixed-count loop
+  // ${count} ${kind} light(s): one mat4 each in ${array} (see lightmodel/variants.py, LAYOUT)
   for (int k = 0; k < ${count}; ++k)
   {
-    L = ${L};
+${fetch}
     NdotL = dot(N, L);
-    if (NdotL ${cmp} 0.0)
+    if (NdotL > 0.0)
     {
-${body}
+${front}
     }
+#ifdef LM_BOTH_SIDES
+    else if (NdotL < 0.0)
+    {
+${back}
+    }
+#endif
   }

@@ -1,7 +1,16 @@
-  // light ${i}: ${kind}
-  L = ${L};
-  NdotL = dot(N, L);
-  if (NdotL ${cmp} 0.0)
+  // light ${index} of ${array}: ${kind}
   {
-${body}
+    const int k = ${index};
+${fetch}
+    NdotL = dot(N, L);
+    if (NdotL > 0.0)
+    {
+${front}
+    }
+#ifdef LM_BOTH_SIDES
+    else if (NdotL < 0.0)
+    {
+${back}
+    }
+#endif
   }
