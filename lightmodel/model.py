@@ -60,6 +60,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from . import kernel
 from .safemath import _dot3, normalize_rows, specular_factor
 from .scene import AmbientLight, DirectionalLight, PointLight, _vector, as_lights, as_material
 
@@ -230,6 +231,7 @@ class _Plan:
         ambient = np.zeros(3)
         groups = {"point": ([], [], []), "directional": ([], [], [])}
         extras = []  # point lights with attenuation or a cone: one group each
+        self.lights = []  # (kind, vec, d, s, falloff or None) per light with a term: the kernel's view
         for light in lights:
             i = light.intensity
             ambient += i * np.asarray(light.La)
@@ -244,15 +246,16 @@ class _Plan:
             else:
                 vec = (np.asarray(light.position, float) - o) * 0.5
             extra = _extra(light)
+            self.lights.append([light.kind if light.kind != "spot" else "point", vec, d, s, extra])
             if extra is not None:
-                extras.append((vec, d, s, extra))
+                extras.append((vec, d, s, extra, self.lights[-1]))
                 continue
             g = groups[light.kind]
             g[0].append(vec), g[1].append(d), g[2].append(s)
         self.groups = [_LightGroup(k, *g, dt) for k, g in groups.items() if g[0]]
-        for vec, d, s, (att, axis, cone, exponent) in extras:
+        for vec, d, s, (att, axis, cone, exponent), row in extras:
             g = _LightGroup("point", [vec], [d], [s], dt)
-            g.extra = (
+            g.extra = row[4] = (
                 att,
                 None if axis is None else _unit(axis).astype(dt),
                 dt.type(np.cos(np.radians(cone))) if axis is not None else None,
@@ -344,7 +347,11 @@ class _Plan:
         out[...] = res.T
 
 
-def _run(points, normals, material, lights, eye, view_direction, colors, terms):
+#: How :func:`shade` evaluates: ``"auto"`` uses the compiled kernel when numba is installed, else NumPy.
+ENGINES = ("auto", "numba", "numpy")
+
+
+def _run(points, normals, material, lights, eye, view_direction, colors, terms, engine="auto"):
     dtype = _result_dtype(points, normals)
     plan = _Plan(material, lights, eye, view_direction, dtype, colors is not None)
     n = len(points)
@@ -352,12 +359,25 @@ def _run(points, normals, material, lights, eye, view_direction, colors, terms):
     if terms == "view_dependent" and not plan.any_specular:
         out[:] = 0
         return out
-    step = plan.chunk_size()
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(map(repr, ENGINES))}, got {engine!r}")
+    if engine == "numba" or (engine == "auto" and kernel.available()):
+        packed = kernel.pack(plan)
+        step = CHUNK
+
+        def evaluate(P, N, C, o):
+            kernel.evaluate(plan, packed, P, N, C, terms, o)
+    else:
+        step = plan.chunk_size()
+
+        def evaluate(P, N, C, o):
+            plan.evaluate(P, N, C, terms, o)
+
     starts = range(0, n, step)
 
     def work(s):
         e = min(n, s + step)
-        plan.evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], terms, out[s:e])
+        evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e])
 
     workers = min(_workers(), len(starts))
     if workers > 1:
@@ -374,9 +394,17 @@ def _run(points, normals, material, lights, eye, view_direction, colors, terms):
 
 def _workers() -> int:
     """Threads for :func:`shade` (``LIGHTMODEL_THREADS``, default: the usable cores, at most 4)."""
-    env = os.environ.get("LIGHTMODEL_THREADS")
+    env = os.environ.get("LIGHTMODEL_THREADS", "").strip()
     if env:
-        return max(1, int(env))
+        try:
+            count = int(env)
+        except ValueError:
+            count = 0
+        if count < 1:
+            raise ValueError(
+                f"LIGHTMODEL_THREADS must be a positive whole number of threads for lightmodel.shade, got {env!r}"
+            )
+        return count
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover - not on Linux

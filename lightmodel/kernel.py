@@ -1,0 +1,342 @@
+"""A compiled kernel for :func:`lightmodel.shade` (numba): the model fused per point.
+
+Defines
+-------
+available
+    Whether the kernel can be used here (numba installed, the ``fast`` extra).
+pack
+    The per-light constants of a scene plan as flat arrays, for the kernel.
+evaluate
+    One chunk of points through the kernel, into an output block.
+
+The NumPy code in :mod:`lightmodel.model` is the definition; this is a second
+implementation of the same formula, written point by point so nothing leaves
+the registers: no (k, 3, m) temporaries, no second pass over memory. It mirrors
+:mod:`lightmodel.safemath` term by term:
+
+* unit vectors by ``1/sqrt(|v|²)`` while ``|v|²`` is safely inside the
+  dtype's range, otherwise by first dividing by the largest component; a zero
+  vector stays zero (zero normal: ambient only; light on the point: no diffuse
+  or specular; eye on the point: V = 0, so V·R = 0);
+* the specular factor as ``exp(ns·log1p(-h))`` with ``h = |V − R|²/2``, only
+  where N·L > 0 and h < 1, ``0^0 = 1``, ``ns`` at least the dtype's smallest
+  normal number;
+* in float32, positions taken relative to the plan's float64 origin before
+  rounding, and halved, so differences cannot overflow.
+
+Every arithmetic step stays in the working dtype (float32 or float64).
+The kernel releases the GIL, so :func:`lightmodel.shade` runs chunks on
+several threads exactly as it does for the NumPy path.
+
+Compiled code is cached in numba's user-wide cache directory (or in
+``NUMBA_CACHE_DIR`` when that is set), never inside the installed package.
+It is tested against the NumPy path over the same property sweeps
+(``tests/test_kernel.py``).
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+
+import numpy as np
+
+__all__ = ["available", "pack", "evaluate"]
+
+_LOCK = threading.Lock()
+_KERNELS: dict = {}
+_STATE: dict = {}
+
+# Light kinds in the packed arrays.
+POINT, DIRECTIONAL = 0, 1
+
+
+def available() -> bool:
+    """True when numba can be imported (``pip install lightmodel[fast]``).
+
+    Examples
+    --------
+    >>> isinstance(available(), bool)
+    True
+    """
+    if "numba" not in _STATE:
+        try:
+            import numba  # noqa: F401
+        except ImportError:
+            _STATE["numba"] = False
+        else:
+            _STATE["numba"] = True
+    return _STATE["numba"]
+
+
+def _cached_dispatcher(func):
+    """``numba.njit`` of ``func`` with its cache outside the installed package.
+
+    numba's own ``cache=True`` writes next to the module first (the package's
+    ``__pycache__``); here only the ``NUMBA_CACHE_DIR`` directory (when set) and
+    numba's user-wide cache directory are used.
+    """
+    import numba
+    from numba.core import caching
+
+    disp = numba.njit(nogil=True, error_model="numpy")(func)
+
+    class _Impl(caching.CompileResultCacheImpl):
+        _locator_classes = [caching.UserProvidedCacheLocator, caching.UserWideCacheLocator]
+
+    class _Cache(caching.FunctionCache):
+        _impl_class = _Impl
+
+    try:
+        disp._cache = _Cache(disp.py_func)
+    except RuntimeError:
+        # No writable user cache directory: compile on every first use instead.
+        pass
+    return disp
+
+
+def _make_kernel(ft):
+    """The kernel for one float type ``ft`` (np.float32 or np.float64): its constants are of that type."""
+    import numba
+
+    info = np.finfo(ft)
+    zero, one, two, half = ft(0), ft(1), ft(2), ft(0.5)
+    lo, hi = ft(info.tiny * 1024), ft(info.max / 1024)
+
+    def robust_unit(x, y, z):
+        s = max(abs(x), abs(y), abs(z))
+        if s == zero:
+            return zero, zero, zero
+        x, y, z = x / s, y / s, z / s
+        r = math.sqrt(max(x * x + y * y + z * z, one))
+        return x / r, y / r, z / r
+
+    robust_unit = numba.njit(inline="always")(robust_unit)
+
+    def units(x, y, z, b):
+        """Normalise the first b entries of x, y, z in place (vectorised fast path, robust fallback)."""
+        bad = 0
+        for i in range(b):
+            l2 = x[i] * x[i] + y[i] * y[i] + z[i] * z[i]
+            ok = (l2 > lo) & (l2 < hi)
+            r = one / math.sqrt(l2)
+            x[i] *= r
+            y[i] *= r
+            z[i] *= r
+            bad += not ok
+        return bad
+
+    units = numba.njit(inline="always")(units)
+
+    def fix_units(x, y, z, x0, y0, z0, b):
+        """Where a fast-path unit vector came out wrong (length outside the safe range), redo it robustly."""
+        for i in range(b):
+            l2 = x0[i] * x0[i] + y0[i] * y0[i] + z0[i] * z0[i]
+            if not ((l2 > lo) & (l2 < hi)):
+                x[i], y[i], z[i] = robust_unit(x0[i], y0[i], z0[i])
+
+    fix_units = numba.njit(inline="always")(fix_units)
+
+    def kernel(P, N, C, out, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, kind, vec, dcol,
+               has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns, want_ad, want_s,
+               use_colors, clamp):
+        m = N.shape[0]
+        k = kind.shape[0]
+        B = 512
+        Pf, Nf, Cf, Of = P.ravel(), N.ravel(), C.ravel(), out.ravel()
+        nx, ny, nz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        px, py, pz = np.zeros(B, ft), np.zeros(B, ft), np.zeros(B, ft)
+        vx, vy, vz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        lx, ly, lz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        tx, ty, tz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        r0, r1, r2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        s0, s1, s2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        ndl, f, h, sf = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        vzero = np.zeros(B, np.bool_)
+        need = np.empty(B, np.bool_)
+        idx = np.empty(B, np.int64)
+        for start in range(0, m, B):
+            b = min(B, m - start)
+            # N = unit(normal)
+            for i in range(b):
+                q = 3 * (start + i)
+                nx[i], ny[i], nz[i] = Nf[q], Nf[q + 1], Nf[q + 2]
+                tx[i], ty[i], tz[i] = nx[i], ny[i], nz[i]
+            if units(nx, ny, nz, b):
+                fix_units(nx, ny, nz, tx, ty, tz, b)
+            # half-coordinates of P (relative to the float64 origin in float32)
+            if need_pos:
+                if use_origin:
+                    for i in range(b):
+                        q = 3 * (start + i)
+                        px[i] = ft(Pf[q] - origin[0]) * half
+                        py[i] = ft(Pf[q + 1] - origin[1]) * half
+                        pz[i] = ft(Pf[q + 2] - origin[2]) * half
+                else:
+                    for i in range(b):
+                        q = 3 * (start + i)
+                        px[i], py[i], pz[i] = ft(Pf[q]) * half, ft(Pf[q + 1]) * half, ft(Pf[q + 2]) * half
+            # V = unit(eye - P), or the constant direction of a viewer at infinity
+            if want_s:
+                if use_eye:
+                    for i in range(b):
+                        vx[i], vy[i], vz[i] = eye_h[0] - px[i], eye_h[1] - py[i], eye_h[2] - pz[i]
+                        tx[i], ty[i], tz[i] = vx[i], vy[i], vz[i]
+                    if units(vx, vy, vz, b):
+                        fix_units(vx, vy, vz, tx, ty, tz, b)
+                    for i in range(b):
+                        vzero[i] = (vx[i] == zero) & (vy[i] == zero) & (vz[i] == zero)
+                else:
+                    for i in range(b):
+                        vx[i], vy[i], vz[i] = v_const[0], v_const[1], v_const[2]
+            a0, a1, a2 = (ambient[0], ambient[1], ambient[2]) if want_ad else (zero, zero, zero)
+            for i in range(b):
+                r0[i], r1[i], r2[i] = a0, a1, a2
+                s0[i] = s1[i] = s2[i] = zero
+            for j in range(k):
+                use_d = want_ad and has_d[j]
+                use_s = want_s and has_s[j]
+                if not (use_d or use_s):
+                    continue
+                # L and N·L
+                if kind[j] == DIRECTIONAL:
+                    for i in range(b):
+                        lx[i], ly[i], lz[i] = vec[j, 0], vec[j, 1], vec[j, 2]
+                else:
+                    for i in range(b):
+                        lx[i], ly[i], lz[i] = vec[j, 0] - px[i], vec[j, 1] - py[i], vec[j, 2] - pz[i]
+                        tx[i], ty[i], tz[i] = lx[i], ly[i], lz[i]
+                    if units(lx, ly, lz, b):
+                        fix_units(lx, ly, lz, tx, ty, tz, b)
+                for i in range(b):
+                    ndl[i] = lx[i] * nx[i] + ly[i] * ny[i] + lz[i] * nz[i]
+                # falloff f = att·spot (1 for plain lights)
+                for i in range(b):
+                    f[i] = one
+                if has_att[j]:
+                    c0, c1, c2 = att[j, 0], att[j, 1], att[j, 2]
+                    for i in range(b):
+                        dist = (tx[i] * lx[i] + ty[i] * ly[i] + tz[i] * lz[i]) * two  # |D|, D in half-coordinates
+                        denom = (c2 * dist + c1) * dist + c0
+                        f[i] = one / denom if denom > zero else zero
+                if has_spot[j]:
+                    for i in range(b):
+                        cd = -(lx[i] * axis[j, 0] + ly[i] * axis[j, 1] + lz[i] * axis[j, 2])
+                        if cd >= cos_cut[j]:
+                            f[i] *= one if spot_exp[j] == zero else cd ** spot_exp[j]
+                        else:
+                            f[i] = zero
+                if use_d:
+                    d0, d1, d2 = dcol[j, 0], dcol[j, 1], dcol[j, 2]
+                    for i in range(b):
+                        lit = max(ndl[i], zero) * f[i]
+                        r0[i] += d0 * lit
+                        r1[i] += d1 * lit
+                        r2[i] += d2 * lit
+                if use_s:
+                    # h = 1 - V·R = |V - R|²/2 with R = 2(N·L)N - L; V = 0 means V·R = 0 (h = 1).
+                    if ns == zero:
+                        for i in range(b):
+                            sf[i] = one if ndl[i] > zero else zero
+                    else:
+                        for i in range(b):
+                            w = -two * ndl[i]
+                            wx = nx[i] * w + lx[i] + vx[i]
+                            wy = ny[i] * w + ly[i] + vy[i]
+                            wz = nz[i] * w + lz[i] + vz[i]
+                            hh = (wx * wx + wy * wy + wz * wz) * half
+                            hh = one if vzero[i] else hh
+                            h[i] = hh
+                            need[i] = (ndl[i] > zero) & (hh < one)
+                            sf[i] = zero
+                        # exp(ns·log1p(-h)) only where the lobe is not 0 (lit side, V·R > 0)
+                        cnt = 0
+                        for i in range(b):
+                            idx[cnt] = i
+                            cnt += need[i]
+                        for t in range(cnt):
+                            i = idx[t]
+                            sf[i] = math.exp(ns * math.log1p(-h[i]))
+                    e0, e1, e2 = scol[j, 0], scol[j, 1], scol[j, 2]
+                    for i in range(b):
+                        g = sf[i] * f[i]
+                        s0[i] += e0 * g
+                        s1[i] += e1 * g
+                        s2[i] += e2 * g
+            if want_ad and use_colors:
+                for i in range(b):
+                    q = 3 * (start + i)
+                    r0[i] *= Cf[q]
+                    r1[i] *= Cf[q + 1]
+                    r2[i] *= Cf[q + 2]
+            for i in range(b):
+                q = 3 * (start + i)
+                o0, o1, o2 = r0[i] + s0[i], r1[i] + s1[i], r2[i] + s2[i]
+                if clamp:
+                    o0, o1, o2 = min(max(o0, zero), one), min(max(o1, zero), one), min(max(o2, zero), one)
+                Of[q], Of[q + 1], Of[q + 2] = o0, o1, o2
+
+    kernel.__qualname__ = kernel.__name__ = f"shade_kernel_{np.dtype(ft).name}"
+    return kernel
+
+
+def _kernel(dtype: np.dtype):
+    key = np.dtype(dtype).name
+    with _LOCK:
+        if key not in _KERNELS:
+            _KERNELS[key] = _cached_dispatcher(_make_kernel(np.dtype(dtype).type))
+        return _KERNELS[key]
+
+
+def pack(plan) -> tuple:
+    """The plan's constants as the kernel's flat arrays (one row per light)."""
+    dt = plan.dtype
+    rows = plan.lights
+    k = len(rows)
+    kind = np.array([POINT if r[0] == "point" else DIRECTIONAL for r in rows], dtype=np.int8)
+    vec = np.array([r[1] for r in rows], dtype=dt).reshape(k, 3)
+    dcol = np.array([r[2] for r in rows], dtype=dt).reshape(k, 3)
+    scol = np.array([r[3] for r in rows], dtype=dt).reshape(k, 3)
+    has_d, has_s = dcol.any(axis=1), scol.any(axis=1)
+    att = np.zeros((k, 3), dt)
+    axis = np.zeros((k, 3), dt)
+    cos_cut = np.zeros(k, dt)
+    spot_exp = np.zeros(k, dt)
+    has_att = np.zeros(k, bool)
+    has_spot = np.zeros(k, bool)
+    for j, r in enumerate(rows):
+        extra = r[4]
+        if extra is None:
+            continue
+        a, ax, cc, ex = extra
+        if a is not None:
+            att[j], has_att[j] = a, True
+        if ax is not None:
+            axis[j], cos_cut[j], spot_exp[j], has_spot[j] = ax, cc, ex, True
+    origin = np.zeros(3) if plan.origin is None else np.asarray(plan.origin, dtype=np.float64)
+    eye_h = np.zeros(3, dt) if plan.eye_h is None else plan.eye_h.astype(dt)
+    v_const = np.zeros(3, dt) if plan.v_const is None else plan.v_const.astype(dt)
+    ns = dt.type(0) if plan.ns == 0 else max(dt.type(plan.ns), np.finfo(dt).tiny)
+    return (origin, plan.origin is not None, eye_h, plan.eye_h is not None, v_const, plan.ambient.astype(dt), kind,
+            vec, dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns)
+
+
+def evaluate(plan, packed, P, N, C, terms: str, out: np.ndarray) -> None:
+    """Evaluate one chunk with the kernel; P, N, C (or None) are (m, 3), out an (m, 3) block of the result dtype."""
+    dt = plan.dtype
+    want_ad = terms != "view_dependent"
+    want_s = terms != "view_independent" and plan.any_specular
+    need_pos = plan._needs_positions(want_ad, want_s)
+    # Positions: float32 results keep float32 points (relative to the origin in float64 in the kernel);
+    # everything else is given in the working dtype.
+    pdt = np.float32 if (dt == np.float32 and P.dtype == np.float32) else dt
+    P = np.ascontiguousarray(P, dtype=pdt) if need_pos else np.zeros((0, 3), pdt)
+    N = np.ascontiguousarray(N, dtype=dt)
+    use_colors = C is not None and want_ad
+    C = np.ascontiguousarray(C, dtype=dt) if use_colors else np.zeros((0, 3), dt)
+    target = out if (out.flags.c_contiguous and out.dtype == dt) else np.empty(out.shape, dt)
+    origin, use_origin, eye_h, use_eye, v_const, ambient, *rest, ns = packed
+    _kernel(dt)(P, N, C, target, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, *rest, ns,
+                want_ad, want_s, use_colors, terms == "all")
+    if target is not out:
+        out[...] = target
