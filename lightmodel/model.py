@@ -61,6 +61,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from . import kernel
+from .options import COLOR_SPACES
 from .safemath import _dot3, normalize_rows, specular_factor
 from .scene import AmbientLight, DirectionalLight, PointLight, _vector, as_lights, as_material
 
@@ -347,11 +348,28 @@ class _Plan:
         out[...] = res.T
 
 
-#: How :func:`shade` evaluates: ``"auto"`` uses the compiled kernel when numba is installed, else NumPy.
+#: How :func:`shade` evaluates (``LIGHTMODEL_ENGINE``): ``"auto"`` (default) uses the compiled kernel
+#: when numba is installed (the ``fast`` extra) and NumPy otherwise; ``"numba"`` requires the kernel;
+#: ``"numpy"`` always uses the NumPy code, the definition.
 ENGINES = ("auto", "numba", "numpy")
 
 
-def _run(points, normals, material, lights, eye, view_direction, colors, terms, engine="auto"):
+def _engine() -> str:
+    """The engine ``LIGHTMODEL_ENGINE`` asks for, resolved to ``"numba"`` or ``"numpy"``."""
+    env = os.environ.get("LIGHTMODEL_ENGINE", "").strip() or "auto"
+    if env not in ENGINES:
+        raise ValueError(f"LIGHTMODEL_ENGINE must be one of {', '.join(map(repr, ENGINES))}, got {env!r}")
+    if env == "auto":
+        return "numba" if kernel.available() else "numpy"
+    if env == "numba" and not kernel.available():
+        raise ImportError("LIGHTMODEL_ENGINE='numba' needs numba: pip install 'lightmodel[fast]'")
+    return env
+
+
+def _run(points, normals, material, lights, eye, view_direction, colors, terms, engine=None):
+    if engine is None:
+        engine = _engine()
+    threads = _workers()
     dtype = _result_dtype(points, normals)
     plan = _Plan(material, lights, eye, view_direction, dtype, colors is not None)
     n = len(points)
@@ -359,9 +377,7 @@ def _run(points, normals, material, lights, eye, view_direction, colors, terms, 
     if terms == "view_dependent" and not plan.any_specular:
         out[:] = 0
         return out
-    if engine not in ENGINES:
-        raise ValueError(f"engine must be one of {', '.join(map(repr, ENGINES))}, got {engine!r}")
-    if engine == "numba" or (engine == "auto" and kernel.available()):
+    if engine == "numba":
         packed = kernel.pack(plan)
         step = CHUNK
 
@@ -379,10 +395,11 @@ def _run(points, normals, material, lights, eye, view_direction, colors, terms, 
         e = min(n, s + step)
         evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e])
 
-    workers = min(_workers(), len(starts))
+    workers = min(threads, len(starts))
     if workers > 1:
-        # NumPy releases the GIL inside ufuncs, so chunks evaluate in parallel;
-        # each writes its own rows of ``out``. Memory: one chunk per worker.
+        # NumPy releases the GIL inside ufuncs and the kernel runs without it, so
+        # chunks evaluate in parallel; each writes its own rows of ``out``.
+        # Memory: one chunk per worker.
         with ThreadPoolExecutor(workers) as pool:
             for _ in pool.map(work, starts):
                 pass
@@ -410,9 +427,6 @@ def _workers() -> int:
     except AttributeError:  # pragma: no cover - not on Linux
         cores = os.cpu_count() or 1
     return max(1, min(4, cores))
-
-
-COLOR_SPACES = ("srgb", "linear")
 
 
 def _check_color_space(color_space):

@@ -12,8 +12,16 @@ from hypothesis import strategies as st
 import lightmodel as lm
 from lightmodel.model import shade_terms
 from scalar_reference import shade_point
+from sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
 
 UP = [[0.0, 0.0, 1.0]]
+
+
+@pytest.fixture(autouse=True, params=["numpy", "numba"])
+def engine(request, monkeypatch):
+    """Every test here runs on the NumPy code (the definition) and on the compiled kernel."""
+    monkeypatch.setenv("LIGHTMODEL_ENGINE", request.param)
+    return request.param
 ORIGIN = [[0.0, 0.0, 0.0]]
 
 
@@ -228,6 +236,18 @@ class TestBadInput:
     M = lm.Material()
     L = lm.PointLight((0, 0, 1))
 
+    @pytest.mark.parametrize("name, value, words", [
+        ("LIGHTMODEL_THREADS", "four", "LIGHTMODEL_THREADS must be a positive whole number"),
+        ("LIGHTMODEL_THREADS", "0", "LIGHTMODEL_THREADS must be a positive whole number"),
+        ("LIGHTMODEL_ENGINE", "gpu", "LIGHTMODEL_ENGINE must be one of 'auto', 'numba', 'numpy'"),
+    ])
+    def test_bad_environment_named_with_its_value(self, monkeypatch, name, value, words):
+        monkeypatch.setenv(name, value)
+        with pytest.raises(ValueError) as info:
+            lm.shade([[0, 0, 0]], [[0, 0, 1]], self.M, self.L, eye=(0, 0, 5))
+        assert words in str(info.value) and repr(value) in str(info.value)
+
+
     @pytest.mark.parametrize(
         "kwargs, exc, words",
         [
@@ -256,77 +276,9 @@ class TestBadInput:
 
 
 # ----------------------------------------------------------------------------- property-based
-EPS32 = float(np.finfo(np.float32).eps) / 2  # unit roundoff
-EPS64 = float(np.finfo(np.float64).eps) / 2
-
-coord = st.floats(min_value=-1e8, max_value=1e8, allow_nan=False).filter(lambda x: x == 0 or abs(x) >= 1e-8)
-vec = st.tuples(coord, coord, coord)
-unit_interval = st.floats(0, 1)
-rgb = st.tuples(unit_interval, unit_interval, unit_interval)
-shininess = st.one_of(st.just(0.0), st.floats(0, 1e6), st.sampled_from([1.0, 128.0, 1e4, 1e6]))
-
-
-@st.composite
-def scenes(draw):
-    centre = np.array(draw(vec))
-    scale = draw(st.sampled_from([1e-6, 1e-2, 1.0, 1e3]))
-    n = draw(st.integers(1, 6))
-    offsets = draw(st.lists(st.tuples(*[st.floats(-1, 1)] * 3), min_size=n, max_size=n))
-    pts = centre + scale * np.array(offsets)
-    normals = np.array(draw(st.lists(st.tuples(*[st.floats(-1, 1)] * 3), min_size=n, max_size=n)))
-    # grazing normals: nearly perpendicular to the light direction
-    lights = []
-    for _ in range(draw(st.integers(1, 3))):
-        kind = draw(st.sampled_from(["point", "directional", "ambient"]))
-        i = draw(st.floats(0, 2))
-        if kind == "point":
-            lights.append(lm.PointLight(tuple(centre + scale * 4 * np.array(draw(st.tuples(*[st.floats(-1, 1)] * 3))))
-                                        , ambient=draw(rgb), diffuse=draw(rgb), specular=draw(rgb), intensity=i))
-        elif kind == "directional":
-            d = draw(st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: max(map(abs, v)) > 1e-3))
-            lights.append(lm.DirectionalLight(d, ambient=draw(rgb), diffuse=draw(rgb), specular=draw(rgb), intensity=i))
-        else:
-            lights.append(lm.AmbientLight(draw(rgb), intensity=i))
-    eye = centre + scale * 5 * np.array(draw(st.tuples(*[st.floats(-1, 1)] * 3)))
-    m = lm.Material(ambient=draw(rgb), diffuse=draw(rgb), specular=draw(rgb), shininess=draw(shininess))
-    return pts, normals, m, lights, eye
-
-
-def _tolerance(pts, m, lights, eye, eps):
-    """A per-point error bound for the NumPy model at unit roundoff ``eps``.
-
-    Rounding gives each unit vector (N, L, V) a direction error of about
-    ``c·eps·κ`` where κ is the conditioning of the difference it comes from
-    (|P − o| + |Q − o|) / |Q − P|, o the origin positions are taken relative to.
-    Diffuse terms move by kd·Ld·i times that. The specular factor
-    (1 − h)^ns with h = |V − R|²/2 changes by at most
-    ns·w·(1 − w²/2)^(ns − 1)·δw ≤ sqrt(ns)·δw (its maximum over w is at
-    w ≈ 1/sqrt(ns)), plus a relative error of the exponential itself. The
-    constant 64 covers the few roundings per step.
-    """
-    pts = np.asarray(pts, float)
-    o = np.asarray(eye, float)
-
-    def kappa(q):
-        # Exactly coincident points give exactly zero vectors on both sides: κ = 0.
-        d = np.linalg.norm(q - pts, axis=1)
-        num = np.linalg.norm(pts - o, axis=1) + np.linalg.norm(q - o)
-        return np.divide(num, d, out=np.zeros_like(d), where=d > 0)
-
-    kv = kappa(o)
-    tol = np.zeros(len(pts))
-    for l in lights:
-        if l.kind == "ambient":
-            continue
-        kl = kappa(np.asarray(l.position)) if l.kind == "point" else 1.0
-        delta = 64 * eps * (1 + kl + kv)
-        d = max(a * b for a, b in zip(m.kd, l.Ld)) * l.intensity
-        s = max(a * b for a, b in zip(m.ks, l.Ls)) * l.intensity
-        tol += d * delta + s * (math.sqrt(m.ns) * delta * 4 + 64 * eps)
-    return np.minimum(tol, 1.0) + 4 * eps
-
-
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# The engine fixture sets an environment variable once per engine; it holds for every example.
+@settings(max_examples=300, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(scenes(), st.booleans())
 def test_property_matches_scalar_oracle(scene, parallel):
     pts, normals, m, lights, eye = scene
@@ -344,22 +296,8 @@ def test_property_matches_scalar_oracle(scene, parallel):
         ref_d = ref if dtype == np.float64 else np.array(
             [shade_point(a, b, m, lights, **({"eye": eye} if not parallel else {"view_direction": kw["view_direction"]}))
              for a, b in zip(p.astype(float), normals.astype(dtype).astype(float))])
-        tol = _tolerance(p.astype(float), m, lights, tol_eye, eps)
+        tol = tolerance(p.astype(float), m, lights, tol_eye, eps)
         err = np.abs(got - ref_d).max(axis=1)
         # Exactly grazing cases flip the N·L > 0 test within rounding: allow the full
         # specular term there (the oracle and the model disagree only on the sign of ~0).
-        assert np.all((err <= tol) | _near_terminator(p.astype(float), normals, lights, eps)), (err, tol)
-
-
-def _near_terminator(pts, normals, lights, eps):
-    out = np.zeros(len(pts), bool)
-    nn = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
-    for l in lights:
-        if l.kind == "directional":
-            L = -np.asarray(l.direction) / np.linalg.norm(l.direction)
-            out |= np.abs(nn @ L) < 1e3 * eps
-        elif l.kind == "point":
-            L = np.asarray(l.position) - pts
-            d = np.linalg.norm(L, axis=1, keepdims=True)
-            out |= np.abs(np.sum(nn * L / np.maximum(d, 1e-300), axis=1)) < 1e3 * eps * (1 + np.linalg.norm(pts, axis=1) / np.maximum(d[:, 0], 1e-300))
-    return out
+        assert np.all((err <= tol) | near_terminator(p.astype(float), normals, lights, eps)), (err, tol)
