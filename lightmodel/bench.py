@@ -1,10 +1,13 @@
 """Benchmarks of the NumPy model: ``python -m lightmodel.bench shade``.
 
 Prints points/s of :func:`lightmodel.shade` for 1e6 points with 1 and 4 lights
-in float32 and float64, beside a plain transcription of the formula measured
-in the same run, interleaved (A B A B ...), with medians and a bootstrap 95%
-interval for each ratio; and the peak extra memory of ``shade`` at 1e6 and
-1e7 points (tracemalloc, which sees NumPy's allocations).
+in float32 and float64, on 1 and 2 threads (``LIGHTMODEL_THREADS``), beside a
+plain transcription of the formula measured in the same run, interleaved
+(A B C A B C ...), with medians and a bootstrap 95% interval for each ratio;
+with numba installed, the NumPy path (``LIGHTMODEL_ENGINE=numpy``) is timed in
+the same loop. Then a diffuse-only scene against the full one, and the peak
+extra memory of ``shade`` at 1e6 and 1e7 points (tracemalloc, which sees
+NumPy's allocations; the kernel's few block buffers are not NumPy's).
 
 The transcription is the formula written term by term over whole (n, 3)
 arrays: ``np.linalg.norm`` for every normalisation, row-wise sums for dot
@@ -15,13 +18,14 @@ purpose: it is the baseline, not a competitor.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 import tracemalloc
 
 import numpy as np
 
-from . import AmbientLight, DirectionalLight, Material, PointLight, shade
+from . import AmbientLight, DirectionalLight, Material, PointLight, kernel, shade
 
 
 def transcription(points, normals, material, lights, eye):
@@ -70,22 +74,102 @@ def _bootstrap_ratio(a, b, rng, n=2000):
     return np.percentile(r, [2.5, 97.5])
 
 
-def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000)):
+class _Threads:
+    """``LIGHTMODEL_THREADS`` set to ``n`` inside the block, restored after."""
+
+    def __init__(self, n):
+        self.n, self.old = n, None
+
+    def __enter__(self):
+        self.old = os.environ.get("LIGHTMODEL_THREADS")
+        os.environ["LIGHTMODEL_THREADS"] = str(self.n)
+
+    def __exit__(self, *exc):
+        if self.old is None:
+            os.environ.pop("LIGHTMODEL_THREADS", None)
+        else:
+            os.environ["LIGHTMODEL_THREADS"] = self.old
+
+
+def _shade_with(engine):
+    def run(points, normals, material, lights, eye):
+        old = os.environ.get("LIGHTMODEL_ENGINE")
+        os.environ["LIGHTMODEL_ENGINE"] = engine
+        try:
+            return shade(points, normals, material, lights, eye=eye)
+        finally:
+            if old is None:
+                os.environ.pop("LIGHTMODEL_ENGINE", None)
+            else:
+                os.environ["LIGHTMODEL_ENGINE"] = old
+    return run
+
+
+def _interleaved(contenders, args, repeats):
+    """Times of each contender on ``args``, run in turn (A B C A B C ...) after one warm-up each."""
+    times = {name: [] for name in contenders}
+    for fn in contenders.values():
+        fn(*args)
+    for _ in range(repeats):
+        for name, fn in contenders.items():
+            t0 = time.perf_counter()
+            fn(*args)
+            times[name].append(time.perf_counter() - t0)
+    return times
+
+
+def _engine_note() -> str:
+    if kernel.available():
+        import numba
+
+        return f"numba {numba.__version__} installed (pip install 'lightmodel[fast]'): shade runs the compiled kernel"
+    return "numba not installed: shade runs the NumPy code (pip install 'lightmodel[fast]' for the kernel)"
+
+
+def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000), threads=(1, 2)):
     rng = np.random.default_rng(1)
     print(f"lightmodel.shade vs plain transcription, n = {n:.0e} points, {repeats} interleaved runs each")
-    print(f"{'dtype':8s} {'lights':>6s} {'shade Mpt/s':>12s} {'transcr. Mpt/s':>15s} {'ratio':>7s} {'95% CI':>15s}")
-    for dtype in (np.float32, np.float64):
-        for n_lights in (1, 4):
-            args = _scene(n, n_lights, dtype)
-            t_shade, t_plain = [], []
-            shade(*args[:4], eye=args[4])  # warm-up
-            for _ in range(repeats):
-                t0 = time.perf_counter(); shade(*args[:4], eye=args[4]); t_shade.append(time.perf_counter() - t0)
-                t0 = time.perf_counter(); transcription(*args); t_plain.append(time.perf_counter() - t0)
-            ms, mp = np.median(t_shade), np.median(t_plain)
-            lo, hi = _bootstrap_ratio(t_plain, t_shade, rng)
-            print(f"{np.dtype(dtype).name:8s} {n_lights:6d} {n / ms / 1e6:12.2f} {n / mp / 1e6:15.2f} "
-                  f"{mp / ms:7.2f} [{lo:5.2f}, {hi:5.2f}]")
+    print(_engine_note())
+    print("ratio = median transcription time / median time, [bootstrap 95% interval]; the transcription is "
+          "single-threaded NumPy whatever LIGHTMODEL_THREADS says.")
+    contenders = {"shade": shade}
+    if kernel.available():
+        contenders["numpy path"] = _shade_with("numpy")
+    head = f"{'threads':>7s} {'dtype':8s} {'lights':>6s} {'transcr. Mpt/s':>15s}"
+    for name in contenders:
+        head += f" | {name + ' Mpt/s':>17s} {'ratio':>6s} {'95% interval':>15s}"
+    print(head)
+    for t in threads:
+        with _Threads(t):
+            for dtype in (np.float32, np.float64):
+                for n_lights in (1, 4):
+                    args = _scene(n, n_lights, dtype)
+                    times = _interleaved({"transcription": transcription, **contenders}, args, repeats)
+                    mp = np.median(times["transcription"])
+                    row = f"{t:7d} {np.dtype(dtype).name:8s} {n_lights:6d} {n / mp / 1e6:15.2f}"
+                    for name in contenders:
+                        ms = np.median(times[name])
+                        lo, hi = _bootstrap_ratio(times["transcription"], times[name], rng)
+                        row += f" | {n / ms / 1e6:17.2f} {mp / ms:6.2f} [{lo:5.2f}, {hi:5.2f}]"
+                    print(row, flush=True)
+    print("\ndiffuse-only scene (specular 0) against the full one, float32, 4 lights: "
+          "ratio = median full time / median diffuse-only time")
+    for t in threads:
+        with _Threads(t):
+            args = _scene(n, 4, np.float32)
+            diffuse = (args[0], args[1], args[2].replace(specular=0.0), args[3], args[4])
+
+            def full(*_):
+                return shade(*args[:4], eye=args[4])
+
+            def diff(*_):
+                return shade(*diffuse[:4], eye=diffuse[4])
+
+            times = _interleaved({"full": full, "diffuse": diff}, (), repeats)
+            mf, md = np.median(times["full"]), np.median(times["diffuse"])
+            lo, hi = _bootstrap_ratio(times["full"], times["diffuse"], rng)
+            print(f"  threads {t}: full {n / mf / 1e6:6.2f} Mpt/s, diffuse-only {n / md / 1e6:6.2f} Mpt/s, "
+                  f"ratio {mf / md:5.2f} [{lo:5.2f}, {hi:5.2f}]", flush=True)
     print("\npeak memory beyond inputs and output (tracemalloc), float32, 4 lights")
     for m in memory_sizes:
         args = _scene(m, 4, np.float32)
@@ -104,11 +188,12 @@ def main(argv=None):
     p.add_argument("-n", type=float, default=1e6, help="points (default 1e6)")
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--quick", action="store_true", help="fewer points and no 1e7 memory run")
+    p.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="LIGHTMODEL_THREADS values (default 1 2)")
     a = p.parse_args(argv)
     if a.quick:
-        bench_shade(int(2e5), repeats=3, memory_sizes=(int(1e6),))
+        bench_shade(int(2e5), repeats=3, memory_sizes=(int(1e6),), threads=a.threads)
     else:
-        bench_shade(int(a.n), repeats=a.repeats)
+        bench_shade(int(a.n), repeats=a.repeats, threads=a.threads)
     return 0
 
 
