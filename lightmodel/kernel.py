@@ -36,7 +36,9 @@ It is tested against the NumPy path over the same property sweeps
 
 from __future__ import annotations
 
+import contextlib
 import math
+import sys
 import threading
 
 import numpy as np
@@ -60,13 +62,38 @@ def available() -> bool:
     True
     """
     if "numba" not in _STATE:
-        try:
-            import numba  # noqa: F401
-        except ImportError:
-            _STATE["numba"] = False
-        else:
-            _STATE["numba"] = True
+        with _LOCK, _without_stand_in("scipy"):
+            try:
+                import numba  # noqa: F401
+            except ImportError:
+                _STATE["numba"] = False
+            else:
+                _STATE["numba"] = True
     return _STATE["numba"]
+
+
+@contextlib.contextmanager
+def _without_stand_in(name: str):
+    """Hide a stand-in module (no ``__version__``) from imports inside the block, and put it back after.
+
+    colour-science, without SciPy installed, puts a ``MagicMock`` in
+    ``sys.modules["scipy"]``; numba's import checks the version of any SciPy it
+    finds and fails on the stand-in. Hidden, ``import scipy`` fails as it
+    should and numba goes on without it.
+    """
+    module = sys.modules.get(name)
+    if module is None or not _is_mock(module):
+        yield
+        return
+    del sys.modules[name]
+    try:
+        yield
+    finally:
+        sys.modules.setdefault(name, module)
+
+
+def _is_mock(module) -> bool:
+    return type(module).__module__.startswith("unittest.mock")
 
 
 def _cached_dispatcher(func):

@@ -60,7 +60,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from . import kernel
+from . import kernel, lazy
 from .options import COLOR_SPACES
 from .safemath import _dot3, normalize_rows, specular_factor
 from .scene import AmbientLight, DirectionalLight, PointLight, _vector, as_lights, as_material
@@ -83,13 +83,15 @@ def _as_points_array(a, name: str) -> np.ndarray:
     return arr
 
 
-def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False) -> None:
+def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False, offset: int = 0) -> None:
+    """Raise naming ``name`` and the first bad row (counted from ``offset``) for NaN/Inf or, with ``unit``, values outside [0, 1]."""
     if not np.issubdtype(arr.dtype, np.floating):
         if unit and arr.size and (arr.min() < 0 or arr.max() > 1):
             raise ValueError(f"{name} must lie in [0, 1]; found values from {arr.min()} to {arr.max()}")
         return
     for s in range(0, len(arr), 4 * CHUNK):
         c = arr[s : s + 4 * CHUNK]
+        s += offset
         ok = np.isfinite(c)
         if not ok.all():
             i, j = np.argwhere(~ok)[0]
@@ -105,7 +107,7 @@ def _as_vector(v, name: str, *, nonzero: bool = False) -> np.ndarray:
     return np.array(_vector(v, name, nonzero=nonzero))
 
 
-def _validate(points, normals, material, lights, eye, view_direction, colors):
+def _validate(points, normals, material, lights, eye, view_direction, colors, offset=0):
     material = as_material(material)
     lights = as_lights(lights)
     for i, light in enumerate(lights):
@@ -130,10 +132,10 @@ def _validate(points, normals, material, lights, eye, view_direction, colors):
     eye = None if eye is None else _as_vector(eye, "eye")
     if view_direction is not None:
         view_direction = _as_vector(view_direction, "view_direction", nonzero=True)
-    _check_finite_chunked(points, "points")
-    _check_finite_chunked(normals, "normals")
+    _check_finite_chunked(points, "points", offset=offset)
+    _check_finite_chunked(normals, "normals", offset=offset)
     if colors is not None:
-        _check_finite_chunked(colors, "colors", unit=True)
+        _check_finite_chunked(colors, "colors", unit=True, offset=offset)
     return points, normals, material, lights, eye, view_direction, colors
 
 
@@ -529,10 +531,18 @@ def shade(points, normals, material, lights, eye=None, *, view_direction=None, c
     [[0.3608, 0.3608, 0.3608]]
     """
     _check_color_space(color_space)
-    args = _validate(points, normals, material, lights, eye, view_direction, colors)
+    if lazy.is_dask(points, normals, colors):
+        return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, "all")
+    return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, "all")
+
+
+def _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms, offset=0):
+    """:func:`shade_terms` on in-memory arrays (rows counted from ``offset`` in error messages)."""
+    args = _validate(points, normals, material, lights, eye, view_direction, colors, offset)
     if color_space == "linear":
-        return _encode(_run(*_to_linear(args), terms="all"))
-    return _run(*args, terms="all")
+        out = _run(*_to_linear(args), terms=terms)
+        return _encode(out) if terms == "all" else out
+    return _run(*args, terms=terms)
 
 
 def shade_terms(
@@ -565,8 +575,6 @@ def shade_terms(
     _check_color_space(color_space)
     if terms == "view_independent" and eye is None and view_direction is None:
         view_direction = (0.0, 0.0, -1.0)  # unused by these terms
-    args = _validate(points, normals, material, lights, eye, view_direction, colors)
-    if color_space == "linear":
-        out = _run(*_to_linear(args), terms=terms)
-        return _encode(out) if terms == "all" else out
-    return _run(*args, terms=terms)
+    if lazy.is_dask(points, normals, colors):
+        return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
+    return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
