@@ -182,14 +182,111 @@ def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000), th
               f"extra {(peak - out_bytes) / 1e6:6.1f} MB")
 
 
+def _random_block(kind, chunk, block_id=None):
+    """Rows of block ``block_id[0]`` of a reproducible random point set (``kind``: points or normals)."""
+    i = block_id[0]
+    rng = np.random.default_rng([i, 0 if kind == "points" else 1])
+    if kind == "points":
+        return rng.uniform(-1, 1, (chunk, 3)).astype(np.float32)
+    return rng.normal(size=(chunk, 3)).astype(np.float32)
+
+
+def _disk_scene():
+    _, _, material, lights, eye = _scene(1, 4, np.float32)
+    return material, lights, eye
+
+
+def _dask_write(folder, n, chunk):
+    import dask.array as da
+
+    blocks = n // chunk
+    for kind in ("points", "normals"):
+        arr = da.map_blocks(_random_block, kind, chunk, dtype=np.float32, chunks=((chunk,) * blocks, (3,)))
+        da.to_npy_stack(os.path.join(folder, kind), arr)
+
+
+def _dask_light(folder):
+    """Light the point set in ``folder`` into ``folder/colours``; print seconds and peak RSS (MB) as JSON."""
+    import json
+    import resource
+
+    import dask.array as da
+
+    material, lights, eye = _disk_scene()
+    points = da.from_npy_stack(os.path.join(folder, "points"), mmap_mode="r")
+    normals = da.from_npy_stack(os.path.join(folder, "normals"), mmap_mode="r")
+    t0 = time.perf_counter()
+    colours = shade(points, normals, material, lights, eye=eye)
+    da.to_npy_stack(os.path.join(folder, "colours"), colours)
+    seconds = time.perf_counter() - t0
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB on Linux
+    print(json.dumps({"seconds": seconds, "peak_rss_mb": rss, "points": int(points.shape[0])}))
+
+
+def bench_dask_disk(n=100_000_000, folder=None, chunk=1_000_000, keep=False):
+    """Light ``n`` float32 points stored on disk (a dask npy stack, memory-mapped) and report peak RSS.
+
+    Three steps, each in its own process so that each peak is its own: write
+    random points and normals (1.2 GB each at 1e8), light them with
+    :func:`lightmodel.shade` on the dask arrays into a third stack, and check a
+    few blocks against the in-memory ``shade`` of the same rows.
+    """
+    import json
+    import shutil
+    import subprocess
+    import tempfile
+
+    n = (n // chunk) * chunk
+    own = folder is None
+    folder = folder or tempfile.mkdtemp(prefix="lightmodel-dask-disk-")
+    os.makedirs(folder, exist_ok=True)
+    env = dict(os.environ, LIGHTMODEL_THREADS=os.environ.get("LIGHTMODEL_THREADS", "1"))
+
+    def child(code):
+        res = subprocess.run([sys.executable, "-c", f"from lightmodel import bench; {code}"], env=env,
+                             capture_output=True, text=True)
+        if res.returncode:
+            raise RuntimeError(f"{code} failed:\n{res.stderr}")
+        return res.stdout
+
+    try:
+        print(f"lm.shade on dask arrays from disk: n = {n:.0e} float32 points in blocks of {chunk:.0e}, in {folder}")
+        t0 = time.perf_counter()
+        child(f"bench._dask_write({folder!r}, {n}, {chunk})")
+        print(f"  wrote points and normals ({2 * n * 12 / 1e9:.1f} GB) in {time.perf_counter() - t0:.0f} s")
+        stats = json.loads(child(f"bench._dask_light({folder!r})").strip().splitlines()[-1])
+        print(f"  lit {stats['points']:.0e} points into colours ({n * 12 / 1e9:.1f} GB) in {stats['seconds']:.0f} s "
+              f"({stats['points'] / stats['seconds'] / 1e6:.1f} Mpt/s including disk), "
+              f"peak RSS {stats['peak_rss_mb']:.0f} MB")
+        material, lights, eye = _disk_scene()
+        blocks = n // chunk
+        for i in sorted({0, blocks // 2, blocks - 1}):
+            pts = np.load(os.path.join(folder, "points", f"{i}.npy"))
+            nrm = np.load(os.path.join(folder, "normals", f"{i}.npy"))
+            got = np.load(os.path.join(folder, "colours", f"{i}.npy"))
+            same = np.array_equal(got, shade(pts, nrm, material, lights, eye=eye))
+            print(f"  block {i}: {'equal to' if same else 'DIFFERENT FROM'} the in-memory shade of its rows")
+            if not same:
+                return 1
+        return 0
+    finally:
+        if own and not keep:
+            shutil.rmtree(folder, ignore_errors=True)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m lightmodel.bench", description=__doc__.splitlines()[0])
-    p.add_argument("what", choices=["shade"], help="which benchmark")
+    p.add_argument("what", choices=["shade", "dask-disk"], help="which benchmark")
     p.add_argument("-n", type=float, default=1e6, help="points (default 1e6)")
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--quick", action="store_true", help="fewer points and no 1e7 memory run")
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="LIGHTMODEL_THREADS values (default 1 2)")
+    p.add_argument("--dir", default=None, help="dask-disk: folder for the stacks (default: a temporary one)")
+    p.add_argument("--keep", action="store_true", help="dask-disk: keep the files")
     a = p.parse_args(argv)
+    if a.what == "dask-disk":
+        n = int(a.n) if a.n != 1e6 else 100_000_000
+        return bench_dask_disk(int(1e7) if a.quick else n, a.dir, keep=a.keep)
     if a.quick:
         bench_shade(int(2e5), repeats=3, memory_sizes=(int(1e6),), threads=a.threads)
     else:
