@@ -37,6 +37,12 @@ Lights in ``frame="camera"`` must be placed first with
 
 Implementation notes
 --------------------
+* Two engines evaluate the same formula: this module's NumPy code (the
+  definition) and, when numba is installed (the ``fast`` extra), the compiled
+  kernel of :mod:`lightmodel.kernel`, tested against it. ``LIGHTMODEL_ENGINE``
+  (``auto``, ``numba``, ``numpy``) chooses; ``LIGHTMODEL_THREADS`` sets the
+  threads chunks run on. Dask inputs go to :mod:`lightmodel.lazy` (lazy, one
+  block per chunk of points).
 * Work is done in chunks of :data:`CHUNK` points, component-wise on (3, m)
   arrays, so the extra memory stays bounded (a few MB per chunk) whatever n.
 * Only the terms the scene needs are evaluated: no specular pass when every
@@ -497,7 +503,9 @@ def shade(points, normals, material, lights, eye=None, *, view_direction=None, c
     -------
     ndarray, shape (n, 3)
         RGB in [0, 1]; float32 when points and normals are float32, float64
-        otherwise. The inputs are not modified.
+        otherwise. The inputs are not modified. When any of ``points``,
+        ``normals``, ``colors`` is a dask array: a lazy dask array with the
+        row chunks of ``points``, each block validated when it is computed.
 
     Raises
     ------
