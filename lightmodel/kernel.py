@@ -155,12 +155,16 @@ def _make_kernel(ft):
 
     units = numba.njit(inline="always")(units)
 
-    def fix_units(x, y, z, x0, y0, z0, b):
-        """Where a fast-path unit vector came out wrong (length outside the safe range), redo it robustly."""
+    def fix_units(x, y, z, cx, cy, cz, x0, y0, z0, sign, b):
+        """Where a fast-path unit vector came out wrong (length outside the safe range), redo it robustly.
+
+        The vectors were ``(c + sign·v0)`` (a constant c, per-point v0): they are rebuilt from those.
+        """
         for i in range(b):
-            l2 = x0[i] * x0[i] + y0[i] * y0[i] + z0[i] * z0[i]
+            ux, uy, uz = cx + sign * x0[i], cy + sign * y0[i], cz + sign * z0[i]
+            l2 = ux * ux + uy * uy + uz * uz
             if not ((l2 > lo) & (l2 < hi)):
-                x[i], y[i], z[i] = robust_unit(x0[i], y0[i], z0[i])
+                x[i], y[i], z[i] = robust_unit(ux, uy, uz)
 
     fix_units = numba.njit(inline="always")(fix_units)
 
@@ -190,7 +194,7 @@ def _make_kernel(ft):
                 nx[i], ny[i], nz[i] = Nf[q], Nf[q + 1], Nf[q + 2]
                 tx[i], ty[i], tz[i] = nx[i], ny[i], nz[i]
             if units(nx, ny, nz, b):
-                fix_units(nx, ny, nz, tx, ty, tz, b)
+                fix_units(nx, ny, nz, zero, zero, zero, tx, ty, tz, one, b)
             # half-coordinates of P (relative to the float64 origin in float32)
             if need_pos:
                 if use_origin:
@@ -208,9 +212,8 @@ def _make_kernel(ft):
                 if use_eye:
                     for i in range(b):
                         vx[i], vy[i], vz[i] = eye_h[0] - px[i], eye_h[1] - py[i], eye_h[2] - pz[i]
-                        tx[i], ty[i], tz[i] = vx[i], vy[i], vz[i]
                     if units(vx, vy, vz, b):
-                        fix_units(vx, vy, vz, tx, ty, tz, b)
+                        fix_units(vx, vy, vz, eye_h[0], eye_h[1], eye_h[2], px, py, pz, -one, b)
                     for i in range(b):
                         vzero[i] = (vx[i] == zero) & (vy[i] == zero) & (vz[i] == zero)
                 else:
@@ -230,20 +233,24 @@ def _make_kernel(ft):
                     for i in range(b):
                         lx[i], ly[i], lz[i] = vec[j, 0], vec[j, 1], vec[j, 2]
                 else:
+                    c0, c1, c2 = vec[j, 0], vec[j, 1], vec[j, 2]
                     for i in range(b):
-                        lx[i], ly[i], lz[i] = vec[j, 0] - px[i], vec[j, 1] - py[i], vec[j, 2] - pz[i]
-                        tx[i], ty[i], tz[i] = lx[i], ly[i], lz[i]
+                        lx[i], ly[i], lz[i] = c0 - px[i], c1 - py[i], c2 - pz[i]
                     if units(lx, ly, lz, b):
-                        fix_units(lx, ly, lz, tx, ty, tz, b)
+                        fix_units(lx, ly, lz, c0, c1, c2, px, py, pz, -one, b)
                 for i in range(b):
                     ndl[i] = lx[i] * nx[i] + ly[i] * ny[i] + lz[i] * nz[i]
-                # falloff f = att·spot (1 for plain lights)
-                for i in range(b):
-                    f[i] = one
+                # falloff f = att·spot (none for plain lights)
+                falloff = has_att[j] or has_spot[j]
+                if falloff:
+                    for i in range(b):
+                        f[i] = one
                 if has_att[j]:
                     c0, c1, c2 = att[j, 0], att[j, 1], att[j, 2]
                     for i in range(b):
-                        dist = (tx[i] * lx[i] + ty[i] * ly[i] + tz[i] * lz[i]) * two  # |D|, D in half-coordinates
+                        # |D| with D = P_light - P in half-coordinates, doubled
+                        dist = ((vec[j, 0] - px[i]) * lx[i] + (vec[j, 1] - py[i]) * ly[i]
+                                + (vec[j, 2] - pz[i]) * lz[i]) * two
                         denom = (c2 * dist + c1) * dist + c0
                         f[i] = one / denom if denom > zero else zero
                 if has_spot[j]:
@@ -255,11 +262,18 @@ def _make_kernel(ft):
                             f[i] = zero
                 if use_d:
                     d0, d1, d2 = dcol[j, 0], dcol[j, 1], dcol[j, 2]
-                    for i in range(b):
-                        lit = max(ndl[i], zero) * f[i]
-                        r0[i] += d0 * lit
-                        r1[i] += d1 * lit
-                        r2[i] += d2 * lit
+                    if falloff:
+                        for i in range(b):
+                            lit = max(ndl[i], zero) * f[i]
+                            r0[i] += d0 * lit
+                            r1[i] += d1 * lit
+                            r2[i] += d2 * lit
+                    else:
+                        for i in range(b):
+                            lit = max(ndl[i], zero)
+                            r0[i] += d0 * lit
+                            r1[i] += d1 * lit
+                            r2[i] += d2 * lit
                 if use_s:
                     # h = 1 - V·R = |V - R|²/2 with R = 2(N·L)N - L; V = 0 means V·R = 0 (h = 1).
                     if ns == zero:
@@ -285,8 +299,11 @@ def _make_kernel(ft):
                             i = idx[t]
                             sf[i] = math.exp(ns * math.log1p(-h[i]))
                     e0, e1, e2 = scol[j, 0], scol[j, 1], scol[j, 2]
+                    if falloff:
+                        for i in range(b):
+                            sf[i] *= f[i]
                     for i in range(b):
-                        g = sf[i] * f[i]
+                        g = sf[i]
                         s0[i] += e0 * g
                         s1[i] += e1 * g
                         s2[i] += e2 * g
