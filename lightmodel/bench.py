@@ -1,10 +1,13 @@
 """Benchmarks of the NumPy model: ``python -m lightmodel.bench shade``.
 
 Prints points/s of :func:`lightmodel.shade` for 1e6 points with 1 and 4 lights
-in float32 and float64, beside a plain transcription of the formula measured
-in the same run, interleaved (A B A B ...), with medians and a bootstrap 95%
-interval for each ratio; and the peak extra memory of ``shade`` at 1e6 and
-1e7 points (tracemalloc, which sees NumPy's allocations).
+in float32 and float64, on 1 and 2 threads (``LIGHTMODEL_THREADS``), beside a
+plain transcription of the formula measured in the same run, interleaved
+(A B C A B C ...), with medians and a bootstrap 95% interval for each ratio;
+with numba installed, the NumPy path (``LIGHTMODEL_ENGINE=numpy``) is timed in
+the same loop. Then a diffuse-only scene against the full one, and the peak
+extra memory of ``shade`` at 1e6 and 1e7 points (tracemalloc, which sees
+NumPy's allocations; the kernel's few block buffers are not NumPy's).
 
 The transcription is the formula written term by term over whole (n, 3)
 arrays: ``np.linalg.norm`` for every normalisation, row-wise sums for dot
@@ -15,13 +18,14 @@ purpose: it is the baseline, not a competitor.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 import tracemalloc
 
 import numpy as np
 
-from . import AmbientLight, DirectionalLight, Material, PointLight, shade
+from . import AmbientLight, DirectionalLight, Material, PointLight, kernel, shade
 
 
 def transcription(points, normals, material, lights, eye):
@@ -70,22 +74,102 @@ def _bootstrap_ratio(a, b, rng, n=2000):
     return np.percentile(r, [2.5, 97.5])
 
 
-def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000)):
+class _Threads:
+    """``LIGHTMODEL_THREADS`` set to ``n`` inside the block, restored after."""
+
+    def __init__(self, n):
+        self.n, self.old = n, None
+
+    def __enter__(self):
+        self.old = os.environ.get("LIGHTMODEL_THREADS")
+        os.environ["LIGHTMODEL_THREADS"] = str(self.n)
+
+    def __exit__(self, *exc):
+        if self.old is None:
+            os.environ.pop("LIGHTMODEL_THREADS", None)
+        else:
+            os.environ["LIGHTMODEL_THREADS"] = self.old
+
+
+def _shade_with(engine):
+    def run(points, normals, material, lights, eye):
+        old = os.environ.get("LIGHTMODEL_ENGINE")
+        os.environ["LIGHTMODEL_ENGINE"] = engine
+        try:
+            return shade(points, normals, material, lights, eye=eye)
+        finally:
+            if old is None:
+                os.environ.pop("LIGHTMODEL_ENGINE", None)
+            else:
+                os.environ["LIGHTMODEL_ENGINE"] = old
+    return run
+
+
+def _interleaved(contenders, args, repeats):
+    """Times of each contender on ``args``, run in turn (A B C A B C ...) after one warm-up each."""
+    times = {name: [] for name in contenders}
+    for fn in contenders.values():
+        fn(*args)
+    for _ in range(repeats):
+        for name, fn in contenders.items():
+            t0 = time.perf_counter()
+            fn(*args)
+            times[name].append(time.perf_counter() - t0)
+    return times
+
+
+def _engine_note() -> str:
+    if kernel.available():
+        import numba
+
+        return f"numba {numba.__version__} installed (pip install 'lightmodel[fast]'): shade runs the compiled kernel"
+    return "numba not installed: shade runs the NumPy code (pip install 'lightmodel[fast]' for the kernel)"
+
+
+def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000), threads=(1, 2)):
     rng = np.random.default_rng(1)
     print(f"lightmodel.shade vs plain transcription, n = {n:.0e} points, {repeats} interleaved runs each")
-    print(f"{'dtype':8s} {'lights':>6s} {'shade Mpt/s':>12s} {'transcr. Mpt/s':>15s} {'ratio':>7s} {'95% CI':>15s}")
-    for dtype in (np.float32, np.float64):
-        for n_lights in (1, 4):
-            args = _scene(n, n_lights, dtype)
-            t_shade, t_plain = [], []
-            shade(*args[:4], eye=args[4])  # warm-up
-            for _ in range(repeats):
-                t0 = time.perf_counter(); shade(*args[:4], eye=args[4]); t_shade.append(time.perf_counter() - t0)
-                t0 = time.perf_counter(); transcription(*args); t_plain.append(time.perf_counter() - t0)
-            ms, mp = np.median(t_shade), np.median(t_plain)
-            lo, hi = _bootstrap_ratio(t_plain, t_shade, rng)
-            print(f"{np.dtype(dtype).name:8s} {n_lights:6d} {n / ms / 1e6:12.2f} {n / mp / 1e6:15.2f} "
-                  f"{mp / ms:7.2f} [{lo:5.2f}, {hi:5.2f}]")
+    print(_engine_note())
+    print("ratio = median transcription time / median time, [bootstrap 95% interval]; the transcription is "
+          "single-threaded NumPy whatever LIGHTMODEL_THREADS says.")
+    contenders = {"shade": shade}
+    if kernel.available():
+        contenders["numpy path"] = _shade_with("numpy")
+    head = f"{'threads':>7s} {'dtype':8s} {'lights':>6s} {'transcr. Mpt/s':>15s}"
+    for name in contenders:
+        head += f" | {name + ' Mpt/s':>17s} {'ratio':>6s} {'95% interval':>15s}"
+    print(head)
+    for t in threads:
+        with _Threads(t):
+            for dtype in (np.float32, np.float64):
+                for n_lights in (1, 4):
+                    args = _scene(n, n_lights, dtype)
+                    times = _interleaved({"transcription": transcription, **contenders}, args, repeats)
+                    mp = np.median(times["transcription"])
+                    row = f"{t:7d} {np.dtype(dtype).name:8s} {n_lights:6d} {n / mp / 1e6:15.2f}"
+                    for name in contenders:
+                        ms = np.median(times[name])
+                        lo, hi = _bootstrap_ratio(times["transcription"], times[name], rng)
+                        row += f" | {n / ms / 1e6:17.2f} {mp / ms:6.2f} [{lo:5.2f}, {hi:5.2f}]"
+                    print(row, flush=True)
+    print("\ndiffuse-only scene (specular 0) against the full one, float32, 4 lights: "
+          "ratio = median full time / median diffuse-only time")
+    for t in threads:
+        with _Threads(t):
+            args = _scene(n, 4, np.float32)
+            diffuse = (args[0], args[1], args[2].replace(specular=0.0), args[3], args[4])
+
+            def full(*_):
+                return shade(*args[:4], eye=args[4])
+
+            def diff(*_):
+                return shade(*diffuse[:4], eye=diffuse[4])
+
+            times = _interleaved({"full": full, "diffuse": diff}, (), repeats)
+            mf, md = np.median(times["full"]), np.median(times["diffuse"])
+            lo, hi = _bootstrap_ratio(times["full"], times["diffuse"], rng)
+            print(f"  threads {t}: full {n / mf / 1e6:6.2f} Mpt/s, diffuse-only {n / md / 1e6:6.2f} Mpt/s, "
+                  f"ratio {mf / md:5.2f} [{lo:5.2f}, {hi:5.2f}]", flush=True)
     print("\npeak memory beyond inputs and output (tracemalloc), float32, 4 lights")
     for m in memory_sizes:
         args = _scene(m, 4, np.float32)
@@ -98,17 +182,115 @@ def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000)):
               f"extra {(peak - out_bytes) / 1e6:6.1f} MB")
 
 
+def _random_block(kind, chunk, block_id=None):
+    """Rows of block ``block_id[0]`` of a reproducible random point set (``kind``: points or normals)."""
+    i = block_id[0]
+    rng = np.random.default_rng([i, 0 if kind == "points" else 1])
+    if kind == "points":
+        return rng.uniform(-1, 1, (chunk, 3)).astype(np.float32)
+    return rng.normal(size=(chunk, 3)).astype(np.float32)
+
+
+def _disk_scene():
+    _, _, material, lights, eye = _scene(1, 4, np.float32)
+    return material, lights, eye
+
+
+def _dask_write(folder, n, chunk):
+    import dask.array as da
+
+    blocks = n // chunk
+    for kind in ("points", "normals"):
+        arr = da.map_blocks(_random_block, kind, chunk, dtype=np.float32, chunks=((chunk,) * blocks, (3,)))
+        da.to_npy_stack(os.path.join(folder, kind), arr)
+
+
+def _dask_light(folder):
+    """Light the point set in ``folder`` into ``folder/colours``; print seconds and peak RSS (MB) as JSON."""
+    import json
+    import resource
+
+    import dask.array as da
+
+    material, lights, eye = _disk_scene()
+    points = da.from_npy_stack(os.path.join(folder, "points"), mmap_mode="r")
+    normals = da.from_npy_stack(os.path.join(folder, "normals"), mmap_mode="r")
+    t0 = time.perf_counter()
+    colours = shade(points, normals, material, lights, eye=eye)
+    da.to_npy_stack(os.path.join(folder, "colours"), colours)
+    seconds = time.perf_counter() - t0
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB on Linux
+    print(json.dumps({"seconds": seconds, "peak_rss_mb": rss, "points": int(points.shape[0])}))
+
+
+def bench_dask_disk(n=100_000_000, folder=None, chunk=1_000_000, keep=False):
+    """Light ``n`` float32 points stored on disk (a dask npy stack, memory-mapped) and report peak RSS.
+
+    Three steps, each in its own process so that each peak is its own: write
+    random points and normals (1.2 GB each at 1e8), light them with
+    :func:`lightmodel.shade` on the dask arrays into a third stack, and check a
+    few blocks against the in-memory ``shade`` of the same rows.
+    """
+    import json
+    import shutil
+    import subprocess
+    import tempfile
+
+    n = (n // chunk) * chunk
+    own = folder is None
+    folder = folder or tempfile.mkdtemp(prefix="lightmodel-dask-disk-")
+    os.makedirs(folder, exist_ok=True)
+    env = dict(os.environ, LIGHTMODEL_THREADS=os.environ.get("LIGHTMODEL_THREADS", "1"))
+
+    def child(code):
+        res = subprocess.run([sys.executable, "-c", f"from lightmodel import bench; {code}"], env=env,
+                             capture_output=True, text=True)
+        if res.returncode:
+            raise RuntimeError(f"{code} failed:\n{res.stderr}")
+        return res.stdout
+
+    try:
+        print(f"lm.shade on dask arrays from disk: n = {n:.0e} float32 points in blocks of {chunk:.0e}, in {folder}")
+        t0 = time.perf_counter()
+        child(f"bench._dask_write({folder!r}, {n}, {chunk})")
+        print(f"  wrote points and normals ({2 * n * 12 / 1e9:.1f} GB) in {time.perf_counter() - t0:.0f} s")
+        stats = json.loads(child(f"bench._dask_light({folder!r})").strip().splitlines()[-1])
+        print(f"  lit {stats['points']:.0e} points into colours ({n * 12 / 1e9:.1f} GB) in {stats['seconds']:.0f} s "
+              f"({stats['points'] / stats['seconds'] / 1e6:.1f} Mpt/s including disk), "
+              f"peak RSS {stats['peak_rss_mb']:.0f} MB")
+        material, lights, eye = _disk_scene()
+        blocks = n // chunk
+        for i in sorted({0, blocks // 2, blocks - 1}):
+            pts = np.load(os.path.join(folder, "points", f"{i}.npy"))
+            nrm = np.load(os.path.join(folder, "normals", f"{i}.npy"))
+            got = np.load(os.path.join(folder, "colours", f"{i}.npy"))
+            same = np.array_equal(got, shade(pts, nrm, material, lights, eye=eye))
+            print(f"  block {i}: {'equal to' if same else 'DIFFERENT FROM'} the in-memory shade of its rows")
+            if not same:
+                return 1
+        return 0
+    finally:
+        if own and not keep:
+            shutil.rmtree(folder, ignore_errors=True)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m lightmodel.bench", description=__doc__.splitlines()[0])
-    p.add_argument("what", choices=["shade"], help="which benchmark")
+    p.add_argument("what", choices=["shade", "dask-disk"], help="which benchmark")
     p.add_argument("-n", type=float, default=1e6, help="points (default 1e6)")
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--quick", action="store_true", help="fewer points and no 1e7 memory run")
+    p.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="LIGHTMODEL_THREADS values (default 1 2)")
+    p.add_argument("--dir", default=None, help="dask-disk: folder for the stacks (default: a temporary one)")
+    p.add_argument("--keep", action="store_true", help="dask-disk: keep the files")
     a = p.parse_args(argv)
+    if a.what == "dask-disk":
+        n = int(a.n) if a.n != 1e6 else 100_000_000
+        return bench_dask_disk(int(1e7) if a.quick else n, a.dir, keep=a.keep)
     if a.quick:
-        bench_shade(int(2e5), repeats=3, memory_sizes=(int(1e6),))
+        bench_shade(int(2e5), repeats=3, memory_sizes=(int(1e6),), threads=a.threads)
     else:
-        bench_shade(int(a.n), repeats=a.repeats)
+        bench_shade(int(a.n), repeats=a.repeats, threads=a.threads)
     return 0
 
 

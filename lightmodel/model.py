@@ -37,6 +37,12 @@ Lights in ``frame="camera"`` must be placed first with
 
 Implementation notes
 --------------------
+* Two engines evaluate the same formula: this module's NumPy code (the
+  definition) and, when numba is installed (the ``fast`` extra), the compiled
+  kernel of :mod:`lightmodel.kernel`, tested against it. ``LIGHTMODEL_ENGINE``
+  (``auto``, ``numba``, ``numpy``) chooses; ``LIGHTMODEL_THREADS`` sets the
+  threads chunks run on. Dask inputs go to :mod:`lightmodel.lazy` (lazy, one
+  block per chunk of points).
 * Work is done in chunks of :data:`CHUNK` points, component-wise on (3, m)
   arrays, so the extra memory stays bounded (a few MB per chunk) whatever n.
 * Only the terms the scene needs are evaluated: no specular pass when every
@@ -60,6 +66,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from . import kernel, lazy
+from .options import COLOR_SPACES
 from .safemath import _dot3, normalize_rows, specular_factor
 from .scene import AmbientLight, DirectionalLight, PointLight, _vector, as_lights, as_material
 
@@ -81,13 +89,15 @@ def _as_points_array(a, name: str) -> np.ndarray:
     return arr
 
 
-def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False) -> None:
+def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False, offset: int = 0) -> None:
+    """Raise naming ``name`` and the first bad row (counted from ``offset``) for NaN/Inf or, with ``unit``, values outside [0, 1]."""
     if not np.issubdtype(arr.dtype, np.floating):
         if unit and arr.size and (arr.min() < 0 or arr.max() > 1):
             raise ValueError(f"{name} must lie in [0, 1]; found values from {arr.min()} to {arr.max()}")
         return
     for s in range(0, len(arr), 4 * CHUNK):
         c = arr[s : s + 4 * CHUNK]
+        s += offset
         ok = np.isfinite(c)
         if not ok.all():
             i, j = np.argwhere(~ok)[0]
@@ -103,7 +113,7 @@ def _as_vector(v, name: str, *, nonzero: bool = False) -> np.ndarray:
     return np.array(_vector(v, name, nonzero=nonzero))
 
 
-def _validate(points, normals, material, lights, eye, view_direction, colors):
+def _validate(points, normals, material, lights, eye, view_direction, colors, offset=0):
     material = as_material(material)
     lights = as_lights(lights)
     for i, light in enumerate(lights):
@@ -128,10 +138,10 @@ def _validate(points, normals, material, lights, eye, view_direction, colors):
     eye = None if eye is None else _as_vector(eye, "eye")
     if view_direction is not None:
         view_direction = _as_vector(view_direction, "view_direction", nonzero=True)
-    _check_finite_chunked(points, "points")
-    _check_finite_chunked(normals, "normals")
+    _check_finite_chunked(points, "points", offset=offset)
+    _check_finite_chunked(normals, "normals", offset=offset)
     if colors is not None:
-        _check_finite_chunked(colors, "colors", unit=True)
+        _check_finite_chunked(colors, "colors", unit=True, offset=offset)
     return points, normals, material, lights, eye, view_direction, colors
 
 
@@ -230,6 +240,7 @@ class _Plan:
         ambient = np.zeros(3)
         groups = {"point": ([], [], []), "directional": ([], [], [])}
         extras = []  # point lights with attenuation or a cone: one group each
+        self.lights = []  # (kind, vec, d, s, falloff or None) per light with a term: the kernel's view
         for light in lights:
             i = light.intensity
             ambient += i * np.asarray(light.La)
@@ -244,15 +255,16 @@ class _Plan:
             else:
                 vec = (np.asarray(light.position, float) - o) * 0.5
             extra = _extra(light)
+            self.lights.append([light.kind if light.kind != "spot" else "point", vec, d, s, extra])
             if extra is not None:
-                extras.append((vec, d, s, extra))
+                extras.append((vec, d, s, extra, self.lights[-1]))
                 continue
             g = groups[light.kind]
             g[0].append(vec), g[1].append(d), g[2].append(s)
         self.groups = [_LightGroup(k, *g, dt) for k, g in groups.items() if g[0]]
-        for vec, d, s, (att, axis, cone, exponent) in extras:
+        for vec, d, s, (att, axis, cone, exponent), row in extras:
             g = _LightGroup("point", [vec], [d], [s], dt)
-            g.extra = (
+            g.extra = row[4] = (
                 att,
                 None if axis is None else _unit(axis).astype(dt),
                 dt.type(np.cos(np.radians(cone))) if axis is not None else None,
@@ -344,7 +356,28 @@ class _Plan:
         out[...] = res.T
 
 
-def _run(points, normals, material, lights, eye, view_direction, colors, terms):
+#: How :func:`shade` evaluates (``LIGHTMODEL_ENGINE``): ``"auto"`` (default) uses the compiled kernel
+#: when numba is installed (the ``fast`` extra) and NumPy otherwise; ``"numba"`` requires the kernel;
+#: ``"numpy"`` always uses the NumPy code, the definition.
+ENGINES = ("auto", "numba", "numpy")
+
+
+def _engine() -> str:
+    """The engine ``LIGHTMODEL_ENGINE`` asks for, resolved to ``"numba"`` or ``"numpy"``."""
+    env = os.environ.get("LIGHTMODEL_ENGINE", "").strip() or "auto"
+    if env not in ENGINES:
+        raise ValueError(f"LIGHTMODEL_ENGINE must be one of {', '.join(map(repr, ENGINES))}, got {env!r}")
+    if env == "auto":
+        return "numba" if kernel.available() else "numpy"
+    if env == "numba" and not kernel.available():
+        raise ImportError("LIGHTMODEL_ENGINE='numba' needs numba: pip install 'lightmodel[fast]'")
+    return env
+
+
+def _run(points, normals, material, lights, eye, view_direction, colors, terms, engine=None):
+    if engine is None:
+        engine = _engine()
+    threads = _workers()
     dtype = _result_dtype(points, normals)
     plan = _Plan(material, lights, eye, view_direction, dtype, colors is not None)
     n = len(points)
@@ -352,17 +385,29 @@ def _run(points, normals, material, lights, eye, view_direction, colors, terms):
     if terms == "view_dependent" and not plan.any_specular:
         out[:] = 0
         return out
-    step = plan.chunk_size()
+    if engine == "numba":
+        packed = kernel.pack(plan)
+        step = CHUNK
+
+        def evaluate(P, N, C, o):
+            kernel.evaluate(plan, packed, P, N, C, terms, o)
+    else:
+        step = plan.chunk_size()
+
+        def evaluate(P, N, C, o):
+            plan.evaluate(P, N, C, terms, o)
+
     starts = range(0, n, step)
 
     def work(s):
         e = min(n, s + step)
-        plan.evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], terms, out[s:e])
+        evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e])
 
-    workers = min(_workers(), len(starts))
+    workers = min(threads, len(starts))
     if workers > 1:
-        # NumPy releases the GIL inside ufuncs, so chunks evaluate in parallel;
-        # each writes its own rows of ``out``. Memory: one chunk per worker.
+        # NumPy releases the GIL inside ufuncs and the kernel runs without it, so
+        # chunks evaluate in parallel; each writes its own rows of ``out``.
+        # Memory: one chunk per worker.
         with ThreadPoolExecutor(workers) as pool:
             for _ in pool.map(work, starts):
                 pass
@@ -374,17 +419,22 @@ def _run(points, normals, material, lights, eye, view_direction, colors, terms):
 
 def _workers() -> int:
     """Threads for :func:`shade` (``LIGHTMODEL_THREADS``, default: the usable cores, at most 4)."""
-    env = os.environ.get("LIGHTMODEL_THREADS")
+    env = os.environ.get("LIGHTMODEL_THREADS", "").strip()
     if env:
-        return max(1, int(env))
+        try:
+            count = int(env)
+        except ValueError:
+            count = 0
+        if count < 1:
+            raise ValueError(
+                f"LIGHTMODEL_THREADS must be a positive whole number of threads for lightmodel.shade, got {env!r}"
+            )
+        return count
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover - not on Linux
         cores = os.cpu_count() or 1
     return max(1, min(4, cores))
-
-
-COLOR_SPACES = ("srgb", "linear")
 
 
 def _check_color_space(color_space):
@@ -453,7 +503,9 @@ def shade(points, normals, material, lights, eye=None, *, view_direction=None, c
     -------
     ndarray, shape (n, 3)
         RGB in [0, 1]; float32 when points and normals are float32, float64
-        otherwise. The inputs are not modified.
+        otherwise. The inputs are not modified. When any of ``points``,
+        ``normals``, ``colors`` is a dask array: a lazy dask array with the
+        row chunks of ``points``, each block validated when it is computed.
 
     Raises
     ------
@@ -487,10 +539,18 @@ def shade(points, normals, material, lights, eye=None, *, view_direction=None, c
     [[0.3608, 0.3608, 0.3608]]
     """
     _check_color_space(color_space)
-    args = _validate(points, normals, material, lights, eye, view_direction, colors)
+    if lazy.is_dask(points, normals, colors):
+        return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, "all")
+    return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, "all")
+
+
+def _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms, offset=0):
+    """:func:`shade_terms` on in-memory arrays (rows counted from ``offset`` in error messages)."""
+    args = _validate(points, normals, material, lights, eye, view_direction, colors, offset)
     if color_space == "linear":
-        return _encode(_run(*_to_linear(args), terms="all"))
-    return _run(*args, terms="all")
+        out = _run(*_to_linear(args), terms=terms)
+        return _encode(out) if terms == "all" else out
+    return _run(*args, terms=terms)
 
 
 def shade_terms(
@@ -523,8 +583,6 @@ def shade_terms(
     _check_color_space(color_space)
     if terms == "view_independent" and eye is None and view_direction is None:
         view_direction = (0.0, 0.0, -1.0)  # unused by these terms
-    args = _validate(points, normals, material, lights, eye, view_direction, colors)
-    if color_space == "linear":
-        out = _run(*_to_linear(args), terms=terms)
-        return _encode(out) if terms == "all" else out
-    return _run(*args, terms=terms)
+    if lazy.is_dask(points, normals, colors):
+        return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
+    return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
