@@ -199,7 +199,17 @@ class Lighting:
         kw: dict[str, Any] = {}
         if self._impl.name == "shader":
             kw["shadow_index"] = self._shadow_index()
-        self._impl.update(self.material, self.lights, shading, **kw)
+        try:
+            self._impl.update(self.material, self.lights, shading, **kw)
+        except BackendUnavailable as exc:
+            if self._impl.name != "shader" or self.requested_backend != "auto":
+                raise
+            # e.g. more lights than the context's uniforms hold: the shader stays as it was, NumPy draws
+            _warn(f"lightmodel: the shader backend cannot draw this ({exc}); using the NumPy backend")
+            self._impl.detach()
+            self._impl = None
+            self._start_numpy()
+            return
         self._impl_shading = shading
 
     # ----------------------------------------------------------------- backends

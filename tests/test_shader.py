@@ -926,3 +926,60 @@ def test_closing_the_plotter_releases_the_error_watch():
     del actor, pl
     gc.collect()
     assert shader_mod._WATCH._users == before
+
+
+# --------------------------------------------------------------------------- the light limit
+def _many_lights(n, seed=0):
+    rng = np.random.default_rng(seed)
+    return [lm.AmbientLight(0.1)] + [lm.PointLight(tuple(rng.normal(size=3) * 3), intensity=1.5 / n)
+                                     for _ in range(n)]
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud"])
+def test_500_distinct_point_lights_render_as_the_model(shading):
+    """500 lights: one fixed-count loop over a uniform array, the image as the per-pixel reference."""
+    pl = offscreen_plotter((120, 120))
+    try:
+        actor = pl.add_mesh(pv.Sphere(theta_resolution=40, phi_resolution=40), smooth_shading=True)
+        pl.ren_win.Render()  # the context's own uniform limit is known from the first render on
+        lit = lm.apply(actor, lm.Material(diffuse=0.8, specular=0.3, shininess=20), _many_lights(500),
+                       shading=shading, backend="shader")
+        pl.ren_win.Render()
+        img = pl.screenshot(return_img=True)
+        assert not lit.implementation.failed
+        ref = np.round(lm.render_reference(pl, shading=shading) * 255).astype(np.uint8)
+        de = summarize(delta_e_image(img, ref), erode(covered_mask(img, ref), 2))
+        assert de["mean"] < 0.5 and img.std() > 5, de
+    finally:
+        pl.close()
+
+
+def test_the_light_limit_comes_from_the_context_and_auto_uses_numpy():
+    from lightmodel.backends.shader import GL_MIN_UNIFORM_COMPONENTS, UNIFORM_RESERVE, uniform_limit
+
+    pl = offscreen_plotter((64, 64))
+    try:
+        actor = pl.add_mesh(pv.Sphere(), smooth_shading=True)
+        assert uniform_limit(pl.renderer) == (GL_MIN_UNIFORM_COMPONENTS,
+                                              "the OpenGL minimum, before the window's first render")
+        fits = (GL_MIN_UNIFORM_COMPONENTS - UNIFORM_RESERVE) // 16
+        with pytest.raises(BackendUnavailable, match=rf"{fits + 1} lights need .* 1024"):
+            lm.apply(actor, SCENE_MATERIAL, _many_lights(fits + 1)[1:], backend="shader")
+        assert lm.lighting_of(actor) is None
+        assert lm.apply(actor, SCENE_MATERIAL, _many_lights(fits)[1:], backend="shader").backend == "shader"
+        lm.remove(actor)
+        pl.ren_win.Render()
+        limit, where = uniform_limit(pl.renderer)
+        assert limit >= GL_MIN_UNIFORM_COMPONENTS and "GL_MAX_FRAGMENT_UNIFORM_COMPONENTS" in where
+        too_many = (limit - UNIFORM_RESERVE) // 16 + 1
+        with pytest.warns(RuntimeWarning, match=f"{too_many} lights need"):
+            lit = lm.apply(actor, SCENE_MATERIAL, _many_lights(too_many)[1:])
+        assert lit.backend == "numpy"
+        lm.remove(actor)
+        lit = lm.apply(actor, SCENE_MATERIAL, _many_lights(4)[1:])
+        assert lit.backend == "shader"
+        with pytest.warns(RuntimeWarning, match="using the NumPy backend"):  # grown past it later: NumPy
+            lm.apply(actor, SCENE_MATERIAL, _many_lights(too_many)[1:], shading="gouraud")
+        assert lit.backend == "numpy"
+    finally:
+        pl.close()

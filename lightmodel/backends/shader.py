@@ -102,7 +102,7 @@ from ..variants import DEFAULT_LOOP, LAYOUT, SHADINGS, _check_color_space, assem
 from . import BackendUnavailable
 
 __all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_replacements", "FEATURE",
-           "unsupported_kind"]
+           "unsupported_kind", "uniform_limit", "check_light_limit", "GL_MIN_UNIFORM_COMPONENTS", "UNIFORM_RESERVE"]
 
 #: The pyvista replacement-registry key of lightmodel's replacements.
 FEATURE = "lightmodel"
@@ -248,6 +248,51 @@ def _vtk_light_on(renderer) -> bool:
     n = lights.GetNumberOfItems()
     return any(lights.GetItemAsObject(i).GetSwitch() for i in range(n)) or (
         n == 0 and bool(renderer.GetAutomaticLightCreation()))
+
+
+#: GL_MAX_FRAGMENT_UNIFORM_COMPONENTS and GL_MAX_VERTEX_UNIFORM_COMPONENTS, and the minimum both
+#: have in every OpenGL 3.2 context (the limit used before a window's first render)
+_GL_MAX_UNIFORM_COMPONENTS = {"fragment": 0x8B49, "vertex": 0x8B4A}
+GL_MIN_UNIFORM_COMPONENTS = 1024
+#: uniform components left to VTK's own uniforms (matrices, its lights, colours) and lightmodel's others
+UNIFORM_RESERVE = 512
+_LIMITS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def uniform_limit(renderer, stage: str = "fragment") -> tuple[int, str]:
+    """How many uniform components a ``stage`` shader may declare in ``renderer``'s window.
+
+    Returns ``(components, where)``: the context's own limit once the window has
+    rendered, else the OpenGL 3.2 minimum (1024), which every context allows.
+    """
+    win = None if renderer is None else renderer.GetRenderWindow()
+    if win is None or win.GetNeverRendered():
+        return GL_MIN_UNIFORM_COMPONENTS, "the OpenGL minimum, before the window's first render"
+    cached = _LIMITS.get(win)
+    if cached is None or stage not in cached:
+        win.MakeCurrent()
+        out = [0, 0, 0, 0]
+        win.GetState().vtkglGetIntegerv(_GL_MAX_UNIFORM_COMPONENTS[stage], out)
+        cached = dict(cached or {}, **{stage: int(out[0]) or GL_MIN_UNIFORM_COMPONENTS})
+        _LIMITS[win] = cached
+    name = "GL_MAX_FRAGMENT_UNIFORM_COMPONENTS" if stage == "fragment" else "GL_MAX_VERTEX_UNIFORM_COMPONENTS"
+    return cached[stage], f"this context's {name}"
+
+
+def check_light_limit(key, renderer) -> None:
+    """Refuse a variant whose light arrays do not fit the context's uniform components.
+
+    Each light is one mat4 (16 components), a light with fall-off two; the
+    arrays live in the fragment shader (the vertex shader for Gouraud).
+    """
+    stage = "vertex" if key.shading == "gouraud" else "fragment"
+    need = sum(len(idx) * LAYOUT[g][1] * 16 for g, idx in light_groups(key).items())
+    limit, where = uniform_limit(renderer, stage)
+    if need > limit - UNIFORM_RESERVE:
+        raise BackendUnavailable(
+            f"{len(key.lights)} lights need {need} {stage}-shader uniform components; {where} is {limit}, of "
+            f"which {UNIFORM_RESERVE} are left to VTK: at most {(limit - UNIFORM_RESERVE) // 16} point or "
+            "directional lights (half as many with fall-off) per actor on the shader backend")
 
 
 def _check_actor(actor, renderer, shading: str, own_lights: bool = False):
@@ -523,8 +568,10 @@ class ShaderBackend:
                     vtk_material=vtk_material, shadow_index=self.shadow_index)
 
     def _install(self, material, lights, shading):
+        key, _, used = self._plan(material, lights, shading)
+        check_light_limit(key, self.renderer)
         self.material, self.lights = material, lights
-        self.key, _, used = self._plan(material, lights, shading)
+        self.key = key
         self._set_used(used)
         asm = assemble(self.key)
         self._decl = asm["uniforms"]
