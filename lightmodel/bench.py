@@ -1,4 +1,5 @@
-"""Benchmarks of the NumPy model: ``python -m lightmodel.bench shade``.
+"""Benchmarks of the NumPy model (``python -m lightmodel.bench shade``) and of shader compile cost
+against the light count (``python -m lightmodel.bench compile``).
 
 Prints points/s of :func:`lightmodel.shade` for 1e6 points with 1 and 4 lights
 in float32 and float64, on 1 and 2 threads (``LIGHTMODEL_THREADS``), beside a
@@ -274,9 +275,59 @@ def bench_dask_disk(n=100_000_000, folder=None, chunk=1_000_000, keep=False):
             shutil.rmtree(folder, ignore_errors=True)
 
 
+_COMPILE_CHILD = r"""
+import os, sys, time, json
+os.environ["MESA_SHADER_CACHE_DISABLE"] = "true"
+os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+import numpy as np, pyvista as pv, lightmodel as lm
+n, shading = int(sys.argv[1]), sys.argv[2]
+rng = np.random.default_rng(n)
+lights = [lm.AmbientLight(0.1)] + [lm.PointLight(tuple(rng.normal(size=3) * 3), intensity=1.0 / n)
+                                   for _ in range(n)]
+pl = pv.Plotter(off_screen=True, window_size=(400, 400))
+a = pl.add_mesh(pv.Sphere(theta_resolution=60, phi_resolution=60), smooth_shading=True)
+t0 = time.perf_counter(); pl.ren_win.Render(); t1 = time.perf_counter()  # VTK's own first frame
+pl.ren_win.Render(); t2 = time.perf_counter()                            # and a warm one
+lit = lm.apply(a, lm.Material(diffuse=0.8, specular=0.3, shininess=20), lights, shading=shading,
+               backend="shader")
+t3 = time.perf_counter(); pl.ren_win.Render(); t4 = time.perf_counter()  # compile + first lit frame
+pl.ren_win.Render(); t5 = time.perf_counter()
+print(json.dumps({"vtk_first": t1 - t0, "vtk_warm": t2 - t1, "apply": t3 - t2, "lit_first": t4 - t3,
+                  "lit_warm": t5 - t4, "failed": lit.implementation.failed, "backend": lit.backend}))
+pl.close()
+"""
+
+
+def bench_compile(counts=(1, 10, 50, 100, 250, 500, 900), shadings=("phong", "gouraud"), repeats=3):
+    """Compile cost against the number of point lights, cold (``MESA_SHADER_CACHE_DISABLE``).
+
+    Each measurement is a fresh process: the first frame after ``apply`` (compile, link and
+    draw) minus a warm lit frame of the same process, i.e. the one-off cost of the variant;
+    medians of ``repeats``.
+    """
+    import json
+    import subprocess
+
+    print(f"compile + link + first frame of a 60x60 sphere at 400x400, cold shader cache, median of {repeats}")
+    print(f"{'lights':>7} {'shading':>8} {'first lit frame s':>18} {'one-off s':>10} {'warm frame ms':>14}")
+    for n in counts:
+        for shading in shadings:
+            runs = []
+            for _ in range(repeats):
+                out = subprocess.run([sys.executable, "-c", _COMPILE_CHILD, str(n), shading], capture_output=True,
+                                     text=True, check=True, timeout=600)
+                runs.append(json.loads(out.stdout.strip().splitlines()[-1]))
+            if any(r["failed"] or r["backend"] != "shader" for r in runs):
+                raise RuntimeError(f"{n} lights, {shading}: the shader did not compile ({runs})")
+            first = float(np.median([r["lit_first"] for r in runs]))
+            warm = float(np.median([r["lit_warm"] for r in runs]))
+            print(f"{n:>7} {shading:>8} {first:>18.2f} {first - warm:>10.2f} {warm * 1e3:>14.1f}", flush=True)
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m lightmodel.bench", description=__doc__.splitlines()[0])
-    p.add_argument("what", choices=["shade", "dask-disk"], help="which benchmark")
+    p.add_argument("what", choices=["shade", "dask-disk", "compile"], help="which benchmark")
     p.add_argument("-n", type=float, default=1e6, help="points (default 1e6)")
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--quick", action="store_true", help="fewer points and no 1e7 memory run")
@@ -284,6 +335,9 @@ def main(argv=None):
     p.add_argument("--dir", default=None, help="dask-disk: folder for the stacks (default: a temporary one)")
     p.add_argument("--keep", action="store_true", help="dask-disk: keep the files")
     a = p.parse_args(argv)
+    if a.what == "compile":
+        return bench_compile(counts=(1, 100, 500) if a.quick else (1, 10, 50, 100, 250, 500, 900),
+                             repeats=1 if a.quick else 3)
     if a.what == "dask-disk":
         n = int(a.n) if a.n != 1e6 else 100_000_000
         return bench_dask_disk(int(1e7) if a.quick else n, a.dir, keep=a.keep)

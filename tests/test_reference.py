@@ -197,3 +197,22 @@ def test_superquadric_and_torus_reject_bad_parameters():
         Torus(1.0, 2.0)
     with pytest.raises(ValueError):
         Superquadric(e1=0.0)
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])
+def test_the_reference_does_not_depend_on_the_backend_attached(shading):
+    """render_reference reads the user's mesh and mapper, also while the NumPy backend draws
+    through internal ones (and ignores its internal back-face actor)."""
+    refs = {}
+    for backend in ("shader", "numpy"):
+        pl = offscreen_plotter((80, 80))
+        mesh = pv.Sphere(theta_resolution=16, phi_resolution=16)
+        mesh["z"] = mesh.points[:, 2]
+        actor = pl.add_mesh(mesh, scalars="z", smooth_shading=True)
+        lm.apply(actor, lm.Material(diffuse=0.8, specular=0.3, shininess=10), lm.PointLight((2, 3, 4)),
+                 shading="gouraud", backend=backend)
+        pl.ren_win.Render()
+        refs[backend] = lm.render_reference(pl, shading=shading)
+        pl.close()
+    assert refs["shader"].std() > 0.05
+    np.testing.assert_allclose(refs["numpy"], refs["shader"], atol=1e-9)
