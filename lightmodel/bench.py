@@ -325,9 +325,82 @@ def bench_compile(counts=(1, 10, 50, 100, 250, 500, 900), shadings=("phong", "go
     return 0
 
 
+_BACKEND_CHILD = r"""
+import os, sys, time, json, resource
+os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+import numpy as np, pyvista as pv, lightmodel as lm
+n, shading, mode, moves, kit = int(float(sys.argv[1])), sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5] == "kit"
+res = max(3, int(round(np.sqrt(n))))
+mesh = pv.Sphere(theta_resolution=res, phi_resolution=res)
+pl = pv.Plotter(off_screen=True, window_size=(800, 600), lighting="light_kit" if kit else "none")
+if not kit:
+    pl.add_light(pv.Light(position=(0, 0, 5), light_type="scene light"))  # keeps VTK's lit path
+actor = pl.add_mesh(mesh, smooth_shading=shading != "flat", color="tan", specular=0.4, specular_power=30)
+lights = None if kit else [lm.AmbientLight(0.1)] + [
+    lm.PointLight((3.0 * np.cos(a), 2.0, 3.0 * np.sin(a)), intensity=0.4) for a in np.linspace(0, 5, 4)]
+if mode == "numpy":
+    lm.apply(actor, None, lights, shading=shading, backend="numpy")
+pl.ren_win.Render()
+times = []
+for k in range(moves):
+    pl.camera.azimuth = 3.0
+    t0 = time.perf_counter(); pl.ren_win.Render(); times.append(time.perf_counter() - t0)
+print(json.dumps({"points": mesh.n_points, "times": times,
+                  "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+pl.close()
+"""
+
+
+def _child(code, *args, timeout=1800):
+    import json
+    import subprocess
+
+    out = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True, text=True,
+                         timeout=timeout)
+    if out.returncode != 0:
+        raise RuntimeError(f"benchmark child failed ({args}):\n{out.stderr[-3000:]}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def bench_numpy_backend(sizes=(1_000_000, 10_000_000), moves=9, rounds=3):
+    """The NumPy backend against VTK's own rendering of the same actor.
+
+    Camera moves (azimuth steps) at 800x600: the median frame of the NumPy backend minus VTK's
+    own median frame for the same mesh, VTK and lightmodel processes interleaved (``rounds``
+    pairs), with a bootstrap 95 % interval of the difference; Gouraud and flat, 4 world-fixed
+    point lights, and pyvista's light kit (camera lights: everything is view-dependent). Then
+    the peak RSS of each process (VTK alone, and with the NumPy backend attached).
+    """
+    rng = np.random.default_rng(0)
+    print(f"NumPy backend vs VTK's own frame, 800x600, {moves} camera moves x {rounds} interleaved rounds")
+    print(f"{'points':>9} {'shading':>8} {'lights':>9} {'VTK ms':>8} {'NumPy ms':>9} {'extra ms [95%]':>22} "
+          f"{'VTK MB':>8} {'NumPy MB':>9} {'ratio':>6}")
+    for n in sizes:
+        for shading in ("gouraud", "flat"):
+            for kit in ("points", "kit"):
+                if n > 2_000_000 and kit == "kit":
+                    continue
+                v, m, rv, rm = [], [], [], []
+                for _ in range(rounds):
+                    a = _child(_BACKEND_CHILD, n, shading, "vtk", moves, kit)
+                    b = _child(_BACKEND_CHILD, n, shading, "numpy", moves, kit)
+                    v += a["times"]
+                    m += b["times"]
+                    rv.append(a["peak_rss_mb"])
+                    rm.append(b["peak_rss_mb"])
+                v, m = np.array(v), np.array(m)
+                boot = [np.median(rng.choice(m, len(m))) - np.median(rng.choice(v, len(v))) for _ in range(2000)]
+                lo, hi = np.percentile(boot, [2.5, 97.5]) * 1e3
+                extra = (np.median(m) - np.median(v)) * 1e3
+                print(f"{a['points']:>9} {shading:>8} {('4 points' if kit == 'points' else 'light kit'):>9} "
+                      f"{np.median(v) * 1e3:>8.0f} {np.median(m) * 1e3:>9.0f} {extra:>8.0f} [{lo:>5.0f}, {hi:>5.0f}] "
+                      f"{max(rv):>8.0f} {max(rm):>9.0f} {max(rm) / max(rv):>6.2f}", flush=True)
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m lightmodel.bench", description=__doc__.splitlines()[0])
-    p.add_argument("what", choices=["shade", "dask-disk", "compile"], help="which benchmark")
+    p.add_argument("what", choices=["shade", "dask-disk", "compile", "numpy-backend"], help="which benchmark")
     p.add_argument("-n", type=float, default=1e6, help="points (default 1e6)")
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--quick", action="store_true", help="fewer points and no 1e7 memory run")
@@ -335,6 +408,9 @@ def main(argv=None):
     p.add_argument("--dir", default=None, help="dask-disk: folder for the stacks (default: a temporary one)")
     p.add_argument("--keep", action="store_true", help="dask-disk: keep the files")
     a = p.parse_args(argv)
+    if a.what == "numpy-backend":
+        return bench_numpy_backend(sizes=(int(2e5),) if a.quick else (1_000_000, 10_000_000),
+                                   rounds=1 if a.quick else 3)
     if a.what == "compile":
         return bench_compile(counts=(1, 100, 500) if a.quick else (1, 10, 50, 100, 250, 500, 900),
                              repeats=1 if a.quick else 3)

@@ -137,27 +137,76 @@ def _point_normals(surface):
         raise BackendUnavailable(str(exc)) from exc
 
 
-def _cell_geometry(surface, points):
-    """Centroids and geometric normals (Newell's method) of each polygon, in cell order."""
+_CHUNK = 1 << 20  # polygons per step of the flat build (bounded temporaries)
+
+
+def _polygons(surface):
     polys = surface.GetPolys()
     if surface.GetNumberOfCells() != polys.GetNumberOfCells():
         raise BackendUnavailable("flat shading in the NumPy backend needs a surface of polygons only")
-    offsets = vtk_to_numpy(polys.GetOffsetsArray()).astype(np.int64)
-    conn = vtk_to_numpy(polys.GetConnectivityArray()).astype(np.int64)
-    sizes = np.diff(offsets)
-    cell_of = np.repeat(np.arange(len(sizes)), sizes)
-    nxt = np.arange(len(conn)) + 1
-    nxt[offsets[1:] - 1] = offsets[:-1]  # wrap around within each polygon
-    a, b = points[conn], points[conn[nxt]]
-    newell = np.stack([(a[:, 1] - b[:, 1]) * (a[:, 2] + b[:, 2]),
-                       (a[:, 2] - b[:, 2]) * (a[:, 0] + b[:, 0]),
-                       (a[:, 0] - b[:, 0]) * (a[:, 1] + b[:, 1])], axis=1)
-    normals = np.zeros((len(sizes), 3))
-    np.add.at(normals, cell_of, newell)
-    centroids = np.zeros((len(sizes), 3))
-    np.add.at(centroids, cell_of, points[conn])
-    centroids /= np.maximum(sizes, 1)[:, None]
-    return centroids, normals, conn, cell_of, sizes
+    offsets = vtk_to_numpy(polys.GetOffsetsArray())
+    conn = vtk_to_numpy(polys.GetConnectivityArray())
+    return offsets, conn
+
+
+def _cell_geometry(surface, points):
+    """Centroids (float64) and geometric normals (Newell's method, float32) of each polygon, in cell order.
+
+    Built in chunks of polygons, so that no temporary grows with the mesh beyond the
+    outputs; triangles (the usual case) take a direct cross product.
+    """
+    offsets, conn = _polygons(surface)
+    n = len(offsets) - 1
+    centroids = np.empty((n, 3))
+    normals = np.empty((n, 3), np.float32)
+    if n and len(conn) == 3 * n:  # all triangles
+        tri = conn.reshape(n, 3)
+        for s0 in range(0, n, _CHUNK):
+            t = tri[s0:s0 + _CHUNK]
+            a, b, c = (points[t[:, j]].astype(np.float64) for j in range(3))
+            normals[s0:s0 + _CHUNK] = np.cross(b - a, c - a)
+            a += b
+            a += c
+            a /= 3.0
+            centroids[s0:s0 + _CHUNK] = a
+        return centroids, normals
+    offsets = offsets.astype(np.int64)
+    for s0 in range(0, n, _CHUNK):
+        s1 = min(n, s0 + _CHUNK)
+        o = offsets[s0:s1 + 1]
+        c = conn[o[0]:o[-1]].astype(np.int64)
+        sizes = np.diff(o)
+        cell_of = np.repeat(np.arange(s1 - s0), sizes)
+        nxt = np.arange(len(c)) + 1
+        nxt[o[1:] - o[0] - 1] = o[:-1] - o[0]  # wrap around within each polygon
+        a, b = points[c].astype(np.float64), points[c[nxt]].astype(np.float64)
+        newell = np.stack([(a[:, 1] - b[:, 1]) * (a[:, 2] + b[:, 2]),
+                           (a[:, 2] - b[:, 2]) * (a[:, 0] + b[:, 0]),
+                           (a[:, 0] - b[:, 0]) * (a[:, 1] + b[:, 1])], axis=1)
+        acc = np.zeros((s1 - s0, 3))
+        np.add.at(acc, cell_of, newell)
+        normals[s0:s1] = acc
+        acc[:] = 0.0
+        np.add.at(acc, cell_of, a)
+        centroids[s0:s1] = acc / np.maximum(sizes, 1)[:, None]
+    return centroids, normals
+
+
+def _transform(v, a, t=None, dtype=np.float64):
+    """``v @ a.T + t`` into a new (n, 3) array of ``dtype``, in chunks (no full-size temporary)."""
+    out = np.empty((len(v), 3), dtype)
+    for s0 in range(0, len(v), _CHUNK):
+        np.matmul(v[s0:s0 + _CHUNK], a.T, out=out[s0:s0 + _CHUNK], casting="unsafe")
+        if t is not None:
+            out[s0:s0 + _CHUNK] += t
+    return out
+
+
+def _cell_topology(surface):
+    """(connectivity, cell of each entry, polygon sizes): for averaging colours between points and cells."""
+    offsets, conn = _polygons(surface)
+    sizes = np.diff(offsets.astype(np.int64))
+    return conn.astype(np.int64), np.repeat(np.arange(len(sizes)), sizes), sizes
 
 
 class NumpyBackend:
@@ -251,13 +300,16 @@ class NumpyBackend:
     # ------------------------------------------------------------------ set-up
     def _build_geometry(self):
         s = self._surface
-        pts = vtk_to_numpy(s.GetPoints().GetData()).astype(np.float64) if s.GetPoints() else np.zeros((0, 3))
+        # VTK's own arrays, viewed, not copied (no (n, 3) float64 survives the build but the
+        # transformed positions the model needs in float64)
+        pts = vtk_to_numpy(s.GetPoints().GetData()) if s.GetPoints() else np.zeros((0, 3))
         self._points = pts
         if self.shading == "gouraud":
-            self._normals = _point_normals(s)
+            own = s.GetPointData().GetNormals()
+            self._normals = vtk_to_numpy(own) if own is not None else _point_normals(s).astype(np.float32)
             self._n = len(pts)
         else:
-            self._centroids, self._face_normals, *_ = _cell_geometry(s, pts)
+            self._centroids, self._face_normals = _cell_geometry(s, pts)
             self._n = len(self._centroids)
         self._mesh = vtk.vtkPolyData()
         self._mesh.ShallowCopy(s)
@@ -290,7 +342,7 @@ class NumpyBackend:
         if self.shading == "flat" and not per_point and len(c) == self._n:
             return c
         # Mismatched association: average to what this mode lights.
-        *_, conn, cell_of, sizes = _cell_geometry(self._surface, self._points)
+        conn, cell_of, sizes = _cell_topology(self._surface)
         if self.shading == "gouraud":  # cell colours -> points
             acc = np.zeros((len(self._points), 3))
             cnt = np.zeros(len(self._points))
@@ -384,10 +436,12 @@ class NumpyBackend:
             N = self._normals if self.shading == "gouraud" else self._face_normals
             mirror = -1.0 if np.linalg.slogdet(M[:3, :3])[0] < 0 else 1.0
             c["sides"] = ((_FRONT, mirror), (_BACK, -mirror))
-            c["P"] = P @ M[:3, :3].T + M[:3, 3]
-            c["N"] = N @ normal_matrix(M).T
+            c["P"] = _transform(P, M[:3, :3], M[:3, 3])
+            nm = normal_matrix(M)
+            s = np.abs(nm).max()
+            c["N"] = _transform(N, (nm / s if s > 0 else nm).astype(np.float32), None, np.float32)
             c["ad"] = {side: shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_independent",
-                                         colors=self._colors, color_space=self.color_space)
+                                         colors=self._colors, color_space=self.color_space).astype(np.float32)
                        for side, sgn in c["sides"]}
             c["static"], c["view"] = key_static, None
             self.evaluations["full"] += 1
