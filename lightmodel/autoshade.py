@@ -271,7 +271,7 @@ def choose_shading(mesh_or_actor, material=None, lights=None, tolerance=1.0, *, 
         if not isinstance(mesh_or_actor, vtk.vtkActor):
             raise ValueError("give material and lights, or an actor to read them from")
         from . import convert
-        from .lighting import lighting_of
+        from .bindings import lighting_of
         from .plumbing import renderer_of
 
         lit = lighting_of(mesh_or_actor)

@@ -21,6 +21,7 @@ extra (``pip install 'lightmodel[dask]'``).
 from __future__ import annotations
 
 import sys
+from typing import Callable, NamedTuple
 
 import numpy as np
 
@@ -52,11 +53,19 @@ def _build(recipe):
     return cls(**fields)
 
 
-def _column_array(a, name: str, da):
-    if not isinstance(a, da.Array):
-        from .model import _as_points_array
+class Ops(NamedTuple):
+    """What the lazy path needs of :mod:`lightmodel.model`, handed in by it (this module imports
+    nothing of lightmodel's: the model calls it, never the other way round)."""
 
-        a = da.from_array(_as_points_array(a, name), chunks=(-1, 3))
+    validate: Callable
+    shade_arrays: Callable
+    as_points_array: Callable
+    result_dtype: Callable
+
+
+def _column_array(a, name: str, da, ops):
+    if not isinstance(a, da.Array):
+        a = da.from_array(ops.as_points_array(a, name), chunks=(-1, 3))
     if a.ndim != 2 or (not np.isnan(a.shape[1]) and a.shape[1] != 3):
         raise ValueError(f"{name} must have shape (n, 3), got shape {a.shape}")
     if not (np.issubdtype(a.dtype, np.integer) or np.issubdtype(a.dtype, np.floating)):
@@ -64,33 +73,30 @@ def _column_array(a, name: str, da):
     return a
 
 
-def _block(P, N, C=None, *, material, lights, eye, view_direction, color_space, terms, block_info=None):
-    from .model import _shade_arrays
-
+def _block(P, N, C=None, *, shade_arrays, material, lights, eye, view_direction, color_space, terms,
+           block_info=None):
     offset = block_info[0]["array-location"][0][0] if block_info else 0
-    return _shade_arrays(P, N, _build(material), [_build(l) for l in lights], eye, view_direction, C, color_space,
+    return shade_arrays(P, N, _build(material), [_build(l) for l in lights], eye, view_direction, C, color_space,
                          terms, offset=offset)
 
 
-def shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms):
+def shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms, ops: Ops):
     """The lazy ``shade``/``shade_terms`` for dask inputs: a dask array of shape (n, 3), one block per row chunk."""
     try:
         import dask.array as da
     except ImportError as exc:  # pragma: no cover - a dask array was given, so dask is there
         raise ImportError("lightmodel.shade on dask arrays needs dask: pip install 'lightmodel[dask]'") from exc
-    from .model import _result_dtype, _validate
-
     # The scene and the options, checked now (on no points).
     empty = np.zeros((0, 3))
-    _, _, material, lights, eye, view_direction, _ = _validate(empty, empty, material, lights, eye, view_direction,
+    _, _, material, lights, eye, view_direction, _ = ops.validate(empty, empty, material, lights, eye, view_direction,
                                                                None)
     if terms == "view_independent" and eye is None and view_direction is None:
         view_direction = np.array([0.0, 0.0, -1.0])
-    points = _column_array(points, "points", da)
-    normals = _column_array(normals, "normals", da)
+    points = _column_array(points, "points", da, ops)
+    normals = _column_array(normals, "normals", da, ops)
     arrays = [points, normals]
     if colors is not None:
-        arrays.append(_column_array(colors, "colors", da))
+        arrays.append(_column_array(colors, "colors", da, ops))
     for name, a in zip(("normals", "colors"), arrays[1:]):
         if not (np.isnan(a.shape[0]) or np.isnan(points.shape[0])) and a.shape[0] != points.shape[0]:
             what = "points and normals must have the same length" if name == "normals" else \
@@ -98,10 +104,10 @@ def shade_dask(points, normals, material, lights, eye, view_direction, colors, c
             raise ValueError(f"{what}, got {points.shape[0]} and {a.shape[0]} rows")
     rows = points.chunks[0]
     arrays = [arrays[0].rechunk({1: 3})] + [a.rechunk({0: rows, 1: 3}) for a in arrays[1:]]
-    dtype = _result_dtype(np.empty(0, points.dtype), np.empty(0, normals.dtype))
+    dtype = ops.result_dtype(np.empty(0, points.dtype), np.empty(0, normals.dtype))
     return da.map_blocks(
         _block, *arrays, dtype=dtype, chunks=(rows, (3,)), meta=np.empty((0, 3), dtype),
-        material=_recipe(material), lights=[_recipe(l) for l in lights],
+        shade_arrays=ops.shade_arrays, material=_recipe(material), lights=[_recipe(l) for l in lights],
         eye=None if eye is None else tuple(map(float, eye)),
         view_direction=None if view_direction is None else tuple(map(float, view_direction)),
         color_space=color_space, terms=terms, name="lightmodel-shade",

@@ -33,12 +33,12 @@ renderer (``pl.remove_actor``, ``pl.clear``) and takes lightmodel off it.
 from __future__ import annotations
 
 import warnings
-import weakref
 from typing import Any, Sequence
 
 import vtk
 
 from .backends import BackendUnavailable, VtkBackend
+from .bindings import bind, lighting_of, unbind
 from .options import BACKENDS, COLOR_SPACES, SHADINGS, Backend, ColorSpace, Shading, check_choice
 from .plumbing import holds, plotter_of, renderer_of
 from .scene import Light, Material, as_lights, as_material
@@ -47,10 +47,6 @@ __all__ = ["apply", "remove", "Lighting", "lighting_of", "SHADINGS", "BACKENDS",
 
 _VTK_FLAT, _VTK_PBR = 0, 3
 
-# actor address -> weakref to its Lighting. The Lighting is kept alive by its own
-# renderer observer, so closing the plotter (pyvista removes every observer of its
-# renderers) frees it, the backend and their references to VTK objects.
-_BINDINGS: dict[str, weakref.ref] = {}
 _WARNED: set[str] = set()
 
 
@@ -361,14 +357,12 @@ class Lighting:
         """Put the lighting back after :meth:`suspend`, with the settings it had."""
         if self._impl is None and self._settings is not None:
             self.configure(*self._settings)
-            _BINDINGS[_key(self.actor)] = weakref.ref(self)
+            bind(self.actor, self)
 
     def remove(self) -> None:
         """Restore VTK's own rendering of the actor (same as :func:`remove`)."""
         self.suspend()
-        ref = _BINDINGS.get(_key(self.actor))
-        if ref is not None and ref() in (self, None):
-            del _BINDINGS[_key(self.actor)]
+        unbind(self.actor, self)
 
     def __repr__(self) -> str:
         return (f"<lightmodel.Lighting on {type(self.actor).__name__} {_key(self.actor)}: shading={self.shading!r}, "
@@ -481,28 +475,12 @@ def apply(actor: Any, material: Material | None = None, lights: Light | Sequence
         existing.configure(material, lights, shading, backend, tolerance, color_space=color_space)
         return existing
     lit = Lighting(actor, renderer, material, lights, shading, backend, tolerance, color_space=color_space)
-    _BINDINGS[_key(actor)] = weakref.ref(lit)
+    bind(actor, lit)
     # From the first lightmodel actor on, pyvista's export_gltf/export_html/export_vtksz
     # bake lightmodel actors into colours (plotters without any export as before).
     from .export import install_export_hooks
 
     install_export_hooks()
-    return lit
-
-
-def lighting_of(actor: Any) -> Lighting | None:
-    """The :class:`Lighting` lightmodel put on ``actor``, or None.
-
-    Its ``backend`` is the one really drawing: ``"shader"``, ``"numpy"``, or
-    ``"vtk"`` (left to VTK's own rendering).
-    """
-    key = _key(actor)
-    ref = _BINDINGS.get(key)
-    lit = None if ref is None else ref()
-    if ref is not None and lit is None:
-        del _BINDINGS[key]  # its plotter was closed
-    if lit is None or lit.actor is not actor or lit._impl is None:
-        return None
     return lit
 
 

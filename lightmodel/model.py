@@ -67,8 +67,8 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from . import kernel, lazy
-from .options import COLOR_SPACES
-from .safemath import _dot3, normalize_rows, specular_factor
+from .options import COLOR_SPACES, check_choice
+from .safemath import dot3, normalize_rows, specular_factor, unit
 from .scene import AmbientLight, DirectionalLight, PointLight, _vector, as_lights, as_material
 
 __all__ = ["shade", "shade_terms", "CHUNK", "COLOR_SPACES"]
@@ -152,11 +152,6 @@ def _result_dtype(points: np.ndarray, normals: np.ndarray) -> np.dtype:
     return np.dtype(np.float64)
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    v = np.asarray(v, dtype=np.float64)
-    return v / np.abs(v).max() / np.linalg.norm(v / np.abs(v).max())
-
-
 def _extra(light):
     """(attenuation or None, spot axis or None, cone angle, exponent), or None for a plain light."""
     if light.kind not in ("point", "spot"):
@@ -198,7 +193,7 @@ class _LightGroup:
         f = None
         if att is not None:
             a0, a1, a2 = (dt.type(a) for a in att)
-            dist = _dot3(D, L)  # |D|, D in half-coordinates
+            dist = dot3(D, L)  # |D|, D in half-coordinates
             dist *= dt.type(2)
             with np.errstate(over="ignore", divide="ignore"):
                 denom = a2 * dist
@@ -207,7 +202,7 @@ class _LightGroup:
                 denom += a0
                 f = np.divide(1, denom, out=np.zeros_like(denom), where=denom > 0)
         if axis is not None:
-            cd = -_dot3(L, axis[None, :, None])  # cos of the angle between the axis and P - P_light
+            cd = -dot3(L, axis[None, :, None])  # cos of the angle between the axis and P - P_light
             inside = cd >= cos_cut
             spot = np.zeros_like(cd)
             if exponent == 0:
@@ -251,7 +246,7 @@ class _Plan:
             if not (d.any() or s.any()):
                 continue
             if isinstance(light, DirectionalLight):
-                vec = -_unit(light.direction)
+                vec = -unit(light.direction)
             else:
                 vec = (np.asarray(light.position, float) - o) * 0.5
             extra = _extra(light)
@@ -266,7 +261,7 @@ class _Plan:
             g = _LightGroup("point", [vec], [d], [s], dt)
             g.extra = row[4] = (
                 att,
-                None if axis is None else _unit(axis).astype(dt),
+                None if axis is None else unit(axis).astype(dt),
                 dt.type(np.cos(np.radians(cone))) if axis is not None else None,
                 exponent,
             )
@@ -274,7 +269,7 @@ class _Plan:
         self.ambient = (ka * ambient).astype(dt)
         self.any_specular = any(len(g.spec) for g in self.groups)
         self.eye_h = None if eye is None else ((np.asarray(eye, float) - o) * 0.5).astype(dt)
-        self.v_const = None if view_direction is None else (-_unit(view_direction)).astype(dt)
+        self.v_const = None if view_direction is None else (-unit(view_direction)).astype(dt)
         self.has_colors = has_colors
         self.n_lights = sum(len(g) for g in self.groups)
 
@@ -324,7 +319,7 @@ class _Plan:
             else:
                 D = g.vec[:, :, None] - Ph[None]  # (k, 3, m)
                 L = normalize_rows(D.copy() if g.extra is not None else D)
-                ndl = _dot3(L, Nt[None])
+                ndl = dot3(L, Nt[None])
             f = g.falloff(D, L) if g.extra is not None else None
             if use_d:
                 lit = np.maximum(ndl, 0)
@@ -338,7 +333,7 @@ class _Plan:
                 W = Nt[None] * (-2 * ndl)[:, None, :]
                 W += L
                 W += V
-                h = _dot3(W, W)
+                h = dot3(W, W)
                 h *= dt.type(0.5)
                 if v_zero is not None:
                     # |V - R|²/2 = 1 - V·R holds for unit V only; V = 0 means V·R = 0.
@@ -438,8 +433,7 @@ def _workers() -> int:
 
 
 def _check_color_space(color_space):
-    if color_space not in COLOR_SPACES:
-        raise ValueError(f"color_space must be one of {', '.join(map(repr, COLOR_SPACES))}, got {color_space!r}")
+    check_choice(color_space, "color_space", COLOR_SPACES)
 
 
 def _to_linear(args):
@@ -540,7 +534,8 @@ def shade(points, normals, material, lights, eye=None, *, view_direction=None, c
     """
     _check_color_space(color_space)
     if lazy.is_dask(points, normals, colors):
-        return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, "all")
+        return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, "all",
+                               _lazy_ops())
     return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, "all")
 
 
@@ -584,5 +579,11 @@ def shade_terms(
     if terms == "view_independent" and eye is None and view_direction is None:
         view_direction = (0.0, 0.0, -1.0)  # unused by these terms
     if lazy.is_dask(points, normals, colors):
-        return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
+        return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms,
+                               _lazy_ops())
     return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
+
+
+def _lazy_ops() -> "lazy.Ops":
+    """This module's functions the dask path runs (handed over: :mod:`lightmodel.lazy` imports nothing back)."""
+    return lazy.Ops(_validate, _shade_arrays, _as_points_array, _result_dtype)

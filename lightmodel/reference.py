@@ -323,7 +323,7 @@ def _id_pass(renderer, win, geoms):
 
 def _internal_actors(actors):
     """Addresses of helper actors lightmodel's NumPy backend adds (its back-face actors)."""
-    from .lighting import lighting_of
+    from .bindings import lighting_of
 
     out = set()
     for a in actors:
@@ -427,7 +427,7 @@ def render_reference(plotter, *, shading="phong", others="render", return_info=F
         raise ValueError(f"shading={shading!r} is not one of {', '.join(map(repr, SHADINGS))}")
     if others not in ("render", "background"):
         raise ValueError(f"others={others!r} is not one of 'render', 'background'")
-    from .lighting import lighting_of
+    from .bindings import lighting_of
 
     t_start = time.perf_counter()
     renderer, win = _renderer_of(plotter)
@@ -871,7 +871,7 @@ def render_analytic(plotter, surfaces, *, material=None, lights=None, return_inf
     (48, 48, 3)
     >>> pl.close()
     """
-    from .lighting import lighting_of
+    from .bindings import lighting_of
 
     t0 = time.perf_counter()
     renderer, win = _renderer_of(plotter)

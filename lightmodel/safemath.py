@@ -23,10 +23,10 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["normalize_rows", "specular_factor", "log1p_accurate"]
+__all__ = ["dot3", "normalize_rows", "specular_factor", "log1p_accurate", "unit"]
 
 
-def _dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Dot products along axis -2 (of length 3) of two (..., 3, m) arrays."""
     d = a[..., 0, :] * b[..., 0, :]
     d += a[..., 1, :] * b[..., 1, :]
@@ -55,7 +55,7 @@ def normalize_rows(v: np.ndarray) -> np.ndarray:
         return v
     info = np.finfo(v.dtype)
     with np.errstate(over="ignore", under="ignore"):
-        l2 = _dot3(v, v)
+        l2 = dot3(v, v)
     # Squares are exact to rounding only if neither they nor their sum left the
     # normal range: require a margin of 2**10 on both sides.
     if l2.min() > info.tiny * 1024 and l2.max() < info.max / 1024:
@@ -74,7 +74,7 @@ def _normalize_rows_robust(v: np.ndarray) -> np.ndarray:
     v /= s[..., None, :]
     # After dividing by the largest component, that component is exactly +-1,
     # so l2 is in [1, 3] for every non-zero vector and 0 for zero vectors.
-    l2 = _dot3(v, v)
+    l2 = dot3(v, v)
     np.maximum(l2, 1, out=l2)
     np.sqrt(l2, out=l2)
     v /= l2[..., None, :]
@@ -156,3 +156,17 @@ def _lobe(h: np.ndarray, ns: float) -> np.ndarray:
     with np.errstate(under="ignore"):
         np.exp(f, out=f)
     return f
+
+
+def unit(v) -> np.ndarray:
+    """One vector scaled to length 1, in float64, for any finite non-zero input (no overflow or
+    underflow: it is scaled by its largest component first).
+
+    Examples
+    --------
+    >>> unit([0.0, 3e200, 4e200]).tolist()
+    [0.0, 0.6, 0.8]
+    """
+    v = np.asarray(v, dtype=np.float64)
+    v = v / np.abs(v).max()
+    return v / np.linalg.norm(v)

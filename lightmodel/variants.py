@@ -59,7 +59,7 @@ from string import Template
 
 import numpy as np
 
-from .options import COLOR_SPACES, DRAWN_SHADINGS
+from .options import COLOR_SPACES, DRAWN_SHADINGS, check_choice
 from .scene import AmbientLight, as_lights, as_material
 
 __all__ = ["VariantKey", "variant_key", "plan", "contributing_lights", "assemble", "glsl", "uniform_values", "SHADINGS",
@@ -187,8 +187,7 @@ def _decoded(rgb: tuple) -> tuple:
 
 
 def _check_color_space(color_space):
-    if color_space not in COLOR_SPACES:
-        raise ValueError(f"color_space must be one of {', '.join(map(repr, COLOR_SPACES))}, got {color_space!r}")
+    check_choice(color_space, "color_space", COLOR_SPACES)
 
 
 def _in_space(material, color_space):

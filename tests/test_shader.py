@@ -916,6 +916,7 @@ def test_closing_the_plotter_releases_the_error_watch():
 
     import lightmodel.backends.shader as shader_mod
 
+    gc.collect()  # backends of earlier tests, not yet collected, release the watch first
     before = shader_mod._WATCH._users
     pl = pv.Plotter(off_screen=True, window_size=(64, 64))
     actor = pl.add_mesh(sphere(10), smooth_shading=True)

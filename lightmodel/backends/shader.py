@@ -95,9 +95,11 @@ import numpy as np
 
 from ..frames import has_camera_lights, lights_in_world
 from ..plumbing import mapper_input
+from ..safemath import unit
 from ..scene import Material, PointLight, SpotLight, as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
-from ..variants import DEFAULT_LOOP, LAYOUT, SHADINGS, _check_color_space, assemble, light_groups, plan, uniform_values
+from ..options import COLOR_SPACES, check_choice
+from ..variants import DEFAULT_LOOP, LAYOUT, SHADINGS, assemble, light_groups, plan, uniform_values
 
 from . import BackendUnavailable
 
@@ -359,11 +361,6 @@ def _top(a: tuple, b: tuple) -> tuple:
     return tuple(max(x, y) for x, y in zip(a, b))
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    v = v / np.abs(v).max()  # scaled first: no overflow or underflow in the norm
-    return v / np.linalg.norm(v)
-
-
 # --------------------------------------------------------------------------- backend
 class ShaderBackend:
     """Lightmodel's lighting on an actor, as GLSL inside VTK's mapper.
@@ -429,7 +426,7 @@ class ShaderBackend:
                  shadow_index=None, own_lights: bool = True):
         material = as_material(material)
         lights = as_lights(lights)
-        _check_color_space(color_space)
+        check_choice(color_space, "color_space", COLOR_SPACES)
         self.color_space = color_space
         self.mapper = _check_actor(actor, renderer, shading, own_lights)
         self.user_mapper = self.mapper
@@ -511,7 +508,7 @@ class ShaderBackend:
         lights = as_lights(lights)
         shading = self.key.shading if shading is None else shading
         if color_space is not None:
-            _check_color_space(color_space)
+            check_choice(color_space, "color_space", COLOR_SPACES)
         if shading != self.key.shading:
             _check_actor(self.actor, self.renderer, shading, self.own_lights)
             self._ensure_normals(shading)
@@ -710,9 +707,9 @@ class ShaderBackend:
                 if isinstance(light, PointLight):
                     m[k * per, 0, :3] = r @ np.asarray(light.position, float) + view[:3, 3]
                 else:
-                    m[k * per, 0, :3] = _unit(r @ -np.asarray(light.direction, float))
+                    m[k * per, 0, :3] = unit(r @ -np.asarray(light.direction, float))
                 if isinstance(light, SpotLight):
-                    m[k * per + 1, 0, :3] = _unit(r @ np.asarray(light.direction, float))
+                    m[k * per + 1, 0, :3] = unit(r @ np.asarray(light.direction, float))
             self._set(f"lm_{group}", m)
         self._set("lm_parallel", 1 if parallel else 0)
 
