@@ -303,14 +303,27 @@ def scalars_shown(actor, mapper=None) -> bool:
     >>> scalars_shown(pv.Actor(mapper=pv.DataSetMapper(mesh)))
     False
     """
-    import vtk
-
     mapper = user_mapper(actor) if mapper is None else mapper
     if mapper is None or not mapper.GetScalarVisibility():
         return False
     data = mapper_input(mapper)
     if data is None:
         return False
+    if data.IsA("vtkCompositeDataSet"):  # a composite mapper: scalars shown on any block
+        it = data.NewIterator()
+        it.InitTraversal()
+        while not it.IsDoneWithTraversal():
+            block = it.GetCurrentDataObject()
+            if block is not None and block.IsA("vtkDataSet") and _shows_scalars(mapper, block):
+                return True
+            it.GoToNextItem()
+        return False
+    return _shows_scalars(mapper, data)
+
+
+def _shows_scalars(mapper, data) -> bool:
+    import vtk
+
     flag = vtk.reference(0)
     arr = vtk.vtkAbstractMapper.GetScalars(
         data,

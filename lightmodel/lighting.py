@@ -55,7 +55,9 @@ def _key(actor: Any) -> str:
 
 
 def _check_actor(actor: Any) -> None:
-    if not isinstance(actor, vtk.vtkProp3D):
+    # every VTK prop is accepted: those that are not surfaces (text, scalar bars, axes, volumes,
+    # assemblies) are left to VTK with one warning naming the kind
+    if not isinstance(actor, vtk.vtkProp):
         raise TypeError(f"actor must be a pyvista or VTK actor (vtkActor), got {actor!r} ({type(actor).__name__})")
 
 
@@ -103,7 +105,7 @@ class Lighting:
                  color_space: str = "srgb") -> None:
         self.actor, self.renderer = actor, renderer
         self._user_prop = actor.GetProperty() if isinstance(actor, vtk.vtkActor) else None
-        self.user_mapper = actor.GetMapper()
+        self.user_mapper = actor.GetMapper() if hasattr(actor, "GetMapper") else None
         self._impl: Any = None
         self._observer: int | None = None
         self._settings: tuple | None = None

@@ -383,3 +383,43 @@ def test_smooth_shading_on_a_mesh_without_normals_computes_them_on_a_copy(shadin
     lm.remove(actor)
     assert actor.GetMapper() is user
     pl.close()
+
+
+def _everything(pl):
+    mesh = _scalars(_sphere())
+    pl.add_mesh(mesh, scalars="z", show_scalar_bar=True)
+    pl.add_mesh(pv.Cube(center=(1.6, 0, 0)), color="tan", show_edges=True)
+    pl.add_composite(pv.MultiBlock([_scalars(_sphere(12)).translate((0, 1.6, 0))]), scalars="z")
+    pl.add_text("lightmodel", font_size=10)
+    pl.add_point_labels(np.array([[0.0, 0.0, 1.0]]), ["top"])
+    pl.add_legend([["sphere", "red"]])
+    pl.add_axes()
+    pl.show_bounds()
+    pl.add_volume(pv.Wavelet(extent=(0, 6, 0, 6, 0, 6)).scale(0.05).translate((-1.5, -1.5, -1.5)), show_scalar_bar=False)
+    return list(pl.renderer.actors.values())
+
+
+def test_every_prop_pyvista_adds_is_accepted_and_the_picture_kept():
+    """lm.apply on every prop of a busy scene (text, labels, legend, axes, bounds, scalar bar, volume,
+    composite with scalars): surfaces lit by the shader, the rest left to VTK with one warning per
+    kind, no exception, and VTK's picture within pyvista's threshold."""
+    imgs = []
+    for use in (False, True):
+        pl = offscreen_plotter(SIZE)
+        pl.camera_position = [(4.0, 3.0, 6.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
+        props = _everything(pl)
+        if use:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                lits = [lm.apply(p) for p in props]
+            kinds = [str(w.message) for w in caught]
+            assert len(kinds) == len(set(kinds))  # once per kind
+            backends = [lit.backend for lit in lits]
+            assert backends.count("shader") >= 3 and set(backends) <= {"shader", "vtk"}, backends
+        pl.ren_win.Render()
+        imgs.append(pl.screenshot(return_img=True))
+        if use:
+            for p in props:
+                lm.remove(p)
+        pl.close()
+    assert pv.compare_images(imgs[0], imgs[1]) < PYVISTA_ERROR

@@ -215,7 +215,7 @@ def unsupported_kind(actor) -> str | None:
     """
     import vtk
 
-    if not isinstance(actor, vtk.vtkActor):
+    if not isinstance(actor, vtk.vtkActor) or actor.IsA("vtkCubeAxesActor"):
         return f"{type(actor).__name__} (not a surface actor)"
     prop = actor.GetProperty()
     if prop is not None and prop.GetInterpolation() == _VTK_PBR:
