@@ -154,10 +154,22 @@ def as_rgb(value, name: str) -> tuple[float, float, float]:
 
 
 def import_colour():
-    """colour-science, imported without its notice about optional SciPy features."""
+    """colour-science, imported without its notice about optional SciPy features.
+
+    Without SciPy, colour-science puts a ``unittest.mock`` stand-in into
+    ``sys.modules["scipy"]``, which the user's other code (pyvista's opacity
+    transfer functions, numba) would then import as if it were SciPy. The stand-in
+    is taken out again: colour's own modules keep what they bound, nothing else sees it.
+    """
+    import sys
+    from unittest import mock
+
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*SciPy.*")
         import colour
+    for name in [n for n in sys.modules if n == "scipy" or n.startswith("scipy.")]:
+        if isinstance(sys.modules[name], mock.Mock):
+            del sys.modules[name]
     return colour
 
 

@@ -163,3 +163,14 @@ def test_gouraud_scalar_colours_match_numpy_linear():
                                            cmap="coolwarm", show_scalar_bar=False, smooth_shading=True))
     print(f"gouraud linear scalars shader vs NumPy: mean dE {mean_de:.3f}")
     assert mean_de < 0.5, mean_de
+
+
+def test_importing_colour_leaves_no_scipy_stand_in():
+    """colour-science mocks SciPy when it is missing; lightmodel takes the mock out again, so the
+    user's own ``import scipy`` (pyvista's opacity transfer functions) is not handed a MagicMock."""
+    import sys
+    from unittest import mock
+
+    lm.color.import_colour()
+    lm.temperature_to_rgb(3000)
+    assert not any(isinstance(m, mock.Mock) for n, m in sys.modules.items() if n.split(".")[0] == "scipy")
