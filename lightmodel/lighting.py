@@ -61,6 +61,12 @@ def _check_actor(actor: Any) -> None:
         raise TypeError(f"actor must be a pyvista or VTK actor (vtkActor), got {actor!r} ({type(actor).__name__})")
 
 
+def _shadows_on(renderer: Any) -> bool:
+    """Whether pyvista's shadow pass runs on ``renderer`` (``pl.enable_shadows()``)."""
+    passes = getattr(renderer, "_render_passes", None)
+    return getattr(passes, "_shadow_map_pass", None) is not None
+
+
 def _warn(message: str, *, once: bool = False) -> None:
     if once:
         if message in _WARNED:
@@ -146,6 +152,10 @@ class Lighting:
             return None  # lights given to apply have no shadow map
         from . import convert
 
+        if self.shading == "gouraud" and _shadows_on(self.renderer):
+            _warn("lightmodel: shading='gouraud' lights per vertex, where VTK's shadow maps are not sampled: "
+                  "this actor is lit without shadows (use the default shading='vtk' or 'phong' to keep them)",
+                  once=True)
         return convert.renderer_light_indices(self.renderer)
 
     def _drawn_shading(self, name: str) -> str:

@@ -423,3 +423,12 @@ def test_every_prop_pyvista_adds_is_accepted_and_the_picture_kept():
                 lm.remove(p)
         pl.close()
     assert pv.compare_images(imgs[0], imgs[1]) < PYVISTA_ERROR
+
+
+def test_gouraud_with_shadows_says_it_draws_no_shadows():
+    pl = offscreen_plotter(SIZE, lighting="none")
+    actors = _pass_scene(pl, "shadows")
+    with pytest.warns(RuntimeWarning, match="without shadows"):
+        lit = lm.apply(actors[1], shading="gouraud")
+    assert lit.backend == "shader" and lit.implementation.key.shadows == ()
+    pl.close()
