@@ -449,15 +449,21 @@ class NumpyBackend:
             self.evaluations["specular"] += 1
         if c.get("view") != (parallel, view):
             kw = {"view_direction": view} if parallel else {"eye": view}
+            buf = c.get("buf")
+            if buf is None or len(buf) != self._n:
+                buf = c["buf"] = np.empty((self._n, 3), np.float32)  # one scratch array, reused per move
             for side, sgn in c["sides"]:
                 s = shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_dependent",
                                 color_space=self.color_space, **kw)
-                rgb = np.clip(c["ad"][side] + s, 0.0, 1.0)
+                np.add(c["ad"][side], s, out=buf, casting="unsafe")
+                del s
+                np.clip(buf, 0.0, 1.0, out=buf)
                 if self.color_space == "linear":  # summed and clamped in linear light, then encoded
-                    rgb = np.clip(linear_to_srgb(rgb), 0.0, 1.0)
+                    buf[:] = np.clip(linear_to_srgb(buf), 0.0, 1.0)
                 arr, varr = self._arrays[side]
-                np.rint(rgb * 255.0, out=rgb)
-                arr[:] = rgb
+                buf *= 255.0
+                np.rint(buf, out=buf)
+                arr[:] = buf
                 varr.Modified()
             c["view"] = (parallel, view)
 
