@@ -8,7 +8,7 @@ identical to its Phong one. lightmodel's Gouraud is per vertex, as the textbook 
 """
 
 import lightmodel as lm
-from lightmodel.gallery import Camera, Surface, View, render_lightmodel, render_reference, render_vtk, run_script, \
+from lightmodel.tools.gallery import Camera, Surface, View, render_lightmodel, render_reference, render_vtk, run_script, \
     sphere, standard_panels
 
 MATERIAL = lm.Material(ambient=0.08, diffuse=(0.18, 0.42, 0.82), specular=0.8, shininess=120)

@@ -11,7 +11,7 @@ same rig and the two are configured to be equivalent.
 import numpy as np
 
 import lightmodel as lm
-from lightmodel.gallery import Surface, View, fit_camera, run_script, standard_panels
+from lightmodel.tools.gallery import Surface, View, fit_camera, run_script, standard_panels
 
 MATERIAL = lm.Material(ambient=0.1, diffuse=0.65, specular=0.45, shininess=50)
 RIG = [  # (colour, position in the camera's frame: right, up, towards the camera; in bounding radii)

@@ -13,7 +13,7 @@ off by a unit: VTK shifts and scales coordinates and lightmodel works in VTK's v
 import numpy as np
 
 import lightmodel as lm
-from lightmodel.gallery import Camera, Surface, View, run_script, sphere, standard_panels, translation
+from lightmodel.tools.gallery import Camera, Surface, View, run_script, sphere, standard_panels, translation
 
 SHININESS = (0.0, 1.0, 10.0, 128.0, 1000.0, 1e4)
 FAR = np.array([1e7, -1e7, 1e7])

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 import lightmodel as lm
-from lightmodel.gallery import Camera, Surface, View, interleaved_frame_times, run_script, setup_lightmodel, \
+from lightmodel.tools.gallery import Camera, Surface, View, interleaved_frame_times, run_script, setup_lightmodel, \
     setup_vtk, sphere, standard_panels
 
 KD = (0.75, 0.42, 0.2)

@@ -10,7 +10,7 @@ NumPy reference.
 """
 
 import lightmodel as lm
-from lightmodel.gallery import Camera, Surface, View, render_lightmodel, rotation, run_script, standard_panels
+from lightmodel.tools.gallery import Camera, Surface, View, render_lightmodel, rotation, run_script, standard_panels
 
 MATERIAL = lm.Material(ambient=0.1, diffuse=(0.35, 0.7, 0.45), specular=0.7, shininess=50)
 LIGHTS = [lm.AmbientLight(1.0), lm.PointLight((-2.5, 3.0, 5.0))]

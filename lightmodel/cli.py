@@ -3,8 +3,8 @@
 Usage::
 
     lightmodel render scene.toml -o out.png [--window-size W H] [--backend B] [--shading S]
-    lightmodel gallery [...]        # lightmodel.gallery.main
-    lightmodel bench [...]          # lightmodel.bench_cli.main
+    lightmodel gallery [...]        # lightmodel.tools.gallery.main
+    lightmodel bench [...]          # lightmodel.tools.bench.main
     lightmodel --help
 
 A scene file (TOML)
@@ -424,8 +424,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--window-size", nargs=2, type=int, metavar=("W", "H"), help="override window_size")
     r.add_argument("--backend", choices=_BACKENDS, help="override backend")
     r.add_argument("--shading", choices=_SHADINGS, help="override shading")
-    sub.add_parser("gallery", help="build the gallery (lightmodel.gallery)", add_help=False)
-    sub.add_parser("bench", help="run the benchmarks (lightmodel.bench_cli)", add_help=False)
+    sub.add_parser("gallery", help="build the gallery (lightmodel.tools.gallery)", add_help=False)
+    sub.add_parser("bench", help="run the benchmarks (lightmodel.tools.bench)", add_help=False)
     return p
 
 
@@ -462,7 +462,7 @@ def main(argv=None) -> int:
     if argv and argv[0] in ("gallery", "bench"):
         import importlib
 
-        module = importlib.import_module("lightmodel.gallery" if argv[0] == "gallery" else "lightmodel.bench_cli")
+        module = importlib.import_module(f"lightmodel.tools.{argv[0]}")
         return int(module.main(argv[1:]) or 0)
     import warnings
 

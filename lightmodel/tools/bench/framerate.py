@@ -1,11 +1,11 @@
 """Frame-rate benchmark of the shader backend beside VTK's built-in lighting.
 
-Run ``python -m lightmodel.bench_render`` (full grid, bounded: about 10-15
+Run ``python -m lightmodel.tools.bench.framerate`` (full grid, bounded: about 10-15
 minutes on 2 cores with llvmpipe) or ``--quick`` (under 2 minutes). Not a
 test: nothing here asserts a time.
 
-Method (see notes/measuring.md)
--------------------------------
+Method
+------
 * One render window per (mesh size, window size). Every contender is its own
   actor of the same mesh in that window; only one is visible at a time, so
   all programs are compiled before timing starts and nothing is rebuilt.
@@ -74,14 +74,7 @@ import json
 import os
 import sys
 import time
-
-os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
-if "--wall" not in sys.argv:
-    os.environ.setdefault("LP_NUM_THREADS", "0")
-if "--mesa-cache" not in sys.argv:
-    # Mesa's on-disk shader cache would turn a recompile into a lookup (8 ms
-    # instead of ~140 ms here) once the same source was compiled before
-    os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -276,8 +269,8 @@ def moving_light_compilations(frames=100):
 
 
 def main(argv=None):
-    """Command line: ``python -m lightmodel.bench_render [--quick] [--json PATH]``."""
-    p = argparse.ArgumentParser(prog="python -m lightmodel.bench_render", description=__doc__.split("\n")[0])
+    """Command line: ``python -m lightmodel.tools.bench.framerate [--quick] [--json PATH]``."""
+    p = argparse.ArgumentParser(prog="python -m lightmodel.tools.bench.framerate", description=(__doc__ or "").split("\n")[0])
     p.add_argument("--quick", action="store_true", help="a small grid, under ~2 minutes")
     p.add_argument("--runs", type=int, default=7, help="interleaved runs per grid point (>= 7)")
     p.add_argument("--frames", type=int, default=None, help="timed frames per run and contender")
@@ -291,6 +284,14 @@ def main(argv=None):
     p.add_argument("--mesa-cache", action="store_true", help="keep Mesa's on-disk shader cache (default: "
                    "disabled, so recompiles are measured cold)")
     args = p.parse_args(argv)
+    # Set before the first OpenGL context of the process (here, not at import: importing sets nothing).
+    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+    if not args.wall:
+        os.environ.setdefault("LP_NUM_THREADS", "0")
+    if not args.mesa_cache:
+        # Mesa's on-disk shader cache would turn a recompile into a lookup (8 ms
+        # instead of ~140 ms here) once the same source was compiled before
+        os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
     global _clock
     _clock = time.perf_counter if args.wall else time.process_time
     runs = max(7, args.runs)

@@ -1,0 +1,28 @@
+"""The benchmarks, as a tool: ``lightmodel bench`` and the frame-rate benchmark.
+
+Modules, by job
+---------------
+grid
+    What is measured: the scenes, contenders and one grid point.
+campaign
+    ``run``: the grid, the sweeps, and the files written under ``--out``.
+summary
+    The Pareto front, the plot and the shape checks.
+sweeps, oracles
+    The property sweeps (hypothesis, the ``bench`` extra) and the oracles
+    they run, also used by the test suite.
+framerate
+    Shader frame rates beside VTK's built-in lighting
+    (``python -m lightmodel.tools.bench.framerate``).
+window
+    Pixels and frame times of a render window.
+cli
+    The command line.
+"""
+
+from .campaign import run
+from .cli import main
+from .grid import COLUMNS, CONTENDERS, VTK_MAX_POWER
+from .summary import pareto_front
+
+__all__ = ["main", "run", "COLUMNS", "CONTENDERS", "VTK_MAX_POWER", "pareto_front"]

@@ -1,0 +1,369 @@
+"""The gallery's web pages, from the HTML templates shipped beside this module.
+
+The markup lives in ``templates/`` (:class:`string.Template` files, read with
+:mod:`importlib.resources`); Python fills in escaped values and repeats
+fragments. ``write_index`` also copies the page's stylesheet and script into
+``static/`` of the output folder.
+
+Defines
+-------
+write_index
+    ``index.html`` (and the extra pages) for scene results.
+scene_html
+    One scene's section: panels (click to enlarge), a before/after slider
+    (VTK ↔ lightmodel), agreement statements, statistics and exact values.
+html_table, page
+    A table and a stand-alone page in the gallery's style.
+extra_page, EXTRA_PAGES
+    The hook for more pages linked from the index (the Trade-offs page from
+    ``lightmodel bench`` output is one).
+
+Examples
+--------
+>>> print(html_table("t", ["a", "b"], [[1, "<2>"]]))
+<table class="stats"><caption>t</caption><thead><tr><th>a</th><th>b</th></tr></thead><tbody><tr><td>1</td><td>&lt;2&gt;</td></tr></tbody></table>
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import json
+import shutil
+from functools import cache
+from importlib.resources import files
+from pathlib import Path
+from string import Template
+from typing import Any, Callable, Iterable, Sequence
+
+import numpy as np
+
+from .findings import bench_findings
+from .images import DE_SCALE
+from .render import TIMED_FRAMES
+
+__all__ = ["write_index", "scene_html", "html_table", "page", "extra_page", "EXTRA_PAGES", "tradeoffs_page",
+           "STATIC_FILES"]
+
+#: Files of ``templates/`` copied into ``static/`` of every gallery.
+STATIC_FILES = ("style.css", "gallery.js")
+
+Link = tuple[str, str]
+PageBuilder = Callable[[Path, Path], "Link | None"]
+
+
+@cache
+def _template(name: str) -> Template:
+    return Template(files(__package__).joinpath("templates", name).read_text(encoding="utf-8"))
+
+
+def _fill(template: str, **values: object) -> str:
+    return _template(template).substitute(**{k: str(v) for k, v in values.items()}).rstrip("\n")
+
+
+def _esc(s: object) -> str:
+    return html.escape(str(s))
+
+
+def _num(v: Any, digits: int = 2) -> str:
+    if v is None or (isinstance(v, float) and not np.isfinite(v)):
+        return "–"
+    return f"{v:.{digits}f}"
+
+
+def html_table(title: str, columns: Sequence[object], rows: Iterable[Sequence[object]], note: str = "") -> str:
+    """A table of escaped cells, with an optional caption and a note under it."""
+    head = "".join(f"<th>{_esc(c)}</th>" for c in columns)
+    body = "".join("<tr>" + "".join(f"<td>{_esc(c)}</td>" for c in r) + "</tr>" for r in rows)
+    cap = f"<caption>{_esc(title)}</caption>" if title else ""
+    tail = f'<p class="note">{_esc(note)}</p>' if note else ""
+    return _fill("table.html", caption=cap, head=head, rows=body, note=tail)
+
+
+def page(title: str, body: str, back: str = "index.html", static: str = "static") -> str:
+    """A stand-alone page with the gallery's style, a link back and ``body`` (HTML)."""
+    return _fill("page.html", title=_esc(title), back=_esc(back), body=body, static=_esc(static)) + "\n"
+
+
+def _copy_static(out: Path) -> None:
+    dest = out / "static"
+    dest.mkdir(parents=True, exist_ok=True)
+    for name in STATIC_FILES:
+        (dest / name).write_bytes(files(__package__).joinpath("templates", name).read_bytes())
+
+
+# --------------------------------------------------------------------------- one scene
+def _size(p: dict, which: str, scale: float) -> str:
+    wh = p.get(f"{which}_size")
+    if not wh:
+        return ""
+    return f' width="{round(wh[0] * scale)}" height="{round(wh[1] * scale)}"'
+
+
+#: Panels are shown this much larger than their pixel size; a click shows them at up to the window's size.
+PANEL_SCALE = 1.25
+#: The before/after slider shows its two images this much larger (pixelated: pixels stay visible).
+COMPARE_SCALE = 2.0
+
+
+def _panel_html(p: dict, scene_dir: str) -> str:
+    badge = ""
+    if p["error"]:
+        badge = '<span class="badge failed">failed</span>'
+    elif p["relation"]:
+        badge = f'<span class="badge {p["relation"]}">{_esc(p["relation"])}</span>'
+    imgs = ""
+    if p["image"]:
+        imgs += _fill("image.html", src=_esc(f"{scene_dir}/{p['image']}"), alt=_esc(p["label"]), cls="",
+                      size=_size(p, "image", PANEL_SCALE))
+    if p["heatmap"]:
+        imgs += _fill("image.html", src=_esc(f"{scene_dir}/{p['heatmap']}"), cls=' class="de"',
+                      alt=_esc(f"ΔE2000 of {p['label']} against {p['compare_to']}"),
+                      size=_size(p, "heatmap", PANEL_SCALE))
+    cap = f"<b>{_esc(p['label'])}</b>{badge}"
+    if p["stats"]:
+        s = p["stats"]
+        cap += (f"<br>ΔE00 against <i>{_esc(p['compare_to'])}</i>: mean {_num(s['mean'])}, "
+                f"p95 {_num(s['p95'])}, max {_num(s['max'])}")
+    if p["ms"] is not None:
+        cap += f"<br>{_num(p['ms'], 1)} ms per {_esc(p['ms_label'])}"
+    if p["note"]:
+        cap += f"<br>{_esc(p['note'])}"
+    for n in p["notes"]:
+        cap += f"<br><i>{_esc(n)}</i>"
+    if p["error"]:
+        cap += f'<div class="error">{_esc(p["error"])}</div>'
+    return _fill("panel.html", cls=' class="failed"' if p["error"] else "", key=_esc(p["key"]), images=imgs,
+                 caption=cap)
+
+
+def _stats_table(panels: list[dict]) -> str:
+    rows = []
+    for p in panels:
+        s = p["stats"] or {}
+        rows.append([
+            p["label"],
+            p["compare_to"] or ("(reference)" if p["relation"] == "reference" else ""),
+            _num(s.get("mean")), _num(s.get("p95")), _num(s.get("max")),
+            (_num(p["ms"], 1) + (" (NumPy)" if p["ms_label"] != "frame" else "")) if p["ms"] is not None else "–",
+            "failed" if p["error"] else (p["relation"] or ""),
+        ])
+    return html_table("", ["panel", "compared with", "mean ΔE", "p95 ΔE", "max ΔE", "ms/frame", ""], rows)
+
+
+def _agreement_html(panels: list[dict]) -> str:
+    out = ""
+    for p in panels:
+        s = p["stats"]
+        if p["relation"] == "equivalent" and s:
+            out += (f'<div class="agree">Configured equivalent — <b>{_esc(p["label"])}</b> against '
+                    f'<i>{_esc(p["compare_to"])}</i>: ΔE00 mean {_num(s["mean"])}, p95 {_num(s["p95"])}, '
+                    f'max {_num(s["max"])} over {s["pixels"]} pixels'
+                    + (f'; largest difference {s["levels"]}/255 in a channel' if "levels" in s else "") + ".</div>")
+        elif p["relation"] == "differs" and p["note"]:
+            fig = f" (ΔE00 mean {_num(s['mean'])}, p95 {_num(s['p95'])})" if s else ""
+            out += f'<div class="differ">Differs on purpose — <b>{_esc(p["label"])}</b>{fig}: {_esc(p["note"])}</div>'
+    return out
+
+
+def compare_pair(res: dict) -> tuple[dict, dict, dict] | None:
+    """The first VTK built-in panel and lightmodel shader panel of one shading in one section (``KEY``
+    and its ``lm-`` twin, e.g. ``vtk-phong`` and ``lm-phong``), both rendered: ``(vtk, lm, section)``."""
+    panels = res.get("panels", [])
+    by_key = {p["key"]: p for p in panels}
+    for p in panels:
+        if "vtk-" not in p["key"] or not p["image"]:
+            continue
+        twin = by_key.get(p["key"].replace("vtk-", "lm-", 1))
+        if twin is not None and twin["image"] and twin["section"] == p["section"] \
+                and twin.get("image_size") == p.get("image_size"):
+            sections = res.get("sections", [])
+            return p, twin, sections[p["section"]] if p["section"] < len(sections) else {"title": ""}
+    return None
+
+
+def _compare_html(res: dict, scene_dir: str) -> str:
+    pair = compare_pair(res)
+    if pair is None:
+        return ""
+    vtk, lm, sec = pair
+    wh = vtk.get("image_size") or (320, 320)
+    return _fill("compare.html", before=_esc(f"{scene_dir}/{vtk['image']}"), after=_esc(f"{scene_dir}/{lm['image']}"),
+                 before_label=_esc(vtk["label"]), after_label=_esc(lm["label"]),
+                 size=_size(vtk, "image", COMPARE_SCALE), width=round(wh[0] * COMPARE_SCALE),
+                 section=_esc(sec.get("title") or res["title"]))
+
+
+def scene_html(res: dict, scene_dir: str) -> str:
+    """One scene's section of the index page."""
+    failed = res["status"] != "ok"
+    badges = ' <span class="badge failed">failed</span>' if failed else ""
+    if res.get("stale"):
+        badges += ' <span class="badge reference">from an earlier run</span>'
+    h = ""
+    if res.get("description"):
+        h += f'<p class="desc">{_esc(res["description"])}</p>'
+    meta = []
+    if res.get("source"):
+        meta.append(f'<a href="{_esc(res["source"])}">scene source</a>')
+    if res.get("seconds") is not None:
+        meta.append(f"rendered in {res['seconds']:.1f} s")
+    if meta:
+        h += f'<p class="note">{" · ".join(meta)}</p>'
+    if res.get("error"):
+        h += f'<div class="error">{_esc(res["error"])}</div>'
+    for n in res.get("notes", []):
+        h += f'<p class="note">{_esc(n)}</p>'
+    h += _compare_html(res, scene_dir)
+    panels = res.get("panels", [])
+    for i, sec in enumerate(res.get("sections", [])):
+        ps = [p for p in panels if p["section"] == i]
+        if sec["title"]:
+            h += f"<h3>{_esc(sec['title'])}</h3>"
+        if sec["text"]:
+            h += f'<p class="desc">{_esc(sec["text"])}</p>'
+        if ps:
+            h += '<div class="grid">' + "".join(_panel_html(p, scene_dir) for p in ps) + "</div>"
+            h += _agreement_html(ps)
+            h += _stats_table(ps)
+        h += sec.get("extra_html", "")
+        if sec["values"]:
+            h += ('<details><summary>Exact material and light values</summary>'
+                  f'<pre class="values">{_esc(sec["values"])}</pre></details>')
+    return _fill("scene.html", cls="scene failed" if failed else "scene", name=_esc(res["name"]),
+                 title=_esc(res["title"]), badges=badges, content=h)
+
+
+_GROUPS = (("VTK built-in", "VTK built-in"), ("lightmodel shader", "lightmodel shader"),
+           ("lightmodel NumPy backend", "NumPy backend"))
+
+
+def _summary_html(results: list[dict]) -> str:
+    """Agreement at a glance: per scene and renderer, the worst ΔE among panels configured equivalent."""
+    rows: list[list[object]] = []
+    for r in results:
+        eq = [p for p in r.get("panels", []) if p["relation"] == "equivalent" and p["stats"]]
+        row: list[object] = [r["title"], r["status"]]
+        for prefix, _ in _GROUPS:
+            ps = [p for p in eq if p["label"].startswith(prefix)]
+            if ps:
+                row.append(" / ".join(_num(max(p["stats"][k] for p in ps)) for k in ("mean", "p95", "max")))
+            else:
+                row.append("–")
+        row.append(sum(p["relation"] == "differs" for p in r.get("panels", [])))
+        rows.append(row)
+    cols = ["scene", "status"] + [f"{name}: mean / p95 / max ΔE" for _, name in _GROUPS] + ["panels that differ on purpose"]
+    return ('<section class="scene"><h2>Agreement at a glance</h2>' + html_table("", cols, rows)
+            + '<p class="note">ΔE00 against the NumPy model, over the panels configured to be equivalent (the worst '
+              'of each renderer in the scene). Panels that differ on purpose are not counted here; each says why.</p>'
+              '</section>')
+
+
+# --------------------------------------------------------------------------- extra pages (hook)
+#: Page builders: ``fn(out_dir, bench_dir) -> (link title, relative href) | None``.
+EXTRA_PAGES: list[PageBuilder] = []
+
+
+def extra_page(fn: PageBuilder) -> PageBuilder:
+    """Register a page builder; it returns ``(title, href)`` when its page was written, else None."""
+    EXTRA_PAGES.append(fn)
+    return fn
+
+
+def _csv_table(path: Path, max_rows: int = 200) -> str:
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        return ""
+    note = f"first {max_rows} of {len(rows) - 1} rows" if len(rows) - 1 > max_rows else ""
+    return html_table(path.name, rows[0], rows[1 : max_rows + 1], note)
+
+
+_GRID_INTRO = (
+    "<p>Every point of the grid below is one measurement: a scene, a shading mode, a backend, a "
+    "tessellation and a shininess, timed (median of interleaved frames for the shader and VTK, of "
+    "evaluations for NumPy) and compared with the reference (CIEDE2000 over covered pixels: the "
+    "analytic surface for the sphere, torus and superquadric; per-fragment Phong for real meshes, "
+    "which have no ground truth). The left plot is time against the worst pixel's error with the "
+    "Pareto front; red circles are what <code>shading=\"auto\"</code> chose. The right plot is "
+    "the error of each mode against tessellation.</p>")
+
+
+def _bench_summary(results: dict) -> str:
+    """The benchmark's measured findings (``results.json``) as HTML: statements, then the tables behind them."""
+    out = _GRID_INTRO
+    settings = results.get("settings", {})
+    if settings:
+        out += (f'<p class="note">Grid: sizes {_esc(settings.get("sizes"))}, shininess '
+                f'{_esc(settings.get("shininess"))}, window {_esc(settings.get("window"))}, scenes '
+                f'{_esc(settings.get("scenes"))}{" (quick run)" if settings.get("quick") else ""}; '
+                f'{_num(results.get("seconds", {}).get("total"), 0)} s.</p>')
+    found = bench_findings(results)
+    if found:
+        out += "<h3>What these measurements show</h3><ul>" + "".join(f"<li>{_esc(s)}</li>" for s in found) + "</ul>"
+    rows = []
+    for scene, shape in results.get("shape", {}).items():
+        if shape:
+            rows.append([scene, shape["gouraud_error_falls_with_tessellation"],
+                         shape["gouraud_error_rises_with_shininess"], shape["phong_error_at_most_gouraud"],
+                         _num(shape["phong_over_gouraud_frame_time_median"])])
+    if rows:
+        out += html_table("Shape of the trade, counted", ["scene", "Gouraud error falls with tessellation",
+                                                         "Gouraud error rises with shininess",
+                                                         "Phong error ≤ Gouraud's", "Phong / Gouraud frame time"],
+                          rows)
+    ext = {k: v for k, v in results.get("extremes", {}).items() if isinstance(v, dict) and "tried" in v}
+    if ext:
+        out += html_table("Property-based sweeps at the extremes (hypothesis)", ["sweep", "tried", "failed"],
+                          [[k, v["tried"], v["failed"]] for k, v in ext.items()])
+    return out
+
+
+@extra_page
+def tradeoffs_page(out: Path, bench: Path) -> Link | None:
+    """The "Trade-offs" page, when the benchmark has written ``pareto.png`` (and tables) in ``bench``."""
+    png = bench / "pareto.png"
+    if not png.is_file():
+        return None
+    dest = out / "tradeoffs"
+    dest.mkdir(parents=True, exist_ok=True)
+    body = ""
+    js = bench / "results.json"
+    if js.is_file():
+        body += _bench_summary(json.loads(js.read_text(encoding="utf-8")))
+    for img in sorted(bench.glob("*.png")):
+        shutil.copyfile(img, dest / img.name)
+        body += (f'<figure style="max-width:1440px"><a class="zoom" href="tradeoffs/{_esc(img.name)}" '
+                 f'data-caption="{_esc(img.name)}"><img src="tradeoffs/{_esc(img.name)}" alt="{_esc(img.stem)}" '
+                 f'style="width:100%;max-width:1440px"></a><figcaption>{_esc(img.name)}</figcaption></figure>')
+    for csvf in sorted(bench.glob("*.csv")):
+        shutil.copyfile(csvf, dest / csvf.name)
+        body += _csv_table(csvf) + f'<p class="note"><a href="tradeoffs/{_esc(csvf.name)}">{_esc(csvf.name)}</a></p>'
+    for jsf in sorted(bench.glob("*.json")):
+        shutil.copyfile(jsf, dest / jsf.name)
+        body += f'<p class="note"><a href="tradeoffs/{_esc(jsf.name)}">{_esc(jsf.name)}</a></p>'
+    (out / "tradeoffs.html").write_text(page("Trade-offs: speed against accuracy", body), encoding="utf-8")
+    return ("Trade-offs", "tradeoffs.html")
+
+
+# --------------------------------------------------------------------------- the index
+def write_index(out: Path, results: list[dict], *, bench: Path, elapsed: float | None = None) -> Path:
+    """Write ``index.html``, the extra pages and ``static/`` for scene results; returns the index's path."""
+    out.mkdir(parents=True, exist_ok=True)
+    _copy_static(out)
+    links = [link for fn in EXTRA_PAGES if (link := fn(out, bench))]
+    nav = "".join(
+        f'<a href="#{_esc(r["name"])}"{" class=failed" if r["status"] != "ok" else ""}>{_esc(r["title"])}</a>'
+        for r in results
+    )
+    nav += "".join(f'<a href="{_esc(href)}"><b>{_esc(t)}</b></a>' for t, href in links)
+    n_failed = sum(r["status"] != "ok" for r in results)
+    summary = f"{len(results)} scenes, {n_failed} failed." if n_failed else f"{len(results)} scenes."
+    if elapsed is not None:
+        summary += f" Built in {elapsed:.0f} s."
+    body = _summary_html(results) + "".join(scene_html(r, f"scenes/{r['name']}") for r in results)
+    text = _fill("index.html", de_scale=f"{DE_SCALE:g}", timed_frames=TIMED_FRAMES, summary=_esc(summary), nav=nav,
+                 body=body) + "\n"
+    path = out / "index.html"
+    path.write_text(text, encoding="utf-8")
+    return path
