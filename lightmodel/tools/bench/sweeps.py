@@ -13,6 +13,7 @@ require_hypothesis
 
 from __future__ import annotations
 
+import importlib
 import time
 from typing import Any, Callable
 
@@ -23,6 +24,10 @@ from .oracles import check_render_agreement, check_shade_extremes, needle, on_cu
 __all__ = ["extremes_sweep", "require_hypothesis", "MissingExtra"]
 
 
+#: The module the sweeps need (``require_hypothesis`` imports it by this name).
+HYPOTHESIS = "hypothesis"
+
+
 class MissingExtra(RuntimeError):
     """A part of a tool needs an optional dependency that is not installed; the message names the extra."""
 
@@ -30,7 +35,7 @@ class MissingExtra(RuntimeError):
 def require_hypothesis() -> None:
     """Raise :class:`MissingExtra` unless hypothesis can be imported."""
     try:
-        import hypothesis  # noqa: F401
+        importlib.import_module(HYPOTHESIS)
     except ImportError:
         raise MissingExtra("the property sweeps of lightmodel bench need hypothesis, in the 'bench' extra: "
                            "pip install 'lightmodel[bench]' (or run with --examples 0 to measure the grid only)"

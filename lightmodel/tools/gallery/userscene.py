@@ -82,7 +82,12 @@ def _read(path: Path) -> dict[str, Any]:
 
     mesh = pv.read(path)
     if isinstance(mesh, pv.MultiBlock):
-        mesh = mesh.combine().extract_surface(algorithm="dataset_surface")
+        mesh = mesh.combine()
+    if not isinstance(mesh, pv.PolyData):
+        mesh = mesh.extract_surface(algorithm="dataset_surface")
+    if mesh.GetNumberOfPolys() + mesh.GetNumberOfStrips() == 0:
+        raise ValueError(f"{path}: pyvista.read found no surface to show ({mesh.n_points} points, "
+                         f"{mesh.n_cells} cells, none of them polygons)")
     return {"mesh": mesh, "material": None, "lights": None, "camera": {}, "window_size": MAX_PANEL}
 
 

@@ -1,4 +1,5 @@
-"""A tiny ``lightmodel bench`` run into a temporary folder: its files and columns (no timing assertions)."""
+"""lightmodel.tools.bench.campaign: a tiny ``lightmodel bench`` run into a temporary folder, its files and
+columns (no timing assertions); the command writes under the current folder."""
 
 from __future__ import annotations
 
@@ -8,7 +9,8 @@ import json
 import pytest
 
 from conftest import require_gl
-from lightmodel import bench_cli
+from lightmodel.tools import bench as bench_cli
+from lightmodel.tools.bench import cli
 
 
 @pytest.fixture(scope="module")
@@ -50,13 +52,18 @@ def test_json_copy_and_sweep_counts(tiny):
     assert "sphere" in data["shape"] and "points" in data["auto"]
 
 
-def test_pareto_front():
-    assert bench_cli.pareto_front([1, 2, 3], [3, 2, 1]) == [0, 1, 2]
-    assert bench_cli.pareto_front([1, 2, 3], [1, 2, 3]) == [0]
-
-
-def test_cli_help_and_dispatch(capsys):
+def test_cli_help(capsys):
     with pytest.raises(SystemExit) as e:
-        bench_cli.main(["--help"])
+        cli.main(["--help"])
     assert e.value.code == 0
-    assert "--quick" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "--quick" in out and "./build/bench" in out
+
+
+def test_default_output_is_under_the_current_folder(tmp_path, monkeypatch):
+    require_gl()
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["--sizes", "100", "--shininess", "10", "--scenes", "sphere", "--window", "32", "32",
+                     "--rounds", "1", "--examples", "0"]) == 0
+    assert sorted(p.name for p in (tmp_path / "build" / "bench").iterdir()) == ["pareto.png", "results.csv",
+                                                                                "results.json"]

@@ -1,5 +1,5 @@
-"""The gallery: a subset built into a temporary folder, its links and images, failure reporting,
-the Trade-offs hook, determinism, and the page as headless Chromium shows it."""
+"""lightmodel.tools.gallery.runner and .cli: a subset built into a temporary folder, its links and images,
+failure reporting, exit status, determinism; nothing written beside the scene scripts."""
 
 from __future__ import annotations
 
@@ -17,7 +17,8 @@ import pytest
 
 from conftest import in_ci, require_gl
 
-from lightmodel import gallery as g
+from lightmodel.tools import gallery as g
+from lightmodel.tools.gallery import sources
 
 SUBSET = ["05_separate_light_colours"]  # a quick scene that exercises every kind of panel
 
@@ -27,7 +28,7 @@ TINY_SCENE = '''
 One sphere: the reference, VTK and the lightmodel shader.
 """
 import lightmodel as lm
-from lightmodel.gallery import Camera, Surface, View, run_script, sphere, standard_panels
+from lightmodel.tools.gallery import Camera, Surface, View, run_script, sphere, standard_panels
 
 VIEW = View([Surface(sphere(24), lm.Material(ambient=0.1, diffuse=(0.9, 0.4, 0.1), specular=0.5, shininess=30))],
             [lm.AmbientLight(1.0), lm.PointLight((2, 3, 5))], Camera((0, 0, 4.5), (0, 0, 0)), window_size=(96, 96))
@@ -110,7 +111,7 @@ def _read_png(path: Path) -> np.ndarray:
 def built(tmp_path_factory):
     require_gl()
     out = tmp_path_factory.mktemp("gallery")
-    index, results = g.build(out, only=SUBSET, bench=out / "no-bench")
+    index, results = g.build(out, sources.select(sources.bundled_scenes(), SUBSET), bench=out / "no-bench")
     return index, results
 
 
@@ -189,10 +190,11 @@ def test_failed_scenes_reported_and_others_render(scenes_dir, tmp_path):
 
 def test_exit_status_of_the_command(scenes_dir, tmp_path):
     env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
-    cmd = [sys.executable, "-m", "lightmodel.gallery", "--scenes", str(scenes_dir), "--out", str(tmp_path)]
+    cmd = [sys.executable, "-m", "lightmodel.tools.gallery", "--scenes", str(scenes_dir), "--out", str(tmp_path)]
     bad = subprocess.run(cmd + ["--only", "broken"], env=env, capture_output=True, text=True, timeout=120)
     assert bad.returncode == 1 and "02_broken" in bad.stderr
     assert "1/1" in bad.stderr  # the progress bar
+    assert "gallery: 02_broken failed" in bad.stderr
 
 
 def test_exit_status_zero_when_all_scenes_render(scenes_dir, tmp_path):
@@ -222,94 +224,20 @@ def test_rerun_gives_identical_images(scenes_dir, tmp_path):
             pytest.fail(f"{name} differs between two runs: {detail}")
 
 
-def test_tradeoffs_page_when_bench_output_exists(tmp_path):
-    from PIL import Image
-
-    bench = tmp_path / "bench"
-    bench.mkdir()
-    Image.new("RGB", (40, 30), (200, 30, 30)).save(bench / "pareto.png")
-    (bench / "pareto.csv").write_text("backend,shading,ms,dE_p95\nshader,phong,12.5,0.1\nnumpy,gouraud,40,0.9\n")
-    out = tmp_path / "out"
-    index = g.write_index(out, [], bench=bench)
-    text = index.read_text(encoding="utf-8")
-    assert 'href="tradeoffs.html"' in text and "Trade-offs" in text
-    page = out / "tradeoffs.html"
-    links = _local_targets(page, _parse(page).links)
-    assert links and all(p.is_file() for _, p in links)
-    assert "shader" in page.read_text(encoding="utf-8")  # the table
-
-
-def test_extra_page_hook_is_extensible(tmp_path):
-    @g.extra_page
-    def _demo(out, bench):
-        (out / "demo.html").write_text("<p>demo</p>")
-        return ("Demo", "demo.html")
-
-    try:
-        text = g.write_index(tmp_path, [], bench=tmp_path / "none").read_text(encoding="utf-8")
-        assert 'href="demo.html"' in text
-    finally:
-        g.EXTRA_PAGES.remove(_demo)
-
-
-# --------------------------------------------------------------------------- the pieces
-def test_vtk_equivalent_folds_ambient_and_names_what_vtk_cannot_do():
-    import lightmodel as lm
-
-    m = lm.Material(ambient=0.5, diffuse=(0.2, 0.4, 0.6), specular=0.3, shininess=500)
-    lights = [lm.AmbientLight(0.4), lm.PointLight((0, 0, 5), ambient=0.2, diffuse="red", specular="blue")]
-    prop, vl, notes = g.vtk_equivalent(m, lights)
-    assert prop["ambient_color"] == pytest.approx((0.3, 0.3, 0.3))  # ka·ΣLa
-    assert prop["specular_power"] == 128
-    assert vl[0]["kind"] == "positional" and vl[0]["color"] == (1.0, 0.0, 0.0)
-    assert any("128" in n for n in notes) and any("Ls" in n for n in notes)
-    _, _, none = g.vtk_equivalent(m.replace(shininess=20), [lm.AmbientLight(), lm.DirectionalLight((0, 0, -1))])
-    assert none == []
-
-
-def test_reference_renderer_agrees_with_vtk():
+def test_scene_scripts_leave_nothing_beside_them(scenes_dir, tmp_path):
     require_gl()
-    import lightmodel as lm
-    from lightmodel import metrics
-
-    view = g.View([g.Surface(g.sphere(20), lm.Material(ambient=0.1, diffuse=0.7, specular=0.5, shininess=40))],
-                  [lm.AmbientLight(1.0), lm.PointLight((2, 3, 5)), lm.DirectionalLight((1, 0, -1), diffuse=0.3,
-                                                                                         specular=0.3)],
-                  g.Camera((0, 0, 4.5), (0, 0, 0)), window_size=(120, 120))
-    ref = g.render_reference(view, "phong")
-    vtk = g.render_vtk(view, "phong", time_it=False)
-    assert ref.mask.sum() > 3000
-    stats = metrics.summarize(metrics.delta_e_image(ref.image, vtk.image), ref.mask)
-    assert stats["p95"] < 0.5 and stats["max"] < 2.0
+    before = sorted(p.name for p in scenes_dir.rglob("*"))
+    assert g.main(["--scenes", str(scenes_dir), "--out", str(tmp_path), "--only", "tiny"]) == 0
+    assert sorted(p.name for p in scenes_dir.rglob("*")) == before  # no __pycache__, no logs
 
 
-# --------------------------------------------------------------------------- in a browser
-def _chromium() -> str | None:
-    for name in ("chromium", "chromium-browser"):
-        found = shutil.which(name)
-        if found:
-            return found
-    return "/usr/bin/chromium" if Path("/usr/bin/chromium").is_file() else None
+def test_own_script_named_on_the_command_line(scenes_dir, tmp_path):
+    require_gl()
+    assert g.main([str(scenes_dir / "01_tiny.py"), "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "index.html").read_text(encoding="utf-8")
+    assert "A tiny scene" in text and "Gouraud against Phong" not in text  # the bundled scenes are not listed
 
 
-def test_page_in_headless_chromium(built, tmp_path):
-    exe = _chromium()
-    if exe is None:
-        msg = "Chromium not found: install it with `apt-get install chromium` (Debian) to run this test"
-        if in_ci():
-            pytest.fail(msg + " (CI=true: this test must run; .ci/run installs it)")
-        pytest.skip(msg)
-    index, _ = built
-    shot = tmp_path / "page.png"
-    cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-           "--disable-background-networking", "--disable-component-update", "--disable-sync", "--hide-scrollbars",
-           f"--user-data-dir={tmp_path / 'profile'}", f"--screenshot={shot}", "--window-size=1400,1800",
-           index.resolve().as_uri()]
-    run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    assert shot.is_file(), f"Chromium wrote no screenshot (exit {run.returncode}): {run.stderr[-2000:]}"
-    img = _read_png(shot)
-    flat = img.reshape(-1, 3)
-    assert (flat != flat[0]).any(axis=1).sum() > 10000, "the screenshot is blank"
-    # The rendered panels (orange/purple spheres and tori, magma heatmaps) must show: many saturated pixels,
-    # far more than the page's own coloured badges and links could give.
-    assert _colourful_pixels(img) > 20000, "the screenshot shows no images"
+def test_missing_file_is_named(tmp_path):
+    with pytest.raises(SystemExit, match="no such file: nothere.vtp"):
+        g.main(["nothere.vtp", "--out", str(tmp_path)])
