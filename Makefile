@@ -2,32 +2,40 @@
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
+BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.lightmodel-installed
 
-.PHONY: test gallery bench install clean
+.PHONY: test lint gallery bench install clean
 
 # Re-install only when the project's metadata changed (or on a fresh machine).
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test]'
+	$(PY) -m pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
 install: $(STAMP)
 
-test: $(STAMP)
+test: lint
 	$(PY) -m pytest -q
 
+# ruff and mypy must pass. The layers contract (import-linter) is reported, and fails the run only once
+# the core keeps it: then drop the `|| echo` below.
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/mypy
+	$(BIN)/lint-imports --no-cache || echo "make lint: the layers contract is broken (see above); not failing yet"
+
 # The trade-off page needs benchmark results: a quick run (a minute or two) when no
-# fuller ones are there (`lightmodel bench` writes the full grid to build/bench/).
+# fuller ones are there (`make bench` writes the full grid to build/bench/).
 gallery: $(STAMP)
-	test -f build/bench/results.csv || $(PY) -m lightmodel.bench_cli --quick --out build/bench
-	$(PY) -m lightmodel.gallery
+	test -f build/bench/results.csv || $(BIN)/lightmodel bench --quick --out build/bench
+	$(BIN)/lightmodel gallery --out build/gallery --bench build/bench
 
 bench: $(STAMP)
 	$(PY) -m lightmodel.bench shade
-	$(PY) -m lightmodel.bench_render --quick
-	$(PY) -m lightmodel.bench_cli --out build/bench
+	$(PY) -m lightmodel.tools.bench.framerate --quick
+	$(BIN)/lightmodel bench --out build/bench
 
 clean:
 	rm -rf build

@@ -8,8 +8,17 @@ identical to its Phong one. lightmodel's Gouraud is per vertex, as the textbook 
 """
 
 import lightmodel as lm
-from lightmodel.tools.gallery import Camera, Surface, View, render_lightmodel, render_reference, render_vtk, run_script, \
-    sphere, standard_panels
+from lightmodel.tools.gallery import (
+    Camera,
+    Surface,
+    View,
+    render_lightmodel,
+    render_reference,
+    render_vtk,
+    run_script,
+    sphere,
+    standard_panels,
+)
 
 MATERIAL = lm.Material(ambient=0.08, diffuse=(0.18, 0.42, 0.82), specular=0.8, shininess=120)
 LIGHTS = [lm.AmbientLight(1.0), lm.PointLight((2.0, 3.0, 7.0))]

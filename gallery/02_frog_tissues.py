@@ -11,7 +11,15 @@ colour per light.
 import numpy as np
 
 import lightmodel as lm
-from lightmodel.tools.gallery import Surface, View, fit_camera, label_colors, render_lightmodel, run_script, standard_panels
+from lightmodel.tools.gallery import (
+    Surface,
+    View,
+    fit_camera,
+    label_colors,
+    render_lightmodel,
+    run_script,
+    standard_panels,
+)
 
 MATERIAL = lm.Material(ambient=0.22, diffuse=0.85, specular=0.35, shininess=40)
 

@@ -13,8 +13,19 @@ cofactor maps every normal to ±z and lights the disc correctly.
 import numpy as np
 
 import lightmodel as lm
-from lightmodel.tools.gallery import Camera, Surface, View, render_lightmodel, render_reference, render_vtk, rotation, \
-    run_script, scaling, sphere, standard_panels
+from lightmodel.tools.gallery import (
+    Camera,
+    Surface,
+    View,
+    render_lightmodel,
+    render_reference,
+    render_vtk,
+    rotation,
+    run_script,
+    scaling,
+    sphere,
+    standard_panels,
+)
 
 MATERIAL = lm.Material(ambient=0.1, diffuse=(0.85, 0.55, 0.25), specular=0.7, shininess=60)
 M_SCALED = rotation((1, 0, 0), 25) @ rotation((0, 0, 1), 35) @ scaling(2.0, 0.55, 1.0)

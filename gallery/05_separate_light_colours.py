@@ -10,8 +10,17 @@ The last section shows the three terms of the same scene one at a time.
 """
 
 import lightmodel as lm
-from lightmodel.tools.gallery import Camera, Surface, View, render_reference, render_vtk, run_script, sphere, \
-    standard_panels, vtk_relation
+from lightmodel.tools.gallery import (
+    Camera,
+    Surface,
+    View,
+    render_reference,
+    render_vtk,
+    run_script,
+    sphere,
+    standard_panels,
+    vtk_relation,
+)
 
 MATERIAL = lm.Material(ambient=0.35, diffuse=0.75, specular=0.85, shininess=45)
 LIGHTS = [

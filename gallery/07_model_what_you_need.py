@@ -15,8 +15,17 @@ import time
 import numpy as np
 
 import lightmodel as lm
-from lightmodel.tools.gallery import Camera, Surface, View, interleaved_frame_times, run_script, setup_lightmodel, \
-    setup_vtk, sphere, standard_panels
+from lightmodel.tools.gallery import (
+    Camera,
+    Surface,
+    View,
+    interleaved_frame_times,
+    run_script,
+    setup_lightmodel,
+    setup_vtk,
+    sphere,
+    standard_panels,
+)
 
 KD = (0.75, 0.42, 0.2)
 VARIANTS = {

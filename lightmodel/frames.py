@@ -27,16 +27,21 @@ the input tuple itself, with no matrix work.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from .scene import Light
 
 __all__ = ["camera_light_matrix", "lights_in_world", "has_camera_lights"]
 
 
-def _vtk_matrix(m) -> np.ndarray:
+def _vtk_matrix(m: Any) -> np.ndarray:
     return np.array([[m.GetElement(i, j) for j in range(4)] for i in range(4)])
 
 
-def camera_light_matrix(camera) -> np.ndarray:
+def camera_light_matrix(camera: Any) -> np.ndarray:
     """The camera-light-to-world matrix of a camera.
 
     Parameters
@@ -64,7 +69,7 @@ def camera_light_matrix(camera) -> np.ndarray:
     return np.linalg.inv(view) @ post
 
 
-def has_camera_lights(lights) -> bool:
+def has_camera_lights(lights: Any) -> bool:
     """Whether any light is in the camera frame.
 
     Examples
@@ -82,7 +87,7 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
-def lights_in_world(lights, camera) -> tuple:
+def lights_in_world(lights: Any, camera: Any) -> tuple[Light, ...]:
     """The lights in world coordinates for the given camera.
 
     Parameters
@@ -139,7 +144,7 @@ def lights_in_world(lights, camera) -> tuple:
         if getattr(light, "frame", "world") != "camera":
             out.append(light)
             continue
-        changes = {"frame": "world"}
+        changes: dict[str, object] = {"frame": "world"}
         if hasattr(light, "position"):
             changes["position"] = tuple(float(c) for c in m[:3, :3] @ light.position + m[:3, 3])
         if hasattr(light, "direction"):

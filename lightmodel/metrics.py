@@ -12,14 +12,17 @@ covered_mask
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .color import import_colour
 
 __all__ = ["delta_e_image", "summarize", "covered_mask", "erode", "to_float_rgb"]
 
 
-def to_float_rgb(img) -> np.ndarray:
+def to_float_rgb(img: ArrayLike) -> np.ndarray:
     """An (H, W, 3[+1]) image as float64 RGB in [0, 1] (alpha dropped)."""
     a = np.asarray(img)
     if a.ndim != 3 or a.shape[2] not in (3, 4):
@@ -30,7 +33,7 @@ def to_float_rgb(img) -> np.ndarray:
     return a.astype(np.float64)
 
 
-def delta_e_image(a, b) -> np.ndarray:
+def delta_e_image(a: ArrayLike, b: ArrayLike) -> np.ndarray:
     """CIEDE2000 between two sRGB images, per pixel (colour-science).
 
     Examples
@@ -49,7 +52,7 @@ def delta_e_image(a, b) -> np.ndarray:
     return np.asarray(colour.delta_E(lab_a, lab_b, method="CIE 2000"))
 
 
-def covered_mask(*images, background=None) -> np.ndarray:
+def covered_mask(*images: ArrayLike, background: ArrayLike | None = None) -> np.ndarray:
     """Pixels that are not background in any of ``images``.
 
     ``background`` defaults to the colour of the top-left pixel of the first image.
@@ -62,9 +65,9 @@ def covered_mask(*images, background=None) -> np.ndarray:
     return mask
 
 
-def summarize(de: np.ndarray, mask=None) -> dict:
+def summarize(de: np.ndarray, mask: ArrayLike | None = None) -> dict[str, Any]:
     """Mean, 95th percentile and max of a ΔE image over ``mask`` (all pixels by default)."""
-    vals = np.asarray(de)[mask] if mask is not None else np.asarray(de).ravel()
+    vals = np.asarray(de)[np.asarray(mask, bool)] if mask is not None else np.asarray(de).ravel()
     if vals.size == 0:
         return {"mean": float("nan"), "p95": float("nan"), "max": float("nan"), "pixels": 0}
     return {
@@ -75,7 +78,7 @@ def summarize(de: np.ndarray, mask=None) -> dict:
     }
 
 
-def erode(mask, n: int = 1) -> np.ndarray:
+def erode(mask: ArrayLike, n: int = 1) -> np.ndarray:
     """Pixels of ``mask`` whose 4-connected neighbours within ``n`` steps are all in it.
 
     Leaves out silhouette pixels, where coverage differs between renderers.

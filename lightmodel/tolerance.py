@@ -49,7 +49,13 @@ Derivation (u = 2**-24, the unit roundoff of float32)
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from .scene import Material
 
 __all__ = ["U32", "lobe_lipschitz", "lobe_error", "shade_f32_tolerance", "RENDER_TOL", "RENDER_FRACTION"]
 
@@ -80,13 +86,13 @@ def lobe_lipschitz(ns: float) -> float:
     return float(np.sqrt(ns) * np.exp((ns - 1) / 2 * np.log1p(-1 / ns)))
 
 
-def _lobe(alpha, ns):
+def _lobe(alpha: np.ndarray, ns: float) -> np.ndarray:
     c = np.cos(np.clip(alpha, 0, np.pi))
     with np.errstate(divide="ignore"):
         return np.where(c > 0, np.power(np.maximum(c, 0), ns), 0.0)
 
 
-def lobe_error(ns: float, delta, cos_angle=None):
+def lobe_error(ns: float, delta: ArrayLike, cos_angle: ArrayLike | None = None) -> np.ndarray:
     """How far ``max(cos α, 0)^ns`` can move when α moves by at most ``delta`` (radians).
 
     With ``cos_angle`` (cos α, the float64 V·R; an array), the exact largest
@@ -114,12 +120,13 @@ def lobe_error(ns: float, delta, cos_angle=None):
     return np.maximum(up - here, here - down)
 
 
-def _unit_rows(v):
+def _unit_rows(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     n = np.linalg.norm(v, axis=-1, keepdims=True)
     return np.divide(v, n, out=np.zeros_like(v), where=n > 0), n[..., 0]
 
 
-def shade_f32_tolerance(points, normals, material, lights, eye=None, view_direction=None):
+def shade_f32_tolerance(points: ArrayLike, normals: ArrayLike, material: Material, lights: Any,
+                        eye: ArrayLike | None = None, view_direction: ArrayLike | None = None) -> np.ndarray:
     """Per point and channel, an (n, 3) bound on ``|shade(float32 input) − shade(float64 input)|``.
 
     ``points`` and ``normals`` are the float64 values (the float32 run
@@ -148,7 +155,7 @@ def shade_f32_tolerance(points, normals, material, lights, eye=None, view_direct
     N, _ = _unit_rows(np.asarray(normals, np.float64))
     zero_n = ~np.any(np.asarray(normals) != 0, axis=1)
     ns = float(material.ns)
-    point_positions = [np.asarray(l.position, float) for l in lights if isinstance(l, PointLight)]
+    point_positions = [np.asarray(lt.position, float) for lt in lights if isinstance(lt, PointLight)]
     if eye is not None:
         o = np.asarray(eye, float)
     elif point_positions:
@@ -161,7 +168,8 @@ def shade_f32_tolerance(points, normals, material, lights, eye=None, view_direct
             V, dv = _unit_rows(np.asarray(eye, float) - P)
             dV = u * (2 + np.where(dv > 0, rP / dv, np.inf))
         else:
-            V = np.broadcast_to(-np.asarray(view_direction, float) / np.linalg.norm(view_direction), P.shape)
+            d = np.asarray(view_direction, float)
+            V = np.broadcast_to(-d / np.linalg.norm(d), P.shape)
             dV = np.full(len(P), 2 * u)
     dN = 3 * u
     tol = np.full((len(P), 3), 4 * u)

@@ -13,8 +13,9 @@ from __future__ import annotations
 import csv
 import json
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any
 
 from .grid import COLUMNS, FULL, QUICK, measure_point, surface_of
 from .summary import auto_summary, plot, shape_summary

@@ -12,11 +12,11 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from .campaign import run
-from .grid import FULL
+from .grid import SCENES
 from .sweeps import MissingExtra
 
 __all__ = ["main"]
@@ -28,7 +28,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=str(Path("build") / "bench"), help="output folder (default ./build/bench)")
     p.add_argument("--sizes", type=float, nargs="+", help="target vertex counts")
     p.add_argument("--shininess", type=float, nargs="+")
-    p.add_argument("--scenes", nargs="+", choices=list(FULL["scenes"]))
+    p.add_argument("--scenes", nargs="+", choices=SCENES)
     p.add_argument("--window", type=int, nargs=2, metavar=("W", "H"))
     p.add_argument("--rounds", type=int, help="interleaved timing rounds (median over them)")
     p.add_argument("--examples", type=int,

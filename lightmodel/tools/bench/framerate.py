@@ -74,14 +74,16 @@ import json
 import os
 import sys
 import time
-from typing import Any, Callable, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["main", "bootstrap_median_ci", "run_grid_point"]
 
 
-def bootstrap_median_ci(x, n_boot: int = 2000, seed: int = 0):
+def bootstrap_median_ci(x: ArrayLike, n_boot: int = 2000, seed: int = 0) -> tuple[float, float, float]:
     """Median of ``x`` and a bootstrap 95 % interval of the median.
 
     Examples
@@ -90,24 +92,24 @@ def bootstrap_median_ci(x, n_boot: int = 2000, seed: int = 0):
     >>> (m, lo, hi)
     (1.0, 1.0, 1.0)
     """
-    x = np.asarray(x, dtype=float)
-    x = x[np.isfinite(x)]
-    if x.size == 0:
+    a = np.asarray(x, dtype=float)
+    a = a[np.isfinite(a)]
+    if a.size == 0:
         return float("nan"), float("nan"), float("nan")
     rng = np.random.default_rng(seed)
-    idx = rng.integers(0, x.size, size=(n_boot, x.size))
-    meds = np.median(x[idx], axis=1)
-    return float(np.median(x)), float(np.percentile(meds, 2.5)), float(np.percentile(meds, 97.5))
+    idx = rng.integers(0, a.size, size=(n_boot, a.size))
+    meds = np.median(a[idx], axis=1)
+    return float(np.median(a)), float(np.percentile(meds, 2.5)), float(np.percentile(meds, 97.5))
 
 
-def _sphere(n_vertices: int):
+def _sphere(n_vertices: int) -> Any:
     import pyvista as pv
 
     r = max(4, int(round(np.sqrt(n_vertices))))
     return pv.Sphere(theta_resolution=r, phi_resolution=r + 2)
 
 
-def _directions(n):
+def _directions(n: int) -> np.ndarray:
     rng = np.random.default_rng(7)
     d = rng.normal(size=(n, 3))
     d[:, 2] = -np.abs(d[:, 2]) - 0.5  # towards the scene, from the camera's side
@@ -117,7 +119,8 @@ def _directions(n):
 _clock = time.process_time
 
 
-def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, msaa=0):
+def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Sequence[str], runs: int = 7,
+                   frames: int = 3, msaa: int = 0) -> tuple[dict[str, list[float]], dict[str, int], int]:
     """Time the contenders on one mesh/window/light count.
 
     Returns per-run frame times (s) per contender, the backends' program
@@ -135,7 +138,7 @@ def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, m
     pl.remove_all_lights()
     dirs = _directions(n_lights)
     lights = [lm.AmbientLight(1.0)]
-    for i, d in enumerate(dirs):
+    for d in dirs:
         col = (1.0, 0.9, 0.8)
         pl.add_light(pv.Light(position=tuple(-d), focal_point=(0, 0, 0), color=col, intensity=0.6 / np.sqrt(n_lights),
                               light_type="scene light"))
@@ -166,10 +169,10 @@ def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, m
         a.SetVisibility(key == "vtk")
     win.Render()
     covered = int(np.any(np.asarray(pl.screenshot(return_img=True))[..., :3] > 0, axis=-1).sum())
-    times = {name: [] for name in contenders}
+    times: dict[str, list[float]] = {name: [] for name in contenders}
     angle = [0.0]
 
-    def step(name):
+    def step(name: str) -> None:
         if name == "phong-moving":
             angle[0] += 0.05
             moved = list(lights)
@@ -193,15 +196,15 @@ def run_grid_point(n_vertices, window, n_lights, contenders, runs=7, frames=3, m
     return times, comps, covered
 
 
-def summarize_point(times, baseline="vtk"):
+def summarize_point(times: dict[str, list[float]], baseline: str = "vtk") -> dict[str, Any]:
     """Per contender: median frame (ms), cost (ms) and cost ratio to ``baseline`` with its 95 % interval."""
     empty = np.asarray(times["empty"])
-    out = {"empty_ms": float(np.median(empty) * 1e3)}
+    out: dict[str, Any] = {"empty_ms": float(np.median(empty) * 1e3)}
     base_cost = np.asarray(times[baseline]) - empty
-    for name, t in times.items():
+    for name, frame_times in times.items():
         if name == "empty":
             continue
-        t = np.asarray(t)
+        t = np.asarray(frame_times)
         cost = t - empty
         entry = {"frame_ms": float(np.median(t) * 1e3), "cost_ms": float(np.median(cost) * 1e3)}
         if name != baseline:
@@ -212,7 +215,7 @@ def summarize_point(times, baseline="vtk"):
     return out
 
 
-def recompile_cost(window=(800, 600), n_vertices=10_000, transitions=6):
+def recompile_cost(window: tuple[int, int] = (800, 600), n_vertices: int = 10_000, transitions: int = 6) -> dict[str, Any]:
     """Milliseconds of the first frame after a structural change, minus a steady frame."""
     import pyvista as pv
 
@@ -247,7 +250,7 @@ def recompile_cost(window=(800, 600), n_vertices=10_000, transitions=6):
             "recompile_ms_median": float(np.median(costs) - s) * 1e3, "programs": n}
 
 
-def moving_light_compilations(frames=100):
+def moving_light_compilations(frames: int = 100) -> int:
     """Compilations over ``frames`` frames with a point light moved every frame."""
     import pyvista as pv
 
@@ -268,7 +271,7 @@ def moving_light_compilations(frames=100):
     return n
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     """Command line: ``python -m lightmodel.tools.bench.framerate [--quick] [--json PATH]``."""
     p = argparse.ArgumentParser(prog="python -m lightmodel.tools.bench.framerate", description=(__doc__ or "").split("\n")[0])
     p.add_argument("--quick", action="store_true", help="a small grid, under ~2 minutes")
@@ -305,7 +308,7 @@ def main(argv=None):
     if args.lights:
         lights = [int(s) for s in args.lights.split(",")]
     if args.windows:
-        windows = [tuple(int(v) for v in w.split("x")) for w in args.windows.split(",")]
+        windows = [(int(w.split("x")[0]), int(w.split("x")[1])) for w in args.windows.split(",")]
     if args.frames:
         frames = args.frames
     t_start = time.perf_counter()
@@ -326,7 +329,7 @@ def main(argv=None):
                 results["grid"].append({"vertices": n, "window": window, "lights": k, "covered_pixels": covered,
                                         "summary": s, "times_s": times, "compilations": comps})
 
-                def fmt(name, width=22):
+                def fmt(name: str, width: int = 22, s: dict[str, Any] = s) -> str:
                     e = s.get(name)
                     if not e:
                         return " " * width

@@ -66,15 +66,15 @@ measuring, naming the extra; ``--examples 0`` measures the grid only.
 
 from __future__ import annotations
 
-import csv
-import json
+import functools
 import time
 import tracemalloc
-from pathlib import Path
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
+from ...scene import Light, Material
 from .window import frame_ms, grab
 
 __all__ = ["measure_point", "scene_mesh", "surface_of", "COLUMNS", "CONTENDERS", "FULL", "QUICK", "VTK_MAX_POWER", "scene_lights", "scene_material"]
@@ -85,10 +85,12 @@ COLUMNS = [
     "reference", "predicted_de", "auto",
 ]
 
-FULL = dict(sizes=(100, 1_000, 10_000, 100_000, 1_000_000), shininess=(1, 10, 100, 1000), window=(200, 200),
-            rounds=5, scenes=("sphere", "torus", "superquadric", "airplane"), examples=25,
+#: The scenes the grid can measure.
+SCENES = ("sphere", "torus", "superquadric", "airplane")
+FULL: dict[str, Any] = dict(sizes=(100, 1_000, 10_000, 100_000, 1_000_000), shininess=(1, 10, 100, 1000),
+            window=(200, 200), rounds=5, scenes=SCENES, examples=25,
             large=500_000, large_shininess=(100, 1000))
-QUICK = dict(sizes=(100, 2_000, 40_000), shininess=(10, 1000), window=(160, 160), rounds=3,
+QUICK: dict[str, Any] = dict(sizes=(100, 2_000, 40_000), shininess=(10, 1000), window=(160, 160), rounds=3,
              scenes=("sphere", "torus"), examples=8, large=None, large_shininess=None)
 #: ``large``/``large_shininess``: meshes of at least ``large`` vertices are measured at those shininess values
 #: only. At 1e6 vertices one shininess costs ~35 s (NumPy's flat and per-pixel evaluations take 1-4 s each,
@@ -103,14 +105,14 @@ VTK_MAX_POWER = 128.0
 
 
 # =========================================================================== scenes
-def scene_material(ns: float):
+def scene_material(ns: float) -> Material:
     """The benchmark's material: warm diffuse, white specular; sums stay below 1 (no clipping)."""
     from ...scene import Material
 
     return Material(ambient=0.2, diffuse=(0.6, 0.45, 0.3), specular=0.35, shininess=float(ns))
 
 
-def scene_lights():
+def scene_lights() -> list[Light]:
     """An ambient light, a point light and a directional light, white."""
     from ...scene import AmbientLight, DirectionalLight, PointLight
 
@@ -118,13 +120,13 @@ def scene_lights():
             DirectionalLight((1.0, -0.6, -1.0), intensity=0.4)]
 
 
-def surface_of(name):
+def surface_of(name: str) -> Any:
     from ...reference import Sphere, Superquadric, Torus
 
     return {"sphere": Sphere(1.0), "torus": Torus(1.0, 0.4), "superquadric": Superquadric((1, 1, 1), 0.5, 0.5)}.get(name)
 
 
-def scene_mesh(name, size):
+def scene_mesh(name: str, size: int | None) -> tuple[Any, Any]:
     """(mesh, analytic surface or None)."""
     surf = surface_of(name)
     if surf is not None:
@@ -140,7 +142,7 @@ def scene_mesh(name, size):
     raise ValueError(f"unknown scene {name!r}")
 
 
-def _camera(pl, name):
+def _camera(pl: Any, name: str) -> None:
     direction = np.array([0.45, 0.5, 1.0]) if name != "torus" else np.array([0.3, 1.0, 0.9])
     direction /= np.linalg.norm(direction)
     pl.camera.position = tuple(4.2 * direction)
@@ -150,13 +152,13 @@ def _camera(pl, name):
     pl.renderer.ResetCameraClippingRange()
 
 
-def _vtk_setup(pl, actor, material, lights):
+def _vtk_setup(pl: Any, actor: Any, material: Material, lights: Sequence[Light]) -> None:
     """VTK's own lighting equal to lightmodel's for white lights (as lightmodel.tools.gallery.vtk_equivalent does)."""
     import pyvista as pv
 
     from ...scene import AmbientLight, DirectionalLight, PointLight
 
-    la = sum(l.intensity * np.asarray(l.La) for l in lights)
+    la = sum(light.intensity * np.asarray(light.La) for light in lights)
     p = actor.GetProperty()
     p.SetAmbient(1.0), p.SetAmbientColor(*np.minimum(np.asarray(material.ka) * la, 1))
     p.SetDiffuse(1.0), p.SetDiffuseColor(*material.kd)
@@ -164,17 +166,17 @@ def _vtk_setup(pl, actor, material, lights):
     p.SetSpecularPower(min(material.ns, VTK_MAX_POWER))
     p.SetInterpolationToPhong()
     pl.remove_all_lights()
-    for l in lights:
-        if isinstance(l, AmbientLight):
+    for lt in lights:
+        if isinstance(lt, AmbientLight):
             continue
-        if isinstance(l, PointLight):
-            v = pv.Light(position=tuple(l.position), focal_point=tuple(np.asarray(l.position) - (0, 0, 1)),
-                         color=l.Ld, intensity=l.intensity, positional=True, light_type="scene light")
+        if isinstance(lt, PointLight):
+            v = pv.Light(position=tuple(lt.position), focal_point=tuple(np.asarray(lt.position) - (0, 0, 1)),
+                         color=lt.Ld, intensity=lt.intensity, positional=True, light_type="scene light")
             v.cone_angle = 90.0
             v.attenuation_values = (1.0, 0.0, 0.0)
-        elif isinstance(l, DirectionalLight):
-            v = pv.Light(position=tuple(-np.asarray(l.direction)), focal_point=(0, 0, 0), color=l.Ld,
-                         intensity=l.intensity, light_type="scene light")
+        elif isinstance(lt, DirectionalLight):
+            v = pv.Light(position=tuple(-np.asarray(lt.direction)), focal_point=(0, 0, 0), color=lt.Ld,
+                         intensity=lt.intensity, light_type="scene light")
         pl.add_light(v)
 
 
@@ -188,7 +190,7 @@ def _reset_peak_rss() -> bool:
         return False
 
 
-def _status_kb(field):
+def _status_kb(field: str) -> int | None:
     try:
         with open("/proc/self/status") as f:
             for line in f:
@@ -199,7 +201,7 @@ def _status_kb(field):
     return None
 
 
-def _peak_mb(fn) -> float:
+def _peak_mb(fn: Callable[[], object]) -> float:
     """Peak extra memory of ``fn()`` in MB (see the module docstring)."""
     rss_ok = _reset_peak_rss()
     before = _status_kb("VmRSS")
@@ -214,23 +216,8 @@ def _peak_mb(fn) -> float:
     return max(peak / 1e6, rss * 1.048576)
 
 
-def frame_ms(pl):
-    win = pl.ren_win
-    t0 = time.perf_counter()
-    win.Render()
-    win.WaitForCompletion()
-    return 1000 * (time.perf_counter() - t0)
-
-
-def grab(pl):
-    pl.ren_win.Render()
-    from ...reference import _read_window
-
-    return _read_window(pl.ren_win)
-
-
-
-def measure_point(name, size, shininess_list, cfg, tolerance, log, cache):
+def measure_point(name: str, size: int | None, shininess_list: Sequence[float], cfg: dict[str, Any],
+                  tolerance: float, log: Callable[[str], object], cache: dict[Any, Any]) -> list[dict[str, Any]]:
     """All rows of one (scene, tessellation): every contender at every shininess."""
     import pyvista as pv
 
@@ -260,7 +247,7 @@ def measure_point(name, size, shininess_list, cfg, tolerance, log, cache):
         actors[(shading, backend)] = a
     _camera(pl, name)
 
-    def only(key):
+    def only(key: Any) -> None:
         for k, a in actors.items():
             a.SetVisibility(k == key)
 
@@ -289,9 +276,9 @@ def measure_point(name, size, shininess_list, cfg, tolerance, log, cache):
         mismatch = float(1 - both.sum() / max(1, union.sum()))
         # timing, interleaved
         keys = [k for k in actors if not (k[1] == "vtk" and ns > VTK_MAX_POWER)] + [("phong", "numpy"), "empty"]
-        times = {k: [] for k in keys}
+        times: dict[Any, list[float]] = {k: [] for k in keys}
 
-        def step(k):
+        def step(k: Any, material: Material = material) -> float:
             if k == "empty":
                 only(None)
                 return frame_ms(pl)
@@ -309,7 +296,7 @@ def measure_point(name, size, shininess_list, cfg, tolerance, log, cache):
             return frame_ms(pl)
 
         # warm-up (compiles every program) doubles as the peak-memory measurement
-        peaks = {k: _peak_mb(lambda: step(k)) for k in keys}
+        peaks = {k: _peak_mb(functools.partial(step, k)) for k in keys}
         rounds = cfg["rounds"] if mesh.n_points < 200_000 else max(3, cfg["rounds"] - 2)
         for _ in range(rounds):
             for k in keys:

@@ -25,15 +25,20 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...tolerance import RENDER_FRACTION, RENDER_TOL
 from .window import grab
+
+#: A render case of the cross-backend sweeps (see :func:`render_case`).
+Case = dict[str, Any]
 
 __all__ = ["check_shade_extremes", "render_case", "check_render_agreement", "on_cutoff", "needle",
            "singular_pixels", "strategies", "CUTOFF_NDL"]
 
 
-def check_shade_extremes(points, normals, material, lights, eye=None, view_direction=None):
+def check_shade_extremes(points: ArrayLike, normals: ArrayLike, material: Any, lights: Any,
+                         eye: ArrayLike | None = None, view_direction: ArrayLike | None = None) -> list[str]:
     """Properties of :func:`lightmodel.shade` on extreme input; returns a list of failures (empty: passed).
 
     * float64 and float32 results are finite and in [0, 1];
@@ -68,7 +73,7 @@ def check_shade_extremes(points, normals, material, lights, eye=None, view_direc
     return problems
 
 
-def _transform(scale, angle, axis, offset):
+def _transform(scale: Any, angle: float, axis: Any, offset: Any) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     k = np.asarray(axis, float)
     k = k / np.linalg.norm(k)
@@ -80,7 +85,7 @@ def _transform(scale, angle, axis, offset):
     return M
 
 
-def render_case(case, window=64):
+def render_case(case: Case, window: int = 64) -> tuple[Any, Any, np.ndarray, Any, list[Any]]:
     """A small sphere scene for the cross-backend sweeps.
 
     ``case``: dict with ``scale`` (3 signed numbers: mirrored when their
@@ -134,7 +139,7 @@ def render_case(case, window=64):
     return pl, mesh, M, material, lights
 
 
-def on_cutoff(case) -> bool:
+def on_cutoff(case: Case) -> bool:
     """Whether a case sits on the specular cut-off over an area: a flattened (near-singular) surface with a
     light in its plane has N·L = 0 at every point, so float32 rounding alone decides at every pixel whether
     that light's specular term ``ks·Ls·I·max(V·R, 0)^ns`` (R = −L there) is on. With a point light on one of
@@ -151,7 +156,7 @@ def on_cutoff(case) -> bool:
     return bool(flat and (case["light"] == "surface" or (case["light"] == "grazing" and case["ns"] < 1)))
 
 
-def needle(case) -> bool:
+def needle(case: Case) -> bool:
     """Whether a case collapses the sphere onto a line (two axes under 1e-2 of the largest).
 
     Its triangles are then slivers (aspect down to 1e-6) covering a few pixels at most. The GPU computes
@@ -169,7 +174,8 @@ def needle(case) -> bool:
 CUTOFF_NDL = 1e-5
 
 
-def singular_pixels(pl, mesh, M, lights, shape, material=None):
+def singular_pixels(pl: Any, mesh: Any, M: np.ndarray, lights: Any, shape: tuple[int, int],
+                    material: Any = None) -> np.ndarray:
     """Pixels whose Gouraud colour depends on a vertex at a discontinuity of the model, where rounding
     alone decides its colour. Two kinds of vertex:
 
@@ -259,7 +265,7 @@ def singular_pixels(pl, mesh, M, lights, shape, material=None):
     return mask
 
 
-def check_render_agreement(case, mode, window=64):
+def check_render_agreement(case: Case, mode: str, window: int = 64) -> tuple[list[str], dict[str, Any]]:
     """Shader against NumPy on one case: ``mode="gouraud"`` compares the per-vertex shader with the NumPy
     backend's per-point colours; ``mode="phong"`` the per-fragment shader with :func:`render_reference`.
 
@@ -275,7 +281,8 @@ def check_render_agreement(case, mode, window=64):
     from ...reference import render_reference
 
     pl, mesh, M, material, lights = render_case(case, window)
-    problems, stats = [], {}
+    problems: list[str] = []
+    stats: dict[str, Any] = {}
     try:
         vm = vtk.vtkMatrix4x4()
         for i in range(4):
@@ -322,7 +329,7 @@ def check_render_agreement(case, mode, window=64):
 
 
 
-def strategies():
+def strategies() -> dict[str, Any]:
     from hypothesis import strategies as st
 
     ns = st.one_of(st.sampled_from([0.0, 1e-3, 0.5, 1.0, 128.0, 1e3, 1e4, 1e6]),
@@ -332,7 +339,7 @@ def strategies():
     squash = st.sampled_from([1.0, 1.0, 0.3, 1e-6])
 
     @st.composite
-    def case(draw):
+    def case(draw: Any) -> Case:
         s = draw(mag)
         scale = [s * draw(sign) * draw(squash) for _ in range(3)]
         scale[0] = s * draw(sign)  # at least one axis at full size

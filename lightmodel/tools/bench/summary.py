@@ -14,17 +14,19 @@ auto_summary
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .grid import CONTENDERS
 
 __all__ = ["pareto_front", "plot", "shape_summary", "auto_summary"]
 
 
-def pareto_front(times, errors):
+def pareto_front(times: ArrayLike, errors: ArrayLike) -> list[int]:
     """Indices of the points no other point beats in both time and error, by increasing time.
 
     Examples
@@ -43,7 +45,7 @@ def pareto_front(times, errors):
     return front
 
 
-def plot(rows, path: Path, tolerance: float):
+def plot(rows: Sequence[dict[str, Any]], path: Path, tolerance: float) -> None:
     """pareto.png: (a) time against error with the Pareto front and the automatic choices;
     (b) error against tessellation per shading and shininess (the expected shape)."""
     import matplotlib
@@ -83,7 +85,7 @@ def plot(rows, path: Path, tolerance: float):
             pts = sorted((int(r["vertices"]), max(float(r["de_max"]), 1e-3)) for r in shader
                          if r["shading"] == shading and float(r["shininess"]) == ns)
             if pts:
-                x, y = zip(*pts)
+                x, y = zip(*pts, strict=True)
                 ax.plot(x, y, styles.get(ns, "-"), color=colours[shading], marker=".",
                         label=f"{shading}, ns={ns:g}")
     ax.set_xscale("log"), ax.set_yscale("log")
@@ -98,22 +100,22 @@ def plot(rows, path: Path, tolerance: float):
 
 
 # =========================================================================== summary
-def shape_summary(rows):
+def shape_summary(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
     """Checks of the expected shape, as numbers: per scene (shader backend, analytic reference)."""
-    out = {}
+    out: dict[str, Any] = {}
     shader = [r for r in rows if r["backend"] == "shader" and r["reference"] == "analytic"]
     for scene in sorted({r["scene"] for r in shader}):
         rs = [r for r in shader if r["scene"] == scene]
         sizes = sorted({r["vertices"] for r in rs})
         nss = sorted({r["shininess"] for r in rs})
 
-        def get(shading, v, ns, key="de_p95"):
+        def get(shading: str, v: Any, ns: Any, key: str = "de_p95", rs: list[dict[str, Any]] = rs) -> float:
             for r in rs:
                 if r["shading"] == shading and r["vertices"] == v and r["shininess"] == ns:
                     return float(r[key])
             return float("nan")
 
-        def measured(ns):  # sizes measured at this shininess (the largest meshes run fewer shininess values)
+        def measured(ns: Any, sizes: list[Any] = sizes) -> list[Any]:  # sizes measured at this shininess (the largest meshes run fewer shininess values)
             return [v for v in sizes if np.isfinite(get("gouraud", v, ns))]
 
         g_falls = [get("gouraud", measured(ns)[-1], ns, "de_max") <= get("gouraud", measured(ns)[0], ns, "de_max")
@@ -137,9 +139,9 @@ def shape_summary(rows):
     return out
 
 
-def auto_summary(rows, tolerance):
+def auto_summary(rows: Sequence[dict[str, Any]], tolerance: float) -> dict[str, Any]:
     """How the automatic choice fared against the measured errors (shader backend, analytic reference)."""
-    groups = {}
+    groups: dict[tuple[Any, Any, Any], dict[str, dict[str, Any]]] = {}
     for r in rows:
         if r["backend"] == "shader" and r["reference"] == "analytic":
             groups.setdefault((r["scene"], r["vertices"], r["shininess"]), {})[r["shading"]] = r

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import importlib
 import time
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -42,7 +43,8 @@ def require_hypothesis() -> None:
                            ) from None
 
 
-def extremes_sweep(examples=25, render_examples=None, log=print):
+def extremes_sweep(examples: int = 25, render_examples: int | None = None,
+                   log: Callable[[str], object] = print) -> dict[str, Any]:
     """Run the property sweeps with hypothesis and count cases: ``{name: {"tried", "failed", "first_failure"}}``.
 
     Every example is run to the end (a failing one is counted, not raised),
@@ -56,9 +58,9 @@ def extremes_sweep(examples=25, render_examples=None, log=print):
 
     strat = strategies()
     render_examples = max(1, examples // 3) if render_examples is None else render_examples
-    results = {}
+    results: dict[str, Any] = {}
 
-    def record(name, problems, case):
+    def record(name: str, problems: list[str], case: dict[str, Any]) -> None:
         r = results.setdefault(name, {"tried": 0, "failed": 0, "first_failure": None})
         r["tried"] += 1
         if problems:
@@ -72,7 +74,7 @@ def extremes_sweep(examples=25, render_examples=None, log=print):
     @cfg
     @given(ns=strat["ns"], coord=st.sampled_from([0.0, 1.0, 1e4, 1e8, -1e8]), scale=st.sampled_from([1e-8, 1e-3, 1.0]),
            grazing=st.floats(-1e-3, 1e-3), seed=st.integers(0, 2**31 - 1))
-    def shade_sweep(ns, coord, scale, grazing, seed):
+    def shade_sweep(ns: float, coord: float, scale: float, grazing: float, seed: int) -> None:
         rng = np.random.default_rng(seed)
         n = 64
         base = np.array([coord, -coord / 2, coord / 3])
@@ -98,7 +100,7 @@ def extremes_sweep(examples=25, render_examples=None, log=print):
 
     @rcfg
     @given(case=strat["case"])
-    def render_sweep(case):
+    def render_sweep(case: dict[str, Any]) -> None:
         if on_cutoff(case):
             results.setdefault("skipped (on the specular cut-off, see on_cutoff)", {"cases": 0})["cases"] += 1
             return

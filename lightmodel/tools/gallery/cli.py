@@ -25,8 +25,8 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from .pages import write_index
 from .runner import SCENE_TIMEOUT, build, earlier_results, render_scene

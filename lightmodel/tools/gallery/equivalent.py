@@ -24,9 +24,11 @@ Examples
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...scene import AmbientLight, DirectionalLight, Material, PointLight, as_lights
 from .views import View
@@ -34,12 +36,12 @@ from .views import View
 __all__ = ["vtk_equivalent", "describe_vtk", "describe_views", "add_vtk_lights", "vtk_relation"]
 
 
-def _grey(c) -> float | None:
+def _grey(c: ArrayLike) -> float | None:
     c = np.asarray(c, dtype=float)
     return float(c[0]) if np.allclose(c, c[0]) else None
 
 
-def _fmt(v) -> str:
+def _fmt(v: Any) -> str:
     if isinstance(v, (tuple, list, np.ndarray)):
         vals = [float(x) for x in v]
         if len(set(vals)) == 1:
@@ -48,7 +50,8 @@ def _fmt(v) -> str:
     return f"{float(v):.6g}"
 
 
-def vtk_equivalent(material: Material, lights, *, scalar_colors: bool = False):
+def vtk_equivalent(material: Material, lights: Any, *,
+                   scalar_colors: bool = False) -> tuple[dict[str, Any], list[dict[str, Any]], list[str]]:
     """vtkProperty values and VTK lights closest to a lightmodel material and lights.
 
     VTK adds ``Ambient × AmbientColor`` once and lights each light with one
@@ -120,32 +123,32 @@ def vtk_equivalent(material: Material, lights, *, scalar_colors: bool = False):
     return prop, vtk_lights, notes
 
 
-def describe_vtk(prop: dict, vtk_lights: list) -> str:
+def describe_vtk(prop: dict[str, Any], vtk_lights: Sequence[dict[str, Any]]) -> str:
     """The VTK configuration as text, for the page."""
     lines = [
         "vtkProperty: "
         + ", ".join(f"{k}={_fmt(v)}" for k, v in prop.items() if k != "specular_power")
         + f", specular_power={prop['specular_power']:.6g}"
     ]
-    for i, l in enumerate(vtk_lights):
-        where = f"position={_fmt(l['position'])}" if l["kind"] == "positional" else (
-            f"direction={_fmt(np.subtract(l['focal_point'], l['position']))}")
-        cone = ", cone_angle=90" if l["kind"] == "positional" else ""
-        lines.append(f"vtkLight {i}: {l['kind']} scene light, {where}, color={_fmt(l['color'])}, "
-                     f"intensity={l['intensity']:.6g}{cone}")
+    for i, lt in enumerate(vtk_lights):
+        where = f"position={_fmt(lt['position'])}" if lt["kind"] == "positional" else (
+            f"direction={_fmt(np.subtract(lt['focal_point'], lt['position']))}")
+        cone = ", cone_angle=90" if lt["kind"] == "positional" else ""
+        lines.append(f"vtkLight {i}: {lt['kind']} scene light, {where}, color={_fmt(lt['color'])}, "
+                     f"intensity={lt['intensity']:.6g}{cone}")
     return "\n".join(lines)
 
 
-def add_vtk_lights(plotter, vtk_lights) -> None:
+def add_vtk_lights(plotter: Any, vtk_lights: Sequence[dict[str, Any]]) -> None:
     import pyvista as pv
 
     plotter.remove_all_lights()
-    for l in vtk_lights:
+    for lt in vtk_lights:
         light = pv.Light(
-            position=l["position"], focal_point=l["focal_point"], color=l["color"], intensity=l["intensity"],
-            positional=l["kind"] == "positional", light_type="scene light",
+            position=lt["position"], focal_point=lt["focal_point"], color=lt["color"], intensity=lt["intensity"],
+            positional=lt["kind"] == "positional", light_type="scene light",
         )
-        if l["kind"] == "positional":
+        if lt["kind"] == "positional":
             light.cone_angle = 90.0
             light.attenuation_values = (1.0, 0.0, 0.0)
         plotter.add_light(light)
@@ -156,7 +159,7 @@ def describe_views(views: Sequence[View]) -> str:
     out: list[str] = []
     seen = set()
     for view in views:
-        lights_txt = "lights = [\n" + "".join(f"    {l!r},\n" for l in view.lights) + "]"
+        lights_txt = "lights = [\n" + "".join(f"    {lt!r},\n" for lt in view.lights) + "]"
         if lights_txt not in seen:
             seen.add(lights_txt)
             out.append(lights_txt)
@@ -178,7 +181,7 @@ def describe_views(views: Sequence[View]) -> str:
 
 
 
-def vtk_relation(view: View, shading: str = "phong") -> dict:
+def vtk_relation(view: View, shading: str = "phong") -> dict[str, Any]:
     """``equivalent=True`` or ``differs=<why>`` for VTK's built-in lighting of a view against the model."""
     why = []
     for s in view.surfaces:

@@ -43,7 +43,7 @@ def _font(size: int = 11) -> Any:
     return ImageFont.truetype(str(Path(matplotlib.get_data_path()) / "fonts" / "ttf" / "DejaVuSans.ttf"), size)
 
 
-def colormap(name: str = "magma"):
+def colormap(name: str = "magma") -> Any:
     import matplotlib
 
     return matplotlib.colormaps[name]

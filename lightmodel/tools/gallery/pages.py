@@ -30,11 +30,12 @@ import csv
 import html
 import json
 import shutil
+from collections.abc import Callable, Iterable, Sequence
 from functools import cache
 from importlib.resources import files
 from pathlib import Path
 from string import Template
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -54,7 +55,7 @@ PageBuilder = Callable[[Path, Path], "Link | None"]
 
 @cache
 def _template(name: str) -> Template:
-    return Template(files(__package__).joinpath("templates", name).read_text(encoding="utf-8"))
+    return Template((files(__package__) / "templates" / name).read_text(encoding="utf-8"))
 
 
 def _fill(template: str, **values: object) -> str:
@@ -89,7 +90,7 @@ def _copy_static(out: Path) -> None:
     dest = out / "static"
     dest.mkdir(parents=True, exist_ok=True)
     for name in STATIC_FILES:
-        (dest / name).write_bytes(files(__package__).joinpath("templates", name).read_bytes())
+        (dest / name).write_bytes((files(__package__) / "templates" / name).read_bytes())
 
 
 # --------------------------------------------------------------------------- one scene

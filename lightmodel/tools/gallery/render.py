@@ -22,7 +22,8 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -39,7 +40,7 @@ __all__ = ["setup_vtk", "setup_lightmodel", "render_vtk", "render_lightmodel", "
 TIMED_FRAMES = 7
 
 
-def _plotter(view: View):
+def _plotter(view: View) -> Any:
     import pyvista as pv
 
     pl = pv.Plotter(off_screen=True, window_size=list(view.window_size), lighting="none")
@@ -49,7 +50,8 @@ def _plotter(view: View):
     return pl
 
 
-def _add_surface(plotter, surf: Surface, *, lit: bool = True, scalars=None, preference="point"):
+def _add_surface(plotter: Any, surf: Surface, *, lit: bool = True, scalars: np.ndarray | None = None,
+                 preference: str | None = "point") -> Any:
     """Add a surface as pyvista would, with its normals and, if any, direct RGB colours.
 
     The colours are wired into the mapper here rather than through ``add_mesh(scalars=...)``,
@@ -83,7 +85,7 @@ def _add_surface(plotter, surf: Surface, *, lit: bool = True, scalars=None, pref
     return actor
 
 
-def _configure_property(actor, prop: dict, shading: str) -> None:
+def _configure_property(actor: Any, prop: dict[str, Any], shading: str) -> None:
     p = actor.GetProperty()
     p.SetAmbient(prop["ambient"])
     p.SetAmbientColor(*prop["ambient_color"])
@@ -97,13 +99,13 @@ def _configure_property(actor, prop: dict, shading: str) -> None:
     ]()
 
 
-def screenshot(plotter) -> np.ndarray:
+def screenshot(plotter: Any) -> np.ndarray:
     plotter.render()
     img = plotter.screenshot(return_img=True)
     return np.ascontiguousarray(np.asarray(img)[..., :3], dtype=np.uint8)
 
 
-def _time_frames(plotter, n: int = TIMED_FRAMES) -> float:
+def _time_frames(plotter: Any, n: int = TIMED_FRAMES) -> float:
     """Median ms per frame, the camera turning a little each frame (so view-dependent work reruns)."""
     cam = plotter.camera
     rw = plotter.ren_win
@@ -121,7 +123,7 @@ def _check_shading(shading: str) -> None:
     check_choice(shading, "shading", MODEL_SHADINGS)
 
 
-def setup_vtk(view: View, shading: str = "phong"):
+def setup_vtk(view: View, shading: str = "phong") -> Any:
     """A plotter showing the view with VTK's built-in lighting (configured by :func:`vtk_equivalent`)."""
     _check_shading(shading)
     pl = _plotter(view)
@@ -138,7 +140,7 @@ def setup_vtk(view: View, shading: str = "phong"):
     return pl
 
 
-def setup_lightmodel(view: View, shading: str = "phong", backend: str = "shader"):
+def setup_lightmodel(view: View, shading: str = "phong", backend: str = "shader") -> Any:
     """A plotter showing the view lit by ``lightmodel.apply`` (VTK's equivalent lights stay on)."""
     import lightmodel as lm
 
@@ -161,7 +163,7 @@ def setup_lightmodel(view: View, shading: str = "phong", backend: str = "shader"
     return pl
 
 
-def _render_with(pl, time_it: bool) -> Rendered:
+def _render_with(pl: Any, time_it: bool) -> Rendered:
     try:
         img = screenshot(pl)
         ms = _time_frames(pl) if time_it else None
@@ -180,7 +182,7 @@ def render_lightmodel(view: View, shading: str = "phong", backend: str = "shader
     return _render_with(setup_lightmodel(view, shading, backend), time_it)
 
 
-def interleaved_frame_times(setups: dict, rounds: int = 9) -> dict:
+def interleaved_frame_times(setups: dict[str, Callable[[], Any]], rounds: int = 9) -> dict[str, dict[str, Any]]:
     """Median ms per frame of several plotters, rendered in turn (A B C A B C ...) so drift hits all alike.
 
     ``setups`` maps a name to a function returning a ready plotter (e.g. ``lambda: setup_vtk(view)``).
@@ -191,7 +193,7 @@ def interleaved_frame_times(setups: dict, rounds: int = 9) -> dict:
         for name, make in setups.items():
             plotters[name] = make()
             screenshot(plotters[name])
-        times = {name: [] for name in plotters}
+        times: dict[str, list[float]] = {name: [] for name in plotters}
         for i in range(rounds):
             for name, pl in plotters.items():
                 pl.camera.Azimuth(0.25 if i % 2 == 0 else -0.25)

@@ -25,8 +25,9 @@ import sys
 import tempfile
 import time
 import traceback
+from collections.abc import Sequence
 from pathlib import Path
-from typing import IO, Any, Sequence
+from typing import IO, Any
 
 from .pages import page, write_index
 from .scene import Scene
@@ -118,7 +119,7 @@ def _run_workers(paths: list[Path], out: Path, jobs: int, timeout: float) -> lis
         while pending or running:
             while pending and len(running) < jobs:
                 s = pending.pop(0)
-                log = tempfile.TemporaryFile()
+                log: IO[bytes] = tempfile.TemporaryFile()
                 proc = subprocess.Popen(
                     [sys.executable, "-m", "lightmodel.tools.gallery", "--worker", str(s), "--out", str(out)],
                     stdout=log, stderr=subprocess.STDOUT, env=env, cwd=str(out),

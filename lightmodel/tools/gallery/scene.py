@@ -17,15 +17,15 @@ from __future__ import annotations
 
 import dataclasses
 import traceback
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, Callable, Sequence
 
 import numpy as np
 
 from ... import metrics
 from .equivalent import describe_views, vtk_relation
-from .pages import html_table
 from .images import heatmap_image, is_blank, save_png
+from .pages import html_table
 from .render import render_lightmodel, render_reference, render_vtk
 from .views import BACKGROUND, Rendered, View
 

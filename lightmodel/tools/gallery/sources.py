@@ -41,9 +41,10 @@ import dataclasses
 import hashlib
 import sys
 import types
+from collections.abc import Callable, Sequence
 from importlib.resources import files
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable, Sequence
+from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from .scene import Scene
@@ -65,7 +66,7 @@ class Source:
     name: str
     title: str
     description: str
-    build: Callable[["Scene"], None]
+    build: Callable[[Scene], None]
     text: str
     digest: str
 

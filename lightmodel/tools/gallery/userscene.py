@@ -26,9 +26,11 @@ default_lights, DEFAULT_MATERIAL
 from __future__ import annotations
 
 import csv
+import functools
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -143,11 +145,11 @@ def speed_accuracy(view: View, reference: np.ndarray, mask: np.ndarray,
     NumPy rows time frames of the plotter the NumPy backend set up (its colours are computed once, when
     applied); its "phong" is the shader's (the NumPy backend has no per-fragment mode).
     """
-    setups: dict[tuple[str, str], Callable[[], Any]] = {("phong", "vtk"): lambda: setup_vtk(view, "phong")}
+    setups: dict[tuple[str, str], Callable[[], Any]] = {("phong", "vtk"): functools.partial(setup_vtk, view, "phong")}
     for shading in MODEL_SHADINGS:
-        setups[(shading, "shader")] = lambda s=shading: setup_lightmodel(view, s, "shader")
+        setups[(shading, "shader")] = functools.partial(setup_lightmodel, view, shading, "shader")
     for shading in ("gouraud", "flat"):
-        setups[(shading, "numpy")] = lambda s=shading: setup_lightmodel(view, s, "numpy")
+        setups[(shading, "numpy")] = functools.partial(setup_lightmodel, view, shading, "numpy")
     plotters: dict[tuple[str, str], Any] = {}
     images: dict[tuple[str, str], np.ndarray] = {}
     try:
@@ -173,11 +175,11 @@ def speed_accuracy(view: View, reference: np.ndarray, mask: np.ndarray,
     return rows
 
 
-def user_scene_builder(path: Path) -> Callable[["Scene"], None]:
+def user_scene_builder(path: Path) -> Callable[[Scene], None]:
     """``build(scene)`` for a scene file or mesh file: the three shadings' standard panels, then the
     speed/accuracy table (also written as ``speed_accuracy.csv`` in the scene's folder)."""
 
-    def build(scene: "Scene") -> None:
+    def build(scene: Scene) -> None:
         view, notes = view_of(path)
         for n in notes:
             scene.note(n)

@@ -28,14 +28,17 @@ Examples
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING, Any, Sequence
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...scene import Material, as_lights
+from .images import colormap
 
 if TYPE_CHECKING:
-    import pyvista as pv
+    pass
 
 __all__ = ["Surface", "Camera", "View", "Rendered", "sphere", "rotation", "scaling", "translation", "label_colors",
            "fit_camera", "WINDOW", "BACKGROUND"]
@@ -46,7 +49,7 @@ WINDOW = (320, 320)
 BACKGROUND = (0.13, 0.13, 0.15)
 
 
-def _as_matrix(m) -> np.ndarray:
+def _as_matrix(m: ArrayLike | None) -> np.ndarray:
     if m is None:
         return np.eye(4)
     a = np.asarray(m, dtype=np.float64)
@@ -78,13 +81,13 @@ class Surface:
         Shown in the list of values.
     """
 
-    mesh: object
+    mesh: Any
     material: Material
-    matrix: np.ndarray | None = None
+    matrix: Any = None  # array_like (4, 4) or (3, 3) given; a (4, 4) float64 array after __post_init__
     colors: np.ndarray | None = None
     name: str = "mesh"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         import pyvista as pv
 
         mesh = self.mesh
@@ -132,7 +135,7 @@ class Camera:
     view_up: tuple = (0.0, 1.0, 0.0)
     view_angle: float = 30.0
 
-    def apply(self, plotter) -> None:
+    def apply(self, plotter: Any) -> None:
         cam = plotter.camera
         cam.position = tuple(map(float, self.position))
         cam.focal_point = tuple(map(float, self.focal_point))
@@ -151,13 +154,13 @@ class View:
     window_size: tuple = WINDOW
     background: tuple = BACKGROUND
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if isinstance(self.surfaces, Surface):
             object.__setattr__(self, "surfaces", (self.surfaces,))
         object.__setattr__(self, "surfaces", tuple(self.surfaces))
         object.__setattr__(self, "lights", as_lights(self.lights))
 
-    def replace(self, **changes) -> "View":
+    def replace(self, **changes: Any) -> View:
         return dataclasses.replace(self, **changes)
 
 
@@ -172,7 +175,7 @@ class Rendered:
     mask: np.ndarray | None = None
 
 
-def sphere(resolution: int = 32, radius: float = 1.0, center=(0.0, 0.0, 0.0)):
+def sphere(resolution: int = 32, radius: float = 1.0, center: Sequence[float] = (0.0, 0.0, 0.0)) -> Any:
     """A UV sphere with exact analytic point normals."""
     import pyvista as pv
 
@@ -184,7 +187,7 @@ def sphere(resolution: int = 32, radius: float = 1.0, center=(0.0, 0.0, 0.0)):
     return m
 
 
-def rotation(axis, degrees: float) -> np.ndarray:
+def rotation(axis: ArrayLike, degrees: float) -> np.ndarray:
     """A 4×4 rotation about ``axis`` (Rodrigues)."""
     k = np.asarray(axis, float)
     k = k / np.linalg.norm(k)
@@ -195,28 +198,29 @@ def rotation(axis, degrees: float) -> np.ndarray:
     return m
 
 
-def scaling(sx, sy, sz) -> np.ndarray:
+def scaling(sx: float, sy: float, sz: float) -> np.ndarray:
     return np.diag([float(sx), float(sy), float(sz), 1.0])
 
 
-def translation(tx, ty, tz) -> np.ndarray:
+def translation(tx: float, ty: float, tz: float) -> np.ndarray:
     m = np.eye(4)
     m[:3, 3] = (tx, ty, tz)
     return m
 
 
-def label_colors(labels, cmap: str = "tab20") -> np.ndarray:
+def label_colors(labels: ArrayLike, cmap: str = "tab20") -> np.ndarray:
     """Colours (uint8 RGB) of integer labels through a categorical colour map: the i-th distinct label
     (in increasing order) gets the colour map's i-th colour."""
     labels = np.asarray(labels)
     uniq = np.unique(labels)
-    cm = _colormap(cmap)
+    cm = colormap(cmap)
     n = getattr(cm, "N", 256)
     table = np.array([cm(i % n)[:3] for i in range(len(uniq))])
     return np.round(table[np.searchsorted(uniq, labels)] * 255).astype(np.uint8)
 
 
-def fit_camera(surfaces: Sequence[Surface], direction=(0.3, 0.25, 1.0), view_up=(0, 1, 0), view_angle=30.0,
+def fit_camera(surfaces: Sequence[Surface], direction: Sequence[float] = (0.3, 0.25, 1.0),
+               view_up: Sequence[float] = (0, 1, 0), view_angle: float = 30.0,
                margin: float = 1.15, aspect: float = 1.0) -> Camera:
     """A camera looking from ``direction`` at the centre of the surfaces' bounds, just far enough
     for every point to be in view (``aspect`` = window width / height)."""

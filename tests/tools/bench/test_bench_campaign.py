@@ -8,9 +8,10 @@ import json
 
 import pytest
 
-from conftest import require_gl
 from lightmodel.tools import bench as bench_cli
 from lightmodel.tools.bench import cli
+
+from conftest import require_gl
 
 
 @pytest.fixture(scope="module")

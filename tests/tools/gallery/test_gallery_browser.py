@@ -11,9 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import in_ci, require_gl
 from lightmodel.tools import gallery as g
 from lightmodel.tools.gallery import sources
+
+from conftest import in_ci, require_gl
 
 SUBSET = ["05_separate_light_colours"]
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",

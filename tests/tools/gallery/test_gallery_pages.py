@@ -9,8 +9,6 @@ from importlib.resources import files
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
-import pytest
-
 from lightmodel.tools import gallery as g
 from lightmodel.tools.gallery import pages
 

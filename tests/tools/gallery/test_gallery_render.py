@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import require_gl
 from lightmodel.tools import gallery as g
+
+from conftest import require_gl
 
 
 def test_reference_renderer_agrees_with_vtk():

@@ -4,10 +4,8 @@ failure reporting, exit status, determinism; nothing written beside the scene sc
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
-import textwrap
 from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urlparse
@@ -15,10 +13,10 @@ from urllib.parse import unquote, urlparse
 import numpy as np
 import pytest
 
-from conftest import in_ci, require_gl
-
 from lightmodel.tools import gallery as g
 from lightmodel.tools.gallery import sources
+
+from conftest import require_gl
 
 SUBSET = ["05_separate_light_colours"]  # a quick scene that exercises every kind of panel
 

@@ -6,8 +6,9 @@ import csv
 
 import pytest
 
-from conftest import require_gl
 from lightmodel.tools.gallery import runner, userscene
+
+from conftest import require_gl
 
 TOML = """
 window_size = [200, 100]
