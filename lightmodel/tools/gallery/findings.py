@@ -88,7 +88,10 @@ def _scene_findings(scene: str, shape: dict[str, Any]) -> list[str]:
             vals = [v[i] for v in phong.values() if i < len(v) and v[i] == v[i]]
             if len(vals) >= 2:
                 spreads.append(max(vals) - min(vals))
-        if spreads:
+        if spreads and max(spreads) == 0:
+            out.append(f"{scene}: at each mesh size, Phong's worst-pixel error was the same at every shininess "
+                       f"(to the table's 0.01 ΔE00).")
+        elif spreads:
             out.append(f"{scene}: across shininess, Phong's worst-pixel error at one mesh size varied by at most "
                        f"{_g(max(spreads))} ΔE00.")
     ratio = shape.get("phong_over_gouraud_frame_time_median")

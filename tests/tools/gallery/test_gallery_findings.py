@@ -28,6 +28,9 @@ def test_sentences_change_with_the_numbers():
     assert "at 1 of the 2 sizes" in bad[1] and "at none of the 4 points" in bad[2]
     assert "varied by at most 0.5 ΔE00" in good[3]  # |0.9 - 0.4| at 100 vertices, the larger spread
     assert "0.7× a Gouraud frame" in bad[4]
+    same = _shape("2/2 shininess values", "2/2 sizes", "4/4 points")
+    same["de_max_by_shading_and_shininess"]["phong"] = {"ns=10": [0.4, 0.3], "ns=1000": [0.4, 0.3]}
+    assert "was the same at every shininess" in bench_findings({"shape": {"s": same}})[3]
 
 
 def test_auto_choices_and_nothing_without_measurements():
