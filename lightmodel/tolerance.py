@@ -6,7 +6,7 @@ shade_f32_tolerance
     Per point and channel, the largest difference between :func:`lightmodel.shade`
     on float32 input and on the same points in float64 that rounding can
     explain. Used by ``tests/test_extremes.py`` and ``lightmodel bench``
-    (:func:`lightmodel.bench_cli.check_shade_extremes`).
+    (:func:`lightmodel.tools.bench.oracles.check_shade_extremes`).
 lobe_error
     The part of it that depends on the shininess: how far the specular lobe
     ``max(cos α, 0)^ns`` moves when its angle α moves by δ.
@@ -66,7 +66,7 @@ U32 = 2.0**-24
 #: The shader's float32 moves an 8-bit result by at most one level (≤ 1e-3 of 255 in the model, step 3 of
 #: the derivation above, plus rounding to 8 bits on both sides) except where a pixel sits on a
 #: discontinuity: the specular cut-off N·L = 0, or a light exactly on a vertex (L undefined there;
-#: ``bench_cli.singular_pixels``), which callers handle explicitly.
+#: ``lightmodel.tools.bench.oracles.singular_pixels``), which callers handle explicitly.
 RENDER_TOL = 2
 RENDER_FRACTION = 0.995
 

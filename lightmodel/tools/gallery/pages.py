@@ -43,7 +43,7 @@ from .findings import bench_findings
 from .images import DE_SCALE
 from .render import TIMED_FRAMES
 
-__all__ = ["write_index", "scene_html", "html_table", "page", "extra_page", "EXTRA_PAGES", "tradeoffs_page",
+__all__ = ["write_index", "scene_html", "html_table", "page", "source_html", "extra_page", "EXTRA_PAGES", "tradeoffs_page",
            "STATIC_FILES"]
 
 #: Files of ``templates/`` copied into ``static/`` of every gallery.
@@ -62,6 +62,25 @@ def _fill(template: str, **values: object) -> str:
     return _template(template).substitute(**{k: str(v) for k, v in values.items()}).rstrip("\n")
 
 
+_MARK = "<!-- fragment: "
+
+
+@cache
+def _fragments() -> dict[str, Template]:
+    """The pieces of ``templates/fragments.html``, by name."""
+    text = (files(__package__) / "templates" / "fragments.html").read_text(encoding="utf-8")
+    out = {}
+    for chunk in text.split(_MARK)[1:]:
+        name, _, body = chunk.partition(" -->\n")
+        out[name] = Template(body.rstrip("\n"))
+    return out
+
+
+def _frag(fragment: str, **values: object) -> str:
+    """A named piece of ``fragments.html`` filled with ``values`` (already escaped where they are text)."""
+    return _fragments()[fragment].substitute(**{k: str(v) for k, v in values.items()})
+
+
 def _esc(s: object) -> str:
     return html.escape(str(s))
 
@@ -74,11 +93,16 @@ def _num(v: Any, digits: int = 2) -> str:
 
 def html_table(title: str, columns: Sequence[object], rows: Iterable[Sequence[object]], note: str = "") -> str:
     """A table of escaped cells, with an optional caption and a note under it."""
-    head = "".join(f"<th>{_esc(c)}</th>" for c in columns)
-    body = "".join("<tr>" + "".join(f"<td>{_esc(c)}</td>" for c in r) + "</tr>" for r in rows)
-    cap = f"<caption>{_esc(title)}</caption>" if title else ""
-    tail = f'<p class="note">{_esc(note)}</p>' if note else ""
+    head = "".join(_frag("th", text=_esc(c)) for c in columns)
+    body = "".join(_frag("tr", cells="".join(_frag("td", text=_esc(c)) for c in r)) for r in rows)
+    cap = _frag("caption", text=_esc(title)) if title else ""
+    tail = _frag("note", text=_esc(note)) if note else ""
     return _fill("table.html", caption=cap, head=head, rows=body, note=tail)
+
+
+def source_html(text: str) -> str:
+    """A scene's source text, escaped, as the body of its page."""
+    return _frag("source", text=_esc(text))
 
 
 def page(title: str, body: str, back: str = "index.html", static: str = "static") -> str:
@@ -110,9 +134,9 @@ COMPARE_SCALE = 2.0
 def _panel_html(p: dict, scene_dir: str) -> str:
     badge = ""
     if p["error"]:
-        badge = '<span class="badge failed">failed</span>'
+        badge = _frag("badge", kind="failed", text="failed")
     elif p["relation"]:
-        badge = f'<span class="badge {p["relation"]}">{_esc(p["relation"])}</span>'
+        badge = _frag("badge", kind=_esc(p["relation"]), text=_esc(p["relation"]))
     imgs = ""
     if p["image"]:
         imgs += _fill("image.html", src=_esc(f"{scene_dir}/{p['image']}"), alt=_esc(p["label"]), cls="",
@@ -121,19 +145,19 @@ def _panel_html(p: dict, scene_dir: str) -> str:
         imgs += _fill("image.html", src=_esc(f"{scene_dir}/{p['heatmap']}"), cls=' class="de"',
                       alt=_esc(f"ΔE2000 of {p['label']} against {p['compare_to']}"),
                       size=_size(p, "heatmap", PANEL_SCALE))
-    cap = f"<b>{_esc(p['label'])}</b>{badge}"
+    cap = _frag("label", text=_esc(p["label"])) + badge
     if p["stats"]:
         s = p["stats"]
-        cap += (f"<br>ΔE00 against <i>{_esc(p['compare_to'])}</i>: mean {_num(s['mean'])}, "
-                f"p95 {_num(s['p95'])}, max {_num(s['max'])}")
+        cap += _frag("stats_line", target=_esc(p["compare_to"]), mean=_num(s["mean"]), p95=_num(s["p95"]),
+                     max=_num(s["max"]))
     if p["ms"] is not None:
-        cap += f"<br>{_num(p['ms'], 1)} ms per {_esc(p['ms_label'])}"
+        cap += _frag("ms_line", ms=_num(p["ms"], 1), what=_esc(p["ms_label"]))
     if p["note"]:
-        cap += f"<br>{_esc(p['note'])}"
+        cap += _frag("line", text=_esc(p["note"]))
     for n in p["notes"]:
-        cap += f"<br><i>{_esc(n)}</i>"
+        cap += _frag("line_italic", text=_esc(n))
     if p["error"]:
-        cap += f'<div class="error">{_esc(p["error"])}</div>'
+        cap += _frag("error", text=_esc(p["error"]))
     return _fill("panel.html", cls=' class="failed"' if p["error"] else "", key=_esc(p["key"]), images=imgs,
                  caption=cap)
 
@@ -157,13 +181,12 @@ def _agreement_html(panels: list[dict]) -> str:
     for p in panels:
         s = p["stats"]
         if p["relation"] == "equivalent" and s:
-            out += (f'<div class="agree">Configured equivalent — <b>{_esc(p["label"])}</b> against '
-                    f'<i>{_esc(p["compare_to"])}</i>: ΔE00 mean {_num(s["mean"])}, p95 {_num(s["p95"])}, '
-                    f'max {_num(s["max"])} over {s["pixels"]} pixels'
-                    + (f'; largest difference {s["levels"]}/255 in a channel' if "levels" in s else "") + ".</div>")
+            out += _frag("agree", label=_esc(p["label"]), target=_esc(p["compare_to"]), mean=_num(s["mean"]),
+                         p95=_num(s["p95"]), max=_num(s["max"]), pixels=s["pixels"],
+                         levels=_frag("levels", levels=s["levels"]) if "levels" in s else "")
         elif p["relation"] == "differs" and p["note"]:
-            fig = f" (ΔE00 mean {_num(s['mean'])}, p95 {_num(s['p95'])})" if s else ""
-            out += f'<div class="differ">Differs on purpose — <b>{_esc(p["label"])}</b>{fig}: {_esc(p["note"])}</div>'
+            fig = _frag("differ_figures", mean=_num(s["mean"]), p95=_num(s["p95"])) if s else ""
+            out += _frag("differ", label=_esc(p["label"]), figures=fig, note=_esc(p["note"]))
     return out
 
 
@@ -198,39 +221,38 @@ def _compare_html(res: dict, scene_dir: str) -> str:
 def scene_html(res: dict, scene_dir: str) -> str:
     """One scene's section of the index page."""
     failed = res["status"] != "ok"
-    badges = ' <span class="badge failed">failed</span>' if failed else ""
+    badges = " " + _frag("badge", kind="failed", text="failed") if failed else ""
     if res.get("stale"):
-        badges += ' <span class="badge reference">from an earlier run</span>'
+        badges += " " + _frag("badge", kind="reference", text="from an earlier run")
     h = ""
     if res.get("description"):
-        h += f'<p class="desc">{_esc(res["description"])}</p>'
+        h += _frag("desc", text=_esc(res["description"]))
     meta = []
     if res.get("source"):
-        meta.append(f'<a href="{_esc(res["source"])}">scene source</a>')
+        meta.append(_frag("source_link", href=_esc(res["source"])))
     if res.get("seconds") is not None:
         meta.append(f"rendered in {res['seconds']:.1f} s")
     if meta:
-        h += f'<p class="note">{" · ".join(meta)}</p>'
+        h += _frag("note", text=" · ".join(meta))
     if res.get("error"):
-        h += f'<div class="error">{_esc(res["error"])}</div>'
+        h += _frag("error", text=_esc(res["error"]))
     for n in res.get("notes", []):
-        h += f'<p class="note">{_esc(n)}</p>'
+        h += _frag("note", text=_esc(n))
     h += _compare_html(res, scene_dir)
     panels = res.get("panels", [])
     for i, sec in enumerate(res.get("sections", [])):
         ps = [p for p in panels if p["section"] == i]
         if sec["title"]:
-            h += f"<h3>{_esc(sec['title'])}</h3>"
+            h += _frag("h3", text=_esc(sec["title"]))
         if sec["text"]:
-            h += f'<p class="desc">{_esc(sec["text"])}</p>'
+            h += _frag("desc", text=_esc(sec["text"]))
         if ps:
-            h += '<div class="grid">' + "".join(_panel_html(p, scene_dir) for p in ps) + "</div>"
+            h += _frag("grid", panels="".join(_panel_html(p, scene_dir) for p in ps))
             h += _agreement_html(ps)
             h += _stats_table(ps)
         h += sec.get("extra_html", "")
         if sec["values"]:
-            h += ('<details><summary>Exact material and light values</summary>'
-                  f'<pre class="values">{_esc(sec["values"])}</pre></details>')
+            h += _frag("values", text=_esc(sec["values"]))
     return _fill("scene.html", cls="scene failed" if failed else "scene", name=_esc(res["name"]),
                  title=_esc(res["title"]), badges=badges, content=h)
 
@@ -254,10 +276,7 @@ def _summary_html(results: list[dict]) -> str:
         row.append(sum(p["relation"] == "differs" for p in r.get("panels", [])))
         rows.append(row)
     cols = ["scene", "status"] + [f"{name}: mean / p95 / max ΔE" for _, name in _GROUPS] + ["panels that differ on purpose"]
-    return ('<section class="scene"><h2>Agreement at a glance</h2>' + html_table("", cols, rows)
-            + '<p class="note">ΔE00 against the NumPy model, over the panels configured to be equivalent (the worst '
-              'of each renderer in the scene). Panels that differ on purpose are not counted here; each says why.</p>'
-              '</section>')
+    return _frag("summary", table=html_table("", cols, rows))
 
 
 # --------------------------------------------------------------------------- extra pages (hook)
@@ -280,28 +299,18 @@ def _csv_table(path: Path, max_rows: int = 200) -> str:
     return html_table(path.name, rows[0], rows[1 : max_rows + 1], note)
 
 
-_GRID_INTRO = (
-    "<p>Every point of the grid below is one measurement: a scene, a shading mode, a backend, a "
-    "tessellation and a shininess, timed (median of interleaved frames for the shader and VTK, of "
-    "evaluations for NumPy) and compared with the reference (CIEDE2000 over covered pixels: the "
-    "analytic surface for the sphere, torus and superquadric; per-fragment Phong for real meshes, "
-    "which have no ground truth). The left plot is time against the worst pixel's error with the "
-    "Pareto front; red circles are what <code>shading=\"auto\"</code> chose. The right plot is "
-    "the error of each mode against tessellation.</p>")
-
-
 def _bench_summary(results: dict) -> str:
     """The benchmark's measured findings (``results.json``) as HTML: statements, then the tables behind them."""
-    out = _GRID_INTRO
+    out = _frag("grid_intro")
     settings = results.get("settings", {})
     if settings:
-        out += (f'<p class="note">Grid: sizes {_esc(settings.get("sizes"))}, shininess '
-                f'{_esc(settings.get("shininess"))}, window {_esc(settings.get("window"))}, scenes '
-                f'{_esc(settings.get("scenes"))}{" (quick run)" if settings.get("quick") else ""}; '
-                f'{_num(results.get("seconds", {}).get("total"), 0)} s.</p>')
+        out += _frag("grid_settings", sizes=_esc(settings.get("sizes")), shininess=_esc(settings.get("shininess")),
+                     window=_esc(settings.get("window")), scenes=_esc(settings.get("scenes")),
+                     quick=" (quick run)" if settings.get("quick") else "",
+                     seconds=_num(results.get("seconds", {}).get("total"), 0))
     found = bench_findings(results)
     if found:
-        out += "<h3>What these measurements show</h3><ul>" + "".join(f"<li>{_esc(s)}</li>" for s in found) + "</ul>"
+        out += _frag("findings", items="".join(_frag("li", text=_esc(s)) for s in found))
     rows = []
     for scene, shape in results.get("shape", {}).items():
         if shape:
@@ -334,15 +343,13 @@ def tradeoffs_page(out: Path, bench: Path) -> Link | None:
         body += _bench_summary(json.loads(js.read_text(encoding="utf-8")))
     for img in sorted(bench.glob("*.png")):
         shutil.copyfile(img, dest / img.name)
-        body += (f'<figure style="max-width:1440px"><a class="zoom" href="tradeoffs/{_esc(img.name)}" '
-                 f'data-caption="{_esc(img.name)}"><img src="tradeoffs/{_esc(img.name)}" alt="{_esc(img.stem)}" '
-                 f'style="width:100%;max-width:1440px"></a><figcaption>{_esc(img.name)}</figcaption></figure>')
+        body += _frag("bench_figure", src=_esc(f"tradeoffs/{img.name}"), name=_esc(img.name), alt=_esc(img.stem))
     for csvf in sorted(bench.glob("*.csv")):
         shutil.copyfile(csvf, dest / csvf.name)
-        body += _csv_table(csvf) + f'<p class="note"><a href="tradeoffs/{_esc(csvf.name)}">{_esc(csvf.name)}</a></p>'
+        body += _csv_table(csvf) + _frag("file_link", href=_esc(f"tradeoffs/{csvf.name}"), name=_esc(csvf.name))
     for jsf in sorted(bench.glob("*.json")):
         shutil.copyfile(jsf, dest / jsf.name)
-        body += f'<p class="note"><a href="tradeoffs/{_esc(jsf.name)}">{_esc(jsf.name)}</a></p>'
+        body += _frag("file_link", href=_esc(f"tradeoffs/{jsf.name}"), name=_esc(jsf.name))
     (out / "tradeoffs.html").write_text(page("Trade-offs: speed against accuracy", body), encoding="utf-8")
     return ("Trade-offs", "tradeoffs.html")
 
@@ -353,11 +360,9 @@ def write_index(out: Path, results: list[dict], *, bench: Path, elapsed: float |
     out.mkdir(parents=True, exist_ok=True)
     _copy_static(out)
     links = [link for fn in EXTRA_PAGES if (link := fn(out, bench))]
-    nav = "".join(
-        f'<a href="#{_esc(r["name"])}"{" class=failed" if r["status"] != "ok" else ""}>{_esc(r["title"])}</a>'
-        for r in results
-    )
-    nav += "".join(f'<a href="{_esc(href)}"><b>{_esc(t)}</b></a>' for t, href in links)
+    nav = "".join(_frag("nav_scene", name=_esc(r["name"]), cls=" class=failed" if r["status"] != "ok" else "",
+                        title=_esc(r["title"])) for r in results)
+    nav += "".join(_frag("nav_page", href=_esc(href), title=_esc(t)) for t, href in links)
     n_failed = sum(r["status"] != "ok" for r in results)
     summary = f"{len(results)} scenes, {n_failed} failed." if n_failed else f"{len(results)} scenes."
     if elapsed is not None:

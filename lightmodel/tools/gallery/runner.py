@@ -29,7 +29,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import IO, Any
 
-from .pages import page, write_index
+from .pages import page, source_html, write_index
 from .scene import Scene
 from .sources import digest, doc_parts, docstring_of, load_source, source_name
 
@@ -46,10 +46,7 @@ def _error_text(exc: BaseException) -> str:
 def _source_page(name: str, title: str, text: str, out: Path) -> str:
     rel = f"src/{name}.html"
     (out / "src").mkdir(parents=True, exist_ok=True)
-    from html import escape
-
-    (out / rel).write_text(page(title, f'<pre class="values">{escape(text)}</pre>', back="../index.html",
-                                static="../static"), encoding="utf-8")
+    (out / rel).write_text(page(title, source_html(text), back="../index.html", static="../static"), encoding="utf-8")
     return rel
 
 

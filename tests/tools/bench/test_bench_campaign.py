@@ -8,7 +8,7 @@ import json
 
 import pytest
 
-from lightmodel.tools import bench as bench_cli
+from lightmodel.tools import bench
 from lightmodel.tools.bench import cli
 
 from conftest import require_gl
@@ -18,7 +18,7 @@ from conftest import require_gl
 def tiny(tmp_path_factory):
     require_gl()
     out = tmp_path_factory.mktemp("bench")
-    res = bench_cli.run(out, sizes=(100, 600), shininess=(10, 1000), scenes=("sphere",), window=(48, 48), rounds=1,
+    res = bench.run(out, sizes=(100, 600), shininess=(10, 1000), scenes=("sphere",), window=(48, 48), rounds=1,
                         examples=1, log=lambda *_: None)
     return out, res
 
@@ -29,15 +29,15 @@ def test_files_and_columns(tiny):
         assert (out / name).is_file() and (out / name).stat().st_size > 0
     with open(out / "results.csv") as f:
         rows = list(csv.DictReader(f))
-    assert list(rows[0]) == bench_cli.COLUMNS
+    assert list(rows[0]) == bench.COLUMNS
     for col in ("scene", "shading", "backend", "vertices", "shininess", "ms_per_frame", "peak_mb", "de_mean",
                 "de_p95", "de_max"):
         assert col in rows[0]
     pairs = {(r["shading"], r["backend"]) for r in rows}
-    assert pairs == set(bench_cli.CONTENDERS)
+    assert pairs == set(bench.CONTENDERS)
     # VTK only where it does not clamp the power; 2 sizes x 2 shininess x 6 lightmodel pairs + 2 VTK rows
     assert len(rows) == 2 * 2 * 6 + 2
-    assert all(float(r["shininess"]) <= bench_cli.VTK_MAX_POWER for r in rows if r["backend"] == "vtk")
+    assert all(float(r["shininess"]) <= bench.VTK_MAX_POWER for r in rows if r["backend"] == "vtk")
     assert all(r["reference"] == "analytic" for r in rows)
     assert all(float(r["de_max"]) >= float(r["de_p95"]) >= 0 for r in rows)
     assert sum(r["auto"] == "True" for r in rows) == 4  # one automatic choice per (size, shininess)
@@ -46,7 +46,7 @@ def test_files_and_columns(tiny):
 def test_json_copy_and_sweep_counts(tiny):
     out, _ = tiny
     data = json.loads((out / "results.json").read_text())
-    assert data["columns"] == bench_cli.COLUMNS
+    assert data["columns"] == bench.COLUMNS
     assert len(data["rows"]) == 26
     sweeps = {k: v for k, v in data["extremes"].items() if isinstance(v, dict) and "tried" in v}
     assert sweeps and all(v["tried"] >= 1 and 0 <= v["failed"] <= v["tried"] for v in sweeps.values())
