@@ -86,5 +86,6 @@ def test_mesh_file_is_framed_and_gets_speed_and_accuracy(small, tmp_path):
 def test_unreadable_mesh_is_a_failed_scene_naming_the_file(tmp_path):
     bad = tmp_path / "broken.vtp"
     bad.write_text("not a mesh")
-    res = runner.render_scene(bad, tmp_path / "g")
-    assert res["status"] == "failed" and "broken.vtp" in res["error"]
+    with pytest.warns(UserWarning, match="raised an error while reading"):  # pyvista's own warning, then ours
+        res = runner.render_scene(bad, tmp_path / "g")
+    assert res["status"] == "failed" and "broken.vtp" in res["error"] and "no surface to show" in res["error"]
