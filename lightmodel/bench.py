@@ -160,10 +160,10 @@ def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000), th
             args = _scene(n, 4, np.float32)
             diffuse = (args[0], args[1], args[2].replace(specular=0.0), args[3], args[4])
 
-            def full(*_):
+            def full(*_, args=args):
                 return shade(*args[:4], eye=args[4])
 
-            def diff(*_):
+            def diff(*_, diffuse=diffuse):
                 return shade(*diffuse[:4], eye=diffuse[4])
 
             times = _interleaved({"full": full, "diffuse": diff}, (), repeats)

@@ -21,14 +21,15 @@ extra (``pip install 'lightmodel[dask]'``).
 from __future__ import annotations
 
 import sys
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 
 __all__ = ["is_dask", "shade_dask"]
 
 
-def is_dask(*arrays) -> bool:
+def is_dask(*arrays: Any) -> bool:
     """True when one of ``arrays`` is a dask array (dask is never imported here to find out).
 
     Examples
@@ -40,7 +41,7 @@ def is_dask(*arrays) -> bool:
     return da is not None and any(isinstance(a, da.Array) for a in arrays)
 
 
-def _recipe(obj):
+def _recipe(obj: Any) -> tuple[type, dict[str, Any]]:
     """A scene object as (class, constructor keywords): plain values that pickle, for remote workers."""
     fields = {k: getattr(obj, k) for k in obj._field_names}
     if fields.get("temperature") is not None:
@@ -48,7 +49,7 @@ def _recipe(obj):
     return type(obj), fields
 
 
-def _build(recipe):
+def _build(recipe: tuple[type, dict[str, Any]]) -> Any:
     cls, fields = recipe
     return cls(**fields)
 
@@ -63,7 +64,7 @@ class Ops(NamedTuple):
     result_dtype: Callable
 
 
-def _column_array(a, name: str, da, ops):
+def _column_array(a: Any, name: str, da: Any, ops: Ops) -> Any:
     if not isinstance(a, da.Array):
         a = da.from_array(ops.as_points_array(a, name), chunks=(-1, 3))
     if a.ndim != 2 or (not np.isnan(a.shape[1]) and a.shape[1] != 3):
@@ -73,14 +74,16 @@ def _column_array(a, name: str, da, ops):
     return a
 
 
-def _block(P, N, C=None, *, shade_arrays, material, lights, eye, view_direction, color_space, terms,
-           block_info=None):
+def _block(P: np.ndarray, N: np.ndarray, C: np.ndarray | None = None, *, shade_arrays: Callable, material: Any,
+           lights: Any, eye: Any, view_direction: Any, color_space: str, terms: str,
+           block_info: Any = None) -> np.ndarray:
     offset = block_info[0]["array-location"][0][0] if block_info else 0
-    return shade_arrays(P, N, _build(material), [_build(l) for l in lights], eye, view_direction, C, color_space,
+    return shade_arrays(P, N, _build(material), [_build(light) for light in lights], eye, view_direction, C, color_space,
                          terms, offset=offset)
 
 
-def shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms, ops: Ops):
+def shade_dask(points: Any, normals: Any, material: Any, lights: Any, eye: Any, view_direction: Any, colors: Any,
+               color_space: str, terms: str, ops: Ops) -> Any:
     """The lazy ``shade``/``shade_terms`` for dask inputs: a dask array of shape (n, 3), one block per row chunk."""
     try:
         import dask.array as da
@@ -97,7 +100,7 @@ def shade_dask(points, normals, material, lights, eye, view_direction, colors, c
     arrays = [points, normals]
     if colors is not None:
         arrays.append(_column_array(colors, "colors", da, ops))
-    for name, a in zip(("normals", "colors"), arrays[1:]):
+    for name, a in zip(("normals", "colors"), arrays[1:], strict=False):
         if not (np.isnan(a.shape[0]) or np.isnan(points.shape[0])) and a.shape[0] != points.shape[0]:
             what = "points and normals must have the same length" if name == "normals" else \
                 "colors must have one row per point"
@@ -107,7 +110,7 @@ def shade_dask(points, normals, material, lights, eye, view_direction, colors, c
     dtype = ops.result_dtype(np.empty(0, points.dtype), np.empty(0, normals.dtype))
     return da.map_blocks(
         _block, *arrays, dtype=dtype, chunks=(rows, (3,)), meta=np.empty((0, 3), dtype),
-        shade_arrays=ops.shade_arrays, material=_recipe(material), lights=[_recipe(l) for l in lights],
+        shade_arrays=ops.shade_arrays, material=_recipe(material), lights=[_recipe(light) for light in lights],
         eye=None if eye is None else tuple(map(float, eye)),
         view_direction=None if view_direction is None else tuple(map(float, view_direction)),
         color_space=color_space, terms=terms, name="lightmodel-shade",

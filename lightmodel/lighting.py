@@ -33,7 +33,8 @@ renderer (``pl.remove_actor``, ``pl.clear``) and takes lightmodel off it.
 from __future__ import annotations
 
 import warnings
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import vtk
 
@@ -474,19 +475,18 @@ def apply(actor: Any, material: Material | None = None, lights: Light | Sequence
         from .color import check_finite_scalar
 
         check_finite_scalar(tolerance, "tolerance", minimum=0.0)
-    if material is not None:
-        material = as_material(material)
-    if lights is not None:
-        lights = as_lights(lights)
+    given_material = None if material is None else as_material(material)
+    given_lights = None if lights is None else as_lights(lights)
     if renderer is None:
         renderer = renderer_of(actor)
     elif not isinstance(renderer, vtk.vtkRenderer):
         raise TypeError(f"renderer must be a vtkRenderer, got {renderer!r}")
     existing = lighting_of(actor)
     if existing is not None:
-        existing.configure(material, lights, shading, backend, tolerance, color_space=color_space)
+        existing.configure(given_material, given_lights, shading, backend, tolerance, color_space=color_space)
         return existing
-    lit = Lighting(actor, renderer, material, lights, shading, backend, tolerance, color_space=color_space)
+    lit = Lighting(actor, renderer, given_material, given_lights, shading, backend, tolerance,
+                   color_space=color_space)
     bind(actor, lit)
     # From the first lightmodel actor on, pyvista's export_gltf/export_html/export_vtksz
     # bake lightmodel actors into colours (plotters without any export as before).

@@ -584,6 +584,6 @@ def shade_terms(
     return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
 
 
-def _lazy_ops() -> "lazy.Ops":
+def _lazy_ops() -> lazy.Ops:
     """This module's functions the dask path runs (handed over: :mod:`lightmodel.lazy` imports nothing back)."""
     return lazy.Ops(_validate, _shade_arrays, _as_points_array, _result_dtype)

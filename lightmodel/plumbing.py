@@ -37,7 +37,7 @@ __all__ = ["renderer_of", "plotter_of", "holds", "mapper_input", "surface_of", "
 
 # actor address -> the user's mapper, while a backend draws the actor through its own
 # (weak: a closed plotter's mappers are not kept alive here)
-_USER_MAPPERS: "weakref.WeakValueDictionary[str, Any]" = weakref.WeakValueDictionary()
+_USER_MAPPERS: weakref.WeakValueDictionary[str, Any] = weakref.WeakValueDictionary()
 
 
 def user_mapper(actor: Any) -> Any:

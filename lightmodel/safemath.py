@@ -158,7 +158,7 @@ def _lobe(h: np.ndarray, ns: float) -> np.ndarray:
     return f
 
 
-def unit(v) -> np.ndarray:
+def unit(v: np.typing.ArrayLike) -> np.ndarray:
     """One vector scaled to length 1, in float64, for any finite non-zero input (no overflow or
     underflow: it is scaled by its largest component first).
 
@@ -167,6 +167,6 @@ def unit(v) -> np.ndarray:
     >>> unit([0.0, 3e200, 4e200]).tolist()
     [0.0, 0.6, 0.8]
     """
-    v = np.asarray(v, dtype=np.float64)
-    v = v / np.abs(v).max()
-    return v / np.linalg.norm(v)
+    a = np.asarray(v, dtype=np.float64)
+    a = a / np.abs(a).max()
+    return np.asarray(a / np.linalg.norm(a))

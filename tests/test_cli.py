@@ -121,10 +121,10 @@ def test_subcommand_slots(monkeypatch, capsys):
     import types
 
     calls = []
-    fake = types.ModuleType("lightmodel.bench_cli")
+    fake = types.ModuleType("lightmodel.tools.bench")
     fake.main = lambda argv: calls.append(("bench", argv)) or 0
-    monkeypatch.setitem(sys.modules, "lightmodel.bench_cli", fake)
-    import lightmodel.gallery as gallery
+    monkeypatch.setitem(sys.modules, "lightmodel.tools.bench", fake)
+    import lightmodel.tools.gallery as gallery
 
     monkeypatch.setattr(gallery, "main", lambda argv: calls.append(("gallery", argv)) or 3)
     assert cli.main(["bench", "shade", "--n", "10"]) == 0

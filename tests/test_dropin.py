@@ -23,8 +23,9 @@ import pytest
 import pyvista as pv
 
 import lightmodel as lm
-from conftest import offscreen_plotter
 from lightmodel.metrics import covered_mask, delta_e_image, erode, summarize
+
+from conftest import offscreen_plotter
 
 SIZE = (240, 240)
 #: pyvista's image-regression threshold (pytest-pyvista's default error_value)

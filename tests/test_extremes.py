@@ -25,15 +25,15 @@ Properties:
   a discontinuity. Two classes of discontinuity are handled explicitly:
 
   - the specular cut-off N·L = 0 over a whole flattened surface with a light
-    in its plane and ns < 1 (``bench_cli.on_cutoff``): excluded; the case
+    in its plane and ns < 1 (``lightmodel.tools.bench.oracles.on_cutoff``): excluded; the case
     found is kept as ``test_cutoff_case_is_float32_rounding``;
   - a point light exactly on a vertex (``light="surface"``): L is undefined
     at that vertex (0 in float64, rounding noise in the shader's float32),
     so its Gouraud colour is decided by rounding; the pixels of its
-    triangles (``bench_cli.singular_pixels``) are left out of the gouraud
+    triangles (``lightmodel.tools.bench.oracles.singular_pixels``) are left out of the gouraud
     comparison, every other pixel is still held to the tolerance. The case
     found is kept as ``test_light_on_a_vertex_is_singular_there_only``;
-  - a sphere collapsed onto a line (``bench_cli.needle``): sliver triangles
+  - a sphere collapsed onto a line (``lightmodel.tools.bench.oracles.needle``): sliver triangles
     whose float32 barycentrics on the GPU are off by ~u/aspect; excluded
     from the per-fragment comparison only.
 
@@ -50,11 +50,11 @@ from hypothesis import strategies as st
 
 import lightmodel as lm
 from conftest import require_gl
-from lightmodel import bench_cli
-from lightmodel.bench_cli import check_render_agreement, check_shade_extremes, needle, on_cutoff
+from lightmodel.tools.bench import oracles as bench_cli
+from lightmodel.tools.bench.oracles import check_render_agreement, check_shade_extremes, needle, on_cutoff
 from lightmodel.tolerance import lobe_error, lobe_lipschitz, shade_f32_tolerance
 
-STRAT = bench_cli._strategies()
+STRAT = bench_cli.strategies()
 FAST = settings(max_examples=200, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
 # The rendering sweeps compare float32 rasterisation with float64 ray casting. At random seeds about 1
 # case in 150 lands on an inherent float32 discontinuity not yet classified by on_cutoff (e.g. a sphere
@@ -125,7 +125,7 @@ def test_gouraud_shader_matches_numpy_per_point(case):
 def test_phong_shader_matches_render_reference(case):
     require_gl()
     assume(not on_cutoff(case))
-    assume(not needle(case))  # sliver triangles: float32 barycentrics on the GPU (see bench_cli.needle)
+    assume(not needle(case))  # sliver triangles: float32 barycentrics on the GPU (see lightmodel.tools.bench.oracles.needle)
     problems, stats = check_render_agreement(case, "phong")
     assert problems == [], (problems, stats, case)
 
@@ -151,7 +151,7 @@ def test_light_on_a_vertex_is_singular_there_only():
     tolerance holds, and moving the light 1e-3 of the radius off the vertex brings every pixel within 1 level:
     float32 rounding at a singularity, not a bug of either backend or of the mirrored normal matrix."""
     require_gl()
-    from lightmodel import bench_cli as bc
+    from lightmodel.tools.bench import oracles as bc
     from lightmodel.scene import PointLight
 
     problems, stats = check_render_agreement(SINGULAR, "gouraud")

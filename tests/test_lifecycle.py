@@ -18,6 +18,7 @@ import pytest
 import pyvista as pv
 
 import lightmodel as lm
+
 from conftest import offscreen_plotter
 
 MAT = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)

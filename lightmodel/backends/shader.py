@@ -94,13 +94,12 @@ import weakref
 import numpy as np
 
 from ..frames import has_camera_lights, lights_in_world
+from ..options import COLOR_SPACES, check_choice
 from ..plumbing import mapper_input
 from ..safemath import unit
 from ..scene import Material, PointLight, SpotLight, as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
-from ..options import COLOR_SPACES, check_choice
 from ..variants import DEFAULT_LOOP, LAYOUT, SHADINGS, assemble, light_groups, plan, uniform_values
-
 from . import BackendUnavailable
 
 __all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_replacements", "FEATURE",
@@ -258,7 +257,7 @@ _GL_MAX_UNIFORM_COMPONENTS = {"fragment": 0x8B49, "vertex": 0x8B4A}
 GL_MIN_UNIFORM_COMPONENTS = 1024
 #: uniform components left to VTK's own uniforms (matrices, its lights, colours) and lightmodel's others
 UNIFORM_RESERVE = 512
-_LIMITS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_LIMITS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def uniform_limit(renderer, stage: str = "fragment") -> tuple[int, str]:
@@ -358,7 +357,7 @@ def _poly_mapper(mapper):
 
 
 def _top(a: tuple, b: tuple) -> tuple:
-    return tuple(max(x, y) for x, y in zip(a, b))
+    return tuple(max(x, y) for x, y in zip(a, b, strict=True))
 
 
 # --------------------------------------------------------------------------- backend

@@ -70,10 +70,11 @@ import functools
 import time
 import tracemalloc
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
+from ...options import Backend, Shading
 from ...scene import Light, Material
 from .window import frame_ms, grab
 
@@ -243,7 +244,7 @@ def measure_point(name: str, size: int | None, shininess_list: Sequence[float], 
         if backend == "vtk":
             _vtk_setup(pl, a, mat0, lights)
         else:
-            lmlight.apply(a, mat0, lights, shading=shading, backend=backend)
+            lmlight.apply(a, mat0, lights, shading=cast(Shading, shading), backend=cast(Backend, backend))
         actors[(shading, backend)] = a
     _camera(pl, name)
 
@@ -257,7 +258,7 @@ def measure_point(name: str, size: int | None, shininess_list: Sequence[float], 
             if backend == "vtk":
                 _vtk_setup(pl, a, material, lights)
             else:
-                lmlight.apply(a, material, lights, shading=shading, backend=backend)
+                lmlight.apply(a, material, lights, shading=cast(Shading, shading), backend=cast(Backend, backend))
         # references and coverage
         only(("phong", "shader"))
         grab(pl)

@@ -22,11 +22,12 @@ strategies
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ...options import Shading
 from ...tolerance import RENDER_FRACTION, RENDER_TOL
 from .window import grab
 
@@ -291,7 +292,7 @@ def check_render_agreement(case: Case, mode: str, window: int = 64) -> tuple[lis
         a = pl.add_mesh(mesh, color="white", smooth_shading=True)
         a.SetUserMatrix(vm)
         pl.renderer.ResetCameraClippingRange()
-        lit = lmlight.apply(a, material, lights, shading=mode, backend="shader")
+        lit = lmlight.apply(a, material, lights, shading=cast(Shading, mode), backend="shader")
         if lit.backend != "shader":
             problems.append(f"shader backend unavailable (got {lit.backend})")
             return problems, stats

@@ -23,12 +23,12 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Callable
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 from ...model import shade
-from ...options import MODEL_SHADINGS, check_choice
+from ...options import MODEL_SHADINGS, Backend, Shading, check_choice
 from ...scene import AmbientLight, DirectionalLight, Material
 from .equivalent import add_vtk_lights, vtk_equivalent
 from .views import Rendered, Surface, View
@@ -152,7 +152,7 @@ def setup_lightmodel(view: View, shading: str = "phong", backend: str = "shader"
             prop, _, _ = vtk_equivalent(surf.material, view.lights, scalar_colors=surf.colors is not None)
             actor = _add_surface(pl, surf)
             _configure_property(actor, prop, "phong")
-            lit = lm.apply(actor, surf.material, list(view.lights), shading=shading, backend=backend)
+            lit = lm.apply(actor, surf.material, list(view.lights), shading=cast(Shading, shading), backend=cast(Backend, backend))
             got = getattr(lit, "backend", backend)
             if got != backend:
                 raise RuntimeError(f"lm.apply used the {got!r} backend, not {backend!r}")
