@@ -561,13 +561,11 @@ def _uniforms(key: VariantKey) -> tuple[dict, dict]:
         fs.update(material)
     else:
         fs.update(material)
+        fs["lm_parallel"] = "int"  # V, and the orientation of flat's face normal
         if key.lit:
             fs.update(per_light)
-            fs["lm_parallel"] = "int"
             if key.specular and not key.vtk_material:
                 fs["lm_ns"] = "float"
-        if key.shading == "flat":
-            fs["lm_parallel"] = "int"  # orients the face normal towards the viewer
     return vs, fs
 
 

@@ -984,3 +984,18 @@ def test_the_light_limit_comes_from_the_context_and_auto_uses_numpy():
         assert lit.backend == "numpy"
     finally:
         pl.close()
+
+
+def test_an_unlit_variant_compiles():
+    """A material with no diffuse or specular (lights=() in the key) still compiles: no undeclared uniform."""
+    pl = offscreen_plotter((64, 64))
+    try:
+        actor = pl.add_mesh(sphere(10), color="red", ambient=0.3, diffuse=0.0, specular=0.0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # a compile failure warns
+            lit = lm.apply(actor)
+            assert lit.implementation.key.lights == () or not lit.implementation.key.lit
+            pl.ren_win.Render()
+        assert lit.backend == "shader" and not lit.implementation.failed
+    finally:
+        pl.close()
