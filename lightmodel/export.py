@@ -1,14 +1,16 @@
 """Sharing lightmodel scenes: bake the lighting into per-vertex colours.
 
-pyvista's client-side notebook rendering (trame with vtk.js) and its exports
-(``export_gltf``, ``export_html``, ``export_vtksz``) carry geometry, colours and
-VTK's own material settings, never shader replacements or Python observers. A
-lightmodel actor would arrive there lit by the viewer's lighting, not by
-lightmodel. This module evaluates the actor's *current* lighting with the
-NumPy model (:func:`lightmodel.shade`) and shows it as per-vertex RGB colours
-for the duration of an export, so what a user shares looks like what they saw.
-Server-side rendering (the VTK pipeline itself) keeps the shaders and needs
-none of this.
+pyvista's browser views and exports (trame's vtk.js views: the ``"client"``
+and ``"html"`` Jupyter backends, the client side of ``"trame"``,
+``pl.trame.export_html``, ``export_vtksz``; ``export_gltf``) carry geometry,
+colours and VTK's own material settings, never shader replacements or Python
+observers. A lightmodel actor would arrive there lit by the viewer's lighting,
+not by lightmodel. This module evaluates the actor's *current* lighting with
+the NumPy model (:func:`lightmodel.shade`) and shows it as per-vertex RGB
+colours for the duration of the serialisation, so what a user shares looks
+like what they saw. Server-side rendering (``jupyter_backend="trame"`` or
+``"server"``, ``lightmodel explore``: the VTK pipeline itself) keeps the
+shaders, follows every camera move and needs none of this.
 
 Defines
 -------
@@ -19,8 +21,9 @@ baked
     Context manager: the given actors show baked colours, unlit, and are
     restored exactly on exit.
 baked_plotter
-    Context manager: every lightmodel actor of a plotter (``lm.apply``) is
-    taken off lightmodel, shows its baked colours, and is put back on exit.
+    Context manager: every lightmodel actor of a plotter or render window
+    (``lm.apply``) is taken off lightmodel, shows its baked colours, and is
+    put back on exit.
 lightmodel_actors
     The actors of a plotter that lightmodel lights.
 export_gltf
@@ -28,20 +31,29 @@ export_gltf
     materials marked ``KHR_materials_unlit`` (white base colour) so viewers
     show the baked colours as they are.
 install_export_hooks, uninstall_export_hooks
-    Make ``Plotter.export_gltf``, ``export_html`` and ``export_vtksz`` bake
-    lightmodel actors by themselves (a plotter without lightmodel actors
-    exports exactly as before). Installed when the pyvista plugin loads.
+    Make every serialisation for a browser viewer bake lightmodel actors by
+    itself (a scene without lightmodel actors is serialised exactly as
+    before). Installed when the pyvista plugin (``lightmodel_pyvista``) is
+    imported; never by :func:`lightmodel.apply`.
 
 Where to hook, and why there
 ----------------------------
-Users call ``pl.export_gltf(...)``; a separate ``pl.lightmodel.export_gltf``
-alone would leave the ordinary call silently exporting unlit meshes, the
-surprise this module exists to prevent. So the plotter methods themselves
-are wrapped, at class level, once: the wrapper looks for lightmodel actors
-(:func:`lightmodel.lighting_of`) and, only when it finds some, bakes them for
-the duration of the call and warns once per kind of export. For pyvista's
-client-side notebook view, which has no export call to hook, use
-``with pl.lightmodel.baked(): pl.show(jupyter_backend="client")``.
+Users call ``pl.export_gltf(...)``, ``pl.trame.export_html(...)`` or
+``pl.show(jupyter_backend="client")``; a separate lightmodel call alone would
+leave the ordinary ones silently showing unlit meshes, the surprise this
+module exists to prevent. So the serialisers themselves are wrapped, at class
+level, once: ``BasePlotter.export_gltf``, and the one method of trame-vtk
+through which every vtk.js scene passes (``vtkWebLocalRendering.get_view_state``:
+exports, the first push of a view and each update after it). Each wrapper
+looks for lightmodel actors (:func:`lightmodel.lighting_of`) and, only when
+it finds some, bakes them for the duration of the call and warns once per
+kind. trame is patched when it is imported, never imported for it.
+
+trame-pyvista's live VTK.wasm view (``PyVistaWasmView``) runs VTK itself in
+the browser and redraws without Python: it cannot be baked, and lightmodel
+actors there show VTK's own lighting (a warning says so when such a view is
+made); its exports (``export_wazex``, ``export_wasm_html``) are baked.
+``with pl.lightmodel.baked():`` bakes by hand for any other consumer.
 
 Where baking is not exact
 -------------------------
@@ -56,15 +68,20 @@ Where baking is not exact
   front. ``actor_colors(..., two_sided=True)`` instead flips, per vertex, the
   normals facing away from the export-time eye.
 * The lighting is frozen for the camera at export time: the viewer's camera
-  moves, the highlights don't.
+  moves, the highlights don't. In the ``"client"`` Jupyter mode the browser
+  moves the camera without Python: highlights stay where they were for the
+  camera of the last update from Python (any ``pl.render()`` re-bakes).
 * Cell scalars are averaged to the points before lighting.
 """
 
 from __future__ import annotations
 
 import contextlib
+import functools
 import json
+import sys
 import warnings
+import weakref
 
 import numpy as np
 
@@ -257,7 +274,7 @@ def baked(actors, renderer_of=None):
             prop = actor.GetProperty()
             data = mapper_input(mapper)
             rgb = actor_colors(actor, renderer, material, lights, color_space=color_space)
-            copy = pv.wrap(data).copy(deep=False)
+            copy = _baked_copy(actor, data)
             copy.point_data[BAKED_ARRAY] = np.round(rgb * 255).astype(np.uint8)
             state = dict(
                 input=data,
@@ -311,6 +328,23 @@ def baked(actors, renderer_of=None):
             prop.SetSpecular(s["specular"])
 
 
+# One shown copy per actor, refilled at every bake: a vtk.js view that is updated
+# sees the same dataset (same id) with a new colour array, not a new object per update.
+_COPIES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _baked_copy(actor, data):
+    """A shallow copy of ``data`` for ``actor`` to show baked colours on (reused across bakes)."""
+    import pyvista as pv
+
+    copy = _COPIES.get(actor)
+    if copy is None or copy.GetClassName() != data.GetClassName():
+        copy = pv.wrap(data.NewInstance())
+        _COPIES[actor] = copy
+    copy.ShallowCopy(data)
+    return copy
+
+
 def _mark_unlit(path) -> int:
     """Mark the baked materials of a .gltf file unlit (white base colour); count them."""
     try:
@@ -337,8 +371,23 @@ def _mark_unlit(path) -> int:
     return count
 
 
+def _renderers_of(scene) -> list:
+    """The renderers of a pyvista plotter or of a vtkRenderWindow."""
+    if hasattr(scene, "renderers"):
+        return list(scene.renderers)
+    if hasattr(scene, "GetRenderers"):
+        collection = scene.GetRenderers()
+        return [collection.GetItemAsObject(i) for i in range(collection.GetNumberOfItems())]
+    raise TypeError(f"expected a pyvista Plotter or a vtkRenderWindow, got {scene!r}")
+
+
 def lightmodel_actors(plotter) -> dict:
     """``{actor: Lighting}`` for the actors of ``plotter`` that lightmodel lights.
+
+    Parameters
+    ----------
+    plotter : pyvista.Plotter or vtkRenderWindow
+        Every renderer of it is searched.
 
     Examples
     --------
@@ -347,12 +396,14 @@ def lightmodel_actors(plotter) -> dict:
     >>> _ = pl.add_mesh(pv.Sphere())
     >>> lightmodel_actors(pl)
     {}
+    >>> lightmodel_actors(pl.render_window)
+    {}
     >>> pl.close()
     """
     from .lighting import lighting_of
 
     out = {}
-    for renderer in getattr(plotter, "renderers", []):
+    for renderer in _renderers_of(plotter):
         actors = renderer.GetActors()
         for i in range(actors.GetNumberOfItems()):
             actor = actors.GetItemAsObject(i)
@@ -366,7 +417,7 @@ def lightmodel_actors(plotter) -> dict:
 def baked_plotter(plotter):
     """Every lightmodel actor of ``plotter`` shows its current lighting as colours.
 
-    Each actor is taken off lightmodel (:func:`lightmodel.remove`, which
+    ``plotter`` is a pyvista Plotter or a vtkRenderWindow. Each actor is taken off lightmodel (:func:`lightmodel.remove`, which
     restores the user's mapper and property), shows baked per-vertex colours
     (:func:`baked`), and on exit gets lightmodel back with the settings it had
     (material, lights, shading, backend). A plotter without lightmodel actors
@@ -416,16 +467,8 @@ def current_colors(actor):
         lit.resume()
 
 
+# The methods the hooks replaced, by "module.Class.method": put back by uninstall_export_hooks.
 _ORIGINALS: dict = {}
-
-
-def _original(plotter, name):
-    import pyvista as pv
-
-    fn = _ORIGINALS.get(name)
-    if fn is None:
-        fn = getattr(pv.BasePlotter, name)
-    return fn
 
 
 def export_gltf(plotter, filename, *, unlit: bool = True, **kwargs):
@@ -462,7 +505,9 @@ def export_gltf(plotter, filename, *, unlit: bool = True, **kwargs):
     True
     >>> pl.close()
     """
-    export = _original(plotter, "export_gltf")
+    import pyvista as pv
+
+    export = _ORIGINALS.get("export_gltf") or pv.BasePlotter.export_gltf
     if not lightmodel_actors(plotter):
         return export(plotter, filename, **kwargs)
     warn_baking("glTF export")
@@ -473,55 +518,187 @@ def export_gltf(plotter, filename, *, unlit: bool = True, **kwargs):
     return result
 
 
-def _wrap(name, what):
-    original = _ORIGINALS[name]
+def _baking_call(original, scene_of, what):
+    """``original`` with the lightmodel actors of ``scene_of(*args)`` baked for the call."""
 
-    def wrapper(self, *args, **kwargs):
-        if not lightmodel_actors(self):
-            return original(self, *args, **kwargs)
+    @functools.wraps(original)
+    def wrapper(*args, **kwargs):
+        scene = scene_of(*args)
+        if scene is None or not lightmodel_actors(scene):
+            return original(*args, **kwargs)
         warn_baking(what)
-        with baked_plotter(self):
-            return original(self, *args, **kwargs)
+        with baked_plotter(scene):
+            return original(*args, **kwargs)
 
-    wrapper.__name__ = name
-    wrapper.__doc__ = (original.__doc__ or "") + (
-        "\n\n        lightmodel: actors lit by lightmodel are exported with their current lighting baked "
-        "into per-vertex colours (see lightmodel.export).\n"
-    )
     wrapper._lightmodel_original = original
     return wrapper
 
 
-def install_export_hooks() -> None:
-    """Wrap ``pyvista.BasePlotter.export_gltf``, ``export_html`` and
-    ``export_vtksz`` so that they bake lightmodel actors (idempotent).
+def _hook(owner, name, replacement) -> None:
+    key = f"{owner.__module__}.{owner.__qualname__}.{name}"
+    if key not in _ORIGINALS:
+        _ORIGINALS[key] = (owner, name, owner.__dict__[name])
+        setattr(owner, name, replacement)
 
-    Plotters without lightmodel actors export exactly as before.
-    """
+
+def _install_gltf_hook() -> None:
     import pyvista as pv
 
-    if _ORIGINALS:
-        return
-    for name in ("export_gltf", "export_html", "export_vtksz"):
-        _ORIGINALS[name] = getattr(pv.BasePlotter, name)
+    original = pv.BasePlotter.export_gltf
 
+    @functools.wraps(original)
     def gltf(self, filename, *args, unlit=True, **kwargs):
         if args:  # pyvista's positional inline_data, rotate_scene, save_normals
             kwargs.update(zip(("inline_data", "rotate_scene", "save_normals"), args))
         return export_gltf(self, filename, unlit=unlit, **kwargs)
 
-    gltf.__name__ = "export_gltf"
-    gltf.__doc__ = _ORIGINALS["export_gltf"].__doc__
-    gltf._lightmodel_original = _ORIGINALS["export_gltf"]
-    pv.BasePlotter.export_gltf = gltf
-    pv.BasePlotter.export_html = _wrap("export_html", "HTML export")
-    pv.BasePlotter.export_vtksz = _wrap("export_vtksz", "vtksz export")
+    gltf._lightmodel_original = original
+    key = "pyvista.BasePlotter.export_gltf"
+    if key not in _ORIGINALS:
+        _ORIGINALS[key] = (pv.BasePlotter, "export_gltf", pv.BasePlotter.__dict__["export_gltf"])
+        _ORIGINALS["export_gltf"] = original
+        pv.BasePlotter.export_gltf = gltf
+
+
+class _AfterImport:
+    """A ``sys.meta_path`` finder that runs a callback right after a module is first imported.
+
+    The hooks patch trame's classes; importing trame just to patch it would
+    cost a second (trame-pyvista) in every script that never uses it.
+    """
+
+    def __init__(self):
+        self.callbacks: dict = {}
+
+    def find_spec(self, name, path=None, target=None):
+        if name not in self.callbacks:
+            return None
+        import importlib.util
+
+        sys.meta_path.remove(self)  # find the real spec without finding ourselves
+        try:
+            spec = importlib.util.find_spec(name)
+        finally:
+            sys.meta_path.insert(0, self)
+        if spec is None or spec.loader is None:
+            return spec
+        loader, callbacks = spec.loader, self.callbacks.pop(name)
+        exec_module = loader.exec_module
+
+        def run_then_hook(module):
+            exec_module(module)
+            for callback in callbacks:
+                callback(module)
+
+        spec.loader = _LoaderProxy(loader, run_then_hook)
+        return spec
+
+
+class _LoaderProxy:
+    def __init__(self, loader, exec_module):
+        self._loader, self.exec_module = loader, exec_module
+
+    def create_module(self, spec):
+        return self._loader.create_module(spec)
+
+    def __getattr__(self, name):
+        return getattr(self._loader, name)
+
+
+_AFTER_IMPORT = _AfterImport()
+
+
+def _when_imported(name: str, callback) -> None:
+    """``callback(module)`` now if ``name`` is imported, else right after it is."""
+    if name in sys.modules:
+        callback(sys.modules[name])
+        return
+    _AFTER_IMPORT.callbacks.setdefault(name, []).append(callback)
+    if _AFTER_IMPORT not in sys.meta_path:
+        sys.meta_path.insert(0, _AFTER_IMPORT)
+
+
+def _hook_vtkjs(module) -> None:
+    """Bake wherever trame serialises a render window for vtk.js (one method does all of it)."""
+    cls = module.vtkWebLocalRendering
+
+    def window_of(protocol, view_id, *_):
+        return protocol.get_view(view_id)
+
+    _hook(cls, "get_view_state", _baking_call(cls.__dict__["get_view_state"], window_of, VTKJS))
+
+
+def _hook_wasm_exports(module) -> None:
+    cls = module.TrameComponent
+    for name in ("export_wazex", "export_wasm_html"):
+        if name in cls.__dict__:
+            _hook(cls, name, _baking_call(cls.__dict__[name], lambda component, *_: component._plotter,
+                                          "a VTK.wasm export"))
+
+
+def _hook_wasm_view(module) -> None:
+    cls = module.PyVistaWasmView
+    original_init = cls.__dict__["__init__"]
+
+    @functools.wraps(original_init)
+    def __init__(self, plotter, *args, **kwargs):
+        if lightmodel_actors(plotter):
+            warnings.warn(WASM_VIEW_WARNING, UserWarning, stacklevel=2)
+        original_init(self, plotter, *args, **kwargs)
+
+    _hook(cls, "__init__", __init__)
+
+
+#: What the vtk.js baking warns about (once per process).
+VTKJS = "a vtk.js view or export (trame client/html modes, export_html, export_vtksz)"
+
+WASM_VIEW_WARNING = (
+    "lightmodel: trame-pyvista's live VTK.wasm view (PyVistaWasmView) runs VTK in the browser without "
+    "lightmodel's Python side: lightmodel actors there show VTK's own lighting. Use a server view "
+    "(jupyter_backend='trame' or 'server') or a vtk.js view ('client'), where lightmodel's lighting is "
+    "rendered or baked"
+)
+
+
+def install_export_hooks() -> None:
+    """Bake lightmodel actors wherever pyvista or trame serialise a scene for a viewer (idempotent).
+
+    * ``Plotter.export_gltf``: baked, materials marked unlit (:func:`export_gltf`).
+    * Every vtk.js serialisation of a render window by trame
+      (``trame_vtk``'s local-rendering protocol): ``pl.trame.export_html``,
+      ``pl.trame.export_vtksz``, pyvista's deprecated ``pl.export_html`` and
+      ``pl.export_vtksz`` (which call them), the ``"client"`` and ``"html"``
+      Jupyter backends and the client side of ``"trame"``; re-baked at every
+      update of a view, so changes in Python show on the next update.
+    * trame-pyvista's VTK.wasm exports (``export_wazex``, ``export_wasm_html``).
+      Its live WASM view cannot be baked (no Python runs when it redraws): it
+      warns that lightmodel actors there show VTK's own lighting.
+
+    Each kind warns once per process that it carries baked colours. Scenes
+    without lightmodel actors are serialised exactly as before. Installed when
+    the lightmodel pyvista plugin (``lightmodel_pyvista``) is imported, which
+    pyvista does on the first ``pl.lightmodel`` or ``mesh.lightmodel``.
+
+    Examples
+    --------
+    >>> install_export_hooks()
+    >>> import pyvista as pv
+    >>> hasattr(pv.BasePlotter.export_gltf, "_lightmodel_original")
+    True
+    """
+    _install_gltf_hook()
+    _when_imported("trame_vtk.modules.vtk.protocols.local_rendering", _hook_vtkjs)
+    _when_imported("trame_pyvista.components", _hook_wasm_exports)
+    _when_imported("trame_pyvista.wasm_view", _hook_wasm_view)
 
 
 def uninstall_export_hooks() -> None:
-    """Put pyvista's own export methods back."""
-    import pyvista as pv
-
-    for name, fn in _ORIGINALS.items():
-        setattr(pv.BasePlotter, name, fn)
+    """Put back every method :func:`install_export_hooks` replaced."""
+    for key, entry in list(_ORIGINALS.items()):
+        if isinstance(entry, tuple):
+            owner, name, fn = entry
+            setattr(owner, name, fn)
     _ORIGINALS.clear()
+    _AFTER_IMPORT.callbacks.clear()
+    if _AFTER_IMPORT in sys.meta_path:
+        sys.meta_path.remove(_AFTER_IMPORT)

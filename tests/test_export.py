@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import base64
 import json
+import os
+import subprocess
+import sys
+import textwrap
 import warnings
 
 import numpy as np
@@ -193,3 +197,130 @@ def test_handle_stays_valid_across_an_export(plotter, tmp_path):
     assert lm.lighting_of(actor) is None and actor.GetMapper() is lit.user_mapper
     plotter.render()
     assert np.array_equal(plotter.screenshot(return_img=True), vtk_img)
+
+
+# --------------------------------------------------------------------------- vtk.js (trame)
+import trame_pyvista  # noqa: E402,F401  (the notebook extra, part of the test extra)
+
+
+def _vtkjs_scene(plotter):
+    """The scene trame serialises for vtk.js (``pl.trame.export_vtksz`` as JSON), and its arrays by hash."""
+    doc = json.loads(plotter.trame.export_vtksz(filename=None, format="json"))
+    arrays = {}
+    dtypes = {"Uint8Array": np.uint8, "Float32Array": np.float32, "Int32Array": np.int32, "Float64Array": np.float64}
+    for key, entry in doc["hashes"].items():
+        arrays[key] = np.frombuffer(base64.b64decode(entry["content"]), dtype=dtypes[entry["type"]])
+    return doc["scene"], arrays
+
+
+def _objects(node, kind):
+    """Every serialised object of type ``kind`` in a vtk.js scene tree."""
+    out = [node] if node.get("type") == kind else []
+    for dep in node.get("dependencies", []):
+        out += _objects(dep, kind)
+    return out
+
+
+def _field(dataset, name, arrays):
+    for f in dataset["properties"].get("fields", []):
+        if f["name"] == name:
+            return arrays[f["hash"]].reshape(-1, f["numberOfComponents"])
+    return None
+
+
+def test_vtkjs_export_carries_baked_colours(scene):
+    plotter, actor = scene
+    expected = _expected(plotter, actor)
+    before = plotter.screenshot(return_img=True).copy()
+    export._WARNED.clear()
+    with pytest.warns(UserWarning, match="baked"):
+        tree, arrays = _vtkjs_scene(plotter)
+    (dataset,) = _objects(tree, "vtkPolyData")
+    colours = _field(dataset, BAKED_ARRAY, arrays)
+    assert colours is not None and colours.shape == expected.shape
+    assert np.abs(colours / 255 - expected).max() <= 0.5 / 255 + 1e-6
+    (mapper,) = _objects(tree, "vtkMapper")
+    assert mapper["properties"]["colorByArrayName"] == BAKED_ARRAY and mapper["properties"]["colorMode"] == 2
+    (prop,) = _objects(tree, "vtkOpenGLProperty")
+    assert prop["properties"]["lighting"] in (0, False)
+    # the actor is back on lightmodel, with the same handle
+    assert lm.lighting_of(actor) is not None and lm.lighting_of(actor).shading == "gouraud"
+    plotter.render_window.Render()
+    np.testing.assert_array_equal(plotter.screenshot(return_img=True), before)
+
+
+def test_vtkjs_rebakes_at_every_update_with_one_warning(scene):
+    plotter, actor = scene
+    export._WARNED.clear()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        tree1, arrays1 = _vtkjs_scene(plotter)
+        plotter.camera.azimuth = 60  # the lighting is re-evaluated for the camera of each update
+        plotter.render()
+        tree2, arrays2 = _vtkjs_scene(plotter)
+    assert sum("baked" in str(w.message) for w in caught) == 1
+    (d1,), (d2,) = _objects(tree1, "vtkPolyData"), _objects(tree2, "vtkPolyData")
+    assert d1["id"] == d2["id"]  # same dataset for the viewer, new colours
+    c2 = _field(d2, BAKED_ARRAY, arrays2) / 255
+    assert np.abs(c2 - _field(d1, BAKED_ARRAY, arrays1) / 255).max() > 0.1
+    assert np.abs(c2 - _expected(plotter, actor)).max() <= 0.5 / 255 + 1e-6
+
+
+def test_vtkjs_plain_scene_as_before(plotter):
+    plotter.add_mesh(pv.Sphere(), color="red")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        tree, arrays = _vtkjs_scene(plotter)
+    assert not any("lightmodel" in str(w.message) for w in caught)
+    (dataset,) = _objects(tree, "vtkPolyData")
+    assert _field(dataset, BAKED_ARRAY, arrays) is None
+
+
+def test_export_html_is_baked_too(scene, tmp_path):
+    plotter, actor = scene
+    # pl.trame.export_html and pyvista's deprecated pl.export_html both serialise through trame
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        plotter.trame.export_html(tmp_path / "a.html")
+        plotter.export_html(tmp_path / "b.html")
+    for name in ("a.html", "b.html"):
+        page = (tmp_path / name).read_text()
+        payload = _embedded_scene(page)
+        assert BAKED_ARRAY.encode() in payload
+
+
+def _embedded_scene(page: str) -> bytes:
+    """The vtksz zip embedded in trame-vtk's standalone HTML viewer, unzipped."""
+    import io
+    import re
+    import zipfile
+
+    blobs = re.findall(r"[A-Za-z0-9+/]{4000,}={0,2}", page)
+    for blob in blobs:
+        try:
+            raw = base64.b64decode(blob)
+        except ValueError:
+            continue
+        if raw[:2] == b"PK":
+            with zipfile.ZipFile(io.BytesIO(raw)) as z:
+                return z.read("index.json")
+    raise AssertionError("no embedded vtksz scene found in the page")
+
+
+def test_hooks_installed_by_importing_the_plugin(tmp_path):
+    """A fresh process using ``lm.apply``: importing the plugin installs the vtk.js hooks."""
+    code = textwrap.dedent(
+        """
+        import warnings, pyvista as pv, lightmodel as lm
+        from trame_vtk.modules.vtk.protocols.local_rendering import vtkWebLocalRendering as P
+        pl = pv.Plotter(off_screen=True)
+        lm.apply(pl.add_mesh(pv.Sphere()), backend="numpy", shading="gouraud")
+        import lightmodel_pyvista
+        print("HOOKED", hasattr(P.get_view_state, "_lightmodel_original"))
+        pl.close()
+        """
+    )
+    env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, env=env)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "HOOKED True" in proc.stdout

@@ -163,3 +163,54 @@ def test_close_releases_observers():
     assert renderer.HasObserver("StartEvent")
     pl.close()
     assert lm.lighting_of(actor) is None
+
+
+class TestForwarding:
+    """``pl.lightmodel.add_mesh``/``apply`` take every keyword of ``lm.apply``, with its defaults."""
+
+    def test_every_keyword_of_apply(self):
+        import inspect
+
+        from lightmodel_pyvista.component import APPLY_KEYWORDS, LightModelComponent
+
+        apply_params = inspect.signature(lm.apply).parameters
+        assert set(APPLY_KEYWORDS) == set(apply_params) - {"actor", "renderer"}
+        for method in (LightModelComponent.add_mesh, LightModelComponent.apply):
+            params = inspect.signature(method).parameters
+            for name in APPLY_KEYWORDS:
+                assert params[name].default == apply_params[name].default, (method, name)
+
+    def test_default_shading_is_apply_s(self, plotter):
+        import inspect
+
+        actor = plotter.lightmodel.add_mesh(pv.Sphere())
+        assert lm.lighting_of(actor).shading == inspect.signature(lm.apply).parameters["shading"].default
+
+    def test_tolerance_and_color_space_reach_apply(self, plotter):
+        actor = plotter.lightmodel.add_mesh(pv.Sphere(), smooth_shading=True, shading="auto", tolerance=3.5,
+                                            color_space="linear", backend="numpy")
+        lit = lm.lighting_of(actor)
+        assert lit.tolerance == 3.5 and lit.color_space == "linear" and lit.backend == "numpy"
+
+    def test_apply_rejects_unknown_keywords(self, plotter):
+        actor = plotter.add_mesh(pv.Sphere())
+        with pytest.raises(TypeError, match="shadin"):
+            plotter.lightmodel.apply(actor, shadin="phong")
+        assert lm.lighting_of(actor) is None
+
+
+@pytest.mark.parametrize("bad", [dict(shading="smooth"), dict(backend="gpu"), dict(color_space="cmyk"),
+                                 dict(material="not a material"), dict(shading="auto", tolerance=-1.0)])
+def test_failed_add_mesh_leaves_no_actor(plotter, bad):
+    plotter.add_mesh(pv.Cube(center=(3, 0, 0)))
+    actors = dict(plotter.renderer.actors)
+    bars = dict(plotter.scalar_bars)
+    props = plotter.renderer.GetViewProps().GetNumberOfItems()
+    mesh = pv.Sphere()
+    mesh["z"] = mesh.points[:, 2]
+    with pytest.raises((TypeError, ValueError)):
+        plotter.lightmodel.add_mesh(mesh, scalars="z", **bad)  # scalars: add_mesh adds a scalar bar too
+    assert dict(plotter.renderer.actors) == actors
+    assert dict(plotter.scalar_bars) == bars
+    assert plotter.renderer.GetViewProps().GetNumberOfItems() == props
+    assert plotter.lightmodel.actors == ()

@@ -13,6 +13,14 @@ pyvista imports the submodule on first access of ``.lightmodel``; without the
 installed metadata, ``import lightmodel_pyvista.component`` and
 ``import lightmodel_pyvista.accessor`` register them explicitly.
 
+Importing this package (which either entry point does) installs
+:func:`lightmodel.export.install_export_hooks`: wherever pyvista or trame
+serialise a scene for a browser viewer (vtk.js: ``pl.trame.export_html``,
+``export_vtksz``, ``pl.export_html``, the ``"client"`` and ``"html"`` Jupyter
+backends; glTF), lightmodel actors are baked into per-vertex colours, re-baked
+at every update, with one warning. ``import lightmodel_pyvista`` installs them
+in a script that uses only ``lm.apply``.
+
 Examples
 --------
 >>> import pyvista as pv
@@ -21,7 +29,11 @@ Examples
 3
 """
 
+from lightmodel.export import install_export_hooks as _install_export_hooks
+
 __all__ = ["component", "accessor"]
+
+_install_export_hooks()
 
 
 def __getattr__(name):  # lazy: importing the package must not import VTK twice over

@@ -8,26 +8,56 @@ LightModelComponent
     point: ``pl.lightmodel.add_mesh(...)``, ``apply``, ``remove``, ``lights``,
     ``baked()`` and baked exports.
 
-Exports
--------
-Loading this plugin installs :func:`lightmodel.export.install_export_hooks`:
-``pl.export_gltf``, ``pl.export_html`` and ``pl.export_vtksz`` of a plotter
-with lightmodel actors bake those actors' current lighting into per-vertex
-colours for the export and warn once (see :mod:`lightmodel.export`), so what
-is shared looks like what was seen; plotters without lightmodel actors export
-as before. ``pl.lightmodel.export_gltf(...)`` is the same call.
-For pyvista's client-side notebook rendering use ``with pl.lightmodel.baked():
-pl.show(jupyter_backend="client")``.
+Exports and browser views
+-------------------------
+Loading this plugin installs :func:`lightmodel.export.install_export_hooks`
+(see :mod:`lightmodel_pyvista`): ``pl.export_gltf``, ``pl.trame.export_html``,
+``pl.trame.export_vtksz`` (and pyvista's deprecated ``pl.export_html``,
+``pl.export_vtksz``), and pyvista's vtk.js Jupyter backends (``"client"``,
+``"html"``, the client side of ``"trame"``) show lightmodel actors with their
+current lighting baked into per-vertex colours, re-baked at every update of
+the view, with one warning; plotters without lightmodel actors are serialised
+as before. In ``"client"`` mode the browser moves the camera without Python,
+so the highlights stay where they were for the camera of the last update.
+The server modes (``"trame"``, ``"server"``) render with lightmodel's shaders
+on the server and follow every camera move. trame-pyvista's live VTK.wasm
+view shows VTK's own lighting (it warns). ``with pl.lightmodel.baked():``
+bakes by hand, for other exporters.
 """
 
 from __future__ import annotations
 
 import contextlib
+import inspect
 import weakref
 
 import pyvista as pv
 
-__all__ = ["LightModelComponent"]
+import lightmodel as lm
+
+__all__ = ["LightModelComponent", "APPLY_KEYWORDS"]
+
+#: The keywords ``pl.lightmodel.add_mesh`` and ``pl.lightmodel.apply`` forward to
+#: :func:`lightmodel.apply`: all of its parameters but the actor and its renderer
+#: (the plotter knows it), read from its signature so that none is ever missing.
+APPLY_KEYWORDS: tuple[str, ...] = tuple(
+    name for name in inspect.signature(lm.apply).parameters if name not in ("actor", "renderer")
+)
+
+
+def _apply_parameters() -> list[inspect.Parameter]:
+    return [p.replace(kind=inspect.Parameter.KEYWORD_ONLY)
+            for name, p in inspect.signature(lm.apply).parameters.items() if name in APPLY_KEYWORDS]
+
+
+def _with_apply_signature(fn, leading: tuple[str, ...], var_keyword: bool):
+    """Give ``fn`` the signature ``(self, *leading, <lm.apply's keywords>, [**kwargs])`` for help()."""
+    params = [inspect.Parameter(n, inspect.Parameter.POSITIONAL_OR_KEYWORD) for n in ("self", *leading)]
+    params += _apply_parameters()
+    if var_keyword:
+        params.append(inspect.Parameter("kwargs", inspect.Parameter.VAR_KEYWORD))
+    fn.__signature__ = inspect.Signature(params)
+    return fn
 
 
 
@@ -57,9 +87,6 @@ class LightModelComponent:
     """
 
     def __init__(self, plotter):
-        from lightmodel.export import install_export_hooks
-
-        install_export_hooks()
         self._plotter_ref = weakref.ref(plotter)
 
     # ------------------------------------------------------------------ helpers
@@ -78,56 +105,89 @@ class LightModelComponent:
         return pl.renderer
 
     # ------------------------------------------------------------------ API
-    def add_mesh(self, mesh, material=None, lights=None, shading="phong", backend="auto", **kwargs):
+    def add_mesh(self, mesh, *args, **kwargs):
         """``Plotter.add_mesh`` with lightmodel lighting.
 
         Parameters
         ----------
         mesh : pyvista.DataSet or array_like
             Anything ``Plotter.add_mesh`` takes.
-        material : lightmodel.Material, optional
-            Default None: taken from the actor's property, on every render, so
-            the add_mesh keywords (``color``, ``ambient``, ``diffuse``,
-            ``specular``, ``specular_power``, ``specular_color``) and later
-            changes to ``actor.prop`` apply. With scalars shown the colour
-            comes from the mapper (see :mod:`lightmodel.convert`).
-        lights : sequence of Light, optional
-            Default None: the plotter's lights, on every render.
-        shading : {"phong", "gouraud", "flat"}, optional
-        backend : {"auto", "shader", "numpy"}, optional
+        *args
+            ``Plotter.add_mesh``'s positional arguments, then (keyword-only
+            here) every keyword of :func:`lightmodel.apply` but ``renderer``
+            (:data:`APPLY_KEYWORDS`), with its defaults: ``material`` and
+            ``lights`` None (the actor's property and the plotter's lights, read
+            at every render, so the add_mesh keywords ``color``, ``ambient``,
+            ``diffuse``, ``specular``, ``specular_power`` and ``specular_color``
+            and later changes to ``actor.prop`` apply), ``shading``,
+            ``backend``, ``tolerance``, ``color_space``.
         **kwargs
             ``Plotter.add_mesh`` keywords, plus ``specular_color``.
 
         Returns
         -------
         pyvista.Actor
-        """
-        specular_color = _specular_colour_kw(kwargs)
-        actor = self._plotter.add_mesh(mesh, **kwargs)
-        if specular_color is not None:
-            actor.prop.specular_color = specular_color
-        return self.apply(actor, material=material, lights=lights, shading=shading, backend=backend)
 
-    def apply(self, actor, material=None, lights=None, shading="phong", backend="auto"):
+        Raises
+        ------
+        TypeError, ValueError
+            As :func:`lightmodel.apply`; the plotter is then left without the
+            actor, as it was before the call.
+
+        Examples
+        --------
+        >>> import pyvista as pv
+        >>> pl = pv.Plotter(off_screen=True)
+        >>> actor = pl.lightmodel.add_mesh(pv.Sphere(), color="tan", color_space="linear", backend="numpy",
+        ...                                shading="gouraud")
+        >>> import lightmodel as lm
+        >>> lm.lighting_of(actor).color_space
+        'linear'
+        >>> before = dict(pl.renderer.actors)
+        >>> pl.lightmodel.add_mesh(pv.Cube(), shading="smooth")  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: shading='smooth' is not one of ...
+        >>> dict(pl.renderer.actors) == before
+        True
+        >>> pl.close()
+        """
+        apply_kwargs = {name: kwargs.pop(name) for name in APPLY_KEYWORDS if name in kwargs}
+        specular_color = _specular_colour_kw(kwargs)
+        pl = self._plotter
+        bars = set(pl.scalar_bars.keys())
+        actor = pl.add_mesh(mesh, *args, **kwargs)
+        try:
+            if specular_color is not None:
+                actor.prop.specular_color = specular_color
+            return self.apply(actor, **apply_kwargs)
+        except BaseException:  # leave the plotter as it was, then re-raise
+            pl.remove_actor(actor, render=False)
+            for title in set(pl.scalar_bars.keys()) - bars:
+                pl.remove_scalar_bar(title, render=False)
+            raise
+
+    def apply(self, actor, **kwargs):
         """Light an actor of this plotter with lightmodel (:func:`lightmodel.apply`).
 
-        Calling it again on the same actor updates it in place.
+        Takes every keyword of :func:`lightmodel.apply` but ``renderer`` (the
+        actor's renderer in this plotter), with the same defaults. Calling it
+        again on the same actor updates it in place.
 
         Returns
         -------
         pyvista.Actor
             ``actor``.
         """
-        import lightmodel as lm
-
-        lm.apply(actor, material=material, lights=lights, shading=shading, backend=backend,
-                 renderer=self._renderer_of(actor))
+        unknown = sorted(set(kwargs) - set(APPLY_KEYWORDS))
+        if unknown:
+            raise TypeError(f"pl.lightmodel.apply() got unexpected keyword(s) {', '.join(unknown)}; "
+                            f"it takes {', '.join(APPLY_KEYWORDS)}")
+        lm.apply(actor, renderer=self._renderer_of(actor), **kwargs)
         return actor
 
     def remove(self, actor):
         """Restore an actor to VTK's lighting (:func:`lightmodel.remove`)."""
-        import lightmodel as lm
-
         lm.remove(actor)
 
     @property
@@ -188,11 +248,12 @@ class LightModelComponent:
 
         return export_gltf(self._plotter, filename, unlit=unlit, **kwargs)
 
+    add_mesh = _with_apply_signature(add_mesh, ("mesh",), var_keyword=True)
+    apply = _with_apply_signature(apply, ("actor",), var_keyword=False)
+
     # ------------------------------------------------------------------ lifecycle
     def __plotter_close__(self):
         """Take lightmodel off this plotter's actors, releasing its render observers."""
-        import lightmodel as lm
-
         pl = self._plotter_ref()
         if pl is None:
             return
