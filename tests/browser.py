@@ -1,0 +1,141 @@
+"""Headless Chromium for the browser tests: the system browser, offline, driven by Playwright.
+
+Playwright (from PyPI) drives the Debian ``chromium`` package's binary; no
+browser is ever downloaded (``playwright install`` is never run). Every
+request that is not to 127.0.0.1 is aborted and recorded, so a page that
+reaches for the network is seen (exported vtk.js pages ask for favicons on
+the web). Under ``CI=true`` a missing browser fails the test; elsewhere it
+skips with the install hint.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import http.server
+import os
+import shutil
+import threading
+
+import numpy as np
+import pytest
+
+from conftest import in_ci
+
+CHROMIUM = os.environ.get("LIGHTMODEL_CHROMIUM", "/usr/bin/chromium")
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
+        "--disable-component-update", "--disable-sync"]
+INSTALL_HINT = ("needs Chromium and Playwright: `apt-get install -y chromium` and `pip install -e '.[test]'` "
+                "(Playwright drives the system Chromium; never run `playwright install`)")
+
+
+def require_browser() -> None:
+    """Fail under CI, skip elsewhere, unless Playwright and the system Chromium are there."""
+    missing = []
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        missing.append("playwright")
+    if not (os.path.isfile(CHROMIUM) and os.access(CHROMIUM, os.X_OK)) and shutil.which(CHROMIUM) is None:
+        missing.append(CHROMIUM)
+    if missing:
+        message = f"browser test: {', '.join(missing)} missing; {INSTALL_HINT}"
+        if in_ci():
+            pytest.fail(message)
+        pytest.skip(message)
+
+
+def _local(url: str) -> bool:
+    return url.split("://", 1)[-1].startswith("127.0.0.1:") or url.startswith(("data:", "blob:", "about:"))
+
+
+class Browser:
+    """One headless Chromium; :meth:`page` opens offline pages of a given size."""
+
+    def __init__(self, playwright):
+        self.browser = playwright.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        self.blocked: list[str] = []
+        self.console: list[str] = []
+
+    def page(self, width: int, height: int):
+        context = self.browser.new_context(viewport={"width": width, "height": height}, device_scale_factor=1)
+
+        def route(r):
+            if _local(r.request.url):
+                r.continue_()
+            else:
+                self.blocked.append(r.request.url)
+                r.abort()
+
+        context.route("**/*", route)
+        page = context.new_page()
+        page.on("console", lambda m: self.console.append(m.text))
+        return page
+
+
+@contextlib.contextmanager
+def chromium():
+    """A :class:`Browser` for the duration of the block."""
+    require_browser()
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = Browser(p)
+        try:
+            yield b
+        finally:
+            b.browser.close()
+
+
+@contextlib.contextmanager
+def serve_directory(path):
+    """Serve ``path`` over http://127.0.0.1:PORT/ (a free port) for the duration of the block."""
+    handler = functools.partial(_QuietHandler, directory=str(path))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}"
+    finally:
+        server.shutdown()
+        server.server_close()
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+def screenshot(page) -> np.ndarray:
+    """The page as an (H, W, 3) uint8 array."""
+    import io
+
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(page.screenshot())).convert("RGB"))
+
+
+def wait_until_drawn(page, background=(0, 0, 0), timeout_s: float = 30.0, settle_ms: int = 500) -> np.ndarray:
+    """Screenshots until the page shows the scene (its ``background`` in the corner, something else
+    on 1 % of it at least) and stops changing."""
+    import time
+
+    deadline = time.monotonic() + timeout_s
+    last = None
+    while time.monotonic() < deadline:
+        img = screenshot(page)
+        bg = np.asarray(background, dtype=np.uint8)
+        drawn = np.abs(img[2, 2].astype(int) - bg).max() <= 3 and np.any(img != bg, axis=-1).mean() > 0.01
+        if drawn and last is not None and np.array_equal(img, last):
+            return img
+        last = img if drawn else None
+        page.wait_for_timeout(settle_ms)
+    raise AssertionError(f"the page drew nothing stable within {timeout_s} s")
+
+
+def delta_e_covered(a, b, background=(0, 0, 0), erode_px: int = 2) -> dict:
+    """CIEDE2000 mean/p95/max of two images over the pixels both cover, silhouettes left out."""
+    from lightmodel.metrics import covered_mask, delta_e_image, erode, summarize
+
+    mask = erode(covered_mask(a, background=background) & covered_mask(b, background=background), erode_px)
+    return summarize(delta_e_image(a, b), mask)

@@ -1,0 +1,185 @@
+"""lightmodel in a real browser: exported HTML and pyvista's trame Jupyter backends in headless Chromium.
+
+The desktop image is the server's own render window (lightmodel's shaders);
+the browser's is what Chromium shows: vtk.js drawing the baked colours
+(exported HTML, ``jupyter_backend="client"``) or the image stream of a server
+view (``"server"``). Compared by CIEDE2000 over the pixels both cover,
+silhouettes left out. The pages are served over 127.0.0.1; every other
+request is aborted.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from browser import chromium, delta_e_covered, screenshot, serve_directory, wait_until_drawn
+from conftest import require_gl
+
+HERE = Path(__file__).parent
+SIZE = (400, 400)
+
+
+def _save(img, path):
+    Image.fromarray(np.asarray(img)).save(path)
+
+
+def _scene():
+    sys.path.insert(0, str(HERE))
+    import browser_scene
+
+    return browser_scene.scene()
+
+
+def test_exported_html_matches_the_desktop(tmp_path):
+    require_gl()
+    from lightmodel import export
+
+    pl, actor = _scene()
+    desktop = pl.screenshot(return_img=True).copy()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        pl.trame.export_html(tmp_path / "scene.html")
+        export.uninstall_export_hooks()  # control: the same export without baking
+        try:
+            pl.trame.export_html(tmp_path / "unbaked.html")
+        finally:
+            export.install_export_hooks()
+    pl.close()
+    with chromium() as browser, serve_directory(tmp_path) as base:
+        shots = {}
+        for name in ("scene", "unbaked"):
+            page = browser.page(*SIZE)
+            page.goto(f"{base}/{name}.html")
+            shots[name] = wait_until_drawn(page)
+            _save(shots[name], tmp_path / f"browser_{name}.png")
+    _save(desktop, tmp_path / "desktop.png")
+    baked = delta_e_covered(desktop, shots["scene"])
+    unbaked = delta_e_covered(desktop, shots["unbaked"])
+    print(f"exported HTML vs desktop: {baked}; without baking: {unbaked} ({tmp_path})")
+    assert baked["pixels"] > 15000  # the sphere covers ~22k pixels of 400x400
+    assert baked["mean"] < 1.0 and baked["p95"] < 2.0
+    assert unbaked["mean"] > 5.0  # the test sees the difference baking makes
+    assert all("127.0.0.1" not in url for url in browser.blocked)
+
+
+class _ServedScene:
+    """``browser_scene.py MODE`` in a subprocess: its page URL and its command line."""
+
+    def __init__(self, mode, out):
+        env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
+        self.out = Path(out)
+        self.log = self.out / f"{mode}_scene.log"
+        with open(self.log, "w") as log:  # a pipe nobody reads could fill and block the scene
+            self.proc = subprocess.Popen([sys.executable, str(HERE / "browser_scene.py"), mode, str(out)],
+                                         stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=log, text=True,
+                                         env=env)
+        self.url = self._expect("URL")
+
+    def _expect(self, tag):
+        for line in self.proc.stdout:
+            if line.startswith(tag + " ") or line.strip() == tag:
+                return line[len(tag):].strip()
+        self.proc.wait(10)
+        raise AssertionError(f"scene process ended: {self.log.read_text()[-3000:]}")
+
+    def send(self, command, reply="OK"):
+        self.proc.stdin.write(command + "\n")
+        self.proc.stdin.flush()
+        return self._expect(reply)
+
+    def shot(self, name):
+        info = json.loads(self.send(f"shot {name}", "SHOT"))
+        return np.asarray(Image.open(self.out / f"{name}.png").convert("RGB")), info
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.stdin.write("quit\n")
+            self.proc.stdin.flush()
+            try:
+                self.proc.wait(20)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+
+
+@pytest.fixture
+def served(tmp_path):
+    require_gl()
+    scenes = []
+
+    def start(mode):
+        s = _ServedScene(mode, tmp_path)
+        scenes.append(s)
+        return s
+
+    yield start
+    for s in scenes:
+        s.close()
+
+
+def _wait_for_change(page, before, timeout_ms=20000):
+    for _ in range(timeout_ms // 250):
+        page.wait_for_timeout(250)
+        img = screenshot(page)
+        if np.abs(img.astype(int) - before.astype(int)).max() > 40:
+            return wait_until_drawn(page)
+    raise AssertionError("the page did not change")
+
+
+def test_client_mode_matches_the_desktop_and_rebakes(served, tmp_path):
+    scene = served("client")
+    desktop, info = scene.shot("desktop")
+    assert info["backend"] == "shader"
+    with chromium() as browser:
+        page = browser.page(*SIZE)
+        page.goto(scene.url)
+        first = wait_until_drawn(page)
+        assert page.locator("canvas").count() >= 1  # vtk.js draws it, in the browser
+        scene.send("diffuse tab:blue")  # a change in Python: the view is updated and re-baked
+        moved = _wait_for_change(page, first)
+        desktop_moved, _ = scene.shot("desktop_moved")
+    for name, img in (("browser_client", first), ("browser_client_moved", moved)):
+        _save(img, tmp_path / f"{name}.png")
+    at_start = delta_e_covered(desktop, first)
+    after = delta_e_covered(desktop_moved, moved)
+    print(f"client mode vs desktop: {at_start}; after a material change in Python: {after} ({tmp_path})")
+    assert at_start["mean"] < 1.0 and at_start["p95"] < 2.0
+    assert after["mean"] < 1.0 and after["p95"] < 2.0
+    assert delta_e_covered(desktop, desktop_moved)["mean"] > 3.0  # the change shows
+
+
+def test_server_mode_renders_lightmodel_and_follows_the_camera(served, tmp_path):
+    scene = served("server")
+    desktop, info = scene.shot("desktop")
+    with chromium() as browser:
+        page = browser.page(*SIZE)
+        page.goto(scene.url)
+        first = wait_until_drawn(page)
+        # drag in the browser: the server's camera turns and lightmodel's shaders render the new view
+        page.mouse.move(200, 200)
+        page.mouse.down()
+        for x in range(200, 330, 10):
+            page.mouse.move(x, 200)
+            page.wait_for_timeout(30)
+        page.mouse.up()
+        moved = _wait_for_change(page, first)
+        page.wait_for_timeout(1500)  # the still (full quality) image after the interaction
+        moved = screenshot(page)
+        server_moved, info_moved = scene.shot("server_moved")
+    for name, img in (("browser_server", first), ("browser_server_moved", moved)):
+        _save(img, tmp_path / f"{name}.png")
+    at_start = delta_e_covered(desktop, first)
+    after = delta_e_covered(server_moved, moved)
+    print(f"server mode vs desktop: {at_start}; after a drag in the browser: {after} ({tmp_path})")
+    assert info_moved["backend"] == "shader"
+    assert np.linalg.norm(np.subtract(info_moved["position"], info["position"])) > 0.5
+    assert at_start["mean"] < 1.5 and after["mean"] < 1.5  # JPEG stream
+    assert delta_e_covered(desktop, server_moved)["mean"] > 3.0
