@@ -1,0 +1,1 @@
+"""Tools users run: applications built on the library (``lightmodel explore``, ...)."""

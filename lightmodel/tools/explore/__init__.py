@@ -1,0 +1,90 @@
+"""``lightmodel explore``: lightmodel beside VTK's lighting, live, in a web page (trame).
+
+Usage::
+
+    lightmodel explore [SCENE.toml | MESH_FILE | --example NAME] [--port N] [--no-browser]
+
+Serves a page on 127.0.0.1 (a free port unless ``--port``) and prints its URL;
+opens a browser when there is a display (``--no-browser`` never does). The
+page shows the scene lit by lightmodel beside the same scene lit by VTK's
+built-in lighting (its closest equivalent: see the notes under the views),
+rendered on the server (lightmodel's shaders run there) with one camera for
+both: drag either view.
+
+Controls: the material's ka, kd, ks (colour and coefficient) and shininess
+(0, or a log scale from 0.1 to 1e6); the lights (type, position or direction,
+La, Ld, Ls, intensity, colour temperature, frame; add and remove); shading
+(lightmodel's default, phong, gouraud, flat, auto with its ΔE tolerance),
+backend and colour space. Readouts: the frame time of each view; the
+CIEDE2000 mean/p95/max of the lightmodel view against its per-pixel NumPy
+reference (computed after the controls rest, never while they move); the
+mode ``auto`` picks; the size of the shader variant. "Save scene" writes a
+scene file that ``lightmodel render`` draws as the lightmodel view is drawn
+(camera included).
+
+Needs the ``explore`` extra (``pip install 'lightmodel[explore]'``). A bad
+scene or mesh file is reported as ``lightmodel render`` reports it (one line,
+exit status 2).
+
+Defines
+-------
+main
+    The command line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+__all__ = ["main"]
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="lightmodel explore", description=__doc__.split("\n\n")[0])
+    p.add_argument("scene", nargs="?", help="a scene file (.toml, as `lightmodel render` reads) or a mesh file")
+    p.add_argument("--example", metavar="NAME", help="a built-in mesh instead (see `lightmodel render --help`)")
+    p.add_argument("--port", type=int, default=0, help="the port on 127.0.0.1 (default: a free one)")
+    p.add_argument("--no-browser", action="store_true",
+                   help="do not open a browser (the default without a display)")
+    return p
+
+
+def main(argv=None) -> int:
+    """Run ``lightmodel explore``; returns the exit status.
+
+    Examples
+    --------
+    >>> main(["--example", "teapot"])
+    2
+    """
+    from lightmodel.cli import SceneError
+
+    args = _parser().parse_args(sys.argv[1:] if argv is None else argv)
+    if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+    if args.scene is None and args.example is None:
+        args.example = "sphere"
+    if args.scene is not None and args.example is not None:
+        print("lightmodel explore: give a scene or mesh file, or --example NAME, not both", file=sys.stderr)
+        return 2
+    if not 0 <= args.port <= 65535:
+        print(f"lightmodel explore: --port must be 0..65535, got {args.port}", file=sys.stderr)
+        return 2
+    try:
+        from .scene import scene_from_argument
+
+        scene = scene_from_argument(args.scene, example=args.example)
+    except SceneError as exc:
+        print(f"lightmodel: {exc}", file=sys.stderr)
+        return 2
+    try:
+        from .app import serve
+    except ImportError as exc:  # trame is the `explore` extra
+        print(f"lightmodel explore: needs the explore extra (pip install 'lightmodel[explore]'): {exc}",
+              file=sys.stderr)
+        return 2
+    open_browser = not args.no_browser and bool(os.environ.get("DISPLAY") or sys.platform in ("darwin", "win32"))
+    serve(scene, port=args.port, open_browser=open_browser)
+    return 0

@@ -1,0 +1,239 @@
+"""The explorer's server side, without the web page: two linked views, settings, readouts, saving.
+
+Defines
+-------
+ExploreSession
+    A lightmodel view and a VTK view of the same mesh (two off-screen
+    plotters sharing one camera), changed by :meth:`ExploreSession.update`
+    and measured by :meth:`ExploreSession.readouts`; :meth:`ExploreSession.save`
+    writes the scene file that ``lightmodel render`` draws as the lightmodel
+    view was drawn.
+
+The web page (:mod:`lightmodel.tools.explore.app`) only binds controls to
+this object, so everything here is tested without a browser.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from pathlib import Path
+
+import numpy as np
+import pyvista as pv
+
+import lightmodel as lm
+from lightmodel.options import MODEL_SHADINGS
+
+from .scene import ExploreScene, scene_to_toml
+
+__all__ = ["ExploreSession", "vtk_equivalent"]
+
+
+def vtk_equivalent(material, lights):
+    """The vtkProperty values and VTK lights closest to lightmodel's (the gallery's conversion)."""
+    from lightmodel.gallery import vtk_equivalent as convert
+
+    return convert(material, lights)
+
+
+class ExploreSession:
+    """The two views of ``scene`` and everything the page shows about them.
+
+    Parameters
+    ----------
+    scene : ExploreScene
+        What to show; material and lights left None are resolved here, once:
+        the actor's colour with ka 0.1, ks 0.5, shininess 30 (a highlight to
+        explore), and pyvista's light kit.
+
+    Examples
+    --------
+    >>> from lightmodel.tools.explore.scene import scene_from_argument
+    >>> s = ExploreSession(scene_from_argument(example="sphere"))
+    >>> s.update(shininess=50.0)
+    >>> s.scene.material.ns
+    50.0
+    >>> s.readouts(reference=False)["backend"]
+    'shader'
+    >>> s.close()
+    """
+
+    def __init__(self, scene: ExploreScene):
+        self.scene = scene
+        mesh = scene.load_mesh()
+        size = list(scene.window_size)
+        self.lm_plotter = pv.Plotter(off_screen=True, window_size=size)
+        self.vtk_plotter = pv.Plotter(off_screen=True, window_size=size)
+        for pl in (self.lm_plotter, self.vtk_plotter):
+            pl.set_background(scene.background)
+        self.lm_actor = self.lm_plotter.add_mesh(mesh, **scene.mesh_kwargs)
+        self.vtk_actor = self.vtk_plotter.add_mesh(mesh, **scene.mesh_kwargs)
+        if scene.material is None:  # a mesh or an example: pyvista's colour, with a highlight to explore
+            base = lm.material_from_property(self.lm_actor.prop)
+            scene.material = base.replace(ambient=0.1, specular=0.5, shininess=30.0)
+        if scene.lights is None:
+            scene.lights = lm.lights_from_renderer(self.lm_plotter.renderer)
+        self._place_camera(scene.camera)
+        self.vtk_plotter.renderer.camera = self.lm_plotter.renderer.camera  # one camera: the views are linked
+        self.error: str | None = None
+        self._apply()
+
+    # ------------------------------------------------------------------ settings
+    def _place_camera(self, cam: dict) -> None:
+        """As ``lightmodel render`` places it (:func:`lightmodel.cli.render_scene`)."""
+        pl, camera = self.lm_plotter, self.lm_plotter.camera
+        if "parallel_projection" in cam:
+            camera.parallel_projection = cam["parallel_projection"]
+        if "position" in cam or "focal_point" in cam:
+            if "position" in cam:
+                camera.position = cam["position"]
+            if "focal_point" in cam:
+                camera.focal_point = cam["focal_point"]
+            if "view_up" in cam:
+                camera.up = cam["view_up"]
+            pl.reset_camera_clipping_range()
+        else:
+            if "view_up" in cam:
+                camera.up = cam["view_up"]
+            pl.reset_camera()
+        if "view_angle" in cam:
+            camera.view_angle = cam["view_angle"]
+        if "zoom" in cam:
+            camera.zoom(cam["zoom"])
+
+    def camera_now(self) -> dict:
+        """The shared camera as scene-file keys (what :meth:`save` writes)."""
+        c = self.lm_plotter.camera
+        return {"position": tuple(map(float, c.position)), "focal_point": tuple(map(float, c.focal_point)),
+                "view_up": tuple(map(float, c.up)), "view_angle": float(c.view_angle),
+                "parallel_projection": bool(c.parallel_projection)}
+
+    def update(self, *, material=None, lights=None, shininess=None, **apply_keywords) -> None:
+        """Change the material (or only its shininess), the lights or any keyword of ``lm.apply``.
+
+        A value that ``lm.apply`` rejects leaves the views as they were and
+        is kept in :attr:`error` (the page shows it).
+        """
+        scene = self.scene
+        new = dataclasses.replace(scene)
+        if material is not None:
+            new.material = material
+        if shininess is not None:
+            new.material = new.material.replace(shininess=shininess)
+        if lights is not None:
+            new.lights = tuple(lights)
+        for key, value in apply_keywords.items():
+            if not hasattr(new, key):
+                raise TypeError(f"unknown setting {key!r}")
+            setattr(new, key, value)
+        old, self.scene = self.scene, new
+        try:
+            self._apply()
+        except (TypeError, ValueError, lm.BackendUnavailable) as exc:
+            self.scene = old
+            self._apply()
+            self.error = f"{type(exc).__name__}: {exc}"
+            return
+        self.error = None
+
+    def _apply(self) -> None:
+        s = self.scene
+        lm.apply(self.lm_actor, s.material, s.lights, shading=s.shading, backend=s.backend,
+                 tolerance=s.tolerance, color_space=s.color_space)
+        prop, vtk_lights, notes = vtk_equivalent(s.material, s.lights)
+        p = self.vtk_actor.GetProperty()
+        p.SetAmbient(prop["ambient"])
+        p.SetAmbientColor(*prop["ambient_color"])
+        p.SetDiffuse(prop["diffuse"])
+        p.SetDiffuseColor(*prop["diffuse_color"])
+        p.SetSpecular(prop["specular"])
+        p.SetSpecularColor(*prop["specular_color"])
+        p.SetSpecularPower(prop["specular_power"])
+        renderer = self.vtk_plotter.renderer
+        renderer.RemoveAllLights()
+        lit_lights = [light for light in s.lights if not isinstance(light, lm.AmbientLight)]
+        for spec, light in zip(vtk_lights, lit_lights):
+            vl = pv.Light(position=spec["position"], focal_point=spec["focal_point"], color=spec["color"],
+                          intensity=spec["intensity"], positional=spec["kind"] == "positional",
+                          light_type="camera light" if light.frame == "camera" else "scene light")
+            if spec["kind"] == "positional":
+                vl.cone_angle = float(getattr(light, "cone_angle", 90.0))
+                vl.exponent = float(getattr(light, "exponent", 1.0))
+                vl.attenuation_values = tuple(light.attenuation)
+            renderer.AddLight(vl)
+        self.vtk_notes = notes
+
+    # ------------------------------------------------------------------ readouts
+    def render(self) -> None:
+        """Render both views now."""
+        for pl in (self.lm_plotter, self.vtk_plotter):
+            pl.render_window.Render()
+
+    def frame_ms(self) -> dict:
+        """Milliseconds of one frame of each view (a render with glFinish, median of 3)."""
+        out = {}
+        for name, pl in (("lightmodel", self.lm_plotter), ("vtk", self.vtk_plotter)):
+            times = []
+            for _ in range(3):
+                t = time.perf_counter()
+                pl.render_window.Render()
+                pl.render_window.WaitForCompletion()
+                times.append((time.perf_counter() - t) * 1e3)
+            out[name] = float(np.median(times))
+        return out
+
+    def lightmodel_image(self) -> np.ndarray:
+        """The lightmodel view as the server's render window holds it, (H, W, 3) uint8."""
+        self.lm_plotter.render_window.Render()
+        return np.asarray(self.lm_plotter.screenshot(return_img=True))[..., :3].copy()
+
+    def reference_delta_e(self) -> dict:
+        """ΔE2000 mean/p95/max of the lightmodel view against its per-pixel NumPy reference."""
+        from lightmodel.metrics import delta_e_image, erode, summarize
+
+        lit = lm.lighting_of(self.lm_actor)
+        shading = lit.shading if lit.shading in MODEL_SHADINGS else (
+            "flat" if self.lm_actor.prop.interpolation == pv.plotting.opts.InterpolationType.FLAT else "phong")
+        img = self.lightmodel_image()
+        ref, info = lm.render_reference(self.lm_plotter, shading=shading, return_info=True)
+        ref8 = np.round(ref * 255).astype(np.uint8)
+        return summarize(delta_e_image(img, ref8), erode(info["mask"], 1))
+
+    def variant_size(self) -> int:
+        """Characters of GLSL the shader variant adds to VTK's shaders (0 on the NumPy backend)."""
+        lit = lm.lighting_of(self.lm_actor)
+        if lit is None or lit.backend != "shader" or lit.shading not in MODEL_SHADINGS:
+            return 0
+        code = lm.glsl(lit.material, lit.lights, lit.shading, color_space=lit.color_space)
+        return sum(len(code[stage]) for stage in ("vertex", "fragment", "geometry"))
+
+    def readouts(self, *, reference: bool = True) -> dict:
+        """Everything the page shows about the views; ``reference=False`` skips the ΔE (the slow part)."""
+        lit = lm.lighting_of(self.lm_actor)
+        ms = self.frame_ms()
+        out = {
+            "frame_ms_lightmodel": ms["lightmodel"],
+            "frame_ms_vtk": ms["vtk"],
+            "backend": None if lit is None else lit.backend,
+            "shading": None if lit is None else lit.shading,
+            "auto_choice": lit.shading if lit is not None and self.scene.shading == "auto" else None,
+            "variant_chars": self.variant_size(),
+            "vtk_notes": list(self.vtk_notes),
+            "error": self.error,
+        }
+        if reference:
+            out["delta_e"] = self.reference_delta_e()
+        return out
+
+    # ------------------------------------------------------------------ saving
+    def save(self, path) -> Path:
+        """Write the scene file of the lightmodel view as it is now (camera included)."""
+        path = Path(path)
+        scene = dataclasses.replace(self.scene, camera=self.camera_now())
+        path.write_text(scene_to_toml(scene), encoding="utf-8")
+        return path
+
+    def close(self) -> None:
+        for pl in (self.lm_plotter, self.vtk_plotter):
+            pl.close()
