@@ -1,0 +1,172 @@
+"""``lightmodel explore`` without a browser: its session, its scene files, its command line."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import lightmodel as lm
+from conftest import require_gl
+from lightmodel.cli import load_scene, render_scene
+from lightmodel.tools.explore import main
+from lightmodel.tools.explore.scene import light_to_table, scene_from_argument, scene_to_toml
+from lightmodel.tools.explore.session import ExploreSession
+
+COARSE = textwrap.dedent(
+    """
+    shading = "phong"
+    window_size = [240, 200]
+    background = "black"
+
+    [mesh]
+    example = "sphere"
+    options = { theta_resolution = 12, phi_resolution = 12 }
+    smooth_shading = true
+
+    [material]
+    ambient = 0.1
+    diffuse = "tab:blue"
+    specular = 0.8
+    shininess = 60
+
+    [[lights]]
+    type = "ambient"
+    ambient = 0.2
+
+    [[lights]]
+    type = "point"
+    position = [2, 3, 4]
+    temperature = 4500
+
+    [[lights]]
+    type = "headlight"
+    intensity = 0.3
+
+    [camera]
+    position = [0, -4, 2]
+    focal_point = [0, 0, 0]
+    view_up = [0, 0, 1]
+    """
+)
+
+
+@pytest.fixture
+def coarse(tmp_path):
+    path = tmp_path / "coarse.toml"
+    path.write_text(COARSE)
+    return path
+
+
+@pytest.fixture
+def session(coarse):
+    require_gl()
+    s = ExploreSession(scene_from_argument(str(coarse)))
+    yield s
+    s.close()
+
+
+@pytest.mark.parametrize("light", [
+    lm.PointLight((1, 2, 3), ambient=0.1, diffuse="tab:red", specular=0.5, intensity=0.7, attenuation=(1, 0.1, 0)),
+    lm.SpotLight((1, 2, 3), (-1, -2, -3), cone_angle=20.0, exponent=3.0, temperature=2900, frame="camera"),
+    lm.DirectionalLight((0.1, -0.2, -1.0), diffuse=(0.3, 0.2, 0.1), specular=1 / 3),
+    lm.AmbientLight((0.1, 0.2, 0.3), 0.5),
+])
+def test_lights_round_trip_through_scene_files(tmp_path, light):
+    s = scene_from_argument(example="cube")
+    s.material, s.lights = lm.Material(ambient=1 / 7, diffuse=(0.1, 0.2, 0.3), specular=0.9, shininess=1e5), (light,)
+    path = tmp_path / "s.toml"
+    path.write_text(scene_to_toml(s))
+    loaded = load_scene(path)
+    assert loaded["lights"] == (light,) and loaded["material"] == s.material  # exact, not approximate
+    assert light_to_table(light)["type"] in ("point", "spot", "directional", "ambient")
+
+
+def test_saved_scene_renders_exactly_as_the_view(session, tmp_path):
+    """The saved file, drawn by `lightmodel render`, against the server's render window (not a JPEG)."""
+    session.update(shininess=250.0, shading="gouraud")
+    cam = session.lm_plotter.camera
+    cam.azimuth = 35.0  # as a drag would leave it
+    cam.elevation = 10.0
+    view = session.lightmodel_image()
+    path = session.save(tmp_path / "saved.toml")
+    rendered = render_scene(load_scene(path), tmp_path / "saved.png")
+    from lightmodel.metrics import delta_e_image
+
+    de = delta_e_image(view, rendered[..., :3])
+    assert np.mean(np.any(view != view[0, 0], axis=-1)) > 0.1  # the sphere is there
+    assert de.max() < 0.5, de.max()  # the same image (rasterisation identical; below one JND everywhere)
+    # and through the command line, as a user runs it
+    out = tmp_path / "cli.png"
+    proc = subprocess.run([sys.executable, "-m", "lightmodel.cli", "render", str(path), "-o", str(out)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    from PIL import Image
+
+    np.testing.assert_array_equal(np.asarray(Image.open(out).convert("RGB")), rendered[..., :3])
+
+
+def test_controls_change_the_lightmodel_view(session):
+    before = session.lightmodel_image()
+    session.update(shininess=5.0)
+    after = session.lightmodel_image()
+    assert np.abs(after.astype(int) - before.astype(int)).max() > 30
+    session.update(shading="gouraud")
+    gouraud = session.lightmodel_image()
+    assert np.abs(gouraud.astype(int) - after.astype(int)).max() > 10  # per vertex on 12×12: a different highlight
+    assert lm.lighting_of(session.lm_actor).shading == "gouraud"
+
+
+def test_a_rejected_value_keeps_the_views_and_says_why(session):
+    before = session.lightmodel_image()
+    session.update(shading="smooth")
+    assert "shading" in session.error and "smooth" in session.error
+    assert session.scene.shading == "phong"
+    np.testing.assert_array_equal(session.lightmodel_image(), before)
+    session.update(shading="flat")
+    assert session.error is None
+
+
+def test_readouts(session):
+    r = session.readouts()
+    assert r["backend"] == "shader" and r["shading"] == "phong"
+    assert r["frame_ms_lightmodel"] > 0 and r["frame_ms_vtk"] > 0
+    de = r["delta_e"]
+    assert de["pixels"] > 1000 and de["mean"] < 0.5 and de["p95"] <= de["max"]
+    code = lm.glsl(session.scene.material, session.scene.lights, "phong")
+    assert r["variant_chars"] == sum(len(code[k]) for k in ("vertex", "fragment", "geometry"))
+    session.update(shading="auto", tolerance=50.0)
+    want = lm.choose_shading(session.lm_actor, session.scene.material, session.scene.lights, 50.0)
+    assert session.readouts(reference=False)["auto_choice"] == want
+
+
+def test_vtk_view_follows_the_material(session):
+    session.update(material=lm.Material(ambient=0.0, diffuse="red", specular=0.0, shininess=1.0))
+    p = session.vtk_actor.prop
+    assert p.diffuse_color == (1.0, 0.0, 0.0) or tuple(p.GetDiffuseColor()) == (1.0, 0.0, 0.0)
+    assert session.vtk_plotter.renderer.camera is session.lm_plotter.renderer.camera
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--example", "teapot"], "unknown example 'teapot'"),
+    (["nonexistent.ply"], "no such file"),
+    (["--port", "70000"], "--port"),
+])
+def test_bad_arguments_are_one_line(args, message, capsys):
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_bad_scene_file_is_reported_as_render_reports_it(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[material]\ndifuse = 0.5\n')
+    explore = subprocess.run([sys.executable, "-c", f"from lightmodel.tools.explore import main; "
+                              f"raise SystemExit(main([{str(bad)!r}]))"], capture_output=True, text=True, timeout=120)
+    render = subprocess.run([sys.executable, "-m", "lightmodel.cli", "render", str(bad), "-o", str(tmp_path / "x.png")],
+                            capture_output=True, text=True, timeout=120)
+    assert explore.returncode == render.returncode == 2
+    assert explore.stderr == render.stderr and "difuse" in explore.stderr
