@@ -131,9 +131,11 @@ def build(scene: ExploreScene, *, server=None):
     def slow_readouts():
         pending["handle"] = None
         de = session.reference_delta_e()
+        lit = lm.lighting_of(session.lm_actor)
         with state:
-            state.readout_de = (f"ΔE2000 vs per-pixel reference: mean {de['mean']:.3f}, p95 {de['p95']:.3f}, "
-                                f"max {de['max']:.3f} ({de['pixels']} px)")
+            state.readout_de = (f"ΔE2000 vs per-pixel reference ({lit.shading}, ns {lit.material.ns:.4g}): "
+                                f"mean {de['mean']:.3f}, p95 {de['p95']:.3f}, max {de['max']:.3f} "
+                                f"({de['pixels']} px)")
             state.readout_count += 1
 
     def schedule_slow():
@@ -251,7 +253,7 @@ def build(scene: ExploreScene, *, server=None):
                 v3.VSelect(v_model=("shading",), items=("shadings", list(SHADINGS)), label="shading",
                            density="compact", hide_details=True, id="select-shading")
                 v3.VSlider(v_model=("tolerance",), label="ΔE tolerance", min=0.1, max=10, step=0.1,
-                           v_show=("shading === 'auto'",), thumb_label=True, hide_details=True, density="compact")
+                           v_if=("shading === 'auto'",), thumb_label=True, hide_details=True, density="compact")
                 v3.VSelect(v_model=("backend",), items=("backends", list(BACKENDS)), label="backend",
                            density="compact", hide_details=True)
                 v3.VSelect(v_model=("color_space",), items=("color_spaces", list(COLOR_SPACES)),
@@ -267,17 +269,17 @@ def build(scene: ExploreScene, *, server=None):
                 v3.VSelect(v_model=("l_type",), items=("light_types", list(LIGHT_TYPES)), label="type",
                            density="compact", hide_details=True)
                 v3.VSelect(v_model=("l_frame",), items=("frames", ["world", "camera"]), label="frame",
-                           density="compact", hide_details=True, v_show=("l_type !== 'ambient'",))
-                with html.Div(classes="d-flex", v_show=("l_type === 'point' || l_type === 'spot'",)):
+                           density="compact", hide_details=True, v_if=("l_type !== 'ambient'",))
+                with html.Div(classes="d-flex", v_if=("l_type === 'point' || l_type === 'spot'",)):
                     for k in ("px", "py", "pz"):
                         v3.VTextField(v_model_number=(f"l_{k}",), label=k, type="number", density="compact",
                                       hide_details=True)
-                with html.Div(classes="d-flex", v_show=("l_type === 'directional' || l_type === 'spot'",)):
+                with html.Div(classes="d-flex", v_if=("l_type === 'directional' || l_type === 'spot'",)):
                     for k in ("dx", "dy", "dz"):
                         v3.VTextField(v_model_number=(f"l_{k}",), label=k, type="number", density="compact",
                                       hide_details=True)
                 v3.VSlider(v_model=("l_cone_angle",), label="cone", min=1, max=89, step=1, thumb_label=True,
-                           v_show=("l_type === 'spot'",), hide_details=True, density="compact")
+                           v_if=("l_type === 'spot'",), hide_details=True, density="compact")
                 with html.Div(classes="d-flex align-center"):
                     for k in ("La", "Ld", "Ls"):
                         html.Span(k, classes="ml-2 mr-1")

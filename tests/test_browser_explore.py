@@ -1,0 +1,177 @@
+"""``lightmodel explore`` in headless Chromium: the page, its controls, its readouts, Save scene."""
+
+from __future__ import annotations
+
+import io
+import os
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from browser import chromium, delta_e_covered
+from conftest import require_gl
+
+SCENE = textwrap.dedent(
+    """
+    shading = "phong"
+    window_size = [320, 280]
+    background = "black"
+
+    [mesh]
+    example = "sphere"
+    options = { theta_resolution = 10, phi_resolution = 10 }
+    smooth_shading = true
+
+    [material]
+    ambient = 0.1
+    diffuse = "tab:orange"
+    specular = 0.9
+    shininess = 80
+
+    [[lights]]
+    type = "ambient"
+    ambient = 0.2
+
+    [[lights]]
+    type = "point"
+    position = [1, -4, 3]
+
+    [camera]
+    position = [0, -4, 2]
+    focal_point = [0, 0, 0]
+    view_up = [0, 0, 1]
+    """
+)
+
+
+def _element(page, selector) -> np.ndarray:
+    return np.asarray(Image.open(io.BytesIO(page.locator(selector).screenshot())).convert("RGB"))
+
+
+def _view(page, name) -> np.ndarray:
+    return _element(page, f"#view-{name}")
+
+
+def _readout(page, needle, not_=None):
+    text = page.inner_text("#readout-de")
+    return text if needle in text and text != not_ else None
+
+
+def _not_blank(img) -> bool:
+    return np.any(img != img[0, 0], axis=-1).mean() > 0.05
+
+
+def _until(predicate, page, timeout_s=30.0, what="the page"):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value is not None and value is not False:
+            return value
+        page.wait_for_timeout(200)
+    raise AssertionError(f"{what} did not happen within {timeout_s} s")
+
+
+def _settled(page, name, previous, timeout_s=20.0):
+    """The view once it differs from ``previous`` and stops changing."""
+    def changed():
+        img = _view(page, name)
+        return img if np.abs(img.astype(int) - previous.astype(int)).max() > 25 else None
+
+    img = _until(changed, page, timeout_s, f"a change of the {name} view")
+    while True:
+        page.wait_for_timeout(400)
+        again = _view(page, name)
+        if np.array_equal(again, img):
+            return img
+        img = again
+
+
+@pytest.fixture
+def explore(tmp_path):
+    require_gl()
+    (tmp_path / "coarse.toml").write_text(SCENE)
+    env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
+    env.pop("DISPLAY", None)  # --no-browser is the default without a display
+    started = time.perf_counter()
+    log = open(tmp_path / "explore.log", "w")
+    proc = subprocess.Popen([sys.executable, "-c", "import sys; from lightmodel.tools.explore import main; "
+                             "sys.exit(main(sys.argv[1:]))", "coarse.toml"],
+                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=log, text=True, env=env)
+    url = None
+    for line in proc.stdout:
+        if "http://127.0.0.1:" in line:
+            url = line.split()[2]
+            break
+    if url is None:
+        proc.wait(10)
+        raise AssertionError((tmp_path / "explore.log").read_text()[-3000:])
+    try:
+        yield url, started, tmp_path
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        log.close()
+
+
+def test_explore_in_a_browser(explore):
+    url, started, tmp_path = explore
+    assert url.startswith("http://127.0.0.1:")
+    with chromium() as browser:
+        page = browser.page(1100, 900)
+        page.goto(url)
+        _until(lambda: _not_blank(_view(page, "lightmodel")) and _not_blank(_view(page, "vtk")), page, 60,
+               "a first image in both views")
+        first_image_s = time.perf_counter() - started
+        page.wait_for_timeout(1500)
+        lm_first, vtk_first = _view(page, "lightmodel"), _view(page, "vtk")
+        Image.fromarray(lm_first).save(tmp_path / "1_lightmodel.png")
+        Image.fromarray(vtk_first).save(tmp_path / "1_vtk.png")
+        page.screenshot(path=tmp_path / "1_page.png")
+        de_first = _until(lambda: _readout(page, "mean"), page, 30, "the ΔE readout")
+
+        # the shininess slider (log scale): to its low end, a broad highlight
+        slider = page.get_by_role("slider").nth(3)
+        slider.focus()
+        for _ in range(20):
+            slider.press("ArrowLeft")
+        lm_broad = _settled(page, "lightmodel", lm_first)
+        Image.fromarray(lm_broad).save(tmp_path / "2_lightmodel_low_shininess.png")
+        de_broad = _until(lambda: _readout(page, "mean", not_=de_first), page, 30, "a new ΔE readout")
+
+        # Gouraud on a 10×10 sphere: the highlight changes
+        page.locator(".v-select", has_text="shading").first.click()
+        page.get_by_role("option", name="gouraud").click()
+        lm_gouraud = _settled(page, "lightmodel", lm_broad)
+        Image.fromarray(lm_gouraud).save(tmp_path / "3_lightmodel_gouraud.png")
+        assert "gouraud" in page.inner_text("#readout-lightmodel")
+
+        page.locator("#save-scene").click()
+        _until(lambda: "saved" in page.inner_text("#save-status"), page, 20, "Save scene")
+        page.wait_for_timeout(500)
+        view_saved = _view(page, "lightmodel")
+        page.screenshot(path=tmp_path / "4_page.png")
+    saved = tmp_path / "lightmodel-scene.toml"
+    proc = subprocess.run([sys.executable, "-m", "lightmodel.cli", "render", str(saved), "-o",
+                           str(tmp_path / "rendered.png")], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    rendered = np.asarray(Image.open(tmp_path / "rendered.png").convert("RGB"))
+    print(f"first image after {first_image_s:.1f} s; readouts: {de_first!r} -> {de_broad!r}; "
+          f"screenshots in {tmp_path}")
+    # the controls changed the lightmodel view; VTK's view is the other one
+    assert np.abs(lm_broad.astype(int) - lm_first.astype(int)).max() > 25
+    assert np.abs(lm_gouraud.astype(int) - lm_broad.astype(int)).max() > 25
+    assert delta_e_covered(lm_first, vtk_first)["pixels"] > 1000
+    # the saved scene drawn by `lightmodel render` is the page's view (a JPEG of it)
+    assert rendered.shape == view_saved.shape, (rendered.shape, view_saved.shape)
+    match = delta_e_covered(rendered, view_saved)
+    print(f"saved scene vs page view: {match}")
+    assert match["mean"] < 1.5 and match["p95"] < 3.0
+    assert 'shading = "gouraud"' in saved.read_text()
