@@ -324,3 +324,17 @@ def test_hooks_installed_by_importing_the_plugin(tmp_path):
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, env=env)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "HOOKED True" in proc.stdout
+
+
+def test_live_wasm_view_warns_that_it_shows_vtk_lighting(scene):
+    """trame-pyvista's VTK.wasm view redraws without Python: lightmodel says it cannot be baked there."""
+    import aiohttp
+    from trame.app import get_server
+    from trame_pyvista.wasm_view import PyVistaWasmView
+
+    plotter, _ = scene
+    with pytest.warns(UserWarning, match="VTK.wasm view .* VTK's own lighting"):
+        try:
+            PyVistaWasmView(plotter, trame_server=get_server("lightmodel-wasm-test"))
+        except aiohttp.ClientError:  # offline: trame-vtklocal could not fetch its wasm bundle; the warning came first
+            pass

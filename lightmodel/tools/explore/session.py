@@ -192,20 +192,26 @@ class ExploreSession:
         """ΔE2000 mean/p95/max of the lightmodel view against its per-pixel NumPy reference."""
         from lightmodel.metrics import delta_e_image, erode, summarize
 
-        lit = lm.lighting_of(self.lm_actor)
-        shading = lit.shading if lit.shading in MODEL_SHADINGS else (
-            "flat" if self.lm_actor.prop.interpolation == pv.plotting.opts.InterpolationType.FLAT else "phong")
+        shading = self.drawn_shading()
         img = self.lightmodel_image()
         ref, info = lm.render_reference(self.lm_plotter, shading=shading, return_info=True)
         ref8 = np.round(ref * 255).astype(np.uint8)
         return summarize(delta_e_image(img, ref8), erode(info["mask"], 1))
 
+    def drawn_shading(self) -> str:
+        """The model's mode the lightmodel view draws: ``"vtk"`` is flat for a flat property, else per fragment."""
+        shading = lm.lighting_of(self.lm_actor).shading
+        if shading in MODEL_SHADINGS:
+            return shading
+        flat = self.lm_actor.GetProperty().GetInterpolation() == 0  # VTK_FLAT
+        return "flat" if flat else "phong"
+
     def variant_size(self) -> int:
         """Characters of GLSL the shader variant adds to VTK's shaders (0 on the NumPy backend)."""
         lit = lm.lighting_of(self.lm_actor)
-        if lit is None or lit.backend != "shader" or lit.shading not in MODEL_SHADINGS:
+        if lit is None or lit.backend != "shader":
             return 0
-        code = lm.glsl(lit.material, lit.lights, lit.shading, color_space=lit.color_space)
+        code = lm.glsl(lit.material, lit.lights, self.drawn_shading(), color_space=lit.color_space)
         return sum(len(code[stage]) for stage in ("vertex", "fragment", "geometry"))
 
     def readouts(self, *, reference: bool = True) -> dict:
