@@ -94,11 +94,8 @@ def test_saved_scene_renders_exactly_as_the_view(session, tmp_path):
     view = session.lightmodel_image()
     path = session.save(tmp_path / "saved.toml")
     rendered = render_scene(load_scene(path), tmp_path / "saved.png")
-    from lightmodel.metrics import delta_e_image
-
-    de = delta_e_image(view, rendered[..., :3])
     assert np.mean(np.any(view != view[0, 0], axis=-1)) > 0.1  # the sphere is there
-    assert de.max() < 0.5, de.max()  # the same image (rasterisation identical; below one JND everywhere)
+    np.testing.assert_array_equal(rendered[..., :3], view)  # exactly: every pixel
     # and through the command line, as a user runs it
     out = tmp_path / "cli.png"
     proc = subprocess.run([sys.executable, "-m", "lightmodel.cli", "render", str(path), "-o", str(out)],

@@ -338,3 +338,15 @@ def test_live_wasm_view_warns_that_it_shows_vtk_lighting(scene):
             PyVistaWasmView(plotter, trame_server=get_server("lightmodel-wasm-test"))
         except aiohttp.ClientError:  # offline: trame-vtklocal could not fetch its wasm bundle; the warning came first
             pass
+
+
+def test_html_jupyter_backend_is_baked(scene):
+    """``jupyter_backend="html"`` embeds an exported vtk.js scene: baked, like export_html."""
+    from trame_pyvista.jupyter import show_trame
+
+    plotter, _ = scene
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        widget = show_trame(plotter, mode="html")
+    page = widget.value.replace("&quot;", '"').replace("&amp;", "&")
+    assert BAKED_ARRAY.encode() in _embedded_scene(page)
