@@ -112,9 +112,12 @@ def warn_baking(what: str) -> None:
     if what in _WARNED:
         return
     _WARNED.add(what)
+    detail = ("re-baked at every update from Python; the highlights stay put while the browser turns the camera"
+              if what == VTKJS else "frozen for this camera")
     warnings.warn(
-        f"lightmodel: {what} carries colours, not shaders: lightmodel actors are exported with their current "
-        "lighting baked into per-vertex colours (frozen for this camera)",
+        f"lightmodel: {what} carries colours, not shaders: lightmodel actors are shown with their current "
+        f"lighting baked into per-vertex colours ({detail}); the server modes (jupyter_backend='trame' or "
+        "'server') keep lightmodel's shaders",
         UserWarning,
         stacklevel=3,
     )
