@@ -167,3 +167,40 @@ def test_bad_scene_file_is_reported_as_render_reports_it(tmp_path):
                             capture_output=True, text=True, timeout=120)
     assert explore.returncode == render.returncode == 2
     assert explore.stderr == render.stderr and "difuse" in explore.stderr
+
+
+def test_page_controls_drive_the_session(coarse):
+    """The page's bindings, without a browser: each control changes its part of the scene, exactly."""
+    require_gl()
+    from trame.app import get_server
+
+    from lightmodel.tools.explore.app import build
+
+    server, session = build(scene_from_argument(str(coarse)),
+                            server=get_server("lightmodel-explore-test", client_type="vue3"))
+    state, ctrl = server.state, server.controller
+    try:
+        before = session.scene.material
+        state.ready()  # the first flush, as the page connects, changes nothing
+        assert session.scene.material == before
+        with state:
+            state.ks = 0.25
+        assert session.scene.material == before.replace(specular=0.25)  # ks only; kd and ns as they were
+        n = len(session.scene.lights)
+        with state:
+            ctrl.add_light()
+        with state:
+            state.l_type, state.l_dx, state.l_dy, state.l_dz, state.l_temperature = "spot", -1.0, -1.0, -1.0, 3000
+        assert session.scene.lights[-1] == lm.SpotLight((3, 3, 3), (-1, -1, -1), temperature=3000)
+        with state:
+            ctrl.remove_light()
+        assert len(session.scene.lights) == n
+        with state:
+            state.shading = "gouraud"
+        assert lm.lighting_of(session.lm_actor).shading == "gouraud"
+        with state:
+            state.save_path = str(coarse.parent / "page.toml")
+        ctrl.save_scene()
+        assert "saved" in state.save_status and load_scene(coarse.parent / "page.toml")["shading"] == "gouraud"
+    finally:
+        session.close()

@@ -149,14 +149,27 @@ def build(scene: ExploreScene, *, server=None):
         fast_readouts()
         schedule_slow()
 
-    def material_now():
-        ns = 0.0 if state.shininess_zero else 10.0 ** float(state.shininess_log)
-        return lm.Material([state.ka * c for c in _rgb(state.ka_color)], [state.kd * c for c in _rgb(state.kd_color)],
-                           [state.ks * c for c in _rgb(state.ks_color)], ns)
+    # each control changes its own part of the material, so the others keep their exact values
+    def coefficient(key):
+        return [float(state[key]) * c for c in _rgb(state[f"{key}_color"])]
 
-    @state.change("ka", "ka_color", "kd", "kd_color", "ks", "ks_color", "shininess_zero", "shininess_log")
-    def on_material(**_):
-        session.update(material=material_now())
+    def on_coefficient(key, name):
+        @state.change(key, f"{key}_color")
+        def _(**__):
+            if _split(getattr(session.scene.material, name)) == (state[key], state[f"{key}_color"]):
+                return  # the control shows the value already (first flush): keep it exact
+            session.update(material=session.scene.material.replace(**{name: coefficient(key)}))
+            changed()
+
+    for key, name in (("ka", "ambient"), ("kd", "diffuse"), ("ks", "specular")):
+        on_coefficient(key, name)
+
+    @state.change("shininess_zero", "shininess_log")
+    def on_shininess(**_):
+        ns = session.scene.material.ns
+        if (ns == 0) == bool(state.shininess_zero) and (ns == 0 or math.log10(ns) == state.shininess_log):
+            return  # the control shows the value already (first flush): keep it exact
+        session.update(shininess=0.0 if state.shininess_zero else 10.0 ** float(state.shininess_log))
         changed()
 
     @state.change("shading", "backend", "color_space", "tolerance")
