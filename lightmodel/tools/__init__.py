@@ -1,4 +1,4 @@
-"""Tools users run on top of the library: the gallery and the benchmarks.
+"""Tools users run on top of the library: the gallery, the benchmarks and the explorer.
 
 The top layer: these packages import the core; nothing in the core imports
 them. Each has a command (``lightmodel gallery``, ``lightmodel bench``) and
@@ -14,4 +14,7 @@ gallery
 bench
     The speed/accuracy grid behind the gallery's Trade-offs page, its
     property sweeps, and the frame-rate benchmark.
+explore
+    ``lightmodel explore``: an interactive trame page, lightmodel beside VTK's
+    lighting.
 """
