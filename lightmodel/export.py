@@ -196,15 +196,11 @@ def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool
     """
     import pyvista as pv
 
-    from . import shade
     from .convert import lights_from_renderer, mapper_input, material_from_actor
     from .frames import lights_in_world
+    from .model import shade
+    from .plumbing import point_normals
     from .transforms import normal_matrix, vtk_to_numpy_matrix
-
-    try:
-        from lightmodel_pyvista.accessor import point_normals
-    except ImportError:  # pragma: no cover - plugin not installed
-        point_normals = None
 
     data = pv.wrap(mapper_input(actor.GetMapper()))
     if material is None:
@@ -215,7 +211,7 @@ def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool
     lights = lights_in_world(lights, camera)
     m = vtk_to_numpy_matrix(actor.GetMatrix())
     pts = np.asarray(data.points, dtype=np.float64) @ m[:3, :3].T + m[:3, 3]
-    normals = point_normals(data) if point_normals is not None else np.asarray(data.point_data.active_normals)
+    normals = point_normals(data)
     nrm = np.asarray(normals, dtype=np.float64) @ normal_matrix(m).T
     if camera.GetParallelProjection():
         view_direction = np.subtract(camera.GetFocalPoint(), camera.GetPosition())
@@ -263,7 +259,6 @@ def baked(actors, renderer_of=None):
     False
     >>> pl.close()
     """
-    import pyvista as pv
 
     if not isinstance(actors, dict):
         actors = {a: (None, None, renderer_of(a)) for a in actors}
@@ -403,7 +398,7 @@ def lightmodel_actors(plotter) -> dict:
     {}
     >>> pl.close()
     """
-    from .lighting import lighting_of
+    from .bindings import lighting_of
 
     out = {}
     for renderer in _renderers_of(plotter):
@@ -458,9 +453,9 @@ def current_colors(actor):
     The actor must be lit by lightmodel (:func:`lightmodel.apply`); it is taken
     off briefly to read the user's mapper and property, and put back.
     """
-    from . import lighting as _lighting
+    from .bindings import lighting_of
 
-    lit = _lighting.lighting_of(actor)
+    lit = lighting_of(actor)
     if lit is None:
         raise ValueError("the actor is not lit by lightmodel (call lightmodel.apply first)")
     lit.suspend()

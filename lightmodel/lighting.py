@@ -488,11 +488,6 @@ def apply(actor: Any, material: Material | None = None, lights: Light | Sequence
     lit = Lighting(actor, renderer, given_material, given_lights, shading, backend, tolerance,
                    color_space=color_space)
     bind(actor, lit)
-    # From the first lightmodel actor on, pyvista's export_gltf/export_html/export_vtksz
-    # bake lightmodel actors into colours (plotters without any export as before).
-    from .export import install_export_hooks
-
-    install_export_hooks()
     return lit
 
 

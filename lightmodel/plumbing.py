@@ -158,16 +158,38 @@ def surface_of(mapper: vtk.vtkMapper) -> vtk.vtkPolyData:
     return surface
 
 
-def point_normals(surface: vtk.vtkPolyData) -> np.ndarray:
-    """Point normals of ``surface`` as float64 (n, 3): its own, else computed on a copy.
+def point_normals(surface: vtk.vtkDataSet) -> np.ndarray:
+    """Point normals of a dataset as float64 (n, 3): its own, else computed on a copy.
 
     Computed as pyvista's ``smooth_shading`` does (``vtkPolyDataNormals``
-    without splitting, so the points stay the same), never stored on
-    ``surface``.
+    without splitting, so the points stay the same), never stored on the
+    dataset. For a dataset that is not polygonal, on its outer surface; points
+    inside a volume get a zero normal (lit by the ambient term alone).
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> plane = pv.Plane()
+    >>> plane.point_data.clear()
+    >>> point_normals(plane)[0].tolist(), "Normals" in plane.point_data
+    ([0.0, 0.0, 1.0], False)
+    >>> point_normals(pv.ImageData(dimensions=(3, 3, 3)))[13].tolist()  # the centre point
+    [0.0, 0.0, 0.0]
     """
     n = surface.GetPointData().GetNormals()
     if n is not None:
         return vtk_to_numpy(n).astype(np.float64, copy=False)
+    if not surface.IsA("vtkPolyData"):
+        geom = vtk.vtkDataSetSurfaceFilter()
+        geom.SetInputData(surface)
+        geom.PassThroughPointIdsOn()
+        geom.Update()
+        outer = geom.GetOutput()
+        out = np.zeros((surface.GetNumberOfPoints(), 3))
+        if outer.GetNumberOfPoints():
+            ids = vtk_to_numpy(outer.GetPointData().GetArray(geom.GetOriginalPointIdsName()))
+            out[ids] = point_normals(outer)
+        return out
     f = vtk.vtkPolyDataNormals()
     f.SetInputData(surface)
     f.ComputePointNormalsOn()

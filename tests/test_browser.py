@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from browser import chromium, delta_e_covered, screenshot, serve_directory, wait_until_drawn
 from PIL import Image
 
-from browser import chromium, delta_e_covered, screenshot, serve_directory, wait_until_drawn
 from conftest import require_gl
 
 HERE = Path(__file__).parent

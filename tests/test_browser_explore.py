@@ -11,9 +11,9 @@ import time
 
 import numpy as np
 import pytest
+from browser import chromium, delta_e_covered
 from PIL import Image
 
-from browser import chromium, delta_e_covered
 from conftest import require_gl
 
 SCENE = textwrap.dedent(

@@ -15,39 +15,9 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
+from lightmodel.plumbing import point_normals
+
 __all__ = ["LightModelAccessor", "point_normals"]
-
-
-def point_normals(mesh) -> np.ndarray:
-    """Point normals of a dataset, never modifying it.
-
-    The active point normals when the mesh has them, else normals computed on
-    a copy of the surface (``compute_normals`` with pyvista's defaults, no
-    vertex splitting). Points that are not on the surface of a volumetric
-    dataset get a zero normal (lit by the ambient term alone).
-
-    Examples
-    --------
-    >>> import pyvista as pv
-    >>> mesh = pv.Plane()
-    >>> mesh.point_data.clear()
-    >>> point_normals(mesh)[0].tolist()
-    [0.0, 0.0, 1.0]
-    >>> "Normals" in mesh.point_data
-    False
-    """
-    normals = mesh.point_data.active_normals
-    if normals is not None:
-        return np.asarray(normals)
-    if isinstance(mesh, pv.PolyData):
-        surf = mesh.copy(deep=False)
-        return np.asarray(surf.compute_normals(split_vertices=False, inplace=False).point_data["Normals"])
-    surf = mesh.extract_surface(algorithm="dataset_surface", pass_pointid=True, pass_cellid=False)
-    out = np.zeros((mesh.n_points, 3))
-    if surf.n_points:
-        surf = surf.compute_normals(split_vertices=False, inplace=False)
-        out[np.asarray(surf.point_data["vtkOriginalPointIds"])] = surf.point_data["Normals"]
-    return out
 
 
 @pv.register_dataset_accessor("lightmodel", pv.DataSet)
