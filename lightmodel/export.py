@@ -692,7 +692,7 @@ def install_export_hooks() -> None:
 
 def uninstall_export_hooks() -> None:
     """Put back every method :func:`install_export_hooks` replaced."""
-    for key, entry in list(_ORIGINALS.items()):
+    for _key, entry in list(_ORIGINALS.items()):
         if isinstance(entry, tuple):
             owner, name, fn = entry
             setattr(owner, name, fn)

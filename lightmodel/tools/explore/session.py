@@ -153,7 +153,7 @@ class ExploreSession:
         renderer = self.vtk_plotter.renderer
         renderer.RemoveAllLights()
         lit_lights = [light for light in s.lights if not isinstance(light, lm.AmbientLight)]
-        for spec, light in zip(vtk_lights, lit_lights):
+        for spec, light in zip(vtk_lights, lit_lights, strict=False):
             vl = pv.Light(position=spec["position"], focal_point=spec["focal_point"], color=spec["color"],
                           intensity=spec["intensity"], positional=spec["kind"] == "positional",
                           light_type="camera light" if light.frame == "camera" else "scene light")
