@@ -7,7 +7,10 @@ scaled non-uniformly and rotated; beside it, the same sphere with its normals mo
 (computed with lm.shade on M-transformed normals): the shading slides along the long axis and the
 highlight lands in the wrong place. The second section flattens a sphere to zero thickness
 (scale 0 along z): (M⁻¹)ᵀ does not exist, VTK's inverse-transpose produces inf/NaN normals, while the
-cofactor maps every normal to ±z and lights the disc correctly.
+cofactor maps every normal to ±z and lights the disc correctly. The third section mirrors a sphere
+(det M < 0): the winding of its triangles reverses, so the side facing the viewer is rasterised as
+a back face. VTK then flips the normal inwards and lights the sphere from inside; lightmodel corrects
+the two-sided test for the mirror and lights it as the sphere it still is.
 """
 
 import numpy as np
@@ -30,6 +33,7 @@ from lightmodel.tools.gallery import (
 MATERIAL = lm.Material(ambient=0.1, diffuse=(0.85, 0.55, 0.25), specular=0.7, shininess=60)
 M_SCALED = rotation((1, 0, 0), 25) @ rotation((0, 0, 1), 35) @ scaling(2.0, 0.55, 1.0)
 M_FLAT = rotation((1, 0, 0), -55) @ scaling(1.5, 1.5, 0.0)
+M_MIRROR = scaling(-1.3, 1.3, 1.3) @ rotation((1, 0, 0), 20)
 
 
 def _matrix_text(name, m):
@@ -65,6 +69,21 @@ def build(scene):
                 differs="per-vertex lighting (for the NumPy backend's comparison)")
     scene.panel("flat-np", "lightmodel NumPy backend · Gouraud", lambda: render_lightmodel(flat, "gouraud", "numpy"),
                 compare_to="flat-ref-gouraud", equivalent=True, note="compared with the per-vertex reference")
+
+    mirrored = View([Surface(ball, MATERIAL, matrix=M_MIRROR, name="sphere mirrored (scale -1.3, 1.3, 1.3)")],
+                    lights, Camera((0, 0, 7.5), (0, 0, 0), view_angle=30), window_size=(320, 320))
+    scene.section("Mirrored (det M < 0)", _matrix_text("M (upper 3×3)", M_MIRROR)
+                  + f"\ndet M = {np.linalg.det(np.asarray(M_MIRROR)[:3, :3]):.3f}: the triangles' winding is reversed.",
+                  views=[mirrored])
+    scene.panel("mirror-ref", "NumPy reference · Phong", lambda: render_reference(mirrored, "phong"), reference=True)
+    scene.panel("mirror-vtk", "VTK built-in · Phong", lambda: render_vtk(mirrored, "phong"),
+                differs="VTK takes the outer side for a back face and lights the sphere from inside")
+    scene.panel("mirror-lm", "lightmodel shader · Phong", lambda: render_lightmodel(mirrored, "phong"), equivalent=True)
+    scene.panel("mirror-ref-gouraud", "NumPy reference · Gouraud", lambda: render_reference(mirrored, "gouraud"),
+                differs="per-vertex lighting (for the NumPy backend's comparison)")
+    scene.panel("mirror-np", "lightmodel NumPy backend · Gouraud",
+                lambda: render_lightmodel(mirrored, "gouraud", "numpy"), compare_to="mirror-ref-gouraud",
+                equivalent=True, note="compared with the per-vertex reference")
 
 
 if __name__ == "__main__":
