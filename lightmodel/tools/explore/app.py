@@ -18,8 +18,11 @@ reference waits until the controls and the camera have rested for
 from __future__ import annotations
 
 import asyncio
+import importlib
 import math
+from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
 
 import lightmodel as lm
 from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
@@ -35,22 +38,23 @@ SETTLE_S = 0.6
 LIGHT_TYPES = ("point", "directional", "spot", "ambient")
 
 
-def _hex(rgb) -> str:
+def _hex(rgb: Iterable[float]) -> str:
     return "#" + "".join(f"{round(min(max(c, 0.0), 1.0) * 255):02x}" for c in rgb)
 
 
 def _rgb(hex_colour: str) -> tuple[float, float, float]:
     h = hex_colour.lstrip("#")
-    return tuple(int(h[i:i + 2], 16) / 255 for i in (0, 2, 4))
+    r, g, b = (int(h[i:i + 2], 16) / 255 for i in (0, 2, 4))
+    return (r, g, b)
 
 
-def _split(rgb) -> tuple[float, str]:
+def _split(rgb: Sequence[float]) -> tuple[float, str]:
     """A coefficient and a colour whose product is ``rgb`` (the largest channel is the coefficient)."""
     k = max(rgb)
     return (float(k), _hex([c / k for c in rgb]) if k > 0 else "#ffffff")
 
 
-def _light_state(light) -> dict:
+def _light_state(light: lm.Light) -> dict[str, Any]:
     d = {"type": {lm.AmbientLight: "ambient", lm.PointLight: "point", lm.DirectionalLight: "directional",
                   lm.SpotLight: "spot"}[type(light)],
          "intensity": float(light.intensity), "temperature": float(light.temperature or 0.0),
@@ -62,9 +66,10 @@ def _light_state(light) -> dict:
     return d
 
 
-def _light_from_state(d: dict):
+def _light_from_state(d: dict[str, Any]) -> lm.Light:
     temperature = float(d["temperature"]) or None
-    colours = {} if temperature else {"diffuse": _rgb(d["Ld"]), "specular": _rgb(d["Ls"])}
+    colours: dict[str, tuple[float, float, float]] = (
+        {} if temperature else {"diffuse": _rgb(d["Ld"]), "specular": _rgb(d["Ls"])})
     common = dict(intensity=float(d["intensity"]), temperature=temperature, **colours)
     kind = d["type"]
     pos = (float(d["px"]), float(d["py"]), float(d["pz"]))
@@ -80,29 +85,30 @@ def _light_from_state(d: dict):
     return lm.DirectionalLight(direction, _rgb(d["La"]), frame=d["frame"], **common)
 
 
-def build(scene: ExploreScene, *, server=None):
+def build(scene: ExploreScene, *, server: Any = None) -> tuple[Any, ExploreSession]:
     """The trame server with the explorer's page for ``scene``, and its session.
 
     Returns
     -------
     (trame_server.Server, ExploreSession)
     """
-    from trame.app import get_server
-    from trame.ui.vuetify3 import SinglePageWithDrawerLayout
-    from trame.widgets import html
-    from trame.widgets import vuetify3 as v3
+    # trame ships no type information: its modules are read as Any
+    get_server = importlib.import_module("trame.app").get_server
+    SinglePageWithDrawerLayout = importlib.import_module("trame.ui.vuetify3").SinglePageWithDrawerLayout
+    html = importlib.import_module("trame.widgets.html")
+    v3 = importlib.import_module("trame.widgets.vuetify3")
     from trame_pyvista.ui import get_viewer
 
     session = ExploreSession(scene)
     if server is None:
         server = get_server("lightmodel-explore", client_type="vue3")
     state, ctrl = server.state, server.controller
-    m = session.scene.material
+    m = session.material
     state.update(dict(
         ka=_split(m.ka)[0], ka_color=_split(m.ka)[1], kd=_split(m.kd)[0], kd_color=_split(m.kd)[1],
         ks=_split(m.ks)[0], ks_color=_split(m.ks)[1],
         shininess_zero=m.ns == 0, shininess_log=math.log10(m.ns) if m.ns > 0 else 1.0,
-        lights=[_light_state(light) for light in session.scene.lights], light_index=0,
+        lights=[_light_state(light) for light in session.lights], light_index=0,
         shading=session.scene.shading, backend=session.scene.backend, color_space=session.scene.color_space,
         tolerance=float(session.scene.tolerance), save_path=str(Path.cwd() / "lightmodel-scene.toml"),
         readout_lm="", readout_vtk="", readout_de="computing...", readout_info="", readout_error="",
@@ -111,13 +117,13 @@ def build(scene: ExploreScene, *, server=None):
     state.update(_light_fields(state.lights[0]))
 
     viewers = [get_viewer(pl, server=server) for pl in (session.lm_plotter, session.vtk_plotter)]
-    pending = {"handle": None}
+    pending: dict[str, asyncio.TimerHandle | None] = {"handle": None}
 
-    def push_images():
+    def push_images() -> None:
         for viewer in viewers:
             viewer.update()
 
-    def fast_readouts():
+    def fast_readouts() -> None:
         r = session.readouts(reference=False)
         state.readout_lm = f"lightmodel: {r['frame_ms_lightmodel']:.1f} ms/frame ({r['backend']}, {r['shading']})"
         state.readout_vtk = f"VTK: {r['frame_ms_vtk']:.1f} ms/frame"
@@ -128,7 +134,7 @@ def build(scene: ExploreScene, *, server=None):
         state.readout_info = " · ".join(info)
         state.readout_error = r["error"] or ""
 
-    def slow_readouts():
+    def slow_readouts() -> None:
         pending["handle"] = None
         de = session.reference_delta_e()
         lit = lm.lighting_of(session.lm_actor)
@@ -138,42 +144,42 @@ def build(scene: ExploreScene, *, server=None):
                                 f"({de['pixels']} px)")
             state.readout_count += 1
 
-    def schedule_slow():
+    def schedule_slow() -> None:
         if pending["handle"] is not None:
             pending["handle"].cancel()
         state.readout_de = "ΔE2000: computing when the controls rest..."
         pending["handle"] = asyncio.get_event_loop().call_later(SETTLE_S, slow_readouts)
 
-    def changed():
+    def changed() -> None:
         push_images()
         fast_readouts()
         schedule_slow()
 
     # each control changes its own part of the material, so the others keep their exact values
-    def coefficient(key):
+    def coefficient(key: str) -> list[float]:
         return [float(state[key]) * c for c in _rgb(state[f"{key}_color"])]
 
-    def on_coefficient(key, name):
+    def on_coefficient(key: str, name: str) -> None:
         @state.change(key, f"{key}_color")
-        def _(**__):
-            if _split(getattr(session.scene.material, name)) == (state[key], state[f"{key}_color"]):
+        def _(**__: Any) -> None:
+            if _split(getattr(session.material, name)) == (state[key], state[f"{key}_color"]):
                 return  # the control shows the value already (first flush): keep it exact
-            session.update(material=session.scene.material.replace(**{name: coefficient(key)}))
+            session.update(material=session.material.replace(**{name: coefficient(key)}))
             changed()
 
     for key, name in (("ka", "ambient"), ("kd", "diffuse"), ("ks", "specular")):
         on_coefficient(key, name)
 
     @state.change("shininess_zero", "shininess_log")
-    def on_shininess(**_):
-        ns = session.scene.material.ns
+    def on_shininess(**_: Any) -> None:
+        ns = session.material.ns
         if (ns == 0) == bool(state.shininess_zero) and (ns == 0 or math.log10(ns) == state.shininess_log):
             return  # the control shows the value already (first flush): keep it exact
         session.update(shininess=0.0 if state.shininess_zero else 10.0 ** float(state.shininess_log))
         changed()
 
     @state.change("shading", "backend", "color_space", "tolerance")
-    def on_apply_keywords(**_):
+    def on_apply_keywords(**_: Any) -> None:
         session.update(shading=state.shading, backend=state.backend, color_space=state.color_space,
                        tolerance=float(state.tolerance))
         changed()
@@ -182,7 +188,7 @@ def build(scene: ExploreScene, *, server=None):
                   "l_intensity", "l_temperature", "l_frame", "l_cone_angle")
 
     @state.change(*light_keys)
-    def on_light(**_):
+    def on_light(**_: Any) -> None:
         i = int(state.light_index)
         lights = list(state.lights)
         lights[i] = {k[2:]: state[k] for k in light_keys}
@@ -196,18 +202,18 @@ def build(scene: ExploreScene, *, server=None):
         changed()
 
     @state.change("light_index")
-    def on_select(light_index, **_):
+    def on_select(light_index: Any, **_: Any) -> None:
         i = min(max(int(light_index), 0), len(state.lights) - 1)
         state.update(_light_fields(state.lights[i]))
 
-    def add_light():
+    def add_light() -> None:
         state.lights = [*state.lights, _light_state(lm.PointLight((3.0, 3.0, 3.0)))]
         state.light_index = len(state.lights) - 1
         state.update(_light_fields(state.lights[-1]))
         session.update(lights=[_light_from_state(d) for d in state.lights])
         changed()
 
-    def remove_light():
+    def remove_light() -> None:
         if len(state.lights) <= 1:
             state.readout_error = "keep one light at least (an AmbientLight of 0 for none)"
             return
@@ -218,7 +224,7 @@ def build(scene: ExploreScene, *, server=None):
         session.update(lights=[_light_from_state(d) for d in state.lights])
         changed()
 
-    def save_scene():
+    def save_scene() -> None:
         try:
             path = session.save(state.save_path)
         except OSError as exc:
@@ -231,7 +237,7 @@ def build(scene: ExploreScene, *, server=None):
     # a camera moved in either view re-renders the other, and the ΔE follows once it rests
     camera = session.lm_plotter.camera
 
-    def on_camera(*_):
+    def on_camera(*_: Any) -> None:
         loop = asyncio.get_event_loop()
         loop.call_soon(lambda: (viewers[1].update(), viewers[0].update()))
         if pending["handle"] is not None:
@@ -325,7 +331,7 @@ def build(scene: ExploreScene, *, server=None):
     return server, session
 
 
-def _light_fields(d: dict) -> dict:
+def _light_fields(d: dict[str, Any]) -> dict[str, Any]:
     return {f"l_{k}": v for k, v in d.items()}
 
 
@@ -336,7 +342,7 @@ def serve(scene: ExploreScene, *, port: int = 0, open_browser: bool = False) -> 
     start = time.perf_counter()
     server, session = build(scene)
 
-    def announce(**_):
+    def announce(**_: Any) -> None:
         print(f"lightmodel explore: {server.port and f'http://127.0.0.1:{server.port}/'} "
               f"(ready in {time.perf_counter() - start:.1f} s; Ctrl+C stops)", flush=True)
 

@@ -19,16 +19,25 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import json
+import sys
 from pathlib import Path
+from typing import Any
 
 import lightmodel as lm
 from lightmodel.cli import EXAMPLES, SceneError, load_scene
+from lightmodel.options import Backend, ColorSpace, Shading
+
+if sys.version_info >= (3, 11):
+    from tomllib import loads as _toml_loads
+else:  # mypy reads the code as for 3.10 (requires-python); scene files need 3.11's tomllib, as lightmodel.cli does
+    def _toml_loads(text: str) -> dict[str, Any]:
+        raise ModuleNotFoundError("No module named 'tomllib'", name="tomllib")
 
 __all__ = ["ExploreScene", "scene_from_argument", "light_to_table", "scene_to_toml", "APPLY_DEFAULTS"]
 
 #: lm.apply's defaults (shading, backend, tolerance, color_space): the explorer starts from them.
-APPLY_DEFAULTS = {name: p.default for name, p in inspect.signature(lm.apply).parameters.items()
-                  if p.default is not inspect.Parameter.empty}
+APPLY_DEFAULTS: dict[str, Any] = {name: p.default for name, p in inspect.signature(lm.apply).parameters.items()
+                                  if p.default is not inspect.Parameter.empty}
 
 _LIGHT_TYPES = {"ambient": lm.AmbientLight, "point": lm.PointLight, "directional": lm.DirectionalLight,
                 "spot": lm.SpotLight}
@@ -42,20 +51,20 @@ class ExploreScene:
     light kit"; the explorer resolves them once it has built the actor.
     """
 
-    mesh_source: dict
-    mesh_kwargs: dict = dataclasses.field(default_factory=dict)
+    mesh_source: dict[str, Any]
+    mesh_kwargs: dict[str, Any] = dataclasses.field(default_factory=dict)
     material: lm.Material | None = None
-    lights: tuple | None = None
-    shading: str = APPLY_DEFAULTS["shading"]
-    backend: str = APPLY_DEFAULTS["backend"]
+    lights: tuple[lm.Light, ...] | None = None
+    shading: Shading = APPLY_DEFAULTS["shading"]
+    backend: Backend = APPLY_DEFAULTS["backend"]
     tolerance: float = APPLY_DEFAULTS["tolerance"]
-    color_space: str = APPLY_DEFAULTS["color_space"]
+    color_space: ColorSpace = APPLY_DEFAULTS["color_space"]
     window_size: tuple[int, int] = (480, 400)
     background: str = "white"
-    camera: dict = dataclasses.field(default_factory=dict)
-    mesh: object = None  # the pyvista dataset, loaded
+    camera: dict[str, Any] = dataclasses.field(default_factory=dict)
+    mesh: Any = None  # the pyvista dataset, loaded
 
-    def load_mesh(self):
+    def load_mesh(self) -> Any:
         """The dataset of :attr:`mesh_source` (loaded once)."""
         if self.mesh is None:
             import importlib
@@ -104,12 +113,11 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
         if example not in EXAMPLES:
             raise SceneError("--example", f"unknown example {example!r} (valid: {', '.join(sorted(EXAMPLES))})")
         return ExploreScene({"example": example}, {"smooth_shading": True})
+    assert scene is not None  # exactly one of scene and example, checked above
     path = Path(scene)
     if path.suffix.lower() == ".toml":
-        import tomllib
-
         loaded = load_scene(path)  # every check and message of `lightmodel render`
-        table = dict(tomllib.loads(path.read_text(encoding="utf-8")).get("mesh", {"example": "sphere"}))
+        table = dict(_toml_loads(path.read_text(encoding="utf-8")).get("mesh", {"example": "sphere"}))
         source = {k: table[k] for k in ("example", "path", "options") if k in table}
         if "path" in source and not Path(source["path"]).is_absolute():
             source["path"] = str((path.parent / source["path"]).resolve())
@@ -131,7 +139,7 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
 
 
 # --------------------------------------------------------------------------- writing
-def _toml_value(value) -> str:
+def _toml_value(value: object) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, int):
@@ -147,7 +155,7 @@ def _toml_value(value) -> str:
     raise TypeError(f"cannot write {value!r} to a scene file")
 
 
-def light_to_table(light) -> dict:
+def light_to_table(light: lm.Light) -> dict[str, Any]:
     """A light as its scene-file table: ``type`` and every parameter (temperature instead of the colours it sets).
 
     Examples
@@ -156,7 +164,7 @@ def light_to_table(light) -> dict:
     {'type': 'point', 'position': (1.0, 2.0, 3.0), 'ambient': (0.0, 0.0, 0.0), 'intensity': 0.5, 'attenuation': (1.0, 0.0, 0.0), 'temperature': 3200.0, 'frame': 'world'}
     """
     kind = next(k for k, cls in _LIGHT_TYPES.items() if type(light) is cls)
-    table = {"type": kind}
+    table: dict[str, Any] = {"type": kind}
     for name, value in light._fields().items():
         if light.temperature is not None and name in light._derived:
             continue

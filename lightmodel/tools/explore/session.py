@@ -16,8 +16,11 @@ this object, so everything here is tested without a browser.
 from __future__ import annotations
 
 import dataclasses
+import os
 import time
+from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pyvista as pv
@@ -30,9 +33,10 @@ from .scene import ExploreScene, scene_to_toml
 __all__ = ["ExploreSession", "vtk_equivalent"]
 
 
-def vtk_equivalent(material, lights):
+def vtk_equivalent(material: lm.Material,
+                   lights: Sequence[lm.Light]) -> tuple[dict[str, Any], list[dict[str, Any]], list[str]]:
     """The vtkProperty values and VTK lights closest to lightmodel's (the gallery's conversion)."""
-    from lightmodel.gallery import vtk_equivalent as convert
+    from lightmodel.tools.gallery.equivalent import vtk_equivalent as convert
 
     return convert(material, lights)
 
@@ -79,8 +83,22 @@ class ExploreSession:
         self.error: str | None = None
         self._apply()
 
+    @property
+    def material(self) -> lm.Material:
+        """The scene's material (resolved by the constructor, so never None here)."""
+        if self.scene.material is None:
+            raise RuntimeError("the session's material is resolved when it is built")
+        return self.scene.material
+
+    @property
+    def lights(self) -> tuple[lm.Light, ...]:
+        """The scene's lights (resolved by the constructor, so never None here)."""
+        if self.scene.lights is None:
+            raise RuntimeError("the session's lights are resolved when it is built")
+        return self.scene.lights
+
     # ------------------------------------------------------------------ settings
-    def _place_camera(self, cam: dict) -> None:
+    def _place_camera(self, cam: dict[str, Any]) -> None:
         """As ``lightmodel render`` places it (:func:`lightmodel.cli.render_scene`)."""
         pl, camera = self.lm_plotter, self.lm_plotter.camera
         if "parallel_projection" in cam:
@@ -102,14 +120,15 @@ class ExploreSession:
         if "zoom" in cam:
             camera.zoom(cam["zoom"])
 
-    def camera_now(self) -> dict:
+    def camera_now(self) -> dict[str, Any]:
         """The shared camera as scene-file keys (what :meth:`save` writes)."""
         c = self.lm_plotter.camera
         return {"position": tuple(map(float, c.position)), "focal_point": tuple(map(float, c.focal_point)),
                 "view_up": tuple(map(float, c.up)), "view_angle": float(c.view_angle),
                 "parallel_projection": bool(c.parallel_projection)}
 
-    def update(self, *, material=None, lights=None, shininess=None, **apply_keywords) -> None:
+    def update(self, *, material: lm.Material | None = None, lights: Iterable[lm.Light] | None = None,
+               shininess: float | None = None, **apply_keywords: Any) -> None:
         """Change the material (or only its shininess), the lights or any keyword of ``lm.apply``.
 
         A value that ``lm.apply`` rejects leaves the views as they were and
@@ -120,7 +139,7 @@ class ExploreSession:
         if material is not None:
             new.material = material
         if shininess is not None:
-            new.material = new.material.replace(shininess=shininess)
+            new.material = (material if material is not None else self.material).replace(shininess=shininess)
         if lights is not None:
             new.lights = tuple(lights)
         for key, value in apply_keywords.items():
@@ -141,7 +160,7 @@ class ExploreSession:
         s = self.scene
         lm.apply(self.lm_actor, s.material, s.lights, shading=s.shading, backend=s.backend,
                  tolerance=s.tolerance, color_space=s.color_space)
-        prop, vtk_lights, notes = vtk_equivalent(s.material, s.lights)
+        prop, vtk_lights, notes = vtk_equivalent(self.material, self.lights)
         p = self.vtk_actor.GetProperty()
         p.SetAmbient(prop["ambient"])
         p.SetAmbientColor(*prop["ambient_color"])
@@ -152,7 +171,7 @@ class ExploreSession:
         p.SetSpecularPower(prop["specular_power"])
         renderer = self.vtk_plotter.renderer
         renderer.RemoveAllLights()
-        lit_lights = [light for light in s.lights if not isinstance(light, lm.AmbientLight)]
+        lit_lights = [light for light in self.lights if not isinstance(light, lm.AmbientLight)]
         for spec, light in zip(vtk_lights, lit_lights, strict=False):
             vl = pv.Light(position=spec["position"], focal_point=spec["focal_point"], color=spec["color"],
                           intensity=spec["intensity"], positional=spec["kind"] == "positional",
@@ -170,11 +189,11 @@ class ExploreSession:
         for pl in (self.lm_plotter, self.vtk_plotter):
             pl.render_window.Render()
 
-    def frame_ms(self) -> dict:
+    def frame_ms(self) -> dict[str, float]:
         """Milliseconds of one frame of each view (a render with glFinish, median of 3)."""
-        out = {}
+        out: dict[str, float] = {}
         for name, pl in (("lightmodel", self.lm_plotter), ("vtk", self.vtk_plotter)):
-            times = []
+            times: list[float] = []
             for _ in range(3):
                 t = time.perf_counter()
                 pl.render_window.Render()
@@ -188,7 +207,7 @@ class ExploreSession:
         self.lm_plotter.render_window.Render()
         return np.asarray(self.lm_plotter.screenshot(return_img=True))[..., :3].copy()
 
-    def reference_delta_e(self) -> dict:
+    def reference_delta_e(self) -> dict[str, Any]:
         """ΔE2000 mean/p95/max of the lightmodel view against its per-pixel NumPy reference."""
         from lightmodel.metrics import delta_e_image, erode, summarize
 
@@ -214,11 +233,11 @@ class ExploreSession:
         code = lm.glsl(lit.material, lit.lights, self.drawn_shading(), color_space=lit.color_space)
         return sum(len(code[stage]) for stage in ("vertex", "fragment", "geometry"))
 
-    def readouts(self, *, reference: bool = True) -> dict:
+    def readouts(self, *, reference: bool = True) -> dict[str, Any]:
         """Everything the page shows about the views; ``reference=False`` skips the ΔE (the slow part)."""
         lit = lm.lighting_of(self.lm_actor)
         ms = self.frame_ms()
-        out = {
+        out: dict[str, Any] = {
             "frame_ms_lightmodel": ms["lightmodel"],
             "frame_ms_vtk": ms["vtk"],
             "backend": None if lit is None else lit.backend,
@@ -233,12 +252,12 @@ class ExploreSession:
         return out
 
     # ------------------------------------------------------------------ saving
-    def save(self, path) -> Path:
+    def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the scene file of the lightmodel view as it is now (camera included)."""
-        path = Path(path)
+        target = Path(path)
         scene = dataclasses.replace(self.scene, camera=self.camera_now())
-        path.write_text(scene_to_toml(scene), encoding="utf-8")
-        return path
+        target.write_text(scene_to_toml(scene), encoding="utf-8")
+        return target
 
     def close(self) -> None:
         for pl in (self.lm_plotter, self.vtk_plotter):
