@@ -56,7 +56,8 @@ def lighting_of(actor: Any) -> Any:
     >>> actor = pl.add_mesh(pv.Sphere())
     >>> lm.lighting_of(actor) is None
     True
-    >>> lm.lighting_of(actor) is lm.apply(actor)
+    >>> lit = lm.apply(actor)
+    >>> lm.lighting_of(actor) is lit
     True
     >>> pl.close()
     """

@@ -159,7 +159,7 @@ def surface_of(mapper: vtk.vtkMapper) -> vtk.vtkPolyData:
 
 
 def point_normals(surface: vtk.vtkDataSet) -> np.ndarray:
-    """Point normals of a dataset as float64 (n, 3): its own, else computed on a copy.
+    """Point normals of a dataset, (n, 3): its own (as stored, no copy), else computed on a copy.
 
     Computed as pyvista's ``smooth_shading`` does (``vtkPolyDataNormals``
     without splitting, so the points stay the same), never stored on the
@@ -178,7 +178,7 @@ def point_normals(surface: vtk.vtkDataSet) -> np.ndarray:
     """
     n = surface.GetPointData().GetNormals()
     if n is not None:
-        return vtk_to_numpy(n).astype(np.float64, copy=False)
+        return vtk_to_numpy(n)
     if not surface.IsA("vtkPolyData"):
         geom = vtk.vtkDataSetSurfaceFilter()
         geom.SetInputData(surface)
@@ -201,4 +201,4 @@ def point_normals(surface: vtk.vtkDataSet) -> np.ndarray:
     out = f.GetOutput()
     if out.GetNumberOfPoints() != surface.GetNumberOfPoints():  # pragma: no cover - splitting is off
         raise NoSurface("could not compute point normals")
-    return vtk_to_numpy(out.GetPointData().GetNormals()).astype(np.float64)
+    return vtk_to_numpy(out.GetPointData().GetNormals())
