@@ -139,7 +139,7 @@ BAD = {
     "unknown top key": ('shadding = "phong"\n', ["shadding", "unknown key", "line 1"]),
     "bad shading": ('shading = "smooth"\n', ["shading", "phong, gouraud, flat", "line 1"]),
     "bad backend": ('backend = "cuda"\n', ["backend", "auto, shader, numpy"]),
-    "window size": ("window_size = [0, 10]\n", ["window_size", "positive"]),
+    "window size": ("window_size = [0, 10]\n", ["window_size", "from 8 to 8192", "got 0"]),
     "background": ('background = "notacolour"\n', ["background", "colour"]),
     "material key": ("[material]\nambient = 0.1\nshine = 3\n", ["[material] shine", "unknown key", "line 3",
                                                                   "shininess"]),

@@ -1,0 +1,1179 @@
+"""Scene files (TOML): reading, checking every value, and rendering.
+
+Defines
+-------
+SceneError
+    A problem in a scene file, printed as one line naming the file, the line,
+    the ``[table] key`` and what is wrong with the value.
+load_scene
+    Read and check a scene file, table by table, before anything is rendered.
+render_scene
+    Render a loaded scene to a PNG file.
+EXAMPLES
+    The built-in meshes a scene's ``[mesh] example`` may name.
+LIMITS
+    The bounds on what costs time and memory (file size, mesh resolution,
+    window size, lights per scene, time to read a mesh file).
+
+A scene file ends in one of two ways: an image, or a :class:`SceneError`
+(one line of at most :data:`MAX_MESSAGE` characters; long values are echoed
+truncated). Mesh files are read in a child process, so a reader that crashes
+on a malformed file (a signal cannot be caught in-process) or prints VTK's
+multi-line error report becomes one line too.
+
+The format
+----------
+Top-level keys come first, then tables::
+
+    shading = "phong"            # one of lightmodel.options.SHADINGS
+    backend = "auto"             # one of lightmodel.options.BACKENDS
+    color_space = "srgb"         # one of lightmodel.options.COLOR_SPACES
+    tolerance = 1.0              # ΔE2000, for shading = "auto"
+    window_size = [640, 480]
+    background = "white"         # any pyvista colour
+
+    [mesh]
+    example = "sphere"           # a built-in that needs no download (see EXAMPLES)
+    # path = "bunny.ply"         # or a mesh file, relative to the scene file
+    # options = { theta_resolution = 60 }   # keywords of the example's function
+    color = "tan"                # optional add_mesh keywords: color, smooth_shading,
+                                 # scalars, cmap, show_edges, opacity
+
+    [material]                   # keys: the parameters of lightmodel.Material
+    ambient = 0.1                # (absent: from add_mesh's property, as pyvista)
+    diffuse = "tab:blue"
+    specular = 0.5
+    shininess = 40
+
+    [[lights]]                   # absent: pyvista's default light kit
+    type = "point"               # ambient | point | directional | spot | headlight
+    position = [5, 5, 5]         # other keys: the light class's parameters
+    temperature = 3200
+
+    [camera]                     # all optional
+    position = [3, 3, 3]         # default: pyvista's view of the whole mesh
+    focal_point = [0, 0, 0]      # default: the centre of the mesh
+    view_up = [0, 0, 1]
+    view_angle = 30
+    parallel_projection = false
+    zoom = 1.0
+
+Keys left out take :func:`lightmodel.apply`'s defaults.
+
+Examples
+--------
+>>> import pathlib, tempfile
+>>> p = pathlib.Path(tempfile.mkdtemp()) / "s.toml"
+>>> _ = p.write_text('[mesh]\\nexample = "sphere"\\n[camera]\\nposition = [0, nan, 3]\\n')
+>>> try:
+...     load_scene(p)
+... except SceneError as e:
+...     print(str(e).split(": ", 1)[1])
+line 4: [camera] position: must be finite, got [0, nan, 3]
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import math
+import os
+import re
+import reprlib
+import sys
+import tempfile
+from pathlib import Path
+
+from .options import BACKENDS, COLOR_SPACES, SHADINGS
+
+__all__ = ["SceneError", "load_scene", "render_scene", "check_window_size", "camera_problem", "mesh_problem",
+           "read_mesh_file", "MeshFileError", "vtk_report", "show", "one_line", "example_keywords", "EXAMPLES",
+           "LIMITS", "MAX_MESSAGE"]
+
+#: Built-in meshes: pyvista geometric sources and the examples shipped inside pyvista.
+EXAMPLES = {
+    "sphere": ("pyvista", "Sphere"),
+    "cube": ("pyvista", "Cube"),
+    "cylinder": ("pyvista", "Cylinder"),
+    "cone": ("pyvista", "Cone"),
+    "plane": ("pyvista", "Plane"),
+    "arrow": ("pyvista", "Arrow"),
+    "disc": ("pyvista", "Disc"),
+    "icosphere": ("pyvista", "Icosphere"),
+    "torus": ("pyvista", "ParametricTorus"),
+    "superquadric": ("pyvista", "Superquadric"),
+    "airplane": ("pyvista.examples", "load_airplane"),
+    "ant": ("pyvista.examples", "load_ant"),
+    "nut": ("pyvista.examples", "load_nut"),
+    "globe": ("pyvista.examples", "load_globe"),
+    "hexbeam": ("pyvista.examples", "load_hexbeam"),
+    "random_hills": ("pyvista.examples", "load_random_hills"),
+    "sphere_file": ("pyvista.examples", "load_sphere"),
+}
+
+#: The most characters one error line has (``lightmodel: `` included).
+MAX_MESSAGE = 300
+
+#: Bounds on what costs time and memory. Every bundled scene, the benchmark's
+#: meshes (1e7 vertices) and windows (3840×2160) are within them.
+LIMITS = {
+    "scene file bytes": 1 << 20,
+    "mesh vertices": 10_000_000,
+    "resolution per axis": 4096,
+    "window side": 8192,
+    "window pixels": 4096 * 4096,
+    "lights": 256,
+    "mesh file seconds": 120,
+    "coordinate": 1e18,
+}
+
+_TOP_KEYS = ("shading", "backend", "color_space", "tolerance", "window_size", "background", "mesh", "material",
+             "lights", "camera")
+_MESH_ADD_KEYS = ("color", "smooth_shading", "scalars", "cmap", "show_edges", "opacity")
+_MESH_KEYS = ("example", "path", "options", *_MESH_ADD_KEYS)
+_CAMERA_KEYS = ("position", "focal_point", "view_up", "view_angle", "parallel_projection", "zoom")
+_HEADLIGHT_KEYS = ("ambient", "diffuse", "specular", "intensity", "temperature")
+_VIEW_ANGLE = (0.01, 179.0)
+_ZOOM = (1e-3, 1e3)
+_TOLERANCE_MAX = 100.0
+#: Smallest relative distance between the camera's position and focal point,
+#: and smallest sine of the angle between view_up and the view direction.
+_MIN_SEPARATION = 1e-9
+_MIN_SINE = 1e-6
+
+
+# --------------------------------------------------------------------------- messages
+_short = reprlib.Repr()
+_short.maxlevel, _short.maxlist, _short.maxtuple, _short.maxdict = 2, 6, 6, 4
+_short.maxstring, _short.maxother, _short.maxlong = 40, 40, 24
+
+
+def show(value, limit: int = 60) -> str:
+    """A short, one-line representation of a user's value (long values truncated).
+
+    Examples
+    --------
+    >>> show(list(range(1000)))
+    '[0, 1, 2, 3, 4, 5, ...]'
+    >>> show([[[[1]]]])
+    '[[[...]]]'
+    >>> show(float("nan"))
+    'nan'
+    """
+    text = _one_line(_short.repr(value))
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def one_line(text, limit: int = MAX_MESSAGE) -> str:
+    """``text`` on one line (whitespace collapsed, unprintable characters escaped), truncated to ``limit``.
+
+    Examples
+    --------
+    >>> one_line("vtkPLYReader:\\n  cannot\\tread", 20)
+    'vtkPLYReader: canno…'
+    """
+    return _clip(_one_line(text), limit)
+
+
+def _one_line(text: str) -> str:
+    """Whitespace collapsed to single spaces and unprintable characters escaped."""
+    text = " ".join(str(text).split())
+    if not text.isprintable():
+        text = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)
+    return text
+
+
+def _clip(text: str, limit: int) -> str:
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+class SceneError(Exception):
+    """A problem in a scene file: printed as one line, exit status 2.
+
+    ``str(error)`` is ``FILE: line N: [table] key: problem``, at most
+    :data:`MAX_MESSAGE` characters with the ``lightmodel: `` prefix: the
+    file's name, the key and the problem are shortened as needed.
+
+    Examples
+    --------
+    >>> str(SceneError("s.toml", "must be finite", table="camera", key="zoom", line=3))
+    's.toml: line 3: [camera] zoom: must be finite'
+    """
+
+    def __init__(self, path, problem, *, table=None, key=None, line=None):
+        self.path, self.problem, self.table, self.key, self.line = path, problem, table, key, line
+        super().__init__(str(self))
+
+    def __str__(self):
+        room = MAX_MESSAGE - len("lightmodel: ")
+        name = _one_line(str(self.path))
+        if len(name) > 100:
+            name = "…" + name[-99:]
+        parts = [name]
+        if self.line is not None:
+            parts.append(f"line {self.line}")
+        where = f"[{_clip(_one_line(self.table), 40)}]" if self.table else ""
+        if self.key is not None:
+            key = _clip(_one_line(self.key), 40)
+            where = f"{where} {key}" if where else key
+        if where:
+            parts.append(where)
+        head = ": ".join(parts)
+        return f"{head}: {_clip(_one_line(self.problem), max(20, room - len(head) - 2))}"
+
+
+class _Bad(ValueError):
+    """A problem with one value, before the file/line/key are attached."""
+
+
+# --------------------------------------------------------------------------- locating keys
+_HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]]*?)\s*\]\]?")
+
+
+def _bare(key: str) -> str:
+    key = key.strip()
+    if len(key) >= 2 and key[0] == key[-1] and key[0] in "\"'":
+        return key[1:-1]
+    return key
+
+
+def _find_line(text: str, table: str | None, key: str | None, index: int | None = None) -> int | None:
+    """Line number (1-based) of ``key`` in ``[table]`` (the index-th ``[[table]]``), best effort.
+
+    Without a key (or where the key is not found) the table's header line;
+    for a top-level key (``table=None``) the line of the key or of its
+    ``[key]`` table.
+    """
+    current, count, header_line = None, -1, None
+    for no, raw in enumerate(text.splitlines(), 1):
+        m = _HEADER.match(raw)
+        if m:
+            current = _bare(m.group(2))
+            if table is None and key is not None and current == key:
+                return no
+            if current == table:
+                if m.group(1) == "[[":
+                    count += 1
+                    if index is None or count == index:
+                        header_line = no
+                elif index is None:
+                    header_line = no
+            continue
+        if key is None or "=" not in raw:
+            continue
+        in_table = current == table and (index is None or count == index)
+        if in_table and _bare(raw.split("=", 1)[0]) == key:
+            return no
+    return header_line if table else None
+
+
+# --------------------------------------------------------------------------- value checks
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _number(v, *, lo=None, hi=None, lo_open=False, what="a number") -> float:
+    if not _is_number(v):
+        raise _Bad(f"must be {what}, got {show(v)} ({_type_name(v)})")
+    x = float(v) if not isinstance(v, int) or abs(v) < 2 ** 63 else math.copysign(math.inf, v)
+    if not math.isfinite(x):
+        raise _Bad(f"must be finite, got {show(v)}")
+    if lo is not None and (x < lo or (lo_open and x == lo)):
+        raise _Bad(f"must be {'>' if lo_open else '>='} {lo:g}, got {show(v)}")
+    if hi is not None and x > hi:
+        raise _Bad(f"must be at most {hi:g}, got {show(v)}")
+    return x
+
+
+def _integer(v, *, lo, hi, what="an integer") -> int:
+    if isinstance(v, bool) or not isinstance(v, int):
+        if isinstance(v, float) and math.isfinite(v) and v.is_integer():
+            raise _Bad(f"must be {what} (no decimal point), got {show(v)}")
+        raise _Bad(f"must be {what}, got {show(v)} ({_type_name(v)})")
+    if not lo <= v <= hi:
+        raise _Bad(f"must be {what} from {lo} to {hi}, got {show(v)}")
+    return v
+
+
+def _boolean(v) -> bool:
+    if not isinstance(v, bool):
+        raise _Bad(f"must be true or false, got {show(v)} ({_type_name(v)})")
+    return v
+
+
+def _vector(v, n=3, *, limit=None, nonzero=False) -> tuple[float, ...]:
+    limit = LIMITS["coordinate"] if limit is None else limit
+    if not isinstance(v, list) or len(v) != n or not all(_is_number(c) for c in v):
+        raise _Bad(f"must be a list of {n} numbers, got {show(v)}")
+    out = []
+    for c in v:
+        x = float(c) if not isinstance(c, int) or abs(c) < 2 ** 63 else math.inf
+        if not math.isfinite(x):
+            raise _Bad(f"must be finite, got {show(v)}")
+        if abs(x) > limit:
+            raise _Bad(f"coordinates must be within ±{limit:g} (the limit on coordinates), got {show(v)}")
+        out.append(x)
+    if nonzero and not any(out):
+        raise _Bad(f"must not be the zero vector, got {show(v)}")
+    return tuple(out)
+
+
+def _choice(v, options) -> str:
+    if not isinstance(v, str) or v not in options:
+        return_options = ", ".join(options)
+        raise _Bad(f"must be one of {return_options}, got {show(v)}")
+    return v
+
+
+def _colour(v, *, unit_interval=True):
+    """A colour as the lightmodel API takes it: a number, 3 numbers or a colour name."""
+    if isinstance(v, str):
+        if len(v) > 64:
+            raise _Bad(f"not a colour pyvista knows: {show(v)}")
+        import pyvista as pv
+
+        try:
+            pv.Color(v)
+        except (ValueError, TypeError):
+            raise _Bad(f"not a colour pyvista knows: {show(v)} (a name such as 'white', a hex string "
+                       "such as '#ff8800', a number in [0, 1] or 3 numbers in [0, 1])") from None
+        return v
+    if _is_number(v) and unit_interval:
+        _number(v, lo=0.0, hi=1.0, what="a colour")
+        return v
+    if isinstance(v, list) and len(v) == 3 and all(_is_number(c) for c in v):
+        for c in v:
+            _number(c, lo=0.0, hi=1.0, what="a colour")
+        return v
+    raise _Bad(f"must be a colour (a name, a hex string, a number in [0, 1] or 3 numbers in [0, 1]), "
+               f"got {show(v)} ({_type_name(v)})")
+
+
+def _type_name(v) -> str:
+    return {bool: "boolean", int: "integer", float: "number", str: "string", list: "array",
+            dict: "table"}.get(type(v), type(v).__name__)
+
+
+class _Ctx:
+    """The file being read: raises SceneErrors with the file, line, table and key."""
+
+    def __init__(self, path: Path, text: str):
+        self.path, self.text = path, text
+
+    def error(self, problem, *, table=None, key=None, index=None, label=None, line=None) -> SceneError:
+        if line is None:
+            line = _find_line(self.text, table, key, index)
+        return SceneError(self.path, problem, table=label or table, key=key, line=line)
+
+    def check(self, fn, value, *args, table=None, key=None, index=None, label=None, **kwargs):
+        try:
+            return fn(value, *args, **kwargs)
+        except _Bad as exc:
+            raise self.error(str(exc), table=table, key=key, index=index, label=label) from None
+
+    def keys(self, values: dict, allowed, *, table=None, index=None, label=None):
+        for key in values:
+            if key not in allowed:
+                raise self.error(f"unknown key (valid: {', '.join(sorted(allowed))})", table=table, key=key,
+                                 index=index, label=label)
+
+    def table(self, doc: dict, key: str) -> dict:
+        value = doc.get(key, {})
+        if not isinstance(value, dict):
+            raise self.error(f"must be a table ([{key}]), got {show(value)} ({_type_name(value)})", key=key)
+        return value
+
+
+# --------------------------------------------------------------------------- reading the file
+def _read_text(path: Path) -> str:
+    try:
+        with open(path, "rb") as f:
+            data = f.read(LIMITS["scene file bytes"] + 1)
+    except OSError as exc:
+        raise SceneError(path, f"cannot read the scene file: {exc.strerror or exc}") from None
+    except ValueError as exc:  # an embedded NUL in the name
+        raise SceneError(path, f"cannot read the scene file: {exc}") from None
+    if len(data) > LIMITS["scene file bytes"]:
+        raise SceneError(path, f"the scene file is larger than the limit of {LIMITS['scene file bytes']} bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        column = exc.start - data.rfind(b"\n", 0, exc.start)
+        raise SceneError(path, f"not UTF-8 text: byte 0x{data[exc.start]:02x} at column {column} is invalid",
+                         line=line) from None
+
+
+def _parse_toml(path: Path, text: str) -> dict:
+    import tomllib
+
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        msg, line = str(exc), None
+        m = re.search(r" \(at line (\d+), column \d+\)", msg)
+        if m:
+            line, msg = int(m.group(1)), msg[: m.start()] + msg[m.end():]
+        elif "(at end of document)" in msg:
+            line = max(1, len(text.splitlines()))
+            msg = msg.replace(" (at end of document)", " at the end of the file")
+        raise SceneError(path, f"TOML syntax error: {msg}", line=line) from None
+    except RecursionError:
+        raise SceneError(path, "TOML nested too deeply (arrays or inline tables inside each other)") from None
+
+
+# --------------------------------------------------------------------------- loading
+def load_scene(path) -> dict:
+    """Read and check a scene file.
+
+    Every table and key is checked here, before anything is rendered.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The scene file (TOML, UTF-8).
+
+    Returns
+    -------
+    dict
+        ``mesh`` (a pyvista dataset), ``mesh_kwargs`` (add_mesh keywords),
+        ``material`` (Material or None), ``lights`` (tuple or None),
+        ``camera`` (dict), ``window_size``, ``background``, and ``apply``:
+        the keywords for :func:`lightmodel.apply` the file gives (``shading``,
+        ``backend``, ``color_space``, ``tolerance``), also under their own
+        names (None where absent).
+
+    Raises
+    ------
+    SceneError
+        For any problem, with the file, line, table and key.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "s.toml"
+    >>> _ = p.write_text('[mesh]\\nexample = "sphere"\\n[material]\\ndiffuse = 0.5\\n')
+    >>> load_scene(p)["material"].diffuse
+    (0.5, 0.5, 0.5)
+    >>> _ = p.write_text('[material]\\ndifuse = 0.5\\n')
+    >>> try:
+    ...     load_scene(p)
+    ... except SceneError as e:
+    ...     print(str(e).split(": ", 1)[1])
+    line 2: [material] difuse: unknown key (valid: ambient, diffuse, shininess, specular)
+    """
+    path = Path(path)
+    text = _read_text(path)
+    doc = _parse_toml(path, text)
+    ctx = _Ctx(path, text)
+    ctx.keys(doc, _TOP_KEYS)
+    out: dict = {"path": path}
+    for key, options in (("shading", SHADINGS), ("backend", BACKENDS), ("color_space", COLOR_SPACES)):
+        out[key] = ctx.check(_choice, doc[key], options, key=key) if key in doc else None
+    out["tolerance"] = (ctx.check(_number, doc["tolerance"], lo=0.0, hi=_TOLERANCE_MAX, key="tolerance")
+                        if "tolerance" in doc else None)
+    out["apply"] = {k: out[k] for k in ("shading", "backend", "color_space", "tolerance") if out[k] is not None}
+    out["window_size"] = ctx.check(check_window_size, doc.get("window_size", [640, 480]), key="window_size")
+    out["background"] = ctx.check(_colour, doc.get("background", "white"), key="background")
+    for table in ("mesh", "material", "camera"):
+        ctx.table(doc, table)
+    lights = doc.get("lights")
+    if lights is not None and (not isinstance(lights, list) or not all(isinstance(x, dict) for x in lights)):
+        raise ctx.error(f"must be an array of tables ([[lights]]), got {show(lights)}", key="lights")
+    camera = _load_camera(ctx, doc.get("camera", {}))
+    material = _load_material(ctx, doc["material"]) if "material" in doc else None
+    out["lights"] = None if lights is None else _load_lights(ctx, lights)
+    out["material"], out["camera"] = material, camera
+    out["mesh"], out["mesh_kwargs"] = _load_mesh(ctx, doc.get("mesh", {"example": "sphere"}))
+    return out
+
+
+def check_window_size(ws) -> tuple[int, int]:
+    """``[width, height]`` within the limits on window size (raises ``ValueError`` otherwise).
+
+    Examples
+    --------
+    >>> check_window_size([3840, 2160])
+    (3840, 2160)
+    """
+    side, pixels = LIMITS["window side"], LIMITS["window pixels"]
+    if not (isinstance(ws, (list, tuple)) and len(ws) == 2):
+        raise _Bad(f"must be two integers [width, height], got {show(ws)}")
+    w, h = (_integer(v, lo=8, hi=side, what="an integer (pixels)") for v in ws)
+    if w * h > pixels:
+        raise _Bad(f"{w}×{h} is more than the limit of {pixels} pixels")
+    return w, h
+
+
+def _load_material(ctx: _Ctx, values: dict):
+    import lightmodel as lm
+
+    return _build(ctx, lm.Material, values, table="material")
+
+
+def _build(ctx: _Ctx, cls, values: dict, *, table, index=None, label=None, defaults=None, allowed=None):
+    """``cls(**values)``, each value checked for its kind first and errors naming the key."""
+    params = inspect.signature(cls.__init__).parameters
+    if allowed is None:
+        allowed = [p for p, s in params.items()
+                   if p != "self" and s.kind in (s.POSITIONAL_OR_KEYWORD, s.KEYWORD_ONLY)]
+    where = dict(table=table, index=index, label=label)
+    ctx.keys(values, allowed, **where)
+    missing = [p for p in allowed if params[p].default is inspect.Parameter.empty and p not in values
+               and p not in (defaults or {})]
+    if missing:
+        raise ctx.error(f"missing key {missing[0]!r}", **where)
+    for key, value in values.items():
+        ctx.check(_KINDS.get(key, _any_scalar), value, key=key, **where)
+    try:
+        return cls(**{**(defaults or {}), **values})
+    except (TypeError, ValueError) as exc:
+        msg = str(exc)
+        key = next((k for k in values if re.match(rf"\W*{re.escape(k)}\b", msg)), None)
+        if key is None:
+            key = next((k for k in values if re.search(rf"\b{re.escape(k)}\b", msg)), None)
+        raise ctx.error(msg, key=key, **where) from None
+
+
+def _any_scalar(v):
+    if not (_is_number(v) or isinstance(v, (str, bool))):
+        raise _Bad(f"must be a number or a string, got {show(v)} ({_type_name(v)})")
+    if _is_number(v):
+        _number(v)
+    return v
+
+
+_KINDS = {
+    "ambient": _colour, "diffuse": _colour, "specular": _colour,
+    "shininess": lambda v: _number(v, lo=0.0, hi=1e6),
+    "intensity": lambda v: _number(v, lo=0.0, hi=1e6),
+    "temperature": lambda v: _number(v, what="a temperature in kelvin"),
+    "position": _vector, "direction": lambda v: _vector(v, nonzero=True),
+    "attenuation": lambda v: _vector(v, limit=1e12),
+    "cone_angle": lambda v: _number(v, lo=0.0, what="an angle in degrees"),
+    "exponent": lambda v: _number(v, lo=0.0, hi=1e6),
+    "frame": lambda v: _choice(v, ("world", "camera")),
+}
+
+
+def _light_classes() -> dict:
+    import lightmodel as lm
+
+    return {"ambient": lm.AmbientLight, "point": lm.PointLight, "directional": lm.DirectionalLight,
+            "spot": lm.SpotLight}
+
+
+def _load_lights(ctx: _Ctx, lights: list) -> tuple:
+    if len(lights) > LIMITS["lights"]:
+        raise ctx.error(f"{len(lights)} lights is more than the limit of {LIMITS['lights']} lights per scene",
+                        key="lights")
+    return tuple(_load_light(ctx, i, values) for i, values in enumerate(lights))
+
+
+def _load_light(ctx: _Ctx, i: int, values: dict):
+    import lightmodel as lm
+
+    values = dict(values)
+    where = dict(table="lights", index=i, label=f"lights #{i + 1}")
+    classes = _light_classes()
+    kinds = sorted([*classes, "headlight"])
+    if "type" not in values:
+        raise ctx.error(f"missing key 'type' (one of {', '.join(kinds)})", **where)
+    kind = values.pop("type")
+    if kind not in kinds:
+        raise ctx.error(f"unknown light type {show(kind)} (valid: {', '.join(kinds)})", key="type", **where)
+    if kind == "headlight":
+        return _build(ctx, lm.DirectionalLight, values, defaults={"direction": (0, 0, -1), "frame": "camera"},
+                      allowed=_HEADLIGHT_KEYS, **where)
+    return _build(ctx, classes[kind], values, **where)
+
+
+def _load_camera(ctx: _Ctx, cam: dict) -> dict:
+    ctx.keys(cam, _CAMERA_KEYS, table="camera")
+    camera: dict = {}
+    for key in ("position", "focal_point"):
+        if key in cam:
+            camera[key] = ctx.check(_vector, cam[key], table="camera", key=key)
+    if "view_up" in cam:
+        camera["view_up"] = ctx.check(_vector, cam["view_up"], nonzero=True, table="camera", key="view_up")
+    if "view_angle" in cam:
+        lo, hi = _VIEW_ANGLE
+        camera["view_angle"] = ctx.check(_number, cam["view_angle"], lo=lo, hi=hi, what="an angle in degrees",
+                                         table="camera", key="view_angle")
+    if "zoom" in cam:
+        lo, hi = _ZOOM
+        camera["zoom"] = ctx.check(_number, cam["zoom"], lo=lo, hi=hi, table="camera", key="zoom")
+    if "parallel_projection" in cam:
+        camera["parallel_projection"] = ctx.check(_boolean, cam["parallel_projection"], table="camera",
+                                                  key="parallel_projection")
+    if "position" in camera and "focal_point" in camera:
+        problem = camera_problem(camera["position"], camera["focal_point"], camera.get("view_up"))
+        if problem:
+            key = "view_up" if "view_up" in problem else "position"
+            raise ctx.error(problem, table="camera", key=key)
+    return camera
+
+
+def camera_problem(position, focal_point, view_up=None) -> str | None:
+    """What is wrong with a camera (None when nothing): position at the focal point, view_up along the view.
+
+    Examples
+    --------
+    >>> camera_problem((0, 0, 5), (0, 0, 0), (0, 1, 0)) is None
+    True
+    >>> camera_problem((0, 0, 5), (0, 0, 0), (0, 0, 2))
+    'view_up (0, 0, 2) is parallel to the view direction (focal_point - position)'
+    """
+    d = [f - p for p, f in zip(position, focal_point)]
+    size = max(max(abs(c) for c in position), max(abs(c) for c in focal_point))
+    dist = math.sqrt(sum(c * c for c in d))
+    if not dist > _MIN_SEPARATION * size or dist == 0:
+        return f"position {show(tuple(position))} is at the focal_point {show(tuple(focal_point))}"
+    if view_up is not None:
+        u = [float(c) for c in view_up]
+        nu = math.sqrt(sum(c * c for c in u))
+        if nu == 0:
+            return "view_up must not be the zero vector"
+        cross = (d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0])
+        sine = math.sqrt(sum(c * c for c in cross)) / (dist * nu)
+        if not sine > _MIN_SINE:
+            return (f"view_up {show(_plain(view_up))} is parallel to the view direction "
+                    "(focal_point - position)")
+    return None
+
+
+def _plain(v):
+    return tuple(int(c) if float(c).is_integer() and abs(c) < 1e15 else c for c in v)
+
+
+# --------------------------------------------------------------------------- meshes
+#: Upper bounds on the vertices each example makes from its options.
+_VERTEX_BOUNDS = {
+    "sphere": lambda o: o["theta_resolution"] * o["phi_resolution"] + 2,
+    "cube": lambda o: 24,
+    "cylinder": lambda o: 4 * o["resolution"] + 2,
+    "cone": lambda o: o["resolution"] + 1,
+    "plane": lambda o: (o["i_resolution"] + 1) * (o["j_resolution"] + 1),
+    "arrow": lambda o: 4 * (o["tip_resolution"] + o["shaft_resolution"]) + 10,
+    "disc": lambda o: (o["r_res"] + 1) * o["c_res"],
+    "icosphere": lambda o: 10 * 4 ** min(o["nsub"], 16) + 2,
+    "torus": lambda o: o["u_res"] * o["v_res"],
+    "superquadric": lambda o: 2 * (o["theta_resolution"] + 8) * (o["phi_resolution"] + 8),
+}
+#: Positive lengths: zero or negative sizes make an empty or inside-out mesh.
+_POSITIVE = {"radius", "height", "x_length", "y_length", "z_length", "i_size", "j_size", "outer", "tip_length",
+             "tip_radius", "shaft_radius", "size", "ringradius", "crosssectionradius", "thickness"}
+
+
+def example_keywords(name: str) -> dict:
+    """The keywords of an example's function: name -> (kind, default), from its signature.
+
+    kind is ``"int"``, ``"float"``, ``"bool"``, ``"vector3"``, ``"vector6"``,
+    a tuple of strings (choices) or ``("float", choices...)``.
+
+    Examples
+    --------
+    >>> example_keywords("icosphere")["nsub"]
+    ('int', 3)
+    """
+    module, func = EXAMPLES[name]
+    fn = getattr(importlib.import_module(module), func)
+    params = dict(inspect.signature(fn).parameters)
+    if any(p.kind == p.VAR_KEYWORD for p in params.values()):
+        import pyvista as pv  # ParametricTorus passes **kwargs to surface_from_para
+
+        params.update({k: v for k, v in inspect.signature(pv.surface_from_para).parameters.items()
+                       if k != "parametric_function"})
+    out = {}
+    for key, p in params.items():
+        if p.kind not in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY):
+            continue
+        ann = str(p.annotation)
+        choices = tuple(re.findall(r"'([^']*)'", ann.split("Literal[", 1)[1])) if "Literal[" in ann else ()
+        if "VectorLike" in ann:
+            kind = "vector6" if key == "bounds" else "vector3"
+        elif ann.startswith("bool"):
+            kind = "bool"
+        elif ann.startswith("int"):
+            kind = "int"
+        elif ann.startswith("float"):
+            kind = ("float", *choices) if choices else "float"
+        elif choices:
+            kind = choices
+        elif ann.startswith("str"):  # Cube's point dtype
+            kind = ("float32", "float64")
+        else:
+            continue  # not settable from a scene file
+        out[key] = (kind, p.default)
+    return out
+
+
+def _check_option(kind, key, v):
+    if kind == "int":
+        return _integer(v, lo=0, hi=LIMITS["resolution per axis"],
+                        what="an integer (the limit on mesh resolution per axis applies)")
+    if kind == "bool":
+        return _boolean(v)
+    if kind in ("vector3", "vector6"):
+        return list(_vector(v, 3 if kind == "vector3" else 6, nonzero=key in ("direction", "normal", "scale")))
+    if kind == "float" or (isinstance(kind, tuple) and kind[0] == "float"):
+        if isinstance(v, str) and isinstance(kind, tuple) and v in kind[1:]:
+            return v
+        return _number(v, lo=0.0 if key in _POSITIVE else -LIMITS["coordinate"], lo_open=key in _POSITIVE,
+                       hi=LIMITS["coordinate"])
+    return _choice(v, kind)
+
+
+def _example_mesh(ctx: _Ctx, name, options: dict):
+    if not isinstance(name, str) or name not in EXAMPLES:
+        raise ctx.error(f"unknown example {show(name)} (valid: {', '.join(sorted(EXAMPLES))})", table="mesh",
+                        key="example")
+    keywords = example_keywords(name)
+    if options and not keywords:
+        key = next(iter(options))
+        raise ctx.error(f"unknown option {show(key)}: example {name!r} takes no options", table="mesh",
+                        key="options")
+    kwargs = {}
+    for key, value in options.items():
+        if key not in keywords:
+            raise ctx.error(f"unknown option {show(key)} for {name!r} (valid: {', '.join(keywords)})", table="mesh",
+                            key="options")
+        try:
+            kwargs[key] = _check_option(keywords[key][0], key, value)
+        except _Bad as exc:
+            raise ctx.error(f"{_clip(key, 30)}: {exc}", table="mesh", key="options") from None
+    if name in _VERTEX_BOUNDS:
+        full = {k: d for k, (_, d) in keywords.items()}
+        full.update(kwargs)
+        n = _VERTEX_BOUNDS[name](full)
+        if n > LIMITS["mesh vertices"]:
+            raise ctx.error(f"{n} vertices is more than the limit of {LIMITS['mesh vertices']} mesh vertices",
+                            table="mesh", key="options")
+    if name == "disc" and kwargs.get("inner", 0.25) >= kwargs.get("outer", 0.5):
+        raise ctx.error("inner must be smaller than outer", table="mesh", key="options")
+    module, func = EXAMPLES[name]
+    with VtkMessages() as messages:
+        try:
+            mesh = getattr(importlib.import_module(module), func)(**kwargs)
+        except (TypeError, ValueError, RuntimeError) as exc:
+            raise ctx.error(f"bad options for {name}: {exc}", table="mesh", key="options") from None
+    if messages.error:
+        raise ctx.error(f"bad options for {name}: {messages.error}", table="mesh", key="options")
+    return mesh
+
+
+def _load_mesh(ctx: _Ctx, table: dict):
+    ctx.keys(table, _MESH_KEYS, table="mesh")
+    options = table.get("options", {})
+    if not isinstance(options, dict):
+        raise ctx.error(f"must be a table of keywords, got {show(options)}", table="mesh", key="options")
+    if ("example" in table) == ("path" in table):
+        raise ctx.error("give exactly one of 'example' and 'path'", table="mesh")
+    kwargs = {}
+    for key in _MESH_ADD_KEYS:
+        if key not in table:
+            continue
+        v = table[key]
+        if key == "color":
+            kwargs[key] = ctx.check(_colour, v, table="mesh", key=key)
+        elif key in ("smooth_shading", "show_edges"):
+            kwargs[key] = ctx.check(_boolean, v, table="mesh", key=key)
+        elif key == "opacity":
+            kwargs[key] = ctx.check(_number, v, lo=0.0, lo_open=True, hi=1.0, table="mesh", key=key)
+        elif key == "cmap":
+            kwargs[key] = ctx.check(_colormap, v, table="mesh", key=key)
+        else:  # scalars: the name of an array of the mesh, checked once it is read
+            if not isinstance(v, str) or not v or len(v) > 200:
+                raise ctx.error(f"must be the name of an array of the mesh, got {show(v)}", table="mesh", key=key)
+            kwargs[key] = v
+    if "path" in table:
+        if options:
+            raise ctx.error("options are for examples; a mesh file takes none", table="mesh", key="options")
+        mesh = _file_mesh(ctx, table["path"])
+    else:
+        mesh = _example_mesh(ctx, table["example"], options)
+    what = "path" if "path" in table else "example"
+    import pyvista as pv
+
+    if isinstance(mesh, pv.MultiBlock):
+        mesh = mesh.combine()
+    if not isinstance(mesh, pv.PolyData):
+        mesh = mesh.extract_surface(algorithm="dataset_surface")
+    problem = mesh_problem(mesh)
+    if problem:
+        raise ctx.error(problem, table="mesh", key=what)
+    if "scalars" in kwargs:
+        names = list(mesh.point_data) + list(mesh.cell_data)
+        if kwargs["scalars"] not in names:
+            raise ctx.error(f"the mesh has no array {show(kwargs['scalars'])} (it has: "
+                            f"{show(', '.join(names) or 'none', 80)})", table="mesh", key="scalars")
+        problem = _scalars_problem(mesh, kwargs["scalars"])
+        if problem:
+            raise ctx.error(problem, table="mesh", key="scalars")
+    return mesh, kwargs
+
+
+def _colormap(v):
+    if not isinstance(v, str) or len(v) > 64:
+        raise _Bad(f"must be the name of a colormap, got {show(v)}")
+    try:
+        import matplotlib
+
+        matplotlib.colormaps[v]
+    except ImportError:  # pragma: no cover - matplotlib ships with pyvista's plotting
+        return v
+    except KeyError:
+        raise _Bad(f"not a colormap matplotlib knows: {show(v)}") from None
+    return v
+
+
+def _scalars_problem(mesh, name) -> str | None:
+    import numpy as np
+
+    arr = mesh.point_data[name] if name in mesh.point_data else mesh.cell_data[name]
+    arr = np.asarray(arr)
+    if not (np.issubdtype(arr.dtype, np.number) or arr.dtype == bool) or np.iscomplexobj(arr):
+        return f"the array {show(name)} is not real numbers"
+    if np.issubdtype(arr.dtype, np.floating) and not np.all(np.isfinite(arr)):
+        return f"the array {show(name)} has non-finite values"
+    return None
+
+
+def mesh_problem(mesh) -> str | None:
+    """What makes a mesh unrenderable (None when nothing).
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> mesh_problem(pv.Sphere()) is None
+    True
+    >>> mesh_problem(pv.Sphere(radius=1e-30).scale(0.0))
+    'the mesh is a single point (all its points are at (0, 0, 0))'
+    """
+    import numpy as np
+
+    limit = LIMITS["mesh vertices"]
+    if mesh.n_points > limit:
+        return f"{mesh.n_points} vertices is more than the limit of {limit} mesh vertices"
+    if mesh.n_points == 0 or mesh.n_cells == 0:
+        return f"the mesh is empty ({mesh.n_points} points, {mesh.n_cells} cells)"
+    pts = np.asarray(mesh.points)
+    finite = np.isfinite(pts).all(axis=1)
+    if not finite.all():
+        return f"{int((~finite).sum())} of the mesh's {len(pts)} points are not finite (NaN or inf)"
+    if np.abs(pts).max() > LIMITS["coordinate"]:
+        return f"the mesh's points are beyond ±{LIMITS['coordinate']:g} (the limit on coordinates)"
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    if not np.any(hi > lo):
+        return f"the mesh is a single point (all its points are at {show(_plain(lo.tolist()))})"
+    if mesh.GetNumberOfPolys() + mesh.GetNumberOfStrips() == 0:
+        return "the mesh has no faces to light (only points or lines)"
+    return None
+
+
+# --------------------------------------------------------------------------- mesh files (child process)
+class _CapturedStderr:
+    """Collect what C/C++ code (VTK, Mesa) writes to file descriptor 2 meanwhile."""
+
+    def __enter__(self):
+        self.text = ""
+        try:
+            sys.stderr.flush()
+            self._saved = os.dup(2)
+        except (OSError, ValueError):
+            self._saved = None
+            return self
+        self._file = tempfile.TemporaryFile()
+        os.dup2(self._file.fileno(), 2)
+        return self
+
+    def __exit__(self, *exc):
+        if self._saved is None:
+            return False
+        try:
+            sys.stderr.flush()
+        except ValueError:
+            pass
+        os.dup2(self._saved, 2)
+        os.close(self._saved)
+        self._file.seek(0)
+        self.text = self._file.read(1 << 20).decode("utf-8", "replace")
+        self._file.close()
+        return False
+
+
+class VtkMessages:
+    """Collect VTK's errors and warnings meanwhile, instead of printing or logging them.
+
+    ``error`` is the first error as one line ``vtkClass: message`` (empty
+    when there was none), ``warnings`` the warnings so.
+
+    Examples
+    --------
+    >>> import vtk
+    >>> with VtkMessages() as messages:
+    ...     r = vtk.vtkPLYReader()
+    ...     r.SetFileName("/nonexistent.ply")
+    ...     r.Update()
+    >>> messages.error.startswith("vtkPLYReader")
+    True
+    """
+
+    def __enter__(self):
+        import pyvista as pv
+
+        self.error, self.warnings = "", []
+        self._catcher = pv.VtkErrorCatcher(raise_errors=False, send_to_logging=False)
+        self._catcher.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        self._catcher.__exit__(*exc)
+        errors = [_event_line(e) for e in self._catcher.error_events]
+        self.error = errors[0] if errors else ""
+        self.warnings = [_event_line(e) for e in self._catcher.warning_events]
+        return False
+
+
+def _event_line(event) -> str:
+    text = f"{event.name}: {event.alert}" if event.name else vtk_report(event.alert) or event.alert
+    return one_line(re.sub(r" ?\(0x[0-9a-fA-F]+\)", "", text), 240)
+
+
+def vtk_report(text: str) -> str:
+    """The one line that matters in VTK's error report(s) (empty when there is no error).
+
+    VTK prints ``ERROR: In FILE, line N`` then ``vtkClass (0x...): message``;
+    this keeps the class and the message.
+
+    Examples
+    --------
+    >>> vtk_report("2024 ERROR: In vtkPLYReader.cxx, line 99\\nvtkPLYReader (0x55d0): Could not open PLY file\\n\\n")
+    'vtkPLYReader: Could not open PLY file'
+    >>> vtk_report("")
+    ''
+    """
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    for i, ln in enumerate(lines):
+        if "ERROR" in ln:
+            rest = lines[i + 1:i + 3] if re.search(r"ERROR: In .*, line \d+", ln) else [ln]
+            for cand in rest:
+                m = re.match(r"(vtk\w+) \(0x[0-9a-fA-F]+\): (.*)", cand)
+                if m:
+                    return f"{m.group(1)}: {m.group(2)}"
+            return re.sub(r"^.*?ERROR:(?:[\w.]+:)?\s*", "", rest[0] if rest else ln)
+    return ""
+
+
+def _resolve_mesh_path(ctx: _Ctx, value) -> Path:
+    where = dict(table="mesh", key="path")
+    if not isinstance(value, str) or not value.strip():
+        raise ctx.error(f"must be the name of a mesh file, got {show(value)}", **where)
+    if "\x00" in value or len(value) > 4096:
+        raise ctx.error(f"not a file name: {show(value)}", **where)
+    mesh_path = Path(value).expanduser()
+    if not mesh_path.is_absolute():
+        mesh_path = ctx.path.parent / mesh_path
+    try:
+        is_file = mesh_path.is_file()
+    except OSError as exc:
+        raise ctx.error(f"cannot read {show(str(mesh_path), 120)}: {exc.strerror or exc}", **where) from None
+    if not is_file:
+        raise ctx.error(f"no such mesh file: {show(str(mesh_path), 160)}", **where)
+    import pyvista as pv
+
+    ext = "".join(mesh_path.suffixes[-2:]).lower() if mesh_path.suffixes else ""
+    known = set(pv.core.utilities.reader.CLASS_READERS)
+    if not any(ext.endswith(k) for k in known):
+        raise ctx.error(f"pyvista has no reader for {show(mesh_path.suffix or mesh_path.name, 20)} files "
+                        f"(known: {show(', '.join(sorted(known)), 100)})", **where)
+    return mesh_path
+
+
+def _file_mesh(ctx: _Ctx, value):
+    mesh_path = _resolve_mesh_path(ctx, value)
+    try:
+        return read_mesh_file(mesh_path)
+    except MeshFileError as exc:
+        raise ctx.error(f"cannot read {show(mesh_path.name, 60)}: {exc}", table="mesh", key="path") from None
+
+
+class MeshFileError(Exception):
+    """A mesh file that could not be read (the reason in one line)."""
+
+
+def read_mesh_file(path, *, timeout: float | None = None):
+    """Read a mesh file with pyvista in a child process; the mesh, or MeshFileError.
+
+    The child reads the file, turns a multi-block dataset into its surface,
+    checks it, and hands the result back through a VTK XML file. A reader that
+    crashes (a signal), loops past ``timeout`` seconds, raises or prints
+    VTK's error report becomes one :class:`MeshFileError` line; nothing the
+    reader prints reaches this process's stderr.
+
+    Where ``os.fork`` is missing (Windows) the file is read in-process.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "bad.ply"
+    >>> _ = p.write_bytes(b"ply\\nformat ascii 1.0\\nelement vertex 3\\nend_header\\n0 0\\n")
+    >>> try:
+    ...     read_mesh_file(p)
+    ... except MeshFileError as e:
+    ...     print("one line:", "\\n" not in str(e))
+    one line: True
+    """
+    import pyvista as pv
+
+    timeout = LIMITS["mesh file seconds"] if timeout is None else timeout
+    path = Path(path)
+    if not hasattr(os, "fork"):  # pragma: no cover - Windows
+        return _read_and_reduce(path)
+    with tempfile.TemporaryDirectory(prefix="lightmodel-mesh-") as tmp:
+        result = Path(tmp) / "mesh.vtp"
+        err = Path(tmp) / "error.txt"
+        pid = os.fork()
+        if pid == 0:  # pragma: no cover - the child, measured by the parent's tests
+            code = 1
+            try:
+                fd = os.open(os.path.join(tmp, "stderr.txt"), os.O_WRONLY | os.O_CREAT, 0o600)
+                os.dup2(fd, 2)
+                os.dup2(fd, 1)
+                try:
+                    with VtkMessages() as messages:
+                        mesh = _read_and_reduce(path)
+                    if messages.error:
+                        raise MeshFileError(messages.error)
+                    mesh.save(str(result), binary=True)
+                    code = 0
+                except BaseException as exc:  # noqa: BLE001 - the child reports every failure as one line
+                    err.write_text(str(exc) if isinstance(exc, MeshFileError) else f"{type(exc).__name__}: {exc}")
+            finally:
+                os._exit(code)
+        status = _wait(pid, timeout)
+        printed = (Path(tmp) / "stderr.txt").read_text("utf-8", "replace") if (Path(tmp) / "stderr.txt").exists() \
+            else ""
+        report = vtk_report(printed)
+        if status == "timeout":
+            raise MeshFileError(f"the reader ran past the limit of {timeout:g} s for reading a mesh file")
+        if os.WIFSIGNALED(status):
+            import signal
+
+            sig = os.WTERMSIG(status)
+            name = signal.Signals(sig).name if sig in signal.Signals._value2member_map_ else str(sig)
+            raise MeshFileError(f"the reader crashed ({name}){': ' + report if report else ''}")
+        if os.WEXITSTATUS(status) != 0 or not result.exists():
+            msg = err.read_text("utf-8", "replace") if err.exists() else "the reader failed"
+            raise MeshFileError(report or _one_line(msg))
+        if report:
+            raise MeshFileError(report)
+        return pv.read(str(result))
+
+
+def _wait(pid: int, timeout: float):
+    import time
+
+    deadline = time.monotonic() + timeout
+    delay = 0.002
+    while True:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            return status
+        if time.monotonic() > deadline:
+            import signal
+
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            return "timeout"
+        time.sleep(delay)
+        delay = min(delay * 2, 0.05)
+
+
+def _read_and_reduce(path: Path):
+    import pyvista as pv
+
+    try:
+        mesh = pv.read(str(path))
+    except Exception as exc:  # noqa: BLE001 - readers raise anything; it becomes the one line
+        raise MeshFileError(_one_line(f"{type(exc).__name__}: {exc}")) from None
+    if isinstance(mesh, pv.MultiBlock):
+        if mesh.n_blocks == 0:
+            raise MeshFileError("the file holds no datasets")
+        mesh = mesh.combine()
+    if not isinstance(mesh, pv.DataSet):
+        raise MeshFileError(f"the file holds a {type(mesh).__name__}, not a mesh")
+    if not isinstance(mesh, pv.PolyData):
+        mesh = mesh.extract_surface(algorithm="dataset_surface")
+    return mesh
+
+
+# --------------------------------------------------------------------------- rendering
+def render_scene(scene: dict, output, *, off_screen: bool = True):
+    """Render a loaded scene (see :func:`load_scene`) to a PNG file.
+
+    Parameters
+    ----------
+    scene : dict
+        As :func:`load_scene` returns it.
+    output : str or pathlib.Path
+        The PNG file to write.
+    off_screen : bool, optional
+        Render without a window (default).
+
+    Returns
+    -------
+    numpy.ndarray
+        The image, (height, width, 3) uint8.
+
+    Raises
+    ------
+    SceneError
+        Where the effective camera (defaults included) looks along view_up.
+    """
+    import pyvista as pv
+
+    import lightmodel as lm
+
+    pl = pv.Plotter(off_screen=off_screen, window_size=list(scene["window_size"]))
+    try:
+        pl.set_background(scene["background"])
+        actor = pl.add_mesh(scene["mesh"], **scene["mesh_kwargs"])
+        apply_kwargs = scene.get("apply") or {k: scene[k] for k in ("shading", "backend", "color_space", "tolerance")
+                                              if scene.get(k) is not None}
+        lm.apply(actor, material=scene["material"], lights=scene["lights"], **apply_kwargs)
+        _set_camera(pl, scene["camera"], scene["mesh"], scene.get("path", "scene"))
+        return pl.screenshot(str(output), return_img=True)
+    finally:
+        pl.close()
+
+
+def _set_camera(pl, cam: dict, mesh, path) -> None:
+    camera = pl.camera
+    if "parallel_projection" in cam:
+        camera.parallel_projection = cam["parallel_projection"]
+    if "position" in cam or "focal_point" in cam:
+        pl.reset_camera()  # pyvista's view of the whole mesh gives what the file leaves out
+        focal = cam.get("focal_point", tuple(mesh.center))
+        position = cam.get("position", tuple(camera.position))
+        if "position" not in cam:  # keep pyvista's viewing direction and distance
+            old_focal = camera.focal_point
+            position = tuple(p - f + g for p, f, g in zip(position, old_focal, focal))
+        up = cam.get("view_up", tuple(camera.up))
+        problem = camera_problem(position, focal, up)
+        if problem:
+            raise SceneError(path, problem, table="camera")
+        camera.position, camera.focal_point = position, focal
+        camera.up = up
+        pl.reset_camera_clipping_range()
+    else:
+        if "view_up" in cam:
+            problem = camera_problem(camera.position, camera.focal_point, cam["view_up"])
+            if problem:
+                raise SceneError(path, problem, table="camera")
+            camera.up = cam["view_up"]
+        pl.reset_camera()
+    if "view_angle" in cam:
+        camera.view_angle = cam["view_angle"]
+    if "zoom" in cam:
+        camera.zoom(cam["zoom"])
