@@ -107,7 +107,7 @@ def _render(args) -> int:
     out = Path(output)
     if not out.parent.is_dir():
         raise SceneError(args.scene, f"the output folder {scenefile.one_line(out.parent, 120)} does not exist")
-    logged = _Collect()
+    logged = scenefile.LogRecords()
     root = logging.getLogger()
     root.addHandler(logged)
     try:
@@ -117,22 +117,11 @@ def _render(args) -> int:
         root.removeHandler(logged)
     printed = [scenefile.vtk_report(captured.text) or scenefile.one_line(captured.text, 200)] if captured.text.strip() \
         else []
-    messages = [m for m in logged.messages + printed if m]
+    messages = [m for m in logged.errors + logged.warnings + printed if m]
     if messages:
         more = f" (and {len(messages) - 1} more)" if len(messages) > 1 else ""
         _print(f"lightmodel: warning: VTK: {scenefile.one_line(messages[0], 200)}{more}")
     return 0
-
-
-class _Collect(logging.Handler):
-    """The messages logged meanwhile (pyvista sends VTK's errors and warnings to logging)."""
-
-    def __init__(self):
-        super().__init__(logging.WARNING)
-        self.messages: list[str] = []
-
-    def emit(self, record):
-        self.messages.append(scenefile.one_line(record.getMessage(), 240))
 
 
 def main(argv=None) -> int:

@@ -76,6 +76,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
+import logging
 import math
 import os
 import re
@@ -278,9 +279,13 @@ def _number(v, *, lo=None, hi=None, lo_open=False, what="a number") -> float:
     x = float(v) if not isinstance(v, int) or abs(v) < 2 ** 63 else math.copysign(math.inf, v)
     if not math.isfinite(x):
         raise _Bad(f"must be finite, got {show(v)}")
-    if lo is not None and (x < lo or (lo_open and x == lo)):
+    low = lo is not None and (x < lo or (lo_open and x == lo))
+    high = hi is not None and x > hi
+    if (low or high) and lo is not None and hi is not None:
+        raise _Bad(f"must be {what} in {'(' if lo_open else '['}{lo:g}, {hi:g}], got {show(v)}")
+    if low:
         raise _Bad(f"must be {'>' if lo_open else '>='} {lo:g}, got {show(v)}")
-    if hi is not None and x > hi:
+    if high:
         raise _Bad(f"must be at most {hi:g}, got {show(v)}")
     return x
 
@@ -339,11 +344,11 @@ def _colour(v, *, unit_interval=True):
                        "such as '#ff8800', a number in [0, 1] or 3 numbers in [0, 1])") from None
         return v
     if _is_number(v) and unit_interval:
-        _number(v, lo=0.0, hi=1.0, what="a colour")
+        _number(v, lo=0.0, hi=1.0, what="a colour value")
         return v
     if isinstance(v, list) and len(v) == 3 and all(_is_number(c) for c in v):
         for c in v:
-            _number(c, lo=0.0, hi=1.0, what="a colour")
+            _number(c, lo=0.0, hi=1.0, what="each colour channel")
         return v
     raise _Bad(f"must be a colour (a name, a hex string, a number in [0, 1] or 3 numbers in [0, 1]), "
                f"got {show(v)} ({_type_name(v)})")
@@ -905,8 +910,11 @@ class _CapturedStderr:
 class VtkMessages:
     """Collect VTK's errors and warnings meanwhile, instead of printing or logging them.
 
-    ``error`` is the first error as one line ``vtkClass: message`` (empty
-    when there was none), ``warnings`` the warnings so.
+    VTK's messages arrive three ways: the output window (pyvista's error
+    catchers), Python's logging (where pyvista sends them) and VTK's logger
+    printing on file descriptor 2; all three are collected. ``error`` is the
+    most specific error as one line ``vtkClass: message`` (empty when there
+    was none), ``warnings`` the warnings so.
 
     Examples
     --------
@@ -914,25 +922,49 @@ class VtkMessages:
     >>> with VtkMessages() as messages:
     ...     r = vtk.vtkPLYReader()
     ...     r.SetFileName("/nonexistent.ply")
-    ...     r.Update()
-    >>> messages.error.startswith("vtkPLYReader")
-    True
+    ...     _ = r.Update()
+    >>> messages.error
+    'vtkPLYReader: Could not open PLY file'
     """
 
     def __enter__(self):
         import pyvista as pv
 
         self.error, self.warnings = "", []
+        self._printed = _CapturedStderr().__enter__()  # VTK's logger prints beside the output window
+        self._logged = LogRecords()
+        logging.getLogger().addHandler(self._logged)
         self._catcher = pv.VtkErrorCatcher(raise_errors=False, send_to_logging=False)
         self._catcher.__enter__()
         return self
 
     def __exit__(self, *exc):
         self._catcher.__exit__(*exc)
-        errors = [_event_line(e) for e in self._catcher.error_events]
-        self.error = errors[0] if errors else ""
-        self.warnings = [_event_line(e) for e in self._catcher.warning_events]
+        logging.getLogger().removeHandler(self._logged)
+        self._printed.__exit__(*exc)
+        errors = [_event_line(e) for e in self._catcher.error_events] + self._logged.errors
+        self.warnings = [_event_line(e) for e in self._catcher.warning_events] + self._logged.warnings
+        # The pipeline's "Algorithm vtkX returned failure" says less than vtkX's own message.
+        specific = [m for m in errors if "returned failure for request" not in m]
+        generic = [re.sub(r" for request.*", "", m) for m in errors if m not in specific]
+        if errors:
+            self.error = (specific or self.warnings or generic)[0]
+        else:
+            self.error = vtk_report(self._printed.text)
         return False
+
+
+class LogRecords(logging.Handler):
+    """A logging handler keeping the one-line text of errors and warnings (pyvista logs VTK's messages)."""
+
+    def __init__(self):
+        super().__init__(logging.WARNING)
+        self.errors: list[str] = []
+        self.warnings: list[str] = []
+
+    def emit(self, record):
+        text = one_line(re.sub(r" ?\(0x[0-9a-fA-F]+\)", "", record.getMessage()), 240)
+        (self.errors if record.levelno >= logging.ERROR else self.warnings).append(text)
 
 
 def _event_line(event) -> str:
@@ -1016,13 +1048,13 @@ def read_mesh_file(path, *, timeout: float | None = None):
     Examples
     --------
     >>> import pathlib, tempfile
-    >>> p = pathlib.Path(tempfile.mkdtemp()) / "bad.ply"
-    >>> _ = p.write_bytes(b"ply\\nformat ascii 1.0\\nelement vertex 3\\nend_header\\n0 0\\n")
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "bad.stl"
+    >>> _ = p.write_bytes(b"garbage")
     >>> try:
     ...     read_mesh_file(p)
     ... except MeshFileError as e:
-    ...     print("one line:", "\\n" not in str(e))
-    one line: True
+    ...     print(e)
+    STLReader error reading file. Premature EOF while reading header.
     """
     import pyvista as pv
 

@@ -145,7 +145,7 @@ BAD = {
                                                                   "shininess"]),
     "material value": ("[material]\n\ndiffuse = 1.5\n", ["[material] diffuse", "line 3", "[0, 1]"]),
     "material colour": ('[material]\nspecular = "blurple"\n', ["[material] specular", "blurple"]),
-    "shininess": ("[material]\nshininess = -1\n", ["shininess", ">= 0"]),
+    "shininess": ("[material]\nshininess = -1\n", ["shininess", "in [0, 1e+06]", "got -1"]),
     "light type": ('[[lights]]\ntype = "laser"\n', ["lights #1", "laser", "directional, headlight"]),
     "light missing type": ("[[lights]]\nposition = [1, 2, 3]\n", ["lights #1", "type"]),
     "light key": ('[[lights]]\ntype = "point"\nposition = [0, 0, 1]\n\n[[lights]]\ntype = "point"\n'
@@ -161,7 +161,7 @@ BAD = {
     "mesh options": ('[mesh]\nexample = "sphere"\noptions = { radiuss = 2 }\n', ["options", "radiuss"]),
     "camera": ("[camera]\nposition = [1, 2]\n", ["[camera] position", "3 numbers", "line 2"]),
     "camera key": ("[camera]\nfov = 30\n", ["[camera] fov", "unknown key"]),
-    "camera zoom": ("[camera]\nzoom = -1\n", ["[camera] zoom", "positive"]),
+    "camera zoom": ("[camera]\nzoom = -1\n", ["[camera] zoom", "in [0.001, 1000]", "got -1"]),
 }
 
 
