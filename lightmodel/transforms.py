@@ -22,22 +22,22 @@ from __future__ import annotations
 
 import numpy as np
 
+from .inputs import real_array
+
 __all__ = ["normal_matrix", "vtk_to_numpy_matrix", "actor_matrix", "camera_view_matrix"]
 
 
 def _upper3x3(m, name: str = "m") -> np.ndarray:
-    try:
-        a = np.asarray(m, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be a 3×3 or 4×4 real matrix, got {m!r}") from exc
-    if a.shape not in ((3, 3), (4, 4)):
-        raise ValueError(f"{name} must be a 3×3 or 4×4 matrix, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be finite, got {m!r}")
+    a = real_array(m, name, shapes=((3, 3), (4, 4)), what="a 3×3 or 4×4 real matrix")
     return a[:3, :3]
 
 
-def normal_matrix(m) -> np.ndarray:
+#: Entries of A within 2**±_SAFE_EXPONENT keep the exact cofactor: its products
+#: of two entries stay far from float64's overflow (2**1024) and subnormals (2**-1022).
+_SAFE_EXPONENT = 200
+
+
+def normal_matrix(m, *, name: str = "m") -> np.ndarray:
     """The matrix that transforms normals for the model(-view) matrix ``m``.
 
     Parameters
@@ -45,6 +45,10 @@ def normal_matrix(m) -> np.ndarray:
     m : array_like, shape (4, 4) or (3, 3)
         A model or model-view matrix (column vectors: ``p' = m @ p``); for a
         4×4 only the upper 3×3 matters (translation does not move normals).
+        Real and finite; any scale float64 holds (1e-300 to 1e300) works.
+    name : str, optional
+        What ``m`` is, for the error messages (callers pass their public
+        name, e.g. "the actor's model matrix").
 
     Returns
     -------
@@ -52,6 +56,18 @@ def normal_matrix(m) -> np.ndarray:
         ``sign(det A)·cof(A)`` for the upper 3×3 ``A``, which equals
         ``|det A|·(A⁻¹)ᵀ``: the inverse-transpose up to a positive scale.
         Transformed normals need normalising afterwards (as any normal does).
+        Where the largest entry of ``A`` is beyond 2**±200 (where the
+        cofactor's products would overflow or lose precision in subnormals),
+        ``A`` is first scaled by a power of two bringing it into [1, 2):
+        the result is then an exact power-of-two multiple of the above, with
+        the same directions.
+
+    Raises
+    ------
+    TypeError
+        For complex numbers or non-numbers (naming ``name``).
+    ValueError
+        For a ragged list, a shape other than 3×3 or 4×4, NaN or inf.
 
     Notes
     -----
@@ -80,8 +96,19 @@ def normal_matrix(m) -> np.ndarray:
 
     >>> normal_matrix(np.diag([1.0, 1.0, 0.0])).tolist()
     [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
+
+    A uniform scale of 1e300 (the cofactor alone would be 1e600, inf):
+
+    >>> n = normal_matrix(np.diag([1e300, 1e300, 1e300])) @ [0.0, 0.6, 0.8]
+    >>> (n / np.linalg.norm(n)).round(12).tolist()
+    [0.0, 0.6, 0.8]
     """
-    a = _upper3x3(m)
+    a = _upper3x3(m, name)
+    top = float(np.abs(a).max())
+    if top > 0.0:
+        exponent = np.frexp(top)[1] - 1  # top = f·2**exponent, f in [1, 2)
+        if abs(exponent) > _SAFE_EXPONENT:
+            a = np.ldexp(a, -exponent)  # exact: a power of two
     # Cofactor matrix: row i is the cross product of the other two rows, which is
     # exactly det(A)·inv(A).T, computed without any division.
     cof = np.empty((3, 3))

@@ -81,8 +81,78 @@ def test_rank_one_maps_to_zero():
     assert np.array_equal(got, np.zeros((3, 3)))
 
 
-@pytest.mark.parametrize("bad, exc", [(np.eye(2), ValueError), (np.eye(5), ValueError), ("abc", TypeError),
-                                      (np.full((4, 4), np.nan), ValueError)])
-def test_bad_matrix(bad, exc):
-    with pytest.raises(exc, match="m must be"):
+@pytest.mark.parametrize("bad, exc, words", [
+    (np.eye(2), ValueError, "m must have shape (3, 3) or (4, 4), got shape (2, 2)"),
+    (np.eye(5), ValueError, "got shape (5, 5)"),
+    ("abc", TypeError, "m must be a 3×3 or 4×4 real matrix, got 'abc'"),
+    (np.full((4, 4), np.nan), ValueError, "m must be finite"),
+    (np.eye(3) * (1 + 1j), TypeError, "m must be real numbers, got complex values"),
+    ([[1, 0, 0], [0, 1, 0], [0, 1j, 1]], TypeError, "complex"),
+    ([[1, 0, 0], [0, 1], [0, 0, 1]], ValueError, "m must be a regular array"),
+])
+def test_bad_matrix(bad, exc, words):
+    with pytest.raises(exc) as info:
         lm.normal_matrix(bad)
+    assert words in str(info.value)
+
+
+def test_errors_name_the_callers_parameter_and_stay_short():
+    with pytest.raises(ValueError, match="^the actor's model matrix must be finite") as info:
+        lm.normal_matrix(np.full((4, 4), np.inf), name="the actor's model matrix")
+    with pytest.raises(ValueError) as info:
+        lm.normal_matrix(np.zeros((1000, 1000)))
+    assert len(str(info.value)) < 200  # the value is shown truncated, never whole
+
+
+def _angle(a, b):
+    """Angles between rows of a and b (atan2 of |a×b| and a·b: accurate near 0)."""
+    return np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.einsum("ij,ij->i", a, b))
+
+
+SCALES = [10.0 ** e for e in range(-300, 301, 20)] + [1e-300, 1e300, 2.0 ** -997, 2.0 ** 996]
+
+
+@pytest.mark.parametrize("name", [n for n in MATRICES if "singular" not in n] + ["near-singular 1e-12"])
+def test_uniform_scale_over_the_float64_range(name, rng):
+    """s·A lights like A for s from 1e-300 to 1e300: directions within 1e-12 rad."""
+    A = MATRICES[name]
+    n = rng.normal(size=(200, 3))
+    want = _unit(n @ lm.normal_matrix(A).T)
+    for s in SCALES:
+        got = n @ lm.normal_matrix(s * A).T
+        assert np.all(np.isfinite(got)), s
+        assert np.all(np.linalg.norm(got, axis=1) > 0), s
+        assert _angle(got, want).max() < 1e-12, (name, s)
+
+
+def test_non_uniform_scale_over_the_float64_range(rng):
+    """diag(s, s, 1)·R: normals (nx/s, ny/s, nz) after R, i.e. unit(R n ∘ (1, 1, s)), computed independently."""
+    R = _rotation((1, 2, 3), 0.7)
+    n = _unit(rng.normal(size=(200, 3)))
+    for s in SCALES:
+        A = np.diag([s, s, 1.0]) @ R
+        got = n @ lm.normal_matrix(A).T
+        # (diag(s, s, 1) R)^-T = diag(1/s, 1/s, 1) R, up to the positive factor s: diag(1, 1, s) R
+        rn = n @ R.T
+        big = max(1.0, s)
+        want = _unit(rn * (np.array([1.0, 1.0, s]) / big))
+        assert np.all(np.isfinite(got)), s
+        assert _angle(got, want).max() < 1e-12, s
+
+
+def test_ordinary_matrices_keep_the_exact_cofactor():
+    """No rescaling inside 2**±200: the documented sign(det)·cof, e.g. diag(2, 1, 1) -> diag(1, 2, 2)."""
+    assert lm.normal_matrix(np.diag([2.0, 1.0, 1.0]) * 2.0 ** 90).tolist() == \
+        (np.diag([1.0, 2.0, 2.0]) * 2.0 ** 180).tolist()
+    # beyond, an exact power-of-two multiple of it: A scaled into [1, 2) first
+    assert lm.normal_matrix(np.diag([2.0, 1.0, 1.0]) * 2.0 ** 300).tolist() == \
+        (np.diag([1.0, 2.0, 2.0]) * 2.0 ** -2).tolist()
+    big = lm.normal_matrix(np.eye(3) * 1e300)
+    assert np.all(np.isfinite(big)) and np.allclose(big / big[0, 0], np.eye(3), atol=0)
+
+
+def test_user_matrix_not_modified():
+    M = np.diag([1e300, 2e300, 3e300, 1.0])
+    before = M.copy()
+    lm.normal_matrix(M)
+    assert np.array_equal(M, before)
