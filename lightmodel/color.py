@@ -141,14 +141,17 @@ def as_rgb(value, name: str) -> tuple[float, float, float]:
     if isinstance(value, numbers.Real):
         v = float(value)
         return check_unit_interval((v, v, v), name, value)
-    try:
-        arr = np.asarray(value)
-    except Exception as exc:  # pragma: no cover - exotic objects
-        raise TypeError(f"{name} must be a number, an RGB triple or a colour name, got {value!r}") from exc
-    if arr.dtype == object or not (np.issubdtype(arr.dtype, np.number)) or np.issubdtype(arr.dtype, np.complexfloating):
-        raise TypeError(f"{name} must be a number, an RGB triple or a colour name, got {value!r}")
+    from .inputs import real_array, show
+
+    what = "a number, an RGB triple or a colour name"
+    if isinstance(value, (numbers.Complex, np.bool_)) and not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be {what}, got {show(value)} ({type(value).__name__})")
+    arr = real_array(value, name, what=what, finite=False)
+    if arr.dtype == np.bool_ or (isinstance(value, np.ndarray) and value.dtype == np.bool_):
+        raise TypeError(f"{name} must be {what}, got {show(value)}")
     if arr.shape != (3,):
-        raise ValueError(f"{name} must be a single number or 3 numbers (RGB), got {value!r} with shape {arr.shape}")
+        raise ValueError(f"{name} must be a single number or 3 numbers (RGB), got {show(value)} with shape "
+                         f"{arr.shape}")
     rgb = tuple(float(c) for c in arr)
     return check_unit_interval(rgb, name, value)
 

@@ -23,6 +23,7 @@ TypeError: position must be real numbers, got complex values [1, 2j, 3]
 
 from __future__ import annotations
 
+import numbers
 import reprlib
 
 import numpy as np
@@ -112,8 +113,11 @@ def real_array(value, name: str, *, shape: tuple | None = None, shapes: tuple = 
     if np.iscomplexobj(arr):
         raise TypeError(f"{name} must be real numbers, got complex values {show(value)}")
     if arr.dtype == object:
-        if any(isinstance(v, complex) for v in arr.ravel()[:1000]):
+        items = arr.ravel()
+        if any(isinstance(v, numbers.Complex) and not isinstance(v, numbers.Real) for v in items):
             raise TypeError(f"{name} must be real numbers, got complex values {show(value)}")
+        if not all(isinstance(v, numbers.Real) for v in items):
+            raise TypeError(f"{name} must be {what}, got {show(value)}")
         try:
             arr = arr.astype(np.float64)
         except (TypeError, ValueError, OverflowError):

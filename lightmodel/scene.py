@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from .color import as_rgb, check_finite_scalar
+from .inputs import real_array, show
 
 __all__ = ["Material", "Light", "PointLight", "SpotLight", "DirectionalLight", "AmbientLight", "as_lights", "FRAMES"]
 
@@ -36,15 +37,14 @@ NO_ATTENUATION = (1.0, 0.0, 0.0)
 
 def _vector(value, name: str, *, nonzero: bool = False) -> tuple[float, float, float]:
     try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be 3 real numbers, got {value!r}") from exc
-    if arr.shape != (3,):
-        raise ValueError(f"{name} must be 3 numbers (x, y, z), got {value!r} with shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {value!r}")
+        arr = real_array(value, name, shape=(3,), what="3 real numbers (x, y, z)")
+    except ValueError as exc:
+        if "shape" in str(exc):
+            raise ValueError(f"{name} must be 3 numbers (x, y, z), got {show(value)} with shape "
+                             f"{np.shape(value) if not isinstance(value, str) else ()}") from None
+        raise
     if nonzero and not np.any(arr):
-        raise ValueError(f"{name} must not be the zero vector, got {value!r}")
+        raise ValueError(f"{name} must not be the zero vector, got {show(value)}")
     return tuple(float(c) for c in arr)
 
 
@@ -241,16 +241,17 @@ class Light(_Frozen):
 
 
 def _attenuation(value) -> tuple[float, float, float]:
+    what = "3 real numbers (constant, linear, quadratic)"
     try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"attenuation must be 3 real numbers (constant, linear, quadratic), got {value!r}") from exc
-    if arr.shape != (3,):
-        raise ValueError(f"attenuation must be 3 numbers (constant, linear, quadratic), got {value!r}")
+        arr = real_array(value, "attenuation", shape=(3,), what=what, finite=False)
+    except ValueError as exc:
+        if "shape" in str(exc):
+            raise ValueError(f"attenuation must be 3 numbers (constant, linear, quadratic), got {show(value)}") from None
+        raise
     if not np.all(np.isfinite(arr)) or np.any(arr < 0):
-        raise ValueError(f"attenuation must be finite and >= 0, got {value!r}")
+        raise ValueError(f"attenuation must be finite and >= 0, got {show(value)}")
     if not np.any(arr):
-        raise ValueError(f"attenuation must not be all zero (1/0 everywhere), got {value!r}")
+        raise ValueError(f"attenuation must not be all zero (1/0 everywhere), got {show(value)}")
     return tuple(float(c) for c in arr)
 
 

@@ -80,11 +80,11 @@ import logging
 import math
 import os
 import re
-import reprlib
 import sys
 import tempfile
 from pathlib import Path
 
+from .inputs import show
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
 
 __all__ = ["SceneError", "load_scene", "render_scene", "check_window_size", "camera_problem", "mesh_problem",
@@ -144,27 +144,6 @@ _MIN_SINE = 1e-6
 
 
 # --------------------------------------------------------------------------- messages
-_short = reprlib.Repr()
-_short.maxlevel, _short.maxlist, _short.maxtuple, _short.maxdict = 2, 6, 6, 4
-_short.maxstring, _short.maxother, _short.maxlong = 40, 40, 24
-
-
-def show(value, limit: int = 60) -> str:
-    """A short, one-line representation of a user's value (long values truncated).
-
-    Examples
-    --------
-    >>> show(list(range(1000)))
-    '[0, 1, 2, 3, 4, 5, ...]'
-    >>> show([[[[1]]]])
-    '[[[...]]]'
-    >>> show(float("nan"))
-    'nan'
-    """
-    text = _one_line(_short.repr(value))
-    return text if len(text) <= limit else text[: limit - 1] + "…"
-
-
 def one_line(text, limit: int = MAX_MESSAGE) -> str:
     """``text`` on one line (whitespace collapsed, unprintable characters escaped), truncated to ``limit``.
 

@@ -84,3 +84,33 @@ class TestLights:
     def test_immutable(self):
         with pytest.raises(AttributeError):
             lm.PointLight((0, 0, 1)).position = (1, 1, 1)
+
+
+@pytest.mark.parametrize(
+    "make, exc, words",
+    [
+        (lambda: lm.PointLight((1j, 0, 0)), TypeError, "position must be real numbers, got complex values"),
+        (lambda: lm.SpotLight((0, 0, 1), (0, 0, -1 + 1j)), TypeError, "direction must be real numbers, got complex"),
+        (lambda: lm.DirectionalLight([[0, 0], [1]]), ValueError, "direction must be a regular array"),
+        (lambda: lm.PointLight((0, 0, 1), attenuation=(1, 0, 2j)), TypeError, "attenuation must be real numbers"),
+        (lambda: lm.Material(diffuse=(0.5j, 0, 0)), TypeError, "diffuse must be real numbers, got complex values"),
+        (lambda: lm.Material(specular=0.5j), TypeError, "specular must be a number, an RGB triple or a colour name"),
+        (lambda: lm.PointLight((0, 0, 1), diffuse=(1, None, 0)), TypeError, "diffuse must be a number"),
+        (lambda: lm.PointLight((0, 0, 1), intensity=2j), TypeError, "intensity must be a real number"),
+    ],
+)
+def test_complex_and_ragged_input_refused_naming_the_parameter(make, exc, words):
+    with pytest.raises(exc) as info:
+        make()
+    assert words in str(info.value)
+
+
+def test_huge_values_are_echoed_truncated():
+    import numpy as np
+
+    for make in (lambda v: lm.PointLight(v), lambda v: lm.Material(diffuse=v),
+                 lambda v: lm.PointLight((0, 0, 1), attenuation=v)):
+        for value in (list(range(100_000)), np.zeros(100_000), [[[[[[1]]]]]] * 1000):
+            with pytest.raises((TypeError, ValueError)) as info:
+                make(value)
+            assert len(str(info.value)) < 200, str(info.value)[:300]
