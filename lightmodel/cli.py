@@ -25,6 +25,7 @@ import argparse
 import logging
 import os
 import sys
+import warnings
 from pathlib import Path
 
 from . import scenefile
@@ -111,10 +112,12 @@ def _render(args) -> int:
     root = logging.getLogger()
     root.addHandler(logged)
     try:
-        with scenefile._CapturedStderr() as captured:
+        with scenefile._CapturedStderr() as captured, warnings.catch_warnings(record=True) as caught:
             render_scene(scene, out)
     finally:
         root.removeHandler(logged)
+    for w in caught[:3]:
+        _print(f"lightmodel: warning: {scenefile.one_line(w.message, 260)}")
     printed = [scenefile.vtk_report(captured.text) or scenefile.one_line(captured.text, 200)] if captured.text.strip() \
         else []
     messages = [m for m in logged.errors + logged.warnings + printed if m]
@@ -142,8 +145,6 @@ def main(argv=None) -> int:
 
         module = importlib.import_module("lightmodel.gallery" if argv[0] == "gallery" else "lightmodel.bench_cli")
         return int(module.main(argv[1:]) or 0)
-    import warnings
-
     def one_line_warning(message, category, filename, lineno, file=None, line=None):
         _print(f"lightmodel: warning: {scenefile.one_line(message, 260)}")
 

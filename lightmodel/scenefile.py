@@ -88,7 +88,7 @@ from .inputs import show
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
 
 __all__ = ["SceneError", "load_scene", "render_scene", "check_window_size", "camera_problem", "mesh_problem",
-           "read_mesh_file", "MeshFileError", "vtk_report", "show", "one_line", "example_keywords", "EXAMPLES",
+           "read_mesh_file", "MeshFileError", "cells_problem", "view_problem", "vtk_report", "show", "one_line", "example_keywords", "EXAMPLES",
            "LIMITS", "MAX_MESSAGE"]
 
 #: Built-in meshes: pyvista geometric sources and the examples shipped inside pyvista.
@@ -451,7 +451,7 @@ def load_scene(path) -> dict:
     doc = _parse_toml(path, text)
     ctx = _Ctx(path, text)
     ctx.keys(doc, _TOP_KEYS)
-    out: dict = {"path": path}
+    out: dict = {"path": path, "text": text}
     for key, options in (("shading", SHADINGS), ("backend", BACKENDS), ("color_space", COLOR_SPACES)):
         out[key] = ctx.check(_choice, doc[key], options, key=key) if key in doc else None
     out["tolerance"] = (ctx.check(_number, doc["tolerance"], lo=0.0, hi=_TOLERANCE_MAX, key="tolerance")
@@ -852,6 +852,82 @@ def mesh_problem(mesh) -> str | None:
         return f"the mesh is a single point (all its points are at {show(_plain(lo.tolist()))})"
     if mesh.GetNumberOfPolys() + mesh.GetNumberOfStrips() == 0:
         return "the mesh has no faces to light (only points or lines)"
+    if mesh.n_cells <= 2_000_000:  # a few tenths of a second at most
+        areas = np.asarray(mesh.compute_cell_sizes(length=False, area=True, volume=False)["Area"])
+        if not np.any(areas > 0):
+            return f"every face of the mesh has zero area ({mesh.n_cells} cells): nothing to draw"
+    return None
+
+
+def cells_problem(mesh) -> str | None:
+    """What is broken in a PolyData's cells (None when nothing): sizes and point ids out of range.
+
+    VTK trusts the cell arrays it reads; a file with a face of zero points or
+    an id past the last point can crash a filter or the renderer, so meshes
+    read from files are checked (in the reader's child process) first.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> cells_problem(pv.Sphere()) is None
+    True
+    >>> cells_problem(pv.PolyData([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]], faces=[3, 0, 1, 7]))
+    "the mesh's faces refer to points that do not exist (ids up to 7, with 3 points)"
+    """
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    n = mesh.n_points
+    for kind, cells, smallest in (("vertices", mesh.GetVerts(), 1), ("lines", mesh.GetLines(), 2),
+                                  ("faces", mesh.GetPolys(), 3), ("strips", mesh.GetStrips(), 3)):
+        if cells is None or cells.GetNumberOfCells() == 0:
+            continue
+        offsets = vtk_to_numpy(cells.GetOffsetsArray())
+        ids = vtk_to_numpy(cells.GetConnectivityArray())
+        sizes = np.diff(offsets)
+        if offsets[0] != 0 or offsets[-1] != len(ids) or np.any(sizes < 0):
+            return f"the mesh's {kind} are corrupt (their offsets do not match their point ids)"
+        if np.any(sizes < smallest):
+            return f"the mesh has {int((sizes < smallest).sum())} {kind} with fewer than {smallest} points"
+        if ids.size and (ids.min() < 0 or ids.max() >= n):
+            return (f"the mesh's {kind} refer to points that do not exist (ids up to {int(ids.max())}, with "
+                    f"{n} points)")
+    return None
+
+
+def view_problem(plotter, mesh) -> str | None:
+    """What keeps the mesh out of the picture (None when nothing): outside the view, or below a pixel.
+
+    Checked on the mesh's bounding box in the camera's clip space, after the
+    camera is set and before rendering.
+    """
+    import numpy as np
+
+    from .transforms import vtk_to_numpy_matrix
+
+    w, h = plotter.window_size
+    cam = plotter.renderer.GetActiveCamera()
+    plotter.renderer.ResetCameraClippingRange()
+    m = vtk_to_numpy_matrix(cam.GetCompositeProjectionTransformMatrix(w / h, -1.0, 1.0))
+    b = np.asarray(mesh.bounds, dtype=float).reshape(3, 2)
+    corners = np.array([[x, y, z, 1.0] for x in b[0] for y in b[1] for z in b[2]])
+    clip = corners @ m.T
+    if not np.all(np.isfinite(clip)):
+        return "the camera's projection of the mesh is not finite (positions too far apart for the mesh's size)"
+    wc = clip[:, 3]
+    if np.all(wc <= 0):
+        return "the mesh is behind the camera (look from position towards the mesh with focal_point)"
+    for axis, name in ((0, "left"), (0, "right"), (1, "bottom"), (1, "top")):
+        sign = 1.0 if name in ("right", "top") else -1.0
+        if np.all(sign * clip[:, axis] > wc):
+            return f"the mesh is outside the camera's view (beyond its {name} edge): nothing would be drawn"
+    front = wc > 0
+    if np.all(front):
+        ndc = clip[:, :2] / wc[:, None]
+        extent = (ndc.max(axis=0) - ndc.min(axis=0)) * np.array([w, h]) / 2
+        if extent.max() < 1.0:
+            return (f"the mesh is smaller than a pixel from this camera ({extent.max():.2g} pixels): move the "
+                    "camera closer, or zoom")
     return None
 
 
@@ -1001,8 +1077,23 @@ def _resolve_mesh_path(ctx: _Ctx, value) -> Path:
     return mesh_path
 
 
+_DECLARED = re.compile(rb"^(?:element vertex|POINTS)\s+(\d+)", re.MULTILINE)
+
+
+def declared_vertices(path: Path) -> int:
+    """The vertex count a PLY or legacy VTK header declares (0 when none is found in its first 4 kB)."""
+    with open(path, "rb") as f:
+        head = f.read(4096)
+    return max((int(m.group(1)) for m in _DECLARED.finditer(head)), default=0)
+
+
 def _file_mesh(ctx: _Ctx, value):
     mesh_path = _resolve_mesh_path(ctx, value)
+    if mesh_path.suffix.lower() in (".ply", ".vtk"):
+        n = declared_vertices(mesh_path)
+        if n > LIMITS["mesh vertices"]:
+            raise ctx.error(f"{show(mesh_path.name, 60)} declares {n} vertices, more than the limit of "
+                            f"{LIMITS['mesh vertices']} mesh vertices", table="mesh", key="path")
     try:
         return read_mesh_file(mesh_path)
     except MeshFileError as exc:
@@ -1048,6 +1139,7 @@ def read_mesh_file(path, *, timeout: float | None = None):
         if pid == 0:  # pragma: no cover - the child, measured by the parent's tests
             code = 1
             try:
+                _limit_memory()
                 fd = os.open(os.path.join(tmp, "stderr.txt"), os.O_WRONLY | os.O_CREAT, 0o600)
                 os.dup2(fd, 2)
                 os.dup2(fd, 1)
@@ -1056,6 +1148,9 @@ def read_mesh_file(path, *, timeout: float | None = None):
                         mesh = _read_and_reduce(path)
                     if messages.error:
                         raise MeshFileError(messages.error)
+                    problem = cells_problem(mesh) or mesh_problem(mesh)  # here: a bad mesh may crash VTK
+                    if problem:
+                        raise MeshFileError(problem)
                     mesh.save(str(result), binary=True)
                     code = 0
                 except BaseException as exc:  # noqa: BLE001 - the child reports every failure as one line
@@ -1080,6 +1175,23 @@ def read_mesh_file(path, *, timeout: float | None = None):
         if report:
             raise MeshFileError(report)
         return pv.read(str(result))
+
+
+#: Memory a mesh-file reader may add to the process (a 1e7-vertex mesh needs about 1 GiB).
+_READER_MEMORY = 16 << 30
+
+
+def _limit_memory() -> None:  # pragma: no cover - in the reader's child
+    """Cap the child's address space, so a header declaring billions of elements fails fast."""
+    try:
+        import resource
+
+        with open("/proc/self/statm") as f:
+            size = int(f.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+        limit = size + _READER_MEMORY
+        resource.setrlimit(resource.RLIMIT_AS, (limit, resource.getrlimit(resource.RLIMIT_AS)[1]))
+    except (ImportError, OSError, ValueError):
+        pass
 
 
 def _wait(pid: int, timeout: float):
@@ -1152,8 +1264,18 @@ def render_scene(scene: dict, output, *, off_screen: bool = True):
         actor = pl.add_mesh(scene["mesh"], **scene["mesh_kwargs"])
         apply_kwargs = scene.get("apply") or {k: scene[k] for k in ("shading", "backend", "color_space", "tolerance")
                                               if scene.get(k) is not None}
-        lm.apply(actor, material=scene["material"], lights=scene["lights"], **apply_kwargs)
-        _set_camera(pl, scene["camera"], scene["mesh"], scene.get("path", "scene"))
+        path = scene.get("path", "scene")
+        try:
+            lm.apply(actor, material=scene["material"], lights=scene["lights"], **apply_kwargs)
+        except (TypeError, ValueError) as exc:  # lm.apply refuses a combination, before rendering
+            msg = str(exc)
+            key = next((k for k in apply_kwargs if k in msg), None)
+            raise SceneError(path, msg, key=key, line=_find_line(scene.get("text", ""), None, key)
+                             if key else None) from None
+        _set_camera(pl, scene["camera"], scene["mesh"], path)
+        problem = view_problem(pl, scene["mesh"])
+        if problem:
+            raise SceneError(path, problem, table="camera")
         return pl.screenshot(str(output), return_img=True)
     finally:
         pl.close()
