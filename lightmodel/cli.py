@@ -56,6 +56,7 @@ def _render_help() -> str:
         "window pixels\n"
         f"  lights                at most {lim['lights']} [[lights]] per scene\n"
         f"  mesh file seconds     at most {lim['mesh file seconds']} s to read a mesh file (in a child process)\n"
+        f"  mesh file memory      at most {lim['mesh file memory'] >> 30} GiB more for reading it\n"
         f"  coordinate            positions and points within ±{lim['coordinate']:g}\n"
     )
     exit_doc = ("Exit status: 0 and the image, or 2 and one line on stderr naming the file, the line, "

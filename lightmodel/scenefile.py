@@ -76,6 +76,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
+import json
 import logging
 import math
 import os
@@ -118,13 +119,14 @@ MAX_MESSAGE = 300
 #: Bounds on what costs time and memory. Every bundled scene, the benchmark's
 #: meshes (1e7 vertices) and windows (3840×2160) are within them.
 LIMITS = {
-    "scene file bytes": 1 << 20,
+    "scene file bytes": 4 << 20,
     "mesh vertices": 10_000_000,
     "resolution per axis": 4096,
     "window side": 8192,
     "window pixels": 4096 * 4096,
-    "lights": 256,
+    "lights": 64,
     "mesh file seconds": 120,
+    "mesh file memory": 4 << 30,
     "coordinate": 1e18,
 }
 
@@ -194,7 +196,10 @@ class SceneError(Exception):
             parts.append(f"line {self.line}")
         where = f"[{_clip(_one_line(self.table), 40)}]" if self.table else ""
         if self.key is not None:
-            key = _clip(_one_line(self.key), 40)
+            key = str(self.key)
+            if not re.fullmatch(r"[A-Za-z0-9_ #-]+", key) or key != key.strip():
+                key = json.dumps(key, ensure_ascii=False)  # as TOML quotes it
+            key = _clip(_one_line(key), 40)
             where = f"{where} {key}" if where else key
         if where:
             parts.append(where)
@@ -776,7 +781,7 @@ def _load_mesh(ctx: _Ctx, table: dict):
         mesh = _file_mesh(ctx, table["path"])
     else:
         mesh = _example_mesh(ctx, table["example"], options)
-    what = "path" if "path" in table else "example"
+    what = "path" if "path" in table else ("options" if options else "example")
     import pyvista as pv
 
     if isinstance(mesh, pv.MultiBlock):
@@ -847,6 +852,10 @@ def mesh_problem(mesh) -> str | None:
         return f"{int((~finite).sum())} of the mesh's {len(pts)} points are not finite (NaN or inf)"
     if np.abs(pts).max() > LIMITS["coordinate"]:
         return f"the mesh's points are beyond ±{LIMITS['coordinate']:g} (the limit on coordinates)"
+    for where, data in (("point", mesh.point_data), ("cell", mesh.cell_data)):
+        normals = data.get("Normals") if hasattr(data, "get") else None
+        if normals is not None and not np.all(np.isfinite(np.asarray(normals))):
+            return f"the mesh's {where} normals are not finite (NaN or inf)"
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     if not np.any(hi > lo):
         return f"the mesh is a single point (all its points are at {show(_plain(lo.tolist()))})"
@@ -1177,18 +1186,21 @@ def read_mesh_file(path, *, timeout: float | None = None):
         return pv.read(str(result))
 
 
-#: Memory a mesh-file reader may add to the process (a 1e7-vertex mesh needs about 1 GiB).
-_READER_MEMORY = 16 << 30
-
-
 def _limit_memory() -> None:  # pragma: no cover - in the reader's child
-    """Cap the child's address space, so a header declaring billions of elements fails fast."""
+    """Cap the child's address space, so a header declaring billions of elements fails fast,
+    and have it killed if its parent dies (no orphan left reading)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None).prctl(1, 9)  # PR_SET_PDEATHSIG, SIGKILL (Linux)
+    except (OSError, AttributeError):
+        pass
     try:
         import resource
 
         with open("/proc/self/statm") as f:
             size = int(f.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
-        limit = size + _READER_MEMORY
+        limit = size + LIMITS["mesh file memory"]
         resource.setrlimit(resource.RLIMIT_AS, (limit, resource.getrlimit(resource.RLIMIT_AS)[1]))
     except (ImportError, OSError, ValueError):
         pass

@@ -232,7 +232,7 @@ def mutate_structure(rng: random.Random, doc: dict, bad_meshes: list[str]) -> tu
         doc[table] = _odd(rng)
         return doc, f"table {table} -> value", (None, table)
     if kind == "duplicate" and doc.get("lights"):
-        doc["lights"] = doc["lights"] * rng.choice([2, 50, 300])
+        doc["lights"] = doc["lights"] * rng.choice([2, 20, 300])
         return doc, "lights duplicated", (None, "lights")
     if kind == "unknown":
         targets = [doc] + [v for v in doc.values() if isinstance(v, dict)]
@@ -353,6 +353,8 @@ def make_cases(n: int, seed: int, folder: Path) -> list[dict]:
 def _child(case: dict, out_dir: Path) -> None:  # pragma: no cover - runs in the forked child
     from lightmodel import cli
 
+    os.setpgid(0, 0)  # its own process group: a hang is killed with whatever it forked
+
     stem = Path(case["file"]).stem
     err = os.open(out_dir / f"{stem}.err", os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
     os.dup2(err, 2)
@@ -467,7 +469,10 @@ def run(cases: list[dict], workers: int | None = None, out_dir: Path | None = No
             done, status = os.waitpid(pid, os.WNOHANG)
             wall = time.monotonic() - start
             if not done and wall > HANG_SECONDS:
-                os.kill(pid, signal.SIGKILL)
+                try:
+                    os.killpg(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    os.kill(pid, signal.SIGKILL)
                 os.waitpid(pid, 0)
                 done, status = pid, "hang"
             if done:
