@@ -34,7 +34,7 @@ Top-level keys come first, then tables::
 
     [mesh]
     example = "sphere"           # a built-in that needs no download (see EXAMPLES)
-    # path = "bunny.ply"         # or a mesh file, relative to the scene file
+    # path = "bunny.ply"         # or a mesh file, relative to the scene file (default: a sphere)
     # options = { theta_resolution = 60 }   # keywords of the example's function
     color = "tan"                # optional add_mesh keywords: color, smooth_shading,
                                  # scalars, cmap, show_edges, opacity
@@ -756,8 +756,8 @@ def _load_mesh(ctx: _Ctx, table: dict):
     options = table.get("options", {})
     if not isinstance(options, dict):
         raise ctx.error(f"must be a table of keywords, got {show(options)}", table="mesh", key="options")
-    if ("example" in table) == ("path" in table):
-        raise ctx.error("give exactly one of 'example' and 'path'", table="mesh")
+    if "example" in table and "path" in table:
+        raise ctx.error("give one of 'example' and 'path', not both", table="mesh")
     kwargs = {}
     for key in _MESH_ADD_KEYS:
         if key not in table:
@@ -780,7 +780,7 @@ def _load_mesh(ctx: _Ctx, table: dict):
             raise ctx.error("options are for examples; a mesh file takes none", table="mesh", key="options")
         mesh = _file_mesh(ctx, table["path"])
     else:
-        mesh = _example_mesh(ctx, table["example"], options)
+        mesh = _example_mesh(ctx, table.get("example", "sphere"), options)
     what = "path" if "path" in table else ("options" if options else "example")
     import pyvista as pv
 
@@ -1305,6 +1305,9 @@ def _set_camera(pl, cam: dict, mesh, path) -> None:
             old_focal = camera.focal_point
             position = tuple(p - f + g for p, f, g in zip(position, old_focal, focal))
         up = cam.get("view_up", tuple(camera.up))
+        if "view_up" not in cam and camera_problem(position, focal, up):  # pyvista's up along the view: another
+            up = min(((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)),
+                     key=lambda a: abs(sum(x * (f - p) for x, f, p in zip(a, focal, position))))
         problem = camera_problem(position, focal, up)
         if problem:
             raise SceneError(path, problem, table="camera")

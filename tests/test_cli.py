@@ -14,6 +14,7 @@ import pytest
 
 from conftest import require_gl
 from lightmodel import cli
+from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
@@ -137,8 +138,8 @@ BAD = {
     "syntax": ("[material]\ndiffuse = = 0.5\n", ["TOML syntax error", "line 2"]),
     "syntax at end": ("[material]\ndiffuse = [0.5, 0.5\n", ["TOML syntax error", "line 2", "end of the file"]),
     "unknown top key": ('shadding = "phong"\n', ["shadding", "unknown key", "line 1"]),
-    "bad shading": ('shading = "smooth"\n', ["shading", "phong, gouraud, flat", "line 1"]),
-    "bad backend": ('backend = "cuda"\n', ["backend", "auto, shader, numpy"]),
+    "bad shading": ('shading = "smooth"\n', ["shading", ", ".join(SHADINGS), "line 1"]),
+    "bad backend": ('backend = "cuda"\n', ["backend", ", ".join(BACKENDS)]),
     "window size": ("window_size = [0, 10]\n", ["window_size", "from 8 to 8192", "got 0"]),
     "background": ('background = "notacolour"\n', ["background", "colour"]),
     "material key": ("[material]\nambient = 0.1\nshine = 3\n", ["[material] shine", "unknown key", "line 3",
@@ -157,11 +158,72 @@ BAD = {
                   ["cone_angle", "90"]),
     "mesh example": ('[mesh]\nexample = "teapot"\n', ["[mesh] example", "teapot", "sphere"]),
     "mesh missing file": ('[mesh]\npath = "nope.stl"\n', ["[mesh] path", "no such mesh file"]),
-    "mesh both": ('[mesh]\nexample = "sphere"\npath = "a.stl"\n', ["[mesh]", "exactly one"]),
+    "mesh both": ('[mesh]\nexample = "sphere"\npath = "a.stl"\n', ["[mesh]", "not both"]),
     "mesh options": ('[mesh]\nexample = "sphere"\noptions = { radiuss = 2 }\n', ["options", "radiuss"]),
     "camera": ("[camera]\nposition = [1, 2]\n", ["[camera] position", "3 numbers", "line 2"]),
     "camera key": ("[camera]\nfov = 30\n", ["[camera] fov", "unknown key"]),
     "camera zoom": ("[camera]\nzoom = -1\n", ["[camera] zoom", "in [0.001, 1000]", "got -1"]),
+    # hardening: every value checked, every message one line that names the key
+    "camera nan": ("[mesh]\nexample = \"sphere\"\n[camera]\nposition = [0, nan, 3]\n",
+                   ["line 4: [camera] position: must be finite, got [0, nan, 3]"]),
+    "camera inf": ("[camera]\nfocal_point = [0, 0, -inf]\n", ["[camera] focal_point", "finite"]),
+    "camera at focal point": ("[camera]\nposition = [1, 2, 3]\nfocal_point = [1, 2, 3]\n",
+                              ["[camera] position", "is at the focal_point"]),
+    "view_up along the view": ("[camera]\nposition = [0, 0, 5]\nfocal_point = [0, 0, 0]\nview_up = [0, 0, 2]\n",
+                               ["line 4: [camera] view_up", "parallel to the view direction"]),
+    "view_up zero": ("[camera]\nview_up = [0, 0, 0]\n", ["[camera] view_up", "zero vector"]),
+    "camera huge": ("[camera]\nposition = [1e300, 0, 0]\n", ["[camera] position", "±1e+18",
+                                                              "the limit on coordinates"]),
+    "camera looks away": ("[mesh]\nexample = \"sphere\"\n[camera]\nposition = [0, 0, 5]\n"
+                          "focal_point = [0, 0, 10]\n", ["[camera]", "behind the camera"]),
+    "camera off to the side": ("[camera]\nposition = [100, 0, 5]\nfocal_point = [100, 0, 0]\nview_up = [0, 1, 0]\n",
+                               ["[camera]", "outside the camera's view"]),
+    "not utf-8": (b"shading = \"phong\"\n# caf\xe9\n", ["line 2", "not UTF-8", "0xe9"]),
+    "deep nesting": ("x = " + "[" * 5000 + "]" * 5000 + "\n", ["nested too deeply"]),
+    "huge array": ("[material]\ndiffuse = [" + ", ".join(["0.5"] * 200_000) + "]\n",
+                   ["line 2: [material] diffuse", "must be a colour", "0.5, 0.5", "..."]),
+    "huge string": ("background = \"" + "x" * 100_000 + "\"\n", ["line 1: background", "not a colour", "xxx...xxx"]),
+    "unicode key": ("[material]\n\"diffüse\" = 0.5\n", ['[material] "diffüse"', "unknown key"]),
+    "bad colour one line": ('[mesh]\ncolor = "blurple"\n', ["[mesh] color", "not a colour pyvista knows"]),
+    "color_space": ('color_space = "cmyk"\n', ["line 1: color_space", "srgb, linear", "'cmyk'"]),
+    "tolerance": ("tolerance = nan\n", ["tolerance", "finite"]),
+    "tolerance type": ('tolerance = "low"\n', ["tolerance", "must be a number"]),
+    "window too big": ("window_size = [9000, 100]\n", ["window_size", "from 8 to 8192"]),
+    "window pixels": ("window_size = [8192, 8192]\n", ["window_size", "limit of 16777216 pixels"]),
+    "window float": ("window_size = [64.0, 48]\n", ["window_size", "no decimal point"]),
+    "too many lights": ('[[lights]]\ntype = "ambient"\n' * 65, ["lights", "65 lights", "limit of 64 lights"]),
+    "light position nan": ('[[lights]]\ntype = "point"\nposition = [0, nan, 1]\n',
+                           ["lights #1] position", "finite"]),
+    "light intensity": ('[[lights]]\ntype = "ambient"\nintensity = inf\n', ["lights #1] intensity", "finite"]),
+    "headlight direction": ('[[lights]]\ntype = "headlight"\ndirection = [0, 0, 1]\n',
+                            ["lights #1] direction", "unknown key"]),
+    "lights not tables": ("lights = [1, 2]\n", ["lights", "array of tables"]),
+    "table not a table": ("camera = 3\n", ["camera", "must be a table"]),
+    "option unknown": ('[mesh]\nexample = "cone"\noptions = { radiuss = 2 }\n',
+                       ["[mesh] options", "unknown option 'radiuss' for 'cone'", "resolution"]),
+    "option type": ('[mesh]\nexample = "sphere"\noptions = { theta_resolution = "many" }\n',
+                    ["[mesh] options", "theta_resolution", "must be an integer"]),
+    "option nan": ('[mesh]\nexample = "sphere"\noptions = { radius = nan }\n', ["[mesh] options", "radius",
+                                                                                  "finite"]),
+    "option negative radius": ('[mesh]\nexample = "sphere"\noptions = { radius = -1 }\n', ["radius", "in (0, 1e+18]", "got -1"]),
+    "option resolution limit": ('[mesh]\nexample = "sphere"\noptions = { phi_resolution = 65536 }\n',
+                                ["[mesh] options", "phi_resolution", "from 0 to 4096",
+                                 "limit on mesh resolution per axis"]),
+    "option vertex limit": ('[mesh]\nexample = "sphere"\noptions = { theta_resolution = 4000, '
+                            'phi_resolution = 4000 }\n', ["[mesh] options", "16000002 vertices",
+                                                           "limit of 10000000 mesh vertices"]),
+    "option choice": ('[mesh]\nexample = "sphere"\noptions = { tessellation = "quads" }\n',
+                      ["tessellation", "triangle, phi_theta"]),
+    "example takes no options": ('[mesh]\nexample = "airplane"\noptions = { scale = 2 }\n',
+                                 ["[mesh] options", "takes no options"]),
+    "mesh empty": ('[mesh]\nexample = "sphere"\noptions = { end_theta = 0.0 }\n', ["[mesh] options", "empty"]),
+    "mesh opacity": ('[mesh]\nopacity = 0\n', ["[mesh] opacity", "(0, 1]"]),
+    "mesh cmap": ('[mesh]\ncmap = "nocmap"\n', ["[mesh] cmap", "not a colormap"]),
+    "mesh scalars": ('[mesh]\nscalars = "temperature"\n', ["[mesh] scalars", "has no array 'temperature'"]),
+    "mesh path type": ("[mesh]\npath = 3\n", ["[mesh] path", "must be the name of a mesh file"]),
+    "mesh path unknown format": ('[mesh]\npath = "bad.toml"\n', ["[mesh] path", "no reader for '.toml'"]),
+    "mesh file options": ('[mesh]\npath = "bad.toml"\noptions = { a = 1 }\n', ["[mesh] options",
+                                                                                "a mesh file takes none"]),
 }
 
 
@@ -169,11 +231,11 @@ BAD = {
 def test_bad_files(name, tmp_path, capsys):
     text, expected = BAD[name]
     path = tmp_path / "bad.toml"
-    path.write_text(text)
+    path.write_bytes(text if isinstance(text, bytes) else text.encode())
     code, out, err = _run(["render", path, "-o", tmp_path / "x.png"], capsys)
     assert code == 2, (name, err)
     assert err.startswith(f"lightmodel: {path}"), err
-    assert err.count("\n") == 1 and "Traceback" not in err
+    assert err.count("\n") == 1 and "Traceback" not in err and len(err) <= 301
     for part in expected:
         assert part in err, (name, part, err)
     assert not (tmp_path / "x.png").exists()

@@ -1,0 +1,72 @@
+"""The scene-file fuzzer on a fixed sample: every mutated file ends in an image or one named error line.
+
+The sample is run by ``python -m tests.fuzz_scenes`` in a fresh interpreter,
+which imports lightmodel and then forks one child per file (one per core at a
+time), each running ``lightmodel.cli.main`` in-process. It is a fresh
+interpreter because a process that has rendered cannot fork safely (Mesa's
+rendering threads do not follow), and this test process may have rendered.
+Under ``CI=true`` the sample is 300 files; elsewhere 40.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from conftest import require_gl
+from tests import fuzz_scenes
+
+ROOT = Path(__file__).resolve().parent.parent
+CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
+SAMPLE = 300 if CI else 40
+SEED = 20261216
+
+
+def test_fixed_sample_ends_in_an_image_or_one_named_line(tmp_path):
+    require_gl()
+    report = tmp_path / "results.json"
+    proc = subprocess.run([sys.executable, "-m", "tests.fuzz_scenes", str(SAMPLE), str(SEED), "--keep",
+                           str(tmp_path / "files"), "--json", str(report)], cwd=ROOT, capture_output=True,
+                          text=True, timeout=900, env=dict(os.environ))
+    results = json.loads(report.read_text())["results"]
+    assert len(results) == SAMPLE, proc.stderr[-2000:]
+    failures = [(r["outcome"], r["mutation"], r["file"], r["stderr"][:300]) for r in results
+                if r["outcome"] not in ("image", "error")]
+    assert not failures, failures[:10]
+    for r in results:
+        lines = r["stderr"].splitlines()
+        if r["outcome"] == "error":
+            assert r["code"] == 2 and len(lines) == 1 and len(lines[0]) <= 300
+            assert lines[0].startswith(f"lightmodel: {r['file']}: ")
+        else:
+            assert r["code"] == 0 and all(ln.startswith("lightmodel: warning: ") for ln in lines)
+    outcomes = {r["outcome"] for r in results}
+    assert outcomes == {"image", "error"}  # the sample exercises both ends
+    keyed = [r for r in results if "names_key" in r]
+    assert keyed and sum(r["names_key"] for r in keyed) >= 0.8 * len(keyed)
+    assert proc.returncode == 0, proc.stdout[-2000:]
+
+
+def test_mutations_are_reproducible(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a = fuzz_scenes.make_cases(30, 7, tmp_path / "a")
+    b = fuzz_scenes.make_cases(30, 7, tmp_path / "b")
+    assert [c["mutation"] for c in a] == [c["mutation"] for c in b]
+    for x, y in zip(a, b):
+        assert Path(x["file"]).read_bytes() == Path(y["file"]).read_bytes()
+
+
+def test_toml_writer_round_trips():
+    import math
+    import tomllib
+
+    doc = {"a": 1, "b": [1.5, float("inf"), -0.0], "c": "日本\n\"x\"", "t": {"k": True, "odd key": [[1], [2]]},
+           "lights": [{"type": "point", "position": [1, 2, 3]}, {"type": "ambient"}]}
+    back = tomllib.loads(fuzz_scenes.dumps(doc))
+    assert back["b"][1] == math.inf and back["c"] == doc["c"] and back["t"] == doc["t"]
+    assert back["lights"] == doc["lights"] and back["a"] == 1
+    assert math.isnan(tomllib.loads(fuzz_scenes.dumps({"x": float("nan")}))["x"])
