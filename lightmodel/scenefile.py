@@ -89,7 +89,7 @@ from .inputs import show
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
 
 __all__ = ["SceneError", "load_scene", "render_scene", "check_window_size", "camera_problem", "mesh_problem",
-           "read_mesh_file", "MeshFileError", "cells_problem", "view_problem", "vtk_report", "show", "one_line", "example_keywords", "EXAMPLES",
+           "read_mesh_file", "MeshFileError", "cells_problem", "view_problem", "vtk_report", "show", "one_line", "example_keywords", "example_options", "EXAMPLES",
            "LIMITS", "MAX_MESSAGE"]
 
 #: Built-in meshes: pyvista geometric sources and the examples shipped inside pyvista.
@@ -713,33 +713,48 @@ def _check_option(kind, key, v):
     return _choice(v, kind)
 
 
-def _example_mesh(ctx: _Ctx, name, options: dict):
-    if not isinstance(name, str) or name not in EXAMPLES:
-        raise ctx.error(f"unknown example {show(name)} (valid: {', '.join(sorted(EXAMPLES))})", table="mesh",
-                        key="example")
+def example_options(name: str, options: dict) -> dict:
+    """Check an example's options against its signature and the limits; the keywords to call it with.
+
+    Raises ``ValueError`` naming the option and the limit that applies.
+
+    Examples
+    --------
+    >>> example_options("sphere", {"theta_resolution": 3162, "phi_resolution": 3164})  # the benchmark's 1e7
+    {'theta_resolution': 3162, 'phi_resolution': 3164}
+    >>> try:
+    ...     example_options("sphere", {"phi_resolution": 65536})
+    ... except ValueError as e:
+    ...     print(e)
+    phi_resolution: must be an integer (the limit on mesh resolution per axis applies) from 0 to 4096, got 65536
+    """
     keywords = example_keywords(name)
     if options and not keywords:
-        key = next(iter(options))
-        raise ctx.error(f"unknown option {show(key)}: example {name!r} takes no options", table="mesh",
-                        key="options")
+        raise _Bad(f"unknown option {show(next(iter(options)))}: example {name!r} takes no options")
     kwargs = {}
     for key, value in options.items():
         if key not in keywords:
-            raise ctx.error(f"unknown option {show(key)} for {name!r} (valid: {', '.join(keywords)})", table="mesh",
-                            key="options")
+            raise _Bad(f"unknown option {show(key)} for {name!r} (valid: {', '.join(keywords)})")
         try:
             kwargs[key] = _check_option(keywords[key][0], key, value)
         except _Bad as exc:
-            raise ctx.error(f"{_clip(key, 30)}: {exc}", table="mesh", key="options") from None
+            raise _Bad(f"{_clip(key, 30)}: {exc}") from None
     if name in _VERTEX_BOUNDS:
         full = {k: d for k, (_, d) in keywords.items()}
         full.update(kwargs)
         n = _VERTEX_BOUNDS[name](full)
         if n > LIMITS["mesh vertices"]:
-            raise ctx.error(f"{n} vertices is more than the limit of {LIMITS['mesh vertices']} mesh vertices",
-                            table="mesh", key="options")
+            raise _Bad(f"{n} vertices is more than the limit of {LIMITS['mesh vertices']} mesh vertices")
     if name == "disc" and kwargs.get("inner", 0.25) >= kwargs.get("outer", 0.5):
-        raise ctx.error("inner must be smaller than outer", table="mesh", key="options")
+        raise _Bad("inner must be smaller than outer")
+    return kwargs
+
+
+def _example_mesh(ctx: _Ctx, name, options: dict):
+    if not isinstance(name, str) or name not in EXAMPLES:
+        raise ctx.error(f"unknown example {show(name)} (valid: {', '.join(sorted(EXAMPLES))})", table="mesh",
+                        key="example")
+    kwargs = ctx.check(example_options, name, options, table="mesh", key="options")
     module, func = EXAMPLES[name]
     with VtkMessages() as messages:
         try:

@@ -207,10 +207,11 @@ def mutate_structure(rng: random.Random, doc: dict, bad_meshes: list[str]) -> tu
     """One structural mutation: (new document, what was done, the (table, key) it touched)."""
     doc = copy.deepcopy(doc)
     paths = _paths(doc)
+    old_mesh = doc.get("mesh") if isinstance(doc.get("mesh"), dict) else {}
     kind = rng.choice(["delete", "replace", "replace", "replace", "unknown", "length", "duplicate", "option",
                        "mesh", "table"])
     if kind == "mesh" and bad_meshes:
-        doc["mesh"] = {"path": rng.choice(bad_meshes), **{k: v for k, v in doc.get("mesh", {}).items()
+        doc["mesh"] = {"path": rng.choice(bad_meshes), **{k: v for k, v in old_mesh.items()
                                                          if k not in ("example", "path", "options")}}
         return doc, "mesh path -> broken mesh file", ("mesh", "path")
     if kind == "option":
@@ -218,7 +219,7 @@ def mutate_structure(rng: random.Random, doc: dict, bad_meshes: list[str]) -> tu
 
         name = rng.choice(sorted(EXAMPLES))
         keywords = example_keywords(name)
-        mesh = {k: v for k, v in doc.get("mesh", {}).items() if k not in ("path", "options")}
+        mesh = {k: v for k, v in old_mesh.items() if k not in ("path", "options")}
         mesh["example"] = name
         if keywords and rng.random() < 0.9:
             key = rng.choice(sorted(keywords))
