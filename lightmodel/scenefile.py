@@ -636,18 +636,26 @@ def _plain(v):
 
 
 # --------------------------------------------------------------------------- meshes
+def _r(o: dict, key: str) -> int:
+    """A resolution as VTK uses it: below its minimum (3 to 8, by source) VTK clamps it up."""
+    return max(int(o[key]), 8)
+
+
 #: Upper bounds on the vertices each example makes from its options.
 _VERTEX_BOUNDS = {
-    "sphere": lambda o: o["theta_resolution"] * o["phi_resolution"] + 2,
+    "sphere": lambda o: (_r(o, "theta_resolution") * max(o["phi_resolution"] - 2, 0) + 2
+                         if (o["start_theta"], o["end_theta"], o["start_phi"], o["end_phi"]) == (0, 360, 0, 180)
+                         and o["theta_resolution"] >= 3 and o["phi_resolution"] >= 3
+                         else (_r(o, "theta_resolution") + 1) * _r(o, "phi_resolution") + 2),
     "cube": lambda o: 24,
-    "cylinder": lambda o: 4 * o["resolution"] + 2,
-    "cone": lambda o: o["resolution"] + 1,
-    "plane": lambda o: (o["i_resolution"] + 1) * (o["j_resolution"] + 1),
-    "arrow": lambda o: 4 * (o["tip_resolution"] + o["shaft_resolution"]) + 10,
-    "disc": lambda o: (o["r_res"] + 1) * o["c_res"],
+    "cylinder": lambda o: 4 * _r(o, "resolution") + 2,
+    "cone": lambda o: _r(o, "resolution") + 1,
+    "plane": lambda o: (_r(o, "i_resolution") + 1) * (_r(o, "j_resolution") + 1),
+    "arrow": lambda o: 4 * (_r(o, "tip_resolution") + _r(o, "shaft_resolution")) + 10,
+    "disc": lambda o: (_r(o, "r_res") + 1) * _r(o, "c_res"),
     "icosphere": lambda o: 10 * 4 ** min(o["nsub"], 16) + 2,
-    "torus": lambda o: o["u_res"] * o["v_res"],
-    "superquadric": lambda o: 2 * (o["theta_resolution"] + 8) * (o["phi_resolution"] + 8),
+    "torus": lambda o: _r(o, "u_res") * _r(o, "v_res"),
+    "superquadric": lambda o: 2 * (_r(o, "theta_resolution") + 8) * (_r(o, "phi_resolution") + 8),
 }
 #: Positive lengths: zero or negative sizes make an empty or inside-out mesh.
 _POSITIVE = {"radius", "height", "x_length", "y_length", "z_length", "i_size", "j_size", "outer", "tip_length",

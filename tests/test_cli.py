@@ -210,7 +210,7 @@ BAD = {
                                 ["[mesh] options", "phi_resolution", "from 0 to 4096",
                                  "limit on mesh resolution per axis"]),
     "option vertex limit": ('[mesh]\nexample = "sphere"\noptions = { theta_resolution = 4000, '
-                            'phi_resolution = 4000 }\n', ["[mesh] options", "16000002 vertices",
+                            'phi_resolution = 4000 }\n', ["[mesh] options", "15992002 vertices",
                                                            "limit of 10000000 mesh vertices"]),
     "option choice": ('[mesh]\nexample = "sphere"\noptions = { tessellation = "quads" }\n',
                       ["tessellation", "triangle, phi_theta"]),

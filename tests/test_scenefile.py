@@ -1,0 +1,168 @@
+"""lightmodel.scenefile: the checks, the limits and the mesh-file reader, piece by piece."""
+
+from __future__ import annotations
+
+import inspect
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+import pyvista as pv
+
+from lightmodel import scenefile as sf
+from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
+
+SCENES = Path(__file__).resolve().parent.parent / "scenes"
+
+
+def _scene(tmp_path, text, name="s.toml"):
+    p = tmp_path / name
+    p.write_text(textwrap.dedent(text).lstrip())
+    return p
+
+
+# --------------------------------------------------------------------------- limits admit what must be admitted
+def test_limits_admit_the_bundled_scenes_and_the_benchmark_sizes():
+    for p in SCENES.glob("*.toml"):
+        sf.load_scene(p)  # raises SceneError otherwise
+    # bench_render's 1e7-vertex sphere and the largest benchmark window
+    r = int(round(np.sqrt(10_000_000)))
+    assert sf.example_options("sphere", {"theta_resolution": r, "phi_resolution": r + 2})
+    assert sf.check_window_size([3840, 2160]) == (3840, 2160)
+    assert sf.LIMITS["mesh vertices"] >= 10_000_000
+
+
+@pytest.mark.parametrize("name", sorted(sf._VERTEX_BOUNDS))
+def test_vertex_bounds_bound_the_meshes_made(name, rng):
+    """The bound checked before building is at least the vertex count of the mesh built."""
+    keywords = sf.example_keywords(name)
+    ints = [k for k, (kind, _) in keywords.items() if kind == "int"]
+    module, func = sf.EXAMPLES[name]
+    fn = getattr(pv, func)
+    for _ in range(6):
+        opts = {k: int(rng.integers(0, 7 if k == "nsub" else 60)) for k in ints}
+        if name == "sphere" and rng.random() < 0.5:
+            opts.update(start_phi=10.0, end_theta=200.0)
+        kwargs = sf.example_options(name, opts)
+        full = {k: d for k, (_, d) in keywords.items()}
+        full.update(kwargs)
+        made = fn(**kwargs).n_points
+        assert sf._VERTEX_BOUNDS[name](full) >= made, (name, opts, made)
+
+
+@pytest.mark.parametrize("name", sorted(sf.EXAMPLES))
+def test_example_keywords_follow_the_signature(name):
+    """Every keyword of the example's function is settable (so a pyvista change shows up here)."""
+    module, func = sf.EXAMPLES[name]
+    fn = getattr(__import__(module, fromlist=[func]), func)
+    params = {k for k, p in inspect.signature(fn).parameters.items() if p.kind != p.VAR_KEYWORD}
+    if name == "torus":
+        params |= set(inspect.signature(pv.surface_from_para).parameters) - {"parametric_function"}
+    assert set(sf.example_keywords(name)) == params
+
+
+# --------------------------------------------------------------------------- options pass through
+@pytest.mark.parametrize("key, values", [("shading", SHADINGS), ("backend", BACKENDS),
+                                         ("color_space", COLOR_SPACES)])
+def test_every_option_of_lm_apply_is_accepted_and_passed_on(key, values, tmp_path):
+    for value in values:
+        scene = sf.load_scene(_scene(tmp_path, f'{key} = "{value}"\ntolerance = 2.5\n'))
+        assert scene["apply"] == {key: value, "tolerance": 2.5}
+    scene = sf.load_scene(_scene(tmp_path, "window_size = [64, 48]\n"))
+    assert scene["apply"] == {}  # absent keys take lm.apply's defaults
+
+
+# --------------------------------------------------------------------------- messages
+def test_error_line_is_capped_whatever_the_path_and_key(tmp_path):
+    long = tmp_path / ("d" * 150)
+    long.mkdir()
+    p = long / "s.toml"
+    p.write_text(f'[material]\n"{"k" * 500}" = 1\n')
+    with pytest.raises(sf.SceneError) as info:
+        sf.load_scene(p)
+    line = f"lightmodel: {info.value}"
+    assert len(line) <= sf.MAX_MESSAGE and "\n" not in line
+    assert "s.toml" in line and "[material]" in line and "unknown key" in line
+
+
+def test_values_are_shown_short():
+    assert sf.show(list(range(10 ** 6))) == "[0, 1, 2, 3, 4, 5, ...]"
+    deep = [1]
+    for _ in range(5000):
+        deep = [deep]
+    assert len(sf.show(deep)) < 20
+    assert sf.show("a\nb\x00c") == "'a\\nb\\x00c'"
+    assert sf.one_line("a\n\tb\u202e") == "a b\\u202e"
+
+
+def test_camera_problems_by_hand():
+    assert sf.camera_problem((0, 0, 1), (0, 0, 1))
+    assert sf.camera_problem((1e10, 0, 0), (1e10 + 1e-3, 0, 0))  # relative separation 1e-13
+    assert sf.camera_problem((0, 0, 5e-12), (0, 0, 0)) is None  # a tiny scene is fine
+    assert sf.camera_problem((0, 0, 5), (0, 0, 0), (1e-9, 0, 1)) is not None  # 1e-9 rad off the view axis
+    assert sf.camera_problem((0, 0, 5), (0, 0, 0), (1e-3, 0, 1)) is None
+
+
+# --------------------------------------------------------------------------- mesh files
+def _ply(tmp_path, body: str, name="m.ply"):
+    p = tmp_path / name
+    p.write_bytes(body.encode())
+    return p
+
+
+PLY_HEAD = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n" \
+           "element face {faces}\nproperty list uchar int vertex_indices\nend_header\n"
+
+
+def test_mesh_file_read_in_a_child_equals_pyvista(tmp_path):
+    ball = pv.Sphere(theta_resolution=10, phi_resolution=8)
+    for ext in (".vtp", ".ply", ".stl", ".obj", ".vtk"):
+        p = tmp_path / f"ball{ext}"
+        ball.save(p)
+        got = sf.read_mesh_file(p)
+        want = pv.read(p)
+        if not isinstance(want, pv.PolyData):
+            want = want.extract_surface(algorithm="dataset_surface")
+        np.testing.assert_array_equal(np.asarray(got.points), np.asarray(want.points))
+        assert got.n_cells == want.n_cells
+
+
+@pytest.mark.parametrize("name, body, words", [
+    ("zero-point faces.ply", PLY_HEAD.format(faces=2) + "0 0 0\n1 0 0\n0 1 0\n0\n0\n", "fewer than 3 points"),
+    ("ids past the end.ply", PLY_HEAD.format(faces=1) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n", "do not exist"),
+    ("nan.ply", PLY_HEAD.format(faces=1) + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "not finite"),
+    ("flat.ply", PLY_HEAD.format(faces=1) + "0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n", "zero area"),
+    ("garbage.stl", "\x00\x01garbage", "STL"),
+    ("empty.vtp", "", ""),
+])
+def test_broken_mesh_files_give_one_line(tmp_path, name, body, words):
+    with pytest.raises(sf.MeshFileError) as info:
+        sf.read_mesh_file(_ply(tmp_path, body, name))
+    msg = str(info.value)
+    assert msg and "\n" not in msg and len(msg) < 300 and words in msg
+
+
+def test_a_header_declaring_billions_is_refused_before_reading(tmp_path, capsys):
+    p = _ply(tmp_path, PLY_HEAD.replace("vertex 3", "vertex 4000000000").format(faces=1) + "0 0 0\n", "big.ply")
+    s = _scene(tmp_path, '[mesh]\npath = "big.ply"\n')
+    with pytest.raises(sf.SceneError, match="declares 4000000000 vertices, more than the limit of 10000000"):
+        sf.load_scene(s)
+    assert sf.declared_vertices(p) == 4_000_000_000
+
+
+def test_reader_past_its_time_is_stopped(tmp_path):
+    p = tmp_path / "ball.vtp"
+    pv.Sphere().save(p)
+    with pytest.raises(sf.MeshFileError, match="ran past the limit of 1e-06 s"):
+        sf.read_mesh_file(p, timeout=1e-6)
+
+
+def test_cells_problem_accepts_every_example():
+    for name in sf.EXAMPLES:
+        module, func = sf.EXAMPLES[name]
+        mesh = getattr(__import__(module, fromlist=[func]), func)()
+        if not isinstance(mesh, pv.PolyData):
+            mesh = mesh.extract_surface(algorithm="dataset_surface")
+        assert sf.cells_problem(mesh) is None, name
+        assert sf.mesh_problem(mesh) is None, name
