@@ -1167,10 +1167,12 @@ def read_mesh_file(path, *, timeout: float | None = None):
     with tempfile.TemporaryDirectory(prefix="lightmodel-mesh-") as tmp:
         result = Path(tmp) / "mesh.vtp"
         err = Path(tmp) / "error.txt"
+        done_r, done_w = os.pipe()  # closed by the child's exit, however it ends: wakes the parent at once
         pid = os.fork()
         if pid == 0:  # pragma: no cover - the child, measured by the parent's tests
             code = 1
             try:
+                os.close(done_r)
                 _limit_memory()
                 fd = os.open(os.path.join(tmp, "stderr.txt"), os.O_WRONLY | os.O_CREAT, 0o600)
                 os.dup2(fd, 2)
@@ -1189,7 +1191,11 @@ def read_mesh_file(path, *, timeout: float | None = None):
                     err.write_text(str(exc) if isinstance(exc, MeshFileError) else f"{type(exc).__name__}: {exc}")
             finally:
                 os._exit(code)
-        status = _wait(pid, timeout)
+        os.close(done_w)
+        try:
+            status = _wait(pid, timeout, done_r)
+        finally:
+            os.close(done_r)
         printed = (Path(tmp) / "stderr.txt").read_text("utf-8", "replace") if (Path(tmp) / "stderr.txt").exists() \
             else ""
         report = vtk_report(printed)
@@ -1229,23 +1235,17 @@ def _limit_memory() -> None:  # pragma: no cover - in the reader's child
         pass
 
 
-def _wait(pid: int, timeout: float):
-    import time
+def _wait(pid: int, timeout: float, done: int):
+    """The child's exit status, or "timeout" (the child killed) after ``timeout`` seconds."""
+    import select
+    import signal
 
-    deadline = time.monotonic() + timeout
-    delay = 0.002
-    while True:
-        done, status = os.waitpid(pid, os.WNOHANG)
-        if done:
-            return status
-        if time.monotonic() > deadline:
-            import signal
-
-            os.kill(pid, signal.SIGKILL)
-            os.waitpid(pid, 0)
-            return "timeout"
-        time.sleep(delay)
-        delay = min(delay * 2, 0.05)
+    ready, _, _ = select.select([done], [], [], timeout)
+    if not ready:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+        return "timeout"
+    return os.waitpid(pid, 0)[1]
 
 
 def _read_and_reduce(path: Path):
