@@ -314,8 +314,11 @@ def _choice(v, options) -> str:
     return v
 
 
-def _colour(v, *, unit_interval=True):
-    """A colour as the lightmodel API takes it: a number, 3 numbers or a colour name."""
+def _colour(v, *, unit_interval=True, as_triple=False):
+    """A colour as the lightmodel API takes it: a number, 3 numbers or a colour name.
+
+    ``as_triple``: a grey number becomes ``[v, v, v]`` (for pyvista, which takes no single numbers).
+    """
     if isinstance(v, str):
         if len(v) > 64:
             raise _Bad(f"not a colour pyvista knows: {show(v)}")
@@ -329,7 +332,7 @@ def _colour(v, *, unit_interval=True):
         return v
     if _is_number(v) and unit_interval:
         _number(v, lo=0.0, hi=1.0, what="a colour value")
-        return v
+        return v if not as_triple else [v, v, v]
     if isinstance(v, list) and len(v) == 3 and all(_is_number(c) for c in v):
         for c in v:
             _number(c, lo=0.0, hi=1.0, what="each colour channel")
@@ -463,7 +466,7 @@ def load_scene(path) -> dict:
                         if "tolerance" in doc else None)
     out["apply"] = {k: out[k] for k in ("shading", "backend", "color_space", "tolerance") if out[k] is not None}
     out["window_size"] = ctx.check(check_window_size, doc.get("window_size", [640, 480]), key="window_size")
-    out["background"] = ctx.check(_colour, doc.get("background", "white"), key="background")
+    out["background"] = ctx.check(_colour, doc.get("background", "white"), as_triple=True, key="background")
     for table in ("mesh", "material", "camera"):
         ctx.table(doc, table)
     lights = doc.get("lights")
@@ -787,7 +790,7 @@ def _load_mesh(ctx: _Ctx, table: dict):
             continue
         v = table[key]
         if key == "color":
-            kwargs[key] = ctx.check(_colour, v, table="mesh", key=key)
+            kwargs[key] = ctx.check(_colour, v, as_triple=True, table="mesh", key=key)
         elif key in ("smooth_shading", "show_edges"):
             kwargs[key] = ctx.check(_boolean, v, table="mesh", key=key)
         elif key == "opacity":

@@ -255,3 +255,80 @@ def test_missing_output_folder(tmp_path, capsys):
 def test_output_required(tmp_path, capsys):
     code, _, err = _run(["render", tmp_path / "s.toml"], capsys)
     assert code == 2 and "--output" in err
+
+
+def test_grey_numbers_are_colours_for_pyvista_keys_too(tmp_path, capsys):
+    require_gl()
+    path = _write(tmp_path, """
+        window_size = [32, 24]
+        background = 0
+        [mesh]
+        color = 1
+    """)
+    scene = cli.load_scene(path)
+    assert scene["background"] == [0, 0, 0] and scene["mesh_kwargs"]["color"] == [1, 1, 1]
+    code, _, err = _run(["render", path, tmp_path / "g.png"], capsys)
+    assert code == 0, err
+
+
+def test_output_positional_or_option(tmp_path, capsys):
+    path = _write(tmp_path, "window_size = [32, 24]\n")
+    code, _, err = _run(["render", path, tmp_path / "a.png", "-o", tmp_path / "b.png"], capsys)
+    assert code == 2 and "not both" in err and err.count("\n") == 1
+    code, _, err = _run(["render", path], capsys)
+    assert code == 2 and "no output file" in err
+
+
+@pytest.mark.parametrize("option, values", [("--shading", SHADINGS), ("--backend", BACKENDS),
+                                            ("--color-space", COLOR_SPACES)])
+def test_cli_options_accept_every_value_of_lm_apply(option, values, tmp_path, capsys, monkeypatch):
+    seen = []
+    monkeypatch.setattr(cli, "render_scene", lambda scene, out: seen.append(dict(scene["apply"])))
+    path = _write(tmp_path, "window_size = [32, 24]\n")
+    for value in values:
+        code, _, err = _run(["render", path, tmp_path / "x.png", option, value, "--tolerance", "3"], capsys)
+        assert code == 0, err
+        assert seen[-1] == {option[2:].replace("-", "_"): value, "tolerance": 3.0}
+    code, _, err = _run(["render", path, tmp_path / "x.png", option, "nonsense"], capsys)
+    assert code == 2 and err.count("\n") == 1 and "invalid choice" in err
+    code, _, err = _run(["render", path, tmp_path / "x.png", "--tolerance", "nan"], capsys)
+    assert code == 2 and "--tolerance" in err
+
+
+def test_render_help_names_the_limits(capsys):
+    code, out, _ = _run(["render", "--help"], capsys)
+    assert code == 0
+    for words in ("10000000", "4096", "8192", "16777216", "64 [[lights]]", "mesh file seconds", "color_space",
+                  "tolerance", "Exit status"):
+        assert words in out, words
+
+
+@pytest.mark.parametrize("shading", SHADINGS)
+def test_every_shading_renders_from_a_scene_file(shading, tmp_path, capsys):
+    require_gl()
+    path = _write(tmp_path, f"""
+        shading = "{shading}"
+        window_size = [48, 36]
+        [material]
+        diffuse = "tab:blue"
+        [[lights]]
+        type = "point"
+        position = [2, 2, 3]
+    """)
+    code, _, err = _run(["render", path, tmp_path / "s.png"], capsys)
+    assert code == 0, err
+    from PIL import Image
+
+    img = np.asarray(Image.open(tmp_path / "s.png"))
+    assert np.ptp(img[..., :3]) > 30
+
+
+def test_mesh_file_that_crashes_vtk_ends_in_one_line(tmp_path, capsys):
+    """Faces of zero points segfault VTK's filters in-process; read in the child, they are one line."""
+    (tmp_path / "zero.ply").write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                       "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                                       "end_header\n0 0 0\n1 0 0\n0 1 0\n0\n0\n")
+    path = _write(tmp_path, '[mesh]\npath = "zero.ply"\n')
+    code, _, err = _run(["render", path, tmp_path / "z.png"], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "line 2: [mesh] path: cannot read 'zero.ply': the mesh has 2 faces with fewer than 3 points" in err
