@@ -36,6 +36,10 @@ __all__ = ["main", "SceneError", "load_scene", "render_scene", "EXAMPLES"]
 
 
 # --------------------------------------------------------------------------- entry point
+#: What pyvista's screenshot writes.
+_IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
+
+
 class _OneLineParser(argparse.ArgumentParser):
     """argparse, with its usage errors on one line."""
 
@@ -109,6 +113,13 @@ def _render(args) -> int:
     out = Path(output)
     if not out.parent.is_dir():
         raise SceneError(args.scene, f"the output folder {scenefile.one_line(out.parent, 120)} does not exist")
+    if out.is_dir():
+        raise SceneError(args.scene, f"the output {scenefile.one_line(out, 120)} is a folder, not a file name")
+    if out.suffix.lower() not in _IMAGE_SUFFIXES:
+        raise SceneError(args.scene, f"the output {scenefile.one_line(out.name, 80)} must end in "
+                                     f"{', '.join(_IMAGE_SUFFIXES)}")
+    if not os.access(out.parent, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
+        raise SceneError(args.scene, f"cannot write {scenefile.one_line(out, 120)}: permission denied")
     logged = scenefile.LogRecords()
     root = logging.getLogger()
     root.addHandler(logged)

@@ -332,3 +332,10 @@ def test_mesh_file_that_crashes_vtk_ends_in_one_line(tmp_path, capsys):
     code, _, err = _run(["render", path, tmp_path / "z.png"], capsys)
     assert code == 2 and err.count("\n") == 1
     assert "line 2: [mesh] path: cannot read 'zero.ply': the mesh has 2 faces with fewer than 3 points" in err
+
+
+def test_output_must_be_a_writable_image_file(tmp_path, capsys):
+    path = _write(tmp_path, "window_size = [32, 24]\n")
+    for out, words in ((tmp_path, "is a folder"), (tmp_path / "x.txt", "must end in .png")):
+        code, _, err = _run(["render", path, out], capsys)
+        assert code == 2 and words in err and err.count("\n") == 1, err
