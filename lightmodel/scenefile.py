@@ -1303,10 +1303,14 @@ def render_scene(scene: dict, output, *, off_screen: bool = True):
         apply_kwargs = scene.get("apply") or {k: scene[k] for k in ("shading", "backend", "color_space", "tolerance")
                                               if scene.get(k) is not None}
         path = scene.get("path", "scene")
+        from .backends import BackendUnavailable
+
         try:
             lm.apply(actor, material=scene["material"], lights=scene["lights"], **apply_kwargs)
-        except (TypeError, ValueError) as exc:  # lm.apply refuses a combination, before rendering
+        except (TypeError, ValueError, BackendUnavailable) as exc:  # lm.apply refuses, before rendering
             msg = str(exc)
+            if isinstance(exc, BackendUnavailable):
+                msg = f"the {apply_kwargs.get('backend', 'shader')} backend cannot draw this scene: {msg}"
             key = next((k for k in apply_kwargs if k in msg), None)
             raise SceneError(path, msg, key=key, line=_find_line(scene.get("text", ""), None, key)
                              if key else None) from None

@@ -339,3 +339,17 @@ def test_output_must_be_a_writable_image_file(tmp_path, capsys):
     for out, words in ((tmp_path, "is a folder"), (tmp_path / "x.txt", "must end in .png")):
         code, _, err = _run(["render", path, out], capsys)
         assert code == 2 and words in err and err.count("\n") == 1, err
+
+
+def test_a_backend_that_cannot_draw_the_scene_is_one_line(tmp_path, capsys):
+    require_gl()
+    path = _write(tmp_path, """
+        shading = "phong"
+        backend = "shader"
+        window_size = [32, 24]
+        [mesh]
+        example = "airplane"
+    """)
+    code, _, err = _run(["render", path, tmp_path / "a.png"], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "line 2: backend: the shader backend cannot draw this scene" in err and "point normals" in err
