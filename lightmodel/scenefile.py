@@ -1311,7 +1311,8 @@ def render_scene(scene: dict, output, *, off_screen: bool = True):
             msg = str(exc)
             if isinstance(exc, BackendUnavailable):
                 msg = f"the {apply_kwargs.get('backend', 'shader')} backend cannot draw this scene: {msg}"
-            key = next((k for k in apply_kwargs if k in msg), None)
+            key = "backend" if isinstance(exc, BackendUnavailable) and "backend" in apply_kwargs else \
+                next((k for k in apply_kwargs if k in msg), None)
             raise SceneError(path, msg, key=key, line=_find_line(scene.get("text", ""), None, key)
                              if key else None) from None
         _set_camera(pl, scene["camera"], scene["mesh"], path)
