@@ -24,7 +24,9 @@ rendered cannot fork safely: Mesa's threads stay behind), ``W`` children at a
 time (default: one per core), each with 20 s of wall time. Outcomes:
 
 ``image``
-    exit 0, a PNG with more than one colour, nothing on stderr but
+    exit 0, a PNG with more than one colour (or of one colour, where the
+    mesh shows once the background is made magenta: a mesh lit to the
+    background's colour, e.g. white on white), nothing on stderr but
     one-line warnings;
 ``error``
     exit 2 and one line of at most 300 characters naming the file;
@@ -406,6 +408,9 @@ def classify(case: dict, status, out_dir: Path, wall: float) -> dict:
 
             img = np.asarray(Image.open(png))[..., :3]
             res["outcome"] = "blank" if np.ptp(img.reshape(-1, 3), axis=0).max() == 0 else "image"
+            if res["outcome"] == "blank" and _drawn_on_magenta(case, out_dir):
+                res["outcome"] = "image"  # the mesh was drawn, in the background's colour (valid values)
+                res["same_as_background"] = True
     elif code == 2:
         if len(lines) != 1:
             res["outcome"] = "multi-line"
@@ -423,6 +428,43 @@ def classify(case: dict, status, out_dir: Path, wall: float) -> dict:
     if png.exists():
         png.unlink()
     return res
+
+
+def _drawn_on_magenta(case: dict, out_dir: Path) -> bool:
+    """Whether the mesh shows once the (valid) scene's background is magenta: a blank image only by colour."""
+    doc = tomllib.loads(Path(case["file"]).read_bytes().decode("utf-8"))
+    doc["background"] = "#ff00ff"
+    probe = dict(case, file=str(out_dir / (Path(case["file"]).stem + "_magenta.toml")), key=None)
+    Path(probe["file"]).write_text(dumps(doc), encoding="utf-8")
+    mesh_path = doc.get("mesh", {}).get("path") if isinstance(doc.get("mesh"), dict) else None
+    if isinstance(mesh_path, str) and not Path(mesh_path).is_absolute():  # relative to the scene's folder
+        doc["mesh"]["path"] = str(Path(case["file"]).parent / mesh_path)
+        Path(probe["file"]).write_text(dumps(doc), encoding="utf-8")
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover
+        try:
+            _child(probe, out_dir)
+        finally:
+            os._exit(95)
+    deadline = time.monotonic() + HANG_SECONDS
+    while True:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        if time.monotonic() > deadline:
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            return False
+        time.sleep(0.01)
+    png = out_dir / (Path(probe["file"]).stem + ".png")
+    if not (os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0 and png.exists()):
+        return False
+    import numpy as np
+    from PIL import Image
+
+    img = np.asarray(Image.open(png))[..., :3].reshape(-1, 3)
+    png.unlink()
+    return bool(np.any(np.any(img != (255, 0, 255), axis=1)))
 
 
 def run(cases: list[dict], workers: int | None = None, out_dir: Path | None = None, progress=None) -> list[dict]:
@@ -495,6 +537,7 @@ def summary(results: list[dict]) -> dict:
         "errors_with_a_mutated_key": len(keyed),
         "errors_naming_it": sum(r["names_key"] for r in keyed),
         "by_mutation": {f"{m} -> {o}": c for (m, o), c in sorted(by_mutation.items())},
+        "images_the_background_colour": sum(bool(r.get("same_as_background")) for r in results),
         "slowest_s": max((r["wall"] for r in results), default=0.0),
         "failures": [r for r in results if r["outcome"] not in ("image", "error")],
     }
