@@ -78,8 +78,8 @@ def main(argv=None) -> int:
     for n in (int(x) for x in a.sizes.split(",")):
         res = time_reads(n, a.runs, a.format)
         ratio, lo, hi = _bootstrap_ratio(res["child"], res["in_process"])
-        print(f"{res['vertices']:>10} {1e3 * np.median(res['child']):>10.1f} {1e3 * np.median(res['in_process']):>14.1f}"
-              f" {ratio:>7.2f}  [{lo:.2f}, {hi:.2f}]")
+        child, inproc = 1e3 * np.median(res["child"]), 1e3 * np.median(res["in_process"])
+        print(f"{res['vertices']:>10} {child:>10.1f} {inproc:>14.1f} {ratio:>7.2f}  [{lo:.2f}, {hi:.2f}]")
     return 0
 
 

@@ -89,8 +89,8 @@ from .inputs import show
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
 
 __all__ = ["SceneError", "load_scene", "render_scene", "check_window_size", "camera_problem", "mesh_problem",
-           "read_mesh_file", "MeshFileError", "cells_problem", "view_problem", "vtk_report", "show", "one_line", "example_keywords", "example_options", "EXAMPLES",
-           "LIMITS", "MAX_MESSAGE"]
+           "read_mesh_file", "MeshFileError", "cells_problem", "view_problem", "vtk_report", "show", "one_line",
+           "example_keywords", "example_options", "EXAMPLES", "LIMITS", "MAX_MESSAGE"]
 
 #: Built-in meshes: pyvista geometric sources and the examples shipped inside pyvista.
 EXAMPLES = {

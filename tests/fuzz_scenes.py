@@ -264,7 +264,8 @@ def mutate_text(rng: random.Random, text: str) -> tuple[bytes, str]:
                        "crlf"])
     at = rng.randrange(len(data) + 1)
     if kind == "utf8":
-        return data[:at] + rng.choice([b"\xff", b"\xc3\x28", b"\xed\xa0\x80", b"\xf8\x88\x80\x80\x80"]) + data[at:], kind
+        bad = rng.choice([b"\xff", b"\xc3\x28", b"\xed\xa0\x80", b"\xf8\x88\x80\x80\x80"])
+        return data[:at] + bad + data[at:], kind
     if kind == "nul":
         return data[:at] + b"\x00" + data[at:], kind
     if kind == "flip" and data:
