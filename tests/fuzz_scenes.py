@@ -234,7 +234,7 @@ def mutate_structure(rng: random.Random, doc: dict, bad_meshes: list[str]) -> tu
         table = rng.choice(["mesh", "material", "camera", "lights"])
         doc[table] = _odd(rng)
         return doc, f"table {table} -> value", (None, table)
-    if kind == "duplicate" and doc.get("lights"):
+    if kind == "duplicate" and isinstance(doc.get("lights"), list) and doc["lights"]:
         doc["lights"] = doc["lights"] * rng.choice([2, 20, 300])
         return doc, "lights duplicated", (None, "lights")
     if kind == "unknown":
@@ -338,8 +338,11 @@ def make_cases(n: int, seed: int, folder: Path) -> list[dict]:
         if rng.random() < 0.7:
             mutant, what, (table, key) = mutate_structure(rng, doc, bad)
             if rng.random() < 0.15:  # now and then two mutations
-                mutant, what2, _ = mutate_structure(rng, mutant, bad)
-                what, table, key = f"{what} + {what2}", None, None
+                try:
+                    mutant, what2, _ = mutate_structure(rng, mutant, bad)
+                    what, table, key = f"{what} + {what2}", None, None
+                except (TypeError, AttributeError, KeyError, IndexError, ValueError):
+                    pass  # the first mutation left nothing the second can work on
             try:
                 path.write_text(dumps(mutant), encoding="utf-8")
             except (TypeError, RecursionError):
