@@ -1188,7 +1188,7 @@ def read_mesh_file(path, *, timeout: float | None = None):
                     problem = cells_problem(mesh) or mesh_problem(mesh)  # here: a bad mesh may crash VTK
                     if problem:
                         raise MeshFileError(problem)
-                    mesh.save(str(result), binary=True)
+                    _write_raw(mesh, result)
                     code = 0
                 except BaseException as exc:  # noqa: BLE001 - the child reports every failure as one line
                     err.write_text(str(exc) if isinstance(exc, MeshFileError) else f"{type(exc).__name__}: {exc}")
@@ -1236,6 +1236,20 @@ def _limit_memory() -> None:  # pragma: no cover - in the reader's child
         resource.setrlimit(resource.RLIMIT_AS, (limit, resource.getrlimit(resource.RLIMIT_AS)[1]))
     except (ImportError, OSError, ValueError):
         pass
+
+
+def _write_raw(mesh, path: Path) -> None:  # pragma: no cover - in the reader's child
+    """Write a PolyData as VTK XML with raw appended data: no compression, no base64 (the fastest to hand back)."""
+    import vtk
+
+    w = vtk.vtkXMLPolyDataWriter()
+    w.SetFileName(str(path))
+    w.SetInputData(mesh)
+    w.SetDataModeToAppended()
+    w.EncodeAppendedDataOff()
+    w.SetCompressorTypeToNone()
+    if not w.Write():
+        raise MeshFileError("could not hand the mesh back from the reader's process")
 
 
 def _wait(pid: int, timeout: float, done: int):
