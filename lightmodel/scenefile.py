@@ -794,7 +794,9 @@ def _load_mesh(ctx: _Ctx, table: dict):
         elif key in ("smooth_shading", "show_edges"):
             kwargs[key] = ctx.check(_boolean, v, table="mesh", key=key)
         elif key == "opacity":
-            kwargs[key] = ctx.check(_number, v, lo=0.0, lo_open=True, hi=1.0, table="mesh", key=key)
+            # below 1/255 an 8-bit image shows nothing of the mesh
+            kwargs[key] = ctx.check(_number, v, lo=1 / 255, hi=1.0, what="an opacity (visible in 8 bits)",
+                                    table="mesh", key=key)
         elif key == "cmap":
             kwargs[key] = ctx.check(_colormap, v, table="mesh", key=key)
         else:  # scalars: the name of an array of the mesh, checked once it is read
