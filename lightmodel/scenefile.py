@@ -1335,9 +1335,28 @@ def render_scene(scene: dict, output, *, off_screen: bool = True):
         problem = view_problem(pl, scene["mesh"])
         if problem:
             raise SceneError(path, problem, table="camera")
-        return pl.screenshot(str(output), return_img=True)
+        img = pl.screenshot(return_img=True)
+        if not drew_anything(pl):
+            raise SceneError(path, "nothing of the mesh is in the camera's view (it is around the camera, or "
+                                   "nearer than the near clipping plane): look at the mesh from outside it",
+                             table="camera")
+        from PIL import Image
+
+        Image.fromarray(img).save(str(output))
+        return img
     finally:
         pl.close()
+
+
+def drew_anything(plotter) -> bool:
+    """Whether the last render drew any fragment (the depth buffer is not all clear).
+
+    A mesh lit to the background's colour still counts: this reads depth, not colour.
+    """
+    import numpy as np
+
+    depth = plotter.get_image_depth(fill_value=np.nan)
+    return bool(np.any(np.isfinite(depth)))
 
 
 def _set_camera(pl, cam: dict, mesh, path) -> None:

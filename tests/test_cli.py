@@ -354,3 +354,40 @@ def test_a_backend_that_cannot_draw_the_scene_is_one_line(tmp_path, capsys):
     code, _, err = _run(["render", path, tmp_path / "a.png"], capsys)
     assert code == 2 and err.count("\n") == 1
     assert "line 2: backend: the shader backend cannot draw this scene" in err and "point normals" in err
+
+
+def test_a_camera_inside_the_mesh_that_sees_nothing_is_refused(tmp_path, capsys):
+    """The bounding box is in view, no fragment is drawn: no blank image, one line naming [camera]."""
+    require_gl()
+    path = _write(tmp_path, """
+        window_size = [64, 48]
+        [mesh]
+        example = "torus"
+        options = { ringradius = 1000000 }
+        [camera]
+        position = [0, -3, 1]
+        focal_point = [0, 0, 0]
+        view_up = [0, 0, 1]
+    """)
+    code, _, err = _run(["render", path, tmp_path / "t.png"], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "[camera]: nothing of the mesh is in the camera's view" in err
+    assert not (tmp_path / "t.png").exists()
+
+
+def test_a_mesh_lit_to_the_background_colour_is_an_image(tmp_path, capsys):
+    """White on white is drawn (depth is written): an image, exit 0."""
+    require_gl()
+    path = _write(tmp_path, """
+        window_size = [64, 48]
+        background = "white"
+        [material]
+        ambient = 1.0
+        [[lights]]
+        type = "ambient"
+    """)
+    code, _, err = _run(["render", path, tmp_path / "w.png"], capsys)
+    assert code == 0, err
+    from PIL import Image
+
+    assert np.all(np.asarray(Image.open(tmp_path / "w.png"))[..., :3] == 255)
