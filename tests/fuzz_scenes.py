@@ -3,6 +3,7 @@
 Run a campaign::
 
     python -m tests.fuzz_scenes N SEED [--workers W] [--keep DIR] [--json FILE]
+    python -m tests.fuzz_scenes --replay FILE.json     # the failures of an earlier run, again
 
 It mutates the bundled scenes (``scenes/*.toml``) and three scenes that read
 mesh files (a good one, broken ones, one with NaN points), structure and text:
@@ -549,8 +550,9 @@ def summary(results: list[dict]) -> dict:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m tests.fuzz_scenes", description=__doc__.split("\n\n")[0])
-    p.add_argument("n", type=int, help="how many mutated files")
-    p.add_argument("seed", type=int, help="the random seed (the same seed makes the same files)")
+    p.add_argument("n", type=int, nargs="?", default=0, help="how many mutated files")
+    p.add_argument("seed", type=int, nargs="?", default=0, help="the random seed (the same seed makes the same files)")
+    p.add_argument("--replay", type=Path, help="re-run the failures of an earlier --json report (its kept files)")
     p.add_argument("--workers", type=int, default=None, help="children at a time (default: one per core)")
     p.add_argument("--keep", type=Path, help="keep the files in this folder")
     p.add_argument("--json", type=Path, help="write the full results here")
@@ -559,7 +561,13 @@ def main(argv=None) -> int:
     folder = a.keep or Path(tempfile.mkdtemp(prefix="fuzz-scenes-"))
     folder.mkdir(parents=True, exist_ok=True)
     t0 = time.monotonic()
-    cases = make_cases(a.n, a.seed, folder)
+    if a.replay:
+        old = json.loads(a.replay.read_text())
+        cases = [{k: r[k] for k in ("file", "seed", "mutation", "table", "key")} for r in old["results"]
+                 if r["outcome"] not in ("image", "error")]
+        a.n, a.seed = len(cases), old["summary"]["seed"]
+    else:
+        cases = make_cases(a.n, a.seed, folder)
     done = Counter()
 
     def progress(r):
