@@ -189,8 +189,8 @@ class SceneError(Exception):
     def __str__(self):
         room = MAX_MESSAGE - len("lightmodel: ")
         name = _one_line(str(self.path))
-        if len(name) > 100:
-            name = "…" + name[-99:]
+        if len(name) > 160:  # the end of a long path: the file's name, its folders' names nearest it
+            name = "…" + name[-159:]
         parts = [name]
         if self.line is not None:
             parts.append(f"line {self.line}")

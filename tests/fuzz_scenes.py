@@ -421,7 +421,8 @@ def classify(case: dict, status, out_dir: Path, wall: float) -> dict:
             res["outcome"] = "multi-line"
         elif len(lines[0]) > 300:
             res["outcome"] = "long-line"
-        elif not lines[0].startswith(f"lightmodel: {case['file']}"):
+        elif not (lines[0].startswith(f"lightmodel: {case['file']}: ")
+                  or lines[0].startswith("lightmodel: …") and f"{Path(case['file']).name}: " in lines[0]):
             res["outcome"] = "unnamed"
         else:
             res["outcome"] = "error"

@@ -40,7 +40,8 @@ def test_fixed_sample_ends_in_an_image_or_one_named_line(tmp_path):
         lines = r["stderr"].splitlines()
         if r["outcome"] == "error":
             assert r["code"] == 2 and len(lines) == 1 and len(lines[0]) <= 300
-            assert lines[0].startswith(f"lightmodel: {r['file']}: ")
+            assert lines[0].startswith(f"lightmodel: {r['file']}: ") or (
+                lines[0].startswith("lightmodel: …") and f"{Path(r['file']).name}: " in lines[0])  # a long path
         else:
             assert r["code"] == 0 and all(ln.startswith("lightmodel: warning: ") for ln in lines)
     outcomes = {r["outcome"] for r in results}
