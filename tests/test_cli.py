@@ -14,6 +14,7 @@ import pytest
 
 from conftest import require_gl
 from lightmodel import cli
+from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
@@ -137,15 +138,15 @@ BAD = {
     "syntax": ("[material]\ndiffuse = = 0.5\n", ["TOML syntax error", "line 2"]),
     "syntax at end": ("[material]\ndiffuse = [0.5, 0.5\n", ["TOML syntax error", "line 2", "end of the file"]),
     "unknown top key": ('shadding = "phong"\n', ["shadding", "unknown key", "line 1"]),
-    "bad shading": ('shading = "smooth"\n', ["shading", "phong, gouraud, flat", "line 1"]),
-    "bad backend": ('backend = "cuda"\n', ["backend", "auto, shader, numpy"]),
-    "window size": ("window_size = [0, 10]\n", ["window_size", "positive"]),
+    "bad shading": ('shading = "smooth"\n', ["shading", ", ".join(SHADINGS), "line 1"]),
+    "bad backend": ('backend = "cuda"\n', ["backend", ", ".join(BACKENDS)]),
+    "window size": ("window_size = [0, 10]\n", ["window_size", "from 8 to 8192", "got 0"]),
     "background": ('background = "notacolour"\n', ["background", "colour"]),
     "material key": ("[material]\nambient = 0.1\nshine = 3\n", ["[material] shine", "unknown key", "line 3",
                                                                   "shininess"]),
     "material value": ("[material]\n\ndiffuse = 1.5\n", ["[material] diffuse", "line 3", "[0, 1]"]),
     "material colour": ('[material]\nspecular = "blurple"\n', ["[material] specular", "blurple"]),
-    "shininess": ("[material]\nshininess = -1\n", ["shininess", ">= 0"]),
+    "shininess": ("[material]\nshininess = -1\n", ["shininess", "in [0, 1e+06]", "got -1"]),
     "light type": ('[[lights]]\ntype = "laser"\n', ["lights #1", "laser", "directional, headlight"]),
     "light missing type": ("[[lights]]\nposition = [1, 2, 3]\n", ["lights #1", "type"]),
     "light key": ('[[lights]]\ntype = "point"\nposition = [0, 0, 1]\n\n[[lights]]\ntype = "point"\n'
@@ -157,11 +158,73 @@ BAD = {
                   ["cone_angle", "90"]),
     "mesh example": ('[mesh]\nexample = "teapot"\n', ["[mesh] example", "teapot", "sphere"]),
     "mesh missing file": ('[mesh]\npath = "nope.stl"\n', ["[mesh] path", "no such mesh file"]),
-    "mesh both": ('[mesh]\nexample = "sphere"\npath = "a.stl"\n', ["[mesh]", "exactly one"]),
+    "mesh both": ('[mesh]\nexample = "sphere"\npath = "a.stl"\n', ["[mesh]", "not both"]),
     "mesh options": ('[mesh]\nexample = "sphere"\noptions = { radiuss = 2 }\n', ["options", "radiuss"]),
     "camera": ("[camera]\nposition = [1, 2]\n", ["[camera] position", "3 numbers", "line 2"]),
     "camera key": ("[camera]\nfov = 30\n", ["[camera] fov", "unknown key"]),
-    "camera zoom": ("[camera]\nzoom = -1\n", ["[camera] zoom", "positive"]),
+    "camera zoom": ("[camera]\nzoom = -1\n", ["[camera] zoom", "in [0.001, 1000]", "got -1"]),
+    # hardening: every value checked, every message one line that names the key
+    "camera nan": ("[mesh]\nexample = \"sphere\"\n[camera]\nposition = [0, nan, 3]\n",
+                   ["line 4: [camera] position: must be finite, got [0, nan, 3]"]),
+    "camera inf": ("[camera]\nfocal_point = [0, 0, -inf]\n", ["[camera] focal_point", "finite"]),
+    "camera at focal point": ("[camera]\nposition = [1, 2, 3]\nfocal_point = [1, 2, 3]\n",
+                              ["[camera] position", "is at the focal_point"]),
+    "view_up along the view": ("[camera]\nposition = [0, 0, 5]\nfocal_point = [0, 0, 0]\nview_up = [0, 0, 2]\n",
+                               ["line 4: [camera] view_up", "parallel to the view direction"]),
+    "view_up zero": ("[camera]\nview_up = [0, 0, 0]\n", ["[camera] view_up", "zero vector"]),
+    "camera huge": ("[camera]\nposition = [1e300, 0, 0]\n", ["[camera] position", "±1e+18",
+                                                              "the limit on coordinates"]),
+    "camera looks away": ("[mesh]\nexample = \"sphere\"\n[camera]\nposition = [0, 0, 5]\n"
+                          "focal_point = [0, 0, 10]\n", ["[camera]", "behind the camera"]),
+    "camera off to the side": ("[camera]\nposition = [100, 0, 5]\nfocal_point = [100, 0, 0]\nview_up = [0, 1, 0]\n",
+                               ["[camera]", "outside the camera's view"]),
+    "not utf-8": (b"shading = \"phong\"\n# caf\xe9\n", ["line 2", "not UTF-8", "0xe9"]),
+    "deep nesting": ("x = " + "[" * 5000 + "]" * 5000 + "\n", ["nested too deeply"]),
+    "huge array": ("[material]\ndiffuse = [" + ", ".join(["0.5"] * 200_000) + "]\n",
+                   ["line 2: [material] diffuse", "must be a colour", "0.5, 0.5", "..."]),
+    "huge string": ("background = \"" + "x" * 100_000 + "\"\n", ["line 1: background", "not a colour", "xxx...xxx"]),
+    "unicode key": ("[material]\n\"diffüse\" = 0.5\n", ['[material] "diffüse"', "unknown key"]),
+    "bad colour one line": ('[mesh]\ncolor = "blurple"\n', ["[mesh] color", "not a colour pyvista knows"]),
+    "color_space": ('color_space = "cmyk"\n', ["line 1: color_space", "srgb, linear", "'cmyk'"]),
+    "tolerance": ("tolerance = nan\n", ["tolerance", "finite"]),
+    "tolerance type": ('tolerance = "low"\n', ["tolerance", "must be a number"]),
+    "window too big": ("window_size = [9000, 100]\n", ["window_size", "from 8 to 8192"]),
+    "window pixels": ("window_size = [8192, 8192]\n", ["window_size", "limit of 16777216 pixels"]),
+    "window float": ("window_size = [64.0, 48]\n", ["window_size", "no decimal point"]),
+    "too many lights": ('[[lights]]\ntype = "ambient"\n' * 65, ["lights", "65 lights", "limit of 64 lights"]),
+    "light position nan": ('[[lights]]\ntype = "point"\nposition = [0, nan, 1]\n',
+                           ["lights #1] position", "finite"]),
+    "light intensity": ('[[lights]]\ntype = "ambient"\nintensity = inf\n', ["lights #1] intensity", "finite"]),
+    "headlight direction": ('[[lights]]\ntype = "headlight"\ndirection = [0, 0, 1]\n',
+                            ["lights #1] direction", "unknown key"]),
+    "lights not tables": ("lights = [1, 2]\n", ["lights", "array of tables"]),
+    "table not a table": ("camera = 3\n", ["camera", "must be a table"]),
+    "option unknown": ('[mesh]\nexample = "cone"\noptions = { radiuss = 2 }\n',
+                       ["[mesh] options", "unknown option 'radiuss' for 'cone'", "resolution"]),
+    "option type": ('[mesh]\nexample = "sphere"\noptions = { theta_resolution = "many" }\n',
+                    ["[mesh] options", "theta_resolution", "must be an integer"]),
+    "option nan": ('[mesh]\nexample = "sphere"\noptions = { radius = nan }\n', ["[mesh] options", "radius",
+                                                                                  "finite"]),
+    "option negative radius": ('[mesh]\nexample = "sphere"\noptions = { radius = -1 }\n', ["radius", "in (0, 1e+18]", "got -1"]),
+    "option resolution limit": ('[mesh]\nexample = "sphere"\noptions = { phi_resolution = 65536 }\n',
+                                ["[mesh] options", "phi_resolution", "from 0 to 4096",
+                                 "limit on mesh resolution per axis"]),
+    "option vertex limit": ('[mesh]\nexample = "sphere"\noptions = { theta_resolution = 4000, '
+                            'phi_resolution = 4000 }\n', ["[mesh] options", "15992002 vertices",
+                                                           "limit of 10000000 mesh vertices"]),
+    "option choice": ('[mesh]\nexample = "sphere"\noptions = { tessellation = "quads" }\n',
+                      ["tessellation", "triangle, phi_theta"]),
+    "example takes no options": ('[mesh]\nexample = "airplane"\noptions = { scale = 2 }\n',
+                                 ["[mesh] options", "takes no options"]),
+    "mesh empty": ('[mesh]\nexample = "sphere"\noptions = { end_theta = 0.0 }\n', ["[mesh] options", "empty"]),
+    "mesh opacity": ('[mesh]\nopacity = 0\n', ["[mesh] opacity", "[0.00392157, 1]"]),
+    "mesh opacity tiny": ('[mesh]\nopacity = 1e-300\n', ["[mesh] opacity", "visible in 8 bits"]),
+    "mesh cmap": ('[mesh]\ncmap = "nocmap"\n', ["[mesh] cmap", "not a colormap"]),
+    "mesh scalars": ('[mesh]\nscalars = "temperature"\n', ["[mesh] scalars", "has no array 'temperature'"]),
+    "mesh path type": ("[mesh]\npath = 3\n", ["[mesh] path", "must be the name of a mesh file"]),
+    "mesh path unknown format": ('[mesh]\npath = "bad.toml"\n', ["[mesh] path", "no reader for '.toml'"]),
+    "mesh file options": ('[mesh]\npath = "bad.toml"\noptions = { a = 1 }\n', ["[mesh] options",
+                                                                                "a mesh file takes none"]),
 }
 
 
@@ -169,11 +232,11 @@ BAD = {
 def test_bad_files(name, tmp_path, capsys):
     text, expected = BAD[name]
     path = tmp_path / "bad.toml"
-    path.write_text(text)
+    path.write_bytes(text if isinstance(text, bytes) else text.encode())
     code, out, err = _run(["render", path, "-o", tmp_path / "x.png"], capsys)
     assert code == 2, (name, err)
     assert err.startswith(f"lightmodel: {path}"), err
-    assert err.count("\n") == 1 and "Traceback" not in err
+    assert err.count("\n") == 1 and "Traceback" not in err and len(err) <= 301
     for part in expected:
         assert part in err, (name, part, err)
     assert not (tmp_path / "x.png").exists()
@@ -193,3 +256,138 @@ def test_missing_output_folder(tmp_path, capsys):
 def test_output_required(tmp_path, capsys):
     code, _, err = _run(["render", tmp_path / "s.toml"], capsys)
     assert code == 2 and "--output" in err
+
+
+def test_grey_numbers_are_colours_for_pyvista_keys_too(tmp_path, capsys):
+    require_gl()
+    path = _write(tmp_path, """
+        window_size = [32, 24]
+        background = 0
+        [mesh]
+        color = 1
+    """)
+    scene = cli.load_scene(path)
+    assert scene["background"] == [0, 0, 0] and scene["mesh_kwargs"]["color"] == [1, 1, 1]
+    code, _, err = _run(["render", path, tmp_path / "g.png"], capsys)
+    assert code == 0, err
+
+
+def test_output_positional_or_option(tmp_path, capsys):
+    path = _write(tmp_path, "window_size = [32, 24]\n")
+    code, _, err = _run(["render", path, tmp_path / "a.png", "-o", tmp_path / "b.png"], capsys)
+    assert code == 2 and "not both" in err and err.count("\n") == 1
+    code, _, err = _run(["render", path], capsys)
+    assert code == 2 and "no output file" in err
+
+
+@pytest.mark.parametrize("option, values", [("--shading", SHADINGS), ("--backend", BACKENDS),
+                                            ("--color-space", COLOR_SPACES)])
+def test_cli_options_accept_every_value_of_lm_apply(option, values, tmp_path, capsys, monkeypatch):
+    seen = []
+    monkeypatch.setattr(cli, "render_scene", lambda scene, out: seen.append(dict(scene["apply"])))
+    path = _write(tmp_path, "window_size = [32, 24]\n")
+    for value in values:
+        code, _, err = _run(["render", path, tmp_path / "x.png", option, value, "--tolerance", "3"], capsys)
+        assert code == 0, err
+        assert seen[-1] == {option[2:].replace("-", "_"): value, "tolerance": 3.0}
+    code, _, err = _run(["render", path, tmp_path / "x.png", option, "nonsense"], capsys)
+    assert code == 2 and err.count("\n") == 1 and "invalid choice" in err
+    code, _, err = _run(["render", path, tmp_path / "x.png", "--tolerance", "nan"], capsys)
+    assert code == 2 and "--tolerance" in err
+
+
+def test_render_help_names_the_limits(capsys):
+    code, out, _ = _run(["render", "--help"], capsys)
+    assert code == 0
+    for words in ("10000000", "4096", "8192", "16777216", "64 [[lights]]", "mesh file seconds", "color_space",
+                  "tolerance", "Exit status"):
+        assert words in out, words
+
+
+@pytest.mark.parametrize("shading", SHADINGS)
+def test_every_shading_renders_from_a_scene_file(shading, tmp_path, capsys):
+    require_gl()
+    path = _write(tmp_path, f"""
+        shading = "{shading}"
+        window_size = [48, 36]
+        [material]
+        diffuse = "tab:blue"
+        [[lights]]
+        type = "point"
+        position = [2, 2, 3]
+    """)
+    code, _, err = _run(["render", path, tmp_path / "s.png"], capsys)
+    assert code == 0, err
+    from PIL import Image
+
+    img = np.asarray(Image.open(tmp_path / "s.png"))
+    assert np.ptp(img[..., :3]) > 30
+
+
+def test_mesh_file_that_crashes_vtk_ends_in_one_line(tmp_path, capsys):
+    """Faces of zero points segfault VTK's filters in-process; read in the child, they are one line."""
+    (tmp_path / "zero.ply").write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                       "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                                       "end_header\n0 0 0\n1 0 0\n0 1 0\n0\n0\n")
+    path = _write(tmp_path, '[mesh]\npath = "zero.ply"\n')
+    code, _, err = _run(["render", path, tmp_path / "z.png"], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "line 2: [mesh] path: cannot read 'zero.ply': the mesh has 2 faces with fewer than 3 points" in err
+
+
+def test_output_must_be_a_writable_image_file(tmp_path, capsys):
+    path = _write(tmp_path, "window_size = [32, 24]\n")
+    for out, words in ((tmp_path, "is a folder"), (tmp_path / "x.txt", "must end in .png")):
+        code, _, err = _run(["render", path, out], capsys)
+        assert code == 2 and words in err and err.count("\n") == 1, err
+
+
+def test_a_backend_that_cannot_draw_the_scene_is_one_line(tmp_path, capsys):
+    require_gl()
+    path = _write(tmp_path, """
+        shading = "phong"
+        backend = "shader"
+        window_size = [32, 24]
+        [mesh]
+        example = "airplane"
+    """)
+    code, _, err = _run(["render", path, tmp_path / "a.png"], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "line 2: backend: the shader backend cannot draw this scene" in err and "point normals" in err
+
+
+def test_a_camera_inside_the_mesh_that_sees_nothing_is_refused(tmp_path, capsys):
+    """The bounding box is in view, no fragment is drawn: no blank image, one line naming [camera]."""
+    require_gl()
+    path = _write(tmp_path, """
+        window_size = [64, 48]
+        [mesh]
+        example = "torus"
+        options = { ringradius = 1000000 }
+        [camera]
+        position = [0, -3, 1]
+        focal_point = [0, 0, 0]
+        view_up = [0, 0, 1]
+    """)
+    code, _, err = _run(["render", path, tmp_path / "t.png"], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "[camera]: nothing of the mesh is in the camera's view" in err
+    assert not (tmp_path / "t.png").exists()
+
+
+def test_a_mesh_lit_to_the_background_colour_is_an_image(tmp_path, capsys):
+    """White on white is drawn (depth is written): an image, exit 0."""
+    require_gl()
+    path = _write(tmp_path, """
+        window_size = [64, 48]
+        background = "white"
+        [material]
+        ambient = 1.0
+        [[lights]]
+        type = "ambient"
+    """)
+    code, _, err = _run(["render", path, tmp_path / "w.png"], capsys)
+    assert code == 0, err
+    from PIL import Image
+
+    assert np.all(np.asarray(Image.open(tmp_path / "w.png"))[..., :3] == 255)
