@@ -19,12 +19,11 @@ install: $(STAMP)
 test: lint
 	$(PY) -m pytest -q
 
-# ruff and mypy must pass. The layers contract (import-linter) is reported, and fails the run only once
-# the core keeps it: then drop the `|| echo` below.
+# ruff, mypy and the layers contract (import-linter: each layer imports only from those below it) must pass.
 lint: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/mypy
-	$(BIN)/lint-imports --no-cache || echo "make lint: the layers contract is broken (see above); not failing yet"
+	$(BIN)/lint-imports --no-cache
 
 # The trade-off page needs benchmark results: a quick run (a minute or two) when no
 # fuller ones are there (`make bench` writes the full grid to build/bench/).

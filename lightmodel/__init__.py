@@ -13,7 +13,7 @@ from .backends import BackendUnavailable
 from .lighting import Lighting, apply, lighting_of, remove
 from .model import shade, shade_terms
 from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
-from .convert import lights_from_renderer, lights_from_vtk, material_from_property
+from .convert import lights_from_renderer, lights_from_vtk, material_from_add_mesh_kwargs, material_from_property
 from .frames import lights_in_world
 from .color import temperature_to_rgb
 from .transforms import normal_matrix
@@ -32,6 +32,7 @@ __all__ = [
     "shade_terms",
     "normal_matrix",
     "material_from_property",
+    "material_from_add_mesh_kwargs",
     "lights_from_vtk",
     "lights_from_renderer",
     "lights_in_world",

@@ -26,9 +26,9 @@ __all__ = ["main", "time_reads"]
 
 
 def _in_process(path: Path):
-    from .scenefile import _read_and_reduce, cells_problem, mesh_problem
+    from .scenefile import read_and_reduce, cells_problem, mesh_problem
 
-    mesh = _read_and_reduce(path)
+    mesh = read_and_reduce(path)
     assert cells_problem(mesh) is None and mesh_problem(mesh) is None
     return mesh
 

@@ -4,10 +4,10 @@ Defines
 -------
 material_from_property
     A :class:`~lightmodel.Material` from a :class:`pyvista.Property` or a
-    ``vtkProperty`` (also :meth:`Material.from_property`).
+    ``vtkProperty`` (also ``lm.material_from_property``).
 material_from_add_mesh_kwargs
     The material that ``Plotter.add_mesh(**kwargs)`` would give, without a
-    plotter (also :meth:`Material.from_add_mesh_kwargs`).
+    plotter (also ``lm.material_from_add_mesh_kwargs``).
 material_from_actor
     The material of an actor, taking into account whether the mapper shows
     scalars (then the colour comes from the mapper, see below).
@@ -251,10 +251,10 @@ def material_from_add_mesh_kwargs(**kwargs) -> Material:
     Examples
     --------
     >>> import lightmodel as lm
-    >>> m = lm.Material.from_add_mesh_kwargs(color="white", specular=0.5, specular_power=20)
+    >>> m = lm.material_from_add_mesh_kwargs(color="white", specular=0.5, specular_power=20)
     >>> m.diffuse, m.specular, m.shininess
     ((1.0, 1.0, 1.0), (0.5, 0.5, 0.5), 20.0)
-    >>> lm.Material.from_add_mesh_kwargs(scalars="elevation", ambient=0.1).ambient
+    >>> lm.material_from_add_mesh_kwargs(scalars="elevation", ambient=0.1).ambient
     (0.1, 0.1, 0.1)
     """
     import pyvista as pv

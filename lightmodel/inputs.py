@@ -125,7 +125,7 @@ def real_array(value, name: str, *, shape: tuple | None = None, shapes: tuple = 
     elif not (np.issubdtype(arr.dtype, np.number) or arr.dtype == np.bool_):
         raise TypeError(f"{name} must be {what}, got {show(value)} ({arr.dtype})")
     wanted = (shape,) if shape is not None else tuple(shapes)
-    if wanted and not any(len(s) == arr.ndim and all(w in (-1, n) for w, n in zip(s, arr.shape)) for s in wanted):
+    if wanted and not any(len(s) == arr.ndim and all(w in (-1, n) for w, n in zip(s, arr.shape, strict=False)) for s in wanted):
         shown = " or ".join("(" + ", ".join("n" if w == -1 else str(w) for w in s) + ("," if len(s) == 1 else "")
                             + ")" for s in wanted)
         raise ValueError(f"{name} must have shape {shown}, got shape {arr.shape}: {show(value)}")

@@ -69,7 +69,7 @@ import numpy as np
 from . import kernel, lazy
 from .options import COLOR_SPACES, check_choice
 from .safemath import dot3, normalize_rows, specular_factor, unit
-from .scene import AmbientLight, DirectionalLight, PointLight, _vector, as_lights, as_material
+from .scene import AmbientLight, DirectionalLight, PointLight, as_lights, as_material, vector3
 
 __all__ = ["shade", "shade_terms", "CHUNK", "COLOR_SPACES"]
 
@@ -110,7 +110,7 @@ def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False, off
 
 
 def _as_vector(v, name: str, *, nonzero: bool = False) -> np.ndarray:
-    return np.array(_vector(v, name, nonzero=nonzero))
+    return np.array(vector3(v, name, nonzero=nonzero))
 
 
 def _validate(points, normals, material, lights, eye, view_direction, colors, offset=0):

@@ -26,7 +26,8 @@ import numpy as np
 from .color import as_rgb, check_finite_scalar
 from .inputs import real_array, show
 
-__all__ = ["Material", "Light", "PointLight", "SpotLight", "DirectionalLight", "AmbientLight", "as_lights", "FRAMES"]
+__all__ = ["Material", "Light", "PointLight", "SpotLight", "DirectionalLight", "AmbientLight", "as_lights", "FRAMES",
+           "vector3"]
 
 #: The frames a light's position and direction can be given in.
 FRAMES = ("world", "camera")
@@ -35,7 +36,8 @@ FRAMES = ("world", "camera")
 NO_ATTENUATION = (1.0, 0.0, 0.0)
 
 
-def _vector(value, name: str, *, nonzero: bool = False) -> tuple[float, float, float]:
+def vector3(value, name: str, *, nonzero: bool = False) -> tuple[float, float, float]:
+    """Three finite real numbers as floats (``nonzero``: not all zero), or an error naming ``name``."""
     try:
         arr = real_array(value, name, shape=(3,), what="3 real numbers (x, y, z)")
     except ValueError as exc:
@@ -116,39 +118,6 @@ class Material(_Frozen):
         self._set("diffuse", as_rgb(diffuse, "diffuse"))
         self._set("specular", as_rgb(specular, "specular"))
         self._set("shininess", check_finite_scalar(shininess, "shininess", minimum=0.0))
-
-    @classmethod
-    def from_property(cls, prop, *, scalars: bool = False) -> "Material":
-        """The material equivalent to a pyvista Property or vtkProperty.
-
-        See :func:`lightmodel.convert.material_from_property`.
-
-        Examples
-        --------
-        >>> import pyvista as pv
-        >>> import lightmodel as lm
-        >>> lm.Material.from_property(pv.Property(color="white", specular=0.5)).specular
-        (0.5, 0.5, 0.5)
-        """
-        from .convert import material_from_property
-
-        return material_from_property(prop, scalars=scalars)
-
-    @classmethod
-    def from_add_mesh_kwargs(cls, **kwargs) -> "Material":
-        """The material ``Plotter.add_mesh(**kwargs)`` would give.
-
-        See :func:`lightmodel.convert.material_from_add_mesh_kwargs`.
-
-        Examples
-        --------
-        >>> import lightmodel as lm
-        >>> lm.Material.from_add_mesh_kwargs(color="red", ambient=0.2).ambient
-        (0.2, 0.0, 0.0)
-        """
-        from .convert import material_from_add_mesh_kwargs
-
-        return material_from_add_mesh_kwargs(**kwargs)
 
     ka = property(lambda self: self.ambient, doc="Ambient coefficient ka (RGB).")
     kd = property(lambda self: self.diffuse, doc="Diffuse coefficient kd (RGB).")
@@ -294,7 +263,7 @@ class PointLight(Light):
         self, position, ambient=0.0, diffuse=None, specular=None, intensity=1.0, *,
         attenuation=NO_ATTENUATION, temperature=None, frame="world",
     ):
-        self._set("position", _vector(position, "position"))
+        self._set("position", vector3(position, "position"))
         self._set_colours(ambient, diffuse, specular, intensity, temperature)
         self._set("attenuation", _attenuation(attenuation))
         self._set_frame(frame)
@@ -346,7 +315,7 @@ class SpotLight(PointLight):
             position, ambient, diffuse, specular, intensity,
             attenuation=attenuation, temperature=temperature, frame=frame,
         )
-        self._set("direction", _vector(direction, "direction", nonzero=True))
+        self._set("direction", vector3(direction, "direction", nonzero=True))
         cone = check_finite_scalar(cone_angle, "cone_angle", minimum=0.0)
         if cone >= 90.0:
             raise ValueError(
@@ -389,7 +358,7 @@ class DirectionalLight(Light):
     def __init__(
         self, direction, ambient=0.0, diffuse=None, specular=None, intensity=1.0, *, temperature=None, frame="world"
     ):
-        self._set("direction", _vector(direction, "direction", nonzero=True))
+        self._set("direction", vector3(direction, "direction", nonzero=True))
         self._set_colours(ambient, diffuse, specular, intensity, temperature)
         self._set_frame(frame)
 

@@ -616,7 +616,7 @@ def camera_problem(position, focal_point, view_up=None) -> str | None:
     >>> camera_problem((0, 0, 5), (0, 0, 0), (0, 0, 2))
     'view_up (0, 0, 2) is parallel to the view direction (focal_point - position)'
     """
-    d = [f - p for p, f in zip(position, focal_point)]
+    d = [f - p for p, f in zip(position, focal_point, strict=False)]
     size = max(max(abs(c) for c in position), max(abs(c) for c in focal_point))
     dist = math.sqrt(sum(c * c for c in d))
     if not dist > _MIN_SEPARATION * size or dist == 0:
@@ -1168,7 +1168,7 @@ def read_mesh_file(path, *, timeout: float | None = None):
     timeout = LIMITS["mesh file seconds"] if timeout is None else timeout
     path = Path(path)
     if not hasattr(os, "fork"):  # pragma: no cover - Windows
-        return _read_and_reduce(path)
+        return read_and_reduce(path)
     with tempfile.TemporaryDirectory(prefix="lightmodel-mesh-") as tmp:
         result = Path(tmp) / "mesh.vtp"
         err = Path(tmp) / "error.txt"
@@ -1184,7 +1184,7 @@ def read_mesh_file(path, *, timeout: float | None = None):
                 os.dup2(fd, 1)
                 try:
                     with VtkMessages() as messages:
-                        mesh = _read_and_reduce(path)
+                        mesh = read_and_reduce(path)
                     if messages.error:
                         raise MeshFileError(messages.error)
                     problem = cells_problem(mesh) or mesh_problem(mesh)  # here: a bad mesh may crash VTK
@@ -1267,7 +1267,7 @@ def _wait(pid: int, timeout: float, done: int):
     return os.waitpid(pid, 0)[1]
 
 
-def _read_and_reduce(path: Path):
+def read_and_reduce(path: Path):
     import pyvista as pv
 
     try:
@@ -1369,11 +1369,11 @@ def _set_camera(pl, cam: dict, mesh, path) -> None:
         position = cam.get("position", tuple(camera.position))
         if "position" not in cam:  # keep pyvista's viewing direction and distance
             old_focal = camera.focal_point
-            position = tuple(p - f + g for p, f, g in zip(position, old_focal, focal))
+            position = tuple(p - f + g for p, f, g in zip(position, old_focal, focal, strict=False))
         up = cam.get("view_up", tuple(camera.up))
         if "view_up" not in cam and camera_problem(position, focal, up):  # pyvista's up along the view: another
             up = min(((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)),
-                     key=lambda a: abs(sum(x * (f - p) for x, f, p in zip(a, focal, position))))
+                     key=lambda a: abs(sum(x * (f - p) for x, f, p in zip(a, focal, position, strict=False))))
         problem = camera_problem(position, focal, up)
         if problem:
             raise SceneError(path, problem, table="camera")

@@ -475,15 +475,16 @@ def _drawn_on_magenta(case: dict, out_dir: Path) -> bool:
 
 def run(cases: list[dict], workers: int | None = None, out_dir: Path | None = None, progress=None) -> list[dict]:
     """Render every case in forked children, ``workers`` at a time; the classified results in order."""
+    import PIL.Image  # noqa: F401
+    import pyvista as pv
+    import pyvista.plotting  # noqa: F401
+
     import lightmodel.backends.numpy  # noqa: F401 - imported before forking, so the children start warm
     import lightmodel.backends.shader  # noqa: F401
     import lightmodel.cli  # noqa: F401
     import lightmodel.convert  # noqa: F401
     import lightmodel.lighting  # noqa: F401
     import lightmodel.scenefile as sf
-    import PIL.Image  # noqa: F401
-    import pyvista as pv
-    import pyvista.plotting  # noqa: F401
 
     pv.Color("tab:blue")
 

@@ -47,7 +47,7 @@ class TestMaterialFromProperty:
 
     def test_pyvista_property_and_classmethod(self):
         prop = pv.Property(color="red", ambient=0.3, specular=0.5, specular_power=12)
-        m = lm.Material.from_property(prop)
+        m = lm.material_from_property(prop)
         assert m == material_from_property(prop)
         assert m.ka == (0.3, 0.0, 0.0) and m.ks == (0.5, 0.0, 0.0) and m.ns == 12
 

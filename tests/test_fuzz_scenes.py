@@ -16,8 +16,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from conftest import require_gl
 from tests import fuzz_scenes
+
+from conftest import require_gl
 
 ROOT = Path(__file__).resolve().parent.parent
 CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
@@ -57,7 +58,7 @@ def test_mutations_are_reproducible(tmp_path):
     a = fuzz_scenes.make_cases(30, 7, tmp_path / "a")
     b = fuzz_scenes.make_cases(30, 7, tmp_path / "b")
     assert [c["mutation"] for c in a] == [c["mutation"] for c in b]
-    for x, y in zip(a, b):
+    for x, y in zip(a, b, strict=False):
         assert Path(x["file"]).read_bytes() == Path(y["file"]).read_bytes()
 
 

@@ -60,7 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     >>> main(["--example", "teapot"])
     2
     """
-    from lightmodel.cli import SceneError
+    from lightmodel.scenefile import SceneError
 
     args = _parser().parse_args(sys.argv[1:] if argv is None else argv)
     if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):

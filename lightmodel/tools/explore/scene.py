@@ -19,19 +19,13 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import json
-import sys
 from pathlib import Path
+from tomllib import loads as _toml_loads
 from typing import Any
 
 import lightmodel as lm
-from lightmodel.cli import EXAMPLES, SceneError, load_scene
 from lightmodel.options import Backend, ColorSpace, Shading
-
-if sys.version_info >= (3, 11):
-    from tomllib import loads as _toml_loads
-else:  # mypy reads the code as for 3.10 (requires-python); scene files need 3.11's tomllib, as lightmodel.cli does
-    def _toml_loads(text: str) -> dict[str, Any]:
-        raise ModuleNotFoundError("No module named 'tomllib'", name="tomllib")
+from lightmodel.scenefile import EXAMPLES, SceneError, load_scene
 
 __all__ = ["ExploreScene", "scene_from_argument", "light_to_table", "scene_to_toml", "APPLY_DEFAULTS"]
 
@@ -90,11 +84,11 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
         A scene file (``.toml``, the ``lightmodel render`` format) or a mesh
         file ``pyvista.read`` opens.
     example : str, optional
-        Instead: a built-in mesh (:data:`lightmodel.cli.EXAMPLES`).
+        Instead: a built-in mesh (:data:`lightmodel.scenefile.EXAMPLES`).
 
     Raises
     ------
-    lightmodel.cli.SceneError
+    lightmodel.scenefile.SceneError
         As ``lightmodel render`` reports it: file, line, key, problem.
 
     Examples
@@ -105,7 +99,7 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
     >>> scene_from_argument(example="teapot")
     Traceback (most recent call last):
     ...
-    lightmodel.cli.SceneError: --example: unknown example 'teapot' (valid: ...)
+    lightmodel.scenefile.SceneError: --example: unknown example 'teapot' (valid: ...)
     """
     if (scene is None) == (example is None):
         raise ValueError("give a scene file, a mesh file or --example NAME (one of them)")

@@ -77,7 +77,7 @@ def _is_scene_file(path: Path) -> bool:
 def _read(path: Path) -> dict[str, Any]:
     """What the scene needs from a file: mesh, material, lights, camera and window size."""
     if _is_scene_file(path):
-        from ...cli import load_scene
+        from ...scenefile import load_scene
 
         return load_scene(path)
     import pyvista as pv
