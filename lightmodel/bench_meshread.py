@@ -26,7 +26,7 @@ __all__ = ["main", "time_reads"]
 
 
 def _in_process(path: Path):
-    from .scenefile import read_and_reduce, cells_problem, mesh_problem
+    from .scenefile import cells_problem, mesh_problem, read_and_reduce
 
     mesh = read_and_reduce(path)
     assert cells_problem(mesh) is None and mesh_problem(mesh) is None
