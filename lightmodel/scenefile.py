@@ -1354,9 +1354,14 @@ def drew_anything(plotter) -> bool:
     A mesh lit to the background's colour still counts: this reads depth, not colour.
     """
     import numpy as np
+    import vtk
+    from vtkmodules.util.numpy_support import vtk_to_numpy
 
-    depth = plotter.get_image_depth(fill_value=np.nan)
-    return bool(np.any(np.isfinite(depth)))
+    win = plotter.render_window
+    w, h = win.GetSize()
+    z = vtk.vtkFloatArray()
+    win.GetZbufferData(0, 0, w - 1, h - 1, z)  # raw depth: exactly 1 where nothing was drawn
+    return bool(np.any(vtk_to_numpy(z) < 1.0))
 
 
 def _set_camera(pl, cam: dict, mesh, path) -> None:
