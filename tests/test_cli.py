@@ -356,14 +356,17 @@ def test_a_backend_that_cannot_draw_the_scene_is_one_line(tmp_path, capsys):
     assert "line 2: backend: the shader backend cannot draw this scene" in err and "point normals" in err
 
 
-def test_a_camera_inside_the_mesh_that_sees_nothing_is_refused(tmp_path, capsys):
+@pytest.mark.parametrize("ring", [5000, 1000000])
+def test_a_camera_inside_the_mesh_that_sees_nothing_is_refused(ring, tmp_path, capsys):
     """The bounding box is in view, no fragment is drawn: no blank image, one line naming [camera]."""
     require_gl()
-    path = _write(tmp_path, """
+    path = _write(tmp_path, f"""
         window_size = [64, 48]
+        shading = "gouraud"
+        backend = "numpy"
         [mesh]
         example = "torus"
-        options = { ringradius = 1000000 }
+        options = {{ ringradius = {ring} }}
         [camera]
         position = [0, -3, 1]
         focal_point = [0, 0, 0]
