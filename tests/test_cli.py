@@ -344,16 +344,18 @@ def test_output_must_be_a_writable_image_file(tmp_path, capsys):
 
 def test_a_backend_that_cannot_draw_the_scene_is_one_line(tmp_path, capsys):
     require_gl()
+    # (per-fragment Phong on a mesh without normals no longer fails on the shader backend: the normals
+    # are computed on a copy; the NumPy backend's refusal of per-fragment lighting is the case here)
     path = _write(tmp_path, """
         shading = "phong"
-        backend = "shader"
+        backend = "numpy"
         window_size = [32, 24]
         [mesh]
         example = "airplane"
     """)
     code, _, err = _run(["render", path, tmp_path / "a.png"], capsys)
     assert code == 2 and err.count("\n") == 1
-    assert "line 2: backend: the shader backend cannot draw this scene" in err and "point normals" in err
+    assert "line 1: shading:" in err and "NumPy backend does not do" in err
 
 
 @pytest.mark.parametrize("ring", [5000, 1000000])

@@ -86,7 +86,7 @@ class TestMaterialFromAddMeshKwargs:
         pl = offscreen_plotter()
         try:
             actor = pl.add_mesh(pv.Sphere(), **kwargs)
-            assert lm.Material.from_add_mesh_kwargs(**kwargs) == material_from_property(actor.prop)
+            assert material_from_add_mesh_kwargs(**kwargs) == material_from_property(actor.prop)
         finally:
             pl.close()
 

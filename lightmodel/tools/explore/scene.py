@@ -75,6 +75,11 @@ class ExploreScene:
         return self.mesh
 
 
+def _given(loaded: dict[str, Any], key: str) -> Any:
+    value = loaded.get(key)
+    return APPLY_DEFAULTS[key] if value is None else value
+
+
 def scene_from_argument(scene: str | None = None, *, example: str | None = None) -> ExploreScene:
     """The scene ``lightmodel explore`` opens.
 
@@ -116,9 +121,9 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
         if "path" in source and not Path(source["path"]).is_absolute():
             source["path"] = str((path.parent / source["path"]).resolve())
         return ExploreScene(source, dict(loaded["mesh_kwargs"]), loaded["material"], loaded["lights"],
-                            shading=loaded["shading"], backend=loaded["backend"],
-                            tolerance=loaded.get("tolerance", APPLY_DEFAULTS["tolerance"]),
-                            color_space=loaded.get("color_space", APPLY_DEFAULTS["color_space"]),
+                            # keys the file does not give are None: lm.apply's defaults
+                            shading=_given(loaded, "shading"), backend=_given(loaded, "backend"),
+                            tolerance=_given(loaded, "tolerance"), color_space=_given(loaded, "color_space"),
                             window_size=tuple(loaded["window_size"]), background=loaded["background"],
                             camera=dict(loaded["camera"]), mesh=loaded["mesh"])
     if not path.is_file():
