@@ -136,7 +136,7 @@ def angular_size(mesh_or_actor) -> np.ndarray:
         f.ConsistencyOn(), f.AutoOrientNormalsOff()
         f.Update()
         n = f.GetOutput().GetPointData().GetNormals()
-    N = vtk_to_numpy(n).astype(np.float64) @ normal_matrix(M).T
+    N = vtk_to_numpy(n).astype(np.float64) @ normal_matrix(M, name="the actor's matrix").T
     length = np.linalg.norm(N, axis=1, keepdims=True)
     N = np.divide(N, length, out=np.zeros_like(N), where=length > 0)
     a, b, c = N[tris[:, 0]], N[tris[:, 1]], N[tris[:, 2]]

@@ -212,7 +212,7 @@ def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool
     m = vtk_to_numpy_matrix(actor.GetMatrix())
     pts = np.asarray(data.points, dtype=np.float64) @ m[:3, :3].T + m[:3, 3]
     normals = point_normals(data)
-    nrm = np.asarray(normals, dtype=np.float64) @ normal_matrix(m).T
+    nrm = np.asarray(normals, dtype=np.float64) @ normal_matrix(m, name="the actor's matrix").T
     if camera.GetParallelProjection():
         view_direction = np.subtract(camera.GetFocalPoint(), camera.GetPosition())
         eye = None

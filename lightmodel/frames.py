@@ -31,6 +31,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .safemath import unit
+
 if TYPE_CHECKING:
     from .scene import Light
 
@@ -79,12 +81,6 @@ def has_camera_lights(lights: Any) -> bool:
     False
     """
     return any(getattr(light, "frame", "world") == "camera" for light in lights)
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    s = np.abs(v).max()
-    v = v / s
-    return v / np.linalg.norm(v)
 
 
 def lights_in_world(lights: Any, camera: Any) -> tuple[Light, ...]:
@@ -148,6 +144,6 @@ def lights_in_world(lights: Any, camera: Any) -> tuple[Light, ...]:
         if hasattr(light, "position"):
             changes["position"] = tuple(float(c) for c in m[:3, :3] @ light.position + m[:3, 3])
         if hasattr(light, "direction"):
-            changes["direction"] = tuple(float(c) for c in _unit(rot @ np.asarray(light.direction, float)))
+            changes["direction"] = tuple(float(c) for c in unit(rot @ np.asarray(light.direction, float)))
         out.append(light.replace(**changes))
     return tuple(out)

@@ -14,6 +14,8 @@ surface_of
 point_normals
     The point normals of a surface: its own, or computed as pyvista's
     ``smooth_shading`` does, on a copy.
+read_window
+    The RGB pixels of a render window after a render.
 user_mapper, draw_through, stop_drawing_through
     The mapper the user gave an actor, also while a backend draws the actor
     through an internal one (the NumPy backend registers it here).
@@ -32,7 +34,7 @@ import numpy as np
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
-__all__ = ["renderer_of", "plotter_of", "holds", "mapper_input", "surface_of", "point_normals", "NoSurface", "user_mapper",
+__all__ = ["renderer_of", "plotter_of", "holds", "mapper_input", "surface_of", "point_normals", "read_window", "NoSurface", "user_mapper",
            "draw_through", "stop_drawing_through"]
 
 # actor address -> the user's mapper, while a backend draws the actor through its own
@@ -156,6 +158,20 @@ def surface_of(mapper: vtk.vtkMapper) -> vtk.vtkPolyData:
     geom.Update()
     surface.ShallowCopy(geom.GetOutput())
     return surface
+
+
+def read_window(win: vtk.vtkRenderWindow) -> np.ndarray:
+    """The RGB pixels of a render window after a render, row 0 at the top, uint8 (the back buffer)."""
+    w2i = vtk.vtkWindowToImageFilter()
+    w2i.SetInput(win)
+    w2i.SetInputBufferTypeToRGB()
+    w2i.ReadFrontBufferOff()
+    w2i.Modified()
+    w2i.Update()
+    img = w2i.GetOutput()
+    w, h, _ = img.GetDimensions()
+    a = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(h, w, -1)
+    return np.ascontiguousarray(a[::-1, :, :3])
 
 
 def point_normals(surface: vtk.vtkDataSet) -> np.ndarray:

@@ -68,6 +68,8 @@ import time
 import numpy as np
 
 from .frames import has_camera_lights, lights_in_world
+from .options import MODEL_SHADINGS
+from .plumbing import read_window
 from .model import shade, shade_terms
 from .scene import as_lights, as_material
 from .transforms import normal_matrix, vtk_to_numpy_matrix
@@ -86,7 +88,7 @@ __all__ = [
 #: Shading modes of the references: per pixel with interpolated normals
 #: (``"phong"``), per vertex interpolated (``"gouraud"``, as lightmodel's
 #: Gouraud shader), per pixel with the face normal (``"flat"``, as its flat shader).
-SHADINGS = ("phong", "gouraud", "flat")
+SHADINGS = MODEL_SHADINGS
 
 
 # =========================================================================== camera and window
@@ -137,23 +139,6 @@ def _renderer_of(plotter):
     if ren is None:
         raise TypeError(f"plotter must be a pyvista Plotter or a vtkRenderer, got {type(plotter).__name__}")
     return ren, ren.GetRenderWindow()
-
-
-def _read_window(win) -> np.ndarray:
-    """The RGB pixels of a render window after a render, row 0 at the top, uint8."""
-    import vtk
-    from vtk.util.numpy_support import vtk_to_numpy
-
-    w2i = vtk.vtkWindowToImageFilter()
-    w2i.SetInput(win)
-    w2i.SetInputBufferTypeToRGB()
-    w2i.ReadFrontBufferOff()
-    w2i.Modified()
-    w2i.Update()
-    img = w2i.GetOutput()
-    w, h, _ = img.GetDimensions()
-    a = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(h, w, -1)
-    return a[::-1, :, :3].copy()
 
 
 # =========================================================================== geometry of actors
@@ -316,7 +301,7 @@ def _id_pass(renderer, win, geoms):
         ren.AddActor(actor)
         keep.append((pd, mapper, actor))
     idwin.Render()
-    img = _read_window(idwin).astype(np.int64)
+    img = read_window(idwin).astype(np.int64)
     idwin.Finalize()
     return img[..., 0] + 256 * img[..., 1] + 65536 * img[..., 2] - 1
 
@@ -477,7 +462,7 @@ def render_reference(plotter, *, shading="phong", others="render", return_info=F
         if colors is not None:
             assoc, cv = colors
             pcol = cv[g.tri_cell[tri[sel]]] if assoc == "cell" else np.clip(_interp(cv, tris, bary), 0, 1)
-        nm = normal_matrix(g.matrix)
+        nm = normal_matrix(g.matrix, name="the actor's matrix (actor.scale, orientation, user_matrix)")
         s = np.abs(nm).max()
         nm = nm / s if s > 0 else nm
         lights = _world_lights(lit.lights, view.camera)
@@ -512,7 +497,7 @@ def render_reference(plotter, *, shading="phong", others="render", return_info=F
         t_shade += time.perf_counter() - t1
     if unlit.any() and others == "render":
         win.Render()
-        rendered = _read_window(win).astype(np.float64) / 255.0
+        rendered = read_window(win).astype(np.float64) / 255.0
         if rendered.shape[:2] == (h, w):
             out[rows[unlit], cols[unlit]] = rendered[rows[unlit], cols[unlit]]
     img = np.clip(out, 0, 1)

@@ -124,7 +124,7 @@ LIMITS = {
     "resolution per axis": 4096,
     "window side": 8192,
     "window pixels": 4096 * 4096,
-    "lights": 64,
+    "lights": 512,
     "mesh file seconds": 120,
     "mesh file memory": 4 << 30,
     "coordinate": 1e18,

@@ -437,7 +437,7 @@ class NumpyBackend:
             mirror = -1.0 if np.linalg.slogdet(M[:3, :3])[0] < 0 else 1.0
             c["sides"] = ((_FRONT, mirror), (_BACK, -mirror))
             c["P"] = _transform(P, M[:3, :3], M[:3, 3])
-            nm = normal_matrix(M)
+            nm = normal_matrix(M, name="the actor's matrix (actor.scale, orientation, user_matrix)")
             s = np.abs(nm).max()
             c["N"] = _transform(N, (nm / s if s > 0 else nm).astype(np.float32), None, np.float32)
             c["ad"] = {side: shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_independent",

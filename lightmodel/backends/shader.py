@@ -683,9 +683,12 @@ class ShaderBackend:
         if state != self._view_state:
             self._view_state = state
             self._lights_state = None
-            mv = view @ model
-            self._set("lm_mirror", 1 if np.linalg.slogdet(mv[:3, :3])[0] < 0 else 0)
-            nm = normal_matrix(mv)
+            mirror = np.linalg.slogdet(view[:3, :3])[0] * np.linalg.slogdet(model[:3, :3])[0] < 0
+            self._set("lm_mirror", 1 if mirror else 0)
+            # the product of the two normal matrices: the same up to a positive scale, and no huge
+            # actor scale overflows a product of the matrices first
+            nm = normal_matrix(view, name="the camera's view matrix") @ normal_matrix(
+                model, name="the actor's matrix (actor.scale, orientation, user_matrix)")
             s = np.abs(nm).max()
             if s > 0:
                 nm = nm / s  # a positive scale keeps directions and float32 range

@@ -17,24 +17,9 @@ from typing import Any
 
 import numpy as np
 
+from ...plumbing import read_window
+
 __all__ = ["read_window", "grab", "frame_ms"]
-
-
-def read_window(win: Any) -> np.ndarray:
-    """The RGB pixels of a render window after a render, row 0 at the top, uint8 (the back buffer)."""
-    import vtk
-    from vtk.util.numpy_support import vtk_to_numpy
-
-    w2i = vtk.vtkWindowToImageFilter()
-    w2i.SetInput(win)
-    w2i.SetInputBufferTypeToRGB()
-    w2i.ReadFrontBufferOff()
-    w2i.Modified()
-    w2i.Update()
-    img = w2i.GetOutput()
-    w, h, _ = img.GetDimensions()
-    a = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(h, w, -1)
-    return a[::-1, :, :3].copy()
 
 
 def grab(pl: Any) -> np.ndarray:
