@@ -68,9 +68,9 @@ import time
 import numpy as np
 
 from .frames import has_camera_lights, lights_in_world
+from .model import shade, shade_terms
 from .options import MODEL_SHADINGS
 from .plumbing import read_window
-from .model import shade, shade_terms
 from .scene import as_lights, as_material
 from .transforms import normal_matrix, vtk_to_numpy_matrix
 
