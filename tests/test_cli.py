@@ -15,6 +15,9 @@ import pytest
 from conftest import require_gl
 from lightmodel import cli
 from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
+from lightmodel.scenefile import LIMITS
+
+_MAX_LIGHTS = LIMITS["lights"]  # read from the source it checks
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
@@ -191,7 +194,8 @@ BAD = {
     "window too big": ("window_size = [9000, 100]\n", ["window_size", "from 8 to 8192"]),
     "window pixels": ("window_size = [8192, 8192]\n", ["window_size", "limit of 16777216 pixels"]),
     "window float": ("window_size = [64.0, 48]\n", ["window_size", "no decimal point"]),
-    "too many lights": ('[[lights]]\ntype = "ambient"\n' * 65, ["lights", "65 lights", "limit of 64 lights"]),
+    "too many lights": ('[[lights]]\ntype = "ambient"\n' * (_MAX_LIGHTS + 1),
+                        ["lights", f"{_MAX_LIGHTS + 1} lights", f"limit of {_MAX_LIGHTS} lights"]),
     "light position nan": ('[[lights]]\ntype = "point"\nposition = [0, nan, 1]\n',
                            ["lights #1] position", "finite"]),
     "light intensity": ('[[lights]]\ntype = "ambient"\nintensity = inf\n', ["lights #1] intensity", "finite"]),
@@ -299,7 +303,7 @@ def test_cli_options_accept_every_value_of_lm_apply(option, values, tmp_path, ca
 def test_render_help_names_the_limits(capsys):
     code, out, _ = _run(["render", "--help"], capsys)
     assert code == 0
-    for words in ("10000000", "4096", "8192", "16777216", "64 [[lights]]", "mesh file seconds", "color_space",
+    for words in ("10000000", "4096", "8192", "16777216", f"{_MAX_LIGHTS} [[lights]]", "mesh file seconds", "color_space",
                   "tolerance", "Exit status"):
         assert words in out, words
 

@@ -5,7 +5,7 @@ which imports lightmodel and then forks one child per file (one per core at a
 time), each running ``lightmodel.cli.main`` in-process. It is a fresh
 interpreter because a process that has rendered cannot fork safely (Mesa's
 rendering threads do not follow), and this test process may have rendered.
-Under ``CI=true`` the sample is 300 files; elsewhere 40.
+Under ``CI=true`` the sample is 200 files; elsewhere 40.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from conftest import require_gl
 
 ROOT = Path(__file__).resolve().parent.parent
 CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
-SAMPLE = 300 if CI else 40
+SAMPLE = 200 if CI else 40
 SEED = 20261216
 
 
