@@ -96,3 +96,20 @@ def grab(pl):
     """
     pl.render()
     return pl.screenshot(return_img=True)
+
+
+@pytest.fixture
+def broken_fragment_shader(monkeypatch):
+    """Every variant's fragment lighting gets a line that does not compile."""
+    import lightmodel.backends.shader as shader_mod
+
+    real = shader_mod.assemble
+
+    def broken(key):
+        a = real(key)
+        for r in a["replacements"]:
+            if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
+                object.__setattr__(r, "code", r.code + "\n  this_does_not_compile;\n")
+        return a
+
+    monkeypatch.setattr(shader_mod, "assemble", broken)

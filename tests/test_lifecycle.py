@@ -225,20 +225,8 @@ def test_no_class_per_apply():
     pl.close()
 
 
-def test_a_link_failure_moves_the_actor_and_lighting_of_says_where(monkeypatch):
+def test_a_link_failure_moves_the_actor_and_lighting_of_says_where(broken_fragment_shader):
     """A shader that does not link at its first render: NumPy draws it, and lighting_of says so."""
-    import lightmodel.backends.shader as shader_mod
-
-    real = shader_mod.assemble
-
-    def broken(key):
-        a = real(key)
-        for r in a["replacements"]:
-            if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
-                object.__setattr__(r, "code", r.code + "\n  this_does_not_compile;\n")
-        return a
-
-    monkeypatch.setattr(shader_mod, "assemble", broken)
     pl, actor = _scene()
     lit = lm.apply(actor, MAT, LIGHTS, shading="gouraud")
     assert lit.backend == "shader"

@@ -697,23 +697,6 @@ def test_no_vtk_light_draws_unlit_as_vtk():
     assert imgs[0].mean() > 5 and np.array_equal(imgs[0], imgs[1])
 
 
-@pytest.fixture
-def broken_fragment_shader(monkeypatch):
-    """Every variant's fragment lighting gets a line that does not compile."""
-    import lightmodel.backends.shader as shader_mod
-
-    real = shader_mod.assemble
-
-    def broken(key):
-        a = real(key)
-        for r in a["replacements"]:
-            if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
-                object.__setattr__(r, "code", r.code + "\n  this_does_not_compile;\n")
-        return a
-
-    monkeypatch.setattr(shader_mod, "assemble", broken)
-
-
 def test_compile_failure_warns_and_falls_back(plotter, broken_fragment_shader):
     """A program that does not compile: one warning with the log, on_failure(log), re-rendered."""
     _camera(plotter)
