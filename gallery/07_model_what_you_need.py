@@ -87,7 +87,7 @@ def build(scene):
         rows,
         note=f"Frames: median of 7, 640×640 window, sphere of {big.n_points} vertices filling most of it, "
              f"all plotters rendered in turn; an empty scene's frame took {empty:.1f} ms. Differences of a few ms "
-             "are within the drift of this machine (see notes/measuring.md). lm.shade: median of 5.",
+             "are within the drift of this machine (timings on a shared machine vary between runs). lm.shade: median of 5.",
     )
 
 

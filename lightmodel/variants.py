@@ -19,7 +19,7 @@ uniform_values
     The values of a variant's uniforms that depend on the material and lights
     only (the view-dependent ones are computed per render by the backend).
 
-Design (after three.js's shader chunks, see notes/style.md): a program is built
+Design (after three.js's shader chunks): a program is built
 per *lighting shape*. Light counts and kinds are literal constants, code for a
 term exists only if the term can be non-zero (no specular code, no ``exp`` or
 ``log``, when every ks·Ls·intensity is zero), and every value is a uniform.
