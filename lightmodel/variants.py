@@ -459,16 +459,19 @@ def _light_code(key: VariantKey, group: str, idx: list, *, gouraud: bool) -> str
     if key.specular:
         front.append(f"S{'f' if gouraud else ''} += {sp} * {Ls};")
         back.append(f"Sb += {sp} * {Ls};")
-    subs = dict(array=arr, kind=LAYOUT[group][0], fetch="\n".join(fetch),
-                front="\n".join("      " + x for x in front), back="\n".join("      " + x for x in back))
+    subs = dict(fetch="\n".join(fetch), front="\n".join("      " + x for x in front),
+                back="\n".join("      " + x for x in back))
+    kind = LAYOUT[group][0]
     parts = []
     if shadowed:
         elems = ", ".join(f"lm_sh{i}" if _shadowed(key, i) else "1.0" for i in idx)
         parts.append(f"  float {arr}_sh[{len(idx)}] = float[{len(idx)}]({elems});\n")
-    if key.loop == "unrolled":
-        parts += [_chunk("light_unrolled", index=k, **subs) for k in range(len(idx))]
-    else:
-        parts.append(_chunk("light_loop", count=len(idx), **subs))
+    if key.loop == "unrolled":  # one block per light, its index a constant
+        parts += [_chunk("light_block", what=f"light {k} of {arr}: {kind}", head="", index=f"    const int k = {k};\n",
+                         **subs) for k in range(len(idx))]
+    else:  # one fixed-count loop over the group's array
+        parts.append(_chunk("light_block", what=f"{len(idx)} {kind} light(s): one mat4 each in {arr} (see LAYOUT)",
+                            head=f"for (int k = 0; k < {len(idx)}; ++k)\n  ", index="", **subs))
     return "".join(parts)
 
 

@@ -1,7 +1,6 @@
-  // light ${index} of ${array}: ${kind}
-  {
-    const int k = ${index};
-${fetch}
+  // ${what}
+  ${head}{
+${index}${fetch}
     NdotL = dot(N, L);
     if (NdotL > 0.0)
     {
