@@ -161,14 +161,9 @@ class ExploreSession:
         lm.apply(self.lm_actor, s.material, s.lights, shading=s.shading, backend=s.backend,
                  tolerance=s.tolerance, color_space=s.color_space)
         prop, vtk_lights, notes = vtk_equivalent(self.material, self.lights)
-        p = self.vtk_actor.GetProperty()
-        p.SetAmbient(prop["ambient"])
-        p.SetAmbientColor(*prop["ambient_color"])
-        p.SetDiffuse(prop["diffuse"])
-        p.SetDiffuseColor(*prop["diffuse_color"])
-        p.SetSpecular(prop["specular"])
-        p.SetSpecularColor(*prop["specular_color"])
-        p.SetSpecularPower(prop["specular_power"])
+        from lightmodel.tools.gallery.equivalent import set_vtk_property
+
+        set_vtk_property(self.vtk_actor.GetProperty(), prop)
         renderer = self.vtk_plotter.renderer
         renderer.RemoveAllLights()
         lit_lights = [light for light in self.lights if not isinstance(light, lm.AmbientLight)]

@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike
 from ...scene import AmbientLight, DirectionalLight, Material, PointLight, as_lights
 from .views import View
 
-__all__ = ["vtk_equivalent", "describe_vtk", "describe_views", "add_vtk_lights", "vtk_relation"]
+__all__ = ["vtk_equivalent", "set_vtk_property", "describe_vtk", "describe_views", "add_vtk_lights", "vtk_relation"]
 
 
 def _grey(c: ArrayLike) -> float | None:
@@ -121,6 +121,17 @@ def vtk_equivalent(material: Material, lights: Any, *,
                      intensity=light.intensity)
             )
     return prop, vtk_lights, notes
+
+
+def set_vtk_property(p: Any, prop: dict[str, Any]) -> None:
+    """Set a vtkProperty to the values :func:`vtk_equivalent` gives (coefficients, colours, power)."""
+    p.SetAmbient(prop["ambient"])
+    p.SetAmbientColor(*prop["ambient_color"])
+    p.SetDiffuse(prop["diffuse"])
+    p.SetDiffuseColor(*prop["diffuse_color"])
+    p.SetSpecular(prop["specular"])
+    p.SetSpecularColor(*prop["specular_color"])
+    p.SetSpecularPower(prop["specular_power"])
 
 
 def describe_vtk(prop: dict[str, Any], vtk_lights: Sequence[dict[str, Any]]) -> str:

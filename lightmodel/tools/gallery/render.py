@@ -30,7 +30,7 @@ import numpy as np
 from ...model import shade
 from ...options import MODEL_SHADINGS, Backend, Shading, check_choice
 from ...scene import AmbientLight, DirectionalLight, Material
-from .equivalent import add_vtk_lights, vtk_equivalent
+from .equivalent import add_vtk_lights, set_vtk_property, vtk_equivalent
 from .views import Rendered, Surface, View
 
 __all__ = ["setup_vtk", "setup_lightmodel", "render_vtk", "render_lightmodel", "render_reference",
@@ -87,13 +87,7 @@ def _add_surface(plotter: Any, surf: Surface, *, lit: bool = True, scalars: np.n
 
 def _configure_property(actor: Any, prop: dict[str, Any], shading: str) -> None:
     p = actor.GetProperty()
-    p.SetAmbient(prop["ambient"])
-    p.SetAmbientColor(*prop["ambient_color"])
-    p.SetDiffuse(prop["diffuse"])
-    p.SetDiffuseColor(*prop["diffuse_color"])
-    p.SetSpecular(prop["specular"])
-    p.SetSpecularColor(*prop["specular_color"])
-    p.SetSpecularPower(prop["specular_power"])
+    set_vtk_property(p, prop)
     {"phong": p.SetInterpolationToPhong, "gouraud": p.SetInterpolationToGouraud, "flat": p.SetInterpolationToFlat}[
         shading
     ]()
