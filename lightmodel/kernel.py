@@ -8,6 +8,8 @@ pack
     The per-light constants of a scene plan as flat arrays, for the kernel.
 evaluate
     One chunk of points through the kernel, into an output block.
+to_bytes
+    ``rint(clip(a + b, 0, 1)·255)`` into 8-bit colours, in one pass when numba is there.
 
 The NumPy code in :mod:`lightmodel.model` is the definition; this is a second
 implementation of the same formula, written point by point so nothing leaves
@@ -43,7 +45,7 @@ import threading
 
 import numpy as np
 
-__all__ = ["available", "pack", "evaluate"]
+__all__ = ["available", "pack", "evaluate", "to_bytes"]
 
 _LOCK = threading.Lock()
 _KERNELS: dict = {}
@@ -168,13 +170,13 @@ def _make_kernel(ft):
 
     fix_units = numba.njit(inline="always")(fix_units)
 
-    def kernel(P, N, C, out, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, kind, vec, dcol,
-               has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns, want_ad, want_s,
-               use_colors, clamp):
+    def kernel(P, N, C, out, outb, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, kind, vec,
+               dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns, want_ad, want_s,
+               use_colors, clamp, two_sided):
         m = N.shape[0]
         k = kind.shape[0]
         B = 512
-        Pf, Nf, Cf, Of = P.ravel(), N.ravel(), C.ravel(), out.ravel()
+        Pf, Nf, Cf, Of, Obf = P.ravel(), N.ravel(), C.ravel(), out.ravel(), outb.ravel()
         nx, ny, nz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         px, py, pz = np.zeros(B, ft), np.zeros(B, ft), np.zeros(B, ft)
         vx, vy, vz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
@@ -182,6 +184,9 @@ def _make_kernel(ft):
         tx, ty, tz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         r0, r1, r2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         s0, s1, s2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        # the back side (two_sided): lit from the flipped normal
+        rb0, rb1, rb2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        sb0, sb1, sb2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         ndl, f, h, sf = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         vzero = np.zeros(B, np.bool_)
         need = np.empty(B, np.bool_)
@@ -223,6 +228,10 @@ def _make_kernel(ft):
             for i in range(b):
                 r0[i], r1[i], r2[i] = a0, a1, a2
                 s0[i] = s1[i] = s2[i] = zero
+            if two_sided:
+                for i in range(b):
+                    rb0[i], rb1[i], rb2[i] = a0, a1, a2
+                    sb0[i] = sb1[i] = sb2[i] = zero
             for j in range(k):
                 use_d = want_ad and has_d[j]
                 use_s = want_s and has_s[j]
@@ -274,11 +283,21 @@ def _make_kernel(ft):
                             r0[i] += d0 * lit
                             r1[i] += d1 * lit
                             r2[i] += d2 * lit
+                    if two_sided:  # N' = -N: N'·L = -N·L exactly
+                        for i in range(b):
+                            lit = max(-ndl[i], zero)
+                            if falloff:
+                                lit *= f[i]
+                            rb0[i] += d0 * lit
+                            rb1[i] += d1 * lit
+                            rb2[i] += d2 * lit
                 if use_s:
                     # h = 1 - V·R = |V - R|²/2 with R = 2(N·L)N - L; V = 0 means V·R = 0 (h = 1).
+                    # R is the same for N and -N, so one factor serves both sides: the front where
+                    # N·L > 0, the back where N·L < 0.
                     if ns == zero:
                         for i in range(b):
-                            sf[i] = one if ndl[i] > zero else zero
+                            sf[i] = one if (ndl[i] > zero) | (two_sided & (ndl[i] < zero)) else zero
                     else:
                         for i in range(b):
                             w = -two * ndl[i]
@@ -288,7 +307,7 @@ def _make_kernel(ft):
                             hh = (wx * wx + wy * wy + wz * wz) * half
                             hh = one if vzero[i] else hh
                             h[i] = hh
-                            need[i] = (ndl[i] > zero) & (hh < one)
+                            need[i] = ((ndl[i] > zero) | (two_sided & (ndl[i] < zero))) & (hh < one)
                             sf[i] = zero
                         # exp(ns·log1p(-h)) only where the lobe is not 0 (lit side, V·R > 0)
                         cnt = 0
@@ -302,23 +321,47 @@ def _make_kernel(ft):
                     if falloff:
                         for i in range(b):
                             sf[i] *= f[i]
-                    for i in range(b):
-                        g = sf[i]
-                        s0[i] += e0 * g
-                        s1[i] += e1 * g
-                        s2[i] += e2 * g
+                    if two_sided:
+                        for i in range(b):
+                            g = sf[i] if ndl[i] > zero else zero
+                            s0[i] += e0 * g
+                            s1[i] += e1 * g
+                            s2[i] += e2 * g
+                            g = sf[i] if ndl[i] < zero else zero
+                            sb0[i] += e0 * g
+                            sb1[i] += e1 * g
+                            sb2[i] += e2 * g
+                    else:
+                        for i in range(b):
+                            g = sf[i]
+                            s0[i] += e0 * g
+                            s1[i] += e1 * g
+                            s2[i] += e2 * g
             if want_ad and use_colors:
                 for i in range(b):
                     q = 3 * (start + i)
                     r0[i] *= Cf[q]
                     r1[i] *= Cf[q + 1]
                     r2[i] *= Cf[q + 2]
+                if two_sided:
+                    for i in range(b):
+                        q = 3 * (start + i)
+                        rb0[i] *= Cf[q]
+                        rb1[i] *= Cf[q + 1]
+                        rb2[i] *= Cf[q + 2]
             for i in range(b):
                 q = 3 * (start + i)
                 o0, o1, o2 = r0[i] + s0[i], r1[i] + s1[i], r2[i] + s2[i]
                 if clamp:
                     o0, o1, o2 = min(max(o0, zero), one), min(max(o1, zero), one), min(max(o2, zero), one)
                 Of[q], Of[q + 1], Of[q + 2] = o0, o1, o2
+            if two_sided:
+                for i in range(b):
+                    q = 3 * (start + i)
+                    o0, o1, o2 = rb0[i] + sb0[i], rb1[i] + sb1[i], rb2[i] + sb2[i]
+                    if clamp:
+                        o0, o1, o2 = min(max(o0, zero), one), min(max(o1, zero), one), min(max(o2, zero), one)
+                    Obf[q], Obf[q + 1], Obf[q + 2] = o0, o1, o2
 
     kernel.__qualname__ = kernel.__name__ = f"shade_kernel_{np.dtype(ft).name}"
     return kernel
@@ -365,22 +408,84 @@ def pack(plan) -> tuple:
             vec, dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns)
 
 
-def evaluate(plan, packed, P, N, C, terms: str, out: np.ndarray) -> None:
-    """Evaluate one chunk with the kernel; P, N, C (or None) are (m, 3), out an (m, 3) block of the result dtype."""
+def evaluate(plan, packed, P, N, C, terms: str, out: np.ndarray, out_back: np.ndarray | None = None) -> None:
+    """Evaluate one chunk with the kernel; P, N, C (or None) are (m, 3), out an (m, 3) block of the result dtype.
+
+    With ``out_back`` (an (m, 3) block like ``out``), the chunk is also evaluated with the flipped
+    normals -N into it, in the same pass: N·L changes sign and R = 2(N·L)N − L does not, so the
+    unit vectors, R and each specular factor are computed once for both sides, and each result
+    equals a separate evaluation with -N bit for bit.
+    """
     dt = plan.dtype
     want_ad = terms != "view_dependent"
     want_s = terms != "view_independent" and plan.any_specular
     need_pos = plan._needs_positions(want_ad, want_s)
     # Positions: float32 results keep float32 points (relative to the origin in float64 in the kernel);
     # everything else is given in the working dtype.
-    pdt = np.float32 if (dt == np.float32 and P.dtype == np.float32) else dt
+    # float32 results from float64 points keep them float64 up to the origin's subtraction.
+    pdt = np.float32 if (dt == np.float32 and P.dtype == np.float32) else np.float64 if plan.origin is not None else dt
     P = np.ascontiguousarray(P, dtype=pdt) if need_pos else np.zeros((0, 3), pdt)
     N = np.ascontiguousarray(N, dtype=dt)
     use_colors = C is not None and want_ad
     C = np.ascontiguousarray(C, dtype=dt) if use_colors else np.zeros((0, 3), dt)
     target = out if (out.flags.c_contiguous and out.dtype == dt) else np.empty(out.shape, dt)
+    two_sided = out_back is not None
+    if two_sided:
+        back = out_back if (out_back.flags.c_contiguous and out_back.dtype == dt) else np.empty(out_back.shape, dt)
+    else:
+        back = np.zeros((0, 3), dt)
     origin, use_origin, eye_h, use_eye, v_const, ambient, *rest, ns = packed
-    _kernel(dt)(P, N, C, target, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, *rest, ns,
-                want_ad, want_s, use_colors, terms == "all")
+    _kernel(dt)(P, N, C, target, back, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, *rest, ns,
+                want_ad, want_s, use_colors, terms == "all", two_sided)
     if target is not out:
         out[...] = target
+    if two_sided and back is not out_back:
+        out_back[...] = back
+
+
+def _make_to_bytes():
+    f0, f1, f255 = np.float32(0), np.float32(1), np.float32(255)
+
+    def fused(a, b, out):
+        af, bf, of = a.ravel(), b.ravel(), out.ravel()
+        for i in range(of.shape[0]):
+            v = np.float32(af[i] + bf[i])
+            v = min(max(v, f0), f1) * f255
+            of[i] = np.uint8(np.rint(v))
+
+    return _cached_dispatcher(fused)
+
+
+def to_bytes(a: np.ndarray, b: np.ndarray, out: np.ndarray, scratch: np.ndarray | None = None) -> None:
+    """``out[...] = rint(clip(float32(a + b), 0, 1) · 255)``: two colour parts summed into 8-bit colours.
+
+    ``a`` and ``b`` are arrays of one shape (float32 or float64; the sum is
+    rounded to float32, then clamped and scaled in float32), ``out`` a uint8
+    array of that shape. With numba (the ``fast`` extra) it is one pass;
+    otherwise NumPy, through ``scratch`` (a float32 array of the shape) when
+    given. Both give the same bytes (``np.rint`` rounds halves to even).
+
+    Examples
+    --------
+    >>> a = np.array([[0.5, 0.2, 1.2]], np.float32)
+    >>> out = np.empty((1, 3), np.uint8)
+    >>> to_bytes(a, np.array([[0.1, -0.5, 0.0]]), out)
+    >>> out.tolist()
+    [[153, 0, 255]]
+    """
+    if not (a.shape == b.shape == out.shape and out.dtype == np.uint8):
+        raise ValueError(f"to_bytes needs a, b and a uint8 out of one shape, got {a.shape}, {b.shape}, "
+                         f"{out.shape} {out.dtype}")
+    if available() and a.flags.c_contiguous and b.flags.c_contiguous and out.flags.c_contiguous:
+        with _LOCK:
+            if "to_bytes" not in _KERNELS:
+                _KERNELS["to_bytes"] = _make_to_bytes()
+            fused = _KERNELS["to_bytes"]
+        fused(a, b, out)
+        return
+    buf = scratch if scratch is not None and scratch.shape == out.shape else np.empty(out.shape, np.float32)
+    np.add(a, b, out=buf, casting="unsafe")
+    np.clip(buf, 0.0, 1.0, out=buf)
+    buf *= np.float32(255.0)
+    np.rint(buf, out=buf)
+    out[...] = buf

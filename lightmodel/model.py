@@ -71,7 +71,7 @@ from .options import COLOR_SPACES, check_choice
 from .safemath import dot3, normalize_rows, specular_factor, unit
 from .scene import AmbientLight, DirectionalLight, PointLight, as_lights, as_material, vector3
 
-__all__ = ["shade", "shade_terms", "CHUNK", "COLOR_SPACES"]
+__all__ = ["shade", "shade_terms", "shade_sides", "CHUNK", "COLOR_SPACES"]
 
 #: Points evaluated per chunk; keeps the working set in cache and memory bounded.
 CHUNK = 65536
@@ -369,34 +369,45 @@ def _engine() -> str:
     return env
 
 
-def _run(points, normals, material, lights, eye, view_direction, colors, terms, engine=None):
+def _run(points, normals, material, lights, eye, view_direction, colors, terms, engine=None, two_sided=False,
+         dtype=None):
+    """The model on validated arrays: ``out``, or ``(out, out_back)`` with ``two_sided`` (see :func:`shade_sides`).
+
+    ``dtype`` (float32 or float64) overrides the working and result dtype the inputs imply.
+    """
     if engine is None:
         engine = _engine()
     threads = _workers()
-    dtype = _result_dtype(points, normals)
+    dtype = _result_dtype(points, normals) if dtype is None else np.dtype(dtype)
     plan = _Plan(material, lights, eye, view_direction, dtype, colors is not None)
     n = len(points)
     out = np.empty((n, 3), dtype=dtype)
+    back = np.empty((n, 3), dtype=dtype) if two_sided else None
     if terms == "view_dependent" and not plan.any_specular:
         out[:] = 0
-        return out
+        if back is not None:
+            back[:] = 0
+        return (out, back) if two_sided else out
     if engine == "numba":
         packed = kernel.pack(plan)
         step = CHUNK
 
-        def evaluate(P, N, C, o):
-            kernel.evaluate(plan, packed, P, N, C, terms, o)
+        def evaluate(P, N, C, o, ob):
+            kernel.evaluate(plan, packed, P, N, C, terms, o, ob)
     else:
         step = plan.chunk_size()
 
-        def evaluate(P, N, C, o):
+        def evaluate(P, N, C, o, ob):
             plan.evaluate(P, N, C, terms, o)
+            if ob is not None:  # the definition of the back side: the same model with -N
+                plan.evaluate(P, -N, C, terms, ob)
 
     starts = range(0, n, step)
 
     def work(s):
         e = min(n, s + step)
-        evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e])
+        evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e],
+                 None if back is None else back[s:e])
 
     workers = min(threads, len(starts))
     if workers > 1:
@@ -409,7 +420,7 @@ def _run(points, normals, material, lights, eye, view_direction, colors, terms, 
     else:
         for s in starts:
             work(s)
-    return out
+    return (out, back) if two_sided else out
 
 
 def _workers() -> int:
@@ -582,6 +593,60 @@ def shade_terms(
         return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms,
                                _lazy_ops())
     return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
+
+
+def shade_sides(
+    points, normals, material, lights, eye=None, *, view_direction=None, colors=None, terms="all", color_space="srgb",
+    validate=True, dtype=None,
+):
+    """:func:`shade_terms` for both sides of a surface at once: ``(front, back)``.
+
+    ``front`` is ``shade_terms(points, normals, ...)`` and ``back`` is
+    ``shade_terms(points, -normals, ...)``: the side facing away from the
+    normals, lit from the flipped normal (VTK's two-sided lighting). With the
+    compiled kernel both come from one pass (N·L only changes sign, R does not,
+    so every unit vector and specular factor is shared) and equal the two
+    separate evaluations bit for bit; the NumPy path evaluates the two.
+
+    ``validate=False`` skips the per-point checks of ``points``, ``normals``
+    and ``colors`` (finite, shapes): for a backend that already validated the
+    same arrays (its first call validates them) and now only moves the eye.
+    The material, lights, eye and view direction are always checked.
+
+    ``dtype=np.float32`` evaluates in float32 whatever the inputs' dtypes
+    (float64 positions are taken relative to the eye, or the first point
+    light, in float64 before rounding, as :func:`shade` does for float32
+    input); ``None`` (default) follows the inputs as :func:`shade` does.
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> m = lm.Material(ambient=0.1, diffuse=0.5, specular=0.0)
+    >>> front, back = shade_sides([[0, 0, 0]], [[0, 0, 1]], m, lm.DirectionalLight((0, 0, -1), ambient=1.0),
+    ...                           view_direction=(0, 0, -1))
+    >>> front.round(6).tolist(), back.round(6).tolist()
+    ([[0.6, 0.6, 0.6]], [[0.1, 0.1, 0.1]])
+    """
+    if terms not in ("all", "view_independent", "view_dependent"):
+        raise ValueError(f"terms must be 'all', 'view_independent' or 'view_dependent', got {terms!r}")
+    _check_color_space(color_space)
+    if terms == "view_independent" and eye is None and view_direction is None:
+        view_direction = (0.0, 0.0, -1.0)  # unused by these terms
+    if validate:
+        args = _validate(points, normals, material, lights, eye, view_direction, colors)
+    else:
+        for name, a in (("points", points), ("normals", normals), ("colors", colors)):
+            if a is not None and not (isinstance(a, np.ndarray) and a.ndim == 2 and a.shape == (len(points), 3)):
+                raise ValueError(f"validate=False needs {name} as an (n, 3) array like points, got "
+                                 f"{type(a).__name__} of shape {getattr(a, 'shape', None)}")
+        small = _validate(np.zeros((1, 3)), np.zeros((1, 3)), material, lights, eye, view_direction, None)
+        args = (points, normals, *small[2:6], colors)
+    if dtype is not None and np.dtype(dtype) not in (np.dtype(np.float32), np.dtype(np.float64)):
+        raise ValueError(f"dtype must be float32, float64 or None, got {dtype!r}")
+    if color_space == "linear":
+        front, back = _run(*_to_linear(args), terms=terms, two_sided=True, dtype=dtype)
+        return (_encode(front), _encode(back)) if terms == "all" else (front, back)
+    return _run(*args, terms=terms, two_sided=True, dtype=dtype)
 
 
 def _lazy_ops() -> lazy.Ops:

@@ -58,7 +58,8 @@ from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 
 from ..color import linear_to_srgb
 from ..frames import has_camera_lights, lights_in_world
-from ..model import shade_terms
+from ..kernel import to_bytes
+from ..model import shade_sides
 from ..options import COLOR_SPACES, check_choice
 from ..plumbing import NoSurface, draw_through, mapper_input, point_normals, stop_drawing_through, surface_of
 from ..scene import as_lights, as_material
@@ -440,9 +441,11 @@ class NumpyBackend:
             nm = normal_matrix(M, name="the actor's matrix (actor.scale, orientation, user_matrix)")
             s = np.abs(nm).max()
             c["N"] = _transform(N, (nm / s if s > 0 else nm).astype(np.float32), None, np.float32)
-            c["ad"] = {side: shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_independent",
-                                         colors=self._colors, color_space=self.color_space).astype(np.float32)
-                       for side, sgn in c["sides"]}
+            front, back = shade_sides(c["P"], c["N"], self.material, lights, terms="view_independent",
+                                      colors=self._colors, color_space=self.color_space, dtype=np.float32)
+            by_normal = {1.0: front.astype(np.float32, copy=False), -1.0: back.astype(np.float32, copy=False)}
+            del front, back
+            c["ad"] = {side: by_normal[sgn] for side, sgn in c["sides"]}
             c["static"], c["view"] = key_static, None
             self.evaluations["full"] += 1
         elif c.get("view") != (parallel, view):
@@ -452,19 +455,23 @@ class NumpyBackend:
             buf = c.get("buf")
             if buf is None or len(buf) != self._n:
                 buf = c["buf"] = np.empty((self._n, 3), np.float32)  # one scratch array, reused per move
+            # Both sides in one pass; the points, normals and colours were validated by the full evaluation.
+            front, back = shade_sides(c["P"], c["N"], self.material, lights, terms="view_dependent",
+                                      color_space=self.color_space, validate=False, dtype=np.float32, **kw)
+            by_normal = {1.0: front, -1.0: back}
             for side, sgn in c["sides"]:
-                s = shade_terms(c["P"], sgn * c["N"], self.material, lights, terms="view_dependent",
-                                color_space=self.color_space, **kw)
-                np.add(c["ad"][side], s, out=buf, casting="unsafe")
-                del s
-                np.clip(buf, 0.0, 1.0, out=buf)
-                if self.color_space == "linear":  # summed and clamped in linear light, then encoded
-                    buf[:] = np.clip(linear_to_srgb(buf), 0.0, 1.0)
                 arr, varr = self._arrays[side]
-                buf *= 255.0
-                np.rint(buf, out=buf)
-                arr[:] = buf
+                if self.color_space == "linear":  # summed and clamped in linear light, then encoded
+                    np.add(c["ad"][side], by_normal[sgn], out=buf, casting="unsafe")
+                    np.clip(buf, 0.0, 1.0, out=buf)
+                    buf[:] = np.clip(linear_to_srgb(buf), 0.0, 1.0)
+                    buf *= 255.0
+                    np.rint(buf, out=buf)
+                    arr[:] = buf
+                else:
+                    to_bytes(c["ad"][side], by_normal[sgn], arr, buf)
                 varr.Modified()
+            del front, back, by_normal
             c["view"] = (parallel, view)
 
     def _data_key(self):
