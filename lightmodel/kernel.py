@@ -22,11 +22,15 @@ the registers: no (k, 3, m) temporaries, no second pass over memory. It mirrors
   or specular; eye on the point: V = 0, so V·R = 0);
 * the specular factor as ``exp(ns·log1p(-h))`` with ``h = |V − R|²/2``, only
   where N·L > 0 and h < 1, ``0^0 = 1``, ``ns`` at least the dtype's smallest
-  normal number;
+  normal number; ``log1p`` and ``exp`` are evaluated in float64 by branch-free
+  polynomials (within 2 ulp of float64's correctly rounded values), so the
+  points that need them are computed on SIMD lanes rather than by a libm call
+  each;
 * in float32, positions taken relative to the plan's float64 origin before
   rounding, and halved, so differences cannot overflow.
 
-Every arithmetic step stays in the working dtype (float32 or float64).
+Every arithmetic step stays in the working dtype (float32 or float64), but the
+specular factor's log1p and exp, which run in float64 for both.
 The kernel releases the GIL, so :func:`lightmodel.shade` runs chunks on
 several threads exactly as it does for the NumPy path.
 
@@ -124,12 +128,24 @@ def _cached_dispatcher(func):
     return disp
 
 
+# Constants of the float64 log1p and exp the specular factor uses (see _make_kernel).
+LN2_HI = 6.93147180369123816490e-01  # ln 2 split: LN2_HI·k is exact for |k| < 2^20
+LN2_LO = 1.90821492927058770002e-10
+INV_LN2 = 1.4426950408889634
+SQRT2 = 1.4142135623730951
+MAGIC = 6755399441055744.0  # 1.5·2^52: adding it rounds to an integer kept in the low mantissa bits
+MAGIC_BITS = int(np.float64(MAGIC).view(np.int64))
+LOGC = tuple(2.0 / (2 * k + 1) for k in range(12))  # log m = 2·atanh(s) = Σ 2 s^(2k+1)/(2k+1)
+EXPC = tuple(1.0 / math.factorial(k) for k in range(14))  # exp r = Σ r^k/k!
+
+
 def _make_kernel(ft):
     """The kernel for one float type ``ft`` (np.float32 or np.float64): its constants are of that type."""
     import numba
 
     info = np.finfo(ft)
     zero, one, two, half = ft(0), ft(1), ft(2), ft(0.5)
+    zero64, one64 = np.float64(0), np.float64(1)
     lo, hi = ft(info.tiny * 1024), ft(info.max / 1024)
 
     def robust_unit(x, y, z):
@@ -170,6 +186,83 @@ def _make_kernel(ft):
 
     fix_units = numba.njit(inline="always")(fix_units)
 
+    def log1p_block(x, out, e_out, b):
+        """``out[:b] = log1p(x[:b])`` for float64 x in (-1, 0]: branch-free, so it runs on SIMD lanes.
+
+        u = 1 + x, split into 2^e·m with m in [√½, √2) through its bits; log m = 2·atanh(s),
+        s = (m − 1)/(m + 1), summed to 2^-53; ``− c/u`` with c = (u − 1) − x restores what rounding
+        1 + x lost (Goldberg's correction), so small x keep their relative accuracy.
+        """
+        ub = out.view(np.int64)
+        for i in range(b):
+            u = one64 + x[i]
+            out[i] = u
+        for i in range(b):
+            bits = ub[i]
+            e_out[i] = np.float64((bits >> 52) - 1023)
+            ub[i] = (bits & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000
+        for i in range(b):
+            m = out[i]
+            big = m > SQRT2
+            m = m * 0.5 if big else m
+            e = e_out[i] + (one64 if big else zero64)
+            s_ = (m - one64) / (m + one64)
+            z = s_ * s_
+            p = LOGC[11]
+            p = p * z + LOGC[10]
+            p = p * z + LOGC[9]
+            p = p * z + LOGC[8]
+            p = p * z + LOGC[7]
+            p = p * z + LOGC[6]
+            p = p * z + LOGC[5]
+            p = p * z + LOGC[4]
+            p = p * z + LOGC[3]
+            p = p * z + LOGC[2]
+            p = p * z + LOGC[1]
+            p = p * z + LOGC[0]
+            u = one64 + x[i]
+            c = (u - one64) - x[i]
+            out[i] = e * LN2_HI + (s_ * p + e * LN2_LO) - c / u
+
+    log1p_block = numba.njit(inline="always")(log1p_block)
+
+    def exp_block(y, out, kb, b):
+        """``out[:b] = exp(y[:b])`` for float64 y <= 0 (0 below -700), branch-free.
+
+        y = k·ln2 + r with |r| <= ln2/2 (k rounded through the 1.5·2^52 trick, so it is read
+        from the bits without a conversion), exp r by its Taylor series to r^13 (below 2^-53),
+        then 2^k added to the exponent bits.
+        """
+        ob = out.view(np.int64)
+        kbits = kb.view(np.int64)
+        for i in range(b):
+            v = max(y[i], -700.0)
+            t = v * INV_LN2 + MAGIC
+            kb[i] = t
+            k_ = t - MAGIC
+            r = (v - k_ * LN2_HI) - k_ * LN2_LO
+            p = EXPC[13]
+            p = p * r + EXPC[12]
+            p = p * r + EXPC[11]
+            p = p * r + EXPC[10]
+            p = p * r + EXPC[9]
+            p = p * r + EXPC[8]
+            p = p * r + EXPC[7]
+            p = p * r + EXPC[6]
+            p = p * r + EXPC[5]
+            p = p * r + EXPC[4]
+            p = p * r + EXPC[3]
+            p = p * r + EXPC[2]
+            p = p * r + EXPC[1]
+            p = p * r + EXPC[0]
+            out[i] = p
+        for i in range(b):
+            ob[i] = ob[i] + ((kbits[i] - MAGIC_BITS) << 52)
+        for i in range(b):
+            out[i] = out[i] if y[i] > -700.0 else zero64
+
+    exp_block = numba.njit(inline="always")(exp_block)
+
     def kernel(P, N, C, out, outb, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, kind, vec,
                dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns, want_ad, want_s,
                use_colors, clamp, two_sided):
@@ -188,6 +281,8 @@ def _make_kernel(ft):
         rb0, rb1, rb2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         sb0, sb1, sb2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         ndl, f, h, sf = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        xh, ly, ey, kb = np.empty(B), np.empty(B), np.empty(B), np.empty(B)
+        ns64 = np.float64(ns)
         vzero = np.zeros(B, np.bool_)
         need = np.empty(B, np.bool_)
         idx = np.empty(B, np.int64)
@@ -314,9 +409,15 @@ def _make_kernel(ft):
                         for i in range(b):
                             idx[cnt] = i
                             cnt += need[i]
+                        # in float64 on dense SIMD lanes: y = ns·log1p(-h), then exp(y)
                         for t in range(cnt):
-                            i = idx[t]
-                            sf[i] = math.exp(ns * math.log1p(-h[i]))
+                            xh[t] = -np.float64(h[idx[t]])
+                        log1p_block(xh, ly, ey, cnt)
+                        for t in range(cnt):
+                            ly[t] *= ns64
+                        exp_block(ly, ey, kb, cnt)
+                        for t in range(cnt):
+                            sf[idx[t]] = ft(ey[t])
                     e0, e1, e2 = scol[j, 0], scol[j, 1], scol[j, 2]
                     if falloff:
                         for i in range(b):
