@@ -139,13 +139,87 @@ LOGC = tuple(2.0 / (2 * k + 1) for k in range(12))  # log m = 2·atanh(s) = Σ 2
 EXPC = tuple(1.0 / math.factorial(k) for k in range(14))  # exp r = Σ r^k/k!
 
 
+def _log1p_block(x, out, e_out, b):
+    """``out[:b] = log1p(x[:b])`` for float64 x in (-1, 0]: branch-free, so it runs on SIMD lanes.
+
+    u = 1 + x, split into 2^e·m with m in [√½, √2) through its bits; log m = 2·atanh(s),
+    s = (m − 1)/(m + 1), summed to 2^-53; ``− c/u`` with c = (u − 1) − x restores what rounding
+    1 + x lost (Goldberg's correction), so small x keep their relative accuracy.
+    """
+    ub = out.view(np.int64)
+    for i in range(b):
+        u = 1.0 + x[i]
+        out[i] = u
+    for i in range(b):
+        bits = ub[i]
+        e_out[i] = np.float64((bits >> 52) - 1023)
+        ub[i] = (bits & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000
+    for i in range(b):
+        m = out[i]
+        big = m > SQRT2
+        m = m * 0.5 if big else m
+        e = e_out[i] + (1.0 if big else 0.0)
+        s_ = (m - 1.0) / (m + 1.0)
+        z = s_ * s_
+        p = LOGC[11]
+        p = p * z + LOGC[10]
+        p = p * z + LOGC[9]
+        p = p * z + LOGC[8]
+        p = p * z + LOGC[7]
+        p = p * z + LOGC[6]
+        p = p * z + LOGC[5]
+        p = p * z + LOGC[4]
+        p = p * z + LOGC[3]
+        p = p * z + LOGC[2]
+        p = p * z + LOGC[1]
+        p = p * z + LOGC[0]
+        u = 1.0 + x[i]
+        c = (u - 1.0) - x[i]
+        out[i] = e * LN2_HI + (s_ * p + e * LN2_LO) - c / u
+
+
+def _exp_block(y, out, kb, b):
+    """``out[:b] = exp(y[:b])`` for float64 y <= 0 (0 below -700), branch-free.
+
+    y = k·ln2 + r with |r| <= ln2/2 (k rounded through the 1.5·2^52 trick, so it is read
+    from the bits without a conversion), exp r by its Taylor series to r^13 (below 2^-53),
+    then 2^k added to the exponent bits.
+    """
+    ob = out.view(np.int64)
+    kbits = kb.view(np.int64)
+    for i in range(b):
+        v = max(y[i], -700.0)
+        t = v * INV_LN2 + MAGIC
+        kb[i] = t
+        k_ = t - MAGIC
+        r = (v - k_ * LN2_HI) - k_ * LN2_LO
+        p = EXPC[13]
+        p = p * r + EXPC[12]
+        p = p * r + EXPC[11]
+        p = p * r + EXPC[10]
+        p = p * r + EXPC[9]
+        p = p * r + EXPC[8]
+        p = p * r + EXPC[7]
+        p = p * r + EXPC[6]
+        p = p * r + EXPC[5]
+        p = p * r + EXPC[4]
+        p = p * r + EXPC[3]
+        p = p * r + EXPC[2]
+        p = p * r + EXPC[1]
+        p = p * r + EXPC[0]
+        out[i] = p
+    for i in range(b):
+        ob[i] = ob[i] + ((kbits[i] - MAGIC_BITS) << 52)
+    for i in range(b):
+        out[i] = out[i] if y[i] > -700.0 else 0.0
+
+
 def _make_kernel(ft):
     """The kernel for one float type ``ft`` (np.float32 or np.float64): its constants are of that type."""
     import numba
 
     info = np.finfo(ft)
     zero, one, two, half = ft(0), ft(1), ft(2), ft(0.5)
-    zero64, one64 = np.float64(0), np.float64(1)
     lo, hi = ft(info.tiny * 1024), ft(info.max / 1024)
 
     def robust_unit(x, y, z):
@@ -186,82 +260,8 @@ def _make_kernel(ft):
 
     fix_units = numba.njit(inline="always")(fix_units)
 
-    def log1p_block(x, out, e_out, b):
-        """``out[:b] = log1p(x[:b])`` for float64 x in (-1, 0]: branch-free, so it runs on SIMD lanes.
-
-        u = 1 + x, split into 2^e·m with m in [√½, √2) through its bits; log m = 2·atanh(s),
-        s = (m − 1)/(m + 1), summed to 2^-53; ``− c/u`` with c = (u − 1) − x restores what rounding
-        1 + x lost (Goldberg's correction), so small x keep their relative accuracy.
-        """
-        ub = out.view(np.int64)
-        for i in range(b):
-            u = one64 + x[i]
-            out[i] = u
-        for i in range(b):
-            bits = ub[i]
-            e_out[i] = np.float64((bits >> 52) - 1023)
-            ub[i] = (bits & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000
-        for i in range(b):
-            m = out[i]
-            big = m > SQRT2
-            m = m * 0.5 if big else m
-            e = e_out[i] + (one64 if big else zero64)
-            s_ = (m - one64) / (m + one64)
-            z = s_ * s_
-            p = LOGC[11]
-            p = p * z + LOGC[10]
-            p = p * z + LOGC[9]
-            p = p * z + LOGC[8]
-            p = p * z + LOGC[7]
-            p = p * z + LOGC[6]
-            p = p * z + LOGC[5]
-            p = p * z + LOGC[4]
-            p = p * z + LOGC[3]
-            p = p * z + LOGC[2]
-            p = p * z + LOGC[1]
-            p = p * z + LOGC[0]
-            u = one64 + x[i]
-            c = (u - one64) - x[i]
-            out[i] = e * LN2_HI + (s_ * p + e * LN2_LO) - c / u
-
-    log1p_block = numba.njit(inline="always")(log1p_block)
-
-    def exp_block(y, out, kb, b):
-        """``out[:b] = exp(y[:b])`` for float64 y <= 0 (0 below -700), branch-free.
-
-        y = k·ln2 + r with |r| <= ln2/2 (k rounded through the 1.5·2^52 trick, so it is read
-        from the bits without a conversion), exp r by its Taylor series to r^13 (below 2^-53),
-        then 2^k added to the exponent bits.
-        """
-        ob = out.view(np.int64)
-        kbits = kb.view(np.int64)
-        for i in range(b):
-            v = max(y[i], -700.0)
-            t = v * INV_LN2 + MAGIC
-            kb[i] = t
-            k_ = t - MAGIC
-            r = (v - k_ * LN2_HI) - k_ * LN2_LO
-            p = EXPC[13]
-            p = p * r + EXPC[12]
-            p = p * r + EXPC[11]
-            p = p * r + EXPC[10]
-            p = p * r + EXPC[9]
-            p = p * r + EXPC[8]
-            p = p * r + EXPC[7]
-            p = p * r + EXPC[6]
-            p = p * r + EXPC[5]
-            p = p * r + EXPC[4]
-            p = p * r + EXPC[3]
-            p = p * r + EXPC[2]
-            p = p * r + EXPC[1]
-            p = p * r + EXPC[0]
-            out[i] = p
-        for i in range(b):
-            ob[i] = ob[i] + ((kbits[i] - MAGIC_BITS) << 52)
-        for i in range(b):
-            out[i] = out[i] if y[i] > -700.0 else zero64
-
-    exp_block = numba.njit(inline="always")(exp_block)
+    log1p_block = numba.njit(inline="always")(_log1p_block)
+    exp_block = numba.njit(inline="always")(_exp_block)
 
     def kernel(P, N, C, out, outb, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, kind, vec,
                dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns, want_ad, want_s,
@@ -336,14 +336,32 @@ def _make_kernel(ft):
                 if kind[j] == DIRECTIONAL:
                     for i in range(b):
                         lx[i], ly[i], lz[i] = vec[j, 0], vec[j, 1], vec[j, 2]
+                    for i in range(b):
+                        ndl[i] = lx[i] * nx[i] + ly[i] * ny[i] + lz[i] * nz[i]
+                elif not use_s and not (has_att[j] or has_spot[j]):
+                    # Diffuse alone needs N·L, not L: N·D/|D| in one pass, D = P_light - P.
+                    c0, c1, c2 = vec[j, 0], vec[j, 1], vec[j, 2]
+                    bad = 0
+                    for i in range(b):
+                        dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
+                        l2 = dx * dx + dy * dy + dz * dz
+                        ndl[i] = (nx[i] * dx + ny[i] * dy + nz[i] * dz) * (one / math.sqrt(l2))
+                        bad += (l2 <= lo) | (l2 >= hi)
+                    if bad:
+                        for i in range(b):
+                            dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
+                            l2 = dx * dx + dy * dy + dz * dz
+                            if (l2 <= lo) | (l2 >= hi):
+                                ux, uy, uz = robust_unit(dx, dy, dz)
+                                ndl[i] = ux * nx[i] + uy * ny[i] + uz * nz[i]
                 else:
                     c0, c1, c2 = vec[j, 0], vec[j, 1], vec[j, 2]
                     for i in range(b):
                         lx[i], ly[i], lz[i] = c0 - px[i], c1 - py[i], c2 - pz[i]
                     if units(lx, ly, lz, b):
                         fix_units(lx, ly, lz, c0, c1, c2, px, py, pz, -one, b)
-                for i in range(b):
-                    ndl[i] = lx[i] * nx[i] + ly[i] * ny[i] + lz[i] * nz[i]
+                    for i in range(b):
+                        ndl[i] = lx[i] * nx[i] + ly[i] * ny[i] + lz[i] * nz[i]
                 # falloff f = att·spot (none for plain lights)
                 falloff = has_att[j] or has_spot[j]
                 if falloff:
@@ -590,3 +608,18 @@ def to_bytes(a: np.ndarray, b: np.ndarray, out: np.ndarray, scratch: np.ndarray 
     buf *= np.float32(255.0)
     np.rint(buf, out=buf)
     out[...] = buf
+
+
+def simd_math():
+    """The float64 ``log1p`` and ``exp`` the kernel inlines, compiled on their own (for tests).
+
+    Returns ``(log1p_block, exp_block)``: ``log1p_block(x, out, scratch, b)`` and
+    ``exp_block(y, out, scratch, b)`` fill ``out[:b]``; ``y`` is left as it was.
+    """
+    import numba
+
+    with _LOCK:
+        if "simd" not in _KERNELS:
+            jit = numba.njit(error_model="numpy")
+            _KERNELS["simd"] = (jit(_log1p_block), jit(_exp_block))
+        return _KERNELS["simd"]

@@ -98,8 +98,12 @@ def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False, off
     for s in range(0, len(arr), 4 * CHUNK):
         c = arr[s : s + 4 * CHUNK]
         s += offset
-        ok = np.isfinite(c)
-        if not ok.all():
+        # One pass first: NaN and ±Inf make the sum non-finite; a finite sum proves the chunk finite
+        # (a sum that overflows from finite values only sends it to the exact check).
+        with np.errstate(over="ignore", invalid="ignore"):
+            total = np.add.reduce(c, axis=None)
+        ok = True if np.isfinite(total) else np.isfinite(c)
+        if not np.all(ok):
             i, j = np.argwhere(~ok)[0]
             raise ValueError(f"{name} must be finite; {name}[{s + i}, {j}] is {c[i, j]}")
         if unit and (c.min() < 0 or c.max() > 1):

@@ -1,0 +1,78 @@
+"""The compiled kernel's own paths (lightmodel.kernel): what the NumPy model does not have.
+
+* the float64 ``log1p`` and ``exp`` polynomials of the specular factor, against NumPy's
+  (correctly rounded to within an ulp) over their whole input ranges;
+* the diffuse-only point-light path (N·D/|D| without L), against the NumPy model over the
+  oracle sweep with the specular terms switched off, lights on and far from the surface included.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
+
+import lightmodel as lm
+from lightmodel import kernel, model
+
+ULP64 = np.finfo(np.float64).eps
+
+
+def test_log1p_polynomial_within_two_ulp(rng):
+    log1p_block, _ = kernel.simd_math()
+    h = np.concatenate([rng.uniform(0, 1, 100_000), 10.0 ** rng.uniform(-300, 0, 100_000),
+                        [0.0, 5e-324, 1e-300, 0.5, 1 - 2**-53, np.nextafter(1.0, 0.0)]])
+    x = -h[h < 1]
+    out, scratch = np.empty_like(x), np.empty_like(x)
+    log1p_block(x, out, scratch, len(x))
+    want = np.log1p(x)
+    nz = want != 0
+    assert np.all(out[~nz] == 0)
+    rel = np.abs(out[nz] - want[nz]) / np.abs(want[nz])
+    assert rel.max() <= 2 * ULP64, rel.max() / ULP64
+
+
+def test_exp_polynomial_within_one_ulp_and_zero_below_minus_700(rng):
+    _, exp_block = kernel.simd_math()
+    y = np.concatenate([-(10.0 ** rng.uniform(-300, np.log10(700), 200_000)), [0.0, -0.0, -699.999, -700.0, -701.0,
+                                                                               -1e300]])
+    y0 = y.copy()
+    out, scratch = np.empty_like(y), np.empty_like(y)
+    exp_block(y, out, scratch, len(y))
+    assert np.array_equal(y, y0)
+    live = y > -700
+    assert np.all(out[~live] == 0)
+    want = np.exp(y[live])
+    rel = np.abs(out[live] - want) / want
+    assert rel.max() <= 1.5 * ULP64, rel.max() / ULP64
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(scenes())
+def test_diffuse_only_lights_match_the_numpy_model(scene):
+    pts, normals, m, lights, eye = scene
+    m = m.replace(specular=0.0)
+    for dtype, eps in ((np.float64, EPS64), (np.float32, EPS32)):
+        p, n = pts.astype(dtype), normals.astype(dtype)
+        args = model._validate(p, n, m, lights, eye, None, None)
+        want = model._run(*args, terms="all", engine="numpy")
+        got = model._run(*args, terms="all", engine="numba")
+        tol = 2 * tolerance(p.astype(float), m, lights, eye, eps)
+        err = np.abs(got - want).max(axis=1)
+        exempt = near_terminator(p.astype(float), n.astype(float), lights, eps)
+        assert np.all((err <= tol) | exempt), (err.max(), tol.min())
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_diffuse_only_light_on_the_surface_and_far_away(dtype):
+    """|D|² outside the fast path's range (0, huge, tiny): the robust unit vector, as the NumPy model."""
+    pts = np.array([[0, 0, 0], [1, 0, 0], [0, 1e-30, 0], [3e18, 0, 0], [0.5, 0.5, 0]] * 200, dtype=dtype)
+    nrm = np.tile(np.array([[0, 0, 1], [0, 1, 1], [1, 0, 1], [0, 0, 1], [1, 1, 1]], dtype=dtype), (200, 1))
+    lights = [lm.PointLight((0, 0, 0)), lm.PointLight((0, 0, 1e-30)), lm.PointLight((-3e18, 0, 3e18))]
+    m = lm.Material(ambient=0.1, diffuse=0.8, specular=0.0)
+    args = model._validate(pts, nrm, m, lights, (0, 0, 5), None, None)
+    want = model._run(*args, terms="all", engine="numpy")
+    got = model._run(*args, terms="all", engine="numba")
+    assert np.all(np.isfinite(got))
+    np.testing.assert_allclose(got, want, atol=64 * np.finfo(dtype).eps)
