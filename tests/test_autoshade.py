@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import lightmodel as lm
-from conftest import grab, offscreen_plotter
+from tests.support.render import grab, offscreen_plotter
 from lightmodel.autoshade import ORDER, angular_size, choose_shading, predict_error
 from lightmodel.reference import Sphere, compare, render_analytic, render_reference
 from lightmodel.metrics import erode

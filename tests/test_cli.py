@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import require_gl
+from tests.support.render import require_gl
 from lightmodel import cli
 from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
 from lightmodel.scenefile import LIMITS

@@ -20,7 +20,7 @@ from lightmodel.convert import (
 )
 from lightmodel.frames import camera_light_matrix, has_camera_lights, lights_in_world
 
-from conftest import offscreen_plotter
+from tests.support.render import offscreen_plotter
 
 
 def _snap(pl):

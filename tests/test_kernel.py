@@ -19,12 +19,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
 
 import lightmodel as lm
 from lightmodel import kernel, model
-
-from scalar_reference import shade_point
+from tests.support.scalar_reference import shade_point
+from tests.support.sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
 
 
 def run(engine, points, normals, material, lights, eye=None, view_direction=None, colors=None, terms="all"):

@@ -7,7 +7,7 @@ import pytest
 import pyvista as pv
 
 import lightmodel as lm
-from conftest import grab, offscreen_plotter
+from tests.support.render import grab, offscreen_plotter
 
 MAT = lm.Material(ambient=0.1, diffuse=0.8, specular=0.5, shininess=30)
 LIGHTS = (lm.AmbientLight(0.3), lm.PointLight((2, 2, 3)))

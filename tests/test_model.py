@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 
 import lightmodel as lm
 from lightmodel.model import shade_terms
-from scalar_reference import shade_point
-from sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
+from tests.support.scalar_reference import shade_point
+from tests.support.sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
 
 UP = [[0.0, 0.0, 1.0]]
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import lightmodel as lm
-from conftest import grab, offscreen_plotter
+from tests.support.render import grab, offscreen_plotter
 from lightmodel.reference import Sphere, Superquadric, Torus, compare, fan_triangles, render_analytic, render_reference
 
 import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it

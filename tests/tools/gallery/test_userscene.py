@@ -7,8 +7,7 @@ import csv
 import pytest
 
 from lightmodel.tools.gallery import runner, userscene
-
-from conftest import require_gl
+from tests.support.render import require_gl
 
 TOML = """
 window_size = [200, 100]

@@ -2,8 +2,8 @@
 
 Run a campaign::
 
-    python -m tests.fuzz_scenes N SEED [--workers W] [--keep DIR] [--json FILE]
-    python -m tests.fuzz_scenes --replay FILE.json     # the failures of an earlier run, again
+    python -m tests.support.fuzz_scenes N SEED [--workers W] [--keep DIR] [--json FILE]
+    python -m tests.support.fuzz_scenes --replay FILE.json     # the failures of an earlier run, again
 
 It mutates the bundled scenes (``scenes/*.toml``) and three scenes that read
 mesh files (a good one, broken ones, one with NaN points), structure and text:
@@ -55,7 +55,7 @@ import tomllib
 from collections import Counter
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 SCENES = ROOT / "scenes"
 HANG_SECONDS = 20.0
 BAD_OUTCOMES = ("blank", "traceback", "multi-line", "long-line", "unnamed", "hang")
@@ -551,7 +551,7 @@ def summary(results: list[dict]) -> dict:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m tests.fuzz_scenes", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(prog="python -m tests.support.fuzz_scenes", description=__doc__.split("\n\n")[0])
     p.add_argument("n", type=int, nargs="?", default=0, help="how many mutated files")
     p.add_argument("seed", type=int, nargs="?", default=0, help="the random seed (the same seed makes the same files)")
     p.add_argument("--replay", type=Path, help="re-run the failures of an earlier --json report (its kept files)")

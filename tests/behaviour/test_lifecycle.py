@@ -18,8 +18,7 @@ import pytest
 import pyvista as pv
 
 import lightmodel as lm
-
-from conftest import offscreen_plotter
+from tests.support.render import offscreen_plotter
 
 MAT = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
 LIGHTS = [lm.AmbientLight(0.2), lm.PointLight((2.0, 3.0, 4.0))]

@@ -1,7 +1,7 @@
 """Rendering tests of the shader backend (lightmodel/backends/shader.py).
 
 Every test renders offscreen through VTK's EGL path (Mesa llvmpipe in CI) with
-the shared ``plotter`` fixture / ``offscreen_plotter`` helper of conftest.py:
+the ``plotter`` fixture (conftest.py) or the ``offscreen_plotter`` helper (tests/support/render.py):
 under ``CI=true`` a missing OpenGL context fails, never skips.
 
 References
@@ -21,37 +21,29 @@ import warnings
 
 import numpy as np
 import pytest
+import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 import vtk
 
 import lightmodel as lm
-from conftest import offscreen_plotter
 from lightmodel.backends.shader import BackendUnavailable, ShaderBackend
 from lightmodel.metrics import covered_mask, delta_e_image, erode, summarize
-from lightmodel.variants import assemble, glsl, variant_key
-
-import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
+from lightmodel.variants import glsl, variant_key
+from tests.support.render import offscreen_plotter
+from tests.support.scenes import (
+    SCENE_LIGHTS,
+    SCENE_MATERIAL,
+    compare,
+    pixel_points,
+    plane_scene,
+    scene_camera,
+    snap,
+    sphere,
+)
 
 SIZE = (200, 200)
 
 
 # --------------------------------------------------------------------------- helpers
-def snap(pl) -> np.ndarray:
-    """Render now and return the RGB image."""
-    pl.render_window.Render()
-    return np.asarray(pl.screenshot(return_img=True))[..., :3].copy()
-
-
-def compare(a, b):
-    """(mean ΔE2000, fraction of covered pixels with max |ΔRGB| <= 2/255, max |ΔRGB|)."""
-    mask = covered_mask(a, b)
-    assert mask.sum() > 500, "the object covers too few pixels"
-    de = summarize(delta_e_image(a, b), mask)
-    d = np.abs(a.astype(int) - b.astype(int)).max(axis=-1)
-    return de["mean"], float((d[mask] <= 2).mean()), int(d[mask].max())
-
-
-
-
 def vtk_lights(pl):
     """Two coloured scene lights: directional and positional (cone 120: no spot)."""
     pl.remove_all_lights()
@@ -68,13 +60,13 @@ def vtk_lights(pl):
 def equivalent_lights(vlights):
     """lightmodel lights equal to VTK's: Ld = Ls = colour, intensity, La = 0, + one AmbientLight."""
     out = [lm.AmbientLight(1.0)]
-    for l in vlights:
-        rgb = l.diffuse_color.float_rgb
-        if l.positional:
-            out.append(lm.PointLight(l.position, diffuse=rgb, specular=rgb, intensity=l.intensity))
+    for vl in vlights:
+        rgb = vl.diffuse_color.float_rgb
+        if vl.positional:
+            out.append(lm.PointLight(vl.position, diffuse=rgb, specular=rgb, intensity=vl.intensity))
         else:
-            d = np.subtract(l.focal_point, l.position)
-            out.append(lm.DirectionalLight(d, diffuse=rgb, specular=rgb, intensity=l.intensity))
+            d = np.subtract(vl.focal_point, vl.position)
+            out.append(lm.DirectionalLight(d, diffuse=rgb, specular=rgb, intensity=vl.intensity))
     return out
 
 
@@ -110,10 +102,6 @@ def vtk_vs_lightmodel(build, shading="phong", scalars=False):
         finally:
             pl.close()
     return imgs
-
-
-def sphere(res=60):
-    return pv.Sphere(radius=1.0, theta_resolution=res, phi_resolution=res)
 
 
 # --------------------------------------------------------------------------- Phong vs VTK
@@ -180,16 +168,11 @@ class TestPhongMatchesVTK:
 
 
 # --------------------------------------------------------------------------- vs the NumPy model
-def _camera(pl):
-    pl.camera_position = [(0.5, 0.8, 4.0), (0, 0, 0), (0, 1, 0)]
-    pl.camera.view_angle = 30.0
-
-
 def numpy_per_point_image(mesh, material, lights):
     """What a NumPy per-point (Gouraud) backend shows: lm.shade at the vertices, drawn unlit."""
     pl = offscreen_plotter(SIZE)
     try:
-        _camera(pl)
+        scene_camera(pl)
         eye = pl.camera.position
         rgb = lm.shade(mesh.points, mesh.point_data["Normals"], material, lights, eye=eye)
         m = mesh.copy()
@@ -204,7 +187,7 @@ def numpy_per_face_image(mesh, material, lights):
     """What a NumPy flat backend shows: lm.shade at the face centres with face normals."""
     pl = offscreen_plotter(SIZE)
     try:
-        _camera(pl)
+        scene_camera(pl)
         m = mesh.compute_normals(cell_normals=True, point_normals=False)
         centres = m.cell_centers().points
         rgb = lm.shade(centres, m.cell_data["Normals"], material, lights, eye=pl.camera.position)
@@ -218,17 +201,12 @@ def numpy_per_face_image(mesh, material, lights):
 def shader_image(mesh, material, lights, shading, **kw):
     pl = offscreen_plotter(SIZE)
     try:
-        _camera(pl)
+        scene_camera(pl)
         actor = pl.add_mesh(mesh, **kw)
         ShaderBackend(actor, pl.renderer, material, lights, shading)
         return snap(pl)
     finally:
         pl.close()
-
-
-SCENE_MATERIAL = lm.Material(ambient=(0.1, 0.1, 0.12), diffuse=(0.55, 0.4, 0.3), specular=0.3, shininess=20)
-SCENE_LIGHTS = [lm.AmbientLight(0.5), lm.DirectionalLight((-1, -1, -2), diffuse=(1, 0.9, 0.8)),
-                lm.PointLight((3, 2, 4), diffuse=(0.5, 0.6, 0.8), specular=(0.6, 0.6, 0.6), intensity=0.8)]
 
 
 def numpy_backend_image(mesh, material, lights, shading, **kw):
@@ -237,7 +215,7 @@ def numpy_backend_image(mesh, material, lights, shading, **kw):
 
     pl = offscreen_plotter(SIZE)
     try:
-        _camera(pl)
+        scene_camera(pl)
         actor = pl.add_mesh(mesh, **kw)
         NumpyBackend(actor, pl.renderer, material, lights, shading)
         return snap(pl)
@@ -404,31 +382,6 @@ def test_detach_restores_vtk_pixel_for_pixel(plotter, smooth, shading):
 
 
 # --------------------------------------------------------------------------- extremes
-def _plane_scene(normals_zero=False):
-    """A 2x2 plane z = 0 seen by a perspective camera at (0, 0, 3): positions per pixel are exact."""
-    plane = pv.Plane(center=(0, 0, 0), direction=(0, 0, 1), i_size=2.4, j_size=2.4, i_resolution=4, j_resolution=4)
-    plane = plane.triangulate().compute_normals()
-    if normals_zero:
-        plane.point_data["Normals"] = np.zeros((plane.n_points, 3), dtype=np.float32)
-    return plane
-
-
-def _pixel_points(pl, shape):
-    """World points on z = 0 under each pixel centre (the ray through it)."""
-    h, w = shape
-    cam = pl.camera
-    eye = np.array(cam.position)
-    view_angle = np.radians(cam.view_angle)
-    ys, xs = np.mgrid[0:h, 0:w]
-    # image rows are top-down; normalised device coordinates of pixel centres
-    ndc_x = (xs + 0.5) / w * 2 - 1
-    ndc_y = 1 - (ys + 0.5) / h * 2
-    t = np.tan(view_angle / 2)
-    d = np.stack([ndc_x * t * w / h, ndc_y * t, -np.ones_like(ndc_x, dtype=float)], axis=-1)
-    s = -eye[2] / d[..., 2]
-    return eye + d * s[..., None], eye
-
-
 @pytest.mark.parametrize(
     "name,material,lights",
     [
@@ -468,12 +421,12 @@ def test_extremes_match_shade_per_pixel(name, material, lights):
     zero = name == "zero normals"
     pl = offscreen_plotter(SIZE)
     try:
-        actor = pl.add_mesh(_plane_scene(zero), color="white")
+        actor = pl.add_mesh(plane_scene(zero), color="white")
         pl.camera_position = [(0, 0, 3), (0, 0, 0), (0, 1, 0)]
         pl.camera.view_angle = 10 if material.ns >= 1e5 else 40
         ShaderBackend(actor, pl.renderer, material, lights, "phong")
         img = snap(pl)
-        P, eye = _pixel_points(pl, img.shape[:2])
+        P, eye = pixel_points(pl, img.shape[:2])
     finally:
         pl.close()
     inside = (np.abs(P[..., 0]) < 1.2 - 0.04) & (np.abs(P[..., 1]) < 1.2 - 0.04)
@@ -551,7 +504,7 @@ def test_loop_styles_render_the_same(loop):
     for style in ("unrolled", loop):
         pl = offscreen_plotter(SIZE)
         try:
-            _camera(pl)
+            scene_camera(pl)
             actor = pl.add_mesh(sphere(30), color="white")
             ShaderBackend(actor, pl.renderer, SCENE_MATERIAL, lights, "phong", loop=style)
             imgs.append(snap(pl))
@@ -563,7 +516,7 @@ def test_loop_styles_render_the_same(loop):
 # --------------------------------------------------------------------------- coexistence
 def test_show_edges_and_gouraud_with_geometry_shader(plotter):
     """Surface edges make VTK add a geometry shader: varyings are passed through."""
-    _camera(plotter)
+    scene_camera(plotter)
     actor = plotter.add_mesh(sphere(16), color="white", show_edges=True, edge_color="red")
     for shading in ("phong", "gouraud", "flat"):
         b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, shading)
@@ -577,7 +530,7 @@ def test_show_edges_and_gouraud_with_geometry_shader(plotter):
 
 
 def test_picking_still_works(plotter):
-    _camera(plotter)
+    scene_camera(plotter)
     actor = plotter.add_mesh(sphere(30), color="white")
     ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
     snap(plotter)
@@ -618,7 +571,7 @@ def test_several_actors_own_materials_and_several_renderers():
 
 def test_flat_pyvista_default_and_phong_on_flat_property(plotter):
     """pyvista's add_mesh default (flat interpolation) works in every mode."""
-    _camera(plotter)
+    scene_camera(plotter)
     actor = plotter.add_mesh(sphere(20), color="white")  # smooth_shading=False
     assert actor.GetProperty().GetInterpolation() == 0
     for shading in ("flat", "phong", "gouraud"):
@@ -639,7 +592,7 @@ def test_plain_vtk_actor_and_mapper(plotter):
     actor = vtk.vtkActor()
     actor.SetMapper(mapper)
     plotter.renderer.AddActor(actor)
-    _camera(plotter)
+    scene_camera(plotter)
     before = snap(plotter)
     b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")
     img = snap(plotter)
@@ -699,7 +652,7 @@ def test_no_vtk_light_draws_unlit_as_vtk():
 
 def test_compile_failure_warns_and_falls_back(plotter, broken_fragment_shader):
     """A program that does not compile: one warning with the log, on_failure(log), re-rendered."""
-    _camera(plotter)
+    scene_camera(plotter)
     actor = plotter.add_mesh(sphere(20), color="white")
     calls = []
 
@@ -722,7 +675,7 @@ def test_compile_failure_warns_and_falls_back(plotter, broken_fragment_shader):
 # --------------------------------------------------------------------------- through lm.apply
 def test_apply_auto_falls_back_to_numpy_on_compile_failure(plotter, broken_fragment_shader):
     """lm.apply(backend="auto"): the shader's on_failure hands over to the NumPy backend."""
-    _camera(plotter)
+    scene_camera(plotter)
     actor = plotter.add_mesh(sphere(20), color="white", smooth_shading=True)
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
@@ -738,7 +691,7 @@ def test_apply_auto_falls_back_to_numpy_on_compile_failure(plotter, broken_fragm
 
 
 def test_apply_and_remove_with_the_shader_backend(plotter):
-    _camera(plotter)
+    scene_camera(plotter)
     actor = plotter.add_mesh(sphere(20), color="white")
     before = snap(plotter)
     lit = lm.apply(actor, SCENE_MATERIAL, SCENE_LIGHTS, shading="phong", renderer=plotter.renderer)
@@ -750,7 +703,7 @@ def test_apply_and_remove_with_the_shader_backend(plotter):
 
 # --------------------------------------------------------------------------- more coexistence
 def test_users_own_replacements_are_kept_and_conflicts_refused(plotter):
-    _camera(plotter)
+    scene_camera(plotter)
     actor = plotter.add_mesh(sphere(20), color="white")
     # the user's own replacement on a tag lightmodel does not use
     actor.add_shader_replacement("fragment", "//VTK::TCoord::Impl", "//VTK::TCoord::Impl\n  // user's\n")
@@ -829,8 +782,8 @@ def test_light_kit_follows_the_camera_like_vtk():
     ref, _ = _follow_camera(None)
     got, lit = _follow_camera("shader")
     assert lit.backend == "shader" and lit.implementation.compilations == 1
-    assert all(l.frame == "camera" for l in lit.lights[1:])
-    for a, b in zip(ref, got):
+    assert all(light.frame == "camera" for light in lit.lights[1:])
+    for a, b in zip(ref, got, strict=True):
         mean_de, frac, worst = compare(a, b)
         assert frac >= 0.995 and mean_de < 0.5, (mean_de, frac, worst)
 
@@ -841,7 +794,7 @@ def test_numpy_backend_light_kit_follows_the_camera():
     ref, _ = _follow_camera(None)
     got, lit = _follow_camera("numpy")
     assert lit.backend == "numpy"
-    for a, b in zip(ref, got):
+    for a, b in zip(ref, got, strict=True):
         mean_de, _, _ = compare(a, b)
         assert mean_de < 0.5, mean_de
     assert (got[0] != got[1]).any()
@@ -863,7 +816,7 @@ def test_camera_light_positions_scale_with_the_camera_distance():
     got, lit = _follow_camera("shader", setup, moves)
     assert isinstance(lit.lights[1], lm.PointLight) and lit.lights[1].frame == "camera"
     assert (ref[0] != ref[1]).any()
-    for a, b in zip(ref, got):
+    for a, b in zip(ref, got, strict=True):
         mean_de, frac, worst = compare(a, b)
         assert frac >= 0.995 and mean_de < 0.5, (mean_de, frac, worst)
 
@@ -875,7 +828,7 @@ def test_camera_lights_placed_only_when_needed(plotter, monkeypatch):
     calls = []
     real = shader_mod.lights_in_world
     monkeypatch.setattr(shader_mod, "lights_in_world", lambda lights, cam: calls.append(1) or real(lights, cam))
-    _camera(plotter)
+    scene_camera(plotter)
     actor = plotter.add_mesh(sphere(20), color="white", smooth_shading=True)
     b = ShaderBackend(actor, plotter.renderer, SCENE_MATERIAL, SCENE_LIGHTS, "phong")  # world lights only
     for _ in range(3):

@@ -13,8 +13,7 @@ import pytest
 
 from lightmodel.tools import gallery as g
 from lightmodel.tools.gallery import sources
-
-from conftest import in_ci, require_gl
+from tests.support.render import in_ci, require_gl
 
 SUBSET = ["05_separate_light_colours"]
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",

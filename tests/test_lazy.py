@@ -98,4 +98,4 @@ def test_inputs_not_modified(big):
     copies = pts.copy(), nrm.copy(), col.copy()
     with dask.config.set(scheduler="threads"):
         lazy(big).compute()
-    assert all(np.array_equal(a, b) for a, b in zip((pts, nrm, col), copies))
+    assert all(np.array_equal(a, b) for a, b in zip((pts, nrm, col), copies, strict=True))

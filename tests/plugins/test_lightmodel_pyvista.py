@@ -14,7 +14,7 @@ import pytest
 import pyvista as pv
 
 import lightmodel as lm
-from conftest import offscreen_plotter, require_gl
+from tests.support.render import offscreen_plotter, require_gl
 
 # A user's script: pyvista only, never ``import lightmodel``.
 SCRIPT = textwrap.dedent(
@@ -65,7 +65,7 @@ def test_script_without_import_lightmodel(tmp_path):
     proc = subprocess.run([sys.executable, str(path)], capture_output=True, text=True, timeout=240, cwd=tmp_path,
                           env=env)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    line = next(l for l in proc.stdout.splitlines() if l.startswith("RESULT"))
+    line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT"))
     out = json.loads(line[len("RESULT"):])
     assert out["accessor_shape"] == [842, 3]
     assert out["accessor_centre"] == pytest.approx(1.0)  # white light at the eye, head-on

@@ -5,8 +5,7 @@ from __future__ import annotations
 import pytest
 
 from lightmodel.tools import gallery as g
-
-from conftest import require_gl
+from tests.support.render import require_gl
 
 
 def test_reference_renderer_agrees_with_vtk():

@@ -10,8 +10,7 @@ import pytest
 
 from lightmodel.tools import bench
 from lightmodel.tools.bench import cli
-
-from conftest import require_gl
+from tests.support.render import require_gl
 
 
 @pytest.fixture(scope="module")

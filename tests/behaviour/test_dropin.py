@@ -24,8 +24,7 @@ import pyvista as pv
 
 import lightmodel as lm
 from lightmodel.metrics import covered_mask, delta_e_image, erode, summarize
-
-from conftest import offscreen_plotter
+from tests.support.render import offscreen_plotter
 
 SIZE = (240, 240)
 #: pyvista's image-regression threshold (pytest-pyvista's default error_value)

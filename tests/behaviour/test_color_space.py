@@ -12,14 +12,11 @@ import numpy as np
 import pytest
 
 import lightmodel as lm
-from conftest import offscreen_plotter
 from lightmodel.backends.numpy import NumpyBackend
 from lightmodel.backends.shader import ShaderBackend
 from lightmodel.variants import assemble, glsl, light_uniform, uniform_values, variant_key
-from test_shader import SCENE_LIGHTS, SCENE_MATERIAL, _camera, compare, snap, sphere
-from test_spot_shader import plane_differences
-
-import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
+from tests.support.render import offscreen_plotter
+from tests.support.scenes import SCENE_LIGHTS, SCENE_MATERIAL, compare, plane_differences, scene_camera, snap, sphere
 
 MAT = lm.Material(ambient=(0.1, 0.1, 0.12), diffuse=(0.7, 0.45, 0.3), specular=0.4, shininess=25)
 PLANE_LIGHTS = [lm.AmbientLight(0.3), lm.PointLight((0.3, 0.2, 1.2), diffuse=(1.0, 0.85, 0.6)),
@@ -56,7 +53,7 @@ class TestKeyword:
         for spaces in (("srgb",), ("linear",), ("linear", "srgb")):
             pl = offscreen_plotter((120, 120))
             try:
-                _camera(pl)
+                scene_camera(pl)
                 actor = pl.add_mesh(sphere(30), color="white", smooth_shading=True)
                 for cs in spaces:
                     lit = lm.apply(actor, MAT, SCENE_LIGHTS, shading=shading, backend=backend, color_space=cs)
@@ -117,7 +114,7 @@ def test_linear_is_a_different_picture():
     for cs in ("srgb", "linear"):
         pl = offscreen_plotter((120, 120))
         try:
-            _camera(pl)
+            scene_camera(pl)
             actor = pl.add_mesh(sphere(30), color="white", smooth_shading=True)
             ShaderBackend(actor, pl.renderer, MAT, SCENE_LIGHTS, "phong", color_space=cs)
             imgs[cs] = snap(pl).astype(int)
@@ -133,7 +130,7 @@ def _gouraud_pair(mesh, material, lights, **kw):
     for backend in (ShaderBackend, NumpyBackend):
         pl = offscreen_plotter((200, 200))
         try:
-            _camera(pl)
+            scene_camera(pl)
             actor = pl.add_mesh(mesh, **kw)
             backend(actor, pl.renderer, material, lights, "gouraud", color_space="linear")
             out.append(snap(pl))

@@ -10,6 +10,7 @@ request is aborted.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import subprocess
@@ -19,12 +20,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from browser import chromium, delta_e_covered, screenshot, serve_directory, wait_until_drawn
 from PIL import Image
 
-from conftest import require_gl
+from tests.support.browser import chromium, delta_e_covered, screenshot, serve_directory, wait_until_drawn
+from tests.support.render import require_gl
 
-HERE = Path(__file__).parent
+#: run as a script by the served-scene tests, imported (lazily: it installs the plugin's hooks) by the others
+SCENE_SCRIPT = Path(importlib.util.find_spec("tests.support.browser_scene").origin)
 SIZE = (400, 400)
 
 
@@ -33,8 +35,7 @@ def _save(img, path):
 
 
 def _scene():
-    sys.path.insert(0, str(HERE))
-    import browser_scene
+    from tests.support import browser_scene
 
     return browser_scene.scene()
 
@@ -79,7 +80,7 @@ class _ServedScene:
         self.out = Path(out)
         self.log = self.out / f"{mode}_scene.log"
         with open(self.log, "w") as log:  # a pipe nobody reads could fill and block the scene
-            self.proc = subprocess.Popen([sys.executable, str(HERE / "browser_scene.py"), mode, str(out)],
+            self.proc = subprocess.Popen([sys.executable, str(SCENE_SCRIPT), mode, str(out)],
                                          stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=log, text=True,
                                          env=env)
         self.url = self._expect("URL")

@@ -49,10 +49,10 @@ from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 import lightmodel as lm
-from conftest import require_gl
+from lightmodel.tolerance import lobe_error, lobe_lipschitz, shade_f32_tolerance
 from lightmodel.tools.bench import oracles as bench_cli
 from lightmodel.tools.bench.oracles import check_render_agreement, check_shade_extremes, needle, on_cutoff
-from lightmodel.tolerance import lobe_error, lobe_lipschitz, shade_f32_tolerance
+from tests.support.render import require_gl
 
 STRAT = bench_cli.strategies()
 FAST = settings(max_examples=200, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
@@ -151,8 +151,8 @@ def test_light_on_a_vertex_is_singular_there_only():
     tolerance holds, and moving the light 1e-3 of the radius off the vertex brings every pixel within 1 level:
     float32 rounding at a singularity, not a bug of either backend or of the mirrored normal matrix."""
     require_gl()
-    from lightmodel.tools.bench import oracles as bc
     from lightmodel.scene import PointLight
+    from lightmodel.tools.bench import oracles as bc
 
     problems, stats = check_render_agreement(SINGULAR, "gouraud")
     assert problems == [] and stats["max_diff"] <= 1

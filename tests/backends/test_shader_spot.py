@@ -11,16 +11,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 
 import lightmodel as lm
-from conftest import offscreen_plotter
 from lightmodel.backends.numpy import NumpyBackend
 from lightmodel.backends.shader import ShaderBackend
 from lightmodel.convert import lights_from_renderer, material_from_actor
 from lightmodel.variants import glsl, light_groups, light_uniform, uniform_values, variant_key
-from test_shader import _pixel_points, _plane_scene, compare, snap, sphere
-
-import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
+from tests.support.render import offscreen_plotter
+from tests.support.scenes import compare, plane_differences, snap, sphere
 
 
 def code_only_src(src: str) -> str:
@@ -80,25 +79,6 @@ class TestVariant:
 
 
 # --------------------------------------------------------------------------- vs lm.shade
-def plane_differences(material, lights, shading, color_space="srgb"):
-    """|ΔRGB| (in 1/255) between the shader on the plane z = 0 and lm.shade at each pixel centre."""
-    pl = offscreen_plotter((200, 200))
-    try:
-        pl.camera_position = [(0, 0, 3), (0, 0, 0), (0, 1, 0)]
-        pl.camera.view_angle = 30
-        actor = pl.add_mesh(_plane_scene(), color="white")
-        ShaderBackend(actor, pl.renderer, material, lights, shading, color_space=color_space)
-        img = snap(pl)
-        P, eye = _pixel_points(pl, img.shape[:2])
-    finally:
-        pl.close()
-    inside = (np.abs(P[..., 0]) < 1.16) & (np.abs(P[..., 1]) < 1.16)
-    normals = np.broadcast_to([0.0, 0.0, 1.0], P.shape)
-    ref = lm.shade(P[inside], normals[inside], material, lights, eye=eye, color_space=color_space)
-    assert np.isfinite(img).all()
-    return np.abs(img[inside].astype(float) - np.round(ref * 255)).max(axis=-1)
-
-
 @pytest.mark.parametrize("shading", ["phong", "flat"])
 def test_per_fragment_matches_shade(shading):
     """Within 2/255 at 99.95 % of the 40000 pixels (measured: all, max 1/255), hard cone edges

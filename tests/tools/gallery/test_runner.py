@@ -15,8 +15,7 @@ import pytest
 
 from lightmodel.tools import gallery as g
 from lightmodel.tools.gallery import sources
-
-from conftest import require_gl
+from tests.support.render import require_gl
 
 SUBSET = ["05_separate_light_colours"]  # a quick scene that exercises every kind of panel
 

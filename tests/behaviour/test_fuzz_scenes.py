@@ -1,6 +1,6 @@
 """The scene-file fuzzer on a fixed sample: every mutated file ends in an image or one named error line.
 
-The sample is run by ``python -m tests.fuzz_scenes`` in a fresh interpreter,
+The sample is run by ``python -m tests.support.fuzz_scenes`` in a fresh interpreter,
 which imports lightmodel and then forks one child per file (one per core at a
 time), each running ``lightmodel.cli.main`` in-process. It is a fresh
 interpreter because a process that has rendered cannot fork safely (Mesa's
@@ -16,11 +16,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-from tests import fuzz_scenes
+from tests.support import fuzz_scenes
+from tests.support.render import require_gl
 
-from conftest import require_gl
-
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 SAMPLE = 200 if CI else 40
 SEED = 20261216
@@ -29,7 +28,7 @@ SEED = 20261216
 def test_fixed_sample_ends_in_an_image_or_one_named_line(tmp_path):
     require_gl()
     report = tmp_path / "results.json"
-    proc = subprocess.run([sys.executable, "-m", "tests.fuzz_scenes", str(SAMPLE), str(SEED), "--keep",
+    proc = subprocess.run([sys.executable, "-m", "tests.support.fuzz_scenes", str(SAMPLE), str(SEED), "--keep",
                            str(tmp_path / "files"), "--json", str(report)], cwd=ROOT, capture_output=True,
                           text=True, timeout=900, env=dict(os.environ))
     results = json.loads(report.read_text())["results"]

@@ -14,8 +14,7 @@ from lightmodel.cli import load_scene, render_scene
 from lightmodel.tools.explore import main
 from lightmodel.tools.explore.scene import light_to_table, scene_from_argument, scene_to_toml
 from lightmodel.tools.explore.session import ExploreSession
-
-from conftest import require_gl
+from tests.support.render import require_gl
 
 COARSE = textwrap.dedent(
     """

@@ -75,13 +75,13 @@ def tolerance(pts, m, lights, eye, eps):
 
     kv = kappa(o)
     tol = np.zeros(len(pts))
-    for l in lights:
-        if l.kind == "ambient":
+    for light in lights:
+        if light.kind == "ambient":
             continue
-        kl = kappa(np.asarray(l.position)) if l.kind == "point" else 1.0
+        kl = kappa(np.asarray(light.position)) if light.kind == "point" else 1.0
         delta = 64 * eps * (1 + kl + kv)
-        d = max(a * b for a, b in zip(m.kd, l.Ld)) * l.intensity
-        s = max(a * b for a, b in zip(m.ks, l.Ls)) * l.intensity
+        d = max(a * b for a, b in zip(m.kd, light.Ld, strict=True)) * light.intensity
+        s = max(a * b for a, b in zip(m.ks, light.Ls, strict=True)) * light.intensity
         tol += d * delta + s * (math.sqrt(m.ns) * delta * 4 + 64 * eps)
     return np.minimum(tol, 1.0) + 4 * eps
 
@@ -89,12 +89,12 @@ def tolerance(pts, m, lights, eye, eps):
 def near_terminator(pts, normals, lights, eps):
     out = np.zeros(len(pts), bool)
     nn = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
-    for l in lights:
-        if l.kind == "directional":
-            L = -np.asarray(l.direction) / np.linalg.norm(l.direction)
+    for light in lights:
+        if light.kind == "directional":
+            L = -np.asarray(light.direction) / np.linalg.norm(light.direction)
             out |= np.abs(nn @ L) < 1e3 * eps
-        elif l.kind == "point":
-            L = np.asarray(l.position) - pts
+        elif light.kind == "point":
+            L = np.asarray(light.position) - pts
             d = np.linalg.norm(L, axis=1, keepdims=True)
             out |= np.abs(np.sum(nn * L / np.maximum(d, 1e-300), axis=1)) < 1e3 * eps * (1 + np.linalg.norm(pts, axis=1) / np.maximum(d[:, 0], 1e-300))
     return out

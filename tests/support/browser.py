@@ -20,7 +20,7 @@ import threading
 import numpy as np
 import pytest
 
-from conftest import in_ci
+from tests.support.render import in_ci
 
 CHROMIUM = os.environ.get("LIGHTMODEL_CHROMIUM", "/usr/bin/chromium")
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",

@@ -7,7 +7,7 @@ import pytest
 import pyvista as pv
 
 import lightmodel as lm
-from conftest import grab, offscreen_plotter
+from tests.support.render import grab, offscreen_plotter
 
 MAT = lm.Material(ambient=0.2, diffuse=(0.9, 0.6, 0.3), specular=0.5, shininess=20)
 LIGHTS = (lm.AmbientLight(0.5), lm.PointLight((3, 2, 4), diffuse=(1, 0.9, 0.8)), lm.DirectionalLight((1, 0, -1), intensity=0.5))

@@ -14,8 +14,7 @@ import pyvista as pv
 
 import lightmodel as lm
 from lightmodel.metrics import covered_mask, delta_e_image, erode, summarize
-
-from conftest import offscreen_plotter
+from tests.support.render import offscreen_plotter
 
 SCALES = [1e-12, 1e-9, 1e-6, 1e6, 1e9, 1e12]
 MODES = [("shader", "vtk"), ("shader", "phong"), ("shader", "gouraud"), ("shader", "flat"),

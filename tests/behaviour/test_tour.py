@@ -8,9 +8,9 @@ from pathlib import Path
 import nbformat
 from nbclient import NotebookClient
 
-from conftest import require_gl
+from tests.support.render import require_gl
 
-TOUR = Path(__file__).resolve().parent.parent / "docs" / "tour.ipynb"
+TOUR = Path(__file__).resolve().parents[2] / "docs" / "tour.ipynb"
 
 
 def test_tour_runs_and_shows_its_images(tmp_path):

@@ -21,7 +21,7 @@ def _unit(v):
 
 
 def _dot(a, b):
-    return sum(x * y for x, y in zip(a, b))
+    return sum(x * y for x, y in zip(a, b, strict=True))
 
 
 def shade_point(p, n, material, lights, eye=None, view_direction=None, color=None):
@@ -29,7 +29,7 @@ def shade_point(p, n, material, lights, eye=None, view_direction=None, color=Non
     p = [float(c) for c in p]
     N = _unit([float(c) for c in n])
     if eye is not None:
-        V = _unit([float(e) - pc for e, pc in zip(eye, p)])
+        V = _unit([float(e) - pc for e, pc in zip(eye, p, strict=True)])
     else:
         V = _unit([-float(c) for c in view_direction])
     c = [1.0, 1.0, 1.0] if color is None else [float(x) for x in color]
@@ -43,9 +43,9 @@ def shade_point(p, n, material, lights, eye=None, view_direction=None, color=Non
         if light.kind == "directional":
             L = _unit([-float(d) for d in light.direction])
         else:
-            L = _unit([lp - pc for lp, pc in zip(light.position, p)])
+            L = _unit([lp - pc for lp, pc in zip(light.position, p, strict=True)])
         ndl = _dot(N, L)
-        R = [2 * ndl * nc - lc for nc, lc in zip(N, L)]
+        R = [2 * ndl * nc - lc for nc, lc in zip(N, L, strict=True)]
         vr = max(_dot(V, R), 0.0)
         if material.ns == 0:
             spec = 1.0

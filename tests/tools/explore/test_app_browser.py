@@ -11,10 +11,10 @@ import time
 
 import numpy as np
 import pytest
-from browser import chromium, delta_e_covered
 from PIL import Image
 
-from conftest import require_gl
+from tests.support.browser import chromium, delta_e_covered
+from tests.support.render import require_gl
 
 SCENE = textwrap.dedent(
     """

@@ -1,0 +1,1 @@
+"""The tests of lightmodel (layout: tests/README.md)."""

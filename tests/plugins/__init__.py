@@ -1,0 +1,1 @@
+"""Tests of plugins/ (the pyvista plugin lightmodel_pyvista)."""
