@@ -15,9 +15,12 @@ import pytest
 from tests.support.render import require_gl
 from lightmodel import cli
 from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
-from lightmodel.scenefile import LIMITS
+from lightmodel.scenefile import _ZOOM, LIMITS
 
-_MAX_LIGHTS = LIMITS["lights"]  # read from the source it checks
+# the limits the messages name, read from the source that checks them
+_MAX_LIGHTS = LIMITS["lights"]
+_SIDE, _PIXELS, _VERTICES = LIMITS["window side"], LIMITS["window pixels"], LIMITS["mesh vertices"]
+_RESOLUTION, _COORDINATE = LIMITS["resolution per axis"], LIMITS["coordinate"]
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
@@ -143,7 +146,7 @@ BAD = {
     "unknown top key": ('shadding = "phong"\n', ["shadding", "unknown key", "line 1"]),
     "bad shading": ('shading = "smooth"\n', ["shading", ", ".join(SHADINGS), "line 1"]),
     "bad backend": ('backend = "cuda"\n', ["backend", ", ".join(BACKENDS)]),
-    "window size": ("window_size = [0, 10]\n", ["window_size", "from 8 to 8192", "got 0"]),
+    "window size": ("window_size = [0, 10]\n", ["window_size", f"from 8 to {_SIDE}", "got 0"]),
     "background": ('background = "notacolour"\n', ["background", "colour"]),
     "material key": ("[material]\nambient = 0.1\nshine = 3\n", ["[material] shine", "unknown key", "line 3",
                                                                   "shininess"]),
@@ -165,7 +168,7 @@ BAD = {
     "mesh options": ('[mesh]\nexample = "sphere"\noptions = { radiuss = 2 }\n', ["options", "radiuss"]),
     "camera": ("[camera]\nposition = [1, 2]\n", ["[camera] position", "3 numbers", "line 2"]),
     "camera key": ("[camera]\nfov = 30\n", ["[camera] fov", "unknown key"]),
-    "camera zoom": ("[camera]\nzoom = -1\n", ["[camera] zoom", "in [0.001, 1000]", "got -1"]),
+    "camera zoom": ("[camera]\nzoom = -1\n", ["[camera] zoom", f"in [{_ZOOM[0]:g}, {_ZOOM[1]:g}]", "got -1"]),
     # hardening: every value checked, every message one line that names the key
     "camera nan": ("[mesh]\nexample = \"sphere\"\n[camera]\nposition = [0, nan, 3]\n",
                    ["line 4: [camera] position: must be finite, got [0, nan, 3]"]),
@@ -175,7 +178,7 @@ BAD = {
     "view_up along the view": ("[camera]\nposition = [0, 0, 5]\nfocal_point = [0, 0, 0]\nview_up = [0, 0, 2]\n",
                                ["line 4: [camera] view_up", "parallel to the view direction"]),
     "view_up zero": ("[camera]\nview_up = [0, 0, 0]\n", ["[camera] view_up", "zero vector"]),
-    "camera huge": ("[camera]\nposition = [1e300, 0, 0]\n", ["[camera] position", "±1e+18",
+    "camera huge": ("[camera]\nposition = [1e300, 0, 0]\n", ["[camera] position", f"±{_COORDINATE:g}",
                                                               "the limit on coordinates"]),
     "camera looks away": ("[mesh]\nexample = \"sphere\"\n[camera]\nposition = [0, 0, 5]\n"
                           "focal_point = [0, 0, 10]\n", ["[camera]", "behind the camera"]),
@@ -191,8 +194,8 @@ BAD = {
     "color_space": ('color_space = "cmyk"\n', ["line 1: color_space", "srgb, linear", "'cmyk'"]),
     "tolerance": ("tolerance = nan\n", ["tolerance", "finite"]),
     "tolerance type": ('tolerance = "low"\n', ["tolerance", "must be a number"]),
-    "window too big": ("window_size = [9000, 100]\n", ["window_size", "from 8 to 8192"]),
-    "window pixels": ("window_size = [8192, 8192]\n", ["window_size", "limit of 16777216 pixels"]),
+    "window too big": (f"window_size = [{_SIDE + 1}, 100]\n", ["window_size", f"from 8 to {_SIDE}"]),
+    "window pixels": (f"window_size = [{_SIDE}, {_SIDE}]\n", ["window_size", f"limit of {_PIXELS} pixels"]),
     "window float": ("window_size = [64.0, 48]\n", ["window_size", "no decimal point"]),
     "too many lights": ('[[lights]]\ntype = "ambient"\n' * (_MAX_LIGHTS + 1),
                         ["lights", f"{_MAX_LIGHTS + 1} lights", f"limit of {_MAX_LIGHTS} lights"]),
@@ -209,13 +212,13 @@ BAD = {
                     ["[mesh] options", "theta_resolution", "must be an integer"]),
     "option nan": ('[mesh]\nexample = "sphere"\noptions = { radius = nan }\n', ["[mesh] options", "radius",
                                                                                   "finite"]),
-    "option negative radius": ('[mesh]\nexample = "sphere"\noptions = { radius = -1 }\n', ["radius", "in (0, 1e+18]", "got -1"]),
+    "option negative radius": ('[mesh]\nexample = "sphere"\noptions = { radius = -1 }\n', ["radius", f"in (0, {_COORDINATE:g}]", "got -1"]),
     "option resolution limit": ('[mesh]\nexample = "sphere"\noptions = { phi_resolution = 65536 }\n',
-                                ["[mesh] options", "phi_resolution", "from 0 to 4096",
+                                ["[mesh] options", "phi_resolution", f"from 0 to {_RESOLUTION}",
                                  "limit on mesh resolution per axis"]),
     "option vertex limit": ('[mesh]\nexample = "sphere"\noptions = { theta_resolution = 4000, '
                             'phi_resolution = 4000 }\n', ["[mesh] options", "15992002 vertices",
-                                                           "limit of 10000000 mesh vertices"]),
+                                                           f"limit of {_VERTICES} mesh vertices"]),
     "option choice": ('[mesh]\nexample = "sphere"\noptions = { tessellation = "quads" }\n',
                       ["tessellation", "triangle, phi_theta"]),
     "example takes no options": ('[mesh]\nexample = "airplane"\noptions = { scale = 2 }\n',
@@ -303,7 +306,7 @@ def test_cli_options_accept_every_value_of_lm_apply(option, values, tmp_path, ca
 def test_render_help_names_the_limits(capsys):
     code, out, _ = _run(["render", "--help"], capsys)
     assert code == 0
-    for words in ("10000000", "4096", "8192", "16777216", f"{_MAX_LIGHTS} [[lights]]", "mesh file seconds", "color_space",
+    for words in (str(_VERTICES), str(_RESOLUTION), str(_SIDE), str(_PIXELS), f"{_MAX_LIGHTS} [[lights]]", "mesh file seconds", "color_space",
                   "tolerance", "Exit status"):
         assert words in out, words
 

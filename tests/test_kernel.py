@@ -136,7 +136,7 @@ def test_rows_in_every_block_match_the_scalar_oracle(scene):
     pts, nrm, col, m, lights = scene
     plain = [l for l in lights if l.kind != "spot"]  # the oracle has no spots
     got = run("numba", pts, nrm, m, plain, eye=(0, 0, 5), colors=col)
-    for i in [0, 1, 511, 512, 513, 65535, 65536, 65537, len(pts) - 1]:
+    for i in [0, 1, 511, 512, 513, model.CHUNK - 1, model.CHUNK, model.CHUNK + 1, len(pts) - 1]:
         np.testing.assert_allclose(got[i], shade_point(pts[i], nrm[i], m, plain, eye=(0, 0, 5), color=col[i]),
                                    atol=1e-12)
 

@@ -140,7 +140,7 @@ def test_broken_mesh_files_give_one_line(tmp_path, name, body, words):
     with pytest.raises(sf.MeshFileError) as info:
         sf.read_mesh_file(_ply(tmp_path, body, name))
     msg = str(info.value)
-    assert msg and "\n" not in msg and len(msg) < 300 and words in msg
+    assert msg and "\n" not in msg and len(msg) < sf.MAX_MESSAGE and words in msg
 
 
 def test_a_header_declaring_billions_is_refused_before_reading(tmp_path, capsys):

@@ -900,7 +900,7 @@ def test_the_light_limit_comes_from_the_context_and_auto_uses_numpy():
         assert uniform_limit(pl.renderer) == (GL_MIN_UNIFORM_COMPONENTS,
                                               "the OpenGL minimum, before the window's first render")
         fits = (GL_MIN_UNIFORM_COMPONENTS - UNIFORM_RESERVE) // 16
-        with pytest.raises(BackendUnavailable, match=rf"{fits + 1} lights need .* 1024"):
+        with pytest.raises(BackendUnavailable, match=rf"{fits + 1} lights need .* {GL_MIN_UNIFORM_COMPONENTS}"):
             lm.apply(actor, SCENE_MATERIAL, _many_lights(fits + 1)[1:], backend="shader")
         assert lm.lighting_of(actor) is None
         assert lm.apply(actor, SCENE_MATERIAL, _many_lights(fits)[1:], backend="shader").backend == "shader"

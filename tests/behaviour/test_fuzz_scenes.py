@@ -16,6 +16,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+from lightmodel.scenefile import MAX_MESSAGE
 from tests.support import fuzz_scenes
 from tests.support.render import require_gl
 
@@ -39,7 +40,7 @@ def test_fixed_sample_ends_in_an_image_or_one_named_line(tmp_path):
     for r in results:
         lines = r["stderr"].splitlines()
         if r["outcome"] == "error":
-            assert r["code"] == 2 and len(lines) == 1 and len(lines[0]) <= 300
+            assert r["code"] == 2 and len(lines) == 1 and len(lines[0]) <= MAX_MESSAGE
             assert lines[0].startswith(f"lightmodel: {r['file']}: ") or (
                 lines[0].startswith("lightmodel: …") and f"{Path(r['file']).name}: " in lines[0])  # a long path
         else:

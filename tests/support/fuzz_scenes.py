@@ -30,7 +30,7 @@ time (default: one per core), each with 20 s of wall time. Outcomes:
     background's colour, e.g. white on white), nothing on stderr but
     one-line warnings;
 ``error``
-    exit 2 and one line of at most 300 characters naming the file;
+    exit 2 and one line of at most ``lightmodel.scenefile.MAX_MESSAGE`` (300) characters naming the file;
 ``blank``, ``traceback``, ``multi-line``, ``long-line``, ``unnamed``, ``exit-N``, ``hang``, ``signal-N``
     everything else: failures of the contract.
 
@@ -387,6 +387,8 @@ def _child(case: dict, out_dir: Path) -> None:  # pragma: no cover - runs in the
 
 def classify(case: dict, status, out_dir: Path, wall: float) -> dict:
     """The outcome of one file from its exit status, stderr and image."""
+    from lightmodel.scenefile import MAX_MESSAGE
+
     stem = Path(case["file"]).stem
     err_path, png = out_dir / f"{stem}.err", out_dir / f"{stem}.png"
     err = err_path.read_bytes().decode("utf-8", "replace") if err_path.exists() else ""
@@ -403,7 +405,7 @@ def classify(case: dict, status, out_dir: Path, wall: float) -> dict:
     if "Traceback" in err:
         res["outcome"] = "traceback"
     elif code == 0:
-        if any(not ln.startswith("lightmodel: warning: ") or len(ln) > 300 for ln in lines):
+        if any(not ln.startswith("lightmodel: warning: ") or len(ln) > MAX_MESSAGE for ln in lines):
             res["outcome"] = "multi-line"
         elif not png.exists():
             res["outcome"] = "exit-0-no-image"
@@ -419,7 +421,7 @@ def classify(case: dict, status, out_dir: Path, wall: float) -> dict:
     elif code == 2:
         if len(lines) != 1:
             res["outcome"] = "multi-line"
-        elif len(lines[0]) > 300:
+        elif len(lines[0]) > MAX_MESSAGE:
             res["outcome"] = "long-line"
         elif not (lines[0].startswith(f"lightmodel: {case['file']}: ")
                   or lines[0].startswith("lightmodel: …") and f"{Path(case['file']).name}: " in lines[0]):
