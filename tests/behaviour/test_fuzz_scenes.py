@@ -1,11 +1,15 @@
 """The scene-file fuzzer on a fixed sample: every mutated file ends in an image or one named error line.
 
-The sample is run by ``python -m tests.support.fuzz_scenes`` in a fresh interpreter,
-which imports lightmodel and then forks one child per file (one per core at a
-time), each running ``lightmodel.cli.main`` in-process. It is a fresh
-interpreter because a process that has rendered cannot fork safely (Mesa's
-rendering threads do not follow), and this test process may have rendered.
-Under ``CI=true`` the sample is 200 files; elsewhere 40.
+The sample is made here, then rendered by ``python -m tests.support.fuzz_scenes --cases``
+in a fresh interpreter, which imports lightmodel and then forks one child per
+file (one per core at a time), each running ``lightmodel.cli.main`` in-process.
+It is a fresh interpreter because a process that has rendered cannot fork
+safely (Mesa's rendering threads do not follow), and this test process may have
+rendered. The sample is the cases, of the first 2000 of a fixed seed, that
+bring a kind of mutation, a seed document, a mesh file's damage or format seen
+fewer than twice (under ``CI=true``: 65 files; elsewhere once: 34); the test
+checks it covers every kind. Long campaigns are the script's:
+``python -m tests.support.fuzz_scenes 10000 777``.
 """
 
 from __future__ import annotations
@@ -18,22 +22,28 @@ from pathlib import Path
 
 from lightmodel.scenefile import MAX_MESSAGE
 from tests.support import fuzz_scenes
-from tests.support.render import require_gl
+from tests.support.render import in_ci, require_gl
 
 ROOT = Path(__file__).resolve().parents[2]
-CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
-SAMPLE = 200 if CI else 40
+CI = in_ci()
+POOL = 2000
+COVER = 2 if CI else 1
 SEED = 20261216
 
 
 def test_fixed_sample_ends_in_an_image_or_one_named_line(tmp_path):
     require_gl()
-    report = tmp_path / "results.json"
-    proc = subprocess.run([sys.executable, "-m", "tests.support.fuzz_scenes", str(SAMPLE), str(SEED), "--keep",
-                           str(tmp_path / "files"), "--json", str(report)], cwd=ROOT, capture_output=True,
+    report, listed, files = tmp_path / "results.json", tmp_path / "cases.json", tmp_path / "files"
+    files.mkdir()
+    cases = fuzz_scenes.covering(fuzz_scenes.make_cases(POOL, SEED, files), COVER)
+    covered = set().union(*map(fuzz_scenes.features, cases))
+    assert covered >= fuzz_scenes.all_features(), sorted(fuzz_scenes.all_features() - covered)
+    listed.write_text(json.dumps(cases))
+    proc = subprocess.run([sys.executable, "-m", "tests.support.fuzz_scenes", "--cases", str(listed), "--keep",
+                           str(files), "--json", str(report)], cwd=ROOT, capture_output=True,
                           text=True, timeout=900, env=dict(os.environ))
     results = json.loads(report.read_text())["results"]
-    assert len(results) == SAMPLE, proc.stderr[-2000:]
+    assert [r["file"] for r in results] == [c["file"] for c in cases], proc.stderr[-2000:]
     failures = [(r["outcome"], r["mutation"], r["file"], r["stderr"][:300]) for r in results
                 if r["outcome"] not in ("image", "error")]
     assert not failures, failures[:10]

@@ -2,8 +2,14 @@
 
 Run a campaign::
 
-    python -m tests.support.fuzz_scenes N SEED [--workers W] [--keep DIR] [--json FILE]
+    python -m tests.support.fuzz_scenes N SEED [--workers W] [--keep DIR] [--json FILE] [--cover K]
     python -m tests.support.fuzz_scenes --replay FILE.json     # the failures of an earlier run, again
+    python -m tests.support.fuzz_scenes --cases FILE.json      # these cases ([{file, seed, mutation, ...}])
+
+``--cover K`` renders, of the N files, only those that bring a kind of mutation,
+a seed, a mesh file's damage or format seen fewer than K times so far: with
+``2000 SEED --cover 2``, some 65 files that cover every kind twice (the CI sample,
+``tests/behaviour/test_fuzz_scenes.py``).
 
 It mutates the bundled scenes (``scenes/*.toml``) and three scenes that read
 mesh files (a good one, broken ones, one with NaN points), structure and text:
@@ -117,7 +123,7 @@ def _mesh_files(folder: Path) -> dict[str, Path]:
 
     ball = pv.Sphere(theta_resolution=12, phi_resolution=12)
     out = {}
-    for ext in (".vtp", ".vtk", ".stl", ".ply", ".obj"):
+    for ext in MESH_FORMATS:
         p = folder / f"good{ext}"
         if ext in (".vtk", ".ply", ".stl"):
             ball.save(p, binary=ext == ".stl")
@@ -159,6 +165,23 @@ ODD_VALUES = [
     [], [0], [1, 2], [1, 2, 3, 4], [float("nan")] * 3, [1e308] * 3, ["a", "b", "c"], list(range(200_000)),
     {}, {"a": 1}, [[1, 2, 3]], "1979-05-27T07:32:00Z",
 ]
+
+
+#: The structural mutations (repeated: drawn more often) and the tables a "table" mutation replaces.
+STRUCTURE_KINDS = ["delete", "replace", "replace", "replace", "unknown", "length", "duplicate", "option", "mesh",
+                   "table"]
+TABLES = ["mesh", "material", "camera", "lights"]
+#: The textual mutations.
+TEXT_KINDS = ["utf8", "nul", "flip", "cut", "delete-line", "repeat-line", "deep", "deep-table", "bom", "crlf"]
+#: The damage done to a good mesh file ("count" twice as often), and the broken files made as they are.
+MESH_DAMAGE = ["cut", "flip", "count", "nan", "count"]
+MESH_FORMATS = (".vtp", ".vtk", ".stl", ".ply", ".obj")
+FIXED_BAD_MESHES = {"nan_points.vtp": "nan points", "empty.stl": "empty", "garbage.ply": "garbage",
+                    "not_a_mesh.vtk": "not a mesh"}
+#: The label of each structural mutation (as ``mutate_structure`` returns it; "option" and "table" labels name
+#: the example and the table, "A + B" is two mutations).
+STRUCTURE_LABELS = ["delete", "replace", "unknown key", "list length", "lights duplicated", "mesh example options",
+                    "mesh path -> broken mesh file"] + [f"table {t} -> value" for t in TABLES]
 
 
 def _deep(depth: int):
@@ -211,8 +234,7 @@ def mutate_structure(rng: random.Random, doc: dict, bad_meshes: list[str]) -> tu
     doc = copy.deepcopy(doc)
     paths = _paths(doc)
     old_mesh = doc.get("mesh") if isinstance(doc.get("mesh"), dict) else {}
-    kind = rng.choice(["delete", "replace", "replace", "replace", "unknown", "length", "duplicate", "option",
-                       "mesh", "table"])
+    kind = rng.choice(STRUCTURE_KINDS)
     if kind == "mesh" and bad_meshes:
         doc["mesh"] = {"path": rng.choice(bad_meshes), **{k: v for k, v in old_mesh.items()
                                                          if k not in ("example", "path", "options")}}
@@ -232,7 +254,7 @@ def mutate_structure(rng: random.Random, doc: dict, bad_meshes: list[str]) -> tu
         doc["mesh"] = mesh
         return doc, f"mesh example {name} options", ("mesh", "options" if "options" in mesh else "example")
     if kind == "table":
-        table = rng.choice(["mesh", "material", "camera", "lights"])
+        table = rng.choice(TABLES)
         doc[table] = _odd(rng)
         return doc, f"table {table} -> value", (None, table)
     if kind == "duplicate" and isinstance(doc.get("lights"), list) and doc["lights"]:
@@ -261,8 +283,7 @@ def mutate_text(rng: random.Random, text: str) -> tuple[bytes, str]:
     """One textual mutation of a scene file's text."""
     data = text.encode()
     lines = text.splitlines(keepends=True)
-    kind = rng.choice(["utf8", "nul", "flip", "cut", "delete-line", "repeat-line", "deep", "deep-table", "bom",
-                       "crlf"])
+    kind = rng.choice(TEXT_KINDS)
     at = rng.randrange(len(data) + 1)
     if kind == "utf8":
         bad = rng.choice([b"\xff", b"\xc3\x28", b"\xed\xa0\x80", b"\xf8\x88\x80\x80\x80"])
@@ -300,7 +321,7 @@ def bad_mesh_files(rng: random.Random, folder: Path, count: int) -> list[str]:
     for i in range(count):
         src = rng.choice(goods)
         data = src.read_bytes()
-        how = rng.choice(["cut", "flip", "count", "nan", "count"])
+        how = rng.choice(MESH_DAMAGE)
         if how == "cut":
             data = data[: rng.randrange(max(1, len(data)))]
         elif how == "flip":
@@ -321,7 +342,7 @@ def bad_mesh_files(rng: random.Random, folder: Path, count: int) -> list[str]:
 
             data = re.sub(rb"-?\d+\.\d+", lambda m: rng.choice([b"nan", b"1e400", b"-inf", m.group(0)]), data,
                           count=50)
-        name = f"bad{i}{src.suffix}"
+        name = f"bad{i}_{how}{src.suffix}"  # the damage in the name: the CI sample covers each kind
         (folder / name).write_bytes(data)
         names.append(name)
     return names
@@ -336,6 +357,7 @@ def make_cases(n: int, seed: int, folder: Path) -> list[dict]:
     for i in range(n):
         name, doc = rng.choice(base)
         path = folder / f"case{i:05d}_{name}.toml"
+        mutant = None
         if rng.random() < 0.7:
             mutant, what, (table, key) = mutate_structure(rng, doc, bad)
             if rng.random() < 0.15:  # now and then two mutations
@@ -353,8 +375,50 @@ def make_cases(n: int, seed: int, folder: Path) -> list[dict]:
             data, what = mutate_text(rng, dumps(doc))
             table = key = None
             path.write_bytes(data)
-        cases.append({"file": str(path), "seed": name, "mutation": what, "table": table, "key": key})
+        case = {"file": str(path), "seed": name, "mutation": what, "table": table, "key": key}
+        mesh = mutant.get("mesh") if what != "none (unwritable mutation)" and isinstance(mutant, dict) else None
+        if isinstance(mesh, dict) and mesh.get("path") in bad:
+            case["mesh_file"] = mesh["path"]
+        cases.append(case)
     return cases
+
+
+# --------------------------------------------------------------------------- a sample covering every kind
+def features(case: dict) -> set[str]:
+    """What a case exercises: its seed document, its kind of mutation, the damage and format of a broken mesh file."""
+    what = case["mutation"]
+    if " + " in what:
+        kind = "two mutations"
+    elif what.startswith("mesh example ") and what.endswith(" options"):
+        kind = "mesh example options"
+    else:
+        kind = what
+    out = {f"seed {case['seed']}", f"mutation {kind}"}
+    mesh = case.get("mesh_file")
+    if mesh:
+        damage = FIXED_BAD_MESHES.get(mesh) or mesh.split("_", 1)[1].rsplit(".", 1)[0]
+        out |= {f"mesh damage {damage}", f"mesh format {Path(mesh).suffix}"}
+    return out
+
+
+def all_features() -> set[str]:
+    """Every feature a sample must cover (a "none (unwritable mutation)" case is not sought)."""
+    out = {f"seed {p.stem}" for p in SCENES.glob("*.toml")} | {f"seed file{ext}" for ext in (".vtp", ".stl", ".ply")}
+    out |= {f"mutation {m}" for m in STRUCTURE_LABELS + TEXT_KINDS + ["two mutations"]}
+    out |= {f"mesh damage {d}" for d in MESH_DAMAGE + list(FIXED_BAD_MESHES.values())}
+    return out | {f"mesh format {ext}" for ext in MESH_FORMATS}
+
+
+def covering(cases: list[dict], k: int) -> list[dict]:
+    """The cases, in order, that each bring a feature seen fewer than ``k`` times so far (a greedy cover)."""
+    seen: Counter = Counter()
+    out = []
+    for case in cases:
+        f = features(case)
+        if any(seen[x] < k for x in f):
+            out.append(case)
+            seen.update(f)
+    return out
 
 
 # --------------------------------------------------------------------------- running
@@ -557,9 +621,12 @@ def main(argv=None) -> int:
     p.add_argument("n", type=int, nargs="?", default=0, help="how many mutated files")
     p.add_argument("seed", type=int, nargs="?", default=0, help="the random seed (the same seed makes the same files)")
     p.add_argument("--replay", type=Path, help="re-run the failures of an earlier --json report (its kept files)")
+    p.add_argument("--cases", type=Path, help="run the cases listed in this JSON file (as make_cases returns them)")
     p.add_argument("--workers", type=int, default=None, help="children at a time (default: one per core)")
     p.add_argument("--keep", type=Path, help="keep the files in this folder")
     p.add_argument("--json", type=Path, help="write the full results here")
+    p.add_argument("--cover", type=int, metavar="K", help="of the N files, render only those that bring a kind of "
+                   "mutation, seed, mesh damage or mesh format seen fewer than K times (the CI sample)")
     a = p.parse_args(argv)
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     folder = a.keep or Path(tempfile.mkdtemp(prefix="fuzz-scenes-"))
@@ -570,8 +637,14 @@ def main(argv=None) -> int:
         cases = [{k: r[k] for k in ("file", "seed", "mutation", "table", "key")} for r in old["results"]
                  if r["outcome"] not in ("image", "error")]
         a.n, a.seed = len(cases), old["summary"]["seed"]
+    elif a.cases:
+        cases = json.loads(a.cases.read_text())
+        a.n = len(cases)
     else:
         cases = make_cases(a.n, a.seed, folder)
+        if a.cover:
+            cases = covering(cases, a.cover)
+            a.n = len(cases)
     done = Counter()
 
     def progress(r):
