@@ -121,6 +121,15 @@ def scenes_dir(tmp_path_factory):
     return d
 
 
+@pytest.fixture(scope="module")
+def tiny_run(scenes_dir, tmp_path_factory):
+    """``--only tiny`` run once (tests only read it): its exit status and the scene folder's files before and after."""
+    require_gl()
+    before = sorted(p.name for p in scenes_dir.rglob("*"))
+    rc = g.main(["--scenes", str(scenes_dir), "--out", str(tmp_path_factory.mktemp("tiny")), "--only", "tiny"])
+    return rc, before, sorted(p.name for p in scenes_dir.rglob("*"))
+
+
 # --------------------------------------------------------------------------- the built subset
 class TestBuiltSubset:
     def test_scene_rendered(self, built):
@@ -194,9 +203,9 @@ def test_exit_status_of_the_command(scenes_dir, tmp_path):
     assert "gallery: 02_broken failed" in bad.stderr
 
 
-def test_exit_status_zero_when_all_scenes_render(scenes_dir, tmp_path):
-    require_gl()
-    assert g.main(["--scenes", str(scenes_dir), "--out", str(tmp_path), "--only", "tiny"]) == 0
+def test_exit_status_zero_when_all_scenes_render(tiny_run):
+    rc, _, _ = tiny_run
+    assert rc == 0
 
 
 def test_unknown_scene_name_lists_the_scenes(scenes_dir, tmp_path):
@@ -221,11 +230,10 @@ def test_rerun_gives_identical_images(scenes_dir, tmp_path):
             pytest.fail(f"{name} differs between two runs: {detail}")
 
 
-def test_scene_scripts_leave_nothing_beside_them(scenes_dir, tmp_path):
-    require_gl()
-    before = sorted(p.name for p in scenes_dir.rglob("*"))
-    assert g.main(["--scenes", str(scenes_dir), "--out", str(tmp_path), "--only", "tiny"]) == 0
-    assert sorted(p.name for p in scenes_dir.rglob("*")) == before  # no __pycache__, no logs
+def test_scene_scripts_leave_nothing_beside_them(tiny_run):
+    rc, before, after = tiny_run
+    assert rc == 0
+    assert after == before  # no __pycache__, no logs
 
 
 def test_own_script_named_on_the_command_line(scenes_dir, tmp_path):
