@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
-from sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
 
 import lightmodel as lm
 from lightmodel import kernel, model
+from tests.support.sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
 
 ULP64 = np.finfo(np.float64).eps
 

@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from sweeps import EPS32, near_terminator, scenes, tolerance
 
 import lightmodel as lm
 from lightmodel import kernel, model
 from lightmodel.model import shade_sides, shade_terms
+from tests.support.sweeps import EPS32, near_terminator, scenes, tolerance
 
 ENGINES = ["numpy", "numba"]
 
