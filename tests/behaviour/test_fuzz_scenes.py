@@ -82,3 +82,26 @@ def test_toml_writer_round_trips():
     assert back["b"][1] == math.inf and back["c"] == doc["c"] and back["t"] == doc["t"]
     assert back["lights"] == doc["lights"] and back["a"] == 1
     assert math.isnan(tomllib.loads(fuzz_scenes.dumps({"x": float("nan")}))["x"])
+
+
+def test_hang_is_cpu_time_or_a_long_wait_not_a_slow_clock(monkeypatch):
+    """A child busy past HANG_SECONDS of CPU is a hang; one that sleeps is one only past WALL_FACTOR times it."""
+    monkeypatch.setattr(fuzz_scenes, "HANG_SECONDS", 0.3)
+    monkeypatch.setattr(fuzz_scenes, "WALL_FACTOR", 8.0)
+    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    sleepy = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+    try:
+        import time
+
+        t0 = time.monotonic()
+        while fuzz_scenes._cpu_seconds(busy.pid) < 0.6 and time.monotonic() - t0 < 20:
+            time.sleep(0.05)
+        wall = time.monotonic() - t0
+        assert fuzz_scenes._hung(busy.pid, wall)
+        assert not fuzz_scenes._hung(sleepy.pid, wall)  # same clock time, no CPU
+        assert fuzz_scenes._cpu_seconds(sleepy.pid) < 0.3
+        assert fuzz_scenes._hung(sleepy.pid, 8.0 * 0.3 + 0.1)
+        assert not fuzz_scenes._hung(busy.pid, 0.2)  # not before HANG_SECONDS on the clock
+    finally:
+        busy.kill(), sleepy.kill()
+        busy.wait(), sleepy.wait()

@@ -63,7 +63,24 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENES = ROOT / "scenes"
+#: A child is a hang once it has used this much CPU time, or run WALL_FACTOR times as long on the
+#: clock (a deadlock uses no CPU). CPU time, not the clock, so a loaded machine is not a hang.
 HANG_SECONDS = 20.0
+WALL_FACTOR = 6.0
+_TICKS = os.sysconf("SC_CLK_TCK")
+
+
+def _cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a running child (0 when it is already gone)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / _TICKS
+
+
+def _hung(pid: int, wall: float) -> bool:
+    return wall > HANG_SECONDS and (_cpu_seconds(pid) > HANG_SECONDS or wall > WALL_FACTOR * HANG_SECONDS)
 BAD_OUTCOMES = ("blank", "traceback", "multi-line", "long-line", "unnamed", "hang")
 
 
@@ -518,12 +535,12 @@ def _drawn_on_magenta(case: dict, out_dir: Path) -> bool:
             _child(probe, out_dir)
         finally:
             os._exit(95)
-    deadline = time.monotonic() + HANG_SECONDS
+    start = time.monotonic()
     while True:
         done, status = os.waitpid(pid, os.WNOHANG)
         if done:
             break
-        if time.monotonic() > deadline:
+        if _hung(pid, time.monotonic() - start):
             os.kill(pid, signal.SIGKILL)
             os.waitpid(pid, 0)
             return False
@@ -584,7 +601,7 @@ def run(cases: list[dict], workers: int | None = None, out_dir: Path | None = No
         for pid, (i, start) in list(running.items()):
             done, status = os.waitpid(pid, os.WNOHANG)
             wall = time.monotonic() - start
-            if not done and wall > HANG_SECONDS:
+            if not done and _hung(pid, wall):
                 try:
                     os.killpg(pid, signal.SIGKILL)
                 except ProcessLookupError:
