@@ -9,6 +9,9 @@ camera_light_matrix
 lights_in_world
     The lights with every ``frame="camera"`` light placed in the world for a
     given camera; what backends call on every render.
+lights_moved
+    World lights translated by an offset (the model is the same once points,
+    lights and eye all move by it).
 
 The camera frame
 ----------------
@@ -36,7 +39,7 @@ from .safemath import unit
 if TYPE_CHECKING:
     from .scene import Light
 
-__all__ = ["camera_light_matrix", "lights_in_world", "has_camera_lights"]
+__all__ = ["camera_light_matrix", "lights_in_world", "lights_moved", "has_camera_lights"]
 
 
 def _vtk_matrix(m: Any) -> np.ndarray:
@@ -146,4 +149,29 @@ def lights_in_world(lights: Any, camera: Any) -> tuple[Light, ...]:
         if hasattr(light, "direction"):
             changes["direction"] = tuple(float(c) for c in unit(rot @ np.asarray(light.direction, float)))
         out.append(light.replace(**changes))
+    return tuple(out)
+
+
+def lights_moved(lights: Any, offset: Any) -> tuple[Light, ...]:
+    """World lights with every position moved by ``offset`` (directions and colours unchanged).
+
+    Lighting depends on differences of positions only, so moving the points,
+    the lights and the eye by one offset changes nothing: backends use it to
+    keep positions near the origin (in float32) with the offset kept in float64.
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> lights_moved([lm.PointLight((1, 2, 3)), lm.DirectionalLight((0, 0, -1))], (-1, 0, 0))[0].position
+    (0.0, 2.0, 3.0)
+    """
+    from .scene import as_lights
+
+    o = np.asarray(offset, dtype=np.float64)
+    out = []
+    for light in as_lights(lights):
+        pos = getattr(light, "position", None)
+        if pos is not None and getattr(light, "frame", "world") == "world":
+            light = light.replace(position=tuple(float(v) for v in np.asarray(pos, dtype=np.float64) + o))
+        out.append(light)
     return tuple(out)

@@ -57,7 +57,7 @@ import vtk
 from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 
 from ..color import linear_to_srgb
-from ..frames import has_camera_lights, lights_in_world
+from ..frames import has_camera_lights, lights_in_world, lights_moved
 from ..kernel import to_bytes
 from ..model import shade_sides
 from ..options import COLOR_SPACES, check_choice
@@ -151,14 +151,14 @@ def _polygons(surface):
 
 
 def _cell_geometry(surface, points):
-    """Centroids (float64) and geometric normals (Newell's method, float32) of each polygon, in cell order.
+    """Centroids and geometric normals (Newell's method) of each polygon, in cell order, both float32.
 
     Built in chunks of polygons, so that no temporary grows with the mesh beyond the
     outputs; triangles (the usual case) take a direct cross product.
     """
     offsets, conn = _polygons(surface)
     n = len(offsets) - 1
-    centroids = np.empty((n, 3))
+    centroids = np.empty((n, 3), np.float32)  # the precision of VTK's float32 points
     normals = np.empty((n, 3), np.float32)
     if n and len(conn) == 3 * n:  # all triangles
         tri = conn.reshape(n, 3)
@@ -194,13 +194,37 @@ def _cell_geometry(surface, points):
 
 
 def _transform(v, a, t=None, dtype=np.float64):
-    """``v @ a.T + t`` into a new (n, 3) array of ``dtype``, in chunks (no full-size temporary)."""
+    """``v @ a.T + t`` into a new (n, 3) array of ``dtype``, in chunks (no full-size temporary).
+
+    Each chunk is computed in the wider of ``a``'s and ``dtype``'s types, ``t`` added, then rounded
+    once to ``dtype``.
+    """
     out = np.empty((len(v), 3), dtype)
     for s0 in range(0, len(v), _CHUNK):
-        np.matmul(v[s0:s0 + _CHUNK], a.T, out=out[s0:s0 + _CHUNK], casting="unsafe")
+        w = v[s0:s0 + _CHUNK] @ a.T
         if t is not None:
-            out[s0:s0 + _CHUNK] += t
+            w += t
+        out[s0:s0 + _CHUNK] = w
     return out
+
+
+_SLICE = 1 << 20  # rows per step of a camera move's evaluation
+
+
+def _positions(P, M):
+    """World positions of ``P`` under ``M`` as float32 relative to a float64 origin: ``(P', origin)``.
+
+    With an identity matrix, ``P`` itself (a view of VTK's array) and origin 0.
+    Otherwise ``M·P − origin``, with the origin the transformed centre of
+    ``P``'s bounds: float32 then keeps the points' precision relative to the
+    mesh's size wherever the actor is placed (lights and eye move by -origin).
+    Computed in float64 chunk by chunk; no (n, 3) float64 array survives.
+    """
+    if np.array_equal(M, np.eye(4)) and P.dtype in (np.float32, np.float64):
+        return P, np.zeros(3)
+    centre = (P.min(axis=0).astype(np.float64) + P.max(axis=0)) / 2 if len(P) else np.zeros(3)
+    origin = M[:3, :3] @ centre + M[:3, 3]
+    return _transform(P, M[:3, :3], M[:3, 3] - origin, np.float32), origin
 
 
 def _cell_topology(surface):
@@ -437,42 +461,51 @@ class NumpyBackend:
             N = self._normals if self.shading == "gouraud" else self._face_normals
             mirror = -1.0 if np.linalg.slogdet(M[:3, :3])[0] < 0 else 1.0
             c["sides"] = ((_FRONT, mirror), (_BACK, -mirror))
-            c["P"] = _transform(P, M[:3, :3], M[:3, 3])
+            c["P"], c["origin"] = _positions(P, M)
             nm = normal_matrix(M, name="the actor's matrix (actor.scale, orientation, user_matrix)")
             s = np.abs(nm).max()
-            c["N"] = _transform(N, (nm / s if s > 0 else nm).astype(np.float32), None, np.float32)
-            front, back = shade_sides(c["P"], c["N"], self.material, lights, terms="view_independent",
+            nm = nm / s if s > 0 else nm
+            c["N"] = N if np.array_equal(nm, np.eye(3)) else _transform(N, nm.astype(np.float32), None, np.float32)
+            c["lights"] = lights_moved(lights, -c["origin"]) if c["origin"].any() else lights
+            front, back = shade_sides(c["P"], c["N"], self.material, c["lights"], terms="view_independent",
                                       colors=self._colors, color_space=self.color_space, dtype=np.float32)
-            by_normal = {1.0: front.astype(np.float32, copy=False), -1.0: back.astype(np.float32, copy=False)}
+            c["ad"] = {side: (front if sgn > 0 else back) for side, sgn in c["sides"]}
             del front, back
-            c["ad"] = {side: by_normal[sgn] for side, sgn in c["sides"]}
             c["static"], c["view"] = key_static, None
             self.evaluations["full"] += 1
         elif c.get("view") != (parallel, view):
             self.evaluations["specular"] += 1
         if c.get("view") != (parallel, view):
-            kw = {"view_direction": view} if parallel else {"eye": view}
-            buf = c.get("buf")
-            if buf is None or len(buf) != self._n:
-                buf = c["buf"] = np.empty((self._n, 3), np.float32)  # one scratch array, reused per move
-            # Both sides in one pass; the points, normals and colours were validated by the full evaluation.
-            front, back = shade_sides(c["P"], c["N"], self.material, lights, terms="view_dependent",
-                                      color_space=self.color_space, validate=False, dtype=np.float32, **kw)
-            by_normal = {1.0: front, -1.0: back}
-            for side, sgn in c["sides"]:
-                arr, varr = self._arrays[side]
-                if self.color_space == "linear":  # summed and clamped in linear light, then encoded
-                    np.add(c["ad"][side], by_normal[sgn], out=buf, casting="unsafe")
-                    np.clip(buf, 0.0, 1.0, out=buf)
-                    buf[:] = np.clip(linear_to_srgb(buf), 0.0, 1.0)
-                    buf *= 255.0
-                    np.rint(buf, out=buf)
-                    arr[:] = buf
-                else:
-                    to_bytes(c["ad"][side], by_normal[sgn], arr, buf)
-                varr.Modified()
-            del front, back, by_normal
+            self._show_view(parallel, view)
             c["view"] = (parallel, view)
+
+    def _show_view(self, parallel, view):
+        """Add the specular part for this view to the cached ambient + diffuse, into both sides' 8-bit colours.
+
+        Both sides come from one pass (:func:`lightmodel.model.shade_sides`), slice by slice of
+        :data:`_SLICE` rows, so the temporaries stay a few MB whatever the mesh; the points,
+        normals and colours were validated by the full evaluation.
+        """
+        c = self._cache
+        kw = {"view_direction": view} if parallel else {"eye": tuple(np.asarray(view, float) - c["origin"])}
+        linear = self.color_space == "linear"
+        for s0 in range(0, self._n, _SLICE):
+            s1 = min(self._n, s0 + _SLICE)
+            front, back = shade_sides(c["P"][s0:s1], c["N"][s0:s1], self.material, c["lights"],
+                                      terms="view_dependent", color_space=self.color_space, validate=False,
+                                      dtype=np.float32, **kw)
+            for side, sgn in c["sides"]:
+                arr = self._arrays[side][0][s0:s1]
+                spec = front if sgn > 0 else back
+                if linear:  # summed and clamped in linear light, then encoded
+                    rgb = np.clip(c["ad"][side][s0:s1] + spec, 0.0, 1.0)
+                    rgb = np.clip(linear_to_srgb(rgb), 0.0, 1.0).astype(np.float32)
+                    to_bytes(rgb, np.zeros_like(rgb), arr)
+                else:
+                    to_bytes(c["ad"][side][s0:s1], spec, arr)
+            del front, back
+        for _, varr in self._arrays.values():
+            varr.Modified()
 
     def _data_key(self):
         m = self._user_mapper
