@@ -32,8 +32,11 @@ from __future__ import annotations
 import functools
 import numbers
 import warnings
+from types import ModuleType
+from typing import Any, TypeAlias
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "as_rgb",
@@ -43,14 +46,23 @@ __all__ = [
     "srgb_to_linear",
     "linear_to_srgb",
     "TEMPERATURE_RANGE",
+    "RGB",
+    "ColorLike",
 ]
+
+#: An RGB colour: three floats in [0, 1].
+RGB: TypeAlias = tuple[float, float, float]
+
+#: What a colour parameter accepts: a grey level, an RGB triple (any array_like of 3 numbers) or a
+#: colour name / hex string.
+ColorLike: TypeAlias = float | str | ArrayLike
 
 #: Correlated colour temperatures (kelvin) that :func:`temperature_to_rgb` accepts
 #: (the domain of Kang et al.'s approximation of the Planckian locus).
 TEMPERATURE_RANGE = (1667.0, 25000.0)
 
 
-def _named_color(value: str, name: str) -> tuple[float, float, float]:
+def _named_color(value: str, name: str) -> RGB:
     import pyvista
 
     try:
@@ -61,10 +73,10 @@ def _named_color(value: str, name: str) -> tuple[float, float, float]:
             "(use a name such as 'white' or 'tab:blue', a hex string such as "
             "'#ff8800', a number in [0, 1] or an RGB triple)"
         ) from exc
-    return tuple(float(c) for c in rgb)
+    return float(rgb[0]), float(rgb[1]), float(rgb[2])
 
 
-def check_finite_scalar(value, name: str, *, minimum: float | None = None) -> float:
+def check_finite_scalar(value: object, name: str, *, minimum: float | None = None) -> float:
     """Return ``value`` as a float, checking it is a finite real number.
 
     Parameters
@@ -91,7 +103,7 @@ def check_finite_scalar(value, name: str, *, minimum: float | None = None) -> fl
     return v
 
 
-def check_unit_interval(rgb, name: str, original) -> tuple[float, float, float]:
+def check_unit_interval(rgb: RGB, name: str, original: object) -> RGB:
     """Check every channel of ``rgb`` is finite and in [0, 1]."""
     for c in rgb:
         if not np.isfinite(c):
@@ -101,7 +113,7 @@ def check_unit_interval(rgb, name: str, original) -> tuple[float, float, float]:
     return rgb
 
 
-def as_rgb(value, name: str) -> tuple[float, float, float]:
+def as_rgb(value: ColorLike, name: str) -> RGB:
     """Normalise a colour or coefficient to an RGB tuple in [0, 1].
 
     Parameters
@@ -152,11 +164,11 @@ def as_rgb(value, name: str) -> tuple[float, float, float]:
     if arr.shape != (3,):
         raise ValueError(f"{name} must be a single number or 3 numbers (RGB), got {show(value)} with shape "
                          f"{arr.shape}")
-    rgb = tuple(float(c) for c in arr)
+    rgb = (float(arr[0]), float(arr[1]), float(arr[2]))
     return check_unit_interval(rgb, name, value)
 
 
-def import_colour():
+def import_colour() -> ModuleType:
     """colour-science, imported without its notice about optional SciPy features.
 
     Without SciPy, colour-science puts a ``unittest.mock`` stand-in into
@@ -177,7 +189,7 @@ def import_colour():
 
 
 @functools.lru_cache(maxsize=256)
-def _temperature_rgb(cct: float) -> tuple[float, float, float]:
+def _temperature_rgb(cct: float) -> RGB:
     colour = import_colour()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -188,10 +200,10 @@ def _temperature_rgb(cct: float) -> tuple[float, float, float]:
     rgb /= rgb[top]
     enc = np.clip(linear_to_srgb(rgb), 0.0, 1.0)
     enc[top] = 1.0  # exactly, not 1 - 1 ulp after encoding
-    return tuple(float(c) for c in enc)
+    return float(enc[0]), float(enc[1]), float(enc[2])
 
 
-def temperature_to_rgb(temperature, name: str = "temperature") -> tuple[float, float, float]:
+def temperature_to_rgb(temperature: float, name: str = "temperature") -> RGB:
     """The colour of a light of correlated colour temperature ``temperature``.
 
     The chromaticity of the Planckian radiator at that temperature (Kang et
@@ -227,7 +239,7 @@ def temperature_to_rgb(temperature, name: str = "temperature") -> tuple[float, f
     return _temperature_rgb(t)
 
 
-def srgb_to_linear(values):
+def srgb_to_linear(values: ArrayLike) -> NDArray[Any]:
     """Decode sRGB display values in [0, 1] to linear light (IEC 61966-2-1).
 
     colour-science's ``eotf_sRGB``; the dtype of an array input is kept.
@@ -243,7 +255,7 @@ def srgb_to_linear(values):
     return np.asarray(import_colour().models.eotf_sRGB(v), dtype=v.dtype)
 
 
-def linear_to_srgb(values):
+def linear_to_srgb(values: ArrayLike) -> NDArray[Any]:
     """Encode linear light in [0, 1] to sRGB display values (IEC 61966-2-1).
 
     colour-science's ``eotf_inverse_sRGB``; the dtype of an array input is kept.

@@ -27,6 +27,7 @@ import numbers
 import reprlib
 
 import numpy as np
+from numpy.typing import NDArray
 
 __all__ = ["real_array", "show"]
 
@@ -35,7 +36,7 @@ _short.maxlevel, _short.maxlist, _short.maxtuple, _short.maxdict = 2, 6, 6, 4
 _short.maxstring, _short.maxother, _short.maxlong = 40, 40, 24
 
 
-def show(value, limit: int = 60) -> str:
+def show(value: object, limit: int = 60) -> str:
     """A short, one-line representation of a user's value (long values truncated).
 
     NumPy arrays show their shape and dtype and their first values.
@@ -63,8 +64,9 @@ def show(value, limit: int = 60) -> str:
     return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
-def real_array(value, name: str, *, shape: tuple | None = None, shapes: tuple = (), finite: bool = True,
-               what: str = "real numbers") -> np.ndarray:
+def real_array(value: object, name: str, *, shape: tuple[int, ...] | None = None,
+               shapes: tuple[tuple[int, ...], ...] = (), finite: bool = True,
+               what: str = "real numbers") -> NDArray[np.float64]:
     """``value`` as a float64 array, or a clear error naming ``name``.
 
     Parameters

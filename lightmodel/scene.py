@@ -21,9 +21,13 @@ Every value is checked once, here, so the model and the backends can trust it.
 
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Iterable
+from typing import Any, ClassVar, Self
 
-from .color import as_rgb, check_finite_scalar
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .color import RGB, ColorLike, as_rgb, check_finite_scalar
 from .inputs import real_array, show
 
 __all__ = ["Material", "Light", "PointLight", "SpotLight", "DirectionalLight", "AmbientLight", "as_lights", "FRAMES",
@@ -33,10 +37,10 @@ __all__ = ["Material", "Light", "PointLight", "SpotLight", "DirectionalLight", "
 FRAMES = ("world", "camera")
 
 #: Attenuation of a light that does not fade with distance.
-NO_ATTENUATION = (1.0, 0.0, 0.0)
+NO_ATTENUATION: tuple[float, float, float] = (1.0, 0.0, 0.0)
 
 
-def vector3(value, name: str, *, nonzero: bool = False) -> tuple[float, float, float]:
+def vector3(value: ArrayLike, name: str, *, nonzero: bool = False) -> tuple[float, float, float]:
     """Three finite real numbers as floats (``nonzero``: not all zero), or an error naming ``name``."""
     try:
         arr = real_array(value, name, shape=(3,), what="3 real numbers (x, y, z)")
@@ -47,24 +51,25 @@ def vector3(value, name: str, *, nonzero: bool = False) -> tuple[float, float, f
         raise
     if nonzero and not np.any(arr):
         raise ValueError(f"{name} must not be the zero vector, got {show(value)}")
-    return tuple(float(c) for c in arr)
+    return float(arr[0]), float(arr[1]), float(arr[2])
 
 
 class _Frozen:
     """Immutable value object: attributes are set once in ``__init__``."""
 
     __slots__ = ()
+    _field_names: ClassVar[tuple[str, ...]]
 
-    def __setattr__(self, key, value):
+    def __setattr__(self, key: str, value: object) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable; build a new one (e.g. with .replace())")
 
-    def _set(self, key, value):
+    def _set(self, key: str, value: object) -> None:
         object.__setattr__(self, key, value)
 
-    def _fields(self) -> dict:
+    def _fields(self) -> dict[str, Any]:
         return {k: getattr(self, k) for k in self._field_names}
 
-    def replace(self, **changes):
+    def replace(self, **changes: Any) -> Self:
         """Return a copy with some parameters changed.
 
         Examples
@@ -77,13 +82,13 @@ class _Frozen:
         fields.update(changes)
         return type(self)(**fields)
 
-    def __eq__(self, other):
-        return type(self) is type(other) and self._fields() == other._fields()
+    def __eq__(self, other: object) -> bool:
+        return type(self) is type(other) and isinstance(other, _Frozen) and self._fields() == other._fields()
 
-    def __hash__(self):
+    def __hash__(self) -> int:
         return hash((type(self).__name__, tuple(self._fields().items())))
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         args = ", ".join(f"{k}={v!r}" for k, v in self._fields().items())
         return f"{type(self).__name__}({args})"
 
@@ -112,17 +117,37 @@ class Material(_Frozen):
 
     __slots__ = ("ambient", "diffuse", "specular", "shininess")
     _field_names = __slots__
+    ambient: RGB
+    diffuse: RGB
+    specular: RGB
+    shininess: float
 
-    def __init__(self, ambient=0.0, diffuse=1.0, specular=0.0, shininess=1.0):
+    def __init__(self, ambient: ColorLike = 0.0, diffuse: ColorLike = 1.0, specular: ColorLike = 0.0,
+                 shininess: float = 1.0) -> None:
         self._set("ambient", as_rgb(ambient, "ambient"))
         self._set("diffuse", as_rgb(diffuse, "diffuse"))
         self._set("specular", as_rgb(specular, "specular"))
         self._set("shininess", check_finite_scalar(shininess, "shininess", minimum=0.0))
 
-    ka = property(lambda self: self.ambient, doc="Ambient coefficient ka (RGB).")
-    kd = property(lambda self: self.diffuse, doc="Diffuse coefficient kd (RGB).")
-    ks = property(lambda self: self.specular, doc="Specular coefficient ks (RGB).")
-    ns = property(lambda self: self.shininess, doc="Shininess (specular exponent) ns.")
+    @property
+    def ka(self) -> RGB:
+        """Ambient coefficient ka (RGB)."""
+        return self.ambient
+
+    @property
+    def kd(self) -> RGB:
+        """Diffuse coefficient kd (RGB)."""
+        return self.diffuse
+
+    @property
+    def ks(self) -> RGB:
+        """Specular coefficient ks (RGB)."""
+        return self.specular
+
+    @property
+    def ns(self) -> float:
+        """Shininess (specular exponent) ns."""
+        return self.shininess
 
 
 class Light(_Frozen):
@@ -136,17 +161,34 @@ class Light(_Frozen):
     """
 
     __slots__ = ()
-    kind = "light"
-    frame = "world"
-    temperature = None
-    _derived = ("diffuse", "specular")  # set by temperature when given
-    _quiet_defaults = {"frame": "world", "temperature": None, "attenuation": NO_ATTENUATION}
+    kind: ClassVar[str] = "light"
+    frame: str = "world"
+    temperature: float | None = None
+    ambient: RGB
+    diffuse: RGB
+    specular: RGB
+    intensity: float
+    _derived: ClassVar[tuple[str, ...]] = ("diffuse", "specular")  # set by temperature when given
+    _quiet_defaults: ClassVar[dict[str, object]] = {"frame": "world", "temperature": None,
+                                                    "attenuation": NO_ATTENUATION}
 
-    La = property(lambda self: self.ambient, doc="Ambient colour La (RGB).")
-    Ld = property(lambda self: self.diffuse, doc="Diffuse colour Ld (RGB).")
-    Ls = property(lambda self: self.specular, doc="Specular colour Ls (RGB).")
+    @property
+    def La(self) -> RGB:
+        """Ambient colour La (RGB)."""
+        return self.ambient
 
-    def _set_colours(self, ambient, diffuse, specular, intensity, temperature=None):
+    @property
+    def Ld(self) -> RGB:
+        """Diffuse colour Ld (RGB)."""
+        return self.diffuse
+
+    @property
+    def Ls(self) -> RGB:
+        """Specular colour Ls (RGB)."""
+        return self.specular
+
+    def _set_colours(self, ambient: ColorLike, diffuse: ColorLike | None, specular: ColorLike | None,
+                     intensity: float, temperature: float | None = None) -> None:
         self._set("ambient", as_rgb(ambient, "ambient"))
         if temperature is not None:
             given = [n for n, v in (("diffuse", diffuse), ("specular", specular)) if v is not None]
@@ -165,19 +207,19 @@ class Light(_Frozen):
         self._set("specular", as_rgb(1.0 if specular is None else specular, "specular"))
         self._set("intensity", check_finite_scalar(intensity, "intensity", minimum=0.0))
 
-    def _set_frame(self, frame):
+    def _set_frame(self, frame: str) -> None:
         if frame not in FRAMES:
             raise ValueError(f"frame must be one of {', '.join(map(repr, FRAMES))}, got {frame!r}")
         self._set("frame", frame)
 
-    def _fields(self) -> dict:
+    def _fields(self) -> dict[str, Any]:
         fields = super()._fields()
         if fields.get("temperature") is not None:
             for name in self._derived:
                 fields.pop(name, None)
         return fields
 
-    def replace(self, **changes):
+    def replace(self, **changes: Any) -> Self:
         """Return a copy with some parameters changed.
 
         A new ``temperature`` replaces the colours it sets; a new colour
@@ -203,13 +245,13 @@ class Light(_Frozen):
         fields.update(changes)
         return type(self)(**fields)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         quiet = self._quiet_defaults
         args = ", ".join(f"{k}={v!r}" for k, v in self._fields().items() if not (k in quiet and v == quiet[k]))
         return f"{type(self).__name__}({args})"
 
 
-def _attenuation(value) -> tuple[float, float, float]:
+def _attenuation(value: ArrayLike) -> tuple[float, float, float]:
     what = "3 real numbers (constant, linear, quadratic)"
     try:
         arr = real_array(value, "attenuation", shape=(3,), what=what, finite=False)
@@ -221,7 +263,7 @@ def _attenuation(value) -> tuple[float, float, float]:
         raise ValueError(f"attenuation must be finite and >= 0, got {show(value)}")
     if not np.any(arr):
         raise ValueError(f"attenuation must not be all zero (1/0 everywhere), got {show(value)}")
-    return tuple(float(c) for c in arr)
+    return float(arr[0]), float(arr[1]), float(arr[2])
 
 
 class PointLight(Light):
@@ -256,13 +298,16 @@ class PointLight(Light):
     """
 
     __slots__ = ("position", "ambient", "diffuse", "specular", "intensity", "attenuation", "temperature", "frame")
-    _field_names = __slots__
+    _field_names: ClassVar[tuple[str, ...]] = __slots__
     kind = "point"
+    position: tuple[float, float, float]
+    attenuation: tuple[float, float, float]
 
     def __init__(
-        self, position, ambient=0.0, diffuse=None, specular=None, intensity=1.0, *,
-        attenuation=NO_ATTENUATION, temperature=None, frame="world",
-    ):
+        self, position: ArrayLike, ambient: ColorLike = 0.0, diffuse: ColorLike | None = None,
+        specular: ColorLike | None = None, intensity: float = 1.0, *,
+        attenuation: ArrayLike = NO_ATTENUATION, temperature: float | None = None, frame: str = "world",
+    ) -> None:
         self._set("position", vector3(position, "position"))
         self._set_colours(ambient, diffuse, specular, intensity, temperature)
         self._set("attenuation", _attenuation(attenuation))
@@ -306,11 +351,16 @@ class SpotLight(PointLight):
         "cone_angle", "exponent", "attenuation", "temperature", "frame",
     )
     kind = "spot"
+    direction: tuple[float, float, float]
+    cone_angle: float
+    exponent: float
 
     def __init__(
-        self, position, direction, ambient=0.0, diffuse=None, specular=None, intensity=1.0, *,
-        cone_angle=30.0, exponent=1.0, attenuation=NO_ATTENUATION, temperature=None, frame="world",
-    ):
+        self, position: ArrayLike, direction: ArrayLike, ambient: ColorLike = 0.0, diffuse: ColorLike | None = None,
+        specular: ColorLike | None = None, intensity: float = 1.0, *, cone_angle: float = 30.0,
+        exponent: float = 1.0, attenuation: ArrayLike = NO_ATTENUATION, temperature: float | None = None,
+        frame: str = "world",
+    ) -> None:
         super().__init__(
             position, ambient, diffuse, specular, intensity,
             attenuation=attenuation, temperature=temperature, frame=frame,
@@ -354,10 +404,13 @@ class DirectionalLight(Light):
     __slots__ = ("direction", "ambient", "diffuse", "specular", "intensity", "temperature", "frame")
     _field_names = __slots__
     kind = "directional"
+    direction: tuple[float, float, float]
 
     def __init__(
-        self, direction, ambient=0.0, diffuse=None, specular=None, intensity=1.0, *, temperature=None, frame="world"
-    ):
+        self, direction: ArrayLike, ambient: ColorLike = 0.0, diffuse: ColorLike | None = None,
+        specular: ColorLike | None = None, intensity: float = 1.0, *, temperature: float | None = None,
+        frame: str = "world",
+    ) -> None:
         self._set("direction", vector3(direction, "direction", nonzero=True))
         self._set_colours(ambient, diffuse, specular, intensity, temperature)
         self._set_frame(frame)
@@ -389,7 +442,8 @@ class AmbientLight(Light):
     specular = (0.0, 0.0, 0.0)
     _derived = ("ambient",)
 
-    def __init__(self, ambient=None, intensity=1.0, *, temperature=None):
+    def __init__(self, ambient: ColorLike | None = None, intensity: float = 1.0, *,
+                 temperature: float | None = None) -> None:
         if temperature is not None:
             if ambient is not None:
                 raise ValueError(f"give either temperature or ambient, not both (temperature={temperature!r}, ambient={ambient!r})")
@@ -403,7 +457,7 @@ class AmbientLight(Light):
         self._set("intensity", check_finite_scalar(intensity, "intensity", minimum=0.0))
 
 
-def as_lights(lights, name: str = "lights") -> tuple[Light, ...]:
+def as_lights(lights: Light | Iterable[Light], name: str = "lights") -> tuple[Light, ...]:
     """Normalise a light or a sequence of lights to a tuple, checking types.
 
     Examples
@@ -425,7 +479,7 @@ def as_lights(lights, name: str = "lights") -> tuple[Light, ...]:
     return out
 
 
-def as_material(material, name: str = "material") -> Material:
+def as_material(material: object, name: str = "material") -> Material:
     """Check that ``material`` is a :class:`Material`."""
     if not isinstance(material, Material):
         raise TypeError(f"{name} must be a lightmodel.Material, got {material!r}")

@@ -20,14 +20,17 @@ finite when det(M) = 0.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .inputs import real_array
 
 __all__ = ["normal_matrix", "vtk_to_numpy_matrix", "actor_matrix", "camera_view_matrix"]
 
 
-def _upper3x3(m, name: str = "m") -> np.ndarray:
+def _upper3x3(m: ArrayLike, name: str = "m") -> NDArray[np.float64]:
     a = real_array(m, name, shapes=((3, 3), (4, 4)), what="a 3×3 or 4×4 real matrix")
     return a[:3, :3]
 
@@ -37,7 +40,7 @@ def _upper3x3(m, name: str = "m") -> np.ndarray:
 _SAFE_EXPONENT = 200
 
 
-def normal_matrix(m, *, name: str = "m") -> np.ndarray:
+def normal_matrix(m: ArrayLike, *, name: str = "m") -> NDArray[np.float64]:
     """The matrix that transforms normals for the model(-view) matrix ``m``.
 
     Parameters
@@ -119,7 +122,7 @@ def normal_matrix(m, *, name: str = "m") -> np.ndarray:
     return -cof if det < 0 else cof
 
 
-def vtk_to_numpy_matrix(matrix) -> np.ndarray:
+def vtk_to_numpy_matrix(matrix: Any) -> NDArray[np.float64]:
     """A vtkMatrix4x4 or vtkMatrix3x3 as a NumPy array.
 
     Examples
@@ -132,11 +135,11 @@ def vtk_to_numpy_matrix(matrix) -> np.ndarray:
     return np.array([[matrix.GetElement(i, j) for j in range(size)] for i in range(size)])
 
 
-def actor_matrix(actor) -> np.ndarray:
+def actor_matrix(actor: Any) -> NDArray[np.float64]:
     """The actor's model matrix (position, orientation, scale, origin and user matrix)."""
     return vtk_to_numpy_matrix(actor.GetMatrix())
 
 
-def camera_view_matrix(camera) -> np.ndarray:
+def camera_view_matrix(camera: Any) -> NDArray[np.float64]:
     """The camera's world-to-view (model-view without the model) matrix."""
     return vtk_to_numpy_matrix(camera.GetViewTransformMatrix())

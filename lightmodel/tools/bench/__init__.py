@@ -16,6 +16,9 @@ framerate
     (``python -m lightmodel.tools.bench.framerate``).
 window
     Pixels and frame times of a render window.
+meshread
+    What reading a scene's mesh file in a child process costs, against
+    reading it in-process (``python -m lightmodel.tools.bench.meshread``).
 cli
     The command line.
 """

@@ -7,7 +7,7 @@ reads, checks and writes the mesh to a temporary VTK XML file, which the
 parent reads back. This script times that against the same read and checks
 done in-process, interleaved, for meshes of several sizes::
 
-    python -m lightmodel.bench_meshread [--runs 9] [--sizes 1000,100000,1000000] [--format .ply]
+    python -m lightmodel.tools.bench.meshread [--runs 9] [--sizes 1000,100000,1000000] [--format .ply]
 
 It prints, per size, the median milliseconds of both and the ratio
 child / in-process with a bootstrap 95% interval.
@@ -26,7 +26,7 @@ __all__ = ["main", "time_reads"]
 
 
 def _in_process(path: Path):
-    from .scenefile import cells_problem, mesh_problem, read_and_reduce
+    from ...scenefile import cells_problem, mesh_problem, read_and_reduce
 
     mesh = read_and_reduce(path)
     assert cells_problem(mesh) is None and mesh_problem(mesh) is None
@@ -46,7 +46,7 @@ def time_reads(n_vertices: int, runs: int = 9, fmt: str = ".vtp") -> dict:
     """Wall times (s) of the child-process read and the in-process read of one mesh file, interleaved."""
     import pyvista as pv
 
-    from .scenefile import read_mesh_file
+    from ...scenefile import read_mesh_file
 
     r = max(4, int(round(np.sqrt(n_vertices))))
     mesh = pv.Sphere(theta_resolution=r, phi_resolution=r + 2)
@@ -68,7 +68,7 @@ def time_reads(n_vertices: int, runs: int = 9, fmt: str = ".vtp") -> dict:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m lightmodel.bench_meshread", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(prog="python -m lightmodel.tools.bench.meshread", description=__doc__.split("\n\n")[0])
     p.add_argument("--runs", type=int, default=9)
     p.add_argument("--sizes", default="1000,100000,1000000")
     p.add_argument("--format", default=".vtp", help="the mesh file's extension (.vtp, .ply, .stl, .vtk)")
