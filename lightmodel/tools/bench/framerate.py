@@ -137,7 +137,7 @@ def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, cont
     pl.set_background("black")
     pl.remove_all_lights()
     dirs = _directions(n_lights)
-    lights = [lm.AmbientLight(1.0)]
+    lights: list[lm.Light] = [lm.AmbientLight(1.0)]
     for d in dirs:
         col = (1.0, 0.9, 0.8)
         pl.add_light(pv.Light(position=tuple(-d), focal_point=(0, 0, 0), color=col, intensity=0.6 / np.sqrt(n_lights),

@@ -18,14 +18,17 @@ from __future__ import annotations
 import argparse
 import tempfile
 import time
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["main", "time_reads"]
 
 
-def _in_process(path: Path):
+def _in_process(path: Path) -> Any:
     from ...scenefile import cells_problem, mesh_problem, read_and_reduce
 
     mesh = read_and_reduce(path)
@@ -33,16 +36,16 @@ def _in_process(path: Path):
     return mesh
 
 
-def _bootstrap_ratio(a, b, n_boot=2000, seed=0):
+def _bootstrap_ratio(a: ArrayLike, b: ArrayLike, n_boot: int = 2000, seed: int = 0) -> tuple[float, float, float]:
     rng = np.random.default_rng(seed)
-    a, b = np.asarray(a), np.asarray(b)
-    ia = rng.integers(0, len(a), size=(n_boot, len(a)))
-    ib = rng.integers(0, len(b), size=(n_boot, len(b)))
-    ratios = np.median(a[ia], axis=1) / np.median(b[ib], axis=1)
-    return float(np.median(a) / np.median(b)), float(np.percentile(ratios, 2.5)), float(np.percentile(ratios, 97.5))
+    x, y = np.asarray(a), np.asarray(b)
+    ia = rng.integers(0, len(x), size=(n_boot, len(x)))
+    ib = rng.integers(0, len(y), size=(n_boot, len(y)))
+    ratios = np.median(x[ia], axis=1) / np.median(y[ib], axis=1)
+    return float(np.median(x) / np.median(y)), float(np.percentile(ratios, 2.5)), float(np.percentile(ratios, 97.5))
 
 
-def time_reads(n_vertices: int, runs: int = 9, fmt: str = ".vtp") -> dict:
+def time_reads(n_vertices: int, runs: int = 9, fmt: str = ".vtp") -> dict[str, Any]:
     """Wall times (s) of the child-process read and the in-process read of one mesh file, interleaved."""
     import pyvista as pv
 
@@ -53,7 +56,8 @@ def time_reads(n_vertices: int, runs: int = 9, fmt: str = ".vtp") -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / f"mesh{fmt}"
         mesh.save(path)
-        child, inproc = [], []
+        child: list[float] = []
+        inproc: list[float] = []
         read_mesh_file(path)  # warm both paths (imports, page cache)
         _in_process(path)
         for _ in range(runs):
@@ -67,7 +71,7 @@ def time_reads(n_vertices: int, runs: int = 9, fmt: str = ".vtp") -> dict:
     return {"vertices": mesh.n_points, "child": child, "in_process": inproc}
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m lightmodel.tools.bench.meshread", description=__doc__.split("\n\n")[0])
     p.add_argument("--runs", type=int, default=9)
     p.add_argument("--sizes", default="1000,100000,1000000")

@@ -101,7 +101,7 @@ def render_case(case: Case, window: int = 64) -> tuple[Any, Any, np.ndarray, Any
     import pyvista as pv
 
     from ...reference import Sphere
-    from ...scene import AmbientLight, DirectionalLight, Material, PointLight
+    from ...scene import AmbientLight, DirectionalLight, Light, Material, PointLight
 
     mesh = Sphere(1.0).mesh(400)
     sc = np.abs(np.asarray(case["scale"], float))
@@ -118,6 +118,7 @@ def render_case(case: Case, window: int = 64) -> tuple[Any, Any, np.ndarray, Any
     center = M[:3, 3].copy()
     radius = float(np.abs(np.asarray(case["scale"])).max())
     view = np.array([0.3, 0.4, 1.0]) / np.linalg.norm([0.3, 0.4, 1.0])
+    lights: list[Light]
     if case["light"] == "grazing":
         # directional light perpendicular to the viewing direction: N·L crosses 0 on the visible silhouette band
         lights = [DirectionalLight(tuple(-np.cross(view, [0.0, 1.0, 0.0])), intensity=0.5)]

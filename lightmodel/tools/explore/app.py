@@ -70,7 +70,7 @@ def _light_from_state(d: dict[str, Any]) -> lm.Light:
     temperature = float(d["temperature"]) or None
     colours: dict[str, tuple[float, float, float]] = (
         {} if temperature else {"diffuse": _rgb(d["Ld"]), "specular": _rgb(d["Ls"])})
-    common = dict(intensity=float(d["intensity"]), temperature=temperature, **colours)
+    common: dict[str, Any] = dict(intensity=float(d["intensity"]), temperature=temperature, **colours)
     kind = d["type"]
     pos = (float(d["px"]), float(d["py"]), float(d["pz"]))
     direction = (float(d["dx"]), float(d["dy"]), float(d["dz"]))

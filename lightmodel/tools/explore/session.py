@@ -20,7 +20,7 @@ import os
 import time
 from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import pyvista as pv
@@ -174,7 +174,7 @@ class ExploreSession:
             if spec["kind"] == "positional":
                 vl.cone_angle = float(getattr(light, "cone_angle", 90.0))
                 vl.exponent = float(getattr(light, "exponent", 1.0))
-                vl.attenuation_values = tuple(light.attenuation)
+                vl.attenuation_values = tuple(cast(lm.PointLight, light).attenuation)
             renderer.AddLight(vl)
         self.vtk_notes = notes
 
