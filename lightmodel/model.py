@@ -62,23 +62,37 @@ Implementation notes
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from typing import Any, TypeAlias, cast
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from . import kernel, lazy
 from .options import COLOR_SPACES, check_choice
 from .safemath import dot3, normalize_rows, specular_factor, unit
-from .scene import AmbientLight, DirectionalLight, PointLight, as_lights, as_material, vector3
+from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, as_lights, as_material, vector3
 
 __all__ = ["shade", "shade_terms", "CHUNK", "COLOR_SPACES"]
 
 #: Points evaluated per chunk; keeps the working set in cache and memory bounded.
 CHUNK = 65536
 
+#: What :func:`_validate` returns: points, normals, material, lights, eye, view_direction, colors.
+_Validated: TypeAlias = tuple[np.ndarray, np.ndarray, Material, tuple[Light, ...], np.ndarray | None,
+                              np.ndarray | None, np.ndarray | None]
+#: The dtype the model evaluates in (float32 or float64).
+_FloatDType: TypeAlias = np.dtype[np.floating[Any]]
+#: A light's fall-off as :func:`_extra` gives it: (attenuation or None, spot axis or None, cone angle (a float
+#: where there is an axis), exponent).
+_Extra: TypeAlias = tuple[tuple[float, ...] | None, tuple[float, float, float] | None, Any, float]
+#: The same as a group evaluates it: (attenuation or None, unit axis or None, cos(cone) or None, exponent).
+_Falloff: TypeAlias = tuple[tuple[float, ...] | None, np.ndarray | None, Any, float]
+
 
 # --------------------------------------------------------------------------- validation
-def _as_points_array(a, name: str) -> np.ndarray:
+def _as_points_array(a: ArrayLike | None, name: str) -> np.ndarray:
     if a is None:
         raise TypeError(f"{name} must be an (n, 3) array, got None")
     arr = np.asarray(a)
@@ -109,11 +123,13 @@ def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False, off
             )
 
 
-def _as_vector(v, name: str, *, nonzero: bool = False) -> np.ndarray:
+def _as_vector(v: ArrayLike, name: str, *, nonzero: bool = False) -> NDArray[np.float64]:
     return np.array(vector3(v, name, nonzero=nonzero))
 
 
-def _validate(points, normals, material, lights, eye, view_direction, colors, offset=0):
+def _validate(points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
+              eye: ArrayLike | None, view_direction: ArrayLike | None, colors: ArrayLike | None,
+              offset: int = 0) -> _Validated:
     material = as_material(material)
     lights = as_lights(lights)
     for i, light in enumerate(lights):
@@ -145,14 +161,14 @@ def _validate(points, normals, material, lights, eye, view_direction, colors, of
     return points, normals, material, lights, eye, view_direction, colors
 
 
-def _result_dtype(points: np.ndarray, normals: np.ndarray) -> np.dtype:
+def _result_dtype(points: np.ndarray, normals: np.ndarray) -> _FloatDType:
     small = (np.float16, np.float32)
     if points.dtype.type in small and normals.dtype.type in small:
         return np.dtype(np.float32)
     return np.dtype(np.float64)
 
 
-def _extra(light):
+def _extra(light: Light) -> _Extra | None:
     """(attenuation or None, spot axis or None, cone angle, exponent), or None for a plain light."""
     if light.kind not in ("point", "spot"):
         return None
@@ -175,7 +191,8 @@ class _LightGroup:
     lights that have a specular term.
     """
 
-    def __init__(self, kind, vecs, ds, ss, dtype):
+    def __init__(self, kind: str, vecs: Sequence[ArrayLike], ds: Sequence[ArrayLike], ss: Sequence[ArrayLike],
+                 dtype: _FloatDType) -> None:
         self.kind = kind
         self.vec = np.array(vecs, dtype=dtype).reshape(-1, 3)
         self.d = np.array(ds, dtype=dtype).reshape(-1, 3).T.copy()
@@ -184,11 +201,11 @@ class _LightGroup:
         self.all_spec = len(self.spec) == len(s)
         self.s = s[self.spec].T.copy()
         self.any_diffuse = bool(self.d.any())
-        self.extra = None  # (attenuation or None, spot axis or None, cos(cone), exponent): one light
+        self.extra: _Falloff | None = None  # (attenuation or None, spot axis or None, cos(cone), exponent): one light
 
-    def falloff(self, D: np.ndarray, L: np.ndarray) -> np.ndarray:
+    def falloff(self, D: np.ndarray, L: np.ndarray) -> np.ndarray | None:
         """``att·spot`` per point, (1, m), from D = half(P_light − P) and L = unit(D)."""
-        att, axis, cos_cut, exponent = self.extra
+        att, axis, cos_cut, exponent = cast(_Falloff, self.extra)  # set: falloff runs for groups with an extra
         dt = L.dtype
         f = None
         if att is not None:
@@ -212,20 +229,21 @@ class _LightGroup:
             f = spot if f is None else f * spot
         return f
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.vec)
 
 
 class _Plan:
     """What a scene needs evaluated, with every per-light constant folded in."""
 
-    def __init__(self, material, lights, eye, view_direction, dtype, has_colors):
+    def __init__(self, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
+                 view_direction: np.ndarray | None, dtype: _FloatDType, has_colors: bool) -> None:
         self.dtype = dt = np.dtype(dtype)
         ka, kd, ks = (np.asarray(c, dtype=np.float64) for c in (material.ka, material.kd, material.ks))
         self.ns = material.ns
         point_positions = [np.asarray(l.position, float) for l in lights if isinstance(l, PointLight)]
         # float32: positions relative to a float64 origin near the scene, rounded afterwards.
-        self.origin = None
+        self.origin: np.ndarray | None = None
         if dt == np.float32:
             if eye is not None:
                 self.origin = np.asarray(eye, dtype=np.float64)
@@ -233,9 +251,10 @@ class _Plan:
                 self.origin = point_positions[0]
         o = self.origin if self.origin is not None else np.zeros(3)
         ambient = np.zeros(3)
-        groups = {"point": ([], [], []), "directional": ([], [], [])}
-        extras = []  # point lights with attenuation or a cone: one group each
-        self.lights = []  # (kind, vec, d, s, falloff or None) per light with a term: the kernel's view
+        groups: dict[str, tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]] = {
+            "point": ([], [], []), "directional": ([], [], [])}
+        extras: list[tuple[np.ndarray, np.ndarray, np.ndarray, _Extra, list[Any]]] = []  # point lights with attenuation or a cone: one group each
+        self.lights: list[list[Any]] = []  # (kind, vec, d, s, falloff or None) per light with a term: the kernel's view
         for light in lights:
             i = light.intensity
             ambient += i * np.asarray(light.La)
@@ -248,24 +267,26 @@ class _Plan:
             if isinstance(light, DirectionalLight):
                 vec = -unit(light.direction)
             else:
-                vec = (np.asarray(light.position, float) - o) * 0.5
+                vec = (np.asarray(cast(PointLight, light).position, float) - o) * 0.5
             extra = _extra(light)
             self.lights.append([light.kind if light.kind != "spot" else "point", vec, d, s, extra])
             if extra is not None:
                 extras.append((vec, d, s, extra, self.lights[-1]))
                 continue
             g = groups[light.kind]
-            g[0].append(vec), g[1].append(d), g[2].append(s)
+            g[0].append(vec)
+            g[1].append(d)
+            g[2].append(s)
         self.groups = [_LightGroup(k, *g, dt) for k, g in groups.items() if g[0]]
         for vec, d, s, (att, axis, cone, exponent), row in extras:
-            g = _LightGroup("point", [vec], [d], [s], dt)
-            g.extra = row[4] = (
+            group = _LightGroup("point", [vec], [d], [s], dt)
+            group.extra = row[4] = (
                 att,
                 None if axis is None else unit(axis).astype(dt),
                 dt.type(np.cos(np.radians(cone))) if axis is not None else None,
                 exponent,
             )
-            self.groups.append(g)
+            self.groups.append(group)
         self.ambient = (ka * ambient).astype(dt)
         self.any_specular = any(len(g.spec) for g in self.groups)
         self.eye_h = None if eye is None else ((np.asarray(eye, float) - o) * 0.5).astype(dt)
@@ -281,14 +302,14 @@ class _Plan:
         point_used = any(g.kind == "point" and ((want_ad and g.any_diffuse) or (want_s and len(g.spec))) for g in self.groups)
         return point_used or (want_s and self.eye_h is not None)
 
-    def evaluate(self, P, N, C, terms: str, out: np.ndarray) -> None:
+    def evaluate(self, P: np.ndarray, N: np.ndarray, C: np.ndarray | None, terms: str, out: np.ndarray) -> None:
         """Evaluate one chunk; P, N, C are (m, 3) views, out an (m, 3) view."""
         dt = self.dtype
         m = len(P)
         want_ad = terms != "view_dependent"
         want_s = terms != "view_independent" and self.any_specular
         Nt = normalize_rows(np.array(N.T, dtype=dt))  # (3, m)
-        Ph = None
+        Ph: Any = None  # (3, m) half-coordinates, set whenever a term needs positions
         if self._needs_positions(want_ad, want_s):
             if self.origin is not None:
                 Ph = (P.T - self.origin[:, None]).astype(dt)
@@ -304,7 +325,7 @@ class _Plan:
                 if not v_zero.any():
                     v_zero = None
             else:
-                V = self.v_const[:, None]
+                V = cast(np.ndarray, self.v_const)[:, None]  # set: no eye, so a view direction
         res = np.empty((3, m), dtype=dt)
         res[:] = self.ambient[:, None] if want_ad else 0
         S = np.zeros((3, m), dtype=dt) if want_s else None
@@ -369,7 +390,9 @@ def _engine() -> str:
     return env
 
 
-def _run(points, normals, material, lights, eye, view_direction, colors, terms, engine=None):
+def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
+         view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str,
+         engine: str | None = None) -> np.ndarray:
     if engine is None:
         engine = _engine()
     threads = _workers()
@@ -384,17 +407,17 @@ def _run(points, normals, material, lights, eye, view_direction, colors, terms, 
         packed = kernel.pack(plan)
         step = CHUNK
 
-        def evaluate(P, N, C, o):
+        def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray) -> None:
             kernel.evaluate(plan, packed, P, N, C, terms, o)
     else:
         step = plan.chunk_size()
 
-        def evaluate(P, N, C, o):
+        def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray) -> None:
             plan.evaluate(P, N, C, terms, o)
 
     starts = range(0, n, step)
 
-    def work(s):
+    def work(s: int) -> None:
         e = min(n, s + step)
         evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e])
 
@@ -432,22 +455,22 @@ def _workers() -> int:
     return max(1, min(4, cores))
 
 
-def _check_color_space(color_space):
+def _check_color_space(color_space: str) -> None:
     check_choice(color_space, "color_space", COLOR_SPACES)
 
 
-def _to_linear(args):
+def _to_linear(args: _Validated) -> _Validated:
     """Decode every colour input from sRGB display values to linear light."""
     from .color import srgb_to_linear
     from .scene import AmbientLight
 
     points, normals, material, lights, eye, view_direction, colors = args
 
-    def dec(rgb):
+    def dec(rgb: tuple[float, float, float]) -> tuple[float, ...]:
         return tuple(float(c) for c in np.clip(srgb_to_linear(np.asarray(rgb, float)), 0, 1))
 
     material = material.replace(ambient=dec(material.ka), diffuse=dec(material.kd), specular=dec(material.ks))
-    out = []
+    out: list[Light] = []
     for light in lights:
         if isinstance(light, AmbientLight):
             out.append(AmbientLight(dec(light.La), light.intensity))
@@ -464,7 +487,9 @@ def _encode(out: np.ndarray) -> np.ndarray:
     return np.clip(linear_to_srgb(out), 0, 1).astype(out.dtype, copy=False)
 
 
-def shade(points, normals, material, lights, eye=None, *, view_direction=None, colors=None, color_space="srgb"):
+def shade(points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
+          eye: ArrayLike | None = None, *, view_direction: ArrayLike | None = None, colors: ArrayLike | None = None,
+          color_space: str = "srgb") -> NDArray[np.floating[Any]]:
     """Evaluate the lighting model at points with normals.
 
     Parameters
@@ -539,7 +564,9 @@ def shade(points, normals, material, lights, eye=None, *, view_direction=None, c
     return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, "all")
 
 
-def _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms, offset=0):
+def _shade_arrays(points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
+                  eye: ArrayLike | None, view_direction: ArrayLike | None, colors: ArrayLike | None, color_space: str,
+                  terms: str, offset: int = 0) -> NDArray[np.floating[Any]]:
     """:func:`shade_terms` on in-memory arrays (rows counted from ``offset`` in error messages)."""
     args = _validate(points, normals, material, lights, eye, view_direction, colors, offset)
     if color_space == "linear":
@@ -549,8 +576,10 @@ def _shade_arrays(points, normals, material, lights, eye, view_direction, colors
 
 
 def shade_terms(
-    points, normals, material, lights, eye=None, *, view_direction=None, colors=None, terms="all", color_space="srgb"
-):
+    points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
+    eye: ArrayLike | None = None, *, view_direction: ArrayLike | None = None, colors: ArrayLike | None = None,
+    terms: str = "all", color_space: str = "srgb",
+) -> NDArray[np.floating[Any]]:
     """Evaluate part of the model: ``terms`` is ``"all"`` (clamped, as :func:`shade`),
     ``"view_independent"`` (ambient + diffuse, times ``colors``, unclamped) or
     ``"view_dependent"`` (specular, unclamped).
