@@ -108,12 +108,13 @@ from __future__ import annotations
 
 import warnings
 import weakref
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from . import scene as _scene
 from .plumbing import mapper_input, user_mapper
-from .scene import AmbientLight, DirectionalLight, Material, PointLight
+from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
 
 __all__ = [
     "renderer_light_indices",
@@ -130,9 +131,6 @@ __all__ = [
 #: The ``add_mesh`` keywords that determine the material.
 ADD_MESH_MATERIAL_KEYWORDS = ("color", "ambient", "diffuse", "specular", "specular_power", "specular_color")
 
-_HAS_FRAMES = "frame" in getattr(PointLight.__init__, "__code__", None).co_varnames
-_SpotLight = getattr(_scene, "SpotLight", None)
-
 
 def _warn_once(message: str) -> None:
     # The default warnings filter shows a given message once per call site.
@@ -140,13 +138,13 @@ def _warn_once(message: str) -> None:
 
 
 # --------------------------------------------------------------------------- materials
-def _clip_rgb(values) -> tuple[float, float, float]:
+def _clip_rgb(values: ArrayLike) -> tuple[float, float, float]:
     a = np.asarray(values, dtype=float)
-    a = np.where(np.isfinite(a), a, 0.0)
-    return tuple(float(c) for c in np.clip(a, 0.0, 1.0))
+    a = np.clip(np.where(np.isfinite(a), a, 0.0), 0.0, 1.0)
+    return float(a[0]), float(a[1]), float(a[2])
 
 
-def _check_property(prop):
+def _check_property(prop: Any) -> Any:
     import vtk
 
     if not isinstance(prop, vtk.vtkProperty):
@@ -156,7 +154,7 @@ def _check_property(prop):
     return prop
 
 
-def material_from_property(prop, *, scalars: bool = False) -> Material:
+def material_from_property(prop: Any, *, scalars: bool = False) -> Material:
     """The lightmodel material equivalent to a VTK property.
 
     Parameters
@@ -209,13 +207,15 @@ def material_from_property(prop, *, scalars: bool = False) -> Material:
     return material
 
 
-_MATERIALS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_MATERIALS: weakref.WeakKeyDictionary[Any, tuple[tuple[int, bool], Material]] = weakref.WeakKeyDictionary()
 
 
-def _material_from_property(prop, scalars):
+def _material_from_property(prop: Any, scalars: bool) -> Material:
     if prop.GetInterpolation() == 3:  # VTK_PBR
         _warn_once("lightmodel: a PBR property is converted with its Phong coefficients (ambient, diffuse, specular)")
     a, d, s = prop.GetAmbient(), prop.GetDiffuse(), prop.GetSpecular()
+    ka: ArrayLike
+    kd: ArrayLike
     if scalars:
         ka, kd = (a, a, a), (d, d, d)
     else:
@@ -231,7 +231,7 @@ def _material_from_property(prop, scalars):
     )
 
 
-def material_from_add_mesh_kwargs(**kwargs) -> Material:
+def material_from_add_mesh_kwargs(**kwargs: Any) -> Material:
     """The material ``Plotter.add_mesh(mesh, **kwargs)`` would give.
 
     Only :data:`ADD_MESH_MATERIAL_KEYWORDS` are read (other add_mesh keywords
@@ -263,7 +263,7 @@ def material_from_add_mesh_kwargs(**kwargs) -> Material:
         raise ValueError("pbr=True is physically based rendering, not the Phong model lightmodel evaluates")
     theme = pv.global_theme
     lp = theme.lighting_params
-    def pick(name, default):
+    def pick(name: str, default: Any) -> Any:
         value = kwargs.get(name)
         return default if value is None else value
 
@@ -281,7 +281,7 @@ def material_from_add_mesh_kwargs(**kwargs) -> Material:
     return material_from_property(prop, scalars=scalars)
 
 
-def scalars_shown(actor, mapper=None) -> bool:
+def scalars_shown(actor: Any, mapper: Any = None) -> bool:
     """Whether the actor's mapper colours the surface by scalars.
 
     True when scalar visibility is on and the mapper finds the array it is set
@@ -321,7 +321,7 @@ def scalars_shown(actor, mapper=None) -> bool:
     return _shows_scalars(mapper, data)
 
 
-def _shows_scalars(mapper, data) -> bool:
+def _shows_scalars(mapper: Any, data: Any) -> bool:
     import vtk
 
     flag = vtk.reference(0)
@@ -336,7 +336,7 @@ def _shows_scalars(mapper, data) -> bool:
     return arr is not None
 
 
-def material_from_actor(actor) -> Material:
+def material_from_actor(actor: Any) -> Material:
     """The material of an actor, as :func:`material_from_property` with
     ``scalars=scalars_shown(actor)``.
 
@@ -355,7 +355,7 @@ def material_from_actor(actor) -> Material:
 
 
 # --------------------------------------------------------------------------- lights
-def _light_colour(light) -> tuple[tuple[float, float, float], float]:
+def _light_colour(light: Any) -> tuple[tuple[float, float, float], float]:
     """(colour in [0, 1], intensity), moving any channel above 1 into intensity."""
     c = np.asarray(light.GetDiffuseColor(), dtype=float)
     c = np.where(np.isfinite(c), np.maximum(c, 0.0), 0.0)
@@ -365,15 +365,16 @@ def _light_colour(light) -> tuple[tuple[float, float, float], float]:
     if top > 1.0:
         c = c / top
         intensity *= top
-    return tuple(float(x) for x in np.clip(c, 0.0, 1.0)), intensity
+    c = np.clip(c, 0.0, 1.0)
+    return (float(c[0]), float(c[1]), float(c[2])), intensity
 
 
-def _describe(light) -> str:
+def _describe(light: Any) -> str:
     names = {1: "headlight", 2: "camera light", 3: "scene light"}
     return f"{names.get(light.GetLightType(), 'light')} at {tuple(light.GetPosition())}"
 
 
-def lights_from_vtk(light, *, follow_camera: bool = True):
+def lights_from_vtk(light: Any, *, follow_camera: bool = True) -> Light | None:
     """One lightmodel light equivalent to a VTK light, or None.
 
     Parameters
@@ -419,15 +420,13 @@ def lights_from_vtk(light, *, follow_camera: bool = True):
     if not light.GetSwitch():
         return None
     colour, intensity = _light_colour(light)
-    common = dict(ambient=0.0, diffuse=colour, specular=colour, intensity=intensity)
+    common: dict[str, Any] = dict(ambient=0.0, diffuse=colour, specular=colour, intensity=intensity)
     in_camera = follow_camera and not light.LightTypeIsSceneLight()
     if in_camera:
         if light.LightTypeIsHeadlight():
             pos, focal = np.array([0.0, 0.0, 1.0]), np.zeros(3)
         else:
             pos, focal = np.array(light.GetPosition()), np.array(light.GetFocalPoint())
-        if not _HAS_FRAMES:  # pragma: no cover - before scene.py gains frames
-            raise NotImplementedError("camera-frame lights need lightmodel.scene with frame=")
         common["frame"] = "camera"
     else:
         pos, focal = np.array(light.GetTransformedPosition()), np.array(light.GetTransformedFocalPoint())
@@ -446,13 +445,15 @@ def lights_from_vtk(light, *, follow_camera: bool = True):
     if not np.any(direction) or not np.all(np.isfinite(direction)):
         return None
     exponent = max(float(light.GetExponent()), 0.0)
-    return _SpotLight(pos, direction, cone_angle=cone, exponent=exponent, attenuation=tuple(att), **common)
+    return SpotLight(pos, direction, cone_angle=cone, exponent=exponent, attenuation=tuple(att), **common)
 
 
-_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_RendererKey = tuple[int, bool, tuple[tuple[int, str], ...]]
+_Converted = tuple[tuple[Light, ...], tuple[int | None, ...]]
+_CACHE: weakref.WeakKeyDictionary[Any, tuple[_RendererKey, _Converted]] = weakref.WeakKeyDictionary()
 
 
-def _renderer_key(renderer):
+def _renderer_key(renderer: Any) -> _RendererKey:
     # GetItemAsObject, not InitTraversal/GetNextItem: this runs inside VTK's
     # render, and the collection's shared iterator is not ours to move.
     lights = renderer.GetLights()
@@ -463,7 +464,7 @@ def _renderer_key(renderer):
     return (lights.GetMTime(), bool(renderer.GetLightFollowCamera()), tuple(items))
 
 
-def lights_from_renderer(renderer) -> tuple:
+def lights_from_renderer(renderer: Any) -> tuple[Light, ...]:
     """A renderer's lights as lightmodel lights.
 
     Parameters
@@ -505,7 +506,7 @@ def lights_from_renderer(renderer) -> tuple:
     return _converted(renderer)[0]
 
 
-def renderer_light_indices(renderer) -> list:
+def renderer_light_indices(renderer: Any) -> list[int | None]:
     """For each light of :func:`lights_from_renderer`, its index in ``renderer.GetLights()``.
 
     None for the ambient light (first). VTK's shadow pass names each light's
@@ -526,7 +527,7 @@ def renderer_light_indices(renderer) -> list:
     return list(_converted(renderer)[1])
 
 
-def _converted(renderer):
+def _converted(renderer: Any) -> _Converted:
     import vtk
 
     if not isinstance(renderer, vtk.vtkRenderer):
@@ -536,8 +537,8 @@ def _converted(renderer):
     if cached is not None and cached[0] == key:
         return cached[1]
     follow = key[1]
-    out = [AmbientLight(1.0)]
-    index = [None]
+    out: list[Light] = [AmbientLight(1.0)]
+    index: list[int | None] = [None]
     lc = renderer.GetLights()
     for i in range(lc.GetNumberOfItems()):
         converted = lights_from_vtk(lc.GetItemAsObject(i), follow_camera=follow)
