@@ -69,9 +69,12 @@ Computers C-20(6), 1971. CIE 142-2001 (CIEDE2000).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import Any
+
 import numpy as np
 
-from .scene import AmbientLight, as_lights, as_material
+from .scene import AmbientLight, Light, Material, as_lights, as_material
 
 __all__ = ["choose_shading", "predict_error", "angular_size", "DE_PER_RGB", "ORDER"]
 
@@ -82,7 +85,7 @@ DE_PER_RGB = 100.0
 ORDER = ("flat", "gouraud", "phong")
 
 
-def _polydata_and_matrix(mesh_or_actor):
+def _polydata_and_matrix(mesh_or_actor: Any) -> tuple[Any, np.ndarray]:
     import vtk
 
     from .plumbing import NoSurface, surface_of, user_mapper
@@ -104,7 +107,7 @@ def _polydata_and_matrix(mesh_or_actor):
     raise TypeError(f"mesh_or_actor must be a pyvista/VTK mesh or a vtkActor, got {type(mesh_or_actor).__name__}")
 
 
-def angular_size(mesh_or_actor) -> np.ndarray:
+def angular_size(mesh_or_actor: Any) -> np.ndarray:
     """The largest angle (radians) between the vertex normals of each triangle.
 
     Normals are the mesh's point normals (computed with vtkPolyDataNormals,
@@ -141,7 +144,7 @@ def angular_size(mesh_or_actor) -> np.ndarray:
     N = np.divide(N, length, out=np.zeros_like(N), where=length > 0)
     a, b, c = N[tris[:, 0]], N[tris[:, 1]], N[tris[:, 2]]
 
-    def ang(u, v):
+    def ang(u: np.ndarray, v: np.ndarray) -> np.ndarray:
         # atan2(|u×v|, u·v): accurate for small angles, unlike arccos
         return np.arctan2(np.linalg.norm(np.cross(u, v), axis=1), np.einsum("ij,ij->i", u, v))
 
@@ -156,7 +159,7 @@ def _lobe_slope(ns: float) -> float:
     return float(ns * np.sin(psi) * np.cos(psi) ** (ns - 1.0))
 
 
-def _light_sums(material, lights):
+def _light_sums(material: Material, lights: Iterable[Light]) -> tuple[float, float]:
     kd, ks = np.asarray(material.kd, float), np.asarray(material.ks, float)
     d = np.zeros(3)
     s = np.zeros(3)
@@ -168,7 +171,8 @@ def _light_sums(material, lights):
     return float(min(d.max(), 1.0)), float(min(s.max(), 1.0))
 
 
-def predict_error(mesh_or_actor, material, lights, *, percentile=95.0) -> dict:
+def predict_error(mesh_or_actor: Any, material: Material, lights: Light | Iterable[Light], *,
+                  percentile: float = 95.0) -> dict[str, float]:
     """Predicted ΔE2000 of flat, Gouraud and Phong shading (see the module docstring).
 
     Parameters
@@ -219,7 +223,8 @@ def predict_error(mesh_or_actor, material, lights, *, percentile=95.0) -> dict:
     }
 
 
-def choose_shading(mesh_or_actor, material=None, lights=None, tolerance=1.0, *, backend="shader") -> str:
+def choose_shading(mesh_or_actor: Any, material: Material | None = None, lights: Light | Iterable[Light] | None = None,
+                   tolerance: float = 1.0, *, backend: str = "shader") -> str:
     """The cheapest shading mode whose predicted error is within ``tolerance`` ΔE2000.
 
     Parameters

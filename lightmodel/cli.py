@@ -27,7 +27,9 @@ import logging
 import os
 import sys
 import warnings
+from collections.abc import Sequence
 from pathlib import Path
+from typing import NoReturn, TextIO
 
 from . import scenefile
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
@@ -44,7 +46,7 @@ _IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
 class _OneLineParser(argparse.ArgumentParser):
     """argparse, with its usage errors on one line."""
 
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)\n")
 
 
@@ -93,7 +95,7 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _render(args) -> int:
+def _render(args: argparse.Namespace) -> int:
     if args.output and args.output_file:
         raise SceneError(args.scene, "give the output file once (OUTPUT or -o/--output), not both")
     output = args.output or args.output_file
@@ -142,7 +144,7 @@ def _render(args) -> int:
     return 0
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (also for ``sys.exit``).
 
     Examples
@@ -160,7 +162,8 @@ def main(argv=None) -> int:
 
         module = importlib.import_module(f"lightmodel.tools.{argv[0]}")
         return int(module.main(argv[1:]) or 0)
-    def one_line_warning(message, category, filename, lineno, file=None, line=None):
+    def one_line_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                         file: TextIO | None = None, line: str | None = None) -> None:
         _print(f"lightmodel: warning: {scenefile.one_line(message, 260)}")
 
     previous, warnings.showwarning = warnings.showwarning, one_line_warning
@@ -176,7 +179,7 @@ def _print(text: str) -> None:
     print(text.encode(enc, "backslashreplace").decode(enc, "replace"), file=sys.stderr)
 
 
-def _main(argv) -> int:
+def _main(argv: Sequence[str]) -> int:
     parser = _parser()
     try:
         args = parser.parse_args(argv)

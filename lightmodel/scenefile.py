@@ -83,17 +83,26 @@ import os
 import re
 import sys
 import tempfile
+from collections.abc import Callable, Collection, Iterable, Sequence
 from pathlib import Path
+from typing import IO, TYPE_CHECKING, Any, Literal, Self, TypedDict, TypeVar
 
 from .inputs import show
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
+
+if TYPE_CHECKING:
+    import numpy as np
+    import pyvista as pv
+    from numpy.typing import NDArray
+
+    from .scene import Light, Material
 
 __all__ = ["SceneError", "load_scene", "render_scene", "check_window_size", "camera_problem", "mesh_problem",
            "read_mesh_file", "MeshFileError", "cells_problem", "view_problem", "vtk_report", "show", "one_line",
            "example_keywords", "example_options", "EXAMPLES", "LIMITS", "MAX_MESSAGE"]
 
 #: Built-in meshes: pyvista geometric sources and the examples shipped inside pyvista.
-EXAMPLES = {
+EXAMPLES: dict[str, tuple[str, str]] = {
     "sphere": ("pyvista", "Sphere"),
     "cube": ("pyvista", "Cube"),
     "cylinder": ("pyvista", "Cylinder"),
@@ -116,9 +125,14 @@ EXAMPLES = {
 #: The most characters one error line has (``lightmodel: `` included).
 MAX_MESSAGE = 300
 
+_Limits = TypedDict("_Limits", {
+    "scene file bytes": int, "mesh vertices": int, "resolution per axis": int, "window side": int,
+    "window pixels": int, "lights": int, "mesh file seconds": int, "mesh file memory": int, "coordinate": float,
+})
+
 #: Bounds on what costs time and memory. Every bundled scene, the benchmark's
 #: meshes (1e7 vertices) and windows (3840×2160) are within them.
-LIMITS = {
+LIMITS: _Limits = {
     "scene file bytes": 4 << 20,
     "mesh vertices": 10_000_000,
     "resolution per axis": 4096,
@@ -144,9 +158,13 @@ _TOLERANCE_MAX = 100.0
 _MIN_SEPARATION = 1e-9
 _MIN_SINE = 1e-6
 
+_T = TypeVar("_T")
+#: A scene file's path as the functions here take it.
+_PathLike = str | os.PathLike[str]
+
 
 # --------------------------------------------------------------------------- messages
-def one_line(text, limit: int = MAX_MESSAGE) -> str:
+def one_line(text: object, limit: int = MAX_MESSAGE) -> str:
     """``text`` on one line (whitespace collapsed, unprintable characters escaped), truncated to ``limit``.
 
     Examples
@@ -157,7 +175,7 @@ def one_line(text, limit: int = MAX_MESSAGE) -> str:
     return _clip(_one_line(text), limit)
 
 
-def _one_line(text: str) -> str:
+def _one_line(text: object) -> str:
     """Whitespace collapsed to single spaces and unprintable characters escaped."""
     text = " ".join(str(text).split())
     if not text.isprintable():
@@ -182,11 +200,12 @@ class SceneError(Exception):
     's.toml: line 3: [camera] zoom: must be finite'
     """
 
-    def __init__(self, path, problem, *, table=None, key=None, line=None):
+    def __init__(self, path: _PathLike, problem: str, *, table: str | None = None, key: str | None = None,
+                 line: int | None = None) -> None:
         self.path, self.problem, self.table, self.key, self.line = path, problem, table, key, line
         super().__init__(str(self))
 
-    def __str__(self):
+    def __str__(self) -> str:
         room = MAX_MESSAGE - len("lightmodel: ")
         name = _one_line(str(self.path))
         if len(name) > 160:  # the end of a long path: the file's name, its folders' names nearest it
@@ -253,11 +272,12 @@ def _find_line(text: str, table: str | None, key: str | None, index: int | None 
 
 
 # --------------------------------------------------------------------------- value checks
-def _is_number(v) -> bool:
+def _is_number(v: object) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
-def _number(v, *, lo=None, hi=None, lo_open=False, what="a number") -> float:
+def _number(v: Any, *, lo: float | None = None, hi: float | None = None, lo_open: bool = False,
+            what: str = "a number") -> float:
     if not _is_number(v):
         raise _Bad(f"must be {what}, got {show(v)} ({_type_name(v)})")
     x = float(v) if not isinstance(v, int) or abs(v) < 2 ** 63 else math.copysign(math.inf, v)
@@ -274,7 +294,7 @@ def _number(v, *, lo=None, hi=None, lo_open=False, what="a number") -> float:
     return x
 
 
-def _integer(v, *, lo, hi, what="an integer") -> int:
+def _integer(v: Any, *, lo: int, hi: int, what: str = "an integer") -> int:
     if isinstance(v, bool) or not isinstance(v, int):
         if isinstance(v, float) and math.isfinite(v) and v.is_integer():
             raise _Bad(f"must be {what} (no decimal point), got {show(v)}")
@@ -284,17 +304,17 @@ def _integer(v, *, lo, hi, what="an integer") -> int:
     return v
 
 
-def _boolean(v) -> bool:
+def _boolean(v: object) -> bool:
     if not isinstance(v, bool):
         raise _Bad(f"must be true or false, got {show(v)} ({_type_name(v)})")
     return v
 
 
-def _vector(v, n=3, *, limit=None, nonzero=False) -> tuple[float, ...]:
+def _vector(v: Any, n: int = 3, *, limit: float | None = None, nonzero: bool = False) -> tuple[float, ...]:
     limit = LIMITS["coordinate"] if limit is None else limit
     if not isinstance(v, list) or len(v) != n or not all(_is_number(c) for c in v):
         raise _Bad(f"must be a list of {n} numbers, got {show(v)}")
-    out = []
+    out: list[float] = []
     for c in v:
         x = float(c) if not isinstance(c, int) or abs(c) < 2 ** 63 else math.inf
         if not math.isfinite(x):
@@ -307,14 +327,14 @@ def _vector(v, n=3, *, limit=None, nonzero=False) -> tuple[float, ...]:
     return tuple(out)
 
 
-def _choice(v, options) -> str:
+def _choice(v: object, options: Collection[str]) -> str:
     if not isinstance(v, str) or v not in options:
         return_options = ", ".join(options)
         raise _Bad(f"must be one of {return_options}, got {show(v)}")
     return v
 
 
-def _colour(v, *, unit_interval=True, as_triple=False):
+def _colour(v: Any, *, unit_interval: bool = True, as_triple: bool = False) -> str | float | list[float]:
     """A colour as the lightmodel API takes it: a number, 3 numbers or a colour name.
 
     ``as_triple``: a grey number becomes ``[v, v, v]`` (for pyvista, which takes no single numbers).
@@ -341,7 +361,7 @@ def _colour(v, *, unit_interval=True, as_triple=False):
                f"got {show(v)} ({_type_name(v)})")
 
 
-def _type_name(v) -> str:
+def _type_name(v: object) -> str:
     return {bool: "boolean", int: "integer", float: "number", str: "string", list: "array",
             dict: "table"}.get(type(v), type(v).__name__)
 
@@ -349,27 +369,30 @@ def _type_name(v) -> str:
 class _Ctx:
     """The file being read: raises SceneErrors with the file, line, table and key."""
 
-    def __init__(self, path: Path, text: str):
+    def __init__(self, path: Path, text: str) -> None:
         self.path, self.text = path, text
 
-    def error(self, problem, *, table=None, key=None, index=None, label=None, line=None) -> SceneError:
+    def error(self, problem: str, *, table: str | None = None, key: str | None = None, index: int | None = None,
+              label: str | None = None, line: int | None = None) -> SceneError:
         if line is None:
             line = _find_line(self.text, table, key, index)
         return SceneError(self.path, problem, table=label or table, key=key, line=line)
 
-    def check(self, fn, value, *args, table=None, key=None, index=None, label=None, **kwargs):
+    def check(self, fn: Callable[..., _T], value: object, *args: Any, table: str | None = None, key: str | None = None,
+              index: int | None = None, label: str | None = None, **kwargs: Any) -> _T:
         try:
             return fn(value, *args, **kwargs)
         except _Bad as exc:
             raise self.error(str(exc), table=table, key=key, index=index, label=label) from None
 
-    def keys(self, values: dict, allowed, *, table=None, index=None, label=None):
+    def keys(self, values: dict[str, Any], allowed: Collection[str], *, table: str | None = None,
+             index: int | None = None, label: str | None = None) -> None:
         for key in values:
             if key not in allowed:
                 raise self.error(f"unknown key (valid: {', '.join(sorted(allowed))})", table=table, key=key,
                                  index=index, label=label)
 
-    def table(self, doc: dict, key: str) -> dict:
+    def table(self, doc: dict[str, Any], key: str) -> dict[str, Any]:
         value = doc.get(key, {})
         if not isinstance(value, dict):
             raise self.error(f"must be a table ([{key}]), got {show(value)} ({_type_name(value)})", key=key)
@@ -396,7 +419,7 @@ def _read_text(path: Path) -> str:
                          line=line) from None
 
 
-def _parse_toml(path: Path, text: str) -> dict:
+def _parse_toml(path: Path, text: str) -> dict[str, Any]:
     import tomllib
 
     try:
@@ -415,7 +438,7 @@ def _parse_toml(path: Path, text: str) -> dict:
 
 
 # --------------------------------------------------------------------------- loading
-def load_scene(path) -> dict:
+def load_scene(path: _PathLike) -> dict[str, Any]:
     """Read and check a scene file.
 
     Every table and key is checked here, before anything is rendered.
@@ -459,7 +482,7 @@ def load_scene(path) -> dict:
     doc = _parse_toml(path, text)
     ctx = _Ctx(path, text)
     ctx.keys(doc, _TOP_KEYS)
-    out: dict = {"path": path, "text": text}
+    out: dict[str, Any] = {"path": path, "text": text}
     for key, options in (("shading", SHADINGS), ("backend", BACKENDS), ("color_space", COLOR_SPACES)):
         out[key] = ctx.check(_choice, doc[key], options, key=key) if key in doc else None
     out["tolerance"] = (ctx.check(_number, doc["tolerance"], lo=0.0, hi=_TOLERANCE_MAX, key="tolerance")
@@ -480,7 +503,7 @@ def load_scene(path) -> dict:
     return out
 
 
-def check_window_size(ws) -> tuple[int, int]:
+def check_window_size(ws: object) -> tuple[int, int]:
     """``[width, height]`` within the limits on window size (raises ``ValueError`` otherwise).
 
     Examples
@@ -497,24 +520,27 @@ def check_window_size(ws) -> tuple[int, int]:
     return w, h
 
 
-def _load_material(ctx: _Ctx, values: dict):
+def _load_material(ctx: _Ctx, values: dict[str, Any]) -> Material:
     import lightmodel as lm
 
     return _build(ctx, lm.Material, values, table="material")
 
 
-def _build(ctx: _Ctx, cls, values: dict, *, table, index=None, label=None, defaults=None, allowed=None):
+def _build(ctx: _Ctx, cls: type[_T], values: dict[str, Any], *, table: str, index: int | None = None,
+           label: str | None = None, defaults: dict[str, Any] | None = None,
+           allowed: Collection[str] | None = None) -> _T:
     """``cls(**values)``, each value checked for its kind first and errors naming the key."""
     params = inspect.signature(cls.__init__).parameters
     if allowed is None:
         allowed = [p for p, s in params.items()
                    if p != "self" and s.kind in (s.POSITIONAL_OR_KEYWORD, s.KEYWORD_ONLY)]
-    where = dict(table=table, index=index, label=label)
+    where: dict[str, Any] = dict(table=table, index=index, label=label)
     ctx.keys(values, allowed, **where)
     missing = [p for p in allowed if params[p].default is inspect.Parameter.empty and p not in values
                and p not in (defaults or {})]
     if missing:
         raise ctx.error(f"missing key {missing[0]!r}", **where)
+    key: str | None
     for key, value in values.items():
         ctx.check(_KINDS.get(key, _any_scalar), value, key=key, **where)
     try:
@@ -527,7 +553,7 @@ def _build(ctx: _Ctx, cls, values: dict, *, table, index=None, label=None, defau
         raise ctx.error(msg, key=key, **where) from None
 
 
-def _any_scalar(v):
+def _any_scalar(v: object) -> object:
     if not (_is_number(v) or isinstance(v, (str, bool))):
         raise _Bad(f"must be a number or a string, got {show(v)} ({_type_name(v)})")
     if _is_number(v):
@@ -535,7 +561,7 @@ def _any_scalar(v):
     return v
 
 
-_KINDS = {
+_KINDS: dict[str, Callable[[Any], object]] = {
     "ambient": _colour, "diffuse": _colour, "specular": _colour,
     "shininess": lambda v: _number(v, lo=0.0, hi=1e6),
     "intensity": lambda v: _number(v, lo=0.0, hi=1e6),
@@ -548,25 +574,25 @@ _KINDS = {
 }
 
 
-def _light_classes() -> dict:
+def _light_classes() -> dict[str, type[Light]]:
     import lightmodel as lm
 
     return {"ambient": lm.AmbientLight, "point": lm.PointLight, "directional": lm.DirectionalLight,
             "spot": lm.SpotLight}
 
 
-def _load_lights(ctx: _Ctx, lights: list) -> tuple:
+def _load_lights(ctx: _Ctx, lights: list[dict[str, Any]]) -> tuple[Light, ...]:
     if len(lights) > LIMITS["lights"]:
         raise ctx.error(f"{len(lights)} lights is more than the limit of {LIMITS['lights']} lights per scene",
                         key="lights")
     return tuple(_load_light(ctx, i, values) for i, values in enumerate(lights))
 
 
-def _load_light(ctx: _Ctx, i: int, values: dict):
+def _load_light(ctx: _Ctx, i: int, values: dict[str, Any]) -> Light:
     import lightmodel as lm
 
     values = dict(values)
-    where = dict(table="lights", index=i, label=f"lights #{i + 1}")
+    where: dict[str, Any] = dict(table="lights", index=i, label=f"lights #{i + 1}")
     classes = _light_classes()
     kinds = sorted([*classes, "headlight"])
     if "type" not in values:
@@ -580,9 +606,9 @@ def _load_light(ctx: _Ctx, i: int, values: dict):
     return _build(ctx, classes[kind], values, **where)
 
 
-def _load_camera(ctx: _Ctx, cam: dict) -> dict:
+def _load_camera(ctx: _Ctx, cam: dict[str, Any]) -> dict[str, Any]:
     ctx.keys(cam, _CAMERA_KEYS, table="camera")
-    camera: dict = {}
+    camera: dict[str, Any] = {}
     for key in ("position", "focal_point"):
         if key in cam:
             camera[key] = ctx.check(_vector, cam[key], table="camera", key=key)
@@ -606,7 +632,8 @@ def _load_camera(ctx: _Ctx, cam: dict) -> dict:
     return camera
 
 
-def camera_problem(position, focal_point, view_up=None) -> str | None:
+def camera_problem(position: Sequence[float], focal_point: Sequence[float],
+                   view_up: Sequence[float] | None = None) -> str | None:
     """What is wrong with a camera (None when nothing): position at the focal point, view_up along the view.
 
     Examples
@@ -634,18 +661,18 @@ def camera_problem(position, focal_point, view_up=None) -> str | None:
     return None
 
 
-def _plain(v):
+def _plain(v: Iterable[float]) -> tuple[float, ...]:
     return tuple(int(c) if float(c).is_integer() and abs(c) < 1e15 else c for c in v)
 
 
 # --------------------------------------------------------------------------- meshes
-def _r(o: dict, key: str) -> int:
+def _r(o: dict[str, Any], key: str) -> int:
     """A resolution as VTK uses it: below its minimum (3 to 8, by source) VTK clamps it up."""
     return max(int(o[key]), 8)
 
 
 #: Upper bounds on the vertices each example makes from its options.
-_VERTEX_BOUNDS = {
+_VERTEX_BOUNDS: dict[str, Callable[[dict[str, Any]], int]] = {
     "sphere": lambda o: (_r(o, "theta_resolution") * max(o["phi_resolution"] - 2, 0) + 2
                          if (o["start_theta"], o["end_theta"], o["start_phi"], o["end_phi"]) == (0, 360, 0, 180)
                          and o["theta_resolution"] >= 3 and o["phi_resolution"] >= 3
@@ -665,7 +692,7 @@ _POSITIVE = {"radius", "height", "x_length", "y_length", "z_length", "i_size", "
              "tip_radius", "shaft_radius", "size", "ringradius", "crosssectionradius", "thickness"}
 
 
-def example_keywords(name: str) -> dict:
+def example_keywords(name: str) -> dict[str, tuple[str | tuple[str, ...], Any]]:
     """The keywords of an example's function: name -> (kind, default), from its signature.
 
     kind is ``"int"``, ``"float"``, ``"bool"``, ``"vector3"``, ``"vector6"``,
@@ -684,11 +711,12 @@ def example_keywords(name: str) -> dict:
 
         params.update({k: v for k, v in inspect.signature(pv.surface_from_para).parameters.items()
                        if k != "parametric_function"})
-    out = {}
+    out: dict[str, tuple[str | tuple[str, ...], Any]] = {}
     for key, p in params.items():
         if p.kind not in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY):
             continue
         ann = str(p.annotation)
+        kind: str | tuple[str, ...]
         choices = tuple(re.findall(r"'([^']*)'", ann.split("Literal[", 1)[1])) if "Literal[" in ann else ()
         if "VectorLike" in ann:
             kind = "vector6" if key == "bounds" else "vector3"
@@ -708,7 +736,7 @@ def example_keywords(name: str) -> dict:
     return out
 
 
-def _check_option(kind, key, v):
+def _check_option(kind: str | tuple[str, ...], key: str, v: Any) -> object:
     if kind == "int":
         return _integer(v, lo=0, hi=LIMITS["resolution per axis"],
                         what="an integer (the limit on mesh resolution per axis applies)")
@@ -724,7 +752,7 @@ def _check_option(kind, key, v):
     return _choice(v, kind)
 
 
-def example_options(name: str, options: dict) -> dict:
+def example_options(name: str, options: dict[str, Any]) -> dict[str, Any]:
     """Check an example's options against its signature and the limits; the keywords to call it with.
 
     Raises ``ValueError`` naming the option and the limit that applies.
@@ -742,7 +770,7 @@ def example_options(name: str, options: dict) -> dict:
     keywords = example_keywords(name)
     if options and not keywords:
         raise _Bad(f"unknown option {show(next(iter(options)))}: example {name!r} takes no options")
-    kwargs = {}
+    kwargs: dict[str, Any] = {}
     for key, value in options.items():
         if key not in keywords:
             raise _Bad(f"unknown option {show(key)} for {name!r} (valid: {', '.join(keywords)})")
@@ -761,7 +789,7 @@ def example_options(name: str, options: dict) -> dict:
     return kwargs
 
 
-def _example_mesh(ctx: _Ctx, name, options: dict):
+def _example_mesh(ctx: _Ctx, name: object, options: dict[str, Any]) -> Any:
     if not isinstance(name, str) or name not in EXAMPLES:
         raise ctx.error(f"unknown example {show(name)} (valid: {', '.join(sorted(EXAMPLES))})", table="mesh",
                         key="example")
@@ -777,14 +805,14 @@ def _example_mesh(ctx: _Ctx, name, options: dict):
     return mesh
 
 
-def _load_mesh(ctx: _Ctx, table: dict):
+def _load_mesh(ctx: _Ctx, table: dict[str, Any]) -> tuple[pv.PolyData, dict[str, Any]]:
     ctx.keys(table, _MESH_KEYS, table="mesh")
     options = table.get("options", {})
     if not isinstance(options, dict):
         raise ctx.error(f"must be a table of keywords, got {show(options)}", table="mesh", key="options")
     if "example" in table and "path" in table:
         raise ctx.error("give one of 'example' and 'path', not both", table="mesh")
-    kwargs = {}
+    kwargs: dict[str, Any] = {}
     for key in _MESH_ADD_KEYS:
         if key not in table:
             continue
@@ -830,7 +858,7 @@ def _load_mesh(ctx: _Ctx, table: dict):
     return mesh, kwargs
 
 
-def _colormap(v):
+def _colormap(v: object) -> str:
     if not isinstance(v, str) or len(v) > 64:
         raise _Bad(f"must be the name of a colormap, got {show(v)}")
     try:
@@ -844,7 +872,7 @@ def _colormap(v):
     return v
 
 
-def _scalars_problem(mesh, name) -> str | None:
+def _scalars_problem(mesh: Any, name: str) -> str | None:
     import numpy as np
 
     arr = mesh.point_data[name] if name in mesh.point_data else mesh.cell_data[name]
@@ -856,7 +884,7 @@ def _scalars_problem(mesh, name) -> str | None:
     return None
 
 
-def mesh_problem(mesh) -> str | None:
+def mesh_problem(mesh: Any) -> str | None:
     """What makes a mesh unrenderable (None when nothing).
 
     Examples
@@ -896,7 +924,7 @@ def mesh_problem(mesh) -> str | None:
     return None
 
 
-def cells_problem(mesh) -> str | None:
+def cells_problem(mesh: Any) -> str | None:
     """What is broken in a PolyData's cells (None when nothing): sizes and point ids out of range.
 
     VTK trusts the cell arrays it reads; a file with a face of zero points or
@@ -932,7 +960,7 @@ def cells_problem(mesh) -> str | None:
     return None
 
 
-def view_problem(plotter, mesh) -> str | None:
+def view_problem(plotter: Any, mesh: Any) -> str | None:
     """What keeps the mesh out of the picture (None when nothing): outside the view, or below a pixel.
 
     Checked on the mesh's bounding box in the camera's clip space, after the
@@ -972,7 +1000,11 @@ def view_problem(plotter, mesh) -> str | None:
 class _CapturedStderr:
     """Collect what C/C++ code (VTK, Mesa) writes to file descriptor 2 meanwhile."""
 
-    def __enter__(self):
+    text: str
+    _saved: int | None
+    _file: IO[bytes]
+
+    def __enter__(self) -> Self:
         self.text = ""
         try:
             sys.stderr.flush()
@@ -984,7 +1016,7 @@ class _CapturedStderr:
         os.dup2(self._file.fileno(), 2)
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         if self._saved is None:
             return False
         try:
@@ -1019,7 +1051,10 @@ class VtkMessages:
     'vtkPLYReader: Could not open PLY file'
     """
 
-    def __enter__(self):
+    error: str
+    warnings: list[str]
+
+    def __enter__(self) -> Self:
         import pyvista as pv
 
         self.error, self.warnings = "", []
@@ -1030,7 +1065,7 @@ class VtkMessages:
         self._catcher.__enter__()
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         self._catcher.__exit__(*exc)
         logging.getLogger().removeHandler(self._logged)
         self._printed.__exit__(*exc)
@@ -1049,17 +1084,17 @@ class VtkMessages:
 class LogRecords(logging.Handler):
     """A logging handler keeping the one-line text of errors and warnings (pyvista logs VTK's messages)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         super().__init__(logging.WARNING)
         self.errors: list[str] = []
         self.warnings: list[str] = []
 
-    def emit(self, record):
+    def emit(self, record: logging.LogRecord) -> None:
         text = one_line(re.sub(r" ?\(0x[0-9a-fA-F]+\)", "", record.getMessage()), 240)
         (self.errors if record.levelno >= logging.ERROR else self.warnings).append(text)
 
 
-def _event_line(event) -> str:
+def _event_line(event: Any) -> str:
     text = f"{event.name}: {event.alert}" if event.name else vtk_report(event.alert) or event.alert
     return one_line(re.sub(r" ?\(0x[0-9a-fA-F]+\)", "", text), 240)
 
@@ -1089,8 +1124,8 @@ def vtk_report(text: str) -> str:
     return ""
 
 
-def _resolve_mesh_path(ctx: _Ctx, value) -> Path:
-    where = dict(table="mesh", key="path")
+def _resolve_mesh_path(ctx: _Ctx, value: object) -> Path:
+    where: dict[str, Any] = dict(table="mesh", key="path")
     if not isinstance(value, str) or not value.strip():
         raise ctx.error(f"must be the name of a mesh file, got {show(value)}", **where)
     if "\x00" in value or len(value) > 4096:
@@ -1124,7 +1159,7 @@ def declared_vertices(path: Path) -> int:
     return max((int(m.group(1)) for m in _DECLARED.finditer(head)), default=0)
 
 
-def _file_mesh(ctx: _Ctx, value):
+def _file_mesh(ctx: _Ctx, value: object) -> pv.PolyData:
     mesh_path = _resolve_mesh_path(ctx, value)
     if mesh_path.suffix.lower() in (".ply", ".vtk"):
         n = declared_vertices(mesh_path)
@@ -1141,7 +1176,7 @@ class MeshFileError(Exception):
     """A mesh file that could not be read (the reason in one line)."""
 
 
-def read_mesh_file(path, *, timeout: float | None = None):
+def read_mesh_file(path: _PathLike, *, timeout: float | None = None) -> pv.PolyData:
     """Read a mesh file with pyvista in a child process; the mesh, or MeshFileError.
 
     The child reads the file, turns a multi-block dataset into its surface,
@@ -1240,7 +1275,7 @@ def _limit_memory() -> None:  # pragma: no cover - in the reader's child
         pass
 
 
-def _write_raw(mesh, path: Path) -> None:  # pragma: no cover - in the reader's child
+def _write_raw(mesh: Any, path: Path) -> None:  # pragma: no cover - in the reader's child
     """Write a PolyData as VTK XML with raw appended data: no compression, no base64 (the fastest to hand back)."""
     import vtk
 
@@ -1254,7 +1289,7 @@ def _write_raw(mesh, path: Path) -> None:  # pragma: no cover - in the reader's 
         raise MeshFileError("could not hand the mesh back from the reader's process")
 
 
-def _wait(pid: int, timeout: float, done: int):
+def _wait(pid: int, timeout: float, done: int) -> int | Literal["timeout"]:
     """The child's exit status, or "timeout" (the child killed) after ``timeout`` seconds."""
     import select
     import signal
@@ -1267,7 +1302,7 @@ def _wait(pid: int, timeout: float, done: int):
     return os.waitpid(pid, 0)[1]
 
 
-def read_and_reduce(path: Path):
+def read_and_reduce(path: Path) -> pv.PolyData:
     import pyvista as pv
 
     try:
@@ -1286,7 +1321,7 @@ def read_and_reduce(path: Path):
 
 
 # --------------------------------------------------------------------------- rendering
-def render_scene(scene: dict, output, *, off_screen: bool = True):
+def render_scene(scene: dict[str, Any], output: _PathLike, *, off_screen: bool = True) -> NDArray[np.uint8]:
     """Render a loaded scene (see :func:`load_scene`) to a PNG file.
 
     Parameters
@@ -1348,7 +1383,7 @@ def render_scene(scene: dict, output, *, off_screen: bool = True):
         pl.close()
 
 
-def drew_anything(plotter) -> bool:
+def drew_anything(plotter: Any) -> bool:
     """Whether the last render drew any fragment (the depth buffer is not all clear).
 
     A mesh lit to the background's colour still counts: this reads depth, not colour.
@@ -1364,7 +1399,7 @@ def drew_anything(plotter) -> bool:
     return bool(np.any(vtk_to_numpy(z) < 1.0))
 
 
-def _set_camera(pl, cam: dict, mesh, path) -> None:
+def _set_camera(pl: Any, cam: dict[str, Any], mesh: Any, path: _PathLike) -> None:
     camera = pl.camera
     if "parallel_projection" in cam:
         camera.parallel_projection = cam["parallel_projection"]
