@@ -64,14 +64,17 @@ transformations", IEEE CG&A 1(1), 1981.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Iterable, Mapping
+from typing import Any, Literal, overload
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .frames import has_camera_lights, lights_in_world
 from .model import shade, shade_terms
 from .options import MODEL_SHADINGS
 from .plumbing import read_window
-from .scene import as_lights, as_material
+from .scene import Light, Material, as_lights, as_material
 from .transforms import normal_matrix, vtk_to_numpy_matrix
 
 __all__ = [
@@ -95,7 +98,7 @@ SHADINGS = MODEL_SHADINGS
 class _View:
     """What the rays of a window need: size, eye, projection, background."""
 
-    def __init__(self, renderer, size):
+    def __init__(self, renderer: Any, size: tuple[int, int]) -> None:
         cam = renderer.GetActiveCamera()
         self.width, self.height = int(size[0]), int(size[1])
         aspect = self.width / self.height
@@ -106,13 +109,13 @@ class _View:
         self.camera = cam
         self.background = np.asarray(renderer.GetBackground(), dtype=np.float64)
 
-    def rays(self, rows, cols):
+    def rays(self, rows: np.ndarray, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Origins (on the near plane) and directions of the rays through pixel centres (row 0 at the top)."""
         x = 2 * (cols + 0.5) / self.width - 1
         y = 1 - 2 * (rows + 0.5) / self.height
         inv = np.linalg.inv(self.proj)
 
-        def unproject(z):
+        def unproject(z: float) -> np.ndarray:
             p = np.stack([x, y, np.full_like(x, z), np.ones_like(x)])
             q = inv @ p
             return (q[:3] / q[3]).T
@@ -120,17 +123,17 @@ class _View:
         p0, p1 = unproject(-1.0), unproject(1.0)
         return p0, p1 - p0
 
-    def shade_kwargs(self):
+    def shade_kwargs(self) -> dict[str, Any]:
         return {"view_direction": tuple(self.dop)} if self.parallel else {"eye": tuple(self.eye)}
 
-    def facing(self, geo, a):
+    def facing(self, geo: np.ndarray, a: np.ndarray) -> np.ndarray:
         """Whether triangles with world normal ``geo`` (through ``a``) face the camera (gl_FrontFacing)."""
         if self.parallel:
             return geo @ (-self.dop) >= 0
         return np.einsum("ij,ij->i", geo, self.eye - a) >= 0
 
 
-def _renderer_of(plotter):
+def _renderer_of(plotter: Any) -> tuple[Any, Any]:
     import vtk
 
     if isinstance(plotter, vtk.vtkRenderer):
@@ -142,7 +145,7 @@ def _renderer_of(plotter):
 
 
 # =========================================================================== geometry of actors
-def _surface(actor):
+def _surface(actor: Any) -> Any:
     """The polygonal surface the user's mapper of ``actor`` draws, or None (no input data)."""
     from .plumbing import NoSurface, surface_of, user_mapper
 
@@ -155,7 +158,7 @@ def _surface(actor):
         return None
 
 
-def fan_triangles(surface):
+def fan_triangles(surface: Any) -> tuple[np.ndarray, np.ndarray]:
     """The triangles VTK's mapper draws for a polydata's polygons, and the cell each comes from.
 
     Polygons are split into fans ``(0, i, i+1)``, as vtkOpenGLIndexBufferObject
@@ -185,7 +188,7 @@ def fan_triangles(surface):
 class _Geometry:
     """An actor's triangles (the fans VTK draws), points, point normals and colours, in model coordinates."""
 
-    def __init__(self, actor):
+    def __init__(self, actor: Any) -> None:
         from vtk.util.numpy_support import vtk_to_numpy
 
         self.actor = actor
@@ -200,11 +203,11 @@ class _Geometry:
         self.tris, self.tri_cell = fan_triangles(surf)
         self.matrix = vtk_to_numpy_matrix(actor.GetMatrix())
 
-    def world_points(self):
+    def world_points(self) -> np.ndarray:
         M = self.matrix
         return self.points @ M[:3, :3].T + M[:3, 3]
 
-    def point_normals(self):
+    def point_normals(self) -> np.ndarray:
         import vtk
         from vtk.util.numpy_support import vtk_to_numpy
 
@@ -218,7 +221,7 @@ class _Geometry:
         f.Update()
         return vtk_to_numpy(f.GetOutput().GetPointData().GetNormals()).astype(np.float64)
 
-    def colors(self):
+    def colors(self) -> tuple[str, np.ndarray] | None:
         """Mapped scalar colours: ``("point", (n, 3))``, ``("cell", (ncells, 3))`` or None."""
         import vtk
         from vtk.util.numpy_support import vtk_to_numpy
@@ -249,7 +252,7 @@ def _encode(ids: np.ndarray) -> np.ndarray:
     return np.stack([ids & 255, (ids >> 8) & 255, (ids >> 16) & 255], axis=-1).astype(np.uint8)
 
 
-def _id_pass(renderer, win, geoms):
+def _id_pass(renderer: Any, win: Any, geoms: list[_Geometry]) -> np.ndarray:
     """Render every geometry's triangles as ID colours with the renderer's camera; returns (H, W) ids (-1: none)."""
     import vtk
     from vtk.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
@@ -306,7 +309,7 @@ def _id_pass(renderer, win, geoms):
     return img[..., 0] + 256 * img[..., 1] + 65536 * img[..., 2] - 1
 
 
-def _internal_actors(actors):
+def _internal_actors(actors: Iterable[Any]) -> set[str]:
     """Addresses of helper actors lightmodel's NumPy backend adds (its back-face actors)."""
     from .bindings import lighting_of
 
@@ -319,7 +322,7 @@ def _internal_actors(actors):
     return out
 
 
-def _visible_actors(renderer):
+def _visible_actors(renderer: Any) -> list[Any]:
     actors = []
     coll = renderer.GetActors()
     coll.InitTraversal()
@@ -332,7 +335,8 @@ def _visible_actors(renderer):
 
 
 # =========================================================================== ray–triangle
-def _intersect(p0, d, a, b, c):
+def _intersect(p0: np.ndarray, d: np.ndarray, a: np.ndarray, b: np.ndarray,
+               c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Möller–Trumbore: (position, barycentrics (m, 3)) of rays p0 + t·d with triangles abc (float64)."""
     e1, e2 = b - a, c - a
     pvec = np.cross(d, e2)
@@ -354,17 +358,24 @@ def _intersect(p0, d, a, b, c):
     return pos, bary
 
 
-def _interp(values, tris, bary):
+def _interp(values: np.ndarray, tris: np.ndarray, bary: np.ndarray) -> np.ndarray:
     return np.einsum("mk,mkc->mc", bary, values[tris])
 
 
-def _world_lights(lights, camera):
+def _world_lights(lights: Light | Iterable[Light], camera: Any) -> tuple[Light, ...]:
     lights = as_lights(lights)
     return lights_in_world(lights, camera) if has_camera_lights(lights) else lights
 
 
 # =========================================================================== render_reference
-def render_reference(plotter, *, shading="phong", others="render", return_info=False):
+@overload
+def render_reference(plotter: Any, *, shading: str = ..., others: str = ...,
+                     return_info: Literal[False] = ...) -> np.ndarray: ...
+@overload
+def render_reference(plotter: Any, *, shading: str = ..., others: str = ...,
+                     return_info: Literal[True]) -> tuple[np.ndarray, dict[str, Any]]: ...
+def render_reference(plotter: Any, *, shading: str = "phong", others: str = "render",
+                     return_info: bool = False) -> np.ndarray | tuple[np.ndarray, dict[str, Any]]:
     """The lighting model evaluated per pixel in NumPy for a plotter's lightmodel actors.
 
     Parameters
@@ -514,7 +525,7 @@ def render_reference(plotter, *, shading="phong", others="render", return_info=F
 
 
 # =========================================================================== analytic surfaces
-def _spow(x, p):
+def _spow(x: np.ndarray, p: float) -> np.ndarray:
     """Signed power ``sign(x)·|x|^p`` (Barr's superquadric notation)."""
     return np.sign(x) * np.abs(x) ** p
 
@@ -530,22 +541,24 @@ class AnalyticSurface:
 
     #: Samples along each ray before bisection (generic intersection).
     samples = 192
+    #: A tessellation of about the given number of vertices: (points (n, 3), triangles (m, 3)).
+    _grid: Callable[[int], tuple[np.ndarray, np.ndarray]]
 
-    def implicit(self, p):  # pragma: no cover - abstract
+    def implicit(self, p: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def gradient(self, p):  # pragma: no cover - abstract
+    def gradient(self, p: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError
 
     bound = 1.0
 
-    def normals(self, p):
+    def normals(self, p: np.ndarray) -> np.ndarray:
         """Unit outward normals at surface points ``p`` (m, 3)."""
         g = self.gradient(p)
         n = np.linalg.norm(g, axis=1, keepdims=True)
         return np.divide(g, n, out=np.zeros_like(g), where=n > 0)
 
-    def intersect(self, origins, directions):
+    def intersect(self, origins: ArrayLike, directions: ArrayLike) -> np.ndarray:
         """Distance parameter t of the first hit of rays ``o + t·d`` (NaN where missed), t >= 0.
 
         Generic method: the ray is clipped to the bounding sphere, sampled at
@@ -594,7 +607,7 @@ class AnalyticSurface:
             t[ii] = tt
         return t
 
-    def mesh(self, vertices=10_000):
+    def mesh(self, vertices: int = 10_000) -> Any:
         """A tessellation with about ``vertices`` points on the surface and its analytic normals.
 
         Returns
@@ -612,7 +625,7 @@ class AnalyticSurface:
         mesh.GetPointData().SetActiveScalars(None)  # normals are not colours
         return mesh
 
-    def _uv(self, vertices, periodic_v):
+    def _uv(self, vertices: int, periodic_v: bool) -> tuple[int, int]:
         """Grid sizes (nu, nv) with nu = 2·nv and about ``vertices`` points."""
         nv = max(3, int(round(np.sqrt(vertices / 2))))
         return 2 * nv, nv
@@ -621,10 +634,10 @@ class AnalyticSurface:
 class _PolarSurface(AnalyticSurface):
     """Surfaces parametrised by longitude u and latitude v with two poles (sphere, superquadric)."""
 
-    def _param(self, u, v):  # pragma: no cover - abstract
+    def _param(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def _grid(self, vertices):
+    def _grid(self, vertices: int) -> tuple[np.ndarray, np.ndarray]:
         nu, nv = self._uv(vertices, False)
         nrings = max(1, nv - 1)
         u = np.linspace(-np.pi, np.pi, nu, endpoint=False)
@@ -660,20 +673,20 @@ class Sphere(_PolarSurface):
     True
     """
 
-    def __init__(self, radius=1.0):
+    def __init__(self, radius: float = 1.0) -> None:
         self.radius = float(radius)
         self.bound = self.radius * 1.001
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Sphere(radius={self.radius:g})"
 
-    def implicit(self, p):
+    def implicit(self, p: np.ndarray) -> np.ndarray:
         return np.einsum("ij,ij->i", p, p) / self.radius**2 - 1
 
-    def gradient(self, p):
+    def gradient(self, p: np.ndarray) -> np.ndarray:
         return 2 * np.asarray(p, dtype=np.float64)
 
-    def intersect(self, origins, directions):
+    def intersect(self, origins: ArrayLike, directions: ArrayLike) -> np.ndarray:
         o = np.asarray(origins, dtype=np.float64)
         d = np.asarray(directions, dtype=np.float64)
         dd = np.einsum("ij,ij->i", d, d)
@@ -692,7 +705,7 @@ class Sphere(_PolarSurface):
         t = np.where(lo >= 0, lo, hi)
         return np.where(ok & (t >= 0), t, np.nan)
 
-    def _param(self, u, v):
+    def _param(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         r = self.radius
         return np.stack([r * np.cos(v) * np.cos(u), r * np.cos(v) * np.sin(u), r * np.sin(v)], axis=1)
 
@@ -715,27 +728,27 @@ class Superquadric(_PolarSurface):
     True
     """
 
-    def __init__(self, size=(1.0, 1.0, 1.0), e1=0.5, e2=0.5):
+    def __init__(self, size: Iterable[float] = (1.0, 1.0, 1.0), e1: float = 0.5, e2: float = 0.5) -> None:
         self.size = tuple(float(s) for s in size)
         self.e1, self.e2 = float(e1), float(e2)
         if not (0.1 <= self.e1 <= 4 and 0.1 <= self.e2 <= 4):
             raise ValueError(f"roundness e1, e2 must lie in [0.1, 4], got {e1!r}, {e2!r}")
         self.bound = 1.001 * float(np.linalg.norm(self.size))  # inside the box |x/a|, |y/b|, |z/c| <= 1
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Superquadric(size={self.size}, e1={self.e1:g}, e2={self.e2:g})"
 
-    def _parts(self, p):
+    def _parts(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         a, b, c = self.size
         x, y, z = np.abs(p[:, 0] / a), np.abs(p[:, 1] / b), np.abs(p[:, 2] / c)
         A = x ** (2 / self.e2) + y ** (2 / self.e2)
         return x, y, z, A
 
-    def implicit(self, p):
+    def implicit(self, p: np.ndarray) -> np.ndarray:
         x, y, z, A = self._parts(np.asarray(p, dtype=np.float64))
         return A ** (self.e2 / self.e1) + z ** (2 / self.e1) - 1
 
-    def gradient(self, p):
+    def gradient(self, p: np.ndarray) -> np.ndarray:
         p = np.asarray(p, dtype=np.float64)
         a, b, c = self.size
         e1, e2 = self.e1, self.e2
@@ -748,7 +761,7 @@ class Superquadric(_PolarSurface):
         g = np.stack([gx, gy, gz], axis=1)
         return np.nan_to_num(g, nan=0.0, posinf=0.0, neginf=0.0)
 
-    def _param(self, u, v):
+    def _param(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         a, b, c = self.size
         cv = _spow(np.cos(v), self.e1)
         return np.stack([a * cv * _spow(np.cos(u), self.e2), b * cv * _spow(np.sin(u), self.e2),
@@ -768,22 +781,22 @@ class Torus(AnalyticSurface):
     [4.75]
     """
 
-    def __init__(self, ring_radius=1.0, tube_radius=0.35):
+    def __init__(self, ring_radius: float = 1.0, tube_radius: float = 0.35) -> None:
         self.R, self.r = float(ring_radius), float(tube_radius)
         if not 0 < self.r < self.R:
             raise ValueError(f"need 0 < tube_radius < ring_radius, got {tube_radius!r} and {ring_radius!r}")
         self.bound = 1.001 * (self.R + self.r)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Torus(ring_radius={self.R:g}, tube_radius={self.r:g})"
 
-    def implicit(self, p):
+    def implicit(self, p: np.ndarray) -> np.ndarray:
         p = np.asarray(p, dtype=np.float64)
         q = np.einsum("ij,ij->i", p, p) + self.R**2 - self.r**2
         # scaled by 1/(4R²r²) so values near the surface are O(distance/r)
         return (q * q - 4 * self.R**2 * (p[:, 0] ** 2 + p[:, 1] ** 2)) / (4 * self.R**2 * self.r**2)
 
-    def gradient(self, p):
+    def gradient(self, p: np.ndarray) -> np.ndarray:
         # The outward normal: from the nearest point of the ring to p.
         p = np.asarray(p, dtype=np.float64)
         rho = np.hypot(p[:, 0], p[:, 1])
@@ -791,11 +804,11 @@ class Torus(AnalyticSurface):
         ring = np.stack([self.R * p[:, 0] / safe, self.R * p[:, 1] / safe, np.zeros(len(p))], axis=1)
         return p - ring
 
-    def _uv(self, vertices, periodic_v):
+    def _uv(self, vertices: int, periodic_v: bool) -> tuple[int, int]:
         nv = max(3, int(round(np.sqrt(vertices / 2))))
         return 2 * nv, nv
 
-    def _grid(self, vertices):
+    def _grid(self, vertices: int) -> tuple[np.ndarray, np.ndarray]:
         nu, nv = self._uv(vertices, True)
         u = np.linspace(0, 2 * np.pi, nu, endpoint=False)
         v = np.linspace(0, 2 * np.pi, nv, endpoint=False)
@@ -812,7 +825,16 @@ class Torus(AnalyticSurface):
 
 
 # =========================================================================== render_analytic
-def render_analytic(plotter, surfaces, *, material=None, lights=None, return_info=False):
+@overload
+def render_analytic(plotter: Any, surfaces: Mapping[Any, AnalyticSurface], *, material: Material | None = ...,
+                    lights: Light | Iterable[Light] | None = ..., return_info: Literal[False] = ...) -> np.ndarray: ...
+@overload
+def render_analytic(plotter: Any, surfaces: Mapping[Any, AnalyticSurface], *, material: Material | None = ...,
+                    lights: Light | Iterable[Light] | None = ...,
+                    return_info: Literal[True]) -> tuple[np.ndarray, dict[str, Any]]: ...
+def render_analytic(plotter: Any, surfaces: Mapping[Any, AnalyticSurface], *, material: Material | None = None,
+                    lights: Light | Iterable[Light] | None = None,
+                    return_info: bool = False) -> np.ndarray | tuple[np.ndarray, dict[str, Any]]:
     """The model per pixel at the exact surface point each pixel's ray hits.
 
     Parameters
@@ -901,7 +923,8 @@ def render_analytic(plotter, surfaces, *, material=None, lights=None, return_inf
 
 
 # =========================================================================== comparison
-def compare(image, reference, mask=None, *, quantize=True, return_image=False):
+def compare(image: ArrayLike, reference: ArrayLike, mask: ArrayLike | None = None, *, quantize: bool = True,
+            return_image: bool = False) -> dict[str, Any]:
     """CIEDE2000 of a render against a reference over the pixels both cover.
 
     Parameters
