@@ -79,11 +79,22 @@ from __future__ import annotations
 import contextlib
 import functools
 import json
+import os
 import sys
 import warnings
 import weakref
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from types import ModuleType
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from importlib.abc import Loader
+    from importlib.machinery import ModuleSpec
+
+    from .lighting import Lighting
+    from .scene import Light, Material
 
 __all__ = [
     "actor_colors",
@@ -104,7 +115,7 @@ BAKED_ARRAY = "lightmodel_baked"
 # A base colour no user picks by chance: marks baked actors' glTF materials.
 _SENTINEL = (1.0, 1.0, 1.0 - 2.0**-19)
 
-_WARNED: set = set()
+_WARNED: set[str] = set()
 
 
 def warn_baking(what: str) -> None:
@@ -123,7 +134,7 @@ def warn_baking(what: str) -> None:
     )
 
 
-def _mapped_point_colors(actor, data) -> np.ndarray | None:
+def _mapped_point_colors(actor: Any, data: Any) -> np.ndarray | None:
     """Per-point RGB in [0, 1] that the mapper's scalars give, or None."""
     import vtk
     from vtk.util.numpy_support import vtk_to_numpy
@@ -156,7 +167,8 @@ def _mapped_point_colors(actor, data) -> np.ndarray | None:
     return np.clip(rgb, 0.0, 1.0)
 
 
-def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool = False,
+def actor_colors(actor: Any, renderer: Any, material: Material | None = None,
+                 lights: Light | Iterable[Light] | None = None, *, two_sided: bool = False,
                  color_space: str = "srgb") -> np.ndarray:
     """The colours of an actor's points under lightmodel, for the current camera.
 
@@ -230,7 +242,8 @@ def actor_colors(actor, renderer, material=None, lights=None, *, two_sided: bool
 
 
 @contextlib.contextmanager
-def baked(actors, renderer_of=None):
+def baked(actors: Mapping[Any, tuple[Any, ...]] | Iterable[Any],
+          renderer_of: Callable[[Any], Any] | None = None) -> Iterator[None]:
     """Show lightmodel actors with their current lighting baked into colours.
 
     Parameters
@@ -261,8 +274,8 @@ def baked(actors, renderer_of=None):
     """
 
     if not isinstance(actors, dict):
-        actors = {a: (None, None, renderer_of(a)) for a in actors}
-    saved = []
+        actors = {a: (None, None, cast(Callable[[Any], Any], renderer_of)(a)) for a in actors}
+    saved: list[tuple[Any, dict[str, Any]]] = []
     try:
         for actor, (material, lights, renderer, *rest) in actors.items():
             color_space = rest[0] if rest else "srgb"
@@ -328,10 +341,10 @@ def baked(actors, renderer_of=None):
 
 # One shown copy per actor, refilled at every bake: a vtk.js view that is updated
 # sees the same dataset (same id) with a new colour array, not a new object per update.
-_COPIES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_COPIES: weakref.WeakKeyDictionary[Any, Any] = weakref.WeakKeyDictionary()
 
 
-def _baked_copy(actor, data):
+def _baked_copy(actor: Any, data: Any) -> Any:
     """A shallow copy of ``data`` for ``actor`` to show baked colours on (reused across bakes)."""
     import pyvista as pv
 
@@ -343,7 +356,7 @@ def _baked_copy(actor, data):
     return copy
 
 
-def _mark_unlit(path) -> int:
+def _mark_unlit(path: str | os.PathLike[str]) -> int:
     """Mark the baked materials of a .gltf file unlit (white base colour); count them."""
     try:
         with open(path, encoding="utf-8") as fh:
@@ -369,7 +382,7 @@ def _mark_unlit(path) -> int:
     return count
 
 
-def _renderers_of(scene) -> list:
+def _renderers_of(scene: Any) -> list[Any]:
     """The renderers of a pyvista plotter or of a vtkRenderWindow."""
     if hasattr(scene, "renderers"):
         return list(scene.renderers)
@@ -379,7 +392,7 @@ def _renderers_of(scene) -> list:
     raise TypeError(f"expected a pyvista Plotter or a vtkRenderWindow, got {scene!r}")
 
 
-def lightmodel_actors(plotter) -> dict:
+def lightmodel_actors(plotter: Any) -> dict[Any, Lighting]:
     """``{actor: Lighting}`` for the actors of ``plotter`` that lightmodel lights.
 
     Parameters
@@ -400,7 +413,7 @@ def lightmodel_actors(plotter) -> dict:
     """
     from .bindings import lighting_of
 
-    out = {}
+    out: dict[Any, Lighting] = {}
     for renderer in _renderers_of(plotter):
         actors = renderer.GetActors()
         for i in range(actors.GetNumberOfItems()):
@@ -412,7 +425,7 @@ def lightmodel_actors(plotter) -> dict:
 
 
 @contextlib.contextmanager
-def baked_plotter(plotter):
+def baked_plotter(plotter: Any) -> Iterator[tuple[Any, ...]]:
     """Every lightmodel actor of ``plotter`` shows its current lighting as colours.
 
     ``plotter`` is a pyvista Plotter or a vtkRenderWindow. Each actor is taken off lightmodel (:func:`lightmodel.remove`, which
@@ -447,7 +460,7 @@ def baked_plotter(plotter):
             lit.resume()
 
 
-def current_colors(actor):
+def current_colors(actor: Any) -> np.ndarray:
     """The per-point colours lightmodel gives ``actor`` now (NumPy model, float RGB).
 
     The actor must be lit by lightmodel (:func:`lightmodel.apply`); it is taken
@@ -466,10 +479,10 @@ def current_colors(actor):
 
 
 # The methods the hooks replaced, by "module.Class.method": put back by uninstall_export_hooks.
-_ORIGINALS: dict = {}
+_ORIGINALS: dict[str, Any] = {}
 
 
-def export_gltf(plotter, filename, *, unlit: bool = True, **kwargs):
+def export_gltf(plotter: Any, filename: str | os.PathLike[str], *, unlit: bool = True, **kwargs: Any) -> Any:
     """Export a plotter to glTF with its lightmodel actors baked.
 
     Parameters
@@ -516,11 +529,11 @@ def export_gltf(plotter, filename, *, unlit: bool = True, **kwargs):
     return result
 
 
-def _baking_call(original, scene_of, what):
+def _baking_call(original: Callable[..., Any], scene_of: Callable[..., Any], what: str) -> Callable[..., Any]:
     """``original`` with the lightmodel actors of ``scene_of(*args)`` baked for the call."""
 
     @functools.wraps(original)
-    def wrapper(*args, **kwargs):
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
         scene = scene_of(*args)
         if scene is None or not lightmodel_actors(scene):
             return original(*args, **kwargs)
@@ -528,11 +541,11 @@ def _baking_call(original, scene_of, what):
         with baked_plotter(scene):
             return original(*args, **kwargs)
 
-    wrapper._lightmodel_original = original
+    wrapper.__dict__["_lightmodel_original"] = original  # what uninstalling puts back
     return wrapper
 
 
-def _hook(owner, name, replacement) -> None:
+def _hook(owner: type, name: str, replacement: Callable[..., Any]) -> None:
     key = f"{owner.__module__}.{owner.__qualname__}.{name}"
     if key not in _ORIGINALS:
         _ORIGINALS[key] = (owner, name, owner.__dict__[name])
@@ -545,12 +558,12 @@ def _install_gltf_hook() -> None:
     original = pv.BasePlotter.export_gltf
 
     @functools.wraps(original)
-    def gltf(self, filename, *args, unlit=True, **kwargs):
+    def gltf(self: Any, filename: str | os.PathLike[str], *args: Any, unlit: bool = True, **kwargs: Any) -> Any:
         if args:  # pyvista's positional inline_data, rotate_scene, save_normals
             kwargs.update(zip(("inline_data", "rotate_scene", "save_normals"), args))
         return export_gltf(self, filename, unlit=unlit, **kwargs)
 
-    gltf._lightmodel_original = original
+    gltf.__dict__["_lightmodel_original"] = original
     key = "pyvista.BasePlotter.export_gltf"
     if key not in _ORIGINALS:
         _ORIGINALS[key] = (pv.BasePlotter, "export_gltf", pv.BasePlotter.__dict__["export_gltf"])
@@ -565,10 +578,10 @@ class _AfterImport:
     cost a second (trame-pyvista) in every script that never uses it.
     """
 
-    def __init__(self):
-        self.callbacks: dict = {}
+    def __init__(self) -> None:
+        self.callbacks: dict[str, list[Callable[[ModuleType], None]]] = {}
 
-    def find_spec(self, name, path=None, target=None):
+    def find_spec(self, name: str, path: Any = None, target: Any = None) -> ModuleSpec | None:
         if name not in self.callbacks:
             return None
         import importlib.util
@@ -583,30 +596,30 @@ class _AfterImport:
         loader, callbacks = spec.loader, self.callbacks.pop(name)
         exec_module = loader.exec_module
 
-        def run_then_hook(module):
+        def run_then_hook(module: ModuleType) -> None:
             exec_module(module)
             for callback in callbacks:
                 callback(module)
 
-        spec.loader = _LoaderProxy(loader, run_then_hook)
+        spec.loader = cast("Loader", _LoaderProxy(loader, run_then_hook))
         return spec
 
 
 class _LoaderProxy:
-    def __init__(self, loader, exec_module):
+    def __init__(self, loader: Loader, exec_module: Callable[[ModuleType], None]) -> None:
         self._loader, self.exec_module = loader, exec_module
 
-    def create_module(self, spec):
+    def create_module(self, spec: ModuleSpec) -> ModuleType | None:
         return self._loader.create_module(spec)
 
-    def __getattr__(self, name):
+    def __getattr__(self, name: str) -> Any:
         return getattr(self._loader, name)
 
 
 _AFTER_IMPORT = _AfterImport()
 
 
-def _when_imported(name: str, callback) -> None:
+def _when_imported(name: str, callback: Callable[[ModuleType], None]) -> None:
     """``callback(module)`` now if ``name`` is imported, else right after it is."""
     if name in sys.modules:
         callback(sys.modules[name])
@@ -616,17 +629,17 @@ def _when_imported(name: str, callback) -> None:
         sys.meta_path.insert(0, _AFTER_IMPORT)
 
 
-def _hook_vtkjs(module) -> None:
+def _hook_vtkjs(module: ModuleType) -> None:
     """Bake wherever trame serialises a render window for vtk.js (one method does all of it)."""
     cls = module.vtkWebLocalRendering
 
-    def window_of(protocol, view_id, *_):
+    def window_of(protocol: Any, view_id: Any, *_: Any) -> Any:
         return protocol.get_view(view_id)
 
     _hook(cls, "get_view_state", _baking_call(cls.__dict__["get_view_state"], window_of, VTKJS))
 
 
-def _hook_wasm_exports(module) -> None:
+def _hook_wasm_exports(module: ModuleType) -> None:
     cls = module.TrameComponent
     for name in ("export_wazex", "export_wasm_html"):
         if name in cls.__dict__:
@@ -634,12 +647,12 @@ def _hook_wasm_exports(module) -> None:
                                           "a VTK.wasm export"))
 
 
-def _hook_wasm_view(module) -> None:
+def _hook_wasm_view(module: ModuleType) -> None:
     cls = module.PyVistaWasmView
     original_init = cls.__dict__["__init__"]
 
     @functools.wraps(original_init)
-    def __init__(self, plotter, *args, **kwargs):
+    def __init__(self: Any, plotter: Any, *args: Any, **kwargs: Any) -> None:
         if lightmodel_actors(plotter):
             warnings.warn(WASM_VIEW_WARNING, UserWarning, stacklevel=2)
         original_init(self, plotter, *args, **kwargs)
