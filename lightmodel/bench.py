@@ -23,13 +23,20 @@ import os
 import sys
 import time
 import tracemalloc
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import Any, cast
 
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
 
-from . import AmbientLight, DirectionalLight, Material, PointLight, kernel, shade
+from . import AmbientLight, DirectionalLight, Light, Material, PointLight, kernel, shade
+
+#: A benchmark scene: points, normals, material, lights, eye.
+_Scene = tuple[np.ndarray, np.ndarray, Material, list[Light], np.ndarray]
 
 
-def transcription(points, normals, material, lights, eye):
+def transcription(points: np.ndarray, normals: np.ndarray, material: Material, lights: Iterable[Light],
+                  eye: np.ndarray) -> np.ndarray:
     """The model written term by term over whole arrays (the baseline)."""
     ka, kd, ks = (np.asarray(c, dtype=points.dtype) for c in (material.ka, material.kd, material.ks))
     N = normals / np.linalg.norm(normals, axis=1, keepdims=True)
@@ -45,7 +52,7 @@ def transcription(points, normals, material, lights, eye):
             L = -np.asarray(light.direction, dtype=points.dtype)
             L = np.broadcast_to(L / np.linalg.norm(L), points.shape)
         else:
-            L = light.position - points
+            L = cast(PointLight, light).position - points
             L = L / np.linalg.norm(L, axis=1, keepdims=True)
         NdotL = np.sum(N * L, axis=1, keepdims=True)
         total += kd * Ld * np.maximum(NdotL, 0)
@@ -55,45 +62,47 @@ def transcription(points, normals, material, lights, eye):
     return np.clip(total, 0, 1)
 
 
-def _scene(n, n_lights, dtype, seed=0):
+def _scene(n: int, n_lights: int, dtype: DTypeLike, seed: int = 0) -> _Scene:
     rng = np.random.default_rng(seed)
     points = rng.uniform(-1, 1, (n, 3)).astype(dtype)
     normals = rng.normal(size=(n, 3)).astype(dtype)
     material = Material(ambient=0.1, diffuse=(0.8, 0.6, 0.4), specular=0.5, shininess=30)
-    lights = [AmbientLight(0.2)]
+    lights: list[Light] = [AmbientLight(0.2)]
     for i in range(n_lights):
         a = 2 * np.pi * i / n_lights
         lights.append(PointLight((4 * np.cos(a), 4 * np.sin(a), 3), diffuse=(1, 0.9, 0.8), intensity=0.5))
     return points, normals, material, lights, np.array([0.0, 0.0, 6.0])
 
 
-def _bootstrap_ratio(a, b, rng, n=2000):
-    a, b = np.asarray(a), np.asarray(b)
-    ia = rng.integers(0, len(a), (n, len(a)))
-    ib = rng.integers(0, len(b), (n, len(b)))
-    r = np.median(a[ia], axis=1) / np.median(b[ib], axis=1)
+def _bootstrap_ratio(a: ArrayLike, b: ArrayLike, rng: np.random.Generator, n: int = 2000) -> np.ndarray:
+    x, y = np.asarray(a), np.asarray(b)
+    ia = rng.integers(0, len(x), (n, len(x)))
+    ib = rng.integers(0, len(y), (n, len(y)))
+    r = np.median(x[ia], axis=1) / np.median(y[ib], axis=1)
     return np.percentile(r, [2.5, 97.5])
 
 
 class _Threads:
     """``LIGHTMODEL_THREADS`` set to ``n`` inside the block, restored after."""
 
-    def __init__(self, n):
-        self.n, self.old = n, None
+    def __init__(self, n: int) -> None:
+        self.n: int = n
+        self.old: str | None = None
 
-    def __enter__(self):
+    def __enter__(self) -> None:
         self.old = os.environ.get("LIGHTMODEL_THREADS")
         os.environ["LIGHTMODEL_THREADS"] = str(self.n)
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> None:
         if self.old is None:
             os.environ.pop("LIGHTMODEL_THREADS", None)
         else:
             os.environ["LIGHTMODEL_THREADS"] = self.old
 
 
-def _shade_with(engine):
-    def run(points, normals, material, lights, eye):
+def _shade_with(engine: str) -> Callable[..., np.ndarray]:
+    def run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light],
+            eye: np.ndarray) -> np.ndarray:
         old = os.environ.get("LIGHTMODEL_ENGINE")
         os.environ["LIGHTMODEL_ENGINE"] = engine
         try:
@@ -106,9 +115,10 @@ def _shade_with(engine):
     return run
 
 
-def _interleaved(contenders, args, repeats):
+def _interleaved(contenders: Mapping[str, Callable[..., object]], args: Sequence[Any],
+                 repeats: int) -> dict[str, list[float]]:
     """Times of each contender on ``args``, run in turn (A B C A B C ...) after one warm-up each."""
-    times = {name: [] for name in contenders}
+    times: dict[str, list[float]] = {name: [] for name in contenders}
     for fn in contenders.values():
         fn(*args)
     for _ in range(repeats):
@@ -127,13 +137,14 @@ def _engine_note() -> str:
     return "numba not installed: shade runs the NumPy code (pip install 'lightmodel[fast]' for the kernel)"
 
 
-def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000), threads=(1, 2)):
+def bench_shade(n: int = 1_000_000, repeats: int = 7, memory_sizes: Iterable[int] = (1_000_000, 10_000_000),
+                threads: Iterable[int] = (1, 2)) -> None:
     rng = np.random.default_rng(1)
     print(f"lightmodel.shade vs plain transcription, n = {n:.0e} points, {repeats} interleaved runs each")
     print(_engine_note())
     print("ratio = median transcription time / median time, [bootstrap 95% interval]; the transcription is "
           "single-threaded NumPy whatever LIGHTMODEL_THREADS says.")
-    contenders = {"shade": shade}
+    contenders: dict[str, Callable[..., np.ndarray]] = {"shade": shade}
     if kernel.available():
         contenders["numpy path"] = _shade_with("numpy")
     head = f"{'threads':>7s} {'dtype':8s} {'lights':>6s} {'transcr. Mpt/s':>15s}"
@@ -160,10 +171,10 @@ def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000), th
             args = _scene(n, 4, np.float32)
             diffuse = (args[0], args[1], args[2].replace(specular=0.0), args[3], args[4])
 
-            def full(*_, args=args):
+            def full(*_: object, args: _Scene = args) -> np.ndarray:
                 return shade(*args[:4], eye=args[4])
 
-            def diff(*_, diffuse=diffuse):
+            def diff(*_: object, diffuse: _Scene = diffuse) -> np.ndarray:
                 return shade(*diffuse[:4], eye=diffuse[4])
 
             times = _interleaved({"full": full, "diffuse": diff}, (), repeats)
@@ -183,7 +194,7 @@ def bench_shade(n=1_000_000, repeats=7, memory_sizes=(1_000_000, 10_000_000), th
               f"extra {(peak - out_bytes) / 1e6:6.1f} MB")
 
 
-def _random_block(kind, chunk, block_id=None):
+def _random_block(kind: str, chunk: int, block_id: Any = None) -> np.ndarray:
     """Rows of block ``block_id[0]`` of a reproducible random point set (``kind``: points or normals)."""
     i = block_id[0]
     rng = np.random.default_rng([i, 0 if kind == "points" else 1])
@@ -192,12 +203,12 @@ def _random_block(kind, chunk, block_id=None):
     return rng.normal(size=(chunk, 3)).astype(np.float32)
 
 
-def _disk_scene():
+def _disk_scene() -> tuple[Material, list[Light], np.ndarray]:
     _, _, material, lights, eye = _scene(1, 4, np.float32)
     return material, lights, eye
 
 
-def _dask_write(folder, n, chunk):
+def _dask_write(folder: str, n: int, chunk: int) -> None:
     import dask.array as da
 
     blocks = n // chunk
@@ -206,7 +217,7 @@ def _dask_write(folder, n, chunk):
         da.to_npy_stack(os.path.join(folder, kind), arr)
 
 
-def _dask_light(folder):
+def _dask_light(folder: str) -> None:
     """Light the point set in ``folder`` into ``folder/colours``; print seconds and peak RSS (MB) as JSON."""
     import json
     import resource
@@ -224,7 +235,8 @@ def _dask_light(folder):
     print(json.dumps({"seconds": seconds, "peak_rss_mb": rss, "points": int(points.shape[0])}))
 
 
-def bench_dask_disk(n=100_000_000, folder=None, chunk=1_000_000, keep=False):
+def bench_dask_disk(n: int = 100_000_000, folder: str | None = None, chunk: int = 1_000_000,
+                    keep: bool = False) -> int:
     """Light ``n`` float32 points stored on disk (a dask npy stack, memory-mapped) and report peak RSS.
 
     Three steps, each in its own process so that each peak is its own: write
@@ -243,7 +255,7 @@ def bench_dask_disk(n=100_000_000, folder=None, chunk=1_000_000, keep=False):
     os.makedirs(folder, exist_ok=True)
     env = dict(os.environ, LIGHTMODEL_THREADS=os.environ.get("LIGHTMODEL_THREADS", "1"))
 
-    def child(code):
+    def child(code: str) -> str:
         res = subprocess.run([sys.executable, "-c", f"from lightmodel import bench; {code}"], env=env,
                              capture_output=True, text=True)
         if res.returncode:
@@ -298,7 +310,8 @@ pl.close()
 """
 
 
-def bench_compile(counts=(1, 10, 50, 100, 250, 500, 900), shadings=("phong", "gouraud"), repeats=3):
+def bench_compile(counts: Iterable[int] = (1, 10, 50, 100, 250, 500, 900),
+                  shadings: Iterable[str] = ("phong", "gouraud"), repeats: int = 3) -> int:
     """Compile cost against the number of point lights, cold (``MESA_SHADER_CACHE_DISABLE``).
 
     Each measurement is a fresh process: the first frame after ``apply`` (compile, link and
@@ -351,7 +364,7 @@ pl.close()
 """
 
 
-def _child(code, *args, timeout=1800):
+def _child(code: str, *args: object, timeout: float = 1800) -> Any:
     import json
     import subprocess
 
@@ -362,7 +375,7 @@ def _child(code, *args, timeout=1800):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def bench_numpy_backend(sizes=(1_000_000, 10_000_000), moves=9, rounds=3):
+def bench_numpy_backend(sizes: Iterable[int] = (1_000_000, 10_000_000), moves: int = 9, rounds: int = 3) -> int:
     """The NumPy backend against VTK's own rendering of the same actor.
 
     Camera moves (azimuth steps) at 800x600: the median frame of the NumPy backend minus VTK's
@@ -380,6 +393,8 @@ def bench_numpy_backend(sizes=(1_000_000, 10_000_000), moves=9, rounds=3):
             for kit in ("points", "kit"):
                 if n > 2_000_000 and kit == "kit":
                     continue
+                v: list[float] | np.ndarray
+                m: list[float] | np.ndarray
                 v, m, rv, rm = [], [], [], []
                 for _ in range(rounds):
                     a = _child(_BACKEND_CHILD, n, shading, "vtk", moves, kit)
@@ -398,7 +413,7 @@ def bench_numpy_backend(sizes=(1_000_000, 10_000_000), moves=9, rounds=3):
     return 0
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m lightmodel.bench", description=__doc__.splitlines()[0])
     p.add_argument("what", choices=["shade", "dask-disk", "compile", "numpy-backend"], help="which benchmark")
     p.add_argument("-n", type=float, default=1e6, help="points (default 1e6)")
