@@ -29,6 +29,8 @@ Examples
 3
 """
 
+from types import ModuleType
+
 from lightmodel.export import install_export_hooks as _install_export_hooks
 
 __all__ = ["component", "accessor"]
@@ -36,7 +38,7 @@ __all__ = ["component", "accessor"]
 _install_export_hooks()
 
 
-def __getattr__(name):  # lazy: importing the package must not import VTK twice over
+def __getattr__(name: str) -> ModuleType:  # lazy: importing the package must not import VTK twice over
     if name in __all__:
         import importlib
 

@@ -12,10 +12,17 @@ point_normals
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 import pyvista as pv
+from numpy.typing import ArrayLike
 
 from lightmodel.plumbing import point_normals
+
+if TYPE_CHECKING:
+    import lightmodel as lm
 
 __all__ = ["LightModelAccessor", "point_normals"]
 
@@ -30,10 +37,12 @@ class LightModelAccessor:
         Given by pyvista: ``mesh.lightmodel``.
     """
 
-    def __init__(self, mesh):
+    def __init__(self, mesh: Any) -> None:
         self._mesh = mesh
 
-    def shade(self, material=None, lights=None, eye=None, *, view_direction=None, colors=None, camera=None):
+    def shade(self, material: lm.Material | None = None, lights: lm.Light | Iterable[lm.Light] | None = None,
+              eye: ArrayLike | None = None, *, view_direction: ArrayLike | None = None,
+              colors: ArrayLike | None = None, camera: Any = None) -> np.ndarray:
         """Per-point colours of this mesh under a material and lights.
 
         Parameters

@@ -29,8 +29,12 @@ from __future__ import annotations
 
 import contextlib
 import inspect
+import os
 import weakref
+from collections.abc import Callable, Iterator
+from typing import Any, TypeVar
 
+import numpy as np
 import pyvista as pv
 
 import lightmodel as lm
@@ -50,18 +54,21 @@ def _apply_parameters() -> list[inspect.Parameter]:
             for name, p in inspect.signature(lm.apply).parameters.items() if name in APPLY_KEYWORDS]
 
 
-def _with_apply_signature(fn, leading: tuple[str, ...], var_keyword: bool):
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def _with_apply_signature(fn: _F, leading: tuple[str, ...], var_keyword: bool) -> _F:
     """Give ``fn`` the signature ``(self, *leading, <lm.apply's keywords>, [**kwargs])`` for help()."""
     params = [inspect.Parameter(n, inspect.Parameter.POSITIONAL_OR_KEYWORD) for n in ("self", *leading)]
     params += _apply_parameters()
     if var_keyword:
         params.append(inspect.Parameter("kwargs", inspect.Parameter.VAR_KEYWORD))
-    fn.__signature__ = inspect.Signature(params)
+    fn.__dict__["__signature__"] = inspect.Signature(params)
     return fn
 
 
 
-def _specular_colour_kw(kwargs):
+def _specular_colour_kw(kwargs: dict[str, Any]) -> Any:
     # pyvista 0.49's add_mesh has no specular_color; lightmodel accepts it.
     return kwargs.pop("specular_color", None)
 
@@ -86,18 +93,18 @@ class LightModelComponent:
     >>> pl.close()
     """
 
-    def __init__(self, plotter):
+    def __init__(self, plotter: Any) -> None:
         self._plotter_ref = weakref.ref(plotter)
 
     # ------------------------------------------------------------------ helpers
     @property
-    def _plotter(self):
+    def _plotter(self) -> Any:
         pl = self._plotter_ref()
         if pl is None:  # pragma: no cover - plotter collected
             raise RuntimeError("the plotter of this lightmodel component is gone")
         return pl
 
-    def _renderer_of(self, actor):
+    def _renderer_of(self, actor: Any) -> Any:
         pl = self._plotter
         for renderer in pl.renderers:
             if renderer.GetActors().IsItemPresent(actor):
@@ -105,7 +112,7 @@ class LightModelComponent:
         return pl.renderer
 
     # ------------------------------------------------------------------ API
-    def add_mesh(self, mesh, *args, **kwargs):
+    def add_mesh(self, mesh: Any, *args: Any, **kwargs: Any) -> Any:
         """``Plotter.add_mesh`` with lightmodel lighting.
 
         Parameters
@@ -167,7 +174,7 @@ class LightModelComponent:
                 pl.remove_scalar_bar(title, render=False)
             raise
 
-    def apply(self, actor, **kwargs):
+    def apply(self, actor: Any, **kwargs: Any) -> Any:
         """Light an actor of this plotter with lightmodel (:func:`lightmodel.apply`).
 
         Takes every keyword of :func:`lightmodel.apply` but ``renderer`` (the
@@ -186,19 +193,19 @@ class LightModelComponent:
         lm.apply(actor, renderer=self._renderer_of(actor), **kwargs)
         return actor
 
-    def remove(self, actor):
+    def remove(self, actor: Any) -> None:
         """Restore an actor to VTK's lighting (:func:`lightmodel.remove`)."""
         lm.remove(actor)
 
     @property
-    def actors(self) -> tuple:
+    def actors(self) -> tuple[Any, ...]:
         """The actors of this plotter that lightmodel lights."""
         from lightmodel.export import lightmodel_actors
 
         return tuple(lightmodel_actors(self._plotter))
 
     @property
-    def lights(self) -> tuple:
+    def lights(self) -> tuple[lm.Light, ...]:
         """The plotter's (active renderer's) lights as lightmodel lights.
 
         As :func:`lightmodel.convert.lights_from_renderer`: a white
@@ -210,20 +217,20 @@ class LightModelComponent:
         return lights_from_renderer(self._plotter.renderer)
 
     @property
-    def world_lights(self) -> tuple:
+    def world_lights(self) -> tuple[lm.Light, ...]:
         """:attr:`lights` placed in the world for the active camera."""
         from lightmodel.frames import lights_in_world
 
         return lights_in_world(self.lights, self._plotter.renderer.GetActiveCamera())
 
-    def shade_actor(self, actor):
+    def shade_actor(self, actor: Any) -> np.ndarray:
         """The current per-point colours of a lightmodel actor (NumPy model), float RGB in [0, 1]."""
         from lightmodel.export import current_colors
 
         return current_colors(actor)
 
     @contextlib.contextmanager
-    def baked(self):
+    def baked(self) -> Iterator[tuple[Any, ...]]:
         """Context manager: lightmodel actors show baked per-vertex colours.
 
         For client-side rendering and exports that carry colours, not shaders
@@ -242,7 +249,7 @@ class LightModelComponent:
         with baked_plotter(self._plotter) as actors:
             yield actors
 
-    def export_gltf(self, filename, *, unlit: bool = True, **kwargs):
+    def export_gltf(self, filename: str | os.PathLike[str], *, unlit: bool = True, **kwargs: Any) -> Any:
         """``Plotter.export_gltf`` with lightmodel actors baked (see :func:`lightmodel.export.export_gltf`)."""
         from lightmodel.export import export_gltf
 
@@ -252,7 +259,7 @@ class LightModelComponent:
     apply = _with_apply_signature(apply, ("actor",), var_keyword=False)
 
     # ------------------------------------------------------------------ lifecycle
-    def __plotter_close__(self):
+    def __plotter_close__(self) -> None:
         """Take lightmodel off this plotter's actors, releasing its render observers."""
         pl = self._plotter_ref()
         if pl is None:
