@@ -8,6 +8,8 @@ pack
     The per-light constants of a scene plan as flat arrays, for the kernel.
 evaluate
     One chunk of points through the kernel, into an output block.
+to_bytes
+    ``rint(clip(a + b, 0, 1)·255)`` into 8-bit colours, in one pass when numba is there.
 
 The NumPy code in :mod:`lightmodel.model` is the definition; this is a second
 implementation of the same formula, written point by point so nothing leaves
@@ -20,11 +22,15 @@ the registers: no (k, 3, m) temporaries, no second pass over memory. It mirrors
   or specular; eye on the point: V = 0, so V·R = 0);
 * the specular factor as ``exp(ns·log1p(-h))`` with ``h = |V − R|²/2``, only
   where N·L > 0 and h < 1, ``0^0 = 1``, ``ns`` at least the dtype's smallest
-  normal number;
+  normal number; ``log1p`` and ``exp`` are evaluated in float64 by branch-free
+  polynomials (within 2 ulp of float64's correctly rounded values), so the
+  points that need them are computed on SIMD lanes rather than by a libm call
+  each;
 * in float32, positions taken relative to the plan's float64 origin before
   rounding, and halved, so differences cannot overflow.
 
-Every arithmetic step stays in the working dtype (float32 or float64).
+Every arithmetic step stays in the working dtype (float32 or float64), but the
+specular factor's log1p and exp, which run in float64 for both.
 The kernel releases the GIL, so :func:`lightmodel.shade` runs chunks on
 several threads exactly as it does for the NumPy path.
 
@@ -43,7 +49,7 @@ import threading
 
 import numpy as np
 
-__all__ = ["available", "pack", "evaluate"]
+__all__ = ["available", "pack", "evaluate", "to_bytes"]
 
 _LOCK = threading.Lock()
 _KERNELS: dict = {}
@@ -122,6 +128,92 @@ def _cached_dispatcher(func):
     return disp
 
 
+# Constants of the float64 log1p and exp the specular factor uses (see _make_kernel).
+LN2_HI = 6.93147180369123816490e-01  # ln 2 split: LN2_HI·k is exact for |k| < 2^20
+LN2_LO = 1.90821492927058770002e-10
+INV_LN2 = 1.4426950408889634
+SQRT2 = 1.4142135623730951
+MAGIC = 6755399441055744.0  # 1.5·2^52: adding it rounds to an integer kept in the low mantissa bits
+MAGIC_BITS = int(np.float64(MAGIC).view(np.int64))
+LOGC = tuple(2.0 / (2 * k + 1) for k in range(12))  # log m = 2·atanh(s) = Σ 2 s^(2k+1)/(2k+1)
+EXPC = tuple(1.0 / math.factorial(k) for k in range(14))  # exp r = Σ r^k/k!
+
+
+def _log1p_block(x, out, e_out, b):
+    """``out[:b] = log1p(x[:b])`` for float64 x in (-1, 0]: branch-free, so it runs on SIMD lanes.
+
+    u = 1 + x, split into 2^e·m with m in [√½, √2) through its bits; log m = 2·atanh(s),
+    s = (m − 1)/(m + 1), summed to 2^-53; ``− c/u`` with c = (u − 1) − x restores what rounding
+    1 + x lost (Goldberg's correction), so small x keep their relative accuracy.
+    """
+    ub = out.view(np.int64)
+    for i in range(b):
+        u = 1.0 + x[i]
+        out[i] = u
+    for i in range(b):
+        bits = ub[i]
+        e_out[i] = np.float64((bits >> 52) - 1023)
+        ub[i] = (bits & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000
+    for i in range(b):
+        m = out[i]
+        big = m > SQRT2
+        m = m * 0.5 if big else m
+        e = e_out[i] + (1.0 if big else 0.0)
+        s_ = (m - 1.0) / (m + 1.0)
+        z = s_ * s_
+        p = LOGC[11]
+        p = p * z + LOGC[10]
+        p = p * z + LOGC[9]
+        p = p * z + LOGC[8]
+        p = p * z + LOGC[7]
+        p = p * z + LOGC[6]
+        p = p * z + LOGC[5]
+        p = p * z + LOGC[4]
+        p = p * z + LOGC[3]
+        p = p * z + LOGC[2]
+        p = p * z + LOGC[1]
+        p = p * z + LOGC[0]
+        u = 1.0 + x[i]
+        c = (u - 1.0) - x[i]
+        out[i] = e * LN2_HI + (s_ * p + e * LN2_LO) - c / u
+
+
+def _exp_block(y, out, kb, b):
+    """``out[:b] = exp(y[:b])`` for float64 y <= 0 (0 below -700), branch-free.
+
+    y = k·ln2 + r with |r| <= ln2/2 (k rounded through the 1.5·2^52 trick, so it is read
+    from the bits without a conversion), exp r by its Taylor series to r^13 (below 2^-53),
+    then 2^k added to the exponent bits.
+    """
+    ob = out.view(np.int64)
+    kbits = kb.view(np.int64)
+    for i in range(b):
+        v = max(y[i], -700.0)
+        t = v * INV_LN2 + MAGIC
+        kb[i] = t
+        k_ = t - MAGIC
+        r = (v - k_ * LN2_HI) - k_ * LN2_LO
+        p = EXPC[13]
+        p = p * r + EXPC[12]
+        p = p * r + EXPC[11]
+        p = p * r + EXPC[10]
+        p = p * r + EXPC[9]
+        p = p * r + EXPC[8]
+        p = p * r + EXPC[7]
+        p = p * r + EXPC[6]
+        p = p * r + EXPC[5]
+        p = p * r + EXPC[4]
+        p = p * r + EXPC[3]
+        p = p * r + EXPC[2]
+        p = p * r + EXPC[1]
+        p = p * r + EXPC[0]
+        out[i] = p
+    for i in range(b):
+        ob[i] = ob[i] + ((kbits[i] - MAGIC_BITS) << 52)
+    for i in range(b):
+        out[i] = out[i] if y[i] > -700.0 else 0.0
+
+
 def _make_kernel(ft):
     """The kernel for one float type ``ft`` (np.float32 or np.float64): its constants are of that type."""
     import numba
@@ -168,13 +260,16 @@ def _make_kernel(ft):
 
     fix_units = numba.njit(inline="always")(fix_units)
 
-    def kernel(P, N, C, out, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, kind, vec, dcol,
-               has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns, want_ad, want_s,
-               use_colors, clamp):
+    log1p_block = numba.njit(inline="always")(_log1p_block)
+    exp_block = numba.njit(inline="always")(_exp_block)
+
+    def kernel(P, N, C, out, outb, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, kind, vec,
+               dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns, want_ad, want_s,
+               use_colors, clamp, two_sided):
         m = N.shape[0]
         k = kind.shape[0]
         B = 512
-        Pf, Nf, Cf, Of = P.ravel(), N.ravel(), C.ravel(), out.ravel()
+        Pf, Nf, Cf, Of, Obf = P.ravel(), N.ravel(), C.ravel(), out.ravel(), outb.ravel()
         nx, ny, nz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         px, py, pz = np.zeros(B, ft), np.zeros(B, ft), np.zeros(B, ft)
         vx, vy, vz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
@@ -182,7 +277,12 @@ def _make_kernel(ft):
         tx, ty, tz = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         r0, r1, r2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         s0, s1, s2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        # the back side (two_sided): lit from the flipped normal
+        rb0, rb1, rb2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        sb0, sb1, sb2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         ndl, f, h, sf = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
+        xh, ly, ey, kb = np.empty(B), np.empty(B), np.empty(B), np.empty(B)
+        ns64 = np.float64(ns)
         vzero = np.zeros(B, np.bool_)
         need = np.empty(B, np.bool_)
         idx = np.empty(B, np.int64)
@@ -223,6 +323,10 @@ def _make_kernel(ft):
             for i in range(b):
                 r0[i], r1[i], r2[i] = a0, a1, a2
                 s0[i] = s1[i] = s2[i] = zero
+            if two_sided:
+                for i in range(b):
+                    rb0[i], rb1[i], rb2[i] = a0, a1, a2
+                    sb0[i] = sb1[i] = sb2[i] = zero
             for j in range(k):
                 use_d = want_ad and has_d[j]
                 use_s = want_s and has_s[j]
@@ -232,14 +336,32 @@ def _make_kernel(ft):
                 if kind[j] == DIRECTIONAL:
                     for i in range(b):
                         lx[i], ly[i], lz[i] = vec[j, 0], vec[j, 1], vec[j, 2]
+                    for i in range(b):
+                        ndl[i] = lx[i] * nx[i] + ly[i] * ny[i] + lz[i] * nz[i]
+                elif not use_s and not (has_att[j] or has_spot[j]):
+                    # Diffuse alone needs N·L, not L: N·D/|D| in one pass, D = P_light - P.
+                    c0, c1, c2 = vec[j, 0], vec[j, 1], vec[j, 2]
+                    bad = 0
+                    for i in range(b):
+                        dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
+                        l2 = dx * dx + dy * dy + dz * dz
+                        ndl[i] = (nx[i] * dx + ny[i] * dy + nz[i] * dz) * (one / math.sqrt(l2))
+                        bad += (l2 <= lo) | (l2 >= hi)
+                    if bad:
+                        for i in range(b):
+                            dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
+                            l2 = dx * dx + dy * dy + dz * dz
+                            if (l2 <= lo) | (l2 >= hi):
+                                ux, uy, uz = robust_unit(dx, dy, dz)
+                                ndl[i] = ux * nx[i] + uy * ny[i] + uz * nz[i]
                 else:
                     c0, c1, c2 = vec[j, 0], vec[j, 1], vec[j, 2]
                     for i in range(b):
                         lx[i], ly[i], lz[i] = c0 - px[i], c1 - py[i], c2 - pz[i]
                     if units(lx, ly, lz, b):
                         fix_units(lx, ly, lz, c0, c1, c2, px, py, pz, -one, b)
-                for i in range(b):
-                    ndl[i] = lx[i] * nx[i] + ly[i] * ny[i] + lz[i] * nz[i]
+                    for i in range(b):
+                        ndl[i] = lx[i] * nx[i] + ly[i] * ny[i] + lz[i] * nz[i]
                 # falloff f = att·spot (none for plain lights)
                 falloff = has_att[j] or has_spot[j]
                 if falloff:
@@ -274,11 +396,21 @@ def _make_kernel(ft):
                             r0[i] += d0 * lit
                             r1[i] += d1 * lit
                             r2[i] += d2 * lit
+                    if two_sided:  # N' = -N: N'·L = -N·L exactly
+                        for i in range(b):
+                            lit = max(-ndl[i], zero)
+                            if falloff:
+                                lit *= f[i]
+                            rb0[i] += d0 * lit
+                            rb1[i] += d1 * lit
+                            rb2[i] += d2 * lit
                 if use_s:
                     # h = 1 - V·R = |V - R|²/2 with R = 2(N·L)N - L; V = 0 means V·R = 0 (h = 1).
+                    # R is the same for N and -N, so one factor serves both sides: the front where
+                    # N·L > 0, the back where N·L < 0.
                     if ns == zero:
                         for i in range(b):
-                            sf[i] = one if ndl[i] > zero else zero
+                            sf[i] = one if (ndl[i] > zero) | (two_sided & (ndl[i] < zero)) else zero
                     else:
                         for i in range(b):
                             w = -two * ndl[i]
@@ -288,37 +420,67 @@ def _make_kernel(ft):
                             hh = (wx * wx + wy * wy + wz * wz) * half
                             hh = one if vzero[i] else hh
                             h[i] = hh
-                            need[i] = (ndl[i] > zero) & (hh < one)
+                            need[i] = ((ndl[i] > zero) | (two_sided & (ndl[i] < zero))) & (hh < one)
                             sf[i] = zero
                         # exp(ns·log1p(-h)) only where the lobe is not 0 (lit side, V·R > 0)
                         cnt = 0
                         for i in range(b):
                             idx[cnt] = i
                             cnt += need[i]
+                        # in float64 on dense SIMD lanes: y = ns·log1p(-h), then exp(y)
                         for t in range(cnt):
-                            i = idx[t]
-                            sf[i] = math.exp(ns * math.log1p(-h[i]))
+                            xh[t] = -np.float64(h[idx[t]])
+                        log1p_block(xh, ly, ey, cnt)
+                        for t in range(cnt):
+                            ly[t] *= ns64
+                        exp_block(ly, ey, kb, cnt)
+                        for t in range(cnt):
+                            sf[idx[t]] = ft(ey[t])
                     e0, e1, e2 = scol[j, 0], scol[j, 1], scol[j, 2]
                     if falloff:
                         for i in range(b):
                             sf[i] *= f[i]
-                    for i in range(b):
-                        g = sf[i]
-                        s0[i] += e0 * g
-                        s1[i] += e1 * g
-                        s2[i] += e2 * g
+                    if two_sided:
+                        for i in range(b):
+                            g = sf[i] if ndl[i] > zero else zero
+                            s0[i] += e0 * g
+                            s1[i] += e1 * g
+                            s2[i] += e2 * g
+                            g = sf[i] if ndl[i] < zero else zero
+                            sb0[i] += e0 * g
+                            sb1[i] += e1 * g
+                            sb2[i] += e2 * g
+                    else:
+                        for i in range(b):
+                            g = sf[i]
+                            s0[i] += e0 * g
+                            s1[i] += e1 * g
+                            s2[i] += e2 * g
             if want_ad and use_colors:
                 for i in range(b):
                     q = 3 * (start + i)
                     r0[i] *= Cf[q]
                     r1[i] *= Cf[q + 1]
                     r2[i] *= Cf[q + 2]
+                if two_sided:
+                    for i in range(b):
+                        q = 3 * (start + i)
+                        rb0[i] *= Cf[q]
+                        rb1[i] *= Cf[q + 1]
+                        rb2[i] *= Cf[q + 2]
             for i in range(b):
                 q = 3 * (start + i)
                 o0, o1, o2 = r0[i] + s0[i], r1[i] + s1[i], r2[i] + s2[i]
                 if clamp:
                     o0, o1, o2 = min(max(o0, zero), one), min(max(o1, zero), one), min(max(o2, zero), one)
                 Of[q], Of[q + 1], Of[q + 2] = o0, o1, o2
+            if two_sided:
+                for i in range(b):
+                    q = 3 * (start + i)
+                    o0, o1, o2 = rb0[i] + sb0[i], rb1[i] + sb1[i], rb2[i] + sb2[i]
+                    if clamp:
+                        o0, o1, o2 = min(max(o0, zero), one), min(max(o1, zero), one), min(max(o2, zero), one)
+                    Obf[q], Obf[q + 1], Obf[q + 2] = o0, o1, o2
 
     kernel.__qualname__ = kernel.__name__ = f"shade_kernel_{np.dtype(ft).name}"
     return kernel
@@ -365,22 +527,99 @@ def pack(plan) -> tuple:
             vec, dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns)
 
 
-def evaluate(plan, packed, P, N, C, terms: str, out: np.ndarray) -> None:
-    """Evaluate one chunk with the kernel; P, N, C (or None) are (m, 3), out an (m, 3) block of the result dtype."""
+def evaluate(plan, packed, P, N, C, terms: str, out: np.ndarray, out_back: np.ndarray | None = None) -> None:
+    """Evaluate one chunk with the kernel; P, N, C (or None) are (m, 3), out an (m, 3) block of the result dtype.
+
+    With ``out_back`` (an (m, 3) block like ``out``), the chunk is also evaluated with the flipped
+    normals -N into it, in the same pass: N·L changes sign and R = 2(N·L)N − L does not, so the
+    unit vectors, R and each specular factor are computed once for both sides, and each result
+    equals a separate evaluation with -N bit for bit.
+    """
     dt = plan.dtype
     want_ad = terms != "view_dependent"
     want_s = terms != "view_independent" and plan.any_specular
     need_pos = plan._needs_positions(want_ad, want_s)
     # Positions: float32 results keep float32 points (relative to the origin in float64 in the kernel);
     # everything else is given in the working dtype.
-    pdt = np.float32 if (dt == np.float32 and P.dtype == np.float32) else dt
+    # float32 results from float64 points keep them float64 up to the origin's subtraction.
+    pdt = np.float32 if (dt == np.float32 and P.dtype == np.float32) else np.float64 if plan.origin is not None else dt
     P = np.ascontiguousarray(P, dtype=pdt) if need_pos else np.zeros((0, 3), pdt)
     N = np.ascontiguousarray(N, dtype=dt)
     use_colors = C is not None and want_ad
     C = np.ascontiguousarray(C, dtype=dt) if use_colors else np.zeros((0, 3), dt)
     target = out if (out.flags.c_contiguous and out.dtype == dt) else np.empty(out.shape, dt)
+    two_sided = out_back is not None
+    if two_sided:
+        back = out_back if (out_back.flags.c_contiguous and out_back.dtype == dt) else np.empty(out_back.shape, dt)
+    else:
+        back = np.zeros((0, 3), dt)
     origin, use_origin, eye_h, use_eye, v_const, ambient, *rest, ns = packed
-    _kernel(dt)(P, N, C, target, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, *rest, ns,
-                want_ad, want_s, use_colors, terms == "all")
+    _kernel(dt)(P, N, C, target, back, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, *rest, ns,
+                want_ad, want_s, use_colors, terms == "all", two_sided)
     if target is not out:
         out[...] = target
+    if two_sided and back is not out_back:
+        out_back[...] = back
+
+
+def _make_to_bytes():
+    f0, f1, f255 = np.float32(0), np.float32(1), np.float32(255)
+
+    def fused(a, b, out):
+        af, bf, of = a.ravel(), b.ravel(), out.ravel()
+        for i in range(of.shape[0]):
+            v = np.float32(af[i] + bf[i])
+            v = min(max(v, f0), f1) * f255
+            of[i] = np.uint8(np.rint(v))
+
+    return _cached_dispatcher(fused)
+
+
+def to_bytes(a: np.ndarray, b: np.ndarray, out: np.ndarray, scratch: np.ndarray | None = None) -> None:
+    """``out[...] = rint(clip(float32(a + b), 0, 1) · 255)``: two colour parts summed into 8-bit colours.
+
+    ``a`` and ``b`` are arrays of one shape (float32 or float64; the sum is
+    rounded to float32, then clamped and scaled in float32), ``out`` a uint8
+    array of that shape. With numba (the ``fast`` extra) it is one pass;
+    otherwise NumPy, through ``scratch`` (a float32 array of the shape) when
+    given. Both give the same bytes (``np.rint`` rounds halves to even).
+
+    Examples
+    --------
+    >>> a = np.array([[0.5, 0.2, 1.2]], np.float32)
+    >>> out = np.empty((1, 3), np.uint8)
+    >>> to_bytes(a, np.array([[0.1, -0.5, 0.0]]), out)
+    >>> out.tolist()
+    [[153, 0, 255]]
+    """
+    if not (a.shape == b.shape == out.shape and out.dtype == np.uint8):
+        raise ValueError(f"to_bytes needs a, b and a uint8 out of one shape, got {a.shape}, {b.shape}, "
+                         f"{out.shape} {out.dtype}")
+    if available() and a.flags.c_contiguous and b.flags.c_contiguous and out.flags.c_contiguous:
+        with _LOCK:
+            if "to_bytes" not in _KERNELS:
+                _KERNELS["to_bytes"] = _make_to_bytes()
+            fused = _KERNELS["to_bytes"]
+        fused(a, b, out)
+        return
+    buf = scratch if scratch is not None and scratch.shape == out.shape else np.empty(out.shape, np.float32)
+    np.add(a, b, out=buf, casting="unsafe")
+    np.clip(buf, 0.0, 1.0, out=buf)
+    buf *= np.float32(255.0)
+    np.rint(buf, out=buf)
+    out[...] = buf
+
+
+def simd_math():
+    """The float64 ``log1p`` and ``exp`` the kernel inlines, compiled on their own (for tests).
+
+    Returns ``(log1p_block, exp_block)``: ``log1p_block(x, out, scratch, b)`` and
+    ``exp_block(y, out, scratch, b)`` fill ``out[:b]``; ``y`` is left as it was.
+    """
+    import numba
+
+    with _LOCK:
+        if "simd" not in _KERNELS:
+            jit = numba.njit(error_model="numpy")
+            _KERNELS["simd"] = (jit(_log1p_block), jit(_exp_block))
+        return _KERNELS["simd"]

@@ -64,7 +64,7 @@ from __future__ import annotations
 import os
 from collections.abc import Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any, TypeAlias, cast
+from typing import Any, Literal, TypeAlias, cast, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -74,7 +74,7 @@ from .options import COLOR_SPACES, check_choice
 from .safemath import dot3, normalize_rows, specular_factor, unit
 from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, as_lights, as_material, vector3
 
-__all__ = ["shade", "shade_terms", "CHUNK", "COLOR_SPACES"]
+__all__ = ["shade", "shade_terms", "shade_sides", "CHUNK", "COLOR_SPACES"]
 
 #: Points evaluated per chunk; keeps the working set in cache and memory bounded.
 CHUNK = 65536
@@ -84,6 +84,8 @@ _Validated: TypeAlias = tuple[np.ndarray, np.ndarray, Material, tuple[Light, ...
                               np.ndarray | None, np.ndarray | None]
 #: The dtype the model evaluates in (float32 or float64).
 _FloatDType: TypeAlias = np.dtype[np.floating[Any]]
+#: How a caller names it: ``np.float32``, ``np.float64`` or their dtypes.
+_FloatDTypeLike: TypeAlias = type[np.floating[Any]] | np.dtype[np.floating[Any]]
 #: A light's fall-off as :func:`_extra` gives it: (attenuation or None, spot axis or None, cone angle (a float
 #: where there is an axis), exponent).
 _Extra: TypeAlias = tuple[tuple[float, ...] | None, tuple[float, float, float] | None, Any, float]
@@ -112,8 +114,12 @@ def _check_finite_chunked(arr: np.ndarray, name: str, *, unit: bool = False, off
     for s in range(0, len(arr), 4 * CHUNK):
         c = arr[s : s + 4 * CHUNK]
         s += offset
-        ok = np.isfinite(c)
-        if not ok.all():
+        # One pass first: NaN and ±Inf make the sum non-finite; a finite sum proves the chunk finite
+        # (a sum that overflows from finite values only sends it to the exact check).
+        with np.errstate(over="ignore", invalid="ignore"):
+            total = np.add.reduce(c, axis=None)
+        ok = True if np.isfinite(total) else np.isfinite(c)
+        if not np.all(ok):
             i, j = np.argwhere(~ok)[0]
             raise ValueError(f"{name} must be finite; {name}[{s + i}, {j}] is {c[i, j]}")
         if unit and (c.min() < 0 or c.max() > 1):
@@ -390,36 +396,57 @@ def _engine() -> str:
     return env
 
 
+@overload
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
-         view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str,
-         engine: str | None = None) -> np.ndarray:
+         view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ...,
+         two_sided: Literal[False] = ..., dtype: _FloatDTypeLike | None = ...) -> np.ndarray: ...
+@overload
+def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
+         view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ..., *,
+         two_sided: Literal[True], dtype: _FloatDTypeLike | None = ...) -> tuple[np.ndarray, np.ndarray]: ...
+def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
+         view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = None,
+         two_sided: bool = False,
+         dtype: _FloatDTypeLike | None = None) -> np.ndarray | tuple[np.ndarray, np.ndarray | None]:
+    """The model on validated arrays: ``out``, or ``(out, out_back)`` with ``two_sided`` (see :func:`shade_sides`).
+
+    ``dtype`` (float32 or float64) overrides the working and result dtype the inputs imply.
+    """
     if engine is None:
         engine = _engine()
     threads = _workers()
-    dtype = _result_dtype(points, normals)
+    dtype = _result_dtype(points, normals) if dtype is None else np.dtype(dtype)
     plan = _Plan(material, lights, eye, view_direction, dtype, colors is not None)
     n = len(points)
     out = np.empty((n, 3), dtype=dtype)
+    back = np.empty((n, 3), dtype=dtype) if two_sided else None
     if terms == "view_dependent" and not plan.any_specular:
         out[:] = 0
-        return out
+        if back is not None:
+            back[:] = 0
+        return (out, back) if two_sided else out
     if engine == "numba":
         packed = kernel.pack(plan)
         step = CHUNK
 
-        def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray) -> None:
-            kernel.evaluate(plan, packed, P, N, C, terms, o)
+        def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray,
+                     ob: np.ndarray | None) -> None:
+            kernel.evaluate(plan, packed, P, N, C, terms, o, ob)
     else:
         step = plan.chunk_size()
 
-        def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray) -> None:
+        def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray,
+                     ob: np.ndarray | None) -> None:
             plan.evaluate(P, N, C, terms, o)
+            if ob is not None:  # the definition of the back side: the same model with -N
+                plan.evaluate(P, -N, C, terms, ob)
 
     starts = range(0, n, step)
 
     def work(s: int) -> None:
         e = min(n, s + step)
-        evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e])
+        evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e],
+                 None if back is None else back[s:e])
 
     workers = min(threads, len(starts))
     if workers > 1:
@@ -432,7 +459,7 @@ def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Se
     else:
         for s in starts:
             work(s)
-    return out
+    return (out, back) if two_sided else out
 
 
 def _workers() -> int:
@@ -611,6 +638,61 @@ def shade_terms(
         return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms,
                                _lazy_ops())
     return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
+
+
+def shade_sides(
+    points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
+    eye: ArrayLike | None = None, *, view_direction: ArrayLike | None = None, colors: ArrayLike | None = None,
+    terms: str = "all", color_space: str = "srgb", validate: bool = True, dtype: _FloatDTypeLike | None = None,
+) -> tuple[NDArray[np.floating[Any]], NDArray[np.floating[Any]]]:
+    """:func:`shade_terms` for both sides of a surface at once: ``(front, back)``.
+
+    ``front`` is ``shade_terms(points, normals, ...)`` and ``back`` is
+    ``shade_terms(points, -normals, ...)``: the side facing away from the
+    normals, lit from the flipped normal (VTK's two-sided lighting). With the
+    compiled kernel both come from one pass (N·L only changes sign, R does not,
+    so every unit vector and specular factor is shared) and equal the two
+    separate evaluations bit for bit; the NumPy path evaluates the two.
+
+    ``validate=False`` skips the per-point checks of ``points``, ``normals``
+    and ``colors`` (finite, shapes): for a backend that already validated the
+    same arrays (its first call validates them) and now only moves the eye.
+    The material, lights, eye and view direction are always checked.
+
+    ``dtype=np.float32`` evaluates in float32 whatever the inputs' dtypes
+    (float64 positions are taken relative to the eye, or the first point
+    light, in float64 before rounding, as :func:`shade` does for float32
+    input); ``None`` (default) follows the inputs as :func:`shade` does.
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> m = lm.Material(ambient=0.1, diffuse=0.5, specular=0.0)
+    >>> front, back = shade_sides([[0, 0, 0]], [[0, 0, 1]], m, lm.DirectionalLight((0, 0, -1), ambient=1.0),
+    ...                           view_direction=(0, 0, -1))
+    >>> front.round(6).tolist(), back.round(6).tolist()
+    ([[0.6, 0.6, 0.6]], [[0.1, 0.1, 0.1]])
+    """
+    if terms not in ("all", "view_independent", "view_dependent"):
+        raise ValueError(f"terms must be 'all', 'view_independent' or 'view_dependent', got {terms!r}")
+    _check_color_space(color_space)
+    if terms == "view_independent" and eye is None and view_direction is None:
+        view_direction = (0.0, 0.0, -1.0)  # unused by these terms
+    if validate:
+        args = _validate(points, normals, material, lights, eye, view_direction, colors)
+    else:
+        for name, a in (("points", points), ("normals", normals), ("colors", colors)):
+            if a is not None and not (isinstance(a, np.ndarray) and a.ndim == 2 and a.shape == (len(cast(np.ndarray, points)), 3)):
+                raise ValueError(f"validate=False needs {name} as an (n, 3) array like points, got "
+                                 f"{type(a).__name__} of shape {getattr(a, 'shape', None)}")
+        small = _validate(np.zeros((1, 3)), np.zeros((1, 3)), material, lights, eye, view_direction, None)
+        args = cast(_Validated, (points, normals, *small[2:6], colors))  # arrays: checked just above
+    if dtype is not None and np.dtype(dtype) not in (np.dtype(np.float32), np.dtype(np.float64)):
+        raise ValueError(f"dtype must be float32, float64 or None, got {dtype!r}")
+    if color_space == "linear":
+        front, back = _run(*_to_linear(args), terms=terms, two_sided=True, dtype=dtype)
+        return (_encode(front), _encode(back)) if terms == "all" else (front, back)
+    return _run(*args, terms=terms, two_sided=True, dtype=dtype)
 
 
 def _lazy_ops() -> lazy.Ops:
