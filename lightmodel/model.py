@@ -662,7 +662,9 @@ def shade_sides(
     ``dtype=np.float32`` evaluates in float32 whatever the inputs' dtypes
     (float64 positions are taken relative to the eye, or the first point
     light, in float64 before rounding, as :func:`shade` does for float32
-    input); ``None`` (default) follows the inputs as :func:`shade` does.
+    input; normals and colours are rounded to float32, so a normal whose
+    components all lie below float32's range counts as zero); ``None``
+    (default) follows the inputs as :func:`shade` does.
 
     Examples
     --------

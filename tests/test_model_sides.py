@@ -66,9 +66,13 @@ def test_kernel_sides_over_the_oracle_sweep(scene, terms):
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenes())
 def test_float32_working_dtype_within_the_float32_bound(scene):
-    """``dtype=float32`` on float64 points: within the float32 bound of the float64 result."""
+    """``dtype=float32`` on float64 points: within the float32 bound of the float64 result.
+
+    Normals are rounded to float32 (a component below float32's range is 0 there), so the
+    float64 result is taken with those rounded normals; positions keep float64 up to the origin.
+    """
     pts, normals, m, lights, eye = scene
-    want = shade_terms(pts, normals, m, lights, eye=eye, terms="all")
+    want = shade_terms(pts, normals.astype(np.float32).astype(np.float64), m, lights, eye=eye, terms="all")
     got, _ = shade_sides(pts, normals, m, lights, eye=eye, dtype=np.float32)
     assert got.dtype == np.float32
     tol = tolerance(pts, m, lights, eye, EPS32)
