@@ -53,6 +53,8 @@ VTK) has one colour uniform.
 from __future__ import annotations
 
 import dataclasses
+import re
+from collections.abc import Mapping
 from functools import lru_cache
 from pathlib import Path
 from string import Template
@@ -87,10 +89,6 @@ DEFAULT_LOOP = "loop"
 @lru_cache(maxsize=None)
 def _template(name: str) -> Template:
     return Template((_GLSL_DIR / f"{name}.glsl").read_text())
-
-
-def _chunk(name: str, **subs) -> str:
-    return _template(name).substitute(**subs)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -416,6 +414,295 @@ def light_uniform(values: dict, key: VariantKey, i: int) -> dict:
     raise IndexError(f"light {i} is not in the variant ({len(key.lights)} lights)")
 
 
+# --------------------------------------------------------------------------- defines
+#: Every name :func:`defines` can give a key, flags first (defined or absent), then the counts
+#: (always defined) and the shadow-factor lists. Conditions on these names alone are evaluated
+#: when a variant is assembled; every other ``#if`` (VTK's markers) is left to the GLSL compiler.
+DEFINE_NAMES = ("LM_SHADING_VTK", "LM_SHADING_PHONG", "LM_SHADING_GOURAUD", "LM_SHADING_FLAT", "LM_LIT",
+                "LM_AMBIENT", "LM_DIFFUSE", "LM_SPECULAR", "LM_LOOP", "LM_SHARED_COLOUR", "LM_LINEAR",
+                "LM_VTK_MATERIAL", "LM_N_DIR", "LM_N_PT", "LM_N_FO", "LM_SH_DIR", "LM_SH_PT", "LM_SH_FO")
+
+
+def defines(key: VariantKey) -> dict[str, int | str]:
+    """The ``#define``s of a variant: its key as the templates in ``lightmodel/glsl`` see it.
+
+    ========================  ==================================================================
+    ``LM_SHADING_<MODE>``     the shading mode (``VTK``, ``PHONG``, ``GOURAUD``, ``FLAT``)
+    ``LM_LIT``                some light adds diffuse or specular light
+    ``LM_AMBIENT``            the ambient term exists (``key.ambient``)
+    ``LM_DIFFUSE``            the diffuse term exists (lit)
+    ``LM_SPECULAR``           the specular term exists (lit)
+    ``LM_LOOP``               fixed-count loops over the light arrays (absent: unrolled); lit only
+    ``LM_SHARED_COLOUR``      every light has Ld == Ls; only where there is specular light
+    ``LM_LINEAR``             ``color_space="linear"``
+    ``LM_VTK_MATERIAL``       ka, kd, ks, ns are VTK's per-fragment colours
+    ``LM_N_DIR|PT|FO``        lights per uniform array (:data:`LAYOUT`): directional, point with
+                              constant attenuation, point or spot with fall-off (0 when unlit)
+    ``LM_SH_DIR|PT|FO``       per light of that array, VTK's shadow factor
+                              (``LM_SHADOW_FACTOR(factor<j>)``) or ``1.0``; absent without shadows
+    ========================  ==================================================================
+
+    Flags are ``1`` or absent (tested with ``defined``), counts always present. A name appears
+    only where it changes the code, so two keys with the same defines share one program. Spot
+    lights and attenuated point lights share the fall-off array: which is which is a value (the
+    cone), not structure. Stage-local names (``LM_BOTH_SIDES``, Gouraud's vertex shader) and the
+    markers of what VTK emitted (``LM_UNLIT``, ``LM_GS``, ...) are defined in the templates and
+    by post-replacements (:func:`assemble`).
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> d = defines(variant_key(lm.Material(diffuse=0.8), [lm.DirectionalLight((0, 0, -1))]))
+    >>> {n: v for n, v in d.items() if n.startswith("LM_N_")}, "LM_SPECULAR" in d
+    ({'LM_N_DIR': 1, 'LM_N_PT': 0, 'LM_N_FO': 0}, False)
+    """
+    lit = key.lit
+    flags = {
+        f"LM_SHADING_{key.shading.upper()}": True,
+        "LM_LIT": lit,
+        "LM_AMBIENT": key.ambient,
+        "LM_DIFFUSE": lit and key.diffuse,
+        "LM_SPECULAR": lit and key.specular,
+        "LM_LOOP": lit and key.loop == "loop",
+        "LM_SHARED_COLOUR": lit and key.specular and key.shared_colour,
+        "LM_LINEAR": key.color_space == "linear",
+        "LM_VTK_MATERIAL": key.vtk_material,
+    }
+    out: dict[str, int | str] = {name: 1 for name, on in flags.items() if on}
+    groups = light_groups(key)
+    for group, idx in groups.items():
+        out[f"LM_N_{group.upper()}"] = len(idx) if lit else 0
+    for group, idx in groups.items():
+        if any(_shadowed(key, i) for i in idx):
+            out[f"LM_SH_{group.upper()}"] = ", ".join(
+                f"LM_SHADOW_FACTOR(factor{key.shadows[i]})" if _shadowed(key, i) else "1.0" for i in idx)
+    return out
+
+
+def _shadowed(key: VariantKey, i: int) -> bool:
+    """Whether light ``i`` is scaled by a shadow factor (where VTK's shadow pass runs)."""
+    return bool(key.shadows) and key.shadows[i] >= 0
+
+
+_DIRECTIVE = re.compile(r"^[ \t]*#[ \t]*(if|ifdef|ifndef|elif|else|endif)\b(.*)$")
+_INCLUDE = re.compile(r"^[ \t]*#include <(\w+)>[ \t]*$", re.MULTILINE)
+_TOKEN = re.compile(r"\s*(?:(\d+)|([A-Za-z_]\w*)|(&&|\|\||==|!=|<=|>=|[<>!()]))")
+
+
+def _tokens(expr: str) -> list[str]:
+    out, pos, expr = [], 0, expr.strip()
+    while pos < len(expr):
+        m = _TOKEN.match(expr, pos)
+        if m is None or m.end() == pos:
+            raise ValueError(f"cannot read the #if condition {expr!r} at {expr[pos:]!r}")
+        out.append(m.group(0).strip())
+        pos = m.end()
+    return out
+
+
+def _names(expr: str) -> set[str]:
+    return {t for t in _tokens(expr) if t[0].isalpha() or t[0] == "_"} - {"defined"}
+
+
+def _evaluate(expr: str, defs: Mapping[str, int | str]) -> bool:
+    """A preprocessor condition (``defined``, ``!``, ``&&``, ``||``, comparisons, integers) on ``defs``.
+
+    As the GLSL preprocessor: a name outside ``defined`` must be defined, as an integer.
+    """
+    toks = _tokens(expr)
+    pos = 0
+
+    def peek() -> str | None:
+        return toks[pos] if pos < len(toks) else None
+
+    def take(want: str | None = None) -> str:
+        nonlocal pos
+        t = peek()
+        if t is None or (want is not None and t != want):
+            raise ValueError(f"#if {expr}: expected {want or 'more'} at token {pos}")
+        pos += 1
+        return t
+
+    def primary() -> int:
+        t = take()
+        if t == "(":
+            v = either()
+            take(")")
+            return v
+        if t == "!":
+            return int(not primary())
+        if t == "defined":
+            paren = peek() == "("
+            if paren:
+                take("(")
+            name = take()
+            if paren:
+                take(")")
+            return int(name in defs)
+        if t.isdigit():
+            return int(t)
+        if t not in defs:
+            raise ValueError(f"#if {expr}: {t} is not defined (test it with defined({t}))")
+        return int(defs[t])
+
+    def compare() -> int:
+        v = primary()
+        ops = {"==": int.__eq__, "!=": int.__ne__, "<": int.__lt__, ">": int.__gt__, "<=": int.__le__,
+               ">=": int.__ge__}
+        while peek() in ops:
+            op = ops[take()]
+            v = int(op(v, primary()))
+        return v
+
+    def both() -> int:
+        v = compare()
+        while peek() == "&&":
+            take()
+            v = int(compare() and v)
+        return v
+
+    def either() -> int:
+        v = both()
+        while peek() == "||":
+            take()
+            v = int(both() or v)
+        return v
+
+    v = either()
+    if peek() is not None:
+        raise ValueError(f"#if {expr}: unexpected {peek()!r}")
+    return bool(v)
+
+
+@dataclasses.dataclass
+class _Conditional:
+    """One ``#if`` ... ``#endif``: its branches as (directive line, condition, body)."""
+
+    branches: list[tuple[str, str, list[str | _Conditional]]]
+    end: str = ""
+
+
+def _condition(directive: str, rest: str) -> str:
+    rest = rest.split("//")[0].strip()
+    return {"ifdef": f"defined({rest})", "ifndef": f"!defined({rest})", "else": "1"}.get(directive, rest)
+
+
+def _resolve(text: str, defs: Mapping[str, int | str]) -> str:
+    """Evaluate the conditionals of ``text`` that test only the key's names (:data:`DEFINE_NAMES`).
+
+    Those keep their taken branch and lose the rest, so the source holds only this variant's
+    code; a conditional that tests any other name (VTK's markers) stays for the GLSL compiler,
+    with its branches resolved inside. The result means what ``text`` means under ``defs``.
+    """
+    root: list[str | _Conditional] = []
+    bodies = [root]
+    open_: list[_Conditional] = []
+    for line in text.split("\n"):
+        m = _DIRECTIVE.match(line)
+        if m is None:
+            bodies[-1].append(line)
+            continue
+        directive, cond = m.group(1), _condition(m.group(1), m.group(2))
+        if directive in ("if", "ifdef", "ifndef"):
+            block = _Conditional([(line, cond, [])])
+            bodies[-1].append(block)
+            open_.append(block)
+        elif not open_:
+            raise ValueError(f"#{directive} without #if: {line!r}")
+        elif directive == "endif":
+            open_.pop().end = line
+            bodies.pop()
+            continue
+        else:
+            open_[-1].branches.append((line, cond, []))
+            bodies.pop()
+        bodies.append(open_[-1].branches[-1][2])
+    if open_:
+        raise ValueError(f"unterminated {open_[-1].branches[0][0]!r}")
+    out: list[str] = []
+
+    def emit(nodes: list[str | _Conditional]) -> None:
+        for node in nodes:
+            if isinstance(node, str):
+                out.append(node)
+            elif all(_names(c) <= set(DEFINE_NAMES) for _, c, _ in node.branches):
+                for _, c, body in node.branches:
+                    if _evaluate(c, defs):
+                        emit(body)
+                        break
+            else:
+                for line, _, body in node.branches:
+                    out.append(line)
+                    emit(body)
+                out.append(node.end)
+
+    emit(root)
+    return "\n".join(out)
+
+
+def _define_lines(defs: Mapping[str, int | str]) -> str:
+    return "// the variant (lightmodel.variants.defines)\n" + "\n".join(f"#define {n} {v}" for n, v in defs.items())
+
+
+def _expand(name: str, subs: Mapping[str, object]) -> str:
+    """Template ``name`` with its ``${...}`` names filled and its ``#include <chunk>`` lines expanded."""
+    text = _template(name).substitute(subs)
+    return _INCLUDE.sub(lambda m: _expand(m.group(1), subs).rstrip("\n"), text)
+
+
+# --------------------------------------------------------------------------- uniforms
+@dataclasses.dataclass(frozen=True)
+class Uniform:
+    """One custom uniform: its GLSL type, its stage and when a variant has it.
+
+    ``stage`` ``"light"`` is where the lights are summed: the vertex shader for Gouraud, the
+    fragment shader otherwise. ``when`` is a condition on :func:`defines`, as in the templates
+    (empty: always). ``per_render``: set by the backend before each render (view-dependent);
+    the others come from :func:`uniform_values`. The light arrays' type ``mat4[]`` gets its
+    length from the array's light count and :data:`LAYOUT`.
+    """
+
+    name: str
+    type: str
+    stage: str
+    when: str = ""
+    per_render: bool = False
+
+
+#: The custom uniforms lightmodel declares: what :func:`assemble` declares and the backend sets.
+UNIFORMS = (
+    Uniform("lm_nm0", "vec3", "vertex", per_render=True),  # the normal matrix, by columns
+    Uniform("lm_nm1", "vec3", "vertex", per_render=True),
+    Uniform("lm_nm2", "vec3", "vertex", per_render=True),
+    Uniform("lm_mirror", "int", "fragment", per_render=True),  # the actor's matrix mirrors: glsl/mirror_fs.glsl
+    Uniform("lm_La", "vec3", "fragment", "defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT)"),  # Σ La·i
+    Uniform("lm_kaLa", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT)"),  # ka ⊙ Σ La·i
+    Uniform("lm_kd", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_DIFFUSE)"),
+    Uniform("lm_ks", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_SPECULAR)"),
+    # V, and the orientation of flat's face normal
+    Uniform("lm_parallel", "int", "light", "defined(LM_LIT) || !defined(LM_SHADING_GOURAUD)", per_render=True),
+    Uniform("lm_dir", "mat4[]", "light", "LM_N_DIR > 0"),  # the light arrays: LAYOUT
+    Uniform("lm_pt", "mat4[]", "light", "LM_N_PT > 0"),
+    Uniform("lm_fo", "mat4[]", "light", "LM_N_FO > 0"),
+    Uniform("lm_ns", "float", "light", "defined(LM_SPECULAR) && !defined(LM_VTK_MATERIAL)"),
+)
+
+
+def _uniforms(key: VariantKey, defs: Mapping[str, int | str]) -> dict[str, dict[str, str]]:
+    """Declared custom uniforms per stage: name -> GLSL type (``"mat4[n]"`` for a light array)."""
+    out: dict[str, dict[str, str]] = {"vertex": {}, "fragment": {}}
+    light_stage = "vertex" if key.shading == "gouraud" else "fragment"
+    for u in UNIFORMS:
+        if u.when and not _evaluate(u.when, defs):
+            continue
+        typ = u.type
+        if typ == "mat4[]":
+            group = u.name[3:]
+            typ = f"mat4[{int(defs[f'LM_N_{group.upper()}']) * LAYOUT[group][1]}]"
+        out[light_stage if u.stage == "light" else u.stage][u.name] = typ
+    return out
+
+
 # --------------------------------------------------------------------------- assembly
 @dataclasses.dataclass(frozen=True)
 class Replacement:
@@ -427,158 +714,63 @@ class Replacement:
     replace_first: bool = True
 
 
-def _light_code(key: VariantKey, group: str, idx: list, *, gouraud: bool) -> str:
-    """The loop (or, unrolled, the blocks) over one group's uniform array."""
-    arr = f"lm_{group}"
-    shadowed = any(_shadowed(key, i) for i in idx)
-    if group == "dir":
-        fetch = [f"    mat4 lm_m = {arr}[k];", "    L = lm_m[0].xyz;"]
-    elif group == "pt":
-        fetch = [f"    mat4 lm_m = {arr}[k];", "    L = lm_normalize(lm_m[0].xyz - P);"]
-    else:
-        fetch = [f"    mat4 lm_m = {arr}[2 * k];", "    vec3 lm_toL = lm_m[0].xyz - P;", "    L = lm_normalize(lm_toL);",
-                 "    float lm_f = lm_attenuation(lm_toL, L, lm_m[3].xyz)"
-                 f" * lm_spot(L, {arr}[2 * k + 1][0].xyz, vec2(lm_m[0].w, lm_m[1].w));"]
-    f = "lm_f" if group == "fo" else ""
-    if shadowed:
-        if group == "fo":
-            fetch.append(f"    lm_f *= {arr}_sh[k];")
-        else:
-            fetch.append(f"    float lm_f = {arr}_sh[k];")
-            f = "lm_f"
-    Ld = "lm_m[1].rgb"
-    Ls = Ld if key.shared_colour else "lm_m[2].rgb"
-    nl = f"(NdotL * {f})" if f else "NdotL"
-    sp = "lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)"
-    if f:
-        sp = f"({sp} * {f})"
-    front, back = [], []
-    if key.diffuse:
-        front.append(f"D{'f' if gouraud else ''} += {nl} * {Ld};")
-        back.append(f"Db -= {nl} * {Ld};")
-    if key.specular:
-        front.append(f"S{'f' if gouraud else ''} += {sp} * {Ls};")
-        back.append(f"Sb += {sp} * {Ls};")
-    subs = dict(fetch="\n".join(fetch), front="\n".join("      " + x for x in front),
-                back="\n".join("      " + x for x in back))
-    kind = LAYOUT[group][0]
-    parts = []
-    if shadowed:
-        elems = ", ".join(f"lm_sh{i}" if _shadowed(key, i) else "1.0" for i in idx)
-        parts.append(f"  float {arr}_sh[{len(idx)}] = float[{len(idx)}]({elems});\n")
-    if key.loop == "unrolled":  # one block per light, its index a constant
-        parts += [_chunk("light_block", what=f"light {k} of {arr}: {kind}", head="", index=f"    const int k = {k};\n",
-                         **subs) for k in range(len(idx))]
-    else:  # one fixed-count loop over the group's array
-        parts.append(_chunk("light_block", what=f"{len(idx)} {kind} light(s): one mat4 each in {arr} (see LAYOUT)",
-                            head=f"for (int k = 0; k < {len(idx)}; ++k)\n  ", index="", **subs))
-    return "".join(parts)
+@dataclasses.dataclass(frozen=True)
+class _Part:
+    """A replacement of :func:`assemble`: a template at a tag, or a marker.
 
-
-def _shadowed(key: VariantKey, i: int) -> bool:
-    """Whether light ``i`` is scaled by a shadow factor (where VTK's shadow pass runs)."""
-    return bool(key.shadows) and key.shadows[i] >= 0
-
-
-def _shadow_code(key: VariantKey) -> str:
-    """``lm_sh<i>``: VTK's shadow factor of light i where the shadow pass computed one, else 1."""
-    idx = [i for i in range(len(key.lights)) if _shadowed(key, i)]
-    if not idx:
-        return ""
-    on = "\n".join(f"  float lm_sh{i} = factor{key.shadows[i]}.r;" for i in idx)
-    off = "\n".join(f"  float lm_sh{i} = 1.0;" for i in idx)
-    return f"#ifdef LM_SHADOWS\n{on}\n#else\n{off}\n#endif\n"
-
-
-def _lights_code(key: VariantKey, *, gouraud: bool) -> str:
-    if not key.lit:
-        return "  // no diffuse or specular light in this scene"
-    return "".join(_light_code(key, g, idx, gouraud=gouraud)
-                   for g, idx in light_groups(key).items() if idx).rstrip("\n")
-
-
-def _spec_setup(key: VariantKey) -> str:
-    if not (key.lit and key.specular):
-        return ""
-    ns = "  float lm_ns = specularPower;  // VTK's, per fragment (the backface property's on back faces)\n" \
-        if key.vtk_material else ""
-    return ns + "  float lm_zero_pow = (lm_ns == 0.0) ? 1.0 : 0.0;  // the factor where V.R <= 0: 0^0 = 1\n"
-
-
-def _spec_mask(key: VariantKey, names) -> str:
-    """The eye exactly at the point (V = 0): specular terms drop for ns > 0 (once per fragment/vertex)."""
-    if not (key.lit and key.specular):
-        return ""
-    lines = ["  // V = 0 (eye at the point): no specular for ns > 0; ns = 0 keeps 0^0 = 1",
-             "  float lm_Vmask = (dot(V, V) > 0.0 || lm_ns == 0.0) ? 1.0 : 0.0;"]
-    lines += [f"  {n} *= lm_Vmask;" for n in names]
-    return "\n".join(lines) + "\n"
-
-
-def _combine(key: VariantKey) -> str:
-    """``c⊙(ka⊙ΣLa·i + kd⊙D) + ks⊙S`` with only the terms the variant has.
-
-    With ``key.vtk_material`` the coefficients times the colour are VTK's own
-    per-fragment ``ambientColor``, ``diffuseColor`` and ``specularColor``.
+    A marker (``define`` set) is a post-replacement that defines a name where VTK emitted
+    ``tag``: after it, or before it (``before``). ``when``: a condition on :func:`defines`.
     """
-    if key.vtk_material:
-        ka, kd, ks, c = "ambientColor * lm_La", "diffuseColor * D", "specularColor * S", None
-    else:
-        ka, kd, ks, c = "lm_kaLa", "lm_kd * D", "lm_ks * S", "lm_c"
-    terms = []
-    inner = []
-    if key.ambient:
-        inner.append(ka)
-    if key.lit and key.diffuse:
-        inner.append(kd)
-    if inner:
-        terms.append(f"{c} * (" + " + ".join(inner) + ")" if c else " + ".join(inner))
-    if key.lit and key.specular:
-        terms.append(ks)
-    return " + ".join(terms) if terms else "vec3(0.0)"
+
+    stage: str
+    tag: str
+    template: str = ""
+    replace_first: bool = True
+    when: str = ""
+    define: str = ""
+    before: bool = False
+
+    def code(self, subs: Mapping[str, object]) -> str:
+        if self.define:
+            line = f"#define {self.define} 1"
+            return f"\n{line}\n{self.tag}" if self.before else f"{self.tag}\n{line}\n"
+        return _expand(self.template, subs).rstrip("\n")
 
 
-def _uniforms(key: VariantKey) -> tuple[dict, dict]:
-    """Declared custom uniforms per stage: name -> GLSL type (``"mat4[n]"`` for a light array)."""
-    vs, fs = {}, {}
-    per_light = {f"lm_{g}": f"mat4[{len(idx) * LAYOUT[g][1]}]" for g, idx in light_groups(key).items() if idx}
-    material = {}
-    if key.vtk_material:
-        if key.ambient:
-            material["lm_La"] = "vec3"  # Σ La·i; ka⊙c is VTK's ambientColor
-    else:
-        if key.ambient:
-            material["lm_kaLa"] = "vec3"  # ka ⊙ Σ La·i, folded on the CPU
-        if key.lit and key.diffuse:
-            material["lm_kd"] = "vec3"
-        if key.lit and key.specular:
-            material["lm_ks"] = "vec3"
-    fs["lm_mirror"] = "int"  # the actor's matrix mirrors (det < 0): see glsl/mirror_fs.glsl
-    vs.update(lm_nm0="vec3", lm_nm1="vec3", lm_nm2="vec3")
-    if key.shading == "gouraud":
-        if key.lit:
-            vs.update(per_light)
-            vs["lm_parallel"] = "int"
-            if key.specular:
-                vs["lm_ns"] = "float"
-        fs.update(material)
-    else:
-        fs.update(material)
-        fs["lm_parallel"] = "int"  # V, and the orientation of flat's face normal
-        if key.lit:
-            fs.update(per_light)
-            if key.specular and not key.vtk_material:
-                fs["lm_ns"] = "float"
-    return vs, fs
+_GOURAUD_LIT = "defined(LM_SHADING_GOURAUD) && defined(LM_LIT)"
+
+#: What :func:`assemble` adds to VTK's shaders, in order (see its notes).
+_PARTS = (
+    _Part("vertex", "//VTK::Light::Dec", "light_dec_vs"),
+    _Part("vertex", "//VTK::Light::Impl", "light_impl_vs"),
+    _Part("vertex", "in vec3 normalMC;", replace_first=False, define="LM_VS_NORMALS"),
+    _Part("geometry", "//VTK::Light::Dec", "gouraud_gs_dec", when=_GOURAUD_LIT),
+    _Part("geometry", "//VTK::Light::Impl", "gouraud_gs_impl", when=_GOURAUD_LIT),
+    _Part("fragment", "//VTK::Light::Dec", "light_dec_fs"),
+    _Part("fragment", "//VTK::Normal::Dec", "mirror_fs"),
+    _Part("fragment", "//VTK::Color::Impl", "color_fs", when="!defined(LM_VTK_MATERIAL)"),
+    _Part("fragment", "//VTK::UniformFlow::Impl", "flat_fs", when="defined(LM_SHADING_FLAT)"),
+    _Part("fragment", "vec4 vertexVC = vertexVC", replace_first=False, when="defined(LM_SHADING_FLAT)",
+          define="LM_VERTEX_VC", before=True),
+    _Part("fragment", "//VTK::Light::Impl", "light_impl_fs", replace_first=False),
+    _Part("fragment", "vec4(ambientColor + diffuseColor, opacity)", replace_first=False, define="LM_UNLIT"),
+    _Part("fragment", "in vec4 vertexVCGSOutput;", replace_first=False, define="LM_GS"),
+    _Part("fragment", "uniform float edgeOpacity;", replace_first=False, define="LM_EDGES"),
+    _Part("fragment", "vec2 calcShadow(", replace_first=False, define="LM_SHADOWS", before=True,
+          when="defined(LM_SH_DIR) || defined(LM_SH_PT) || defined(LM_SH_FO)"),
+)
 
 
-def _gouraud_varyings(key: VariantKey) -> list[str]:
-    names = []
-    if key.lit and key.diffuse:
-        names += ["lm_Df", "lm_Db"]
-    if key.lit and key.specular:
-        names += ["lm_Sf", "lm_Sb"]
-    return names
+def _lights_code(key: VariantKey, defs: Mapping[str, int | str]) -> str:
+    """The light blocks (``glsl/light_block.glsl``): one per array, or, unrolled, one per light."""
+    front = ("Df", "Sf") if key.shading == "gouraud" else ("D", "S")
+    blocks = []
+    for group, (kind, _) in LAYOUT.items():
+        n = int(defs[f"LM_N_{group.upper()}"])
+        for k in range(n if key.loop == "unrolled" else min(n, 1)):
+            blocks.append(_expand("light_block", dict(group=group, kind=kind, n=n, k=k, D=front[0],
+                                                      S=front[1])))
+    return "".join(blocks).rstrip("\n")
 
 
 def assemble(key: VariantKey) -> dict:
@@ -592,6 +784,17 @@ def assemble(key: VariantKey) -> dict:
 
     Notes
     -----
+    How the code is made. The templates in ``lightmodel/glsl`` hold all of it,
+    every branch under ``#if`` on the key's :func:`defines`; Python fills only
+    names and counts (``${name}``), expands ``#include <chunk>`` lines and
+    repeats the light block per array (per light, unrolled). The defines are
+    written at the top of each stage's ``//VTK::Light::Dec``, and the
+    conditionals that test them alone are evaluated here (:func:`_resolve`),
+    so the source holds only this variant's code (no specular code, no
+    ``exp`` or ``log``, when there is no specular term); the conditionals on
+    what VTK emitted are left to the GLSL compiler. :data:`UNIFORMS` declares
+    the custom uniforms with conditions on the same defines.
+
     How the code meets VTK's shaders (vtkOpenGLPolyDataMapper, VTK 9.4-9.7).
     VTK builds a program in this order: replacements with ``replace_first``,
     each render pass's pre step, VTK's own code, each pass's post step, then
@@ -621,101 +824,11 @@ def assemble(key: VariantKey) -> dict:
       geometry shader (``LM_GS``), surface edges (``LM_EDGES``) and the shadow
       pass (``LM_SHADOWS``: its ``calcShadow``).
     """
-    vs_u, fs_u = _uniforms(key)
-    reps: list[Replacement] = []
-    common = _chunk("common")
-    spec = _chunk("specular") if key.specular and key.lit else ""
-    if key.lit and any(key.falloff(i) for i in range(len(key.lights))):
-        spec += _chunk("falloff")  # beside the light code (VS for Gouraud, FS otherwise)
-    linear = key.color_space == "linear"
-    gouraud = key.shading == "gouraud"
-    var = _gouraud_varyings(key) if gouraud else []
-
-    # ---- vertex shader
-    vs_dec = ["//VTK::Light::Dec", "// lightmodel", common]
-    if gouraud:
-        vs_dec.append("#define LM_BOTH_SIDES 1  // per vertex: N.L > 0 lights the front, N.L < 0 the back")
-        vs_dec.append(spec)
-        vs_dec += [f"out vec3 {v}VSOutput;" for v in var]
-    vs_impl = ["#ifdef LM_VS_NORMALS",
-               "  // lightmodel: normals through lm.normal_matrix of the model-view matrix",
-               "  mat3 lm_NormalMatrix = mat3(lm_nm0, lm_nm1, lm_nm2);"]
-    if gouraud and key.lit:
-        outputs = "\n".join(f"  {v}VSOutput = {v[3:]};" for v in var)
-        vs_impl.append(_chunk("gouraud_vs", lights=_lights_code(key, gouraud=True), outputs=outputs,
-                              spec_mask=_spec_mask(key, ("Sf", "Sb")), spec_setup=_spec_setup(key)))
-    else:
-        vs_impl.append("  normalVCVSOutput = lm_NormalMatrix * normalMC;")
-    vs_impl += ["#endif", "//VTK::Light::Impl"]
-    reps.append(Replacement("vertex", "//VTK::Light::Dec", "\n".join(vs_dec)))
-    reps.append(Replacement("vertex", "//VTK::Light::Impl", "\n".join(vs_impl)))
-    reps.append(Replacement("vertex", "in vec3 normalMC;", "in vec3 normalMC;\n#define LM_VS_NORMALS 1",
-                            replace_first=False))
-
-    # ---- geometry shader (only when VTK uses one, e.g. for surface edges)
-    if var:
-        reps.append(Replacement("geometry", "//VTK::Light::Dec", "//VTK::Light::Dec\n" + "\n".join(
-            f"in vec3 {v}VSOutput[];\nout vec3 {v}GSOutput;" for v in var)))
-        reps.append(Replacement("geometry", "//VTK::Light::Impl", "//VTK::Light::Impl\n" + "\n".join(
-            f"    {v}GSOutput = {v}VSOutput[i];" for v in var)))
-
-    # ---- fragment shader
-    fs_dec = ["//VTK::Light::Dec", "// lightmodel", common]
-    if key.vtk_material:
-        fs_dec.append("#define LM_VTK_MATERIAL 1  // ka, kd, ks, ns: VTK's per-fragment colours")
-    if not gouraud:
-        fs_dec.append(spec)
-    if linear:
-        fs_dec.append(_chunk("color_space"))
-    for v in var:
-        fs_dec.append(f"#ifdef LM_GS\nin vec3 {v}GSOutput;\n#define {v} {v}GSOutput\n#else\n"
-                      f"in vec3 {v}VSOutput;\n#define {v} {v}VSOutput\n#endif")
-    reps.append(Replacement("fragment", "//VTK::Light::Dec", "\n".join(fs_dec)))
-    reps.append(Replacement("fragment", "//VTK::Normal::Dec", _chunk("mirror_fs").rstrip("\n")))
-    if not key.vtk_material:
-        reps.append(Replacement("fragment", "//VTK::Color::Impl",
-                                _chunk("color_fs", c="lm_srgb_to_linear(diffuseColor)" if linear else "diffuseColor")))
-    if key.shading == "flat":
-        # VTK's scaled derivatives (as its own face normal): no underflow at tiny scene scales
-        reps.append(Replacement("fragment", "//VTK::UniformFlow::Impl",
-                                "#ifdef LM_VERTEX_VC\n"
-                                "  float lm_dscale = 1.0 / max(length(fwidth(vertexVC.xyz)), 1e-30);\n"
-                                "  vec3 lm_dPdx = dFdx(vertexVC.xyz) * lm_dscale;\n"
-                                "  vec3 lm_dPdy = dFdy(vertexVC.xyz) * lm_dscale;\n"
-                                "#endif\n"
-                                "//VTK::UniformFlow::Impl"))
-        reps.append(Replacement("fragment", "vec4 vertexVC = vertexVC", "\n#define LM_VERTEX_VC 1\n"
-                                "  vec4 vertexVC = vertexVC", replace_first=False))
-    encode = "  lm_rgb = lm_linear_to_srgb(clamp(lm_rgb, 0.0, 1.0));  // linear light -> sRGB, per fragment\n"
-    finish = _chunk("finish_fs", encode=encode if linear else "").rstrip("\n")
-    if gouraud:
-        S = ("gl_FrontFacing ? lm_Sf : lm_Sb") if (key.lit and key.specular) else "vec3(0.0)"
-        D = ("gl_FrontFacing ? lm_Df : lm_Db") if (key.lit and key.diffuse) else "vec3(0.0)"
-        code = _chunk("gouraud_fs", D=D, S=S, combine=_combine(key), finish=finish)
-    else:
-        if key.shading == "flat":
-            normal = ("  // flat: the face normal from screen-space derivatives, towards the viewer;\n"
-                      "  // VTK's normal where there is no face (lines, points)\n"
-                      "  vec3 N = lm_normalize(cross(lm_dPdx, lm_dPdy));\n"
-                      "  if ((lm_parallel != 0) ? (N.z < 0.0) : (dot(N, P) > 0.0)) { N = -N; }\n"
-                      "  if (dot(N, N) == 0.0) { N = lm_normalize(normalVCVSOutput); }")
-        else:
-            normal = "  vec3 N = lm_normalize(normalVCVSOutput);  // VTK's normal, two-sided"
-        code = _chunk("phong_fs", mode=key.shading, normal=normal, lights=_lights_code(key, gouraud=False),
-                      shadows=_shadow_code(key), spec_mask=_spec_mask(key, ("S",)), spec_setup=_spec_setup(key),
-                      combine=_combine(key), finish=finish)
-    reps.append(Replacement("fragment", "//VTK::Light::Impl", code.rstrip("\n"), replace_first=False))
-    # post-replacements: react to what VTK emitted
-    reps.append(Replacement("fragment", "vec4(ambientColor + diffuseColor, opacity)",
-                            "vec4(ambientColor + diffuseColor, opacity)\n#define LM_UNLIT 1\n", replace_first=False))
-    reps.append(Replacement("fragment", "in vec4 vertexVCGSOutput;", "in vec4 vertexVCGSOutput;\n#define LM_GS 1",
-                            replace_first=False))
-    reps.append(Replacement("fragment", "uniform float edgeOpacity;", "uniform float edgeOpacity;\n#define LM_EDGES 1",
-                            replace_first=False))
-    if key.shadows:
-        reps.append(Replacement("fragment", "vec2 calcShadow(", "#define LM_SHADOWS 1\nvec2 calcShadow(",
-                                replace_first=False))
-    return {"replacements": reps, "uniforms": {"vertex": vs_u, "fragment": fs_u}}
+    defs = defines(key)
+    subs = {"defines": _define_lines(defs), "lights": _lights_code(key, defs), "mode": key.shading}
+    reps = [Replacement(p.stage, p.tag, _resolve(p.code(subs), defs), p.replace_first)
+            for p in _PARTS if not p.when or _evaluate(p.when, defs)]
+    return {"replacements": reps, "uniforms": _uniforms(key, defs)}
 
 
 def glsl(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, color_space: str = "srgb") -> dict:

@@ -7,5 +7,9 @@
 //VTK::Color::Impl
 #undef diffuseIntensity
 #undef diffuseColorUniform
-  vec3 lm_c = (diffuseColor.r < 0.0) ? vec3(1.0) : ${c};
+#ifdef LM_LINEAR
+  vec3 lm_c = (diffuseColor.r < 0.0) ? vec3(1.0) : lm_srgb_to_linear(diffuseColor);
+#else
+  vec3 lm_c = (diffuseColor.r < 0.0) ? vec3(1.0) : diffuseColor;
+#endif
   diffuseColor = diffuseIntensity * ((diffuseColor.r < 0.0) ? diffuseColorUniform : diffuseColor);

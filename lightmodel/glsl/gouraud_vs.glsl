@@ -10,5 +10,14 @@
   vec3 Sb = vec3(0.0);
   vec3 L;
   float NdotL;
-${spec_setup}${lights}
-${spec_mask}${outputs}
+#include <specular_setup>
+${lights}
+#include <specular_mask>
+#ifdef LM_DIFFUSE
+  lm_DfVSOutput = Df;
+  lm_DbVSOutput = Db;
+#endif
+#ifdef LM_SPECULAR
+  lm_SfVSOutput = Sf;
+  lm_SbVSOutput = Sb;
+#endif

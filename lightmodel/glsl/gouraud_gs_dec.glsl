@@ -1,0 +1,13 @@
+//VTK::Light::Dec
+#ifdef LM_DIFFUSE
+in vec3 lm_DfVSOutput[];
+out vec3 lm_DfGSOutput;
+in vec3 lm_DbVSOutput[];
+out vec3 lm_DbGSOutput;
+#endif
+#ifdef LM_SPECULAR
+in vec3 lm_SfVSOutput[];
+out vec3 lm_SfGSOutput;
+in vec3 lm_SbVSOutput[];
+out vec3 lm_SbGSOutput;
+#endif

@@ -1,0 +1,42 @@
+//VTK::Light::Dec
+// lightmodel
+${defines}
+#include <common>
+#ifndef LM_SHADING_GOURAUD
+#ifdef LM_SPECULAR
+#include <specular>
+#endif
+#if LM_N_FO > 0
+#include <falloff>
+#endif
+#endif
+#ifdef LM_LINEAR
+#include <color_space>
+#endif
+#if defined(LM_SHADING_GOURAUD) && defined(LM_DIFFUSE)
+// Gouraud's per-vertex sums, through VTK's geometry shader where it has one (LM_GS)
+#ifdef LM_GS
+in vec3 lm_DfGSOutput;
+#define lm_Df lm_DfGSOutput
+in vec3 lm_DbGSOutput;
+#define lm_Db lm_DbGSOutput
+#else
+in vec3 lm_DfVSOutput;
+#define lm_Df lm_DfVSOutput
+in vec3 lm_DbVSOutput;
+#define lm_Db lm_DbVSOutput
+#endif
+#endif
+#if defined(LM_SHADING_GOURAUD) && defined(LM_SPECULAR)
+#ifdef LM_GS
+in vec3 lm_SfGSOutput;
+#define lm_Sf lm_SfGSOutput
+in vec3 lm_SbGSOutput;
+#define lm_Sb lm_SbGSOutput
+#else
+in vec3 lm_SfVSOutput;
+#define lm_Sf lm_SfVSOutput
+in vec3 lm_SbVSOutput;
+#define lm_Sb lm_SbVSOutput
+#endif
+#endif

@@ -1,0 +1,5 @@
+#ifdef LM_SHADING_GOURAUD
+#include <gouraud_fs>
+#else
+#include <phong_fs>
+#endif
