@@ -11,18 +11,28 @@ VariantKey
     intensity) only changes uniforms.
 variant_key
     The key of a material, lights and shading mode.
+defines
+    The key as the templates see it: ``#define LM_...`` names and counts.
 assemble, glsl
     The shader replacements of a key, assembled from the templates in
     ``lightmodel/glsl``; :func:`glsl` returns them as readable sources
     (exported as ``lightmodel.glsl``).
-uniform_values
-    The values of a variant's uniforms that depend on the material and lights
-    only (the view-dependent ones are computed per render by the backend).
+UNIFORMS, uniform_values
+    The custom uniforms (name, type, stage, when a variant has them), and the
+    values of those that depend on the material and lights only (the
+    view-dependent ones are computed per render by the backend).
 
 Design (after three.js's shader chunks): a program is built
-per *lighting shape*. Light counts and kinds are literal constants, code for a
-term exists only if the term can be non-zero (no specular code, no ``exp`` or
-``log``, when every ks·Ls·intensity is zero), and every value is a uniform.
+per *lighting shape*. The key becomes ``#define``s (:func:`defines`); the
+templates hold all the GLSL, every branch under ``#if`` on those names, and
+Python fills only names and counts (``${name}``), expands ``#include <chunk>``
+and repeats the light block per light array (per light, unrolled). The
+conditionals on the key's names are evaluated at assembly, so code for a term
+exists only if the term can be non-zero (no specular code, no ``exp`` or
+``log``, when every ks·Ls·intensity is zero); those on what VTK emitted
+(``LM_UNLIT``, ``LM_GS``, ...) are left to the GLSL compiler. Every value is a
+uniform, and :data:`UNIFORMS` declares them with conditions on the same
+defines.
 
 The GLSL mirrors :func:`lightmodel.shade` term by term with the same names:
 ``N``, ``L``, ``V``, ``R``, ``D`` (Σ Ld·i·f·max(N·L, 0)), ``S`` (Σ Ls·i·f·spec),
@@ -54,18 +64,20 @@ from __future__ import annotations
 
 import dataclasses
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from pathlib import Path
 from string import Template
+from typing import Any, TypedDict
 
 import numpy as np
 
 from .options import COLOR_SPACES, DRAWN_SHADINGS, check_choice
-from .scene import AmbientLight, as_lights, as_material
+from .scene import AmbientLight, Light, Material, as_lights, as_material
 
-__all__ = ["VariantKey", "variant_key", "plan", "contributing_lights", "assemble", "glsl", "uniform_values", "SHADINGS",
-           "Replacement", "COLOR_SPACES", "LIGHT_KINDS", "LAYOUT", "light_groups", "light_uniform"]
+__all__ = ["VariantKey", "variant_key", "plan", "contributing_lights", "defines", "DEFINE_NAMES", "assemble",
+           "Assembly", "glsl", "uniform_values", "UNIFORMS", "Uniform", "SHADINGS", "Replacement", "COLOR_SPACES",
+           "LIGHT_KINDS", "LAYOUT", "light_groups", "light_uniform"]
 
 #: The shading modes the shader backend implements (``"vtk"``: per fragment with VTK's own normal).
 SHADINGS = DRAWN_SHADINGS
@@ -74,6 +86,15 @@ SHADINGS = DRAWN_SHADINGS
 LIGHT_KINDS = ("point", "spot", "directional")
 
 _GLSL_DIR = Path(__file__).with_name("glsl")
+
+#: An RGB triple (plain floats: this runs per update, where NumPy's overhead on 3 elements dominates).
+RGB = tuple[float, ...]
+#: A contributing light: (light, Ld·i, Ls·i, its position in the scene's lights).
+_Used = tuple[Light, RGB, RGB, int]
+#: What _scene_lights finds: the contributing lights, Σ La·i and (ka, kd, ks) in the lighting colour space.
+_Plan = tuple[list[_Used], RGB, tuple[RGB, RGB, RGB]]
+#: Uniform values by name: floats, RGB tuples, light arrays (n, 4, 4) as [matrix, column, row].
+Values = dict[str, Any]
 
 #: Loop styles: "unrolled" writes each light out; "loop" uses one fixed-count
 #: loop per light kind over arrays built from the per-light uniforms.
@@ -136,18 +157,18 @@ class VariantKey:
     """
 
     shading: str
-    lights: tuple
+    lights: tuple[str, ...]
     ambient: bool
     diffuse: bool
     specular: bool
     loop: str = DEFAULT_LOOP
     shared_colour: bool = True
-    attenuated: tuple = ()
+    attenuated: tuple[int, ...] = ()
     color_space: str = "srgb"
     vtk_material: bool = False
-    shadows: tuple = ()
+    shadows: tuple[int, ...] = ()
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.shading not in SHADINGS:
             raise ValueError(f"shading must be one of {', '.join(map(repr, SHADINGS))}, got {self.shading!r}")
         if self.loop not in LOOPS:
@@ -177,30 +198,30 @@ class VariantKey:
 
 
 @lru_cache(maxsize=1024)
-def _decoded(rgb: tuple) -> tuple:
+def _decoded(rgb: tuple[float, ...]) -> RGB:
     """sRGB display values -> linear light, clipped to [0, 1] (as ``lightmodel.model``'s linear path)."""
     from .color import srgb_to_linear
 
     return tuple(float(c) for c in np.clip(srgb_to_linear(np.asarray(rgb, dtype=float)), 0.0, 1.0))
 
 
-def _check_color_space(color_space):
+def _check_color_space(color_space: str) -> None:
     check_choice(color_space, "color_space", COLOR_SPACES)
 
 
-def _in_space(material, color_space):
+def _in_space(material: Material, color_space: str) -> tuple[RGB, RGB, RGB]:
     """The material's coefficients (ka, kd, ks) in the colour space lighting happens in."""
     if color_space == "linear":
         return _decoded(material.ka), _decoded(material.kd), _decoded(material.ks)
     return material.ka, material.kd, material.ks
 
 
-def _varying_attenuation(light) -> bool:
+def _varying_attenuation(light: Light) -> bool:
     att = getattr(light, "attenuation", None)
     return att is not None and (att[1] != 0.0 or att[2] != 0.0)
 
 
-def _scene_lights(material, lights, color_space="srgb"):
+def _scene_lights(material: Material, lights: Sequence[Light], color_space: str = "srgb") -> _Plan:
     """The lights that contribute diffuse or specular light, with their folded colours.
 
     Returns a list of ``(light, Ld·i, Ls·i, position in lights)`` (RGB tuples; decoded from sRGB
@@ -213,7 +234,7 @@ def _scene_lights(material, lights, color_space="srgb"):
     linear = color_space == "linear"
     coeffs = _in_space(material, color_space)
     _, kd, ks = coeffs
-    out = []
+    out: list[_Used] = []
     la = [0.0, 0.0, 0.0]
     for n, light in enumerate(lights):
         i = light.intensity
@@ -233,16 +254,17 @@ def _scene_lights(material, lights, color_space="srgb"):
     return out, tuple(la), coeffs
 
 
-def contributing_lights(material, lights) -> list:
+def contributing_lights(material: Material, lights: Light | Sequence[Light]) -> list[Light]:
     """The point, spot and directional lights that add diffuse or specular light, in order.
 
-    Their uniforms are numbered by position in this list (``lm_light{i}_...``).
+    Their positions in this list are their indices in the key's ``lights`` (see :func:`light_groups`).
     """
     return [light for light, *_ in _scene_lights(as_material(material), as_lights(lights))[0]]
 
 
-def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP,
-                color_space: str = "srgb", vtk_material: bool = False, shadow_index=None) -> VariantKey:
+def variant_key(material: Material, lights: Light | Sequence[Light], shading: str = "phong", *,
+                loop: str = DEFAULT_LOOP, color_space: str = "srgb", vtk_material: bool = False,
+                shadow_index: Sequence[int | None] | None = None) -> VariantKey:
     """The variant a material, lights and shading mode need.
 
     Parameters
@@ -270,11 +292,12 @@ def variant_key(material, lights, shading: str = "phong", *, loop: str = DEFAULT
                 shadow_index=shadow_index)[0]
 
 
-def _key_of(plan, shading, loop, color_space="srgb", vtk_material=False, shadow_index=None) -> VariantKey:
+def _key_of(plan: _Plan, shading: str, loop: str, color_space: str = "srgb", vtk_material: bool = False,
+            shadow_index: Sequence[int | None] | None = None) -> VariantKey:
     used, la, (ka, kd, ks) = plan
-    shadows = ()
+    shadows: tuple[int, ...] = ()
     if shadow_index is not None and shading != "gouraud":
-        shadows = tuple(int(shadow_index[n]) if shadow_index[n] is not None else -1 for *_, n in used)
+        shadows = tuple(-1 if (j := shadow_index[n]) is None else int(j) for *_, n in used)
         if not any(j >= 0 for j in shadows):
             shadows = ()
     return VariantKey(
@@ -293,8 +316,9 @@ def _key_of(plan, shading, loop, color_space="srgb", vtk_material=False, shadow_
     )
 
 
-def plan(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, color_space: str = "srgb",
-         vtk_material: bool = False, shadow_index=None):
+def plan(material: Material, lights: Light | Sequence[Light], shading: str = "phong", *, loop: str = DEFAULT_LOOP,
+         color_space: str = "srgb", vtk_material: bool = False,
+         shadow_index: Sequence[int | None] | None = None) -> tuple[VariantKey, Values, list[Light]]:
     """Key, static uniform values and contributing lights in one pass (what ``update`` needs).
 
     Parameters
@@ -329,20 +353,20 @@ def plan(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, 
     return key, _values_of(material, p, key), [light for light, *_ in p[0]]
 
 
-def uniform_values(material, lights, key: VariantKey) -> dict:
+def uniform_values(material: Material, lights: Light | Sequence[Light], key: VariantKey) -> Values:
     """Uniform values that follow from the material and lights alone.
 
-    Light vectors (``lm_light{i}_vec``: the position, or the unit vector
-    towards the light, in view coordinates), spot axes (``lm_light{i}_axis``),
-    the normal matrix and the projection flag change with the camera and are
-    set per render by the backend; everything else is here (in the key's
-    colour space). The caller uploads only the names the
-    variant declares (see :func:`assemble`).
+    Light vectors (column 0 of the light arrays: the position, or the unit
+    vector towards the light, in view coordinates), spot axes, the normal
+    matrix, the mirror and projection flags change with the camera and are set
+    per render by the backend (``per_render`` in :data:`UNIFORMS`); everything
+    else is here (in the key's colour space). The caller uploads only the names
+    the variant declares (see :func:`assemble`).
 
     Returns
     -------
     dict
-        name -> float or 3-tuple.
+        name -> float, 3-tuple or light array (see :data:`LAYOUT`).
     """
     return _values_of(material, _scene_lights(as_material(material), as_lights(lights), key.color_space), key)
 
@@ -362,19 +386,20 @@ def uniform_values(material, lights, key: VariantKey) -> dict:
 LAYOUT = {"dir": ("directional", 1), "pt": ("point", 1), "fo": ("fall-off", 2)}
 
 
-def light_groups(key: VariantKey) -> dict:
+def light_groups(key: VariantKey) -> dict[str, list[int]]:
     """The lights of a variant by uniform array: ``{"dir": [i, ...], "pt": [...], "fo": [...]}``
     (indices into ``key.lights``, in order; see :data:`LAYOUT`)."""
-    groups: dict = {"dir": [], "pt": [], "fo": []}
+    groups: dict[str, list[int]] = {"dir": [], "pt": [], "fo": []}
     for i, kind in enumerate(key.lights):
         groups["dir" if kind == "directional" else "fo" if key.falloff(i) else "pt"].append(i)
     return groups
 
 
-def _values_of(material, plan, key) -> dict:
+def _values_of(material: Material, plan: _Plan, key: VariantKey) -> Values:
+    """The static values of :data:`UNIFORMS` (those not ``per_render``); the light arrays with
+    their per-render columns (light vectors, spot axes) left zero."""
     used, la, (ka, kd, ks) = plan
-    vals = {
-        "lm_ka": tuple(ka),
+    vals: Values = {
         "lm_kd": tuple(kd),
         "lm_ks": tuple(ks),
         "lm_La": la,
@@ -401,13 +426,13 @@ def _values_of(material, plan, key) -> dict:
     return vals
 
 
-def light_uniform(values: dict, key: VariantKey, i: int) -> dict:
+def light_uniform(values: Values, key: VariantKey, i: int) -> dict[str, tuple[float, ...]]:
     """Light ``i``'s static values as the shader sees them: ``Ld``, ``Ls`` and, with fall-off,
     ``att`` and ``cone`` (cos(cone angle), exponent; (-2, 0) without a cone)."""
     for group, idx in light_groups(key).items():
         if i in idx:
             m = values[f"lm_{group}"][idx.index(i) * LAYOUT[group][1]]
-            out = {"Ld": tuple(m[1, :3]), "Ls": tuple(m[2, :3])}
+            out: dict[str, tuple[float, ...]] = {"Ld": tuple(m[1, :3]), "Ls": tuple(m[2, :3])}
             if group == "fo":
                 out.update(att=tuple(m[3, :3]), cone=(m[0, 3], m[1, 3]))
             return out
@@ -773,7 +798,14 @@ def _lights_code(key: VariantKey, defs: Mapping[str, int | str]) -> str:
     return "".join(blocks).rstrip("\n")
 
 
-def assemble(key: VariantKey) -> dict:
+class Assembly(TypedDict):
+    """What :func:`assemble` returns."""
+
+    replacements: list[Replacement]
+    uniforms: dict[str, dict[str, str]]
+
+
+def assemble(key: VariantKey) -> Assembly:
     """The replacements and uniforms of a variant.
 
     Returns
@@ -788,7 +820,8 @@ def assemble(key: VariantKey) -> dict:
     every branch under ``#if`` on the key's :func:`defines`; Python fills only
     names and counts (``${name}``), expands ``#include <chunk>`` lines and
     repeats the light block per array (per light, unrolled). The defines are
-    written at the top of each stage's ``//VTK::Light::Dec``, and the
+    written at the top of each stage's ``//VTK::Light::Dec`` (in VTK's
+    templates before every other tag lightmodel uses), and the
     conditionals that test them alone are evaluated here (:func:`_resolve`),
     so the source holds only this variant's code (no specular code, no
     ``exp`` or ``log``, when there is no specular term); the conditionals on
@@ -825,13 +858,14 @@ def assemble(key: VariantKey) -> dict:
       pass (``LM_SHADOWS``: its ``calcShadow``).
     """
     defs = defines(key)
-    subs = {"defines": _define_lines(defs), "lights": _lights_code(key, defs), "mode": key.shading}
+    subs: dict[str, object] = {"defines": _define_lines(defs), "lights": _lights_code(key, defs), "mode": key.shading}
     reps = [Replacement(p.stage, p.tag, _resolve(p.code(subs), defs), p.replace_first)
             for p in _PARTS if not p.when or _evaluate(p.when, defs)]
     return {"replacements": reps, "uniforms": _uniforms(key, defs)}
 
 
-def glsl(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, color_space: str = "srgb") -> dict:
+def glsl(material: Material, lights: Light | Sequence[Light], shading: str = "phong", *, loop: str = DEFAULT_LOOP,
+         color_space: str = "srgb") -> dict[str, Any]:
     """The GLSL lightmodel adds to VTK's shaders for a scene, readable.
 
     Parameters
@@ -861,7 +895,7 @@ def glsl(material, lights, shading: str = "phong", *, loop: str = DEFAULT_LOOP, 
     """
     key = variant_key(material, lights, shading, loop=loop, color_space=color_space)
     a = assemble(key)
-    out = {"key": key}
+    out: dict[str, Any] = {"key": key}
     for stage in ("vertex", "fragment", "geometry"):
         blocks = []
         decl = a["uniforms"].get(stage, {})

@@ -90,6 +90,8 @@ from __future__ import annotations
 import re
 import warnings
 import weakref
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -97,9 +99,21 @@ from ..frames import has_camera_lights, lights_in_world
 from ..options import COLOR_SPACES, check_choice
 from ..plumbing import mapper_input
 from ..safemath import unit
-from ..scene import Material, PointLight, SpotLight, as_lights, as_material
+from ..scene import Light, Material, PointLight, SpotLight, as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
-from ..variants import DEFAULT_LOOP, LAYOUT, SHADINGS, assemble, light_groups, plan, uniform_values
+from ..variants import (
+    DEFAULT_LOOP,
+    LAYOUT,
+    SHADINGS,
+    UNIFORMS,
+    Replacement,
+    Values,
+    VariantKey,
+    assemble,
+    light_groups,
+    plan,
+    uniform_values,
+)
 from . import BackendUnavailable
 
 __all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_replacements", "FEATURE",
@@ -109,10 +123,12 @@ __all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_repl
 FEATURE = "lightmodel"
 
 _VTK_FLAT, _VTK_GOURAUD, _VTK_PBR = 0, 1, 3
+#: The light arrays (see lightmodel.variants.LAYOUT): completed with their per-render columns before a render.
+_LIGHT_ARRAYS = tuple(u.name for u in UNIFORMS if u.type == "mat4[]")
 
 
 # --------------------------------------------------------------------------- replacements
-def add_replacement(actor, stage: str, tag: str, code: str, replace_first: bool = True) -> None:
+def add_replacement(actor: Any, stage: str, tag: str, code: str, replace_first: bool = True) -> None:
     """Register one shader replacement owned by lightmodel.
 
     Uses pyvista's registry when the actor has one (conflicts with other
@@ -128,7 +144,7 @@ def add_replacement(actor, stage: str, tag: str, code: str, replace_first: bool 
     add(tag, replace_first, code, False)
 
 
-def clear_replacements(actor, replacements) -> None:
+def clear_replacements(actor: Any, replacements: Iterable[Replacement]) -> None:
     """Remove lightmodel's replacements only (others' are kept)."""
     if hasattr(actor, "clear_shader_replacements"):
         actor.clear_shader_replacements(_feature_name=FEATURE)
@@ -148,13 +164,15 @@ class _ErrorWatch:
     each backend reads the messages that arrived during its own renders.
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.messages: list[str] = []
         self.count = 0  # messages ever seen (index base of self.messages)
-        self._tag = None
+        self._tag: int | None = None
         self._users = 0
+        self._window: Any = None
+        self._callback: Callable[..., None] | None = None
 
-    def acquire(self):
+    def acquire(self) -> None:
         import vtk
 
         self._users += 1
@@ -162,7 +180,7 @@ class _ErrorWatch:
             ow = vtk.vtkOutputWindow.GetInstance()
 
             @vtk.calldata_type(vtk.VTK_STRING)
-            def on_error(_obj, _event, text):
+            def on_error(_obj: Any, _event: str, text: str) -> None:
                 self.messages.append(str(text))
                 self.count += 1
                 if len(self.messages) > 200:
@@ -172,7 +190,7 @@ class _ErrorWatch:
             self._window = ow
             self._tag = ow.AddObserver("ErrorEvent", on_error)
 
-    def release(self):
+    def release(self) -> None:
         self._users -= 1
         if self._users <= 0 and self._tag is not None:
             self._window.RemoveObserver(self._tag)
@@ -188,7 +206,7 @@ class _ErrorWatch:
 _WATCH = _ErrorWatch()
 
 
-def _address(obj) -> str:
+def _address(obj: Any) -> str:
     m = re.search(r"0x[0-9a-fA-F]+", obj.GetAddressAsString("vtkObject"))
     return m.group(0).lower() if m else ""
 
@@ -206,7 +224,7 @@ _MAPPERS = ("vtkOpenGLPolyDataMapper", "vtkDataSetMapper", "vtkCompositePolyData
             "vtkCompositePolyDataMapper2")
 
 
-def unsupported_kind(actor) -> str | None:
+def unsupported_kind(actor: Any) -> str | None:
     """What makes an actor a kind lightmodel leaves to VTK (PBR, other mappers), or None.
 
     These are drawn exactly as VTK draws them: :func:`lightmodel.apply` warns once,
@@ -228,7 +246,7 @@ def unsupported_kind(actor) -> str | None:
     return None
 
 
-def _has_point_normals(mapper) -> bool:
+def _has_point_normals(mapper: Any) -> bool:
     data = mapper_input(mapper)
     if data is None:
         return False
@@ -244,7 +262,7 @@ def _has_point_normals(mapper) -> bool:
     return data.GetPointData() is not None and data.GetPointData().GetNormals() is not None
 
 
-def _vtk_light_on(renderer) -> bool:
+def _vtk_light_on(renderer: Any) -> bool:
     lights = renderer.GetLights()
     n = lights.GetNumberOfItems()
     return any(lights.GetItemAsObject(i).GetSwitch() for i in range(n)) or (
@@ -260,7 +278,7 @@ UNIFORM_RESERVE = 512
 _LIMITS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def uniform_limit(renderer, stage: str = "fragment") -> tuple[int, str]:
+def uniform_limit(renderer: Any, stage: str = "fragment") -> tuple[int, str]:
     """How many uniform components a ``stage`` shader may declare in ``renderer``'s window.
 
     Returns ``(components, where)``: the context's own limit once the window has
@@ -280,7 +298,7 @@ def uniform_limit(renderer, stage: str = "fragment") -> tuple[int, str]:
     return cached[stage], f"this context's {name}"
 
 
-def check_light_limit(key, renderer) -> None:
+def check_light_limit(key: VariantKey, renderer: Any) -> None:
     """Refuse a variant whose light arrays do not fit the context's uniform components.
 
     Each light is one mat4 (16 components), a light with fall-off two; the
@@ -296,7 +314,7 @@ def check_light_limit(key, renderer) -> None:
             "directional lights (half as many with fall-off) per actor on the shader backend")
 
 
-def _check_actor(actor, renderer, shading: str, own_lights: bool = False):
+def _check_actor(actor: Any, renderer: Any, shading: str, own_lights: bool = False) -> Any:
     """Raise BackendUnavailable with the reason when the shader path cannot work."""
     import vtk
 
@@ -327,7 +345,7 @@ def _check_actor(actor, renderer, shading: str, own_lights: bool = False):
     return mapper
 
 
-def _normals_mapper(user):
+def _normals_mapper(user: Any) -> Any:
     """A polydata mapper drawing the user's data with point normals computed as pyvista's
     ``smooth_shading`` computes them, through a pipeline (it follows the user's mesh); every
     mapper setting (scalars, lookup table, range) copied from the user's mapper."""
@@ -349,7 +367,7 @@ def _normals_mapper(user):
     return internal
 
 
-def _poly_mapper(mapper):
+def _poly_mapper(mapper: Any) -> Any:
     """The mapper whose shader programs draw (a vtkDataSetMapper's is made at its first render)."""
     if mapper.GetClassName() == "vtkDataSetMapper":
         return mapper.GetPolyDataMapper()
@@ -420,9 +438,10 @@ class ShaderBackend:
     name = "shader"
     shadings = SHADINGS
 
-    def __init__(self, actor, renderer, material, lights, shading="vtk", *, on_failure=None,
+    def __init__(self, actor: Any, renderer: Any, material: Material, lights: Light | Sequence[Light],
+                 shading: str = "vtk", *, on_failure: Callable[[str], object] | None = None,
                  loop: str = DEFAULT_LOOP, color_space: str = "srgb", vtk_material: bool = False,
-                 shadow_index=None, own_lights: bool = True):
+                 shadow_index: Sequence[int | None] | None = None, own_lights: bool = True) -> None:
         material = as_material(material)
         lights = as_lights(lights)
         check_choice(color_space, "color_space", COLOR_SPACES)
@@ -438,14 +457,21 @@ class ShaderBackend:
         self.shadow_index = shadow_index
         self.attached = False
         self.failed = False
-        self._reps = []
-        self._uniform_names = {"vertex": set(), "fragment": set()}
-        self._values = {}  # name -> last value set (unchanged values are not set again)
-        self._view_state = None
-        self._lights_state = None
-        self._observers = []
-        self._poly = None
-        self._poly_tag = None
+        self._reps: list[Replacement] = []
+        self._uniform_names: dict[str, set[str]] = {"vertex": set(), "fragment": set()}
+        self._values: dict[str, object] = {}  # name -> last value set (unchanged values are not set again)
+        self._view_state: tuple[object, ...] | None = None
+        self._lights_state: list[Light] | None = None
+        self._observers: list[tuple[Any, int]] = []
+        self._poly: Any = None
+        self._poly_tag: int | None = None
+        self.key: VariantKey
+        self.material: Material
+        self.lights: tuple[Light, ...]
+        self._decl: dict[str, dict[str, str]] = {}
+        self._used: list[Light] = []
+        self._camera_lights = False
+        self._light_arrays: Values = {}
         self._programs: dict = {}
         self._watch_mark = 0
         prop = actor.GetProperty()
@@ -463,7 +489,7 @@ class ShaderBackend:
             raise
         self.attached = True
 
-    def _ensure_normals(self, shading):
+    def _ensure_normals(self, shading: str) -> None:
         """Phong and Gouraud interpolate point normals: where the mesh has none they are computed
         once, on an internal copy drawn through an internal mapper (the user's mesh and mapper are
         untouched; ``lm.lighting_of(actor).user_mapper`` is the user's)."""
@@ -492,8 +518,9 @@ class ShaderBackend:
     def compilations(self) -> int:
         return len(self._programs)
 
-    def update(self, material, lights, shading=None, *, color_space=None, vtk_material=None,
-               shadow_index=None) -> None:
+    def update(self, material: Material, lights: Light | Sequence[Light], shading: str | None = None, *,
+               color_space: str | None = None, vtk_material: bool | None = None,
+               shadow_index: Sequence[int | None] | None = None) -> None:
         """Apply new values in place: uniforms only, unless the structure changed.
 
         Parameters
@@ -520,12 +547,11 @@ class ShaderBackend:
         if key == self.key:
             self.material, self.lights = material, lights
             self._set_used(used)
-            arrays = ("lm_dir", "lm_pt", "lm_fo")
             for name, v in values.items():
-                if name not in arrays:
+                if name not in _LIGHT_ARRAYS:
                     self._set(name, v)
             # the light arrays: completed with the view-dependent columns before the next render
-            self._light_arrays = {name: v for name, v in values.items() if name in arrays}
+            self._light_arrays = {name: v for name, v in values.items() if name in _LIGHT_ARRAYS}
             self._lights_state = None
             return
         was = (self.material, self.lights, self.key.shading)
@@ -545,11 +571,11 @@ class ShaderBackend:
         self.attached = False
 
     # ------------------------------------------------------------------ install
-    def _set_used(self, used):
+    def _set_used(self, used: list[Light]) -> None:
         self._used = used  # numbered as in the key
         self._camera_lights = has_camera_lights(used)
 
-    def _plan(self, material, lights, shading):
+    def _plan(self, material: Material, lights: tuple[Light, ...], shading: str) -> tuple[VariantKey, Values, list[Light]]:
         vtk_material = self.vtk_material and shading != "gouraud" and self.color_space == "srgb"
         back = self.actor.GetBackfaceProperty()
         if vtk_material and back is not None:
@@ -563,7 +589,7 @@ class ShaderBackend:
         return plan(material, lights, shading, loop=self.loop, color_space=self.color_space,
                     vtk_material=vtk_material, shadow_index=self.shadow_index)
 
-    def _install(self, material, lights, shading):
+    def _install(self, material: Material, lights: tuple[Light, ...], shading: str) -> None:
         key, _, used = self._plan(material, lights, shading)
         check_light_limit(key, self.renderer)
         self.material, self.lights = material, lights
@@ -588,7 +614,7 @@ class ShaderBackend:
         except ValueError as exc:
             raise BackendUnavailable(f"another shader feature on this actor conflicts with lightmodel: {exc}") from exc
 
-    def _uninstall(self):
+    def _uninstall(self) -> None:
         if self._reps:
             clear_replacements(self.actor, self._reps)
             self._reps = []
@@ -601,7 +627,7 @@ class ShaderBackend:
         self._view_state = None
         self._lights_state = None
 
-    def _teardown(self):
+    def _teardown(self) -> None:
         self._uninstall()
         for obj, tag in self._observers:
             obj.RemoveObserver(tag)
@@ -623,11 +649,11 @@ class ShaderBackend:
             self._watching = False
 
     # ------------------------------------------------------------------ uniforms
-    def _uniforms(self, stage):
+    def _uniforms(self, stage: str) -> Any:
         sp = self.actor.GetShaderProperty()
         return sp.GetVertexCustomUniforms() if stage == "vertex" else sp.GetFragmentCustomUniforms()
 
-    def _set(self, name, value):
+    def _set(self, name: str, value: Any) -> None:
         if isinstance(value, np.ndarray):
             # a light array: (n, 4, 4) as [matrix, column, row], uploaded column-major as GLSL reads it
             value = tuple(value.ravel().tolist()) if value.ndim == 3 else tuple(value.tolist())
@@ -651,11 +677,11 @@ class ShaderBackend:
                 u.SetUniformi(name, int(value))
             self._uniform_names[stage].add(name)
 
-    def _set_static_uniforms(self, initial=False):
+    def _set_static_uniforms(self, initial: bool = False) -> None:
         vals = uniform_values(self.material, self.lights, self.key)
         for name, v in vals.items():
             self._set(name, v)
-        self._light_arrays = {name: v for name, v in vals.items() if name in ("lm_dir", "lm_pt", "lm_fo")}
+        self._light_arrays = {name: v for name, v in vals.items() if name in _LIGHT_ARRAYS}
         self._lights_state = None  # the arrays' per-render columns are filled before the next render
         if initial:  # declare the per-render ones with placeholder values
             for stage in ("vertex", "fragment"):
@@ -663,7 +689,7 @@ class ShaderBackend:
                     if name not in self._uniform_names[stage]:
                         self._set(name, {"vec3": (0.0, 0.0, 0.0), "vec2": (0.0, 0.0)}.get(typ, 0))
 
-    def _set_view_uniforms(self, renderer):
+    def _set_view_uniforms(self, renderer: Any) -> None:
         """Light vectors (and spot axes) in view coordinates, the normal matrix and the projection flag.
 
         Recomputed only for what changed since the last render: the camera and
@@ -716,15 +742,15 @@ class ShaderBackend:
         self._set("lm_parallel", 1 if parallel else 0)
 
     # ------------------------------------------------------------------ observers
-    def _observe(self):
+    def _observe(self) -> None:
         me = weakref.ref(self)
 
-        def start(obj, _event):
+        def start(obj: Any, _event: str) -> None:
             b = me()
             if b is not None and b.attached:
                 b._on_start(obj)
 
-        def end(obj, _event):
+        def end(obj: Any, _event: str) -> None:
             b = me()
             if b is not None and b.attached:
                 b._on_end(obj)
@@ -736,7 +762,7 @@ class ShaderBackend:
                 self._observers.append((win, win.AddObserver("EndEvent", end)))
         self._hook_poly_mapper()
 
-    def _hook_poly_mapper(self):
+    def _hook_poly_mapper(self) -> None:
         if self._poly is not None:
             return
         poly = _poly_mapper(self.mapper)
@@ -747,7 +773,7 @@ class ShaderBackend:
         me = weakref.ref(self)
 
         @vtk.calldata_type(vtk.VTK_OBJECT)
-        def on_shader(_obj, _event, program):
+        def on_shader(_obj: Any, _event: str, program: Any) -> None:
             b = me()
             if b is not None and program is not None:
                 b._programs.setdefault(_address(program), program.GetHandle())
@@ -756,11 +782,11 @@ class ShaderBackend:
         self._poly_address = _address(poly)
         self._poly_tag = poly.AddObserver(vtk.vtkCommand.UpdateShaderEvent, on_shader)
 
-    def _on_start(self, renderer):
+    def _on_start(self, renderer: Any) -> None:
         self._watch_mark = _WATCH.count
         self._set_view_uniforms(renderer)
 
-    def _on_end(self, window):
+    def _on_end(self, window: Any) -> None:
         self._hook_poly_mapper()
         if self._poly is None or self.failed:
             return

@@ -1,4 +1,6 @@
 //VTK::Light::Dec
+// lightmodel: Gouraud's per-vertex sums, passed through VTK's geometry shader
+${defines}
 #ifdef LM_DIFFUSE
 in vec3 lm_DfVSOutput[];
 out vec3 lm_DfGSOutput;
