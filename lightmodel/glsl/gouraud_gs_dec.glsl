@@ -1,0 +1,15 @@
+//VTK::Light::Dec
+// lightmodel: Gouraud's per-vertex sums, passed through VTK's geometry shader
+${defines}
+#ifdef LM_DIFFUSE
+in vec3 lm_DfVSOutput[];
+out vec3 lm_DfGSOutput;
+in vec3 lm_DbVSOutput[];
+out vec3 lm_DbGSOutput;
+#endif
+#ifdef LM_SPECULAR
+in vec3 lm_SfVSOutput[];
+out vec3 lm_SfGSOutput;
+in vec3 lm_SbVSOutput[];
+out vec3 lm_SbGSOutput;
+#endif
