@@ -348,17 +348,27 @@ mesh = pv.Sphere(theta_resolution=res, phi_resolution=res)
 pl = pv.Plotter(off_screen=True, window_size=(800, 600), lighting="light_kit" if kit else "none")
 if not kit:
     pl.add_light(pv.Light(position=(0, 0, 5), light_type="scene light"))  # keeps VTK's lit path
-actor = pl.add_mesh(mesh, smooth_shading=shading != "flat", color="tan", specular=0.4, specular_power=30)
+if mode == "vtk-colours":  # VTK showing per-vertex colours that change on every move, as the backend's do
+    colours = np.zeros((mesh.n_points, 3), np.uint8)
+    mesh.point_data["c"] = colours
+    actor = pl.add_mesh(mesh, scalars="c", rgb=True, lighting=False)
+    varr = mesh.point_data.GetArray("c")
+else:
+    actor = pl.add_mesh(mesh, smooth_shading=shading != "flat", color="tan", specular=0.4, specular_power=30)
 lights = None if kit else [lm.AmbientLight(0.1)] + [
     lm.PointLight((3.0 * np.cos(a), 2.0, 3.0 * np.sin(a)), intensity=0.4) for a in np.linspace(0, 5, 4)]
 if mode == "numpy":
     lm.apply(actor, None, lights, shading=shading, backend="numpy")
 pl.ren_win.Render()
+first = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 times = []
 for k in range(moves):
     pl.camera.azimuth = 3.0
+    if mode == "vtk-colours":
+        colours[:] = k % 256
+        varr.Modified()
     t0 = time.perf_counter(); pl.ren_win.Render(); times.append(time.perf_counter() - t0)
-print(json.dumps({"points": mesh.n_points, "times": times,
+print(json.dumps({"points": mesh.n_points, "times": times, "first_frame_rss_mb": first,
                   "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 pl.close()
 """
@@ -386,8 +396,10 @@ def bench_numpy_backend(sizes: Iterable[int] = (1_000_000, 10_000_000), moves: i
     """
     rng = np.random.default_rng(0)
     print(f"NumPy backend vs VTK's own frame, 800x600, {moves} camera moves x {rounds} interleaved rounds")
+    print("extra ms: median NumPy-backend frame minus median VTK frame [bootstrap 95 %]; memory: peak RSS in MB after "
+          "apply and the first frame, and after the moves")
     print(f"{'points':>9} {'shading':>8} {'lights':>9} {'VTK ms':>8} {'NumPy ms':>9} {'extra ms [95%]':>22} "
-          f"{'VTK MB':>8} {'NumPy MB':>9} {'ratio':>6}")
+          f"{'VTK MB':>7} {'NumPy MB':>8} {'ratio':>5} | {'moved: VTK':>10} {'NumPy':>6} {'ratio':>5}")
     for n in sizes:
         for shading in ("gouraud", "flat"):
             for kit in ("points", "kit"):
@@ -395,12 +407,14 @@ def bench_numpy_backend(sizes: Iterable[int] = (1_000_000, 10_000_000), moves: i
                     continue
                 v: list[float] | np.ndarray
                 m: list[float] | np.ndarray
-                v, m, rv, rm = [], [], [], []
+                v, m, fv, fm, rv, rm = [], [], [], [], [], []
                 for _ in range(rounds):
                     a = _child(_BACKEND_CHILD, n, shading, "vtk", moves, kit)
                     b = _child(_BACKEND_CHILD, n, shading, "numpy", moves, kit)
                     v += a["times"]
                     m += b["times"]
+                    fv.append(a["first_frame_rss_mb"])
+                    fm.append(b["first_frame_rss_mb"])
                     rv.append(a["peak_rss_mb"])
                     rm.append(b["peak_rss_mb"])
                 v, m = np.array(v), np.array(m)
@@ -409,7 +423,12 @@ def bench_numpy_backend(sizes: Iterable[int] = (1_000_000, 10_000_000), moves: i
                 extra = (np.median(m) - np.median(v)) * 1e3
                 print(f"{a['points']:>9} {shading:>8} {('4 points' if kit == 'points' else 'light kit'):>9} "
                       f"{np.median(v) * 1e3:>8.0f} {np.median(m) * 1e3:>9.0f} {extra:>8.0f} [{lo:>5.0f}, {hi:>5.0f}] "
-                      f"{max(rv):>8.0f} {max(rm):>9.0f} {max(rm) / max(rv):>6.2f}", flush=True)
+                      f"{max(fv):>7.0f} {max(fm):>8.0f} {max(fm) / max(fv):>5.2f} | "
+                      f"{max(rv):>10.0f} {max(rm):>6.0f} {max(rm) / max(rv):>5.2f}", flush=True)
+        c = _child(_BACKEND_CHILD, n, "gouraud", "vtk-colours", moves, "points")
+        print(f"{c['points']:>9} VTK alone showing per-vertex colours changed on every move (as the backend's are): "
+              f"peak RSS {c['first_frame_rss_mb']:.0f} MB after the first frame, {c['peak_rss_mb']:.0f} MB after "
+              f"{moves} moves", flush=True)
     return 0
 
 
