@@ -19,7 +19,7 @@ from typing import Any
 
 from .grid import COLUMNS, FULL, QUICK, measure_point, surface_of
 from .summary import auto_summary, plot, shape_summary
-from .sweeps import extremes_sweep, require_hypothesis
+from .sweeps import MissingExtra, extremes_sweep, require_hypothesis
 
 __all__ = ["run"]
 
@@ -43,17 +43,24 @@ def run(out: Path, *, quick: bool = False, sizes: Sequence[int] | None = None,
         tolerance: float = 1.0, log: Callable[[str], object] = print, progress: bool = False) -> dict[str, Any]:
     """Run the benchmark and write results.csv, results.json and pareto.png into ``out``; returns the JSON dict.
 
-    With ``examples`` > 0 (the default of both grids) the property sweeps run last; they need hypothesis,
-    checked first (:class:`~lightmodel.tools.bench.sweeps.MissingExtra` names the extra), so a run never
-    ends with its sweeps silently missing. ``progress``: a progress bar (rich) over the grid's points.
+    With ``examples`` > 0 (the default of both grids) the property sweeps run last; they need hypothesis
+    (:class:`~lightmodel.tools.bench.sweeps.MissingExtra` names the extra), so a run never ends with its
+    sweeps silently missing: a full run checks first; a ``quick`` one measures and writes its grid (the
+    JSON says the sweeps did not run), then raises. ``progress``: a progress bar (rich) over the grid's points.
     """
     cfg: dict[str, Any] = dict(QUICK if quick else FULL)
     for k, v in dict(sizes=sizes, shininess=shininess, scenes=scenes, window=window, rounds=rounds,
                      examples=examples).items():
         if v is not None:
             cfg[k] = tuple(v) if isinstance(v, (list, tuple)) else v
+    missing: MissingExtra | None = None
     if cfg["examples"]:
-        require_hypothesis()
+        try:
+            require_hypothesis()
+        except MissingExtra as exc:
+            if not quick:
+                raise  # checked first: a full run does not measure for an hour and then fail
+            missing = exc  # --quick measures its grid, writes it, then fails naming the extra
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -73,7 +80,9 @@ def run(out: Path, *, quick: bool = False, sizes: Sequence[int] | None = None,
             rows += measure_point(name, size, nss, cfg, tolerance, log, cache)
     grid_s = time.perf_counter() - t0
     extremes: dict[str, Any] = {}
-    if cfg["examples"]:
+    if missing is not None:
+        extremes = {"not_run": str(missing)}
+    elif cfg["examples"]:
         log("property sweeps (hypothesis):")
         extremes = extremes_sweep(cfg["examples"], log=log)
     with open(out / "results.csv", "w", newline="") as f:
@@ -100,4 +109,6 @@ def run(out: Path, *, quick: bool = False, sizes: Sequence[int] | None = None,
     log(f"wrote {out / 'results.csv'} ({len(rows)} rows), results.json, pareto.png")
     log(f"elapsed: {total:.1f} s ({int(total // 60)} min {total % 60:.0f} s; grid {grid_s:.1f} s, "
         f"property sweeps {extremes.get('seconds', 0)} s)")
+    if missing is not None:
+        raise missing
     return result

@@ -28,3 +28,15 @@ def test_command_says_so_and_exits_2(no_hypothesis, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "pip install 'lightmodel[bench]'" in err and "--examples 0" in err
 
+
+
+def test_quick_run_writes_its_grid_then_fails_naming_the_extra(no_hypothesis, tmp_path):
+    import json
+
+    out = tmp_path / "out"
+    with pytest.raises(sweeps.MissingExtra, match=r"lightmodel\[bench\]"):
+        campaign.run(out, quick=True, sizes=[400], scenes=["sphere"], shininess=[10], rounds=1, window=(64, 64),
+                     examples=1, log=lambda *_: None)
+    assert (out / "results.csv").read_text().count("\n") > 1  # the measured grid is kept
+    extremes = json.loads((out / "results.json").read_text())["extremes"]
+    assert "lightmodel[bench]" in extremes["not_run"]
