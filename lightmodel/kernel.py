@@ -46,14 +46,20 @@ import contextlib
 import math
 import sys
 import threading
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import DTypeLike
+
+if TYPE_CHECKING:
+    from .model import _Plan
 
 __all__ = ["available", "pack", "evaluate", "to_bytes"]
 
 _LOCK = threading.Lock()
-_KERNELS: dict = {}
-_STATE: dict = {}
+_KERNELS: dict[str, Any] = {}  # compiled dispatchers (numba's, typed Any)
+_STATE: dict[str, bool] = {}
 
 # Light kinds in the packed arrays.
 POINT, DIRECTIONAL = 0, 1
@@ -79,7 +85,7 @@ def available() -> bool:
 
 
 @contextlib.contextmanager
-def _without_stand_in(name: str):
+def _without_stand_in(name: str) -> Iterator[None]:
     """Hide a stand-in module (no ``__version__``) from imports inside the block, and put it back after.
 
     colour-science, without SciPy installed, puts a ``MagicMock`` in
@@ -98,11 +104,11 @@ def _without_stand_in(name: str):
         sys.modules.setdefault(name, module)
 
 
-def _is_mock(module) -> bool:
+def _is_mock(module: object) -> bool:
     return type(module).__module__.startswith("unittest.mock")
 
 
-def _cached_dispatcher(func):
+def _cached_dispatcher(func: Callable[..., Any]) -> Any:
     """``numba.njit`` of ``func`` with its cache outside the installed package.
 
     numba's own ``cache=True`` writes next to the module first (the package's
@@ -112,7 +118,7 @@ def _cached_dispatcher(func):
     import numba
     from numba.core import caching
 
-    disp = numba.njit(nogil=True, error_model="numpy")(func)
+    disp: Any = numba.njit(nogil=True, error_model="numpy")(func)
 
     class _Impl(caching.CompileResultCacheImpl):
         _locator_classes = [caching.UserProvidedCacheLocator, caching.UserWideCacheLocator]
@@ -139,7 +145,7 @@ LOGC = tuple(2.0 / (2 * k + 1) for k in range(12))  # log m = 2·atanh(s) = Σ 2
 EXPC = tuple(1.0 / math.factorial(k) for k in range(14))  # exp r = Σ r^k/k!
 
 
-def _log1p_block(x, out, e_out, b):
+def _log1p_block(x: np.ndarray, out: np.ndarray, e_out: np.ndarray, b: int) -> None:
     """``out[:b] = log1p(x[:b])`` for float64 x in (-1, 0]: branch-free, so it runs on SIMD lanes.
 
     u = 1 + x, split into 2^e·m with m in [√½, √2) through its bits; log m = 2·atanh(s),
@@ -178,7 +184,7 @@ def _log1p_block(x, out, e_out, b):
         out[i] = e * LN2_HI + (s_ * p + e * LN2_LO) - c / u
 
 
-def _exp_block(y, out, kb, b):
+def _exp_block(y: np.ndarray, out: np.ndarray, kb: np.ndarray, b: int) -> None:
     """``out[:b] = exp(y[:b])`` for float64 y <= 0 (0 below -700), branch-free.
 
     y = k·ln2 + r with |r| <= ln2/2 (k rounded through the 1.5·2^52 trick, so it is read
@@ -214,7 +220,7 @@ def _exp_block(y, out, kb, b):
         out[i] = out[i] if y[i] > -700.0 else 0.0
 
 
-def _make_kernel(ft):
+def _make_kernel(ft: type[Any]) -> Callable[..., None]:
     """The kernel for one float type ``ft`` (np.float32 or np.float64): its constants are of that type."""
     import numba
 
@@ -222,7 +228,7 @@ def _make_kernel(ft):
     zero, one, two, half = ft(0), ft(1), ft(2), ft(0.5)
     lo, hi = ft(info.tiny * 1024), ft(info.max / 1024)
 
-    def robust_unit(x, y, z):
+    def robust_unit(x: Any, y: Any, z: Any) -> tuple[Any, Any, Any]:
         s = max(abs(x), abs(y), abs(z))
         if s == zero:
             return zero, zero, zero
@@ -232,7 +238,7 @@ def _make_kernel(ft):
 
     robust_unit = numba.njit(inline="always")(robust_unit)
 
-    def units(x, y, z, b):
+    def units(x: Any, y: Any, z: Any, b: int) -> int:
         """Normalise the first b entries of x, y, z in place (vectorised fast path, robust fallback)."""
         bad = 0
         for i in range(b):
@@ -247,7 +253,8 @@ def _make_kernel(ft):
 
     units = numba.njit(inline="always")(units)
 
-    def fix_units(x, y, z, cx, cy, cz, x0, y0, z0, sign, b):
+    def fix_units(x: Any, y: Any, z: Any, cx: Any, cy: Any, cz: Any, x0: Any, y0: Any, z0: Any, sign: Any,
+                  b: int) -> None:
         """Where a fast-path unit vector came out wrong (length outside the safe range), redo it robustly.
 
         The vectors were ``(c + sign·v0)`` (a constant c, per-point v0): they are rebuilt from those.
@@ -263,9 +270,10 @@ def _make_kernel(ft):
     log1p_block = numba.njit(inline="always")(_log1p_block)
     exp_block = numba.njit(inline="always")(_exp_block)
 
-    def kernel(P, N, C, out, outb, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, kind, vec,
-               dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns, want_ad, want_s,
-               use_colors, clamp, two_sided):
+    def kernel(P: Any, N: Any, C: Any, out: Any, outb: Any, origin: Any, use_origin: Any, need_pos: Any, eye_h: Any,
+               use_eye: Any, v_const: Any, ambient: Any, kind: Any, vec: Any, dcol: Any, has_d: Any, scol: Any,
+               has_s: Any, att: Any, has_att: Any, axis: Any, cos_cut: Any, spot_exp: Any, has_spot: Any, ns: Any,
+               want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any) -> None:
         m = N.shape[0]
         k = kind.shape[0]
         B = 512
@@ -486,7 +494,7 @@ def _make_kernel(ft):
     return kernel
 
 
-def _kernel(dtype: np.dtype):
+def _kernel(dtype: DTypeLike) -> Any:
     key = np.dtype(dtype).name
     with _LOCK:
         if key not in _KERNELS:
@@ -494,7 +502,7 @@ def _kernel(dtype: np.dtype):
         return _KERNELS[key]
 
 
-def pack(plan) -> tuple:
+def pack(plan: _Plan) -> tuple[Any, ...]:
     """The plan's constants as the kernel's flat arrays (one row per light)."""
     dt = plan.dtype
     rows = plan.lights
@@ -527,7 +535,8 @@ def pack(plan) -> tuple:
             vec, dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns)
 
 
-def evaluate(plan, packed, P, N, C, terms: str, out: np.ndarray, out_back: np.ndarray | None = None) -> None:
+def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray, C: np.ndarray | None, terms: str,
+             out: np.ndarray, out_back: np.ndarray | None = None) -> None:
     """Evaluate one chunk with the kernel; P, N, C (or None) are (m, 3), out an (m, 3) block of the result dtype.
 
     With ``out_back`` (an (m, 3) block like ``out``), the chunk is also evaluated with the flipped
@@ -549,7 +558,7 @@ def evaluate(plan, packed, P, N, C, terms: str, out: np.ndarray, out_back: np.nd
     C = np.ascontiguousarray(C, dtype=dt) if use_colors else np.zeros((0, 3), dt)
     target = out if (out.flags.c_contiguous and out.dtype == dt) else np.empty(out.shape, dt)
     two_sided = out_back is not None
-    if two_sided:
+    if out_back is not None:
         back = out_back if (out_back.flags.c_contiguous and out_back.dtype == dt) else np.empty(out_back.shape, dt)
     else:
         back = np.zeros((0, 3), dt)
@@ -558,14 +567,14 @@ def evaluate(plan, packed, P, N, C, terms: str, out: np.ndarray, out_back: np.nd
                 want_ad, want_s, use_colors, terms == "all", two_sided)
     if target is not out:
         out[...] = target
-    if two_sided and back is not out_back:
+    if out_back is not None and back is not out_back:
         out_back[...] = back
 
 
-def _make_to_bytes():
+def _make_to_bytes() -> Any:
     f0, f1, f255 = np.float32(0), np.float32(1), np.float32(255)
 
-    def fused(a, b, out):
+    def fused(a: Any, b: Any, out: Any) -> None:
         af, bf, of = a.ravel(), b.ravel(), out.ravel()
         for i in range(of.shape[0]):
             v = np.float32(af[i] + bf[i])
@@ -610,7 +619,7 @@ def to_bytes(a: np.ndarray, b: np.ndarray, out: np.ndarray, scratch: np.ndarray 
     out[...] = buf
 
 
-def simd_math():
+def simd_math() -> tuple[Any, Any]:
     """The float64 ``log1p`` and ``exp`` the kernel inlines, compiled on their own (for tests).
 
     Returns ``(log1p_block, exp_block)``: ``log1p_block(x, out, scratch, b)`` and

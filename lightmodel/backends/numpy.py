@@ -52,8 +52,12 @@ colours per fragment on the GPU; here colours are per vertex.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
 import vtk
+from numpy.typing import DTypeLike
 from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 
 from ..color import linear_to_srgb
@@ -62,7 +66,7 @@ from ..kernel import to_bytes
 from ..model import shade_sides
 from ..options import COLOR_SPACES, check_choice
 from ..plumbing import NoSurface, draw_through, mapper_input, point_normals, stop_drawing_through, surface_of
-from ..scene import as_lights, as_material
+from ..scene import Light, Material, as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
 from . import BackendUnavailable
 
@@ -81,7 +85,7 @@ _OVERRIDES = {"Ambient": 0.0, "Diffuse": 1.0, "Specular": 0.0, "Lighting": False
               "BackfaceCulling": True, "FrontfaceCulling": False}
 
 
-def _copy_settings(src, dst, names):
+def _copy_settings(src: Any, dst: Any, names: Sequence[str]) -> None:
     """Copy settings, writing only those that differ (no needless modification times)."""
     for n in names:
         value = getattr(src, "Get" + n)()
@@ -89,10 +93,10 @@ def _copy_settings(src, dst, names):
             getattr(dst, "Set" + n)(value)
 
 
-_FORWARDING_CLASS = None
+_FORWARDING_CLASS: type | None = None
 
 
-def _forwarding_class():
+def _forwarding_class() -> type:
     """The internal-property class, defined once (not once per attach)."""
     global _FORWARDING_CLASS
     if _FORWARDING_CLASS is None:
@@ -101,7 +105,7 @@ def _forwarding_class():
         class _ForwardingProperty(pyvista.Property):
             """A pyvista Property whose pyvista-level settings go straight to the user's property."""
 
-            def __setattr__(self, name, value):
+            def __setattr__(self, name: str, value: Any) -> None:
                 user = self.__dict__.get("_lm_user")
                 if user is not None and not name.startswith("_") and hasattr(type(user), name):
                     setattr(user, name, value)  # drawn from the next render on (sync_property)
@@ -112,7 +116,7 @@ def _forwarding_class():
     return _FORWARDING_CLASS
 
 
-def _new_property_like(prop):
+def _new_property_like(prop: Any) -> Any:
     """The internal property: for a pyvista Property, one whose pyvista-level settings
     (``actor.prop.specular = 0``) go straight to the user's property."""
     import pyvista
@@ -124,14 +128,14 @@ def _new_property_like(prop):
     return internal
 
 
-def _surface_of(mapper):
+def _surface_of(mapper: Any) -> Any:
     try:
         return surface_of(mapper)
     except NoSurface as exc:
         raise BackendUnavailable(str(exc)) from exc
 
 
-def _point_normals(surface):
+def _point_normals(surface: Any) -> np.ndarray:
     try:
         return point_normals(surface)
     except NoSurface as exc:  # pragma: no cover - splitting is off
@@ -141,7 +145,7 @@ def _point_normals(surface):
 _CHUNK = 1 << 20  # polygons per step of the flat build (bounded temporaries)
 
 
-def _polygons(surface):
+def _polygons(surface: Any) -> tuple[np.ndarray, np.ndarray]:
     polys = surface.GetPolys()
     if surface.GetNumberOfCells() != polys.GetNumberOfCells():
         raise BackendUnavailable("flat shading in the NumPy backend needs a surface of polygons only")
@@ -150,7 +154,7 @@ def _polygons(surface):
     return offsets, conn
 
 
-def _cell_geometry(surface, points):
+def _cell_geometry(surface: Any, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Centroids and geometric normals (Newell's method) of each polygon, in cell order, both float32.
 
     Built in chunks of polygons, so that no temporary grows with the mesh beyond the
@@ -193,7 +197,7 @@ def _cell_geometry(surface, points):
     return centroids, normals
 
 
-def _transform(v, a, t=None, dtype=np.float64):
+def _transform(v: np.ndarray, a: np.ndarray, t: np.ndarray | None = None, dtype: DTypeLike = np.float64) -> np.ndarray:
     """``v @ a.T + t`` into a new (n, 3) array of ``dtype``, in chunks (no full-size temporary).
 
     Each chunk is computed in the wider of ``a``'s and ``dtype``'s types, ``t`` added, then rounded
@@ -211,7 +215,7 @@ def _transform(v, a, t=None, dtype=np.float64):
 _SLICE = 1 << 20  # rows per step of a camera move's evaluation
 
 
-def _positions(P, M):
+def _positions(P: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """World positions of ``P`` under ``M`` as float32 relative to a float64 origin: ``(P', origin)``.
 
     With an identity matrix, ``P`` itself (a view of VTK's array) and origin 0.
@@ -227,10 +231,10 @@ def _positions(P, M):
     return _transform(P, M[:3, :3], M[:3, 3] - origin, np.float32), origin
 
 
-def _cell_topology(surface):
+def _cell_topology(surface: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(connectivity, cell of each entry, polygon sizes): for averaging colours between points and cells."""
     offsets, conn = _polygons(surface)
-    sizes = np.diff(offsets.astype(np.int64))
+    sizes: np.ndarray = np.diff(offsets.astype(np.int64))
     return conn.astype(np.int64), np.repeat(np.arange(len(sizes)), sizes), sizes
 
 
@@ -262,7 +266,8 @@ class NumpyBackend:
     name = "numpy"
     shadings = ("gouraud", "flat")
 
-    def __init__(self, actor, renderer, material, lights, shading="gouraud", *, color_space="srgb", **_ignored):
+    def __init__(self, actor: Any, renderer: Any, material: Material, lights: Light | Sequence[Light],
+                 shading: str = "gouraud", *, color_space: str = "srgb", **_ignored: Any) -> None:
         check_choice(color_space, "color_space", COLOR_SPACES)
         self.color_space = color_space
         if shading not in self.shadings:
@@ -291,14 +296,14 @@ class NumpyBackend:
         self._back.SetMapper(self._make_mapper(_BACK))
         self._back.SetProperty(vtk.vtkProperty())
         self._back.PickableOff()
-        self._cache = {}
+        self._cache: dict[str, Any] = {}
         self._data_mtime = self._data_key()
         self._back_prop_source = None
         self._observer = None
         self._evaluate()
         self._swap_in()
 
-    def _swap_in(self):
+    def _swap_in(self) -> None:
         """The one step that changes the actor and the renderer; undone whole if any part fails."""
         try:
             draw_through(self.actor, self._user_mapper)
@@ -312,7 +317,7 @@ class NumpyBackend:
             self._swap_out()
             raise
 
-    def _swap_out(self):
+    def _swap_out(self) -> None:
         if self._observer is not None:
             self.renderer.RemoveObserver(self._observer)
             self._observer = None
@@ -323,7 +328,7 @@ class NumpyBackend:
         self.attached = False
 
     # ------------------------------------------------------------------ set-up
-    def _build_geometry(self):
+    def _build_geometry(self) -> None:
         s = self._surface
         # VTK's own arrays, viewed, not copied (no (n, 3) float64 survives the build but the
         # transformed positions the model needs in float64)
@@ -338,7 +343,7 @@ class NumpyBackend:
             self._n = len(self._centroids)
         self._mesh = vtk.vtkPolyData()
         self._mesh.ShallowCopy(s)
-        self._arrays = {}
+        self._arrays: dict[str, tuple[np.ndarray, Any]] = {}
         data = self._mesh.GetPointData() if self.shading == "gouraud" else self._mesh.GetCellData()
         for name in (_FRONT, _BACK):
             arr = np.zeros((self._n, 3), np.uint8)
@@ -347,7 +352,7 @@ class NumpyBackend:
             data.AddArray(varr)
             self._arrays[name] = (arr, varr)
 
-    def _mapped_colors(self):
+    def _mapped_colors(self) -> np.ndarray | None:
         """Colours the user's mapper shows (per point for gouraud, per cell for flat), or None."""
         m = self._user_mapper
         if not m.GetScalarVisibility():
@@ -378,7 +383,7 @@ class NumpyBackend:
         np.add.at(acc, cell_of, c[conn])
         return acc / np.maximum(sizes, 1)[:, None]
 
-    def _make_mapper(self, array):
+    def _make_mapper(self, array: str) -> Any:
         m = vtk.vtkPolyDataMapper()
         m.SetInputData(self._mesh)
         m.ScalarVisibilityOn()
@@ -391,7 +396,7 @@ class NumpyBackend:
         m.SetInterpolateScalarsBeforeMapping(False)
         return m
 
-    def sync_property(self):
+    def sync_property(self) -> None:
         """Forward edits made through ``actor.prop`` to the user's property now.
 
         Called on every render; :class:`lightmodel.Lighting` calls it before it
@@ -399,7 +404,7 @@ class NumpyBackend:
         """
         self._sync_property()
 
-    def _sync_property(self, initial=False):
+    def _sync_property(self, initial: bool = False) -> None:
         """Forward user edits of the internal property, then impose the backend's settings.
 
         An edit is a setting whose value differs from what this method left
@@ -416,20 +421,20 @@ class NumpyBackend:
         for k, v in _OVERRIDES.items():
             if getattr(self._prop, "Get" + k)() != v:
                 getattr(self._prop, "Set" + k)(v)
-        self._prop_snapshot = {n: getattr(self._prop, "Get" + n)() for n in _FORWARDED}
+        self._prop_snapshot: dict[str, Any] = {n: getattr(self._prop, "Get" + n)() for n in _FORWARDED}
 
     # ------------------------------------------------------------------ per render
-    def _on_render(self, _obj, _event):
+    def _on_render(self, _obj: Any, _event: str) -> None:
         self.refresh()
 
-    def refresh(self):
+    def refresh(self) -> None:
         """Bring the colours up to date with the camera, transform, lights and material."""
         self._sync_property()
         self._follow_data()
         self._sync_back()
         self._evaluate()
 
-    def _sync_back(self):
+    def _sync_back(self) -> None:
         back = self._back
         if back.GetUserMatrix() is not self.actor.GetMatrix():
             back.SetUserMatrix(self.actor.GetMatrix())
@@ -441,7 +446,7 @@ class NumpyBackend:
             bp.BackfaceCullingOff(), bp.FrontfaceCullingOn()
             self._back_prop_source = self._prop.GetMTime()
 
-    def _evaluate(self):
+    def _evaluate(self) -> None:
         """The colours of both sides (only the view-dependent part when only the camera moved).
 
         A mirroring matrix (det < 0) reverses the winding of every face, so the
@@ -479,7 +484,7 @@ class NumpyBackend:
             self._show_view(parallel, view)
             c["view"] = (parallel, view)
 
-    def _show_view(self, parallel, view):
+    def _show_view(self, parallel: bool, view: tuple[float, ...]) -> None:
         """Add the specular part for this view to the cached ambient + diffuse, into both sides' 8-bit colours.
 
         Both sides come from one pass (:func:`lightmodel.model.shade_sides`), slice by slice of
@@ -507,13 +512,13 @@ class NumpyBackend:
         for _, varr in self._arrays.values():
             varr.Modified()
 
-    def _data_key(self):
+    def _data_key(self) -> tuple[Any, Any, Any]:
         m = self._user_mapper
         lut = m.GetLookupTable() if m.GetScalarVisibility() else None
         data = mapper_input(m)
         return (m.GetMTime(), None if lut is None else lut.GetMTime(), None if data is None else data.GetMTime())
 
-    def _follow_data(self):
+    def _follow_data(self) -> None:
         """Rebuild geometry and colours when the user's mesh, mapper or lookup table changed."""
         key = self._data_key()
         if key == self._data_mtime:
@@ -527,7 +532,8 @@ class NumpyBackend:
         self._data_mtime = self._data_key()
 
     # ------------------------------------------------------------------ interface
-    def update(self, material, lights, shading=None, *, color_space=None):
+    def update(self, material: Material, lights: Light | Sequence[Light], shading: str | None = None, *,
+               color_space: str | None = None) -> None:
         """Use new values; a change of shading rebuilds the geometry (None keeps shading / colour space)."""
         if color_space is not None:
             check_choice(color_space, "color_space", COLOR_SPACES)
@@ -545,7 +551,7 @@ class NumpyBackend:
         self._cache.clear()
         self.refresh()
 
-    def detach(self):
+    def detach(self) -> None:
         """Put the user's mapper and property back and remove the internal actor."""
         if not self.attached:
             return
