@@ -289,7 +289,7 @@ def _make_kernel(ft: type[Any]) -> Callable[..., None]:
         rb0, rb1, rb2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         sb0, sb1, sb2 = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
         ndl, f, h, sf = np.empty(B, ft), np.empty(B, ft), np.empty(B, ft), np.empty(B, ft)
-        xh, ly, ey, kb = np.empty(B), np.empty(B), np.empty(B), np.empty(B)
+        xh, lg, ey, kb = np.empty(B), np.empty(B), np.empty(B), np.empty(B)
         ns64 = np.float64(ns)
         vzero = np.zeros(B, np.bool_)
         need = np.empty(B, np.bool_)
@@ -438,10 +438,10 @@ def _make_kernel(ft: type[Any]) -> Callable[..., None]:
                         # in float64 on dense SIMD lanes: y = ns·log1p(-h), then exp(y)
                         for t in range(cnt):
                             xh[t] = -np.float64(h[idx[t]])
-                        log1p_block(xh, ly, ey, cnt)
+                        log1p_block(xh, lg, ey, cnt)
                         for t in range(cnt):
-                            ly[t] *= ns64
-                        exp_block(ly, ey, kb, cnt)
+                            lg[t] *= ns64
+                        exp_block(lg, ey, kb, cnt)
                         for t in range(cnt):
                             sf[idx[t]] = ft(ey[t])
                     e0, e1, e2 = scol[j, 0], scol[j, 1], scol[j, 2]

@@ -49,6 +49,7 @@ Derivation (u = 2**-24, the unit roundoff of float32)
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -199,7 +200,7 @@ def shade_f32_tolerance(points: ArrayLike, normals: ArrayLike, material: Materia
             spec_err = np.zeros(len(P))
             peak = np.ones(len(P))
         else:
-            spec_err = lobe_error(ns, dA, vr) + 3 * u / np.e
+            spec_err = lobe_error(ns, dA, vr) + 3 * u / math.e
             alpha = np.arccos(np.clip(vr, -1, 1))
             peak = np.where(alpha <= dA, 1.0, _lobe(alpha - dA, ns))  # the largest lobe value within δα
         near_cut = np.abs(ndl) <= dNL
