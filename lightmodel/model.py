@@ -74,7 +74,7 @@ from .options import COLOR_SPACES, check_choice
 from .safemath import dot3, normalize_rows, specular_factor, unit
 from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, as_lights, as_material, vector3
 
-__all__ = ["shade", "shade_terms", "shade_sides", "CHUNK", "COLOR_SPACES"]
+__all__ = ["shade", "shade_terms", "shade_sides", "has_specular", "CHUNK", "COLOR_SPACES"]
 
 #: Points evaluated per chunk; keeps the working set in cache and memory bounded.
 CHUNK = 65536
@@ -638,6 +638,24 @@ def shade_terms(
         return lazy.shade_dask(points, normals, material, lights, eye, view_direction, colors, color_space, terms,
                                _lazy_ops())
     return _shade_arrays(points, normals, material, lights, eye, view_direction, colors, color_space, terms)
+
+
+def has_specular(material: Any, lights: Any) -> bool:
+    """Whether any light gives a specular term (ks·Ls·intensity non-zero): whether the colours depend on the eye.
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> has_specular(lm.Material(specular=0.0), lm.PointLight((0, 0, 1)))
+    False
+    >>> has_specular(lm.Material(specular=0.5), [lm.AmbientLight(0.2), lm.PointLight((0, 0, 1))])
+    True
+    """
+    ks = np.asarray(as_material(material).ks, dtype=np.float64)
+    return any(
+        not isinstance(light, AmbientLight) and bool(np.any(ks * np.asarray(light.Ls) * light.intensity))
+        for light in as_lights(lights)
+    )
 
 
 def shade_sides(

@@ -63,7 +63,7 @@ from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from ..color import linear_to_srgb
 from ..frames import has_camera_lights, lights_in_world, lights_moved
 from ..kernel import to_bytes
-from ..model import shade_sides
+from ..model import has_specular, shade_sides
 from ..options import COLOR_SPACES, check_choice
 from ..plumbing import NoSurface, draw_through, mapper_input, point_normals, stop_drawing_through, surface_of
 from ..scene import Light, Material, as_lights, as_material
@@ -479,6 +479,9 @@ class NumpyBackend:
             c["static"], c["view"] = key_static, None
             self.evaluations["full"] += 1
         elif c.get("view") != (parallel, view):
+            if not has_specular(self.material, c["lights"]):
+                c["view"] = (parallel, view)  # nothing depends on the eye: the colours shown stay right
+                return
             self.evaluations["specular"] += 1
         if c.get("view") != (parallel, view):
             self._show_view(parallel, view)
