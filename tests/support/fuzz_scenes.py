@@ -556,6 +556,27 @@ def _drawn_on_magenta(case: dict, out_dir: Path) -> bool:
     return bool(np.any(np.any(img != (255, 0, 255), axis=1)))
 
 
+def _compile_kernels() -> None:
+    """Compile the NumPy backend's kernel in this process, before forking: the children inherit it.
+
+    numba compiles a kernel on its first call in a process (some 7 s of CPU time), which every
+    child that renders with ``backend = "numpy"`` would otherwise spend, on the clock of
+    :func:`_hung`. Two points: one chunk, no threads (this process must stay safe to fork); the
+    backend's signature (float32 points and normals, float32 results, both sides). A child that
+    needs another signature compiles it itself.
+    """
+    import numpy as np
+
+    import lightmodel as lm
+    from lightmodel.kernel import to_bytes
+    from lightmodel.model import shade_sides
+
+    p = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]], np.float32)
+    material = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
+    front, back = shade_sides(p, p, material, [lm.PointLight((2, -2, 3))], eye=(0, -3, 1), dtype=np.float32)
+    to_bytes(front, back, np.zeros(front.shape, np.uint8))
+
+
 def run(cases: list[dict], workers: int | None = None, out_dir: Path | None = None, progress=None) -> list[dict]:
     """Render every case in forked children, ``workers`` at a time; the classified results in order."""
     import PIL.Image  # noqa: F401
@@ -581,6 +602,7 @@ def run(cases: list[dict], workers: int | None = None, out_dir: Path | None = No
         temperature_to_rgb(3000)
     except ImportError:  # pragma: no cover
         pass
+    _compile_kernels()
     workers = workers or os.cpu_count() or 1
     out_dir = Path(out_dir or tempfile.mkdtemp(prefix="fuzz-out-"))
     out_dir.mkdir(parents=True, exist_ok=True)
