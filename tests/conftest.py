@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from hypothesis import settings as _hypothesis_settings
 
-from tests.support.render import in_ci, offscreen_plotter
+from tests.support.gallery import build_subset
+from tests.support.render import in_ci, offscreen_plotter, require_gl
 
 # CI runs every property-based test on a fixed, reproducible sequence of examples; on a
 # developer's machine they explore new ones on every run.
@@ -29,6 +30,13 @@ def _close_plotters_at_end():
         pv.close_all()
     except Exception:  # pragma: no cover
         pass
+
+
+@pytest.fixture(scope="session")
+def gallery_subset(tmp_path_factory):
+    """``tests.support.gallery.SUBSET`` built once for the session: ``(index, results)``; tests only read it."""
+    require_gl()
+    return build_subset(tmp_path_factory.mktemp("gallery"))
 
 
 @pytest.fixture

@@ -12,10 +12,8 @@ import numpy as np
 import pytest
 
 from lightmodel.tools import gallery as g
-from lightmodel.tools.gallery import sources
-from tests.support.render import in_ci, require_gl
+from tests.support.render import in_ci
 
-SUBSET = ["05_separate_light_colours"]
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync"]
 
@@ -58,12 +56,10 @@ def _colourful_pixels(img: np.ndarray, min_saturation: float = 0.3) -> int:
 
 
 @pytest.fixture(scope="module")
-def page(tmp_path_factory):
-    require_gl()
+def page(gallery_subset):
     exe = _chromium()
     sync_playwright = _playwright()
-    out = tmp_path_factory.mktemp("gallery")
-    index, results = g.build(out, sources.select(sources.bundled_scenes(), SUBSET), bench=out / "no-bench")
+    index, results = gallery_subset  # tests.support.gallery.SUBSET, built once for the session
     assert results[0]["status"] == "ok"
     blocked: list[str] = []
 

@@ -14,10 +14,8 @@ import numpy as np
 import pytest
 
 from lightmodel.tools import gallery as g
-from lightmodel.tools.gallery import sources
+from tests.support.gallery import SUBSET
 from tests.support.render import require_gl
-
-SUBSET = ["05_separate_light_colours"]  # a quick scene that exercises every kind of panel
 
 TINY_SCENE = '''
 """A tiny scene
@@ -105,11 +103,8 @@ def _read_png(path: Path) -> np.ndarray:
 
 # --------------------------------------------------------------------------- fixtures
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    require_gl()
-    out = tmp_path_factory.mktemp("gallery")
-    index, results = g.build(out, sources.select(sources.bundled_scenes(), SUBSET), bench=out / "no-bench")
-    return index, results
+def built(gallery_subset):
+    return gallery_subset  # built once for the session (the page's browser tests read it too)
 
 
 @pytest.fixture(scope="module")
