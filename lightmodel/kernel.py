@@ -43,7 +43,9 @@ It is tested against the NumPy path over the same property sweeps
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import math
+import pickle
 import sys
 import threading
 from collections.abc import Callable, Iterator
@@ -126,12 +128,37 @@ def _cached_dispatcher(func: Callable[..., Any]) -> Any:
     class _Cache(caching.FunctionCache):
         _impl_class = _Impl
 
+        def _index_key(self, sig: Any, codegen: Any) -> tuple[Any, ...]:
+            # numba keys a closure by its pickled cells, and a jitted helper in a cell pickles
+            # differently in every process, so the cache would never hit: key helpers by their code.
+            py = self._py_func
+            cells = tuple(_stable(c.cell_contents) for c in (py.__closure__ or ()))
+            return (sig, codegen.magic_tuple(), (_sha(pickle.dumps(_code_key(py.__code__))), _sha(pickle.dumps(cells))))
+
     try:
         disp._cache = _Cache(disp.py_func)
     except RuntimeError:
         # No writable user cache directory: compile on every first use instead.
         pass
     return disp
+
+
+def _sha(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _code_key(code: Any) -> tuple[Any, ...]:
+    """A code object as plain values (marshal's bytes depend on reference counts, so they are not stable)."""
+    consts = tuple(_code_key(c) if hasattr(c, "co_code") else repr(c) for c in code.co_consts)
+    return (code.co_code, code.co_names, code.co_varnames, code.co_freevars, consts)
+
+
+def _stable(value: Any) -> Any:
+    """A closure cell's value as the same bytes in every process: a jitted helper by its code and cells."""
+    py = getattr(value, "py_func", None)
+    if py is None:
+        return value
+    return ("jit", _code_key(py.__code__), tuple(_stable(c.cell_contents) for c in (py.__closure__ or ())))
 
 
 # Constants of the float64 log1p and exp the specular factor uses (see _make_kernel).

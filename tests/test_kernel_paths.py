@@ -76,3 +76,20 @@ def test_diffuse_only_light_on_the_surface_and_far_away(dtype):
     got = model._run(*args, terms="all", engine="numba")
     assert np.all(np.isfinite(got))
     np.testing.assert_allclose(got, want, atol=64 * np.finfo(dtype).eps)
+
+
+def test_compiled_kernel_is_reused_by_the_next_process(tmp_path):
+    """The on-disk cache hits in a new process (the kernel is a closure over jitted helpers; numba's own key of
+    such a closure changes in every process, so the first shade of every process compiled for seconds)."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import numpy as np, lightmodel as lm\nfrom lightmodel import kernel\n"
+            "p = np.random.rand(10, 3).astype(np.float32)\n"
+            "lm.shade(p, p, lm.Material(specular=0.5), lm.PointLight((0, 0, 3)), eye=(0, 0, 5))\n"
+            "print(sum(kernel._kernel(np.dtype(np.float32)).stats.cache_hits.values()))\n")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    runs = [subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+            for _ in range(2)]
+    assert [r.stdout.split()[-1] for r in runs] == ["0", "1"]
