@@ -320,9 +320,7 @@ def test_hooks_installed_by_importing_the_plugin(tmp_path):
         pl.close()
         """
     )
-    # the hooks are what is checked, not the engine: the NumPy engine spares the process numba's
-    # compilation of the kernel (seconds; the kernel is tested in tests/test_kernel.py)
-    env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow", LIGHTMODEL_ENGINE="numpy")
+    env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, env=env)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "HOOKED True" in proc.stdout

@@ -62,9 +62,6 @@ def test_script_without_import_lightmodel(tmp_path):
     assert "import lightmodel" not in SCRIPT
     env = dict(os.environ)
     env.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
-    # the entry points are what is checked, not the engine: the NumPy engine spares the script numba's
-    # compilation of the kernel (seconds; the kernel is tested in tests/test_kernel.py)
-    env["LIGHTMODEL_ENGINE"] = "numpy"
     proc = subprocess.run([sys.executable, str(path)], capture_output=True, text=True, timeout=240, cwd=tmp_path,
                           env=env)
     assert proc.returncode == 0, proc.stderr[-3000:]
