@@ -78,18 +78,19 @@ def test_diffuse_only_light_on_the_surface_and_far_away(dtype):
     np.testing.assert_allclose(got, want, atol=64 * np.finfo(dtype).eps)
 
 
-def test_compiled_kernel_is_reused_by_the_next_process(tmp_path):
+def test_compiled_kernel_is_reused_by_the_next_process():
     """The on-disk cache hits in a new process (the kernel is a closure over jitted helpers; numba's own key of
     such a closure changes in every process, so the first shade of every process compiled for seconds)."""
-    import os
     import subprocess
     import sys
 
+    p = np.random.rand(10, 3).astype(np.float32)
+    lm.shade(p, p, lm.Material(specular=0.5), lm.PointLight((0, 0, 3)), eye=(0, 0, 5))  # compiled and saved here
+    assert kernel._kernel(np.dtype(np.float32)).stats.cache_path  # a cache is in use
     code = ("import numpy as np, lightmodel as lm\nfrom lightmodel import kernel\n"
             "p = np.random.rand(10, 3).astype(np.float32)\n"
             "lm.shade(p, p, lm.Material(specular=0.5), lm.PointLight((0, 0, 3)), eye=(0, 0, 5))\n"
-            "print(sum(kernel._kernel(np.dtype(np.float32)).stats.cache_hits.values()))\n")
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
-    runs = [subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-            for _ in range(2)]
-    assert [r.stdout.split()[-1] for r in runs] == ["0", "1"]
+            "s = kernel._kernel(np.dtype(np.float32)).stats\n"
+            "print(sum(s.cache_hits.values()), sum(s.cache_misses.values()))\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert run.stdout.split()[-2:] == ["1", "0"]  # loaded, not compiled again
