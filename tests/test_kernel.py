@@ -23,6 +23,7 @@ from hypothesis import strategies as st
 import lightmodel as lm
 from lightmodel import kernel, model
 from tests.support.scalar_reference import shade_point
+from tests.support.scenes import lit_points
 from tests.support.sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
 
 
@@ -122,14 +123,7 @@ def test_kernel_matches_numpy_model(scene, terms, parallel):
 # ----------------------------------------------------------------------------- fixed cases
 @pytest.fixture
 def scene(rng):
-    n = 70_001  # more than one chunk (CHUNK) and many kernel blocks, with a ragged last block
-    pts = rng.uniform(-1, 1, (n, 3))
-    nrm = rng.normal(size=(n, 3))
-    col = rng.uniform(0, 1, (n, 3))
-    m = lm.Material(ambient=0.1, diffuse=0.6, specular=0.4, shininess=12)
-    lights = [lm.AmbientLight(0.3), lm.PointLight((2, 2, 2)), lm.DirectionalLight((0, 1, -1), intensity=0.5),
-              lm.SpotLight((0, 0, 4), (0, 0, -1), cone_angle=20, exponent=2, attenuation=(1, 0.1, 0.01))]
-    return pts, nrm, col, m, lights
+    return lit_points(rng)
 
 
 def test_rows_in_every_block_match_the_scalar_oracle(scene):

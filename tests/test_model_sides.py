@@ -17,19 +17,10 @@ from hypothesis import strategies as st
 import lightmodel as lm
 from lightmodel import kernel, model
 from lightmodel.model import shade_sides, shade_terms
+from tests.support.scenes import lit_points
 from tests.support.sweeps import EPS32, near_terminator, scenes, tolerance
 
 ENGINES = ["numpy", "numba"]
-
-
-def lit_scene(rng, n=70_001):
-    pts = rng.uniform(-1, 1, (n, 3))
-    nrm = rng.normal(size=(n, 3))
-    col = rng.uniform(0, 1, (n, 3))
-    m = lm.Material(ambient=0.1, diffuse=0.6, specular=0.4, shininess=12)
-    lights = [lm.AmbientLight(0.3), lm.PointLight((2, 2, 2)), lm.DirectionalLight((0, 1, -1), intensity=0.5),
-              lm.SpotLight((0, 0, 4), (0, 0, -1), cone_angle=20, exponent=2, attenuation=(1, 0.1, 0.01))]
-    return pts, nrm, col, m, lights
 
 
 @pytest.mark.parametrize("engine", ENGINES)
@@ -38,7 +29,7 @@ def lit_scene(rng, n=70_001):
 @pytest.mark.parametrize("viewer", ["eye", "parallel"])
 def test_sides_equal_two_evaluations_bit_for_bit(rng, monkeypatch, engine, terms, dtype, viewer):
     monkeypatch.setenv("LIGHTMODEL_ENGINE", engine)
-    pts, nrm, col, m, lights = lit_scene(rng)
+    pts, nrm, col, m, lights = lit_points(rng)
     pts, nrm = pts.astype(dtype), nrm.astype(dtype)
     kw = {"eye": (0.3, -0.2, 5.0)} if viewer == "eye" else {"view_direction": (0.1, 0.2, -1.0)}
     front, back = shade_sides(pts, nrm, m, lights, colors=col, terms=terms, **kw)
@@ -82,7 +73,7 @@ def test_float32_working_dtype_within_the_float32_bound(scene):
 
 
 def test_validate_false_still_checks_the_small_inputs_and_the_shapes(rng):
-    pts, nrm, col, m, lights = lit_scene(rng, 10)
+    pts, nrm, col, m, lights = lit_points(rng, 10)
     with pytest.raises(ValueError, match="eye"):
         shade_sides(pts, nrm, m, lights, eye=(np.nan, 0, 1), validate=False)
     with pytest.raises(ValueError, match="normals"):
@@ -96,7 +87,7 @@ def test_validate_false_still_checks_the_small_inputs_and_the_shapes(rng):
 
 
 def test_linear_light_sides(rng):
-    pts, nrm, col, m, lights = lit_scene(rng, 1000)
+    pts, nrm, col, m, lights = lit_points(rng, 1000)
     front, back = shade_sides(pts, nrm, m, lights, eye=(0, 0, 5), colors=col, color_space="linear")
     assert np.array_equal(front, lm.shade(pts, nrm, m, lights, eye=(0, 0, 5), colors=col, color_space="linear"))
     assert np.array_equal(back, lm.shade(pts, -nrm, m, lights, eye=(0, 0, 5), colors=col, color_space="linear"))
@@ -128,7 +119,7 @@ def test_to_bytes(rng, monkeypatch, fused):
 
 
 def test_engines_agree_on_sides(rng, monkeypatch):
-    pts, nrm, col, m, lights = lit_scene(rng, 5000)
+    pts, nrm, col, m, lights = lit_points(rng, 5000)
     got = {}
     for engine in ENGINES:
         monkeypatch.setenv("LIGHTMODEL_ENGINE", engine)

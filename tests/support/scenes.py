@@ -88,3 +88,18 @@ def plane_differences(material, lights, shading, color_space="srgb"):
     ref = lm.shade(P[inside], normals[inside], material, lights, eye=eye, color_space=color_space)
     assert np.isfinite(img).all()
     return np.abs(img[inside].astype(float) - np.round(ref * 255)).max(axis=-1)
+
+
+def lit_points(rng, n=70_001):
+    """Random points, normals and colours under one light of each kind (a spot with attenuation too).
+
+    The default n is more than one chunk (``model.CHUNK``) and many kernel blocks, with a ragged last block.
+    Returns ``(points, normals, colours, material, lights)``.
+    """
+    pts = rng.uniform(-1, 1, (n, 3))
+    nrm = rng.normal(size=(n, 3))
+    col = rng.uniform(0, 1, (n, 3))
+    m = lm.Material(ambient=0.1, diffuse=0.6, specular=0.4, shininess=12)
+    lights = [lm.AmbientLight(0.3), lm.PointLight((2, 2, 2)), lm.DirectionalLight((0, 1, -1), intensity=0.5),
+              lm.SpotLight((0, 0, 4), (0, 0, -1), cone_angle=20, exponent=2, attenuation=(1, 0.1, 0.01))]
+    return pts, nrm, col, m, lights
