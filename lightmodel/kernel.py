@@ -29,6 +29,13 @@ the registers: no (k, 3, m) temporaries, no second pass over memory. It mirrors
 * in float32, positions taken relative to the plan's float64 origin before
   rounding, and halved, so differences cannot overflow.
 
+Points go through in blocks of 512, component by component, so every loop
+runs on SIMD lanes, the interleaved (x, y, z) loads and stores included (their
+offsets are unsigned, which spares them numba's negative-index test). As it
+reads the inputs the kernel notes whether any value fails validation (NaN or
+±Inf; a colour outside [0, 1]); :func:`lightmodel.shade` checks them exactly
+only then, instead of in a pass of its own.
+
 Every arithmetic step stays in the working dtype (float32 or float64), but the
 specular factor's log1p and exp, which run in float64 for both.
 The kernel releases the GIL, so :func:`lightmodel.shade` runs chunks on
@@ -65,6 +72,12 @@ _STATE: dict[str, bool] = {}
 
 # Light kinds in the packed arrays.
 POINT, DIRECTIONAL = 0, 1
+# Unsigned offsets for the stride-3 loads and stores (a signed index gets numba's wraparound test,
+# which keeps LLVM from vectorising the interleaved access).
+U1, U2, U3 = np.uint64(1), np.uint64(2), np.uint64(3)
+# What :func:`evaluate` returns: bits for the inputs it did not read or read a value that fails
+# validation in (NaN or ±Inf; colours outside [0, 1]).
+SUSPECT_POINTS, SUSPECT_NORMALS, SUSPECT_COLORS = 1, 2, 4
 
 
 def available() -> bool:
@@ -247,7 +260,7 @@ def _exp_block(y: np.ndarray, out: np.ndarray, kb: np.ndarray, b: int) -> None:
         out[i] = out[i] if y[i] > -700.0 else 0.0
 
 
-def _make_kernel(ft: type[Any]) -> Callable[..., None]:
+def _make_kernel(ft: type[Any]) -> Callable[..., int]:
     """The kernel for one float type ``ft`` (np.float32 or np.float64): its constants are of that type."""
     import numba
 
@@ -265,9 +278,19 @@ def _make_kernel(ft: type[Any]) -> Callable[..., None]:
 
     robust_unit = numba.njit(inline="always")(robust_unit)
 
-    def units(x: Any, y: Any, z: Any, b: int) -> int:
+    # max(x, 0) and min(max(x, 0), 1) as plain selects (builtin min/max keep the loops scalar); x is never NaN.
+    def pos(x: Any) -> Any:
+        return x if x > zero else zero
+
+    def clamp01(x: Any) -> Any:
+        return zero if x < zero else (one if x > one else x)
+
+    pos = numba.njit(inline="always")(pos)
+    clamp01 = numba.njit(inline="always")(clamp01)
+
+    def units(x: Any, y: Any, z: Any, b: int) -> bool:
         """Normalise the first b entries of x, y, z in place (vectorised fast path, robust fallback)."""
-        bad = 0
+        bad = False
         for i in range(b):
             l2 = x[i] * x[i] + y[i] * y[i] + z[i] * z[i]
             ok = (l2 > lo) & (l2 < hi)
@@ -275,7 +298,7 @@ def _make_kernel(ft: type[Any]) -> Callable[..., None]:
             x[i] *= r
             y[i] *= r
             z[i] *= r
-            bad += not ok
+            bad |= not ok
         return bad
 
     units = numba.njit(inline="always")(units)
@@ -300,7 +323,7 @@ def _make_kernel(ft: type[Any]) -> Callable[..., None]:
     def kernel(P: Any, N: Any, C: Any, out: Any, outb: Any, origin: Any, use_origin: Any, need_pos: Any, eye_h: Any,
                use_eye: Any, v_const: Any, ambient: Any, kind: Any, vec: Any, dcol: Any, has_d: Any, scol: Any,
                has_s: Any, att: Any, has_att: Any, axis: Any, cos_cut: Any, spot_exp: Any, has_spot: Any, ns: Any,
-               want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any) -> None:
+               want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any) -> int:
         m = N.shape[0]
         k = kind.shape[0]
         B = 512
@@ -321,27 +344,34 @@ def _make_kernel(ft: type[Any]) -> Callable[..., None]:
         vzero = np.zeros(B, np.bool_)
         need = np.empty(B, np.bool_)
         idx = np.empty(B, np.int64)
+        ok_n, ok_p, ok_c = True, True, True  # every value read was finite (colours: in [0, 1], so finite too)
         for start in range(0, m, B):
             b = min(B, m - start)
+            base = np.uint64(3 * start)  # unsigned indices: no wraparound test, so the stride-3 loops vectorise
             # N = unit(normal)
             for i in range(b):
-                q = 3 * (start + i)
-                nx[i], ny[i], nz[i] = Nf[q], Nf[q + 1], Nf[q + 2]
+                q = base + U3 * np.uint64(i)
+                nx[i], ny[i], nz[i] = Nf[q], Nf[q + U1], Nf[q + U2]
                 tx[i], ty[i], tz[i] = nx[i], ny[i], nz[i]
+                ok_n &= ((nx[i] - nx[i]) + (ny[i] - ny[i]) + (nz[i] - nz[i])) == zero  # x - x is 0 iff x is finite
             if units(nx, ny, nz, b):
                 fix_units(nx, ny, nz, zero, zero, zero, tx, ty, tz, one, b)
             # half-coordinates of P (relative to the float64 origin in float32)
             if need_pos:
                 if use_origin:
                     for i in range(b):
-                        q = 3 * (start + i)
-                        px[i] = ft(Pf[q] - origin[0]) * half
-                        py[i] = ft(Pf[q + 1] - origin[1]) * half
-                        pz[i] = ft(Pf[q + 2] - origin[2]) * half
+                        q = base + U3 * np.uint64(i)
+                        x0, y0, z0 = Pf[q], Pf[q + U1], Pf[q + U2]
+                        ok_p &= ((x0 - x0) + (y0 - y0) + (z0 - z0)) == 0.0
+                        px[i] = ft(x0 - origin[0]) * half
+                        py[i] = ft(y0 - origin[1]) * half
+                        pz[i] = ft(z0 - origin[2]) * half
                 else:
                     for i in range(b):
-                        q = 3 * (start + i)
-                        px[i], py[i], pz[i] = ft(Pf[q]) * half, ft(Pf[q + 1]) * half, ft(Pf[q + 2]) * half
+                        q = base + U3 * np.uint64(i)
+                        x0, y0, z0 = Pf[q], Pf[q + U1], Pf[q + U2]
+                        ok_p &= ((x0 - x0) + (y0 - y0) + (z0 - z0)) == 0.0
+                        px[i], py[i], pz[i] = ft(x0) * half, ft(y0) * half, ft(z0) * half
             # V = unit(eye - P), or the constant direction of a viewer at infinity
             if want_s:
                 if use_eye:
@@ -374,21 +404,45 @@ def _make_kernel(ft: type[Any]) -> Callable[..., None]:
                     for i in range(b):
                         ndl[i] = lx[i] * nx[i] + ly[i] * ny[i] + lz[i] * nz[i]
                 elif not use_s and not (has_att[j] or has_spot[j]):
-                    # Diffuse alone needs N·L, not L: N·D/|D| in one pass, D = P_light - P.
+                    # Diffuse alone needs N·L, not L: N·D/|D| in one pass, D = P_light - P, summed
+                    # into the colour in the same pass (0 where |D|² is outside the safe range,
+                    # whose points are redone robustly below).
                     c0, c1, c2 = vec[j, 0], vec[j, 1], vec[j, 2]
-                    bad = 0
+                    d0, d1, d2 = dcol[j, 0], dcol[j, 1], dcol[j, 2]
+                    bad = False
                     for i in range(b):
                         dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
                         l2 = dx * dx + dy * dy + dz * dz
-                        ndl[i] = (nx[i] * dx + ny[i] * dy + nz[i] * dz) * (one / math.sqrt(l2))
-                        bad += (l2 <= lo) | (l2 >= hi)
+                        ok = (l2 > lo) & (l2 < hi)
+                        v = (nx[i] * dx + ny[i] * dy + nz[i] * dz) * (one / math.sqrt(l2))
+                        v = v if ok else zero
+                        lit = pos(v)
+                        r0[i] += d0 * lit
+                        r1[i] += d1 * lit
+                        r2[i] += d2 * lit
+                        if two_sided:
+                            lit = pos(-v)
+                            rb0[i] += d0 * lit
+                            rb1[i] += d1 * lit
+                            rb2[i] += d2 * lit
+                        bad |= not ok
                     if bad:
                         for i in range(b):
                             dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
                             l2 = dx * dx + dy * dy + dz * dz
-                            if (l2 <= lo) | (l2 >= hi):
+                            if not ((l2 > lo) & (l2 < hi)):
                                 ux, uy, uz = robust_unit(dx, dy, dz)
-                                ndl[i] = ux * nx[i] + uy * ny[i] + uz * nz[i]
+                                v = ux * nx[i] + uy * ny[i] + uz * nz[i]
+                                lit = pos(v)
+                                r0[i] += d0 * lit
+                                r1[i] += d1 * lit
+                                r2[i] += d2 * lit
+                                if two_sided:
+                                    lit = pos(-v)
+                                    rb0[i] += d0 * lit
+                                    rb1[i] += d1 * lit
+                                    rb2[i] += d2 * lit
+                    continue  # this light's diffuse term is summed; it has no specular one
                 else:
                     c0, c1, c2 = vec[j, 0], vec[j, 1], vec[j, 2]
                     for i in range(b):
@@ -421,19 +475,19 @@ def _make_kernel(ft: type[Any]) -> Callable[..., None]:
                     d0, d1, d2 = dcol[j, 0], dcol[j, 1], dcol[j, 2]
                     if falloff:
                         for i in range(b):
-                            lit = max(ndl[i], zero) * f[i]
+                            lit = pos(ndl[i]) * f[i]
                             r0[i] += d0 * lit
                             r1[i] += d1 * lit
                             r2[i] += d2 * lit
                     else:
                         for i in range(b):
-                            lit = max(ndl[i], zero)
+                            lit = pos(ndl[i])
                             r0[i] += d0 * lit
                             r1[i] += d1 * lit
                             r2[i] += d2 * lit
                     if two_sided:  # N' = -N: N'·L = -N·L exactly
                         for i in range(b):
-                            lit = max(-ndl[i], zero)
+                            lit = pos(-ndl[i])
                             if falloff:
                                 lit *= f[i]
                             rb0[i] += d0 * lit
@@ -493,29 +547,33 @@ def _make_kernel(ft: type[Any]) -> Callable[..., None]:
                             s2[i] += e2 * g
             if want_ad and use_colors:
                 for i in range(b):
-                    q = 3 * (start + i)
-                    r0[i] *= Cf[q]
-                    r1[i] *= Cf[q + 1]
-                    r2[i] *= Cf[q + 2]
+                    q = base + U3 * np.uint64(i)
+                    c0, c1, c2 = Cf[q], Cf[q + U1], Cf[q + U2]
+                    ok_c &= (c0 >= zero) & (c0 <= one) & (c1 >= zero) & (c1 <= one) & (c2 >= zero) & (c2 <= one)
+                    r0[i] *= c0
+                    r1[i] *= c1
+                    r2[i] *= c2
                 if two_sided:
                     for i in range(b):
-                        q = 3 * (start + i)
+                        q = base + U3 * np.uint64(i)
                         rb0[i] *= Cf[q]
-                        rb1[i] *= Cf[q + 1]
-                        rb2[i] *= Cf[q + 2]
+                        rb1[i] *= Cf[q + U1]
+                        rb2[i] *= Cf[q + U2]
             for i in range(b):
-                q = 3 * (start + i)
+                q = base + U3 * np.uint64(i)
                 o0, o1, o2 = r0[i] + s0[i], r1[i] + s1[i], r2[i] + s2[i]
                 if clamp:
-                    o0, o1, o2 = min(max(o0, zero), one), min(max(o1, zero), one), min(max(o2, zero), one)
-                Of[q], Of[q + 1], Of[q + 2] = o0, o1, o2
+                    o0, o1, o2 = clamp01(o0), clamp01(o1), clamp01(o2)
+                Of[q], Of[q + U1], Of[q + U2] = o0, o1, o2
             if two_sided:
                 for i in range(b):
-                    q = 3 * (start + i)
+                    q = base + U3 * np.uint64(i)
                     o0, o1, o2 = rb0[i] + sb0[i], rb1[i] + sb1[i], rb2[i] + sb2[i]
                     if clamp:
-                        o0, o1, o2 = min(max(o0, zero), one), min(max(o1, zero), one), min(max(o2, zero), one)
-                    Obf[q], Obf[q + 1], Obf[q + 2] = o0, o1, o2
+                        o0, o1, o2 = clamp01(o0), clamp01(o1), clamp01(o2)
+                    Obf[q], Obf[q + U1], Obf[q + U2] = o0, o1, o2
+        return (SUSPECT_NORMALS if not ok_n else 0) | (SUSPECT_POINTS if not ok_p else 0) | (
+            SUSPECT_COLORS if not ok_c else 0)
 
     kernel.__qualname__ = kernel.__name__ = f"shade_kernel_{np.dtype(ft).name}"
     return kernel
@@ -563,13 +621,19 @@ def pack(plan: _Plan) -> tuple[Any, ...]:
 
 
 def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray, C: np.ndarray | None, terms: str,
-             out: np.ndarray, out_back: np.ndarray | None = None) -> None:
+             out: np.ndarray, out_back: np.ndarray | None = None) -> int:
     """Evaluate one chunk with the kernel; P, N, C (or None) are (m, 3), out an (m, 3) block of the result dtype.
 
     With ``out_back`` (an (m, 3) block like ``out``), the chunk is also evaluated with the flipped
     normals -N into it, in the same pass: N·L changes sign and R = 2(N·L)N − L does not, so the
     unit vectors, R and each specular factor are computed once for both sides, and each result
     equals a separate evaluation with -N bit for bit.
+
+    Returns the ``SUSPECT_*`` bits of the inputs the caller still has to check: those the kernel
+    did not read, and those where it read a NaN or ±Inf (or a colour outside [0, 1]), as it
+    converted it to the working dtype. The pass itself is the same whatever the values: a caller
+    that validates afterwards (:func:`lightmodel.shade`) saves a pass over memory, and raises
+    before returning anything.
     """
     dt = plan.dtype
     want_ad = terms != "view_dependent"
@@ -581,7 +645,8 @@ def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray,
     pdt = np.float32 if (dt == np.float32 and P.dtype == np.float32) else np.float64 if plan.origin is not None else dt
     P = np.ascontiguousarray(P, dtype=pdt) if need_pos else np.zeros((0, 3), pdt)
     N = np.ascontiguousarray(N, dtype=dt)
-    use_colors = C is not None and want_ad
+    C_given = C is not None
+    use_colors = C_given and want_ad
     C = np.ascontiguousarray(C, dtype=dt) if use_colors else np.zeros((0, 3), dt)
     target = out if (out.flags.c_contiguous and out.dtype == dt) else np.empty(out.shape, dt)
     two_sided = out_back is not None
@@ -590,12 +655,17 @@ def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray,
     else:
         back = np.zeros((0, 3), dt)
     origin, use_origin, eye_h, use_eye, v_const, ambient, *rest, ns = packed
-    _kernel(dt)(P, N, C, target, back, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient, *rest, ns,
-                want_ad, want_s, use_colors, terms == "all", two_sided)
+    suspect = _kernel(dt)(P, N, C, target, back, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient,
+                          *rest, ns, want_ad, want_s, use_colors, terms == "all", two_sided)
     if target is not out:
         out[...] = target
     if out_back is not None and back is not out_back:
         out_back[...] = back
+    if not need_pos:
+        suspect |= SUSPECT_POINTS  # not read
+    if C_given and not use_colors:
+        suspect |= SUSPECT_COLORS
+    return int(suspect)
 
 
 def _make_to_bytes() -> Any:

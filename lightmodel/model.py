@@ -41,10 +41,12 @@ Implementation notes
   definition) and, when numba is installed (the ``fast`` extra), the compiled
   kernel of :mod:`lightmodel.kernel`, tested against it. ``LIGHTMODEL_ENGINE``
   (``auto``, ``numba``, ``numpy``) chooses; ``LIGHTMODEL_THREADS`` sets the
-  threads chunks run on. Dask inputs go to :mod:`lightmodel.lazy` (lazy, one
+  threads chunks run on (:mod:`lightmodel.threads`, one pool kept per process). Dask inputs go to :mod:`lightmodel.lazy` (lazy, one
   block per chunk of points).
-* Work is done in chunks of :data:`CHUNK` points, component-wise on (3, m)
+* The NumPy code works in chunks of :data:`CHUNK` points, component-wise on (3, m)
   arrays, so the extra memory stays bounded (a few MB per chunk) whatever n.
+  The kernel's working set is fixed, so it takes one chunk per thread, of at
+  most :data:`KERNEL_CHUNK` points.
 * Only the terms the scene needs are evaluated: no specular pass when every
   ks·Ls·intensity is zero, no diffuse pass for lights with kd·Ld·intensity
   zero, no per-point work for the ambient term (a constant) and no
@@ -63,13 +65,12 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Literal, TypeAlias, cast, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import kernel, lazy
+from . import kernel, lazy, threads
 from .options import COLOR_SPACES, check_choice
 from .safemath import dot3, normalize_rows, specular_factor, unit
 from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, as_lights, as_material, vector3
@@ -78,6 +79,9 @@ __all__ = ["shade", "shade_terms", "shade_sides", "has_specular", "CHUNK", "COLO
 
 #: Points evaluated per chunk; keeps the working set in cache and memory bounded.
 CHUNK = 65536
+#: The most points one call of the compiled kernel takes (its working set is fixed; only dtype
+#: conversions of the inputs scale with it).
+KERNEL_CHUNK = 1 << 20
 
 #: What :func:`_validate` returns: points, normals, material, lights, eye, view_direction, colors.
 _Validated: TypeAlias = tuple[np.ndarray, np.ndarray, Material, tuple[Light, ...], np.ndarray | None,
@@ -135,7 +139,8 @@ def _as_vector(v: ArrayLike, name: str, *, nonzero: bool = False) -> NDArray[np.
 
 def _validate(points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
               eye: ArrayLike | None, view_direction: ArrayLike | None, colors: ArrayLike | None,
-              offset: int = 0) -> _Validated:
+              offset: int = 0, *, check_values: bool = True) -> _Validated:
+    """Check everything; with ``check_values=False`` all but the arrays' values (see :func:`_check_values`)."""
     material = as_material(material)
     lights = as_lights(lights)
     for i, light in enumerate(lights):
@@ -160,11 +165,23 @@ def _validate(points: ArrayLike, normals: ArrayLike, material: Material, lights:
     eye = None if eye is None else _as_vector(eye, "eye")
     if view_direction is not None:
         view_direction = _as_vector(view_direction, "view_direction", nonzero=True)
-    _check_finite_chunked(points, "points", offset=offset)
-    _check_finite_chunked(normals, "normals", offset=offset)
-    if colors is not None:
-        _check_finite_chunked(colors, "colors", unit=True, offset=offset)
+    if check_values:
+        _check_values(points, normals, colors, offset)
     return points, normals, material, lights, eye, view_direction, colors
+
+
+def _check_values(points: np.ndarray, normals: np.ndarray, colors: np.ndarray | None, offset: int = 0,
+                  which: int = kernel.SUSPECT_POINTS | kernel.SUSPECT_NORMALS | kernel.SUSPECT_COLORS) -> None:
+    """Raise for the first NaN/Inf in points, then normals, then colors (or a colour outside [0, 1]).
+
+    ``which`` (``kernel.SUSPECT_*`` bits) limits the check to those arrays.
+    """
+    if which & kernel.SUSPECT_POINTS:
+        _check_finite_chunked(points, "points", offset=offset)
+    if which & kernel.SUSPECT_NORMALS:
+        _check_finite_chunked(normals, "normals", offset=offset)
+    if colors is not None and which & kernel.SUSPECT_COLORS:
+        _check_finite_chunked(colors, "colors", unit=True, offset=offset)
 
 
 def _result_dtype(points: np.ndarray, normals: np.ndarray) -> _FloatDType:
@@ -399,39 +416,52 @@ def _engine() -> str:
 @overload
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ...,
-         two_sided: Literal[False] = ..., dtype: _FloatDTypeLike | None = ...) -> np.ndarray: ...
+         two_sided: Literal[False] = ..., dtype: _FloatDTypeLike | None = ...,
+         verify_offset: int | None = ...) -> np.ndarray: ...
 @overload
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ..., *,
-         two_sided: Literal[True], dtype: _FloatDTypeLike | None = ...) -> tuple[np.ndarray, np.ndarray]: ...
+         two_sided: Literal[True], dtype: _FloatDTypeLike | None = ...,
+         verify_offset: int | None = ...) -> tuple[np.ndarray, np.ndarray]: ...
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = None,
-         two_sided: bool = False,
-         dtype: _FloatDTypeLike | None = None) -> np.ndarray | tuple[np.ndarray, np.ndarray | None]:
+         two_sided: bool = False, dtype: _FloatDTypeLike | None = None,
+         verify_offset: int | None = None) -> np.ndarray | tuple[np.ndarray, np.ndarray | None]:
     """The model on validated arrays: ``out``, or ``(out, out_back)`` with ``two_sided`` (see :func:`shade_sides`).
 
     ``dtype`` (float32 or float64) overrides the working and result dtype the inputs imply.
+    With ``verify_offset`` (rows counted from it in messages), the arrays' values are not
+    checked yet (:func:`_validate` with ``check_values=False``): checked here, by the kernel as
+    it reads them where it runs, so nothing is returned for bad input either way.
     """
     if engine is None:
         engine = _engine()
-    threads = _workers()
+    if verify_offset is not None and engine != "numba":
+        _check_values(points, normals, colors, verify_offset)
+        verify_offset = None
+    workers = threads.count()
     dtype = _result_dtype(points, normals) if dtype is None else np.dtype(dtype)
     plan = _Plan(material, lights, eye, view_direction, dtype, colors is not None)
     n = len(points)
     out = np.empty((n, 3), dtype=dtype)
     back = np.empty((n, 3), dtype=dtype) if two_sided else None
     if terms == "view_dependent" and not plan.any_specular:
+        if verify_offset is not None:
+            _check_values(points, normals, colors, verify_offset)
         out[:] = 0
         if back is not None:
             back[:] = 0
         return (out, back) if two_sided else out
+    suspects: list[int] = []  # what each kernel call leaves to check (kernel.SUSPECT_* bits)
     if engine == "numba":
         packed = kernel.pack(plan)
-        step = CHUNK
+        # The kernel's memory does not grow with the chunk: one chunk per thread (each call and
+        # hand-over costs time), cut at KERNEL_CHUNK rows to bound the copies of inputs it converts.
+        step = min(KERNEL_CHUNK, max(CHUNK, -(-n // workers)))
 
         def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray,
                      ob: np.ndarray | None) -> None:
-            kernel.evaluate(plan, packed, P, N, C, terms, o, ob)
+            suspects.append(kernel.evaluate(plan, packed, P, N, C, terms, o, ob))
     else:
         step = plan.chunk_size()
 
@@ -441,45 +471,21 @@ def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Se
             if ob is not None:  # the definition of the back side: the same model with -N
                 plan.evaluate(P, -N, C, terms, ob)
 
-    starts = range(0, n, step)
-
     def work(s: int) -> None:
         e = min(n, s + step)
         evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e],
                  None if back is None else back[s:e])
 
-    workers = min(threads, len(starts))
-    if workers > 1:
-        # NumPy releases the GIL inside ufuncs and the kernel runs without it, so
-        # chunks evaluate in parallel; each writes its own rows of ``out``.
-        # Memory: one chunk per worker.
-        with ThreadPoolExecutor(workers) as pool:
-            for _ in pool.map(work, starts):
-                pass
-    else:
-        for s in starts:
-            work(s)
+    # NumPy releases the GIL inside ufuncs and the kernel runs without it, so chunks
+    # evaluate in parallel; each writes its own rows of ``out``. Memory: one chunk per worker.
+    threads.run(work, range(0, n, step), workers)
+    if verify_offset is not None:
+        which = 0
+        for bits in suspects:
+            which |= bits
+        if which:  # exact, in order: raises for what is really bad (a conversion's overflow is not)
+            _check_values(points, normals, colors, verify_offset, which)
     return (out, back) if two_sided else out
-
-
-def _workers() -> int:
-    """Threads for :func:`shade` (``LIGHTMODEL_THREADS``, default: the usable cores, at most 4)."""
-    env = os.environ.get("LIGHTMODEL_THREADS", "").strip()
-    if env:
-        try:
-            count = int(env)
-        except ValueError:
-            count = 0
-        if count < 1:
-            raise ValueError(
-                f"LIGHTMODEL_THREADS must be a positive whole number of threads for lightmodel.shade, got {env!r}"
-            )
-        return count
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not on Linux
-        cores = os.cpu_count() or 1
-    return max(1, min(4, cores))
 
 
 def _check_color_space(color_space: str) -> None:
@@ -557,7 +563,8 @@ def shade(points: ArrayLike, normals: ArrayLike, material: Material, lights: Lig
     ------
     TypeError, ValueError
         For wrong types, shapes, counts, NaN/Inf, colours outside [0, 1], both
-        or neither of ``eye`` and ``view_direction``; raised before any work.
+        or neither of ``eye`` and ``view_direction``; raised before anything
+        is returned, with the inputs unchanged.
 
     Examples
     --------
@@ -594,12 +601,17 @@ def shade(points: ArrayLike, normals: ArrayLike, material: Material, lights: Lig
 def _shade_arrays(points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
                   eye: ArrayLike | None, view_direction: ArrayLike | None, colors: ArrayLike | None, color_space: str,
                   terms: str, offset: int = 0) -> NDArray[np.floating[Any]]:
-    """:func:`shade_terms` on in-memory arrays (rows counted from ``offset`` in error messages)."""
-    args = _validate(points, normals, material, lights, eye, view_direction, colors, offset)
+    """:func:`shade_terms` on in-memory arrays (rows counted from ``offset`` in error messages).
+
+    In sRGB with the kernel, the arrays' values are checked as the kernel reads them (one pass
+    over memory fewer); the error for bad input is the same.
+    """
     if color_space == "linear":
+        args = _validate(points, normals, material, lights, eye, view_direction, colors, offset)
         out = _run(*_to_linear(args), terms=terms)
         return _encode(out) if terms == "all" else out
-    return _run(*args, terms=terms)
+    args = _validate(points, normals, material, lights, eye, view_direction, colors, offset, check_values=False)
+    return _run(*args, terms=terms, verify_offset=offset)
 
 
 def shade_terms(

@@ -301,3 +301,67 @@ def test_property_matches_scalar_oracle(scene, parallel):
         # Exactly grazing cases flip the N·L > 0 test within rounding: allow the full
         # specular term there (the oracle and the model disagree only on the sign of ~0).
         assert np.all((err <= tol) | near_terminator(p.astype(float), normals, lights, eps)), (err, tol)
+
+
+# ----------------------------------------------------------------------------- values checked where read
+N_CHECKED = 2 * lm.model.KERNEL_CHUNK + 1000  # three kernel calls, on two threads
+
+
+@pytest.fixture(scope="module")
+def arrays():
+    rng = np.random.default_rng(5)
+    return (rng.uniform(-1, 1, (N_CHECKED, 3)).astype(np.float32),
+            rng.normal(size=(N_CHECKED, 3)).astype(np.float32),
+            rng.uniform(0, 1, (N_CHECKED, 3)).astype(np.float32))
+
+
+class TestValuesCheckedWhereRead:
+    """With the kernel, values are checked as it reads them; the error is the NumPy engine's, whatever is read."""
+
+    @pytest.fixture(autouse=True)
+    def two_threads(self, monkeypatch):
+        monkeypatch.setenv("LIGHTMODEL_THREADS", "2")
+
+    SCENES = {
+        "point light, specular": (lm.Material(specular=0.5), [lm.PointLight((1, 2, 3))], dict(eye=(0, 0, 5))),
+        "point light, diffuse": (lm.Material(specular=0.0), [lm.PointLight((1, 2, 3))], dict(eye=(0, 0, 5))),
+        # neither positions nor (for view_dependent terms) colours are read by the kernel here
+        "directional, diffuse": (lm.Material(specular=0.0), [lm.DirectionalLight((0, 0, -1))],
+                                 dict(view_direction=(0, 0, -1))),
+    }
+
+    @pytest.mark.parametrize("scene", SCENES)
+    @pytest.mark.parametrize("terms", ["all", "view_independent", "view_dependent"])
+    @pytest.mark.parametrize("name, col, value", [("points", 2, np.nan), ("normals", 0, -np.inf),
+                                                 ("colors", 1, np.nan), ("colors", 2, 1.25)])
+    def test_first_bad_row_named(self, arrays, scene, terms, name, col, value):
+        material, lights, kw = self.SCENES[scene]
+        rows = {"points": 0, "normals": 1, "colors": 2}
+        bad = [a.copy() for a in arrays]
+        last = N_CHECKED - 7  # in the last call; a later row of the same kind must not be the one named
+        bad[rows[name]][last, col] = value
+        bad[rows[name]][last + 3, col] = value
+        words = f"{name}[{last}, {col}] is {value}"
+        with pytest.raises(ValueError) as info:
+            shade_terms(*bad[:2], material, lights, colors=bad[2], terms=terms, **kw)
+        assert words in str(info.value)
+
+    def test_points_before_normals_before_colors(self, arrays):
+        bad = [a.copy() for a in arrays]
+        bad[2][10, 0] = 2.0
+        bad[1][20, 1] = np.nan
+        bad[0][30, 2] = np.inf
+        with pytest.raises(ValueError, match=r"points\[30, 2\] is inf"):
+            lm.shade(*bad[:2], lm.Material(), lm.PointLight((1, 2, 3)), eye=(0, 0, 5), colors=bad[2])
+        bad[0][30, 2] = 0.0
+        with pytest.raises(ValueError, match=r"normals\[20, 1\] is nan"):
+            lm.shade(*bad[:2], lm.Material(), lm.PointLight((1, 2, 3)), eye=(0, 0, 5), colors=bad[2])
+
+    def test_bad_input_left_unchanged(self, arrays):
+        bad = [a.copy() for a in arrays]
+        bad[1][-1, 0] = np.nan
+        before = [a.copy() for a in bad]
+        with pytest.raises(ValueError):
+            lm.shade(*bad[:2], lm.Material(), lm.PointLight((1, 2, 3)), eye=(0, 0, 5), colors=bad[2])
+        for a, b in zip(bad, before):
+            np.testing.assert_array_equal(a, b)
