@@ -25,7 +25,9 @@ the registers: no (k, 3, m) temporaries, no second pass over memory. It mirrors
   normal number; ``log1p`` and ``exp`` are evaluated in float64 by branch-free
   polynomials (within 2 ulp of float64's correctly rounded values), so the
   points that need them are computed on SIMD lanes rather than by a libm call
-  each;
+  each (on every lane of a block when most points need them, on those gathered
+  otherwise); a factor below the dtype's smallest normal number is 0, so no
+  subnormal (a hundred cycles an operation) reaches the sums;
 * in float32, positions taken relative to the plan's float64 origin before
   rounding, and halved, so differences cannot overflow.
 
@@ -267,6 +269,9 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
     info = np.finfo(ft)
     zero, one, two, half = ft(0), ft(1), ft(2), ft(0.5)
     lo, hi = ft(info.tiny * 1024), ft(info.max / 1024)
+    # Factors below the dtype's smallest normal number are flushed to 0: subnormal arithmetic
+    # costs a hundred cycles a step, and they are 1e-38 or less.
+    tiny = np.float64(info.tiny)
 
     def robust_unit(x: Any, y: Any, z: Any) -> tuple[Any, Any, Any]:
         s = max(abs(x), abs(y), abs(z))
@@ -511,20 +516,35 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
                             h[i] = hh
                             need[i] = ((ndl[i] > zero) | (two_sided & (ndl[i] < zero))) & (hh < one)
                             sf[i] = zero
-                        # exp(ns·log1p(-h)) only where the lobe is not 0 (lit side, V·R > 0)
+                        # exp(ns·log1p(-h)) only where the lobe is not 0 (lit side, V·R > 0), in
+                        # float64 on dense SIMD lanes: y = ns·log1p(-h), then exp(y). When most points
+                        # need it, on all of them (log1p(0) = 0 elsewhere, then dropped); otherwise on
+                        # those gathered.
                         cnt = 0
                         for i in range(b):
-                            idx[cnt] = i
                             cnt += need[i]
-                        # in float64 on dense SIMD lanes: y = ns·log1p(-h), then exp(y)
-                        for t in range(cnt):
-                            xh[t] = -np.float64(h[idx[t]])
-                        log1p_block(xh, lg, ey, cnt)
-                        for t in range(cnt):
-                            lg[t] *= ns64
-                        exp_block(lg, ey, kb, cnt)
-                        for t in range(cnt):
-                            sf[idx[t]] = ft(ey[t])
+                        if 2 * cnt > b:
+                            for i in range(b):
+                                xh[i] = -np.float64(h[i]) if need[i] else 0.0
+                            log1p_block(xh, lg, ey, b)
+                            for i in range(b):
+                                lg[i] *= ns64
+                            exp_block(lg, ey, kb, b)
+                            for i in range(b):
+                                sf[i] = ft(ey[i]) if need[i] & (ey[i] >= tiny) else zero
+                        else:
+                            cnt = 0
+                            for i in range(b):
+                                idx[cnt] = i
+                                cnt += need[i]
+                            for t in range(cnt):
+                                xh[t] = -np.float64(h[idx[t]])
+                            log1p_block(xh, lg, ey, cnt)
+                            for t in range(cnt):
+                                lg[t] *= ns64
+                            exp_block(lg, ey, kb, cnt)
+                            for t in range(cnt):
+                                sf[idx[t]] = ft(ey[t]) if ey[t] >= tiny else zero
                     e0, e1, e2 = scol[j, 0], scol[j, 1], scol[j, 2]
                     if falloff:
                         for i in range(b):
@@ -675,8 +695,8 @@ def _make_to_bytes() -> Any:
         af, bf, of = a.ravel(), b.ravel(), out.ravel()
         for i in range(of.shape[0]):
             v = np.float32(af[i] + bf[i])
-            v = min(max(v, f0), f1) * f255
-            of[i] = np.uint8(np.rint(v))
+            v = (f0 if v < f0 else (f1 if v > f1 else v)) * f255  # selects: the loop stays on SIMD lanes
+            of[i] = np.uint8(np.int32(np.rint(v)))
 
     return _cached_dispatcher(fused)
 

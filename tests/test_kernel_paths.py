@@ -3,7 +3,9 @@
 * the float64 ``log1p`` and ``exp`` polynomials of the specular factor, against NumPy's
   (correctly rounded to within an ulp) over their whole input ranges;
 * the diffuse-only point-light path (N·D/|D| without L), against the NumPy model over the
-  oracle sweep with the specular terms switched off, lights on and far from the surface included.
+  oracle sweep with the specular terms switched off, lights on and far from the surface included;
+* the specular factor on every lane of a block (most points in the lobe) and on the points
+  gathered (few), and factors below float32's smallest normal number flushed to 0.
 """
 
 from __future__ import annotations
@@ -76,6 +78,53 @@ def test_diffuse_only_light_on_the_surface_and_far_away(dtype):
     got = model._run(*args, terms="all", engine="numba")
     assert np.all(np.isfinite(got))
     np.testing.assert_allclose(got, want, atol=64 * np.finfo(dtype).eps)
+
+
+def _plane(n: int, facing: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Points on z = 0 near the origin; a fraction ``facing`` of the normals point up, the rest down."""
+    pts = np.column_stack([rng.uniform(-0.5, 0.5, (n, 2)), np.zeros(n)])
+    nrm = np.tile([0.0, 0.0, 1.0], (n, 1)) + rng.normal(scale=0.05, size=(n, 3))
+    nrm[rng.uniform(size=n) >= facing, 2] *= -1
+    return pts, nrm
+
+
+@pytest.mark.parametrize("two_sided", [False, True])
+@pytest.mark.parametrize("facing", [1.0, 0.1], ids=["all lanes", "gathered"])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_specular_on_all_lanes_and_on_gathered_points(rng, facing, dtype, two_sided):
+    """Light and eye above a plane: every up-facing point is in the lobe, every down-facing one is not."""
+    pts, nrm = _plane(4096, facing, rng)
+    m = lm.Material(ambient=0.0, diffuse=0.0, specular=1.0, shininess=40)
+    lights, eye = [lm.PointLight((0.2, 0, 3))], (-0.2, 0, 3)
+    p, n = pts.astype(dtype), nrm.astype(dtype)
+    eps = EPS32 if dtype == np.float32 else EPS64
+    tol = 2 * tolerance(pts, m, lights, np.array(eye), eps)
+    if two_sided:
+        front, back = model.shade_sides(p, n, m, lights, eye=eye, terms="view_dependent")
+        for got, sign in ((front, 1), (back, -1)):
+            want = model.shade_terms(pts, sign * nrm, m, lights, eye=eye, terms="view_dependent")
+            assert np.all(np.abs(got - want).max(axis=1) <= tol)
+    else:
+        args = model._validate(p, n, m, lights, eye, None, None)
+        want = model._run(*args, terms="view_dependent", engine="numpy")
+        got = model._run(*args, terms="view_dependent", engine="numba")
+        assert np.all(np.abs(got - want).max(axis=1) <= tol)
+        assert (got[nrm[:, 2] > 0] > 0).all() and (got[nrm[:, 2] < 0] == 0).all()  # the lobe, and nothing else
+
+
+def test_factors_below_the_smallest_normal_number_are_zero(rng):
+    """(V·R)^ns under float32's tiny (1.2e-38) is 0, not a subnormal: no subnormal reaches the sums."""
+    pts, nrm = _plane(4096, 1.0, rng)
+    tiny = np.finfo(np.float32).tiny
+    t = np.radians(33)
+    d = (-np.sin(t), 0.0, -np.cos(t))  # light and viewer along one direction, 33° off the normal: V·R ≈ 0.4
+    for ns in (60.0, 95.0, 100.0, 110.0, 200.0):  # (V·R)^ns from 1e-24 to 1e-80, through the subnormals
+        m = lm.Material(ambient=0.0, diffuse=0.0, specular=1.0, shininess=ns)
+        got = model.shade_terms(pts.astype(np.float32), nrm.astype(np.float32), m, lm.DirectionalLight(d),
+                                view_direction=d, terms="view_dependent")
+        assert np.all((got == 0) | (got >= tiny)), ns
+        want = model.shade_terms(pts, nrm, m, lm.DirectionalLight(d), view_direction=d, terms="view_dependent")
+        assert np.all(np.abs(got - want) <= 2 * tiny + 1e-4 * want), ns
 
 
 def test_compiled_kernel_is_reused_by_the_next_process():
