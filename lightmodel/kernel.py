@@ -328,7 +328,7 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
     def kernel(P: Any, N: Any, C: Any, out: Any, outb: Any, origin: Any, use_origin: Any, need_pos: Any, eye_h: Any,
                use_eye: Any, v_const: Any, ambient: Any, kind: Any, vec: Any, dcol: Any, has_d: Any, scol: Any,
                has_s: Any, att: Any, has_att: Any, axis: Any, cos_cut: Any, spot_exp: Any, has_spot: Any, ns: Any,
-               want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any) -> int:
+               want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any, facing: Any, fm: Any) -> int:
         m = N.shape[0]
         k = kind.shape[0]
         B = 512
@@ -389,6 +389,20 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
                 else:
                     for i in range(b):
                         vx[i], vy[i], vz[i] = v_const[0], v_const[1], v_const[2]
+            # facing: the side whose normal faces the viewer, N·(eye - P) >= 0 (or N·V for a viewer at
+            # infinity); N is flipped where it faces away, and the side lit is noted in fm.
+            if facing:
+                for i in range(b):
+                    if use_eye:
+                        d = nx[i] * (eye_h[0] - px[i]) + ny[i] * (eye_h[1] - py[i]) + nz[i] * (eye_h[2] - pz[i])
+                    else:
+                        d = nx[i] * v_const[0] + ny[i] * v_const[1] + nz[i] * v_const[2]
+                    front = d >= zero
+                    fm[start + i] = front
+                    sgn = one if front else -one
+                    nx[i] *= sgn
+                    ny[i] *= sgn
+                    nz[i] *= sgn
             a0, a1, a2 = (ambient[0], ambient[1], ambient[2]) if want_ad else (zero, zero, zero)
             for i in range(b):
                 r0[i], r1[i], r2[i] = a0, a1, a2
@@ -641,13 +655,17 @@ def pack(plan: _Plan) -> tuple[Any, ...]:
 
 
 def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray, C: np.ndarray | None, terms: str,
-             out: np.ndarray, out_back: np.ndarray | None = None) -> int:
+             out: np.ndarray, out_back: np.ndarray | None = None, facing: np.ndarray | None = None) -> int:
     """Evaluate one chunk with the kernel; P, N, C (or None) are (m, 3), out an (m, 3) block of the result dtype.
 
     With ``out_back`` (an (m, 3) block like ``out``), the chunk is also evaluated with the flipped
     normals -N into it, in the same pass: N·L changes sign and R = 2(N·L)N − L does not, so the
     unit vectors, R and each specular factor are computed once for both sides, and each result
     equals a separate evaluation with -N bit for bit.
+
+    With ``facing`` (an (m,) bool array, not with ``out_back``), each point is lit on the side
+    that faces the viewer: with N where ``N·(eye − P) >= 0`` (``N·V`` for a viewer at infinity),
+    else with -N; ``facing`` is set True where N was kept.
 
     Returns the ``SUSPECT_*`` bits of the inputs the caller still has to check: those the kernel
     did not read, and those where it read a NaN or ±Inf (or a colour outside [0, 1]), as it
@@ -658,7 +676,7 @@ def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray,
     dt = plan.dtype
     want_ad = terms != "view_dependent"
     want_s = terms != "view_independent" and plan.any_specular
-    need_pos = plan._needs_positions(want_ad, want_s)
+    need_pos = plan._needs_positions(want_ad, want_s) or (facing is not None and plan.eye_h is not None)
     # Positions: float32 results keep float32 points (relative to the origin in float64 in the kernel);
     # everything else is given in the working dtype.
     # float32 results from float64 points keep them float64 up to the origin's subtraction.
@@ -674,9 +692,13 @@ def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray,
         back = out_back if (out_back.flags.c_contiguous and out_back.dtype == dt) else np.empty(out_back.shape, dt)
     else:
         back = np.zeros((0, 3), dt)
+    if facing is not None and (two_sided or facing.shape != (len(N),) or facing.dtype != np.bool_
+                               or not facing.flags.c_contiguous):
+        raise ValueError("facing needs a contiguous (m,) bool array, and no out_back")
+    fm = facing if facing is not None else np.zeros(0, np.bool_)
     origin, use_origin, eye_h, use_eye, v_const, ambient, *rest, ns = packed
     suspect = _kernel(dt)(P, N, C, target, back, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient,
-                          *rest, ns, want_ad, want_s, use_colors, terms == "all", two_sided)
+                          *rest, ns, want_ad, want_s, use_colors, terms == "all", two_sided, facing is not None, fm)
     if target is not out:
         out[...] = target
     if out_back is not None and back is not out_back:

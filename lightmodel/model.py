@@ -75,7 +75,7 @@ from .options import COLOR_SPACES, check_choice
 from .safemath import dot3, normalize_rows, specular_factor, unit
 from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, as_lights, as_material, vector3
 
-__all__ = ["shade", "shade_terms", "shade_sides", "has_specular", "CHUNK", "COLOR_SPACES"]
+__all__ = ["shade", "shade_terms", "shade_sides", "shade_facing", "has_specular", "CHUNK", "COLOR_SPACES"]
 
 #: Points evaluated per chunk; keeps the working set in cache and memory bounded.
 CHUNK = 65536
@@ -417,22 +417,30 @@ def _engine() -> str:
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ...,
          two_sided: Literal[False] = ..., dtype: _FloatDTypeLike | None = ...,
-         verify_offset: int | None = ...) -> np.ndarray: ...
+         verify_offset: int | None = ..., facing: Literal[False] = ...) -> np.ndarray: ...
+@overload
+def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
+         view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ...,
+         two_sided: Literal[False] = ..., dtype: _FloatDTypeLike | None = ...,
+         verify_offset: int | None = ..., *, facing: Literal[True]) -> tuple[np.ndarray, NDArray[np.bool_]]: ...
 @overload
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ..., *,
          two_sided: Literal[True], dtype: _FloatDTypeLike | None = ...,
-         verify_offset: int | None = ...) -> tuple[np.ndarray, np.ndarray]: ...
+         verify_offset: int | None = ..., facing: Literal[False] = ...) -> tuple[np.ndarray, np.ndarray]: ...
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = None,
          two_sided: bool = False, dtype: _FloatDTypeLike | None = None,
-         verify_offset: int | None = None) -> np.ndarray | tuple[np.ndarray, np.ndarray | None]:
+         verify_offset: int | None = None,
+         facing: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray | None] | tuple[np.ndarray, np.ndarray]:
     """The model on validated arrays: ``out``, or ``(out, out_back)`` with ``two_sided`` (see :func:`shade_sides`).
 
     ``dtype`` (float32 or float64) overrides the working and result dtype the inputs imply.
     With ``verify_offset`` (rows counted from it in messages), the arrays' values are not
     checked yet (:func:`_validate` with ``check_values=False``): checked here, by the kernel as
     it reads them where it runs, so nothing is returned for bad input either way.
+    With ``facing``: ``(out, facing)``, each point lit on its side that faces the viewer (see
+    :func:`shade_facing`).
     """
     if engine is None:
         engine = _engine()
@@ -445,7 +453,8 @@ def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Se
     n = len(points)
     out = np.empty((n, 3), dtype=dtype)
     back = np.empty((n, 3), dtype=dtype) if two_sided else None
-    if terms == "view_dependent" and not plan.any_specular:
+    fmask = np.empty(n, np.bool_) if facing else None
+    if terms == "view_dependent" and not plan.any_specular and not facing:
         if verify_offset is not None:
             _check_values(points, normals, colors, verify_offset)
         out[:] = 0
@@ -460,13 +469,17 @@ def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Se
         step = min(KERNEL_CHUNK, max(CHUNK, -(-n // workers)))
 
         def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray,
-                     ob: np.ndarray | None) -> None:
-            suspects.append(kernel.evaluate(plan, packed, P, N, C, terms, o, ob))
+                     ob: np.ndarray | None, fm: np.ndarray | None) -> None:
+            suspects.append(kernel.evaluate(plan, packed, P, N, C, terms, o, ob, fm))
     else:
         step = plan.chunk_size()
 
         def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray,
-                     ob: np.ndarray | None) -> None:
+                     ob: np.ndarray | None, fm: np.ndarray | None) -> None:
+            if fm is not None:  # the definition of the side facing the viewer
+                d = np.einsum("ij,ij->i", N, eye - P) if eye is not None else N @ -unit(cast(np.ndarray, view_direction))
+                np.greater_equal(d, 0, out=fm)
+                N = np.where(fm[:, None], N, -N)
             plan.evaluate(P, N, C, terms, o)
             if ob is not None:  # the definition of the back side: the same model with -N
                 plan.evaluate(P, -N, C, terms, ob)
@@ -474,7 +487,7 @@ def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Se
     def work(s: int) -> None:
         e = min(n, s + step)
         evaluate(points[s:e], normals[s:e], None if colors is None else colors[s:e], out[s:e],
-                 None if back is None else back[s:e])
+                 None if back is None else back[s:e], None if fmask is None else fmask[s:e])
 
     # NumPy releases the GIL inside ufuncs and the kernel runs without it, so chunks
     # evaluate in parallel; each writes its own rows of ``out``. Memory: one chunk per worker.
@@ -485,6 +498,8 @@ def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Se
             which |= bits
         if which:  # exact, in order: raises for what is really bad (a conversion's overflow is not)
             _check_values(points, normals, colors, verify_offset, which)
+    if fmask is not None:
+        return out, fmask
     return (out, back) if two_sided else out
 
 
@@ -670,6 +685,29 @@ def has_specular(material: Any, lights: Any) -> bool:
     )
 
 
+def _side_args(points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
+               eye: ArrayLike | None, view_direction: ArrayLike | None, colors: ArrayLike | None, terms: str,
+               color_space: str, validate: bool, dtype: _FloatDTypeLike | None) -> _Validated:
+    """The checks of :func:`shade_sides` and :func:`shade_facing`; the validated arguments."""
+    if terms not in ("all", "view_independent", "view_dependent"):
+        raise ValueError(f"terms must be 'all', 'view_independent' or 'view_dependent', got {terms!r}")
+    _check_color_space(color_space)
+    if terms == "view_independent" and eye is None and view_direction is None:
+        view_direction = (0.0, 0.0, -1.0)  # unused by these terms
+    if validate:
+        args = _validate(points, normals, material, lights, eye, view_direction, colors)
+    else:
+        for name, a in (("points", points), ("normals", normals), ("colors", colors)):
+            if a is not None and not (isinstance(a, np.ndarray) and a.ndim == 2 and a.shape == (len(cast(np.ndarray, points)), 3)):
+                raise ValueError(f"validate=False needs {name} as an (n, 3) array like points, got "
+                                 f"{type(a).__name__} of shape {getattr(a, 'shape', None)}")
+        small = _validate(np.zeros((1, 3)), np.zeros((1, 3)), material, lights, eye, view_direction, None)
+        args = cast(_Validated, (points, normals, *small[2:6], colors))  # arrays: checked just above
+    if dtype is not None and np.dtype(dtype) not in (np.dtype(np.float32), np.dtype(np.float64)):
+        raise ValueError(f"dtype must be float32, float64 or None, got {dtype!r}")
+    return args
+
+
 def shade_sides(
     points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
     eye: ArrayLike | None = None, *, view_direction: ArrayLike | None = None, colors: ArrayLike | None = None,
@@ -705,26 +743,48 @@ def shade_sides(
     >>> front.round(6).tolist(), back.round(6).tolist()
     ([[0.6, 0.6, 0.6]], [[0.1, 0.1, 0.1]])
     """
-    if terms not in ("all", "view_independent", "view_dependent"):
-        raise ValueError(f"terms must be 'all', 'view_independent' or 'view_dependent', got {terms!r}")
-    _check_color_space(color_space)
-    if terms == "view_independent" and eye is None and view_direction is None:
-        view_direction = (0.0, 0.0, -1.0)  # unused by these terms
-    if validate:
-        args = _validate(points, normals, material, lights, eye, view_direction, colors)
-    else:
-        for name, a in (("points", points), ("normals", normals), ("colors", colors)):
-            if a is not None and not (isinstance(a, np.ndarray) and a.ndim == 2 and a.shape == (len(cast(np.ndarray, points)), 3)):
-                raise ValueError(f"validate=False needs {name} as an (n, 3) array like points, got "
-                                 f"{type(a).__name__} of shape {getattr(a, 'shape', None)}")
-        small = _validate(np.zeros((1, 3)), np.zeros((1, 3)), material, lights, eye, view_direction, None)
-        args = cast(_Validated, (points, normals, *small[2:6], colors))  # arrays: checked just above
-    if dtype is not None and np.dtype(dtype) not in (np.dtype(np.float32), np.dtype(np.float64)):
-        raise ValueError(f"dtype must be float32, float64 or None, got {dtype!r}")
+    args = _side_args(points, normals, material, lights, eye, view_direction, colors, terms, color_space, validate,
+                      dtype)
     if color_space == "linear":
         front, back = _run(*_to_linear(args), terms=terms, two_sided=True, dtype=dtype)
         return (_encode(front), _encode(back)) if terms == "all" else (front, back)
     return _run(*args, terms=terms, two_sided=True, dtype=dtype)
+
+
+def shade_facing(
+    points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
+    eye: ArrayLike | None = None, *, view_direction: ArrayLike | None = None, colors: ArrayLike | None = None,
+    terms: str = "all", color_space: str = "srgb", validate: bool = True, dtype: _FloatDTypeLike | None = None,
+) -> tuple[NDArray[np.floating[Any]], NDArray[np.bool_]]:
+    """:func:`shade_terms` of the side of each point that faces the viewer: ``(colours, facing)``.
+
+    ``facing`` is True where the normal faces the viewer, ``N·(eye − P) >= 0``
+    (``N·V >= 0`` for a viewer at infinity); there ``colours`` is the
+    front side, ``shade_terms(points, normals, ...)``, elsewhere the back side,
+    ``shade_terms(points, -normals, ...)``. It is what a face shows when
+    it is drawn with both sides and one colour per face (the side that can
+    be seen), for half the work of :func:`shade_sides`. Where ``N·(eye − P)``
+    is within rounding of 0 the two engines may choose different sides. The
+    keywords are those of :func:`shade_sides`; ``terms="view_independent"``
+    still needs the eye (or view direction) that decides the side.
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> m = lm.Material(ambient=0.1, diffuse=0.5, specular=0.0)
+    >>> rgb, facing = shade_facing([[0, 0, 0], [1, 0, 0]], [[0, 0, 1], [0, 0, -1]], m,
+    ...                            lm.DirectionalLight((0, 0, -1), ambient=1.0), view_direction=(0, 0, -1))
+    >>> rgb.round(6).tolist(), facing.tolist()
+    ([[0.6, 0.6, 0.6], [0.6, 0.6, 0.6]], [True, False])
+    """
+    if eye is None and view_direction is None:
+        raise ValueError("shade_facing needs eye or view_direction: they decide which side faces the viewer")
+    args = _side_args(points, normals, material, lights, eye, view_direction, colors, terms, color_space, validate,
+                      dtype)
+    if color_space == "linear":
+        out, facing = _run(*_to_linear(args), terms=terms, facing=True, dtype=dtype)
+        return (_encode(out) if terms == "all" else out), facing
+    return _run(*args, terms=terms, facing=True, dtype=dtype)
 
 
 def _lazy_ops() -> lazy.Ops:

@@ -40,6 +40,33 @@ def test_sides_equal_two_evaluations_bit_for_bit(rng, monkeypatch, engine, terms
     assert not np.array_equal(front, back)
 
 
+@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("terms", ["all", "view_independent", "view_dependent"])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("viewer", ["eye", "parallel"])
+def test_facing_side_is_the_side_whose_normal_faces_the_viewer(rng, monkeypatch, engine, terms, dtype, viewer):
+    """shade_facing: the front where N·(eye − P) >= 0 (N·V for a parallel viewer), else the back; bit for bit."""
+    monkeypatch.setenv("LIGHTMODEL_ENGINE", engine)
+    pts, nrm, col, m, lights = lit_points(rng)
+    pts, nrm = pts.astype(dtype), nrm.astype(dtype)
+    eye, vd = np.array([0.3, -0.2, 5.0]), np.array([0.1, 0.2, -1.0])
+    kw = {"eye": eye} if viewer == "eye" else {"view_direction": vd}
+    rgb, facing = model.shade_facing(pts, nrm, m, lights, colors=col, terms=terms, **kw)
+    assert rgb.dtype == dtype and facing.dtype == np.bool_ and facing.shape == (len(pts),)
+    d = (nrm.astype(float) * ((eye - pts) if viewer == "eye" else -vd)).sum(axis=1)  # slow, in float64
+    clear = np.abs(d) > 1e-5 * np.linalg.norm(nrm, axis=1) * (np.linalg.norm(eye - pts, axis=1) if viewer == "eye" else 1)
+    assert np.array_equal(facing[clear], d[clear] >= 0)
+    assert 0 < facing.sum() < len(pts)  # both sides occur
+    want = shade_terms(pts, np.where(facing[:, None], nrm, -nrm), m, lights, colors=col, terms=terms, **kw)
+    assert np.array_equal(rgb, want)
+
+
+def test_facing_needs_a_viewer():
+    with pytest.raises(ValueError, match="needs eye or view_direction"):
+        model.shade_facing([[0, 0, 0]], [[0, 0, 1]], lm.Material(), lm.PointLight((0, 0, 1)),
+                           terms="view_independent")
+
+
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenes(), st.sampled_from(["all", "view_dependent"]))
 def test_kernel_sides_over_the_oracle_sweep(scene, terms):
