@@ -14,7 +14,10 @@ internal mapper, with an internal property whose lighting is off (VTK then
 shows ``(ambient + diffuse)·colour``, so the property has ambient 0 and
 diffuse 1) and back faces culled. A second, internal actor draws the back faces
 (front faces culled) with colours lit from the flipped normal, which is how
-VTK lights two-sided by default. Your mesh, its arrays and your mapper and
+VTK lights two-sided by default. Flat shading of a triangle mesh needs no
+second actor: each face is shown in the colour of its side that faces the eye
+(lit from the normal or the flipped normal, :func:`lightmodel.model.shade_facing`),
+drawn without culling, and that colour is updated as the eye moves. Your mesh, its arrays and your mapper and
 property objects are never changed: changes you make through ``actor.prop``
 while attached are forwarded to your property (pyvista-level settings such as
 ``actor.prop.specular = 0`` directly; VTK-level ``SetSpecular`` calls at the
@@ -63,7 +66,7 @@ from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from ..color import linear_to_srgb
 from ..frames import has_camera_lights, lights_in_world, lights_moved
 from ..kernel import to_bytes
-from ..model import has_specular, shade_sides
+from ..model import has_specular, shade_facing, shade_sides
 from ..options import COLOR_SPACES, check_choice
 from ..plumbing import NoSurface, draw_through, mapper_input, point_normals, stop_drawing_through, surface_of
 from ..scene import Light, Material, as_lights, as_material
@@ -83,6 +86,8 @@ _FORWARDED = [
 ]
 _OVERRIDES = {"Ambient": 0.0, "Diffuse": 1.0, "Specular": 0.0, "Lighting": False, "Interpolation": 0,
               "BackfaceCulling": True, "FrontfaceCulling": False}
+# With one actor (flat triangles, each face in the colour of its visible side) nothing is culled.
+_OVERRIDES_ONE_ACTOR = {**_OVERRIDES, "BackfaceCulling": False}
 
 
 def _copy_settings(src: Any, dst: Any, names: Sequence[str]) -> None:
@@ -231,6 +236,11 @@ def _positions(P: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return _transform(P, M[:3, :3], M[:3, 3] - origin, np.float32), origin
 
 
+def _all_triangles(surface: Any) -> bool:
+    offsets, conn = _polygons(surface)
+    return len(conn) == 3 * (len(offsets) - 1)
+
+
 def _cell_topology(surface: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(connectivity, cell of each entry, polygon sizes): for averaging colours between points and cells."""
     offsets, conn = _polygons(surface)
@@ -309,13 +319,20 @@ class NumpyBackend:
             draw_through(self.actor, self._user_mapper)
             self.actor.SetMapper(self._mapper)
             self.actor.SetProperty(self._prop)
-            self.renderer.AddActor(self._back)
+            self._place_back()
             self._observer = self.renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render)
             self.attached = True
             self.refresh()
         except BaseException:
             self._swap_out()
             raise
+
+    def _place_back(self) -> None:
+        """The back-face actor in the renderer when this mode draws one, out of it when not."""
+        if self._one_actor:
+            self.renderer.RemoveActor(self._back)
+        elif not self.renderer.HasViewProp(self._back):
+            self.renderer.AddActor(self._back)
 
     def _swap_out(self) -> None:
         if self._observer is not None:
@@ -341,6 +358,9 @@ class NumpyBackend:
         else:
             self._centroids, self._face_normals = _cell_geometry(s, pts)
             self._n = len(self._centroids)
+        # Flat triangles: one actor, each face in the colour of its side facing the eye (a polygon
+        # of more vertices is drawn as triangles whose sides can differ: two actors, as Gouraud).
+        self._one_actor = self.shading == "flat" and _all_triangles(s)
         self._mesh = vtk.vtkPolyData()
         self._mesh.ShallowCopy(s)
         self._arrays: dict[str, tuple[np.ndarray, Any]] = {}
@@ -418,7 +438,7 @@ class NumpyBackend:
                 if now != value:
                     getattr(self._user_prop, "Set" + name)(now)
         _copy_settings(self._user_prop, self._prop, [n for n in _FORWARDED if n not in _OVERRIDES])
-        for k, v in _OVERRIDES.items():
+        for k, v in (_OVERRIDES_ONE_ACTOR if self._one_actor else _OVERRIDES).items():
             if getattr(self._prop, "Get" + k)() != v:
                 getattr(self._prop, "Set" + k)(v)
         self._prop_snapshot: dict[str, Any] = {n: getattr(self._prop, "Get" + n)() for n in _FORWARDED}
@@ -474,18 +494,53 @@ class NumpyBackend:
             c["lights"] = lights_moved(lights, -c["origin"]) if c["origin"].any() else lights
             front, back = shade_sides(c["P"], c["N"], self.material, c["lights"], terms="view_independent",
                                       colors=self._colors, color_space=self.color_space, dtype=np.float32)
+            c["lit"] = (front, back)  # lit from N and from -N
             c["ad"] = {side: (front if sgn > 0 else back) for side, sgn in c["sides"]}
             del front, back
-            c["static"], c["view"] = key_static, None
+            c["static"], c["view"], c["facing"] = key_static, None, None
             self.evaluations["full"] += 1
         elif c.get("view") != (parallel, view):
-            if not has_specular(self.material, c["lights"]):
+            if not self._one_actor and not has_specular(self.material, c["lights"]):
                 c["view"] = (parallel, view)  # nothing depends on the eye: the colours shown stay right
                 return
             self.evaluations["specular"] += 1
         if c.get("view") != (parallel, view):
             self._show_view(parallel, view)
             c["view"] = (parallel, view)
+
+    def _show_faces(self, kw: dict[str, Any]) -> None:
+        """One actor: each face's visible side, ambient + diffuse cached and specular for this view.
+
+        Faces are lit from N where ``N·(eye − P) >= 0``, from -N elsewhere (the side the eye sees,
+        drawn without culling). Without a specular term only faces that turned need new colours:
+        when none did, nothing is uploaded.
+        """
+        c = self._cache
+        linear = self.color_space == "linear"
+        arr, varr = self._arrays[_FRONT]
+        specular = has_specular(self.material, c["lights"])
+        changed = specular or c["facing"] is None
+        facing = np.empty(self._n, np.bool_) if c["facing"] is None else c["facing"]
+        for s0 in range(0, self._n, _SLICE):
+            s1 = min(self._n, s0 + _SLICE)
+            spec, side = shade_facing(c["P"][s0:s1], c["N"][s0:s1], self.material, c["lights"],
+                                      terms="view_dependent", color_space=self.color_space, validate=False,
+                                      dtype=np.float32, **kw)
+            if not changed and np.array_equal(side, facing[s0:s1]):
+                continue
+            changed = True
+            facing[s0:s1] = side
+            ad = np.where(side[:, None], c["lit"][0][s0:s1], c["lit"][1][s0:s1])
+            if linear:  # summed and clamped in linear light, then encoded
+                rgb = np.clip(ad + spec, 0.0, 1.0)
+                rgb = np.clip(linear_to_srgb(rgb), 0.0, 1.0).astype(np.float32)
+                to_bytes(rgb, np.zeros_like(rgb), arr[s0:s1])
+            else:
+                to_bytes(ad, spec, arr[s0:s1])
+            del spec, side, ad
+        c["facing"] = facing
+        if changed:
+            varr.Modified()
 
     def _show_view(self, parallel: bool, view: tuple[float, ...]) -> None:
         """Add the specular part for this view to the cached ambient + diffuse, into both sides' 8-bit colours.
@@ -496,6 +551,9 @@ class NumpyBackend:
         """
         c = self._cache
         kw = {"view_direction": view} if parallel else {"eye": tuple(np.asarray(view, float) - c["origin"])}
+        if self._one_actor:
+            self._show_faces(kw)
+            return
         linear = self.color_space == "linear"
         for s0 in range(0, self._n, _SLICE):
             s1 = min(self._n, s0 + _SLICE)
@@ -533,6 +591,8 @@ class NumpyBackend:
         self._back.GetMapper().SetInputData(self._mesh)
         self._cache.clear()
         self._data_mtime = self._data_key()
+        self._place_back()
+        self._sync_property()
 
     # ------------------------------------------------------------------ interface
     def update(self, material: Material, lights: Light | Sequence[Light], shading: str | None = None, *,
@@ -551,6 +611,8 @@ class NumpyBackend:
             self._mapper = self._make_mapper(_FRONT)
             self._back.SetMapper(self._make_mapper(_BACK))
             self.actor.SetMapper(self._mapper)
+            if self.attached:
+                self._place_back()
         self._cache.clear()
         self.refresh()
 

@@ -94,8 +94,13 @@ def test_flat_colours_per_face_at_centroid():
     tri = mesh.points[faces]
     centroids = tri.mean(axis=1)
     normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    want = lm.shade(centroids, normals, MAT, LIGHTS, eye=pl.camera.position)
+    # One actor draws both sides: each face in the colour of the side the eye sees.
+    eye = np.array(pl.camera.position)
+    facing = np.einsum("ij,ij->i", normals, eye - centroids) >= 0
+    assert 0 < facing.sum() < len(faces)
+    want = lm.shade(centroids, np.where(facing[:, None], normals, -normals), MAT, LIGHTS, eye=eye)
     np.testing.assert_allclose(_front_colors(lit), want, atol=0.5 / 255 + 1e-6)
+    assert not pl.renderer.HasViewProp(lit.implementation._back)
     pl.close()
 
 

@@ -2,11 +2,14 @@
 
 Without a specular term nothing depends on the eye, so a camera move changes no colour array
 (VTK re-uploads nothing); with one, both sides' colours follow the eye and equal lm.shade's.
+Flat triangles are drawn by one actor in the colour of each face's visible side: the same picture
+as the two actors, which every other mesh gets.
 """
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import pyvista as pv
 from vtk.util.numpy_support import vtk_to_numpy
 
@@ -55,4 +58,93 @@ def test_with_specular_both_sides_follow_the_eye():
         got = vtk_to_numpy(_arrays(lit)[name][1]) / 255.0
         want = lm.shade(P, sign * N, mat, LIGHTS, eye=eye)
         np.testing.assert_allclose(got, want, atol=0.5 / 255 + 1e-6)
+    pl.close()
+
+
+# ----------------------------------------------------------------------------- flat triangles: one actor
+FLAT_MAT = lm.Material(ambient=0.2, diffuse=0.7, specular=0.5, shininess=20)
+FLAT_LIGHTS = (lm.AmbientLight(0.1), lm.PointLight((3, 2, 3), intensity=0.6),
+               lm.PointLight((-3, -1, -2), diffuse=(0.3, 0.5, 1), intensity=0.6))
+
+
+def _flat_frames(case, one_actor, monkeypatch):
+    """Two frames (a view, then the camera moved) of a flat-lit sphere; two actors when not ``one_actor``."""
+    from lightmodel.backends import numpy as backend
+
+    if not one_actor:  # the two-actor drawing every polygon mesh gets: the reference picture
+        monkeypatch.setattr(backend, "_all_triangles", lambda surface: False)
+    pl = offscreen_plotter()
+    mesh = pv.Sphere(theta_resolution=30, phi_resolution=30, end_phi=100 if case == "open" else 180)
+    actor = pl.add_mesh(mesh, smooth_shading=False, color="tan")
+    if case == "mirrored":
+        actor.scale = (-1, 1, 1.3)
+    lit = lm.apply(actor, FLAT_MAT, FLAT_LIGHTS, shading="flat", backend="numpy")
+    assert lit.implementation._one_actor == one_actor
+    assert pl.renderer.HasViewProp(lit.implementation._back) == (not one_actor)
+    if case == "inside":
+        pl.camera_position = [(0, 0, 0.2), (1, 0.3, 0), (0, 0, 1)]
+    elif case == "open":  # into the open hemisphere from below: its inner side
+        pl.camera_position = [(0.5, 0.3, -3), (0, 0, 0), (0, 1, 0)]
+    elif case == "parallel":
+        pl.enable_parallel_projection()
+    first = grab(pl)
+    pl.camera.azimuth = 25
+    pl.ren_win.Render()
+    frames = np.concatenate([first, grab(pl)], axis=1)
+    pl.close()
+    monkeypatch.undo()
+    return frames
+
+
+@pytest.mark.parametrize("case", ["outside", "mirrored", "inside", "open", "parallel"])
+def test_flat_triangles_one_actor_draws_the_two_actor_picture(case, monkeypatch):
+    one = _flat_frames(case, True, monkeypatch)
+    two = _flat_frames(case, False, monkeypatch)
+    assert (one != 0).any(axis=2).mean() > 0.1  # the mesh is in the picture
+    np.testing.assert_array_equal(one, two)
+
+
+def test_flat_one_actor_without_specular_uploads_only_when_faces_turn():
+    pl = offscreen_plotter()
+    mesh = pv.Sphere(theta_resolution=24, phi_resolution=24)
+    actor = pl.add_mesh(mesh, smooth_shading=False)
+    mat = FLAT_MAT.replace(specular=0.0)
+    lit = lm.apply(actor, mat, FLAT_LIGHTS, shading="flat", backend="numpy")
+    pl.enable_parallel_projection()
+    grab(pl)
+    arr, varr = _arrays(lit)["lightmodel_front"]
+    mtime = varr.GetMTime()
+    pl.camera.roll += 30  # about the view axis: with a parallel view no face turns
+    pl.ren_win.Render()
+    assert varr.GetMTime() == mtime
+    pl.camera.azimuth = 40  # faces at the silhouette turn: their visible side changes
+    pl.ren_win.Render()
+    assert varr.GetMTime() > mtime
+    faces = mesh.regular_faces
+    tri = mesh.points[faces].astype(float)
+    c, n = tri.mean(axis=1), np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    vd = np.array(pl.camera.direction_of_projection) if hasattr(pl.camera, "direction_of_projection") else \
+        np.array(pl.camera.GetDirectionOfProjection())
+    facing = n @ -vd >= 0
+    want = lm.shade(c, np.where(facing[:, None], n, -n), mat, FLAT_LIGHTS, view_direction=vd)
+    np.testing.assert_allclose(arr / 255.0, want, atol=0.5 / 255 + 1e-6)
+    pl.close()
+
+
+def test_flat_quads_keep_two_actors_and_switching_shading_moves_the_back_actor():
+    pl = offscreen_plotter()
+    quads = pl.add_mesh(pv.Plane(i_resolution=4, j_resolution=4), smooth_shading=False)
+    lit_q = lm.apply(quads, FLAT_MAT, FLAT_LIGHTS, shading="flat", backend="numpy")
+    assert not lit_q.implementation._one_actor and pl.renderer.HasViewProp(lit_q.implementation._back)
+    tri = pl.add_mesh(pv.Sphere(), smooth_shading=False)
+    lit = lm.apply(tri, FLAT_MAT, FLAT_LIGHTS, shading="flat", backend="numpy")
+    impl = lit.implementation
+    assert impl._one_actor and not pl.renderer.HasViewProp(impl._back)
+    assert not impl._prop.GetBackfaceCulling()
+    impl.update(FLAT_MAT, FLAT_LIGHTS, "gouraud")
+    grab(pl)
+    assert not impl._one_actor and pl.renderer.HasViewProp(impl._back) and impl._prop.GetBackfaceCulling()
+    impl.update(FLAT_MAT, FLAT_LIGHTS, "flat")
+    grab(pl)
+    assert impl._one_actor and not pl.renderer.HasViewProp(impl._back) and not impl._prop.GetBackfaceCulling()
     pl.close()
