@@ -48,9 +48,10 @@ def test_apply_again_updates_in_place():
     pl = offscreen_plotter()
     actor = pl.add_mesh(pv.Sphere(), smooth_shading=True)
     first = lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend="numpy")
+    assert pl.renderer.GetActors().GetNumberOfItems() == 2  # the actor and one back-face helper
     second = lm.apply(actor, MAT.replace(diffuse="red"), LIGHTS, shading="flat", backend="numpy")
     assert second is first and first.shading == "flat"
-    assert pl.renderer.GetActors().GetNumberOfItems() == 2  # the actor and one back-face helper
+    assert pl.renderer.GetActors().GetNumberOfItems() == 1  # flat triangles: one actor shows both sides
     lm.remove(actor)
     assert lm.lighting_of(actor) is None
     pl.close()
