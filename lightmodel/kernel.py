@@ -28,8 +28,11 @@ the registers: no (k, 3, m) temporaries, no second pass over memory. It mirrors
   each (on every lane of a block when most points need them, on those gathered
   otherwise); a factor below the dtype's smallest normal number is 0, so no
   subnormal (a hundred cycles an operation) reaches the sums;
-* in float32, positions taken relative to the plan's float64 origin before
-  rounding, and halved, so differences cannot overflow.
+* in float32, positions taken relative to the plan's origin before rounding,
+  and halved, so differences cannot overflow; an origin that float32 holds
+  exactly (the plan rounds it so) is subtracted from float32 points in
+  float32, which rounds the exact difference once, as float64 then float32
+  does, and saves the float64 lanes.
 
 Points go through in blocks of 512, component by component, so every loop
 runs on SIMD lanes, the interleaved (x, y, z) loads and stores included (their
@@ -357,9 +360,11 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
             for i in range(b):
                 q = base + U3 * np.uint64(i)
                 nx[i], ny[i], nz[i] = Nf[q], Nf[q + U1], Nf[q + U2]
-                tx[i], ty[i], tz[i] = nx[i], ny[i], nz[i]
                 ok_n &= ((nx[i] - nx[i]) + (ny[i] - ny[i]) + (nz[i] - nz[i])) == zero  # x - x is 0 iff x is finite
-            if units(nx, ny, nz, b):
+            if units(nx, ny, nz, b):  # rare: redo from the normals as read
+                for i in range(b):
+                    q = base + U3 * np.uint64(i)
+                    tx[i], ty[i], tz[i] = Nf[q], Nf[q + U1], Nf[q + U2]
                 fix_units(nx, ny, nz, zero, zero, zero, tx, ty, tz, one, b)
             # half-coordinates of P (relative to the float64 origin in float32)
             if need_pos:
@@ -406,11 +411,15 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
             a0, a1, a2 = (ambient[0], ambient[1], ambient[2]) if want_ad else (zero, zero, zero)
             for i in range(b):
                 r0[i], r1[i], r2[i] = a0, a1, a2
-                s0[i] = s1[i] = s2[i] = zero
             if two_sided:
                 for i in range(b):
                     rb0[i], rb1[i], rb2[i] = a0, a1, a2
-                    sb0[i] = sb1[i] = sb2[i] = zero
+            if want_s:  # the specular sums (none without a specular term)
+                for i in range(b):
+                    s0[i] = s1[i] = s2[i] = zero
+                if two_sided:
+                    for i in range(b):
+                        sb0[i] = sb1[i] = sb2[i] = zero
             for j in range(k):
                 use_d = want_ad and has_d[j]
                 use_s = want_s and has_s[j]
@@ -596,14 +605,15 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
                         rb2[i] *= Cf[q + U2]
             for i in range(b):
                 q = base + U3 * np.uint64(i)
-                o0, o1, o2 = r0[i] + s0[i], r1[i] + s1[i], r2[i] + s2[i]
+                o0, o1, o2 = (r0[i] + s0[i], r1[i] + s1[i], r2[i] + s2[i]) if want_s else (r0[i], r1[i], r2[i])
                 if clamp:
                     o0, o1, o2 = clamp01(o0), clamp01(o1), clamp01(o2)
                 Of[q], Of[q + U1], Of[q + U2] = o0, o1, o2
             if two_sided:
                 for i in range(b):
                     q = base + U3 * np.uint64(i)
-                    o0, o1, o2 = rb0[i] + sb0[i], rb1[i] + sb1[i], rb2[i] + sb2[i]
+                    o0, o1, o2 = (rb0[i] + sb0[i], rb1[i] + sb1[i], rb2[i] + sb2[i]) if want_s else (
+                        rb0[i], rb1[i], rb2[i])
                     if clamp:
                         o0, o1, o2 = clamp01(o0), clamp01(o1), clamp01(o2)
                     Obf[q], Obf[q + U1], Obf[q + U2] = o0, o1, o2
@@ -698,6 +708,8 @@ def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray,
         raise ValueError("facing needs a contiguous (m,) bool array, and no out_back")
     fm = facing if facing is not None else np.zeros(0, np.bool_)
     origin, use_origin, eye_h, use_eye, v_const, ambient, *rest, ns = packed
+    if use_origin and pdt == np.float32 and np.array_equal(origin.astype(np.float32), origin):
+        origin = origin.astype(np.float32)  # the same difference, rounded once (see the module's notes)
     suspect = _kernel(dt)(P, N, C, target, back, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient,
                           *rest, ns, want_ad, want_s, use_colors, terms == "all", two_sided, facing is not None, fm)
     if target is not out:

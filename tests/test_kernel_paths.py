@@ -5,7 +5,9 @@
 * the diffuse-only point-light path (N·D/|D| without L), against the NumPy model over the
   oracle sweep with the specular terms switched off, lights on and far from the surface included;
 * the specular factor on every lane of a block (most points in the lobe) and on the points
-  gathered (few), and factors below float32's smallest normal number flushed to 0.
+  gathered (few), and factors below float32's smallest normal number flushed to 0;
+* float32 points less the plan's origin (rounded to float32) taken in float32: bit for bit the
+  kernel's float64 subtraction of the same values.
 """
 
 from __future__ import annotations
@@ -125,6 +127,34 @@ def test_factors_below_the_smallest_normal_number_are_zero(rng):
         assert np.all((got == 0) | (got >= tiny)), ns
         want = model.shade_terms(pts, nrm, m, lm.DirectionalLight(d), view_direction=d, terms="view_dependent")
         assert np.all(np.abs(got - want) <= 2 * tiny + 1e-4 * want), ns
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e4, 1e7, 1e30])
+def test_float32_origin_subtraction_equals_float64(rng, scale):
+    """The plan's origin is float32-exact, so P − origin in float32 rounds the exact difference once.
+
+    The same float32 points given as float64 take the kernel's float64 subtraction: every result
+    must agree bit for bit, with points near the origin, far from it, and with huge coordinates
+    (whose differences round, or overflow float32, in both).
+    """
+    n = 20_000
+    pts32 = (rng.uniform(-1, 1, (n, 3)) * scale).astype(np.float32)
+    pts32[:7] = [[0, 0, 0], [3e38, -3e38, 1], [-3e38, 3e38, -1], [1e-30, -1e-45, 0], [1, 2, 3], [scale, 0, 0],
+                 [np.float32(0.1), np.float32(0.2), np.float32(0.3)]]
+    nrm = rng.normal(size=(n, 3)).astype(np.float32)
+    m = lm.Material(ambient=0.1, diffuse=0.7, specular=0.5, shininess=25)
+    eye = np.array([0.37, -0.11, 2.0]) * scale + 0.3  # not a float32 value
+    lights = [lm.PointLight(tuple(np.array([0.5, 0.2, 1.3]) * scale + 0.7)), lm.PointLight((0.1, 0.2, 0.3))]
+    plan = model._Plan(m, lights, eye, None, np.dtype(np.float32), False)
+    assert plan.origin is not None
+    assert np.array_equal(plan.origin.astype(np.float32).astype(np.float64), plan.origin)
+    assert np.all(np.abs(plan.origin - eye) <= np.spacing(np.abs(eye).astype(np.float32)))
+    packed = kernel.pack(plan)
+    for terms in ("all", "view_independent", "view_dependent"):
+        a, b = np.empty((n, 3), np.float32), np.empty((n, 3), np.float32)
+        kernel.evaluate(plan, packed, pts32, nrm, None, terms, a)
+        kernel.evaluate(plan, packed, pts32.astype(np.float64), nrm, None, terms, b)
+        assert np.array_equal(a.view(np.uint32), b.view(np.uint32)), terms
 
 
 def test_compiled_kernel_is_reused_by_the_next_process():
