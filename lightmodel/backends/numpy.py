@@ -492,12 +492,14 @@ class NumpyBackend:
             nm = nm / s if s > 0 else nm
             c["N"] = N if np.array_equal(nm, np.eye(3)) else _transform(N, nm.astype(np.float32), None, np.float32)
             c["lights"] = lights_moved(lights, -c["origin"]) if c["origin"].any() else lights
-            front, back = shade_sides(c["P"], c["N"], self.material, c["lights"], terms="view_independent",
-                                      colors=self._colors, color_space=self.color_space, dtype=np.float32)
-            c["lit"] = (front, back)  # lit from N and from -N
-            c["ad"] = {side: (front if sgn > 0 else back) for side, sgn in c["sides"]}
-            del front, back
-            c["static"], c["view"], c["facing"] = key_static, None, None
+            c["static"], c["view"], c["facing"], c["ad"] = key_static, None, None, None
+            if self._one_actor:  # ambient + diffuse of the side each face shows: with the view (_show_faces)
+                c["shown"] = np.empty((self._n, 3), np.float32)
+            else:
+                front, back = shade_sides(c["P"], c["N"], self.material, c["lights"], terms="view_independent",
+                                          colors=self._colors, color_space=self.color_space, dtype=np.float32)
+                c["ad"] = {side: (front if sgn > 0 else back) for side, sgn in c["sides"]}  # lit from N and -N
+                del front, back
             self.evaluations["full"] += 1
         elif c.get("view") != (parallel, view):
             if not self._one_actor and not has_specular(self.material, c["lights"]):
@@ -509,28 +511,49 @@ class NumpyBackend:
             c["view"] = (parallel, view)
 
     def _show_faces(self, kw: dict[str, Any]) -> None:
-        """One actor: each face's visible side, ambient + diffuse cached and specular for this view.
+        """One actor: each face's visible side, its ambient + diffuse kept and the specular for this view.
 
         Faces are lit from N where ``N·(eye − P) >= 0``, from -N elsewhere (the side the eye sees,
-        drawn without culling). Without a specular term only faces that turned need new colours:
-        when none did, nothing is uploaded.
+        drawn without culling). The ambient + diffuse of the side shown is kept per face (one
+        (n, 3) array): a move recomputes it only for the faces that turned. Without a specular
+        term only those faces need new colours: when none turned, nothing is uploaded.
         """
         c = self._cache
         linear = self.color_space == "linear"
         arr, varr = self._arrays[_FRONT]
         specular = has_specular(self.material, c["lights"])
-        changed = specular or c["facing"] is None
-        facing = np.empty(self._n, np.bool_) if c["facing"] is None else c["facing"]
+        first = c["facing"] is None  # the full evaluation: every face's static part, its values validated
+        changed = False
+        facing = np.empty(self._n, np.bool_) if first else c["facing"]
+        shown = c["shown"]
         for s0 in range(0, self._n, _SLICE):
             s1 = min(self._n, s0 + _SLICE)
+            if first:  # both sides' static parts (validating the slice), before the view's pass
+                front, back = shade_sides(c["P"][s0:s1], c["N"][s0:s1], self.material, c["lights"],
+                                          terms="view_independent", colors=self._slice_colors(slice(s0, s1)),
+                                          color_space=self.color_space, dtype=np.float32)
             spec, side = shade_facing(c["P"][s0:s1], c["N"][s0:s1], self.material, c["lights"],
                                       terms="view_dependent", color_space=self.color_space, validate=False,
                                       dtype=np.float32, **kw)
-            if not changed and np.array_equal(side, facing[s0:s1]):
-                continue
+            if not first:
+                turned = np.flatnonzero(side != facing[s0:s1])
+                if not (len(turned) or specular):
+                    continue
+                if len(turned):  # the static part of the side these faces show now
+                    rows = s0 + turned
+                    front, back = shade_sides(c["P"][rows], c["N"][rows], self.material, c["lights"],
+                                              terms="view_independent", colors=self._slice_colors(rows),
+                                              color_space=self.color_space, validate=False, dtype=np.float32)
+                    np.copyto(front, back, where=~side[turned, None])
+                    shown[rows] = front
+                    del front, back, rows
+            else:
+                np.copyto(front, back, where=~side[:, None])
+                shown[s0:s1] = front
+                del front, back
             changed = True
             facing[s0:s1] = side
-            ad = np.where(side[:, None], c["lit"][0][s0:s1], c["lit"][1][s0:s1])
+            ad = shown[s0:s1]
             if linear:  # summed and clamped in linear light, then encoded
                 rgb = np.clip(ad + spec, 0.0, 1.0)
                 rgb = np.clip(linear_to_srgb(rgb), 0.0, 1.0).astype(np.float32)
@@ -541,6 +564,9 @@ class NumpyBackend:
         c["facing"] = facing
         if changed:
             varr.Modified()
+
+    def _slice_colors(self, rows: slice | np.ndarray) -> np.ndarray | None:
+        return None if self._colors is None else self._colors[rows]
 
     def _show_view(self, parallel: bool, view: tuple[float, ...]) -> None:
         """Add the specular part for this view to the cached ambient + diffuse, into both sides' 8-bit colours.

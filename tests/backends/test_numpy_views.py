@@ -68,17 +68,22 @@ FLAT_LIGHTS = (lm.AmbientLight(0.1), lm.PointLight((3, 2, 3), intensity=0.6),
 
 
 def _flat_frames(case, one_actor, monkeypatch):
-    """Two frames (a view, then the camera moved) of a flat-lit sphere; two actors when not ``one_actor``."""
+    """Three frames (a view, then the camera moved twice) of a flat-lit sphere; two actors when not ``one_actor``."""
     from lightmodel.backends import numpy as backend
 
     if not one_actor:  # the two-actor drawing every polygon mesh gets: the reference picture
         monkeypatch.setattr(backend, "_all_triangles", lambda surface: False)
     pl = offscreen_plotter()
     mesh = pv.Sphere(theta_resolution=30, phi_resolution=30, end_phi=100 if case == "open" else 180)
-    actor = pl.add_mesh(mesh, smooth_shading=False, color="tan")
+    if case == "colours, no specular":  # each face's own colour: the static part of the faces that turn
+        mesh.cell_data["t"] = np.arange(mesh.n_cells) % 7
+        actor = pl.add_mesh(mesh, smooth_shading=False, scalars="t", cmap="viridis", show_scalar_bar=False)
+    else:
+        actor = pl.add_mesh(mesh, smooth_shading=False, color="tan")
     if case == "mirrored":
         actor.scale = (-1, 1, 1.3)
-    lit = lm.apply(actor, FLAT_MAT, FLAT_LIGHTS, shading="flat", backend="numpy")
+    mat = FLAT_MAT.replace(specular=0.0) if case == "colours, no specular" else FLAT_MAT
+    lit = lm.apply(actor, mat, FLAT_LIGHTS, shading="flat", backend="numpy")
     assert lit.implementation._one_actor == one_actor
     assert pl.renderer.HasViewProp(lit.implementation._back) == (not one_actor)
     if case == "inside":
@@ -90,13 +95,16 @@ def _flat_frames(case, one_actor, monkeypatch):
     first = grab(pl)
     pl.camera.azimuth = 25
     pl.ren_win.Render()
-    frames = np.concatenate([first, grab(pl)], axis=1)
+    second = grab(pl)
+    pl.camera.elevation = 50  # faces at the silhouette turn again
+    pl.ren_win.Render()
+    frames = np.concatenate([first, second, grab(pl)], axis=1)
     pl.close()
     monkeypatch.undo()
     return frames
 
 
-@pytest.mark.parametrize("case", ["outside", "mirrored", "inside", "open", "parallel"])
+@pytest.mark.parametrize("case", ["outside", "mirrored", "inside", "open", "parallel", "colours, no specular"])
 def test_flat_triangles_one_actor_draws_the_two_actor_picture(case, monkeypatch):
     one = _flat_frames(case, True, monkeypatch)
     two = _flat_frames(case, False, monkeypatch)
