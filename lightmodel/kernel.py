@@ -28,11 +28,16 @@ the registers: no (k, 3, m) temporaries, no second pass over memory. It mirrors
   each (on every lane of a block when most points need them, on those gathered
   otherwise); a factor below the dtype's smallest normal number is 0, so no
   subnormal (a hundred cycles an operation) reaches the sums;
-* in float32, positions taken relative to the plan's origin before rounding,
-  and halved, so differences cannot overflow; an origin that float32 holds
-  exactly (the plan rounds it so) is subtracted from float32 points in
-  float32, which rounds the exact difference once, as float64 then float32
-  does, and saves the float64 lanes.
+* in float32, positions taken relative to the plan's float64 origin, and
+  halved, so differences cannot overflow. Float64 points are subtracted in
+  float64, then rounded. Float32 points take the origin as two float32 parts,
+  ``o = hi + lo`` with ``|lo| <= ulp(hi)/2``, as ``(P − hi) − lo`` in float32,
+  which saves the float64 lanes: ``P − hi`` is exact for points within a
+  factor 2 of ``hi`` (Sterbenz), so near the origin the difference is rounded
+  once and its error stays within about two float32 ulps of ``P − o`` (the
+  neglected part of ``lo`` is below an ulp of any nonzero ``P − o`` on the
+  float32 grid); far from it, where ``|P − o|`` is of the size of ``|o|``, two
+  roundings keep it within an ulp as well.
 
 Points go through in blocks of 512, component by component, so every loop
 runs on SIMD lanes, the interleaved (x, y, z) loads and stores included (their
@@ -328,7 +333,8 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
     log1p_block = numba.njit(inline="always")(_log1p_block)
     exp_block = numba.njit(inline="always")(_exp_block)
 
-    def kernel(P: Any, N: Any, C: Any, out: Any, outb: Any, origin: Any, use_origin: Any, need_pos: Any, eye_h: Any,
+    def kernel(P: Any, N: Any, C: Any, out: Any, outb: Any, origin: Any, origin_lo: Any, use_origin: Any,
+               need_pos: Any, eye_h: Any,
                use_eye: Any, v_const: Any, ambient: Any, kind: Any, vec: Any, dcol: Any, has_d: Any, scol: Any,
                has_s: Any, att: Any, has_att: Any, axis: Any, cos_cut: Any, spot_exp: Any, has_spot: Any, ns: Any,
                want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any, facing: Any, fm: Any) -> int:
@@ -373,9 +379,10 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
                         q = base + U3 * np.uint64(i)
                         x0, y0, z0 = Pf[q], Pf[q + U1], Pf[q + U2]
                         ok_p &= ((x0 - x0) + (y0 - y0) + (z0 - z0)) == 0.0
-                        px[i] = ft(x0 - origin[0]) * half
-                        py[i] = ft(y0 - origin[1]) * half
-                        pz[i] = ft(z0 - origin[2]) * half
+                        # float64 points: ft(P - o) - 0; float32 points: (P - hi) - lo, all in float32
+                        px[i] = (ft(x0 - origin[0]) - origin_lo[0]) * half
+                        py[i] = (ft(y0 - origin[1]) - origin_lo[1]) * half
+                        pz[i] = (ft(z0 - origin[2]) - origin_lo[2]) * half
                 else:
                     for i in range(b):
                         q = base + U3 * np.uint64(i)
@@ -708,9 +715,15 @@ def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray,
         raise ValueError("facing needs a contiguous (m,) bool array, and no out_back")
     fm = facing if facing is not None else np.zeros(0, np.bool_)
     origin, use_origin, eye_h, use_eye, v_const, ambient, *rest, ns = packed
-    if use_origin and pdt == np.float32 and np.array_equal(origin.astype(np.float32), origin):
-        origin = origin.astype(np.float32)  # the same difference, rounded once (see the module's notes)
-    suspect = _kernel(dt)(P, N, C, target, back, origin, use_origin, need_pos, eye_h, use_eye, v_const, ambient,
+    origin_lo = np.zeros(3, np.float32)
+    if use_origin and pdt == np.float32:  # the origin as hi + lo in float32 (see the module's notes)
+        with np.errstate(over="ignore", invalid="ignore"):
+            hi = origin.astype(np.float32)
+            lo = (origin - hi).astype(np.float32)
+        if np.isfinite(hi).all() and np.isfinite(lo).all():
+            origin, origin_lo = hi, lo
+    suspect = _kernel(dt)(P, N, C, target, back, origin, origin_lo, use_origin, need_pos, eye_h, use_eye, v_const,
+                          ambient,
                           *rest, ns, want_ad, want_s, use_colors, terms == "all", two_sided, facing is not None, fm)
     if target is not out:
         out[...] = target

@@ -272,13 +272,6 @@ class _Plan:
                 self.origin = np.asarray(eye, dtype=np.float64)
             elif point_positions:
                 self.origin = point_positions[0]
-            if self.origin is not None:
-                # Rounded to a float32 value (anywhere near the scene serves), so the kernel can
-                # subtract it from float32 points in float32 with the same result.
-                with np.errstate(over="ignore"):
-                    o32 = self.origin.astype(np.float32)
-                if np.isfinite(o32).all():
-                    self.origin = o32.astype(np.float64)
         o = self.origin if self.origin is not None else np.zeros(3)
         ambient = np.zeros(3)
         groups: dict[str, tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]] = {

@@ -6,8 +6,8 @@
   oracle sweep with the specular terms switched off, lights on and far from the surface included;
 * the specular factor on every lane of a block (most points in the lobe) and on the points
   gathered (few), and factors below float32's smallest normal number flushed to 0;
-* float32 points less the plan's origin (rounded to float32) taken in float32: bit for bit the
-  kernel's float64 subtraction of the same values.
+* float32 points less the plan's origin as hi + lo in float32: within the float32 bound of the
+  kernel's float64 subtraction of the same values, next to a far origin included.
 """
 
 from __future__ import annotations
@@ -129,32 +129,36 @@ def test_factors_below_the_smallest_normal_number_are_zero(rng):
         assert np.all(np.abs(got - want) <= 2 * tiny + 1e-4 * want), ns
 
 
-@pytest.mark.parametrize("scale", [1.0, 1e4, 1e7, 1e30])
-def test_float32_origin_subtraction_equals_float64(rng, scale):
-    """The plan's origin is float32-exact, so P − origin in float32 rounds the exact difference once.
+@pytest.mark.parametrize("scale", [1.0, 1e4, 1.6e7, 1e30])
+def test_float32_points_less_the_origin_in_float32(rng, scale):
+    """Float32 points less the origin as hi + lo in float32: within the float32 bound.
 
-    The same float32 points given as float64 take the kernel's float64 subtraction: every result
-    must agree bit for bit, with points near the origin, far from it, and with huge coordinates
-    (whose differences round, or overflow float32, in both).
+    The same points given as float64 take the kernel's float64 subtraction (the reference,
+    rounded once). The origin (the eye) is no float32 value, and half the points lie on the
+    float32 grid next to it, where P − o is smallest and its error matters most; the others
+    are far from it or huge (their differences round, or overflow float32, in both).
     """
     n = 20_000
-    pts32 = (rng.uniform(-1, 1, (n, 3)) * scale).astype(np.float32)
-    pts32[:7] = [[0, 0, 0], [3e38, -3e38, 1], [-3e38, 3e38, -1], [1e-30, -1e-45, 0], [1, 2, 3], [scale, 0, 0],
-                 [np.float32(0.1), np.float32(0.2), np.float32(0.3)]]
+    eye = np.array([0.37, -0.11, 2.0]) * scale + 0.3
+    near = eye.astype(np.float32) + rng.integers(-3, 4, (n // 2, 3)) * np.spacing(eye.astype(np.float32))
+    pts32 = np.concatenate([near, rng.uniform(-1, 1, (n - n // 2, 3)) * scale]).astype(np.float32)
+    pts32[-6:] = [[0, 0, 0], [3e38, -3e38, 1], [-3e38, 3e38, -1], [1e-30, -1e-45, 0], [1, 2, 3], [scale, 0, 0]]
     nrm = rng.normal(size=(n, 3)).astype(np.float32)
     m = lm.Material(ambient=0.1, diffuse=0.7, specular=0.5, shininess=25)
-    eye = np.array([0.37, -0.11, 2.0]) * scale + 0.3  # not a float32 value
     lights = [lm.PointLight(tuple(np.array([0.5, 0.2, 1.3]) * scale + 0.7)), lm.PointLight((0.1, 0.2, 0.3))]
     plan = model._Plan(m, lights, eye, None, np.dtype(np.float32), False)
-    assert plan.origin is not None
-    assert np.array_equal(plan.origin.astype(np.float32).astype(np.float64), plan.origin)
-    assert np.all(np.abs(plan.origin - eye) <= np.spacing(np.abs(eye).astype(np.float32)))
+    assert np.array_equal(plan.origin, eye) and pts32.dtype == np.float32
     packed = kernel.pack(plan)
+    p64 = pts32.astype(np.float64)
+    tol = 2 * tolerance(p64, m, lights, eye, EPS32)
+    finite = np.isfinite(p64 - eye).all(axis=1) & (np.abs(p64).max(axis=1) < 1e38)
     for terms in ("all", "view_independent", "view_dependent"):
         a, b = np.empty((n, 3), np.float32), np.empty((n, 3), np.float32)
         kernel.evaluate(plan, packed, pts32, nrm, None, terms, a)
-        kernel.evaluate(plan, packed, pts32.astype(np.float64), nrm, None, terms, b)
-        assert np.array_equal(a.view(np.uint32), b.view(np.uint32)), terms
+        kernel.evaluate(plan, packed, p64, nrm, None, terms, b)
+        err = np.abs(a.astype(float) - b).max(axis=1)
+        assert np.all(err[finite] <= tol[finite]), (terms, err[finite].max())
+        assert np.array_equal(np.isfinite(a), np.isfinite(b))
 
 
 def test_compiled_kernel_is_reused_by_the_next_process():
