@@ -404,12 +404,14 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
             # facing: the side whose normal faces the viewer, N·(eye - P) >= 0 (or N·V for a viewer at
             # infinity); N is flipped where it faces away, and the side lit is noted in fm.
             if facing:
+                if use_eye:
+                    for i in range(b):
+                        h[i] = nx[i] * (eye_h[0] - px[i]) + ny[i] * (eye_h[1] - py[i]) + nz[i] * (eye_h[2] - pz[i])
+                else:
+                    for i in range(b):
+                        h[i] = nx[i] * v_const[0] + ny[i] * v_const[1] + nz[i] * v_const[2]
                 for i in range(b):
-                    if use_eye:
-                        d = nx[i] * (eye_h[0] - px[i]) + ny[i] * (eye_h[1] - py[i]) + nz[i] * (eye_h[2] - pz[i])
-                    else:
-                        d = nx[i] * v_const[0] + ny[i] * v_const[1] + nz[i] * v_const[2]
-                    front = d >= zero
+                    front = h[i] >= zero
                     fm[start + i] = front
                     sgn = one if front else -one
                     nx[i] *= sgn
@@ -441,27 +443,39 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
                 elif not use_s and not (has_att[j] or has_spot[j]):
                     # Diffuse alone needs N·L, not L: N·D/|D| in one pass, D = P_light - P, summed
                     # into the colour in the same pass (0 where |D|² is outside the safe range,
-                    # whose points are redone robustly below). The sums are written out in both
-                    # loops: an inlined helper for them kept the fast loop off SIMD lanes (19x slower).
+                    # whose points are redone robustly below). The sums are written out in each
+                    # loop: an inlined helper for them kept the fast loop off SIMD lanes (19x
+                    # slower), and a two_sided test inside the one-sided loop cost it 15 %.
                     c0, c1, c2 = vec[j, 0], vec[j, 1], vec[j, 2]
                     d0, d1, d2 = dcol[j, 0], dcol[j, 1], dcol[j, 2]
                     bad = False
-                    for i in range(b):
-                        dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
-                        l2 = dx * dx + dy * dy + dz * dz
-                        ok = (l2 > lo) & (l2 < hi)
-                        v = (nx[i] * dx + ny[i] * dy + nz[i] * dz) * (one / math.sqrt(l2))
-                        v = v if ok else zero
-                        lit = pos(v)
-                        r0[i] += d0 * lit
-                        r1[i] += d1 * lit
-                        r2[i] += d2 * lit
-                        if two_sided:
+                    if not two_sided:
+                        for i in range(b):
+                            dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
+                            l2 = dx * dx + dy * dy + dz * dz
+                            ok = (l2 > lo) & (l2 < hi)
+                            v = (nx[i] * dx + ny[i] * dy + nz[i] * dz) * (one / math.sqrt(l2))
+                            lit = pos(v if ok else zero)
+                            r0[i] += d0 * lit
+                            r1[i] += d1 * lit
+                            r2[i] += d2 * lit
+                            bad |= not ok
+                    else:
+                        for i in range(b):
+                            dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
+                            l2 = dx * dx + dy * dy + dz * dz
+                            ok = (l2 > lo) & (l2 < hi)
+                            v = (nx[i] * dx + ny[i] * dy + nz[i] * dz) * (one / math.sqrt(l2))
+                            v = v if ok else zero
+                            lit = pos(v)
+                            r0[i] += d0 * lit
+                            r1[i] += d1 * lit
+                            r2[i] += d2 * lit
                             lit = pos(-v)
                             rb0[i] += d0 * lit
                             rb1[i] += d1 * lit
                             rb2[i] += d2 * lit
-                        bad |= not ok
+                            bad |= not ok
                     if bad:
                         for i in range(b):
                             dx, dy, dz = c0 - px[i], c1 - py[i], c2 - pz[i]
