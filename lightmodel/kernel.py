@@ -74,7 +74,7 @@ from numpy.typing import DTypeLike
 if TYPE_CHECKING:
     from .model import _Plan
 
-__all__ = ["available", "pack", "evaluate", "to_bytes"]
+__all__ = ["available", "pack", "evaluate", "to_bytes", "in_view", "largest_polygon"]
 
 _LOCK = threading.Lock()
 _KERNELS: dict[str, Any] = {}  # compiled dispatchers (numba's, typed Any)
@@ -811,3 +811,94 @@ def simd_math() -> tuple[Any, Any]:
             jit = numba.njit(error_model="numpy")
             _KERNELS["simd"] = (jit(_log1p_block), jit(_exp_block))
         return _KERNELS["simd"]
+
+
+def _make_in_view() -> Any:
+    def test(P: Any, planes: Any, margin: Any, keep: Any) -> int:
+        Pf = P.ravel()
+        a0, b0, c0, d0 = planes[0, 0], planes[0, 1], planes[0, 2], planes[0, 3] + margin
+        a1, b1, c1, d1 = planes[1, 0], planes[1, 1], planes[1, 2], planes[1, 3] + margin
+        a2, b2, c2, d2 = planes[2, 0], planes[2, 1], planes[2, 2], planes[2, 3] + margin
+        a3, b3, c3, d3 = planes[3, 0], planes[3, 1], planes[3, 2], planes[3, 3] + margin
+        count = 0
+        for i in range(keep.shape[0]):
+            q = U3 * np.uint64(i)
+            x, y, z = np.float64(Pf[q]), np.float64(Pf[q + U1]), np.float64(Pf[q + U2])
+            k = ((a0 * x + b0 * y + c0 * z + d0 >= 0.0) & (a1 * x + b1 * y + c1 * z + d1 >= 0.0)
+                 & (a2 * x + b2 * y + c2 * z + d2 >= 0.0) & (a3 * x + b3 * y + c3 * z + d3 >= 0.0))
+            keep[i] = k
+            count += k
+        return count
+
+    return _cached_dispatcher(test)
+
+
+def in_view(P: np.ndarray, planes: np.ndarray, margin: float) -> tuple[np.ndarray, int]:
+    """Which rows of ``P`` lie within ``margin`` of the region bounded by four planes: ``(mask, count)``.
+
+    ``planes`` is (4, 4), rows ``(a, b, c, d)`` with unit ``(a, b, c)`` pointing inward, so a point
+    is kept where ``a·x + b·y + c·z + d >= -margin`` for every row (in float64). Needs numba
+    (:func:`available`): the same test in NumPy costs more than the lighting it would save.
+    A NaN coordinate is never kept.
+
+    Examples
+    --------
+    >>> planes = np.array([[1.0, 0, 0, 1], [-1, 0, 0, 1], [0, 1, 0, 1], [0, -1, 0, 1]])  # |x|, |y| <= 1
+    >>> mask, count = in_view(np.array([[0.0, 0, 5], [1.5, 0, 0], [0, -1.2, 0]], np.float32), planes, 0.25)
+    >>> mask.tolist(), count
+    ([True, False, True], 2)
+    """
+    if not available():
+        raise RuntimeError("in_view needs numba (pip install 'lightmodel[fast]')")
+    P = np.ascontiguousarray(P)
+    if P.ndim != 2 or P.shape[1] != 3 or P.dtype not in (np.float32, np.float64):
+        raise ValueError(f"in_view needs (n, 3) float32 or float64 points, got {P.shape} {P.dtype}")
+    with _LOCK:
+        if "in_view" not in _KERNELS:
+            _KERNELS["in_view"] = _make_in_view()
+        test = _KERNELS["in_view"]
+    keep = np.empty(len(P), np.bool_)
+    count = test(P, np.ascontiguousarray(planes, np.float64), np.float64(margin), keep)
+    return keep, int(count)
+
+
+def _make_largest_polygon() -> Any:
+    def extent(points: Any, offsets: Any, conn: Any) -> float:
+        worst = 0.0
+        for f in range(offsets.shape[0] - 1):
+            lo_x = lo_y = lo_z = np.inf
+            hi_x = hi_y = hi_z = -np.inf
+            for e in range(offsets[f], offsets[f + 1]):
+                v = conn[e]
+                x, y, z = np.float64(points[v, 0]), np.float64(points[v, 1]), np.float64(points[v, 2])
+                lo_x, hi_x = min(lo_x, x), max(hi_x, x)
+                lo_y, hi_y = min(lo_y, y), max(hi_y, y)
+                lo_z, hi_z = min(lo_z, z), max(hi_z, z)
+            if hi_x >= lo_x:
+                d = math.sqrt((hi_x - lo_x) ** 2 + (hi_y - lo_y) ** 2 + (hi_z - lo_z) ** 2)
+                worst = max(worst, d)
+        return worst
+
+    return _cached_dispatcher(extent)
+
+
+def largest_polygon(points: np.ndarray, offsets: np.ndarray, conn: np.ndarray) -> float:
+    """The largest bounding-box diagonal over a mesh's polygons (VTK's offsets and connectivity arrays).
+
+    Every point of a polygon lies within this distance of each of its vertices and of its
+    centroid. Needs numba (:func:`available`).
+
+    Examples
+    --------
+    >>> pts = np.array([[0.0, 0, 0], [1, 0, 0], [0, 2, 0], [5, 5, 5]])
+    >>> largest_polygon(pts, np.array([0, 3]), np.array([0, 1, 2]))  # one triangle: sqrt(1 + 4)
+    2.23606797749979
+    """
+    if not available():
+        raise RuntimeError("largest_polygon needs numba (pip install 'lightmodel[fast]')")
+    with _LOCK:
+        if "largest_polygon" not in _KERNELS:
+            _KERNELS["largest_polygon"] = _make_largest_polygon()
+        extent = _KERNELS["largest_polygon"]
+    return float(extent(np.ascontiguousarray(points), np.ascontiguousarray(offsets, np.int64),
+                        np.ascontiguousarray(conn, np.int64)))

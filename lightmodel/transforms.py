@@ -9,6 +9,9 @@ normal_matrix
     near-singular matrices.
 vtk_to_numpy_matrix, actor_matrix, camera_view_matrix
     Matrices of VTK objects as NumPy arrays.
+side_planes
+    The four side planes of a view frustum (left, right, bottom, top) from
+    its world-to-clip matrix.
 
 Why the inverse-transpose: a normal n is the coefficient vector of the tangent
 plane, n·v = 0 for every tangent v. After v' = M v, the plane's coefficients
@@ -27,7 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .inputs import real_array
 
-__all__ = ["normal_matrix", "vtk_to_numpy_matrix", "actor_matrix", "camera_view_matrix"]
+__all__ = ["normal_matrix", "vtk_to_numpy_matrix", "actor_matrix", "camera_view_matrix", "side_planes"]
 
 
 def _upper3x3(m: ArrayLike, name: str = "m") -> NDArray[np.float64]:
@@ -143,3 +146,29 @@ def actor_matrix(actor: Any) -> NDArray[np.float64]:
 def camera_view_matrix(camera: Any) -> NDArray[np.float64]:
     """The camera's world-to-view (model-view without the model) matrix."""
     return vtk_to_numpy_matrix(camera.GetViewTransformMatrix())
+
+
+def side_planes(clip: ArrayLike) -> NDArray[np.float64]:
+    """The left, right, bottom and top planes of the frustum of a world-to-clip matrix, as (4, 4) rows.
+
+    A point x is drawn only where ``-w <= x_clip <= w`` and ``-w <= y_clip <= w``, with
+    ``(x_clip, y_clip, z_clip, w) = clip·(x, 1)``: that is ``(r3 ± r0)·(x, 1) >= 0`` and
+    ``(r3 ± r1)·(x, 1) >= 0`` for the matrix's rows r. Each row ``(a, b, c, d)`` is scaled so
+    that ``(a, b, c)`` is a unit vector pointing inward: ``a·x + b·y + c·z + d`` is the signed
+    distance to the plane. The near and far planes are left out (VTK fits them to the scene).
+    A degenerate row (zero normal) is returned as ``(0, 0, 0, 1)``: it keeps everything.
+
+    Examples
+    --------
+    >>> planes = side_planes(np.eye(4))  # clip = world: the slab |x|, |y| <= 1
+    >>> planes.tolist()
+    [[1.0, 0.0, 0.0, 1.0], [-1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0], [0.0, -1.0, 0.0, 1.0]]
+    """
+    m = real_array(clip, "clip", shape=(4, 4))
+    rows = np.array([m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1]])
+    length = np.linalg.norm(rows[:, :3], axis=1)
+    out = np.zeros((4, 4))
+    out[:, 3] = 1.0
+    ok = length > 0
+    out[ok] = rows[ok] / length[ok, None]
+    return out

@@ -7,7 +7,8 @@
 * the specular factor on every lane of a block (most points in the lobe) and on the points
   gathered (few), and factors below float32's smallest normal number flushed to 0;
 * float32 points less the plan's origin as hi + lo in float32: within the float32 bound of the
-  kernel's float64 subtraction of the same values, next to a far origin included.
+  kernel's float64 subtraction of the same values, next to a far origin included;
+* the frustum test (``in_view``) and the largest polygon's extent, against NumPy.
 """
 
 from __future__ import annotations
@@ -177,3 +178,29 @@ def test_compiled_kernel_is_reused_by_the_next_process():
             "print(sum(s.cache_hits.values()), sum(s.cache_misses.values()))\n")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert run.stdout.split()[-2:] == ["1", "0"]  # loaded, not compiled again
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_in_view_against_numpy(rng, dtype):
+    pts = rng.uniform(-3, 3, (50_000, 3)).astype(dtype)
+    pts[:3] = np.nan, np.inf, -np.inf
+    planes = rng.normal(size=(4, 4))
+    planes[:, :3] /= np.linalg.norm(planes[:, :3], axis=1, keepdims=True)
+    keep, count = kernel.in_view(pts, planes, 0.3)
+    with np.errstate(invalid="ignore"):
+        want = (pts.astype(np.float64) @ planes[:, :3].T + planes[:, 3] >= -0.3).all(axis=1)
+    assert np.array_equal(keep, want) and count == want.sum()
+    assert not keep[:3].any()
+    with pytest.raises(ValueError, match=r"\(n, 3\)"):
+        kernel.in_view(pts[:, :2], planes, 0.3)
+
+
+def test_largest_polygon_against_numpy(rng):
+    pts = rng.uniform(-1, 1, (500, 3))
+    sizes = rng.integers(3, 7, 300)
+    offsets = np.r_[0, np.cumsum(sizes)]
+    conn = rng.integers(0, len(pts), offsets[-1])
+    want = max(np.linalg.norm(pts[conn[a:b]].max(axis=0) - pts[conn[a:b]].min(axis=0))
+               for a, b in zip(offsets[:-1], offsets[1:]))
+    assert kernel.largest_polygon(pts.astype(np.float32), offsets, conn) == pytest.approx(want, rel=1e-6)
+    assert kernel.largest_polygon(pts, np.array([0]), np.zeros(0, np.int64)) == 0.0

@@ -1,4 +1,4 @@
-"""normal_matrix, checked against normals recomputed from transformed geometry."""
+"""normal_matrix, checked against normals recomputed from transformed geometry; side_planes against clip coordinates."""
 
 from __future__ import annotations
 
@@ -156,3 +156,43 @@ def test_user_matrix_not_modified():
     before = M.copy()
     lm.normal_matrix(M)
     assert np.array_equal(M, before)
+
+
+@pytest.mark.parametrize("parallel", [False, True])
+def test_side_planes_keep_what_projects_inside_the_clip_square(rng, parallel):
+    """Against the clip coordinates themselves: |x_clip| <= w and |y_clip| <= w, for a VTK camera."""
+    import vtk
+
+    from lightmodel.transforms import side_planes, vtk_to_numpy_matrix
+
+    cam = vtk.vtkCamera()
+    cam.SetPosition(3, -2, 5)
+    cam.SetFocalPoint(0.5, 0.2, -0.3)
+    cam.SetViewUp(0.1, 1, 0.2)
+    cam.SetViewAngle(35)
+    cam.SetWindowCenter(0.2, -0.1)
+    cam.SetParallelProjection(parallel)
+    cam.SetParallelScale(1.7)
+    cam.SetClippingRange(0.5, 50)
+    clip = vtk_to_numpy_matrix(cam.GetCompositeProjectionTransformMatrix(1.6, -1, 1))
+    pts = rng.uniform(-6, 6, (20_000, 3))
+    h = np.c_[pts, np.ones(len(pts))] @ clip.T
+    w = h[:, 3]
+    inside = (np.abs(h[:, 0]) <= w) & (np.abs(h[:, 1]) <= w)
+    planes = side_planes(clip)
+    assert np.allclose(np.linalg.norm(planes[:, :3], axis=1), 1)
+    dist = pts @ planes[:, :3].T + planes[:, 3]
+    margin = 1e-9 * 6
+    assert np.all((dist >= -margin).all(axis=1)[inside])
+    assert not np.any((dist > margin).all(axis=1)[~inside])
+    assert 0.05 < inside.mean() < 0.95
+
+
+def test_side_planes_reject_a_bad_matrix():
+    from lightmodel.transforms import side_planes
+
+    with pytest.raises(ValueError, match="clip"):
+        side_planes(np.eye(3))
+    with pytest.raises(ValueError, match="clip"):
+        side_planes(np.full((4, 4), np.nan))
+    assert side_planes(np.zeros((4, 4))).tolist() == [[0, 0, 0, 1]] * 4  # degenerate: keeps everything

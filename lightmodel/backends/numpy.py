@@ -63,6 +63,7 @@ import vtk
 from numpy.typing import DTypeLike
 from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 
+from .. import kernel
 from ..color import linear_to_srgb
 from ..frames import has_camera_lights, lights_in_world, lights_moved
 from ..kernel import to_bytes
@@ -70,7 +71,7 @@ from ..model import has_specular, shade_facing, shade_sides
 from ..options import COLOR_SPACES, check_choice
 from ..plumbing import NoSurface, draw_through, mapper_input, point_normals, stop_drawing_through, surface_of
 from ..scene import Light, Material, as_lights, as_material
-from ..transforms import normal_matrix, vtk_to_numpy_matrix
+from ..transforms import normal_matrix, side_planes, vtk_to_numpy_matrix
 from . import BackendUnavailable
 
 __all__ = ["NumpyBackend"]
@@ -218,6 +219,12 @@ def _transform(v: np.ndarray, a: np.ndarray, t: np.ndarray | None = None, dtype:
 
 
 _SLICE = 1 << 20  # rows per step of a camera move's evaluation
+# Frustum culling of a camera move's evaluation (with numba: its NumPy test costs more than the
+# lighting it saves): for meshes of at least _CULL_MIN rows, and only when the rows kept are at
+# most _CULL_KEEP of them (gathering and scattering them costs about half of lighting them).
+_CULL_MIN = 1 << 15
+_CULL_KEEP = 0.6
+_SURFACE = 2  # VTK_SURFACE
 
 
 def _positions(P: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -310,6 +317,7 @@ class NumpyBackend:
         self._data_mtime = self._data_key()
         self._back_prop_source = None
         self._observer = None
+        self._probe = vtk.vtkCamera()  # a copy of the camera with a fixed clipping range: the frustum's sides
         self._evaluate()
         self._swap_in()
 
@@ -361,6 +369,7 @@ class NumpyBackend:
         # Flat triangles: one actor, each face in the colour of its side facing the eye (a polygon
         # of more vertices is drawn as triangles whose sides can differ: two actors, as Gouraud).
         self._one_actor = self.shading == "flat" and _all_triangles(s)
+        self._extent: float | None = None  # largest polygon's bounding-box diagonal (model space), when needed
         self._mesh = vtk.vtkPolyData()
         self._mesh.ShallowCopy(s)
         self._arrays: dict[str, tuple[np.ndarray, Any]] = {}
@@ -477,6 +486,8 @@ class NumpyBackend:
         M = vtk_to_numpy_matrix(self.actor.GetMatrix())
         parallel = bool(cam.GetParallelProjection())
         view = tuple(cam.GetDirectionOfProjection()) if parallel else tuple(cam.GetPosition())
+        planes = self._frustum(cam)
+        key_view = (parallel, view, None if planes is None else planes.tobytes())
         camera_lights = has_camera_lights(self.lights)
         lights = lights_in_world(self.lights, cam) if camera_lights else self.lights
         key_static = (M.tobytes(), self.material, lights)
@@ -487,6 +498,7 @@ class NumpyBackend:
             mirror = -1.0 if np.linalg.slogdet(M[:3, :3])[0] < 0 else 1.0
             c["sides"] = ((_FRONT, mirror), (_BACK, -mirror))
             c["P"], c["origin"] = _positions(P, M)
+            c["M"] = M
             nm = normal_matrix(M, name="the actor's matrix (actor.scale, orientation, user_matrix)")
             s = np.abs(nm).max()
             nm = nm / s if s > 0 else nm
@@ -501,66 +513,131 @@ class NumpyBackend:
                 c["ad"] = {side: (front if sgn > 0 else back) for side, sgn in c["sides"]}  # lit from N and -N
                 del front, back
             self.evaluations["full"] += 1
-        elif c.get("view") != (parallel, view):
+        elif c.get("view") != key_view:
             if not self._one_actor and not has_specular(self.material, c["lights"]):
-                c["view"] = (parallel, view)  # nothing depends on the eye: the colours shown stay right
+                c["view"] = key_view  # nothing depends on the eye: the colours shown stay right
                 return
             self.evaluations["specular"] += 1
-        if c.get("view") != (parallel, view):
-            self._show_view(parallel, view)
-            c["view"] = (parallel, view)
+        if c.get("view") != key_view:
+            self._show_view(parallel, view, planes)
+            c["view"] = key_view
 
-    def _show_faces(self, kw: dict[str, Any]) -> None:
+    def _frustum(self, cam: Any) -> np.ndarray | None:
+        """The view's four side planes in world coordinates, or None where nothing is culled.
+
+        Culled: a surface drawn without edges or vertices (their lines and points can reach a
+        few pixels past their geometry), of at least :data:`_CULL_MIN` rows, with numba.
+        """
+        p = self._prop
+        if (self._n < _CULL_MIN or not kernel.available() or p.GetRepresentation() != _SURFACE
+                or p.GetEdgeVisibility() or p.GetVertexVisibility()):
+            return None
+        probe = self._probe
+        probe.DeepCopy(cam)
+        probe.SetClippingRange(1.0, 2.0)  # VTK refits it every frame; the side planes do not depend on it
+        aspect = self.renderer.GetTiledAspectRatio()
+        clip = vtk_to_numpy_matrix(probe.GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0))
+        return side_planes(clip) if np.isfinite(clip).all() else None
+
+    def _view_rows(self, planes: np.ndarray | None) -> np.ndarray | None:
+        """The rows a camera move must light: those that can show in the view, or None for all.
+
+        A vertex is kept within the largest polygon's extent of the frustum (any face it is part
+        of that reaches into the view lies within that distance of it), a face's centroid
+        likewise; everything else cannot be seen, and keeps its colours until it can.
+        """
+        c = self._cache
+        if planes is None:
+            return None
+        pl = planes.copy()
+        pl[:, 3] += pl[:, :3] @ c["origin"]  # for positions relative to the origin
+        b = self._surface.GetBounds()
+        corners = np.array([[x, y, z, 1.0] for x in b[:2] for y in b[2:4] for z in b[4:]]) @ c["M"].T
+        if (corners[:, :3] @ planes[:, :3].T + planes[:, 3] >= 0).all():
+            return None  # the whole mesh is in the view
+        if self._extent is None:
+            try:
+                offsets, conn = _polygons(self._surface)
+            except BackendUnavailable:  # strips or lines: not culled
+                self._extent = np.inf
+            else:
+                self._extent = kernel.largest_polygon(self._points, offsets, conn)
+        size = float(np.linalg.norm(corners[0, :3] - corners[7, :3]))
+        margin = self._extent * np.linalg.norm(c["M"][:3, :3], 2) + 1e-6 * size
+        if not np.isfinite(margin):
+            return None
+        keep, count = kernel.in_view(c["P"], pl, float(margin))
+        if count > _CULL_KEEP * self._n:
+            return None
+        return np.flatnonzero(keep)
+
+    def _pieces(self, rows: np.ndarray | None) -> Any:
+        """Slices of :data:`_SLICE` rows over all rows (None), or pieces of ``rows``."""
+        if rows is None:
+            for s0 in range(0, self._n, _SLICE):
+                yield slice(s0, min(self._n, s0 + _SLICE))
+        else:
+            for s0 in range(0, len(rows), _SLICE):
+                yield rows[s0:s0 + _SLICE]
+
+    def _write_bytes(self, arr: np.ndarray, sel: slice | np.ndarray, ad: np.ndarray, spec: np.ndarray) -> None:
+        """The 8-bit colours of rows ``sel`` from their ambient + diffuse and specular parts."""
+        out = arr[sel] if isinstance(sel, slice) else np.empty((len(sel), 3), np.uint8)
+        if self.color_space == "linear":  # summed and clamped in linear light, then encoded
+            rgb = np.clip(ad + spec, 0.0, 1.0)
+            rgb = np.clip(linear_to_srgb(rgb), 0.0, 1.0).astype(np.float32)
+            to_bytes(rgb, np.zeros_like(rgb), out)
+        else:
+            to_bytes(ad, spec, out)
+        if not isinstance(sel, slice):
+            arr[sel] = out
+
+    def _show_faces(self, kw: dict[str, Any], rows: np.ndarray | None) -> None:
         """One actor: each face's visible side, its ambient + diffuse kept and the specular for this view.
 
         Faces are lit from N where ``N·(eye − P) >= 0``, from -N elsewhere (the side the eye sees,
         drawn without culling). The ambient + diffuse of the side shown is kept per face (one
         (n, 3) array): a move recomputes it only for the faces that turned. Without a specular
-        term only those faces need new colours: when none turned, nothing is uploaded.
+        term only those faces need new colours: when none turned, nothing is uploaded. Only
+        ``rows`` (None: all) are lit; the first evaluation lights all.
         """
         c = self._cache
-        linear = self.color_space == "linear"
         arr, varr = self._arrays[_FRONT]
         specular = has_specular(self.material, c["lights"])
         first = c["facing"] is None  # the full evaluation: every face's static part, its values validated
+        if first:
+            rows = None
         changed = False
         facing = np.empty(self._n, np.bool_) if first else c["facing"]
         shown = c["shown"]
-        for s0 in range(0, self._n, _SLICE):
-            s1 = min(self._n, s0 + _SLICE)
+        for sel in self._pieces(rows):
             if first:  # both sides' static parts (validating the slice), before the view's pass
-                front, back = shade_sides(c["P"][s0:s1], c["N"][s0:s1], self.material, c["lights"],
-                                          terms="view_independent", colors=self._slice_colors(slice(s0, s1)),
+                front, back = shade_sides(c["P"][sel], c["N"][sel], self.material, c["lights"],
+                                          terms="view_independent", colors=self._slice_colors(sel),
                                           color_space=self.color_space, dtype=np.float32)
-            spec, side = shade_facing(c["P"][s0:s1], c["N"][s0:s1], self.material, c["lights"],
+            spec, side = shade_facing(c["P"][sel], c["N"][sel], self.material, c["lights"],
                                       terms="view_dependent", color_space=self.color_space, validate=False,
                                       dtype=np.float32, **kw)
             if not first:
-                turned = np.flatnonzero(side != facing[s0:s1])
+                turned = np.flatnonzero(side != facing[sel])
                 if not (len(turned) or specular):
                     continue
                 if len(turned):  # the static part of the side these faces show now
-                    rows = s0 + turned
-                    front, back = shade_sides(c["P"][rows], c["N"][rows], self.material, c["lights"],
-                                              terms="view_independent", colors=self._slice_colors(rows),
+                    at = sel.start + turned if isinstance(sel, slice) else sel[turned]
+                    front, back = shade_sides(c["P"][at], c["N"][at], self.material, c["lights"],
+                                              terms="view_independent", colors=self._slice_colors(at),
                                               color_space=self.color_space, validate=False, dtype=np.float32)
                     np.copyto(front, back, where=~side[turned, None])
-                    shown[rows] = front
-                    del front, back, rows
+                    shown[at] = front
+                    del front, back, at
             else:
                 np.copyto(front, back, where=~side[:, None])
-                shown[s0:s1] = front
+                shown[sel] = front
                 del front, back
             changed = True
-            facing[s0:s1] = side
-            ad = shown[s0:s1]
-            if linear:  # summed and clamped in linear light, then encoded
-                rgb = np.clip(ad + spec, 0.0, 1.0)
-                rgb = np.clip(linear_to_srgb(rgb), 0.0, 1.0).astype(np.float32)
-                to_bytes(rgb, np.zeros_like(rgb), arr[s0:s1])
-            else:
-                to_bytes(ad, spec, arr[s0:s1])
-            del spec, side, ad
+            facing[sel] = side
+            self._write_bytes(arr, sel, shown[sel], spec)
+            del spec, side
         c["facing"] = facing
         if changed:
             varr.Modified()
@@ -568,33 +645,27 @@ class NumpyBackend:
     def _slice_colors(self, rows: slice | np.ndarray) -> np.ndarray | None:
         return None if self._colors is None else self._colors[rows]
 
-    def _show_view(self, parallel: bool, view: tuple[float, ...]) -> None:
+    def _show_view(self, parallel: bool, view: tuple[float, ...], planes: np.ndarray | None = None) -> None:
         """Add the specular part for this view to the cached ambient + diffuse, into both sides' 8-bit colours.
 
         Both sides come from one pass (:func:`lightmodel.model.shade_sides`), slice by slice of
         :data:`_SLICE` rows, so the temporaries stay a few MB whatever the mesh; the points,
-        normals and colours were validated by the full evaluation.
+        normals and colours were validated by the full evaluation. Only the rows that can show
+        in the view (``planes``, :meth:`_view_rows`) are lit.
         """
         c = self._cache
         kw = {"view_direction": view} if parallel else {"eye": tuple(np.asarray(view, float) - c["origin"])}
+        rows = self._view_rows(planes)
+        c["lit_rows"] = self._n if rows is None else len(rows)  # for tests and benchmarks
         if self._one_actor:
-            self._show_faces(kw)
+            self._show_faces(kw, rows)
             return
-        linear = self.color_space == "linear"
-        for s0 in range(0, self._n, _SLICE):
-            s1 = min(self._n, s0 + _SLICE)
-            front, back = shade_sides(c["P"][s0:s1], c["N"][s0:s1], self.material, c["lights"],
+        for sel in self._pieces(rows):
+            front, back = shade_sides(c["P"][sel], c["N"][sel], self.material, c["lights"],
                                       terms="view_dependent", color_space=self.color_space, validate=False,
                                       dtype=np.float32, **kw)
             for side, sgn in c["sides"]:
-                arr = self._arrays[side][0][s0:s1]
-                spec = front if sgn > 0 else back
-                if linear:  # summed and clamped in linear light, then encoded
-                    rgb = np.clip(c["ad"][side][s0:s1] + spec, 0.0, 1.0)
-                    rgb = np.clip(linear_to_srgb(rgb), 0.0, 1.0).astype(np.float32)
-                    to_bytes(rgb, np.zeros_like(rgb), arr)
-                else:
-                    to_bytes(c["ad"][side][s0:s1], spec, arr)
+                self._write_bytes(self._arrays[side][0], sel, c["ad"][side][sel], front if sgn > 0 else back)
             del front, back
         for _, varr in self._arrays.values():
             varr.Modified()

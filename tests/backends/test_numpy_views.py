@@ -3,7 +3,9 @@
 Without a specular term nothing depends on the eye, so a camera move changes no colour array
 (VTK re-uploads nothing); with one, both sides' colours follow the eye and equal lm.shade's.
 Flat triangles are drawn by one actor in the colour of each face's visible side: the same picture
-as the two actors, which every other mesh gets.
+as the two actors, which every other mesh gets. A move lights only the vertices and faces that can
+show in the view (frustum culling): the same pictures as lighting all of them, zoomed in, moved
+and zoomed back out.
 """
 
 from __future__ import annotations
@@ -156,3 +158,54 @@ def test_flat_quads_keep_two_actors_and_switching_shading_moves_the_back_actor()
     grab(pl)
     assert impl._one_actor and not pl.renderer.HasViewProp(impl._back) and not impl._prop.GetBackfaceCulling()
     pl.close()
+
+
+# ----------------------------------------------------------------------------- frustum culling
+def _zoom_frames(shading, mesh, culled, monkeypatch, **prop):
+    """Frames zoomed in, moved, and zoomed out again; with culling off when not ``culled``."""
+    from lightmodel.backends import numpy as backend
+
+    if not culled:
+        monkeypatch.setattr(backend, "_CULL_MIN", 1 << 62)
+    pl = offscreen_plotter()
+    actor = pl.add_mesh(mesh, smooth_shading=shading == "gouraud", color="tan", **prop)
+    lit = lm.apply(actor, FLAT_MAT, FLAT_LIGHTS, shading=shading, backend="numpy")
+    impl = lit.implementation
+    frames, lit_rows = [grab(pl)], []
+    pl.camera.zoom(5)
+    frames.append(grab(pl))
+    lit_rows.append(impl._cache["lit_rows"])
+    pl.camera.azimuth = 20
+    pl.camera.elevation = 15
+    frames.append(grab(pl))
+    lit_rows.append(impl._cache["lit_rows"])
+    pl.camera.zoom(0.2)  # back out: what was culled is in the view again
+    frames.append(grab(pl))
+    lit_rows.append(impl._cache["lit_rows"])
+    n = impl._n
+    pl.close()
+    monkeypatch.undo()
+    return np.concatenate(frames, axis=1), lit_rows, n
+
+
+CULL_SPHERE = pv.Sphere(theta_resolution=220, phi_resolution=220)  # 48k points, 97k triangles
+
+
+@pytest.mark.parametrize("shading, mesh", [
+    ("gouraud", CULL_SPHERE),
+    ("flat", CULL_SPHERE),  # one actor
+    ("flat", pv.Plane(i_resolution=200, j_resolution=200).rotate_x(30)),  # quads: two actors
+], ids=["gouraud", "flat triangles", "flat quads"])
+def test_a_move_lights_only_what_the_view_can_show(shading, mesh, monkeypatch):
+    culled, rows, n = _zoom_frames(shading, mesh, True, monkeypatch)
+    whole, rows_all, _ = _zoom_frames(shading, mesh, False, monkeypatch)
+    assert rows[0] < 0.5 * n and rows[1] < 0.5 * n  # zoomed in: most of the mesh is out of the view
+    assert rows[2] == n and rows_all == [n, n, n]  # zoomed out: everything is in it
+    assert (culled != 0).any(axis=2).mean() > 0.2
+    np.testing.assert_array_equal(culled, whole)
+
+
+def test_edges_and_small_meshes_are_not_culled(monkeypatch):
+    for mesh, prop in ((CULL_SPHERE, {"show_edges": True}), (pv.Sphere(), {})):
+        _, rows, n = _zoom_frames("gouraud", mesh, True, monkeypatch, **prop)
+        assert rows == [n, n, n]
