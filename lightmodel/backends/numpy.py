@@ -220,10 +220,12 @@ def _transform(v: np.ndarray, a: np.ndarray, t: np.ndarray | None = None, dtype:
 
 _SLICE = 1 << 20  # rows per step of a camera move's evaluation
 # Frustum culling of a camera move's evaluation (with numba: its NumPy test costs more than the
-# lighting it saves): for meshes of at least _CULL_MIN rows, and only when the rows kept are at
-# most _CULL_KEEP of them (gathering and scattering them costs about half of lighting them).
+# lighting it saves): for meshes of at least _CULL_MIN rows, and only when the rows kept are few
+# enough to pay for gathering and scattering them. Measured on a 1e6-vertex sphere, 4 point
+# lights, 2 threads (Python per move, lit all -> culled): Gouraud 31 -> 30 ms at 21 % kept and
+# 33 -> 14 ms at 9 %; flat triangles (one actor, 2e6 faces) 53 -> 35 ms at 21 % and 22 ms at 9 %.
 _CULL_MIN = 1 << 15
-_CULL_KEEP = 0.6
+_CULL_KEEP = {False: 0.15, True: 0.35}  # by self._one_actor
 _SURFACE = 2  # VTK_SURFACE
 
 
@@ -241,6 +243,20 @@ def _positions(P: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     centre = (P.min(axis=0).astype(np.float64) + P.max(axis=0)) / 2 if len(P) else np.zeros(3)
     origin = M[:3, :3] @ centre + M[:3, 3]
     return _transform(P, M[:3, :3], M[:3, 3] - origin, np.float32), origin
+
+
+def _take(a: np.ndarray, sel: slice | np.ndarray) -> np.ndarray:
+    """Rows ``sel`` of ``a``: a view for a slice, else ``np.take`` (several times faster than ``a[idx]``)."""
+    return a[sel] if isinstance(sel, slice) else np.take(a, sel, axis=0)
+
+
+def _put(a: np.ndarray, sel: slice | np.ndarray, values: np.ndarray) -> None:
+    """``a[sel] = values`` for C-contiguous rows, an index array put as whole rows (one copy each)."""
+    if isinstance(sel, slice) or a.ndim == 1:
+        a[sel] = values
+        return
+    row = np.dtype((np.void, a.dtype.itemsize * a.shape[1]))
+    np.put(a.view(row).ravel(), sel, np.ascontiguousarray(values, a.dtype).view(row).ravel())
 
 
 def _all_triangles(surface: Any) -> bool:
@@ -519,7 +535,8 @@ class NumpyBackend:
                 return
             self.evaluations["specular"] += 1
         if c.get("view") != key_view:
-            self._show_view(parallel, view, planes)
+            # the first view after the static part changed lights every row (they all need colours)
+            self._show_view(parallel, view, None if c.get("view") is None else planes)
             c["view"] = key_view
 
     def _frustum(self, cam: Any) -> np.ndarray | None:
@@ -567,7 +584,7 @@ class NumpyBackend:
         if not np.isfinite(margin):
             return None
         keep, count = kernel.in_view(c["P"], pl, float(margin))
-        if count > _CULL_KEEP * self._n:
+        if count > _CULL_KEEP[self._one_actor] * self._n:
             return None
         return np.flatnonzero(keep)
 
@@ -590,7 +607,7 @@ class NumpyBackend:
         else:
             to_bytes(ad, spec, out)
         if not isinstance(sel, slice):
-            arr[sel] = out
+            _put(arr, sel, out)
 
     def _show_faces(self, kw: dict[str, Any], rows: np.ndarray | None) -> None:
         """One actor: each face's visible side, its ambient + diffuse kept and the specular for this view.
@@ -615,35 +632,35 @@ class NumpyBackend:
                 front, back = shade_sides(c["P"][sel], c["N"][sel], self.material, c["lights"],
                                           terms="view_independent", colors=self._slice_colors(sel),
                                           color_space=self.color_space, dtype=np.float32)
-            spec, side = shade_facing(c["P"][sel], c["N"][sel], self.material, c["lights"],
+            spec, side = shade_facing(_take(c["P"], sel), _take(c["N"], sel), self.material, c["lights"],
                                       terms="view_dependent", color_space=self.color_space, validate=False,
                                       dtype=np.float32, **kw)
             if not first:
-                turned = np.flatnonzero(side != facing[sel])
+                turned = np.flatnonzero(side != _take(facing, sel))
                 if not (len(turned) or specular):
                     continue
                 if len(turned):  # the static part of the side these faces show now
                     at = sel.start + turned if isinstance(sel, slice) else sel[turned]
-                    front, back = shade_sides(c["P"][at], c["N"][at], self.material, c["lights"],
+                    front, back = shade_sides(_take(c["P"], at), _take(c["N"], at), self.material, c["lights"],
                                               terms="view_independent", colors=self._slice_colors(at),
                                               color_space=self.color_space, validate=False, dtype=np.float32)
                     np.copyto(front, back, where=~side[turned, None])
-                    shown[at] = front
+                    _put(shown, at, front)
                     del front, back, at
             else:
                 np.copyto(front, back, where=~side[:, None])
                 shown[sel] = front
                 del front, back
             changed = True
-            facing[sel] = side
-            self._write_bytes(arr, sel, shown[sel], spec)
+            _put(facing, sel, side)
+            self._write_bytes(arr, sel, _take(shown, sel), spec)
             del spec, side
         c["facing"] = facing
         if changed:
             varr.Modified()
 
     def _slice_colors(self, rows: slice | np.ndarray) -> np.ndarray | None:
-        return None if self._colors is None else self._colors[rows]
+        return None if self._colors is None else _take(self._colors, rows)
 
     def _show_view(self, parallel: bool, view: tuple[float, ...], planes: np.ndarray | None = None) -> None:
         """Add the specular part for this view to the cached ambient + diffuse, into both sides' 8-bit colours.
@@ -651,7 +668,7 @@ class NumpyBackend:
         Both sides come from one pass (:func:`lightmodel.model.shade_sides`), slice by slice of
         :data:`_SLICE` rows, so the temporaries stay a few MB whatever the mesh; the points,
         normals and colours were validated by the full evaluation. Only the rows that can show
-        in the view (``planes``, :meth:`_view_rows`) are lit.
+        in the view (``planes``, :meth:`_view_rows`; None: all) are lit.
         """
         c = self._cache
         kw = {"view_direction": view} if parallel else {"eye": tuple(np.asarray(view, float) - c["origin"])}
@@ -661,11 +678,11 @@ class NumpyBackend:
             self._show_faces(kw, rows)
             return
         for sel in self._pieces(rows):
-            front, back = shade_sides(c["P"][sel], c["N"][sel], self.material, c["lights"],
+            front, back = shade_sides(_take(c["P"], sel), _take(c["N"], sel), self.material, c["lights"],
                                       terms="view_dependent", color_space=self.color_space, validate=False,
                                       dtype=np.float32, **kw)
             for side, sgn in c["sides"]:
-                self._write_bytes(self._arrays[side][0], sel, c["ad"][side][sel], front if sgn > 0 else back)
+                self._write_bytes(self._arrays[side][0], sel, _take(c["ad"][side], sel), front if sgn > 0 else back)
             del front, back
         for _, varr in self._arrays.values():
             varr.Modified()

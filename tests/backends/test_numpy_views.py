@@ -161,7 +161,7 @@ def test_flat_quads_keep_two_actors_and_switching_shading_moves_the_back_actor()
 
 
 # ----------------------------------------------------------------------------- frustum culling
-def _zoom_frames(shading, mesh, culled, monkeypatch, **prop):
+def _zoom_frames(shading, mesh, culled, monkeypatch, mat=FLAT_MAT, **prop):
     """Frames zoomed in, moved, and zoomed out again; with culling off when not ``culled``."""
     from lightmodel.backends import numpy as backend
 
@@ -169,17 +169,17 @@ def _zoom_frames(shading, mesh, culled, monkeypatch, **prop):
         monkeypatch.setattr(backend, "_CULL_MIN", 1 << 62)
     pl = offscreen_plotter()
     actor = pl.add_mesh(mesh, smooth_shading=shading == "gouraud", color="tan", **prop)
-    lit = lm.apply(actor, FLAT_MAT, FLAT_LIGHTS, shading=shading, backend="numpy")
+    lit = lm.apply(actor, mat, FLAT_LIGHTS, shading=shading, backend="numpy")
     impl = lit.implementation
     frames, lit_rows = [grab(pl)], []
-    pl.camera.zoom(5)
+    pl.camera.zoom(8)
     frames.append(grab(pl))
     lit_rows.append(impl._cache["lit_rows"])
     pl.camera.azimuth = 20
     pl.camera.elevation = 15
     frames.append(grab(pl))
     lit_rows.append(impl._cache["lit_rows"])
-    pl.camera.zoom(0.2)  # back out: what was culled is in the view again
+    pl.camera.zoom(1 / 8)  # back out: what was culled is in the view again
     frames.append(grab(pl))
     lit_rows.append(impl._cache["lit_rows"])
     n = impl._n
@@ -189,18 +189,27 @@ def _zoom_frames(shading, mesh, culled, monkeypatch, **prop):
 
 
 CULL_SPHERE = pv.Sphere(theta_resolution=220, phi_resolution=220)  # 48k points, 97k triangles
+CULL_PLANE = pv.Plane(i_resolution=200, j_resolution=200).rotate_x(30)  # 40k quads
 
 
-@pytest.mark.parametrize("shading, mesh", [
-    ("gouraud", CULL_SPHERE),
-    ("flat", CULL_SPHERE),  # one actor
-    ("flat", pv.Plane(i_resolution=200, j_resolution=200).rotate_x(30)),  # quads: two actors
-], ids=["gouraud", "flat triangles", "flat quads"])
-def test_a_move_lights_only_what_the_view_can_show(shading, mesh, monkeypatch):
-    culled, rows, n = _zoom_frames(shading, mesh, True, monkeypatch)
-    whole, rows_all, _ = _zoom_frames(shading, mesh, False, monkeypatch)
-    assert rows[0] < 0.5 * n and rows[1] < 0.5 * n  # zoomed in: most of the mesh is out of the view
-    assert rows[2] == n and rows_all == [n, n, n]  # zoomed out: everything is in it
+@pytest.mark.parametrize("shading, mesh, specular", [
+    ("gouraud", CULL_SPHERE, 0.5),
+    ("gouraud", CULL_SPHERE, 0.0),  # nothing depends on the eye: every vertex is lit before a move
+    ("flat", CULL_SPHERE, 0.5),  # one actor
+    ("flat", CULL_SPHERE, 0.0),
+    ("flat", CULL_PLANE, 0.5),  # quads: two actors
+], ids=["gouraud", "gouraud, no specular", "flat triangles", "flat triangles, no specular", "flat quads"])
+def test_a_move_lights_only_what_the_view_can_show(shading, mesh, specular, monkeypatch):
+    from lightmodel.backends import numpy as backend
+
+    monkeypatch.setattr(backend, "_CULL_KEEP", {False: 0.5, True: 0.5})  # culled whenever it can be
+    mat = FLAT_MAT.replace(specular=specular)
+    culled, rows, n = _zoom_frames(shading, mesh, True, monkeypatch, mat)
+    whole, rows_all, _ = _zoom_frames(shading, mesh, False, monkeypatch, mat)
+    if specular:
+        assert rows[0] < 0.5 * n and rows[1] < 0.5 * n  # zoomed in: most of the mesh is out of the view
+        assert rows[2] == n  # zoomed out: everything is in it
+    assert rows_all == [n, n, n]
     assert (culled != 0).any(axis=2).mean() > 0.2
     np.testing.assert_array_equal(culled, whole)
 
