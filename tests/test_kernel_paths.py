@@ -201,6 +201,6 @@ def test_largest_polygon_against_numpy(rng):
     offsets = np.r_[0, np.cumsum(sizes)]
     conn = rng.integers(0, len(pts), offsets[-1])
     want = max(np.linalg.norm(pts[conn[a:b]].max(axis=0) - pts[conn[a:b]].min(axis=0))
-               for a, b in zip(offsets[:-1], offsets[1:]))
+               for a, b in zip(offsets[:-1], offsets[1:], strict=True))
     assert kernel.largest_polygon(pts.astype(np.float32), offsets, conn) == pytest.approx(want, rel=1e-6)
     assert kernel.largest_polygon(pts, np.array([0]), np.zeros(0, np.int64)) == 0.0
