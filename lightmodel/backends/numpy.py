@@ -37,7 +37,13 @@ the modification times of your mesh, mapper and lookup table (a changed scalar
 range or mesh rebuilds geometry and colours): nothing changed, nothing is done
 (no VTK object is modified); only the camera moved (and every light is in the
 world frame), only the view-dependent specular term is evaluated again and
-added to the cached ambient + diffuse part.
+added to the cached ambient + diffuse part. With numba, a move evaluates only
+the rows that can show in the view: vertices (or face centroids) within the
+largest polygon's extent of the frustum's four side planes; the others keep
+their colours, out of sight, until a move brings them in. It is skipped when
+the whole mesh is in view, when too much of it is (gathering the rows would
+cost more than it saves), for surfaces drawn with edges or vertices, and for
+the first view after the static part changed, which lights every row.
 
 ``color_space="linear"``: both parts come from :func:`lightmodel.shade_terms`
 in linear light; they are summed, clamped and encoded to sRGB per vertex (or
