@@ -6,7 +6,8 @@ in float32 and float64, on 1 and 2 threads (``LIGHTMODEL_THREADS``), beside a
 plain transcription of the formula measured in the same run, interleaved
 (A B C A B C ...), with medians and a bootstrap 95% interval for each ratio;
 with numba installed, the NumPy path (``LIGHTMODEL_ENGINE=numpy``) is timed in
-the same loop. Then a diffuse-only scene against the full one, and the peak
+the same loop. Then a diffuse-only scene against the full one (three times the runs: its
+calls are short, so their medians need more), and the peak
 extra memory of ``shade`` at 1e6 and 1e7 points (tracemalloc, which sees
 NumPy's allocations; the kernel's few block buffers are not NumPy's).
 
@@ -164,8 +165,8 @@ def bench_shade(n: int = 1_000_000, repeats: int = 7, memory_sizes: Iterable[int
                         lo, hi = _bootstrap_ratio(times["transcription"], times[name], rng)
                         row += f" | {n / ms / 1e6:17.2f} {mp / ms:6.2f} [{lo:5.2f}, {hi:5.2f}]"
                     print(row, flush=True)
-    print("\ndiffuse-only scene (specular 0) against the full one, float32, 4 lights: "
-          "ratio = median full time / median diffuse-only time")
+    print(f"\ndiffuse-only scene (specular 0) against the full one, float32, 4 lights, {3 * repeats} interleaved "
+          "runs each: ratio = median full time / median diffuse-only time")
     for t in threads:
         with _Threads(t):
             args = _scene(n, 4, np.float32)
@@ -177,7 +178,7 @@ def bench_shade(n: int = 1_000_000, repeats: int = 7, memory_sizes: Iterable[int
             def diff(*_: object, diffuse: _Scene = diffuse) -> np.ndarray:
                 return shade(*diffuse[:4], eye=diffuse[4])
 
-            times = _interleaved({"full": full, "diffuse": diff}, (), repeats)
+            times = _interleaved({"full": full, "diffuse": diff}, (), 3 * repeats)  # short calls: more runs
             mf, md = np.median(times["full"]), np.median(times["diffuse"])
             lo, hi = _bootstrap_ratio(times["full"], times["diffuse"], rng)
             print(f"  threads {t}: full {n / mf / 1e6:6.2f} Mpt/s, diffuse-only {n / md / 1e6:6.2f} Mpt/s, "
