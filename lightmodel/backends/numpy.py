@@ -232,7 +232,6 @@ _SLICE = 1 << 20  # rows per step of a camera move's evaluation
 # 33 -> 14 ms at 9 %; flat triangles (one actor, 2e6 faces) 53 -> 35 ms at 21 % and 22 ms at 9 %.
 _CULL_MIN = 1 << 15
 _CULL_KEEP = {False: 0.15, True: 0.35}  # by self._one_actor
-_SURFACE = 2  # VTK_SURFACE
 
 
 def _positions(P: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -552,7 +551,7 @@ class NumpyBackend:
         few pixels past their geometry), of at least :data:`_CULL_MIN` rows, with numba.
         """
         p = self._prop
-        if (self._n < _CULL_MIN or not kernel.available() or p.GetRepresentation() != _SURFACE
+        if (self._n < _CULL_MIN or not kernel.available() or p.GetRepresentation() != vtk.VTK_SURFACE
                 or p.GetEdgeVisibility() or p.GetVertexVisibility()):
             return None
         probe = self._probe

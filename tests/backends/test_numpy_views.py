@@ -161,14 +161,21 @@ def test_flat_quads_keep_two_actors_and_switching_shading_moves_the_back_actor()
 
 
 # ----------------------------------------------------------------------------- frustum culling
-def _zoom_frames(shading, mesh, culled, monkeypatch, mat=FLAT_MAT, **prop):
-    """Frames zoomed in, moved, and zoomed out again; with culling off when not ``culled``."""
+def _zoom_frames(shading, mesh, culled, monkeypatch, mat=FLAT_MAT, placed=False, **prop):
+    """Frames zoomed in, moved, and zoomed out again; with culling off when not ``culled``.
+
+    ``placed``: the actor scaled, turned and moved, seen in a parallel projection.
+    """
     from lightmodel.backends import numpy as backend
 
     if not culled:
         monkeypatch.setattr(backend, "_CULL_MIN", 1 << 62)
     pl = offscreen_plotter()
     actor = pl.add_mesh(mesh, smooth_shading=shading == "gouraud", color="tan", **prop)
+    if placed:
+        actor.scale, actor.orientation, actor.position = (3, 1.5, -2), (10, 30, 0), (40, -7, 12)
+        pl.enable_parallel_projection()
+        pl.reset_camera()
     lit = lm.apply(actor, mat, FLAT_LIGHTS, shading=shading, backend="numpy")
     impl = lit.implementation
     frames, lit_rows = [grab(pl)], []
@@ -192,20 +199,23 @@ CULL_SPHERE = pv.Sphere(theta_resolution=220, phi_resolution=220)  # 48k points,
 CULL_PLANE = pv.Plane(i_resolution=200, j_resolution=200).rotate_x(30)  # 40k quads
 
 
-@pytest.mark.parametrize("shading, mesh, specular", [
-    ("gouraud", CULL_SPHERE, 0.5),
-    ("gouraud", CULL_SPHERE, 0.0),  # nothing depends on the eye: every vertex is lit before a move
-    ("flat", CULL_SPHERE, 0.5),  # one actor
-    ("flat", CULL_SPHERE, 0.0),
-    ("flat", CULL_PLANE, 0.5),  # quads: two actors
-], ids=["gouraud", "gouraud, no specular", "flat triangles", "flat triangles, no specular", "flat quads"])
-def test_a_move_lights_only_what_the_view_can_show(shading, mesh, specular, monkeypatch):
+@pytest.mark.parametrize("shading, mesh, specular, placed", [
+    ("gouraud", CULL_SPHERE, 0.5, False),
+    ("gouraud", CULL_SPHERE, 0.5, True),  # scaled (mirrored), turned and moved; parallel projection
+    ("gouraud", CULL_SPHERE, 0.0, False),  # nothing depends on the eye: every vertex is lit before a move
+    ("flat", CULL_SPHERE, 0.5, False),  # one actor
+    ("flat", CULL_SPHERE, 0.5, True),
+    ("flat", CULL_SPHERE, 0.0, False),
+    ("flat", CULL_PLANE, 0.5, False),  # quads: two actors
+], ids=["gouraud", "gouraud, placed, parallel", "gouraud, no specular", "flat triangles",
+        "flat triangles, placed, parallel", "flat triangles, no specular", "flat quads"])
+def test_a_move_lights_only_what_the_view_can_show(shading, mesh, specular, placed, monkeypatch):
     from lightmodel.backends import numpy as backend
 
     monkeypatch.setattr(backend, "_CULL_KEEP", {False: 0.5, True: 0.5})  # culled whenever it can be
     mat = FLAT_MAT.replace(specular=specular)
-    culled, rows, n = _zoom_frames(shading, mesh, True, monkeypatch, mat)
-    whole, rows_all, _ = _zoom_frames(shading, mesh, False, monkeypatch, mat)
+    culled, rows, n = _zoom_frames(shading, mesh, True, monkeypatch, mat, placed)
+    whole, rows_all, _ = _zoom_frames(shading, mesh, False, monkeypatch, mat, placed)
     if specular:
         assert rows[0] < 0.5 * n and rows[1] < 0.5 * n  # zoomed in: most of the mesh is out of the view
         assert rows[2] == n  # zoomed out: everything is in it
