@@ -312,7 +312,8 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     if args.frames:
         frames = args.frames
     t_start = time.perf_counter()
-    results = {"grid": [], "runs": runs, "frames": frames}
+    grid: list[dict[str, Any]] = []
+    results: dict[str, Any] = {"grid": grid, "runs": runs, "frames": frames}
     hdr = (f"{'verts':>8} {'window':>10} {'pixels':>7} {'L':>2} {'empty':>7} {'vtk':>7}  "
            f"{'phong/vtk [95% CI]':>22}  {'gouraud/vtk [95% CI]':>22}  {'diffuse/vtk':>12} {'unroll/vtk':>10} "
            f"{'moving/vtk':>10}")
@@ -326,7 +327,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
                 times, comps, covered = run_grid_point(n, window, k, contenders, runs=runs, frames=frames,
                                                        msaa=args.msaa)
                 s = summarize_point(times)
-                results["grid"].append({"vertices": n, "window": window, "lights": k, "covered_pixels": covered,
+                grid.append({"vertices": n, "window": window, "lights": k, "covered_pixels": covered,
                                         "summary": s, "times_s": times, "compilations": comps})
 
                 def fmt(name: str, width: int = 22, s: dict[str, Any] = s) -> str:
