@@ -7,19 +7,33 @@ VTK shader replacements or in NumPy, side by side with VTK's own lighting.
 >>> import lightmodel as lm
 >>> m = lm.Material(ambient=0.1, diffuse=0.6, specular=0.3, shininess=50)
 >>> lights = [lm.AmbientLight(), lm.PointLight((5, 5, 5))]
+
+Importing the package is cheap: VTK, pyvista and the modules built on them
+load on the first use of a name below (PEP 562), so ``lightmodel --help``
+and ``import lightmodel.cli`` stay quick. :func:`require_opengl` is the one
+name that loads nothing heavy.
 """
 
-from .backends import BackendUnavailable
-from .lighting import Lighting, apply, lighting_of, remove
-from .model import shade, shade_terms
-from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
-from .convert import lights_from_renderer, lights_from_vtk, material_from_add_mesh_kwargs, material_from_property
-from .frames import lights_in_world
-from .color import temperature_to_rgb
-from .transforms import normal_matrix
-from .variants import glsl
-from .reference import Sphere, Superquadric, Torus, render_analytic, render_reference
-from .autoshade import choose_shading
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from typing import TYPE_CHECKING, Any
+
+from .glcheck import NoOpenGL, require_opengl
+
+if TYPE_CHECKING:  # what the names below are, for type checkers; at run time they load on first use
+    from .autoshade import choose_shading
+    from .backends import BackendUnavailable
+    from .color import temperature_to_rgb
+    from .convert import lights_from_renderer, lights_from_vtk, material_from_add_mesh_kwargs, material_from_property
+    from .frames import lights_in_world
+    from .lighting import Lighting, apply, lighting_of, remove
+    from .model import shade, shade_terms
+    from .reference import Sphere, Superquadric, Torus, render_analytic, render_reference
+    from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
+    from .transforms import normal_matrix
+    from .variants import glsl
 
 __all__ = [
     "Material",
@@ -49,13 +63,49 @@ __all__ = [
     "Torus",
     "Superquadric",
     "choose_shading",
+    "require_opengl",
+    "NoOpenGL",
 ]
 
 __version__ = "0.1.0"
 
-# Wherever pyvista or trame serialise a scene for another viewer (glTF, vtk.js pages, the
-# client-side notebook backends), lightmodel actors are baked into colours: the hooks act on
-# lightmodel actors only, and scenes without any are serialised exactly as before.
-from .export import install_export_hooks as _install_export_hooks  # noqa: E402
+#: Where each public name of the heavy part comes from (a submodule of this package).
+_FROM = {
+    "Material": "scene", "Light": "scene", "PointLight": "scene", "SpotLight": "scene",
+    "DirectionalLight": "scene", "AmbientLight": "scene", "shade": "model", "shade_terms": "model",
+    "normal_matrix": "transforms", "material_from_property": "convert", "material_from_add_mesh_kwargs": "convert",
+    "lights_from_vtk": "convert", "lights_from_renderer": "convert", "lights_in_world": "frames",
+    "temperature_to_rgb": "color", "apply": "lighting", "remove": "lighting", "Lighting": "lighting",
+    "lighting_of": "lighting", "BackendUnavailable": "backends", "glsl": "variants",
+    "render_reference": "reference", "render_analytic": "reference", "Sphere": "reference", "Torus": "reference",
+    "Superquadric": "reference", "choose_shading": "autoshade",
+}
 
-_install_export_hooks()
+
+def _load() -> None:
+    """Import the package's heavy part (VTK, pyvista) and bind its public names here."""
+    from . import autoshade, backends, color, convert, frames, lighting, model, reference, scene, transforms, variants
+
+    modules = {m.__name__.rpartition(".")[2]: m for m in (autoshade, backends, color, convert, frames, lighting,
+                                                            model, reference, scene, transforms, variants)}
+    globals().update({name: getattr(modules[where], name) for name, where in _FROM.items()})
+    # Wherever pyvista or trame serialise a scene for another viewer (glTF, vtk.js pages, the
+    # client-side notebook backends), lightmodel actors are baked into colours: the hooks act on
+    # lightmodel actors only, and scenes without any are serialised exactly as before.
+    from .export import install_export_hooks
+
+    install_export_hooks()
+
+
+def __getattr__(name: str) -> Any:
+    """A public name (the heavy part loads with the first), or a submodule, loaded on first use (PEP 562)."""
+    if name in _FROM:
+        _load()
+        return globals()[name]
+    if not name.startswith("_") and importlib.util.find_spec(f"{__name__}.{name}") is not None:
+        return importlib.import_module(f"{__name__}.{name}")  # `lm.model`, `from . import scenefile`: just that one
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

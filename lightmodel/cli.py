@@ -2,8 +2,8 @@
 
 Usage::
 
-    lightmodel render scene.toml out.png [--window-size W H] [--shading S] [--backend B]
-                                         [--color-space C] [--tolerance T]
+    lightmodel render (SCENE.toml | --example NAME) OUTPUT.png [--window-size W H] [--shading S]
+                      [--backend B] [--color-space C] [--tolerance T] [-q]
     lightmodel gallery [...]        # lightmodel.tools.gallery.main
     lightmodel bench [...]          # lightmodel.tools.bench.main
     lightmodel explore [...]        # lightmodel.tools.explore.main
@@ -12,12 +12,17 @@ Usage::
 The scene file's format, checks and limits are those of
 :mod:`lightmodel.scenefile`; ``lightmodel render --help`` shows them.
 
-``render`` ends in one of two ways: the image and exit status 0, or one line
+``render`` ends in one of two ways: the image, one line ``lightmodel: wrote
+OUTPUT (W×H)`` on stdout (``-q``: nothing) and exit status 0, or one line
 ``lightmodel: FILE: line N: [table] key: problem`` on stderr and exit status 2
 (a TOML syntax error, an unknown key, an invalid value, a limit passed, a mesh
-file that cannot be read); no traceback. What VTK prints while rendering
-becomes one-line warnings. Exit status 1 is kept for lightmodel's own bugs
-(one line too, asking for a report).
+file that cannot be read, no working OpenGL); no traceback. What VTK prints
+while rendering becomes one-line warnings, and an image that shows nothing of
+its lighting (one colour) one note. Exit status 1 is kept for lightmodel's own
+bugs (one line too, asking for a report).
+
+Importing this module loads neither VTK nor pyvista: ``--help`` is quick,
+and a command loads what it uses.
 """
 
 from __future__ import annotations
@@ -26,16 +31,18 @@ import argparse
 import logging
 import os
 import sys
+import textwrap
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn, TextIO
 
 from . import scenefile
+from .glcheck import NoOpenGL, require_opengl
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
-from .scenefile import EXAMPLES, LIMITS, SceneError, load_scene, render_scene
+from .scenefile import EXAMPLES, LIMITS, SceneError, example_scene, load_scene, render_scene
 
-__all__ = ["main", "SceneError", "load_scene", "render_scene", "EXAMPLES"]
+__all__ = ["main", "SceneError", "load_scene", "render_scene", "EXAMPLES", "require_opengl"]
 
 
 # --------------------------------------------------------------------------- entry point
@@ -66,9 +73,16 @@ def _render_help() -> str:
         f"  mesh file memory      at most {lim['mesh file memory'] >> 30} GiB more for reading it\n"
         f"  coordinate            positions and points within ±{lim['coordinate']:g}\n"
     )
-    exit_doc = ("Exit status: 0 and the image, or 2 and one line on stderr naming the file, the line, "
-                "the [table] key and the problem.")
-    return f"A scene file (TOML)\n-------------------\n{fmt}\n\n{limits}\n{exit_doc}"
+    mesh_files = doc[doc.index("Mesh files\n"):doc.index("Bundled scenes\n")].rstrip()
+    examples = ("Examples (--example NAME)\n-------------------------\n"
+                + textwrap.fill(scenefile.examples_help(), 100) + "\n"
+                "A bundled scene renders as its file says; a built-in mesh with the defaults above.")
+    exit_doc = ("Exit status: 0, the image and one line naming it (-q: none), or 2 and one line on stderr naming "
+                "the file,\nthe line, the [table] key and the problem (also: no working OpenGL). An image of one "
+                "colour, which\nshows nothing of its lighting, gets a one-line note naming the likely cause "
+                "(still exit 0).")
+    return (f"A scene file (TOML)\n-------------------\n{fmt}\n\n{mesh_files}\n\n{examples}\n\n{limits}\n"
+            f"{exit_doc}")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -80,9 +94,12 @@ def _parser() -> argparse.ArgumentParser:
     r = sub.add_parser("render", help="render a scene file (TOML) to a PNG image",
                        description="Render a scene file (TOML) to a PNG image.", epilog=_render_help(),
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    r.add_argument("scene", help="the scene file (.toml)")
+    r.add_argument("scene", nargs="?", help="the scene file (.toml)")
     r.add_argument("output_file", nargs="?", metavar="OUTPUT", help="the PNG file to write (or -o)")
     r.add_argument("-o", "--output", help="the PNG file to write")
+    r.add_argument("--example", metavar="NAME",
+                   help="a bundled scene or a built-in mesh instead of a scene file (listed below)")
+    r.add_argument("-q", "--quiet", action="store_true", help="do not print the name of the file written")
     r.add_argument("--window-size", nargs=2, type=int, metavar=("W", "H"), help="override window_size")
     r.add_argument("--shading", choices=SHADINGS, help="override shading (lightmodel.apply's)")
     r.add_argument("--backend", choices=BACKENDS, help="override backend")
@@ -96,12 +113,19 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _render(args: argparse.Namespace) -> int:
+    if args.example is not None:  # `render --example NAME OUT.png`: the one positional is the output
+        if args.scene is not None and args.output_file is not None:
+            raise SceneError("--example", "give a scene file or --example NAME, not both")
+        args.output_file = args.output_file or args.scene
+        args.scene = f"--example {args.example}"
+    elif args.scene is None:
+        raise SceneError("render", "no scene: give a scene file (.toml) or --example NAME")
     if args.output and args.output_file:
         raise SceneError(args.scene, "give the output file once (OUTPUT or -o/--output), not both")
     output = args.output or args.output_file
     if not output:
         raise SceneError(args.scene, "no output file: give OUTPUT or -o/--output")
-    scene = load_scene(args.scene)
+    scene = example_scene(args.example) if args.example is not None else load_scene(args.scene)
     if args.window_size:
         try:
             scene["window_size"] = scenefile.check_window_size(list(args.window_size))
@@ -125,12 +149,14 @@ def _render(args: argparse.Namespace) -> int:
                                      f"{', '.join(_IMAGE_SUFFIXES)}")
     if not os.access(out.parent, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
         raise SceneError(args.scene, f"cannot write {scenefile.one_line(out, 120)}: permission denied")
+    require_opengl()  # before the first window: no OpenGL is one line, not VTK's crash
     logged = scenefile.LogRecords()
     root = logging.getLogger()
     root.addHandler(logged)
+    notes: list[str] = []
     try:
         with scenefile._CapturedStderr() as captured, warnings.catch_warnings(record=True) as caught:
-            render_scene(scene, out)
+            img = render_scene(scene, out, notes=notes)
     finally:
         root.removeHandler(logged)
     for w in caught[:3]:
@@ -141,6 +167,11 @@ def _render(args: argparse.Namespace) -> int:
     if messages:
         more = f" (and {len(messages) - 1} more)" if len(messages) > 1 else ""
         _print(f"lightmodel: warning: VTK: {scenefile.one_line(messages[0], 200)}{more}")
+    for note in notes:
+        _print(f"lightmodel: note: {scenefile.one_line(out, 100)}: {scenefile.one_line(note, 180)}")
+    if not args.quiet:
+        height, width = img.shape[:2]
+        print(f"lightmodel: wrote {scenefile.one_line(out, 200)} ({width}×{height})")
     return 0
 
 
@@ -154,6 +185,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     0
     """
     argv = list(sys.argv[1:] if argv is None else argv)
+    _quiet_other_libraries()
     if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
         # No X server: render offscreen through EGL instead of failing on X.
         os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
@@ -171,6 +203,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _main(argv)
     finally:
         warnings.showwarning = previous
+
+
+class _MatplotlibCacheNotice(logging.Filter):
+    """Drops matplotlib's notice that it made a temporary cache folder (HOME not writable): it asks nothing of
+    a lightmodel user, and a command's stderr is one line per problem."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        msg = str(record.msg)
+        return not (msg.startswith("mkdir -p failed for path") or msg.startswith("Matplotlib created a temporary"))
+
+
+def _quiet_other_libraries() -> None:
+    """Keep other libraries' notices about their own set-up off stderr (installed once per process)."""
+    logger = logging.getLogger("matplotlib")
+    if not any(isinstance(f, _MatplotlibCacheNotice) for f in logger.filters):
+        logger.addFilter(_MatplotlibCacheNotice())
 
 
 def _print(text: str) -> None:
@@ -192,6 +240,9 @@ def _main(argv: Sequence[str]) -> int:
         return _render(args)
     except SceneError as exc:
         _print(f"lightmodel: {exc}")
+        return 2
+    except NoOpenGL as exc:
+        _print(f"lightmodel: {scenefile.one_line(exc, 280)}")
         return 2
     except KeyboardInterrupt:  # pragma: no cover
         return 130

@@ -60,6 +60,23 @@ Top-level keys come first, then tables::
 
 Keys left out take :func:`lightmodel.apply`'s defaults.
 
+Mesh files
+----------
+``[mesh] path`` is read relative to the folder of the scene file (not the
+current folder). Absolute paths, ``~`` and ``..`` are allowed, as they are
+on a command line: a scene file can name any mesh file you can read. What is
+opened is only ever a regular file of a format pyvista reads (by its
+extension), read in a child process within the limits on time and memory;
+nothing is written there. A folder, a FIFO or a device is refused by name.
+A scene file from someone else can therefore put a mesh file of yours into
+its image: read its ``path`` before rendering it.
+
+Bundled scenes
+--------------
+:func:`bundled_scenes` lists the scene files shipped with lightmodel
+(``lightmodel render --example NAME``); :func:`example_scene` loads one, or
+frames a built-in mesh of :data:`EXAMPLES` with the defaults.
+
 Examples
 --------
 >>> import pathlib, tempfile
@@ -74,6 +91,7 @@ line 4: [camera] position: must be finite, got [0, nan, 3]
 
 from __future__ import annotations
 
+import faulthandler
 import importlib
 import inspect
 import json
@@ -81,8 +99,10 @@ import logging
 import math
 import os
 import re
+import stat
 import sys
 import tempfile
+import warnings
 from collections.abc import Callable, Collection, Iterable, Sequence
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, Literal, Self, TypedDict, TypeVar
@@ -97,7 +117,8 @@ if TYPE_CHECKING:
 
     from .scene import Light, Material
 
-__all__ = ["SceneError", "load_scene", "render_scene", "check_window_size", "camera_problem", "mesh_problem",
+__all__ = ["SceneError", "load_scene", "render_scene", "bundled_scenes", "example_scene", "examples_help",
+           "single_colour_note", "declared_vertices", "mesh_file_problem", "check_window_size", "camera_problem", "mesh_problem",
            "read_mesh_file", "MeshFileError", "cells_problem", "view_problem", "vtk_report", "show", "one_line",
            "example_keywords", "example_options", "EXAMPLES", "LIMITS", "MAX_MESSAGE"]
 
@@ -478,7 +499,11 @@ def load_scene(path: _PathLike) -> dict[str, Any]:
     line 2: [material] difuse: unknown key (valid: ambient, diffuse, shininess, specular)
     """
     path = Path(path)
-    text = _read_text(path)
+    return _load_text(path, _read_text(path))
+
+
+def _load_text(path: Path, text: str) -> dict[str, Any]:
+    """:func:`load_scene` on the text of a scene file (``path``: its name, and the folder mesh paths start from)."""
     doc = _parse_toml(path, text)
     ctx = _Ctx(path, text)
     ctx.keys(doc, _TOP_KEYS)
@@ -501,6 +526,52 @@ def load_scene(path: _PathLike) -> dict[str, Any]:
     out["material"], out["camera"] = material, camera
     out["mesh"], out["mesh_kwargs"] = _load_mesh(ctx, doc.get("mesh", {"example": "sphere"}))
     return out
+
+
+def bundled_scenes() -> dict[str, Path]:
+    """The scene files shipped with lightmodel (package ``lightmodel.examples``), by name (the file's stem).
+
+    Examples
+    --------
+    >>> sorted(bundled_scenes())
+    ['airplane_lightkit', 'sphere_point', 'torus_spot']
+    """
+    from importlib.resources import files
+
+    folder = files("lightmodel.examples")
+    return {Path(str(f)).stem: Path(str(f)) for f in sorted(folder.iterdir(), key=lambda f: f.name)
+            if f.name.endswith(".toml") and f.is_file()}
+
+
+def example_scene(name: str) -> dict[str, Any]:
+    """A bundled scene (see :func:`bundled_scenes`), or a built-in mesh of :data:`EXAMPLES` with the defaults.
+
+    Loaded as :func:`load_scene` loads a file. An unknown name raises
+    :class:`SceneError` (``--example: unknown example ...``) listing both kinds.
+
+    Examples
+    --------
+    >>> example_scene("sphere_point")["shading"], example_scene("ant")["mesh"].n_points
+    ('phong', 486)
+    """
+    scenes = bundled_scenes()
+    if name in scenes:
+        return load_scene(scenes[name])
+    if name in EXAMPLES:
+        return _load_text(Path(f"--example {name}"), f'[mesh]\nexample = "{name}"\n')
+    raise SceneError("--example", f"unknown example {show(name)} ({examples_help()})")
+
+
+def examples_help(scenes: bool = True) -> str:
+    """The names ``--example`` takes, as one line for a command's help (``scenes``: the bundled scenes too).
+
+    Examples
+    --------
+    >>> examples_help(scenes=False)  # doctest: +ELLIPSIS
+    'built-in meshes: airplane, ant, arrow, cone, ...'
+    """
+    meshes = f"built-in meshes: {', '.join(sorted(EXAMPLES))}"
+    return f"bundled scenes: {', '.join(bundled_scenes())}; {meshes}" if scenes else meshes
 
 
 def check_window_size(ws: object) -> tuple[int, int]:
@@ -1124,52 +1195,96 @@ def vtk_report(text: str) -> str:
     return ""
 
 
-def _resolve_mesh_path(ctx: _Ctx, value: object) -> Path:
-    where: dict[str, Any] = dict(table="mesh", key="path")
+def _mesh_path(ctx: _Ctx, value: object) -> Path:
+    """``[mesh] path`` as a path: relative to the scene file's folder (see "Mesh files" above)."""
     if not isinstance(value, str) or not value.strip():
-        raise ctx.error(f"must be the name of a mesh file, got {show(value)}", **where)
+        raise ctx.error(f"must be the name of a mesh file, got {show(value)}", table="mesh", key="path")
     if "\x00" in value or len(value) > 4096:
-        raise ctx.error(f"not a file name: {show(value)}", **where)
+        raise ctx.error(f"not a file name: {show(value)}", table="mesh", key="path")
     mesh_path = Path(value).expanduser()
-    if not mesh_path.is_absolute():
-        mesh_path = ctx.path.parent / mesh_path
-    try:
-        is_file = mesh_path.is_file()
-    except OSError as exc:
-        raise ctx.error(f"cannot read {show(str(mesh_path), 120)}: {exc.strerror or exc}", **where) from None
-    if not is_file:
-        raise ctx.error(f"no such mesh file: {show(str(mesh_path), 160)}", **where)
-    import pyvista as pv
-
-    ext = "".join(mesh_path.suffixes[-2:]).lower() if mesh_path.suffixes else ""
-    known = set(pv.core.utilities.reader.CLASS_READERS)
-    if not any(ext.endswith(k) for k in known):
-        raise ctx.error(f"pyvista has no reader for {show(mesh_path.suffix or mesh_path.name, 20)} files "
-                        f"(known: {show(', '.join(sorted(known)), 100)})", **where)
-    return mesh_path
-
-
-_DECLARED = re.compile(rb"^(?:element vertex|POINTS)\s+(\d+)", re.MULTILINE)
-
-
-def declared_vertices(path: Path) -> int:
-    """The vertex count a PLY or legacy VTK header declares (0 when none is found in its first 4 kB)."""
-    with open(path, "rb") as f:
-        head = f.read(4096)
-    return max((int(m.group(1)) for m in _DECLARED.finditer(head)), default=0)
+    return mesh_path if mesh_path.is_absolute() else ctx.path.parent / mesh_path
 
 
 def _file_mesh(ctx: _Ctx, value: object) -> pv.PolyData:
-    mesh_path = _resolve_mesh_path(ctx, value)
-    if mesh_path.suffix.lower() in (".ply", ".vtk"):
-        n = declared_vertices(mesh_path)
-        if n > LIMITS["mesh vertices"]:
-            raise ctx.error(f"{show(mesh_path.name, 60)} declares {n} vertices, more than the limit of "
-                            f"{LIMITS['mesh vertices']} mesh vertices", table="mesh", key="path")
     try:
-        return read_mesh_file(mesh_path)
+        return read_mesh_file(_mesh_path(ctx, value))
     except MeshFileError as exc:
-        raise ctx.error(f"cannot read {show(mesh_path.name, 60)}: {exc}", table="mesh", key="path") from None
+        raise ctx.error(str(exc), table="mesh", key="path") from None
+
+
+_DECLARED = re.compile(rb"^(?:element vertex|POINTS)\s+(\d+)", re.MULTILINE)
+#: What ``stat`` says a path is, for the file kinds that are not mesh files.
+_NOT_FILES = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a named pipe (FIFO)"), (stat.S_ISCHR, "a device"),
+              (stat.S_ISBLK, "a device"), (stat.S_ISSOCK, "a socket"))
+
+
+def declared_vertices(path: _PathLike) -> int:
+    """The vertex count a PLY or legacy VTK header declares (0 when none is found in its first 4 kB).
+
+    Only a regular file is read (a FIFO or a device swapped in meanwhile gives 0, never a wait).
+    """
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            return 0
+        head = os.read(fd, 4096)
+    finally:
+        os.close(fd)
+    return max((int(m.group(1)) for m in _DECLARED.finditer(head)), default=0)
+
+
+def _path_shown(path: Path, limit: int = 140) -> str:
+    """A path quoted on one line; a long one keeps its end (the file's name, the folders nearest it)."""
+    text = _one_line(str(path))
+    return f"'{text if len(text) <= limit else '…' + text[-(limit - 1):]}'"
+
+
+def mesh_file_problem(path: _PathLike) -> str | None:
+    """What keeps ``path`` from being read as a mesh file (None when nothing), checked without reading it.
+
+    A missing file, a folder, a FIFO, a device or a socket, a file that cannot
+    be opened, a name pyvista has no reader for, and a PLY or legacy VTK
+    header declaring more vertices than the limit.
+
+    Examples
+    --------
+    >>> mesh_file_problem("/dev/zero")
+    "'/dev/zero' is a device, not a mesh file"
+    >>> import tempfile
+    >>> mesh_file_problem(tempfile.gettempdir())  # doctest: +ELLIPSIS
+    "'...' is a folder, not a mesh file"
+    """
+    path = Path(path)
+    shown = _path_shown(path)
+    try:
+        mode = os.stat(path).st_mode  # through symlinks: what would be read
+    except FileNotFoundError:
+        return f"no such mesh file: {shown}"
+    except (OSError, ValueError) as exc:
+        return f"cannot read {shown}: {getattr(exc, 'strerror', None) or exc}"
+    for test, kind in _NOT_FILES:
+        if test(mode):
+            return f"{shown} is {kind}, not a mesh file"
+    if not stat.S_ISREG(mode):
+        return f"{shown} is not a regular file"
+    if not os.access(path, os.R_OK):
+        return f"cannot read {shown}: permission denied"
+    import pyvista as pv
+
+    ext = "".join(path.suffixes[-2:]).lower() if path.suffixes else ""
+    known = set(pv.core.utilities.reader.CLASS_READERS)
+    if not any(ext.endswith(k) for k in known):
+        return (f"pyvista has no reader for {show(path.suffix or path.name, 20)} files "
+                f"(known: {show(', '.join(sorted(known)), 100)})")
+    if path.suffix.lower() in (".ply", ".vtk"):
+        try:
+            n = declared_vertices(path)
+        except OSError as exc:
+            return f"cannot read {shown}: {exc.strerror or exc}"
+        if n > LIMITS["mesh vertices"]:
+            return (f"{show(path.name, 60)} declares {n} vertices, more than the limit of "
+                    f"{LIMITS['mesh vertices']} mesh vertices")
+    return None
 
 
 class MeshFileError(Exception):
@@ -1179,13 +1294,36 @@ class MeshFileError(Exception):
 def read_mesh_file(path: _PathLike, *, timeout: float | None = None) -> pv.PolyData:
     """Read a mesh file with pyvista in a child process; the mesh, or MeshFileError.
 
-    The child reads the file, turns a multi-block dataset into its surface,
-    checks it, and hands the result back through a VTK XML file. A reader that
-    crashes (a signal), loops past ``timeout`` seconds, raises or prints
-    VTK's error report becomes one :class:`MeshFileError` line; nothing the
-    reader prints reaches this process's stderr.
+    This is the one guarded reader of mesh files (``lightmodel render``'s
+    ``[mesh] path``, the gallery's and the explorer's mesh files). First,
+    without reading, :func:`mesh_file_problem`: a missing file, a folder, a
+    FIFO, a device, a name no reader takes, a header declaring more vertices
+    than the limit are refused by name. Then a child reads the file, turns a
+    multi-block dataset into its surface, checks it (:func:`cells_problem`,
+    :func:`mesh_problem`), and hands the result back through a VTK XML file.
+    A reader that crashes (a signal: a truncated PLY, say), loops past
+    ``timeout`` seconds, runs out of its memory limit, raises or prints VTK's
+    error report becomes one :class:`MeshFileError` line ``cannot read
+    'NAME': problem``; nothing the reader prints reaches this process's
+    stderr, and the child dies with this process.
 
     Where ``os.fork`` is missing (Windows) the file is read in-process.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The mesh file.
+    timeout : float, optional
+        Seconds the reader may take (default: ``LIMITS["mesh file seconds"]``).
+
+    Returns
+    -------
+    pyvista.PolyData
+
+    Raises
+    ------
+    MeshFileError
+        One line, naming the file and the problem.
 
     Examples
     --------
@@ -1196,23 +1334,35 @@ def read_mesh_file(path: _PathLike, *, timeout: float | None = None) -> pv.PolyD
     ...     read_mesh_file(p)
     ... except MeshFileError as e:
     ...     print(e)
-    STLReader error reading file. Premature EOF while reading header.
+    cannot read 'bad.stl': STLReader error reading file. Premature EOF while reading header.
     """
+    path = Path(path)
+    problem = mesh_file_problem(path)
+    if problem:
+        raise MeshFileError(problem)
+    try:
+        return _read_in_child(path, LIMITS["mesh file seconds"] if timeout is None else timeout)
+    except MeshFileError as exc:
+        raise MeshFileError(f"cannot read {show(path.name, 60)}: {exc}") from None
+
+
+def _read_in_child(path: Path, timeout: float) -> pv.PolyData:
     import pyvista as pv
 
-    timeout = LIMITS["mesh file seconds"] if timeout is None else timeout
-    path = Path(path)
     if not hasattr(os, "fork"):  # pragma: no cover - Windows
         return read_and_reduce(path)
     with tempfile.TemporaryDirectory(prefix="lightmodel-mesh-") as tmp:
         result = Path(tmp) / "mesh.vtp"
         err = Path(tmp) / "error.txt"
         done_r, done_w = os.pipe()  # closed by the child's exit, however it ends: wakes the parent at once
-        pid = os.fork()
+        with warnings.catch_warnings():  # numpy's threads make Python warn about fork; the child only reads
+            warnings.filterwarnings("ignore", r".*multi-threaded.*fork", DeprecationWarning)
+            pid = os.fork()
         if pid == 0:  # pragma: no cover - the child, measured by the parent's tests
             code = 1
             try:
                 os.close(done_r)
+                faulthandler.disable()  # a crash here is diagnosed by the parent, not dumped on its terminal
                 _limit_memory()
                 fd = os.open(os.path.join(tmp, "stderr.txt"), os.O_WRONLY | os.O_CREAT, 0o600)
                 os.dup2(fd, 2)
@@ -1321,7 +1471,8 @@ def read_and_reduce(path: Path) -> pv.PolyData:
 
 
 # --------------------------------------------------------------------------- rendering
-def render_scene(scene: dict[str, Any], output: _PathLike, *, off_screen: bool = True) -> NDArray[np.uint8]:
+def render_scene(scene: dict[str, Any], output: _PathLike, *, off_screen: bool = True,
+                 notes: list[str] | None = None) -> NDArray[np.uint8]:
     """Render a loaded scene (see :func:`load_scene`) to a PNG file.
 
     Parameters
@@ -1332,6 +1483,9 @@ def render_scene(scene: dict[str, Any], output: _PathLike, *, off_screen: bool =
         The PNG file to write.
     off_screen : bool, optional
         Render without a window (default).
+    notes : list of str, optional
+        Where given, one-line notes on the image are appended to it (today:
+        :func:`single_colour_note`); nothing is printed or warned either way.
 
     Returns
     -------
@@ -1342,7 +1496,13 @@ def render_scene(scene: dict[str, Any], output: _PathLike, *, off_screen: bool =
     ------
     SceneError
         Where the effective camera (defaults included) looks along view_up.
+    lightmodel.glcheck.NoOpenGL
+        Where no working OpenGL context can be made (found out before the
+        first window, instead of VTK's crash).
     """
+    from .glcheck import require_opengl
+
+    require_opengl()
     import pyvista as pv
 
     import lightmodel as lm
@@ -1371,20 +1531,25 @@ def render_scene(scene: dict[str, Any], output: _PathLike, *, off_screen: bool =
         if problem:
             raise SceneError(path, problem, table="camera")
         img = pl.screenshot(return_img=True)
-        if not drew_anything(pl):
+        drawn = drawn_mask(pl)
+        if not drawn.any():
             raise SceneError(path, "nothing of the mesh is in the camera's view (it is around the camera, or "
                                    "nearer than the near clipping plane): look at the mesh from outside it",
                              table="camera")
         from PIL import Image
 
         Image.fromarray(img).save(str(output))
+        if notes is not None:
+            note = single_colour_note(img, drawn, scene.get("lights"))
+            if note:
+                notes.append(note)
         return img
     finally:
         pl.close()
 
 
-def drew_anything(plotter: Any) -> bool:
-    """Whether the last render drew any fragment (the depth buffer is not all clear).
+def drawn_mask(plotter: Any) -> NDArray[np.bool_]:
+    """Where the last render drew a fragment: (height, width) booleans, top row first, as a screenshot.
 
     A mesh lit to the background's colour still counts: this reads depth, not colour.
     """
@@ -1396,7 +1561,71 @@ def drew_anything(plotter: Any) -> bool:
     w, h = win.GetSize()
     z = vtk.vtkFloatArray()
     win.GetZbufferData(0, 0, w - 1, h - 1, z)  # raw depth: exactly 1 where nothing was drawn
-    return bool(np.any(vtk_to_numpy(z) < 1.0))
+    return np.asarray(vtk_to_numpy(z) < 1.0).reshape(h, w)[::-1]
+
+
+def drew_anything(plotter: Any) -> bool:
+    """Whether the last render drew any fragment (the depth buffer is not all clear)."""
+    return bool(drawn_mask(plotter).any())
+
+
+#: Channels further apart than this (of 255) make two colours.
+_SAME_COLOUR = 2
+
+
+def single_colour_note(image: NDArray[np.uint8], drawn: NDArray[np.bool_] | None = None,
+                       lights: Sequence[Light] | None = None) -> str | None:
+    """One line when an image says nothing of its lighting (None otherwise), naming the likely cause.
+
+    That is: the whole image is one colour, or every pixel of the mesh in it
+    (``drawn``, without its one-pixel rim) is black, or every channel of every
+    pixel of the mesh saturates (white). A mesh of one other colour (a flat
+    face seen head-on) is not flagged. ``lights``: the scene's lights (None:
+    pyvista's light kit), to tell "no light switched on" from "no light reaches".
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> print(single_colour_note(np.zeros((4, 4, 3), np.uint8)))
+    the image is one colour, #000000: no light reaches the surfaces the camera sees (behind them, or outside a spot light's cone)
+    >>> single_colour_note(np.arange(48, dtype=np.uint8).reshape(4, 4, 3)) is None
+    True
+    """
+    import numpy as np
+
+    rgb = np.asarray(image)[..., :3]
+    if rgb.size == 0:
+        return None
+    flat = rgb.reshape(-1, 3)
+    whole = bool(np.all(np.ptp(flat, axis=0) <= _SAME_COLOUR))
+    mesh = flat
+    if drawn is not None and not whole:
+        inner = np.asarray(drawn, dtype=bool).copy()
+        inner[1:, :] &= drawn[:-1, :]
+        inner[:-1, :] &= drawn[1:, :]
+        inner[:, 1:] &= drawn[:, :-1]
+        inner[:, :-1] &= drawn[:, 1:]
+        mesh = rgb[inner if inner.any() else np.asarray(drawn, dtype=bool)]
+        if mesh.size == 0 or np.any(np.ptp(mesh, axis=0) > _SAME_COLOUR):
+            return None
+    colour = np.median(mesh, axis=0).round().astype(int)
+    hex_ = "#" + "".join(f"{int(c):02x}" for c in colour)
+    what = "the image is one colour" if whole else "the mesh is one colour"
+    if np.all(colour >= 255 - _SAME_COLOUR):
+        return (f"{what}, {hex_}: every value saturates (lower the lights' intensity or the material's "
+                "ambient, diffuse and specular)")
+    if np.all(colour <= _SAME_COLOUR) or whole:
+        from .scene import AmbientLight
+
+        if lights is not None and not any(not isinstance(light, AmbientLight) and light.intensity > 0
+                                          for light in lights):
+            cause = "no light is switched on besides ambient light (add a point, directional or spot light)"
+        elif np.all(colour <= _SAME_COLOUR):
+            cause = "no light reaches the surfaces the camera sees (behind them, or outside a spot light's cone)"
+        else:
+            cause = "the mesh is drawn in the background's colour"
+        return f"{what}, {hex_}: {cause}"
+    return None
 
 
 def _set_camera(pl: Any, cam: dict[str, Any], mesh: Any, path: _PathLike) -> None:

@@ -291,7 +291,13 @@ def test_output_positional_or_option(tmp_path, capsys):
                                             ("--color-space", COLOR_SPACES)])
 def test_cli_options_accept_every_value_of_lm_apply(option, values, tmp_path, capsys, monkeypatch):
     seen = []
-    monkeypatch.setattr(cli, "render_scene", lambda scene, out: seen.append(dict(scene["apply"])))
+
+    def render_scene(scene, out, notes=None):
+        seen.append(dict(scene["apply"]))
+        return np.zeros((24, 32, 3), np.uint8)
+
+    monkeypatch.setattr(cli, "render_scene", render_scene)
+    monkeypatch.setattr(cli, "require_opengl", lambda: None)
     path = _write(tmp_path, "window_size = [32, 24]\n")
     for value in values:
         code, _, err = _run(["render", path, tmp_path / "x.png", option, value, "--tolerance", "3"], capsys)
@@ -403,3 +409,84 @@ def test_a_mesh_lit_to_the_background_colour_is_an_image(tmp_path, capsys):
     from PIL import Image
 
     assert np.all(np.asarray(Image.open(tmp_path / "w.png"))[..., :3] == 255)
+    assert err == f"lightmodel: note: {tmp_path / 'w.png'}: the image is one colour, #ffffff: every value saturates " \
+                  "(lower the lights' intensity or the material's ambient, diffuse and specular)\n"
+
+
+@pytest.mark.parametrize("lights, cause", [
+    ('[[lights]]\ntype = "ambient"\n', "no light is switched on besides ambient light"),
+    ('[[lights]]\ntype = "directional"\ndirection = [0, 0, 1]\n',  # from behind the camera's view of the mesh
+     "no light reaches the surfaces the camera sees"),
+])
+def test_a_mesh_no_light_reaches_is_an_image_and_a_note(lights, cause, tmp_path, capsys):
+    require_gl()
+    path = _write(tmp_path, """
+        window_size = [64, 48]
+        [material]
+        ambient = 0.0
+        [camera]
+        position = [0, 0, 5]
+        focal_point = [0, 0, 0]
+        view_up = [0, 1, 0]
+    """ + lights)
+    code, out, err = _run(["render", path, tmp_path / "d.png"], capsys)
+    assert code == 0 and out == f"lightmodel: wrote {tmp_path / 'd.png'} (64×48)\n"
+    assert err.count("\n") == 1 and err.startswith(f"lightmodel: note: {tmp_path / 'd.png'}: the mesh is one colour, "
+                                                   "#000000: ") and cause in err, err
+
+
+def test_render_names_the_file_it_wrote_unless_quiet(tmp_path, capsys):
+    require_gl()
+    code, out, err = _run(["render", "--example", "sphere_point", tmp_path / "a.png", "--window-size", "48", "36"],
+                          capsys)
+    assert code == 0 and out == f"lightmodel: wrote {tmp_path / 'a.png'} (48×36)\n" and err == ""
+    code, out, err = _run(["render", "--example", "ant", "-o", tmp_path / "b.png", "-q", "--window-size", "48", "36"],
+                          capsys)
+    assert code == 0 and out == "" and err == "" and (tmp_path / "b.png").stat().st_size > 0
+
+
+def test_render_example_names_are_listed_and_checked(tmp_path, capsys):
+    from lightmodel.scenefile import EXAMPLES, bundled_scenes
+
+    code, out, _ = _run(["render", "--help"], capsys)
+    listing = " ".join(out[out.index("Examples (--example NAME)"):].split())
+    assert code == 0 and all(f"{name}," in listing or f"{name} " in listing or f"{name};" in listing
+                             for name in [*bundled_scenes(), *EXAMPLES])
+    assert sorted(bundled_scenes()) == sorted(p.stem for p in SCENES.glob("*.toml"))  # every scenes/*.toml
+    assert not set(bundled_scenes()) & set(EXAMPLES)  # a name means one thing
+    code, _, err = _run(["render", "--example", "teapot", tmp_path / "t.png"], capsys)
+    assert code == 2 and err.startswith("lightmodel: --example: unknown example 'teapot' (bundled scenes: ")
+    code, _, err = _run(["render", tmp_path / "s.toml", "--example", "ant", tmp_path / "t.png"], capsys)
+    assert code == 2 and "unrecognized arguments" in err and err.count("\n") == 1
+    code, _, err = _run(["render", tmp_path / "s.toml", "--example", "ant", "-o", tmp_path / "t.png"], capsys)
+    assert code == 2 and "not both" in err
+
+
+def test_matplotlib_cache_notice_stays_off_stderr(tmp_path):
+    """HOME not usable (here: a file): matplotlib warns that it made a temporary cache; render says nothing."""
+    require_gl()
+    home = tmp_path / "home"
+    home.write_text("not a folder")
+    env = {k: v for k, v in os.environ.items() if k not in ("MPLCONFIGDIR", "XDG_CONFIG_HOME", "XDG_CACHE_HOME")}
+    proc = subprocess.run([sys.executable, "-m", "lightmodel.cli", "render", "--example", "cube", "-q",
+                           "--window-size", "32", "24", str(tmp_path / "c.png")], capture_output=True, text=True,
+                          timeout=300, env=env | {"HOME": str(home)}, cwd=tmp_path)
+    assert proc.returncode == 0 and proc.stderr == "" and proc.stdout == "", proc.stderr
+
+
+def test_the_command_line_loads_neither_vtk_nor_pyvista_for_help():
+    script = textwrap.dedent("""
+        import sys
+        import lightmodel as lm
+        from lightmodel import cli
+        for argv in (["--help"], ["render", "--help"], ["bench", "--help"]):
+            try:
+                cli.main(argv)
+            except SystemExit:
+                pass
+        print(sorted(m for m in sys.modules if m.split(".")[0] in ("vtk", "vtkmodules", "pyvista")))
+        print(set(lm.__all__) <= set(dir(lm)), lm.Material.__name__, "pyvista" in sys.modules)
+    """)
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[-2:] == ["[]", "True Material True"]  # loaded on first use of a name

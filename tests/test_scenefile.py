@@ -166,3 +166,67 @@ def test_cells_problem_accepts_every_example():
             mesh = mesh.extract_surface(algorithm="dataset_surface")
         assert sf.cells_problem(mesh) is None, name
         assert sf.mesh_problem(mesh) is None, name
+
+
+# --------------------------------------------------------------------------- where mesh paths lead
+def test_mesh_paths_start_from_the_scene_files_folder_and_may_leave_it(tmp_path, monkeypatch):
+    """Relative to the scene file (not the current folder); ``..`` and absolute paths allowed (README, --help)."""
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "scenes").mkdir()
+    (tmp_path / "elsewhere").mkdir()
+    ball = pv.Sphere(theta_resolution=7, phi_resolution=5)
+    ball.save(tmp_path / "meshes" / "ball.vtp")
+    monkeypatch.chdir(tmp_path / "elsewhere")  # the current folder plays no part
+    for path in ("../meshes/ball.vtp", str(tmp_path / "meshes" / "ball.vtp")):
+        scene = sf.load_scene(_scene(tmp_path / "scenes", f'[mesh]\npath = "{path}"\n'))
+        assert scene["mesh"].n_points == ball.n_points
+    (tmp_path / "elsewhere" / "meshes").mkdir()
+    ball.save(tmp_path / "elsewhere" / "meshes" / "ball.vtp")  # beside the current folder: not looked at
+    with pytest.raises(sf.SceneError, match=r"line 2: \[mesh\] path: no such mesh file: '.*/meshes/ball\.vtp'"):
+        sf.load_scene(_scene(tmp_path / "scenes", '[mesh]\npath = "meshes/ball.vtp"\n'))
+
+
+def test_what_is_not_a_mesh_file_is_named_for_what_it_is(tmp_path):
+    import os
+
+    fifo = tmp_path / "pipe.ply"
+    os.mkfifo(fifo)  # nobody writes to it: opening it to read would wait for ever
+    folder = tmp_path / "folder.vtp"
+    folder.mkdir()
+    (tmp_path / "link.stl").symlink_to("/dev/zero")
+    for path, words in ((fifo, "is a named pipe (FIFO), not a mesh file"), (folder, "is a folder, not a mesh file"),
+                        (tmp_path / "link.stl", "is a device, not a mesh file"),
+                        ("/dev/null", "is a device, not a mesh file"), (tmp_path / "gone.ply", "no such mesh file")):
+        with pytest.raises(sf.MeshFileError) as info:
+            sf.read_mesh_file(path)
+        assert words in str(info.value) and str(path) in str(info.value), (path, info.value)
+    s = _scene(tmp_path, '[mesh]\npath = "pipe.ply"\n')
+    with pytest.raises(sf.SceneError, match=r"line 2: \[mesh\] path: '.*pipe\.ply' is a named pipe \(FIFO\)"):
+        sf.load_scene(s)
+
+
+BINARY_PLY = (b"ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nproperty float y\n"
+              b"property float z\nelement face 500\nproperty list uchar int vertex_indices\nend_header\n")
+
+
+@pytest.mark.parametrize("body, words", [
+    (BINARY_PLY + b"\x00" * 40, "cannot read 'cut.ply': "),  # the data stops after 3 of 1000 vertices
+    (BINARY_PLY.replace(b"vertex 1000", b"vertex 400000000") + b"\x00" * 12,
+     "'cut.ply' declares 400000000 vertices, more than the limit of 10000000 mesh vertices"),
+])
+def test_truncated_and_huge_ply_end_in_one_line(tmp_path, body, words):
+    """The gallery's workers read mesh files through this too: neither crashes the caller."""
+    p = tmp_path / "cut.ply"
+    p.write_bytes(body)
+    with pytest.raises(sf.MeshFileError) as info:
+        sf.read_mesh_file(p)
+    msg = str(info.value)
+    assert msg.startswith(words) and "\n" not in msg and len(msg) < sf.MAX_MESSAGE, msg
+
+
+def test_declared_vertices_reads_only_regular_files(tmp_path):
+    import os
+
+    os.mkfifo(tmp_path / "p")
+    assert sf.declared_vertices(tmp_path / "p") == 0  # no wait for a writer
+    assert sf.declared_vertices("/dev/zero") == 0
