@@ -21,11 +21,38 @@ meshread
     reading it in-process (``python -m lightmodel.tools.bench.meshread``).
 cli
     The command line.
+names
+    The grid's scene names, without VTK (for the command's help).
+
+The names below load on first use (PEP 562), so ``lightmodel bench --help``
+imports neither VTK nor pyvista.
 """
 
-from .campaign import run
-from .cli import main
-from .grid import COLUMNS, CONTENDERS, VTK_MAX_POWER
-from .summary import pareto_front
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .campaign import run
+    from .cli import main
+    from .grid import COLUMNS, CONTENDERS, VTK_MAX_POWER
+    from .summary import pareto_front
 
 __all__ = ["main", "run", "COLUMNS", "CONTENDERS", "VTK_MAX_POWER", "pareto_front"]
+
+#: The module each public name comes from.
+_FROM = {"main": "cli", "run": "campaign", "COLUMNS": "grid", "CONTENDERS": "grid", "VTK_MAX_POWER": "grid",
+         "pareto_front": "summary"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _FROM:
+        value = getattr(importlib.import_module(f"{__name__}.{_FROM[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

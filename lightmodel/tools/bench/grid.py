@@ -76,6 +76,7 @@ import numpy as np
 
 from ...options import Backend, Shading
 from ...scene import Light, Material
+from .names import SCENES
 from .window import frame_ms, grab
 
 __all__ = ["measure_point", "scene_mesh", "surface_of", "COLUMNS", "CONTENDERS", "FULL", "QUICK", "VTK_MAX_POWER", "scene_lights", "scene_material"]
@@ -86,8 +87,6 @@ COLUMNS = [
     "reference", "predicted_de", "auto",
 ]
 
-#: The scenes the grid can measure.
-SCENES = ("sphere", "torus", "superquadric", "airplane")
 FULL: dict[str, Any] = dict(sizes=(100, 1_000, 10_000, 100_000, 1_000_000), shininess=(1, 10, 100, 1000),
             window=(200, 200), rounds=5, scenes=SCENES, examples=25,
             large=500_000, large_shininess=(100, 1000))
