@@ -73,7 +73,7 @@ def _render_help() -> str:
         f"  mesh file memory      at most {lim['mesh file memory'] >> 30} GiB more for reading it\n"
         f"  coordinate            positions and points within ±{lim['coordinate']:g}\n"
     )
-    mesh_files = doc[doc.index("Mesh files\n"):doc.index("Bundled scenes\n")].rstrip()
+    mesh_files = doc[doc.index("Mesh files\n"):doc.index("Bundled scenes\n")].rstrip().replace("``", "")
     examples = ("Examples (--example NAME)\n-------------------------\n"
                 + textwrap.fill(scenefile.examples_help(), 100) + "\n"
                 "A bundled scene renders as its file says; a built-in mesh with the defaults above.")
@@ -92,7 +92,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_OneLineParser)
     r = sub.add_parser("render", help="render a scene file (TOML) to a PNG image",
-                       description="Render a scene file (TOML) to a PNG image.", epilog=_render_help(),
+                       description="Render a scene file (TOML), or a bundled example, to a PNG image.", epilog=_render_help(),
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("scene", nargs="?", help="the scene file (.toml)")
     r.add_argument("output_file", nargs="?", metavar="OUTPUT", help="the PNG file to write (or -o)")

@@ -54,7 +54,8 @@ def test_fixed_sample_ends_in_an_image_or_one_named_line(tmp_path):
             assert lines[0].startswith(f"lightmodel: {r['file']}: ") or (
                 lines[0].startswith("lightmodel: …") and f"{Path(r['file']).name}: " in lines[0])  # a long path
         else:
-            assert r["code"] == 0 and all(ln.startswith("lightmodel: warning: ") for ln in lines)
+            assert r["code"] == 0 and lines[-1].startswith("lightmodel: wrote ")  # stdout and stderr, in one file
+            assert all(ln.startswith(("lightmodel: warning: ", "lightmodel: note: ")) for ln in lines[:-1])
     outcomes = {r["outcome"] for r in results}
     assert outcomes == {"image", "error"}  # the sample exercises both ends
     keyed = [r for r in results if "names_key" in r]

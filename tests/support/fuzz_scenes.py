@@ -33,8 +33,8 @@ time (default: one per core), each with 20 s of wall time. Outcomes:
 ``image``
     exit 0, a PNG with more than one colour (or of one colour, where the
     mesh shows once the background is made magenta: a mesh lit to the
-    background's colour, e.g. white on white), nothing on stderr but
-    one-line warnings;
+    background's colour, e.g. white on white), nothing on stdout and stderr
+    but one-line warnings and notes and the line naming the image;
 ``error``
     exit 2 and one line of at most ``lightmodel.scenefile.MAX_MESSAGE`` (300) characters naming the file;
 ``blank``, ``traceback``, ``multi-line``, ``long-line``, ``unnamed``, ``exit-N``, ``hang``, ``signal-N``
@@ -486,7 +486,8 @@ def classify(case: dict, status, out_dir: Path, wall: float) -> dict:
     if "Traceback" in err:
         res["outcome"] = "traceback"
     elif code == 0:
-        if any(not ln.startswith("lightmodel: warning: ") or len(ln) > MAX_MESSAGE for ln in lines):
+        if any(not ln.startswith(("lightmodel: warning: ", "lightmodel: note: ", "lightmodel: wrote "))
+               or len(ln) > MAX_MESSAGE for ln in lines):
             res["outcome"] = "multi-line"
         elif not png.exists():
             res["outcome"] = "exit-0-no-image"
