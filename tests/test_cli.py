@@ -490,3 +490,19 @@ def test_the_command_line_loads_neither_vtk_nor_pyvista_for_help():
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[-2:] == ["[]", "True Material True"]  # loaded on first use of a name
+
+
+def test_the_api_stays_silent_about_a_one_colour_image(tmp_path):
+    """render_scene warns nothing (scripts may turn warnings into errors); notes come only when asked for."""
+    require_gl()
+    import warnings
+
+    path = _write(tmp_path, 'window_size = [32, 24]\n[material]\nambient = 1.0\n[[lights]]\ntype = "ambient"\n')
+    scene = cli.load_scene(path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        cli.render_scene(scene, tmp_path / "a.png")
+        notes: list[str] = []
+        cli.render_scene(scene, tmp_path / "b.png", notes=notes)
+    assert notes == ["the image is one colour, #ffffff: every value saturates (lower the lights' intensity or the "
+                     "material's ambient, diffuse and specular)"]

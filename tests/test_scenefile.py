@@ -230,3 +230,31 @@ def test_declared_vertices_reads_only_regular_files(tmp_path):
     os.mkfifo(tmp_path / "p")
     assert sf.declared_vertices(tmp_path / "p") == 0  # no wait for a writer
     assert sf.declared_vertices("/dev/zero") == 0
+
+
+# --------------------------------------------------------------------------- an image that shows no lighting
+def _block(background, inside, rim=None):
+    img = np.full((12, 16, 3), background, np.uint8)
+    drawn = np.zeros((12, 16), bool)
+    drawn[2:10, 3:13] = True
+    img[drawn] = rim if rim is not None else inside
+    img[3:9, 4:12] = inside  # the mesh's inside; its one-pixel rim may blend with the background
+    return img, drawn
+
+
+def test_single_colour_notes_name_the_likely_cause():
+    import lightmodel as lm
+
+    img, drawn = _block(255, (0, 0, 0), rim=(128, 128, 128))  # a black mesh, antialiased rim, on white
+    assert sf.single_colour_note(img, drawn).startswith("the mesh is one colour, #000000: no light reaches")
+    note = sf.single_colour_note(img, drawn, [lm.AmbientLight()])
+    assert note.endswith("no light is switched on besides ambient light (add a point, directional or spot light)")
+    img, drawn = _block(0, (255, 255, 255))
+    assert "every value saturates" in sf.single_colour_note(img, drawn, [lm.PointLight((0, 0, 1))])
+    img, drawn = _block(0, (255, 0, 0))  # a flat red face seen head-on: one colour, and meant
+    assert sf.single_colour_note(img, drawn) is None
+    img, drawn = _block(0, (0, 0, 0))
+    img[5, 6] = (9, 9, 9)  # one lit pixel is lighting
+    assert sf.single_colour_note(img, drawn) is None
+    grey = np.full((8, 8, 3), 77, np.uint8)  # the mesh drawn in the background's colour
+    assert sf.single_colour_note(grey, np.ones((8, 8), bool)).endswith("the mesh is drawn in the background's colour")
