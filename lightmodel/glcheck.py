@@ -130,6 +130,7 @@ def _probe(timeout: float) -> str | None:
             try:
                 os.close(done_r)
                 faulthandler.disable()  # the crash is diagnosed by the parent, not dumped on its terminal
+                _die_with_parent()
                 os.dup2(printed.fileno(), 1)
                 os.dup2(printed.fileno(), 2)
                 window = vtkRenderWindow()
@@ -163,6 +164,16 @@ def _probe(timeout: float) -> str | None:
     else:
         how = f"a test window failed (exit status {os.WEXITSTATUS(status)})"
     return f"no working OpenGL: {how}{_cause(text)}; {HINT}"
+
+
+def _die_with_parent() -> None:  # pragma: no cover - in the child
+    """Have the kernel kill this child when its parent dies (Linux), so a hung probe is never left behind."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
 
 
 def _cause(printed: str) -> str:

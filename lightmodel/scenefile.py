@@ -8,7 +8,15 @@ SceneError
 load_scene
     Read and check a scene file, table by table, before anything is rendered.
 render_scene
-    Render a loaded scene to a PNG file.
+    Render a loaded scene to a PNG file (no OpenGL: :class:`lightmodel.NoOpenGL`
+    before any window).
+read_mesh_file, mesh_file_problem, MeshFileError
+    The one guarded reader of mesh files (a child process; one line for
+    every failure), and what it refuses without reading.
+bundled_scenes, example_scene, examples_help
+    The scene files shipped with lightmodel, and ``--example NAME``.
+single_colour_note
+    A one-line note on an image that shows nothing of its lighting.
 EXAMPLES
     The built-in meshes a scene's ``[mesh] example`` may name.
 LIMITS
