@@ -171,7 +171,7 @@ def _render(args: argparse.Namespace) -> int:
         _print(f"lightmodel: note: {scenefile.one_line(out, 100)}: {scenefile.one_line(note, 180)}")
     if not args.quiet:
         height, width = img.shape[:2]
-        print(f"lightmodel: wrote {scenefile.one_line(out, 200)} ({width}×{height})")
+        _print(f"lightmodel: wrote {scenefile.one_line(out, 200)} ({width}×{height})", sys.stdout)
     return 0
 
 
@@ -221,10 +221,11 @@ def _quiet_other_libraries() -> None:
         logger.addFilter(_MatplotlibCacheNotice())
 
 
-def _print(text: str) -> None:
-    """One line on stderr, whatever characters the terminal's encoding lacks."""
-    enc = getattr(sys.stderr, "encoding", None) or "utf-8"
-    print(text.encode(enc, "backslashreplace").decode(enc, "replace"), file=sys.stderr)
+def _print(text: str, file: TextIO | None = None) -> None:
+    """One line on stderr (or ``file``), whatever characters the terminal's encoding lacks."""
+    file = sys.stderr if file is None else file
+    enc = getattr(file, "encoding", None) or "utf-8"
+    print(text.encode(enc, "backslashreplace").decode(enc, "replace"), file=file)
 
 
 def _main(argv: Sequence[str]) -> int:
