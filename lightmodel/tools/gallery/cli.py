@@ -2,7 +2,7 @@
 
 Usage::
 
-    lightmodel gallery [SCENE ...] [--out DIR] [--bench DIR] [--jobs N]
+    lightmodel gallery [SCENE ...] [--out DIR] [--force] [--bench DIR] [--jobs N]
 
 With no ``SCENE`` every bundled scene is rendered. A ``SCENE`` is a bundled
 scene's name (or part of one), a scene script (``*.py``), a scene file
@@ -10,7 +10,15 @@ scene's name (or part of one), a scene script (``*.py``), a scene file
 :func:`pyvista.read` opens. Output goes to ``--out`` (default
 ``./build/gallery``): ``index.html`` with its images; the Trade-offs page
 appears when ``--bench`` (default ``./build/bench``) holds ``lightmodel
-bench`` output. Exit status 1 when a scene failed (the page says why).
+bench`` output.
+
+``--out`` must be missing, empty, or a folder an earlier run made; another
+folder is refused unless ``--force`` (which first empties it: see
+:mod:`lightmodel.tools.gallery.outdir`). Nothing is written outside it, or
+through a link inside it. Exit status 0 when every scene rendered (a line
+says when an image came out one colour, and why that is likely), 1 when a
+scene failed (the page says why), 2 with one line when the command cannot
+run (a refused ``--out``, a source that is not a file).
 
 Defines
 -------
@@ -28,9 +36,10 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from .outdir import OutputFolderError, prepare
 from .pages import write_index
-from .runner import SCENE_TIMEOUT, build, earlier_results, render_scene
-from .sources import SCRIPT_SUFFIX, bundled_scenes, discover, select
+from .runner import SCENE_TIMEOUT, build, die_with_parent, earlier_results, render_scene
+from .sources import SCRIPT_SUFFIX, SourceError, bundled_scenes, check_source, discover, select
 
 __all__ = ["main", "run_script"]
 
@@ -41,7 +50,11 @@ def _parser() -> argparse.ArgumentParser:
                                  epilog="SCENE: a bundled scene's name or part of one, a scene script (.py), a scene "
                                         "file (.toml) or a mesh file pyvista.read opens.")
     ap.add_argument("scenes", nargs="*", metavar="SCENE", help="what to render (default: every bundled scene)")
-    ap.add_argument("--out", default=str(Path("build") / "gallery"), help="output folder (default ./build/gallery)")
+    ap.add_argument("--out", default=str(Path("build") / "gallery"),
+                    help="output folder (default ./build/gallery): missing, empty, or one an earlier run made")
+    ap.add_argument("--force", action="store_true",
+                    help="empty --out first, even a folder lightmodel gallery did not make (never the working "
+                         "folder or one above it, nor one holding the scenes)")
     ap.add_argument("--only", action="append", help="bundled scene names (or parts of names), comma-separated")
     ap.add_argument("--jobs", type=int, default=1,
                     help="scenes rendered at once (default 1, so frame times are not disturbed)")
@@ -52,20 +65,19 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--page-only", action="store_true",
                     help="render nothing: rewrite the pages from the scene results already in --out")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument("--parent", type=int, help=argparse.SUPPRESS)
     return ap
 
 
 def _choose(a: argparse.Namespace, library: list[Path]) -> list[Path]:
     """The sources asked for: files named on the command line, and bundled scenes by name."""
     if not library and not a.scenes and not a.only:
-        raise SystemExit(f"gallery: no scene scripts found in {a.scenes_dir}")
+        raise SourceError(f"no scene scripts found in {a.scenes_dir}")
     files, names = [], list(a.only or [])
     for token in a.scenes:
         p = Path(token)
-        if p.is_file():
-            files.append(p.resolve())
-        elif p.suffix and p.suffix != SCRIPT_SUFFIX or os.sep in token:
-            raise SystemExit(f"gallery: no such file: {token}")
+        if os.path.lexists(p) or p.suffix and p.suffix != SCRIPT_SUFFIX or os.sep in token:
+            files.append(check_source(token))
         else:
             names.append(token)
     chosen = select(library, names) if names else ([] if files else list(library))
@@ -73,16 +85,29 @@ def _choose(a: argparse.Namespace, library: list[Path]) -> list[Path]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``lightmodel gallery``; returns the exit status (0: every scene rendered)."""
+    """Run ``lightmodel gallery``; returns the exit status (0: every scene rendered; 2: refused, one line)."""
     a = _parser().parse_args(argv)
     if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
         os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")  # offscreen without X
-    out = Path(a.out).resolve()
     if a.worker:
-        render_scene(Path(a.worker), out)
+        if a.parent is not None:
+            die_with_parent(a.parent, a.timeout)
+        render_scene(Path(a.worker), Path(a.out))
         return 0
+    try:
+        return _run(a)
+    except (OutputFolderError, SourceError) as exc:
+        print(f"gallery: {exc}", file=sys.stderr)
+        return 2
+
+
+def _run(a: argparse.Namespace) -> int:
+    if a.force and a.page_only:
+        raise OutputFolderError("--force with --page-only would remove the results the pages are made from")
     library = discover(Path(a.scenes_dir)) if a.scenes_dir else bundled_scenes()
     chosen = _choose(a, library)
+    inputs = [*chosen, Path(a.bench)] + ([Path(a.scenes_dir)] if a.scenes_dir else [])
+    out = prepare(Path(a.out), force=a.force, inputs=inputs)
     if a.page_only:
         results = earlier_results(out, chosen, set())
         for r in results:

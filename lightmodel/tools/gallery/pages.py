@@ -29,16 +29,17 @@ from __future__ import annotations
 import csv
 import html
 import json
-import shutil
 from collections.abc import Callable, Iterable, Sequence
 from functools import cache
 from importlib.resources import files
 from pathlib import Path
 from string import Template
 from typing import Any
+from urllib.parse import quote
 
 import numpy as np
 
+from . import outdir
 from .findings import bench_findings
 from .images import DE_SCALE
 from .render import TIMED_FRAMES
@@ -111,10 +112,8 @@ def page(title: str, body: str, back: str = "index.html", static: str = "static"
 
 
 def _copy_static(out: Path) -> None:
-    dest = out / "static"
-    dest.mkdir(parents=True, exist_ok=True)
     for name in STATIC_FILES:
-        (dest / name).write_bytes((files(__package__) / "templates" / name).read_bytes())
+        outdir.write_bytes(out, f"static/{name}", (files(__package__) / "templates" / name).read_bytes())
 
 
 # --------------------------------------------------------------------------- one scene
@@ -139,10 +138,10 @@ def _panel_html(p: dict, scene_dir: str) -> str:
         badge = _frag("badge", kind=_esc(p["relation"]), text=_esc(p["relation"]))
     imgs = ""
     if p["image"]:
-        imgs += _fill("image.html", src=_esc(f"{scene_dir}/{p['image']}"), alt=_esc(p["label"]), cls="",
+        imgs += _fill("image.html", src=_esc(f"{scene_dir}/{quote(p['image'])}"), alt=_esc(p["label"]), cls="",
                       size=_size(p, "image", PANEL_SCALE))
     if p["heatmap"]:
-        imgs += _fill("image.html", src=_esc(f"{scene_dir}/{p['heatmap']}"), cls=' class="de"',
+        imgs += _fill("image.html", src=_esc(f"{scene_dir}/{quote(p['heatmap'])}"), cls=' class="de"',
                       alt=_esc(f"ΔE2000 of {p['label']} against {p['compare_to']}"),
                       size=_size(p, "heatmap", PANEL_SCALE))
     cap = _frag("label", text=_esc(p["label"])) + badge
@@ -212,7 +211,8 @@ def _compare_html(res: dict, scene_dir: str) -> str:
         return ""
     vtk, lm, sec = pair
     wh = vtk.get("image_size") or (320, 320)
-    return _fill("compare.html", before=_esc(f"{scene_dir}/{vtk['image']}"), after=_esc(f"{scene_dir}/{lm['image']}"),
+    return _fill("compare.html", before=_esc(f"{scene_dir}/{quote(vtk['image'])}"),
+                 after=_esc(f"{scene_dir}/{quote(lm['image'])}"),
                  before_label=_esc(vtk["label"]), after_label=_esc(lm["label"]),
                  size=_size(vtk, "image", COMPARE_SCALE), width=round(wh[0] * COMPARE_SCALE),
                  section=_esc(sec.get("title") or res["title"]))
@@ -335,22 +335,20 @@ def tradeoffs_page(out: Path, bench: Path) -> Link | None:
     png = bench / "pareto.png"
     if not png.is_file():
         return None
-    dest = out / "tradeoffs"
-    dest.mkdir(parents=True, exist_ok=True)
     body = ""
     js = bench / "results.json"
     if js.is_file():
         body += _bench_summary(json.loads(js.read_text(encoding="utf-8")))
     for img in sorted(bench.glob("*.png")):
-        shutil.copyfile(img, dest / img.name)
-        body += _frag("bench_figure", src=_esc(f"tradeoffs/{img.name}"), name=_esc(img.name), alt=_esc(img.stem))
+        outdir.write_bytes(out, f"tradeoffs/{img.name}", img.read_bytes())
+        body += _frag("bench_figure", src=_esc(f"tradeoffs/{quote(img.name)}"), name=_esc(img.name), alt=_esc(img.stem))
     for csvf in sorted(bench.glob("*.csv")):
-        shutil.copyfile(csvf, dest / csvf.name)
-        body += _csv_table(csvf) + _frag("file_link", href=_esc(f"tradeoffs/{csvf.name}"), name=_esc(csvf.name))
+        outdir.write_bytes(out, f"tradeoffs/{csvf.name}", csvf.read_bytes())
+        body += _csv_table(csvf) + _frag("file_link", href=_esc(f"tradeoffs/{quote(csvf.name)}"), name=_esc(csvf.name))
     for jsf in sorted(bench.glob("*.json")):
-        shutil.copyfile(jsf, dest / jsf.name)
-        body += _frag("file_link", href=_esc(f"tradeoffs/{jsf.name}"), name=_esc(jsf.name))
-    (out / "tradeoffs.html").write_text(page("Trade-offs: speed against accuracy", body), encoding="utf-8")
+        outdir.write_bytes(out, f"tradeoffs/{jsf.name}", jsf.read_bytes())
+        body += _frag("file_link", href=_esc(f"tradeoffs/{quote(jsf.name)}"), name=_esc(jsf.name))
+    outdir.write_text(out, "tradeoffs.html", page("Trade-offs: speed against accuracy", body))
     return ("Trade-offs", "tradeoffs.html")
 
 
@@ -360,16 +358,14 @@ def write_index(out: Path, results: list[dict], *, bench: Path, elapsed: float |
     out.mkdir(parents=True, exist_ok=True)
     _copy_static(out)
     links = [link for fn in EXTRA_PAGES if (link := fn(out, bench))]
-    nav = "".join(_frag("nav_scene", name=_esc(r["name"]), cls=" class=failed" if r["status"] != "ok" else "",
+    nav = "".join(_frag("nav_scene", name=_esc(quote(r["name"])), cls=" class=failed" if r["status"] != "ok" else "",
                         title=_esc(r["title"])) for r in results)
     nav += "".join(_frag("nav_page", href=_esc(href), title=_esc(t)) for t, href in links)
     n_failed = sum(r["status"] != "ok" for r in results)
     summary = f"{len(results)} scenes, {n_failed} failed." if n_failed else f"{len(results)} scenes."
     if elapsed is not None:
         summary += f" Built in {elapsed:.0f} s."
-    body = _summary_html(results) + "".join(scene_html(r, f"scenes/{r['name']}") for r in results)
+    body = _summary_html(results) + "".join(scene_html(r, f"scenes/{quote(r['name'])}") for r in results)
     text = _fill("index.html", de_scale=f"{DE_SCALE:g}", timed_frames=TIMED_FRAMES, summary=_esc(summary), nav=nav,
                  body=body) + "\n"
-    path = out / "index.html"
-    path.write_text(text, encoding="utf-8")
-    return path
+    return outdir.write_text(out, "index.html", text)

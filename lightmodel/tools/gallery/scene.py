@@ -5,7 +5,9 @@ Defines
 Scene
     Collects a scene's panels, their ΔE2000 heatmaps against the scene's
     reference, statistics and frame times; a failing panel is recorded and
-    the others still render.
+    the others still render. A panel whose lit surfaces came out one colour
+    (no light reaching them, or every value saturated) says so, with the
+    likely cause, on the page and in one line of the command's output.
 Panel, Section
     What the page shows of one image and one group of images.
 standard_panels
@@ -23,8 +25,9 @@ from pathlib import Path
 import numpy as np
 
 from ... import metrics
+from . import outdir as _outdir
 from .equivalent import describe_views, vtk_relation
-from .images import heatmap_image, is_blank, save_png
+from .images import heatmap_image, is_blank, save_png, single_colour
 from .pages import html_table
 from .render import render_lightmodel, render_reference, render_vtk
 from .views import BACKGROUND, Rendered, View
@@ -66,13 +69,19 @@ class Scene:
 
     Scripts call :meth:`section`, then :meth:`panel` for each image; the first
     panel of a section marked ``reference=True`` is what the others are
-    compared with (ΔE2000), unless a panel names ``compare_to``.
+    compared with (ΔE2000), unless a panel names ``compare_to``. Files are
+    written below ``root`` (the gallery folder; default ``outdir`` itself)
+    through no link, under a temporary name and renamed.
     """
 
-    def __init__(self, name: str, outdir: Path, *, title: str = "", description: str = ""):
+    def __init__(self, name: str, outdir: Path, *, title: str = "", description: str = "",
+                 root: Path | None = None):
         self.name = name
         self.outdir = Path(outdir)
-        self.outdir.mkdir(parents=True, exist_ok=True)
+        if root is None:
+            self.outdir.mkdir(parents=True, exist_ok=True)
+            self.outdir = self.outdir.resolve()
+        self.root = Path(root).resolve() if root is not None else self.outdir
         self.title = title or name
         self.description = description
         self.sections: list[Section] = []
@@ -80,6 +89,11 @@ class Scene:
         self._images: dict[str, tuple[np.ndarray, np.ndarray | None]] = {}
         self.notes: list[str] = []
         self.tables: list[dict] = []
+        self._one_colour: list[tuple[str, str]] = []  # (image, cause)
+
+    def write_text(self, name: str, text: str) -> Path:
+        """Write a file of the scene's own (e.g. a table as CSV) into its folder."""
+        return _outdir.write_text(self.root, self.outdir / name, text)
 
     # ----------------------------------------------------------------- structure
     def section(self, title: str, text: str = "", *, views: Sequence[View] = ()) -> Section:
@@ -146,10 +160,14 @@ class Scene:
             if is_blank(img):
                 raise RuntimeError("the panel rendered blank (one colour everywhere)")
             p.image = f"{key}.png"
-            save_png(img, self.outdir / p.image)
+            save_png(img, self.outdir / p.image, root=self.root)
             p.image_size = (img.shape[1], img.shape[0])
             p.ms, p.ms_label = r.ms, r.ms_label
             p.notes = [n for n in r.notes if n not in p.note]
+            cause = single_colour(img, np.round(np.asarray(BACKGROUND) * 255).astype(np.uint8), r.mask)
+            if cause:
+                p.notes.append(cause)
+                self._one_colour.append((p.image, cause))
             self._images[key] = (img, r.mask)
         except Exception as exc:  # noqa: BLE001 - reported on the page
             p.error = f"{type(exc).__name__}: {exc}"
@@ -186,7 +204,7 @@ class Scene:
         p.stats["levels"] = int(diff.max()) if diff.size else 0  # largest difference, in 8-bit levels
         p.heatmap = f"{p.key}_de.png"
         heat = heatmap_image(de, mask)
-        save_png(heat, self.outdir / p.heatmap)
+        save_png(heat, self.outdir / p.heatmap, root=self.root)
         p.heatmap_size = (heat.shape[1], heat.shape[0])
 
     def image(self, key: str) -> tuple[np.ndarray, np.ndarray | None] | None:
@@ -198,6 +216,15 @@ class Scene:
     def failed(self) -> bool:
         return any(p.error for p in self.panels)
 
+    def _warnings(self) -> list[str]:
+        """One line when images came out one colour: how many, the first, and its likely cause."""
+        if not self._one_colour:
+            return []
+        image, cause = self._one_colour[0]
+        n = len(self._one_colour)
+        more = f" (and {n - 1} more image{'s' if n > 2 else ''})" if n > 1 else ""
+        return [f"{image}{more}: {cause}"]
+
     def result(self) -> dict:
         return {
             "name": self.name,
@@ -206,6 +233,7 @@ class Scene:
             "status": "failed" if self.failed else "ok",
             "error": None,
             "notes": self.notes,
+            "warnings": self._warnings(),
             "sections": [dataclasses.asdict(s) for s in self.sections],
             "panels": [dataclasses.asdict(p) for p in self.panels],
         }

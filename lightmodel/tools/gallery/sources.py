@@ -24,6 +24,10 @@ bundled_scenes
     The bundled scene scripts, sorted by name.
 select
     Scene files chosen by name, part of a name or path.
+read_mesh
+    A mesh file, read by the guarded child reader ``lightmodel render`` uses.
+SourceError
+    A source that cannot be used (one line).
 
 Examples
 --------
@@ -39,6 +43,7 @@ from __future__ import annotations
 import ast
 import dataclasses
 import hashlib
+import stat
 import sys
 import types
 from collections.abc import Callable, Sequence
@@ -47,10 +52,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    import pyvista as pv
+
     from .scene import Scene
 
 __all__ = ["Source", "load_source", "bundled_scenes", "select", "source_name", "docstring_of", "doc_parts",
-           "SCENES_PACKAGE", "SCRIPT_SUFFIX", "SCENE_FILE_SUFFIX"]
+           "read_mesh", "check_source", "SourceError", "SCENES_PACKAGE", "SCRIPT_SUFFIX", "SCENE_FILE_SUFFIX"]
 
 #: The package that holds the bundled scene scripts (the project's ``gallery/`` folder).
 SCENES_PACKAGE = "lightmodel.tools.gallery.scenes"
@@ -69,6 +76,10 @@ class Source:
     build: Callable[[Scene], None]
     text: str
     digest: str
+
+
+class SourceError(ValueError):
+    """A scene source that cannot be used: the reason, in one line."""
 
 
 def source_name(path: Path) -> str:
@@ -127,6 +138,44 @@ def load_source(path: Path) -> Source:
     return Source(path, name, title, desc, user_scene_builder(path), text, digest(path))
 
 
+def check_source(token: str) -> Path:
+    """The resolved path of a source named on the command line; SourceError naming what it is when it is not
+    a regular file (a folder, a named pipe, a device), or when its name makes no scene folder."""
+    p = Path(token)
+    try:
+        mode = p.stat().st_mode
+    except FileNotFoundError:
+        raise SourceError(f"no such file: {token}") from None
+    except OSError as exc:
+        raise SourceError(f"cannot read {token}: {exc.strerror or exc}") from None
+    for test, what in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a named pipe (FIFO)"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            raise SourceError(f"{token} is {what}, not a scene script, scene file or mesh file")
+    name = source_name(p)
+    if name in (".", "..") or any(c in name for c in "\x00\n\r"):
+        raise SourceError(f"{token}: its scene name {name!r} cannot be a folder name in the gallery; rename the file")
+    return p.resolve()
+
+
+def read_mesh(path: Path) -> pv.PolyData:
+    """A mesh file read by :func:`lightmodel.scenefile.read_mesh_file` (a child process: a reader that crashes
+    or runs away is one line), after the header check ``lightmodel render`` makes on vertex counts."""
+    from ...scenefile import LIMITS, MeshFileError, declared_vertices, read_mesh_file
+
+    path = Path(path)
+    if path.suffix.lower() in (".ply", ".vtk"):
+        n = declared_vertices(path)
+        if n > LIMITS["mesh vertices"]:
+            raise SourceError(f"{path.name} declares {n} vertices, more than the limit of "
+                              f"{LIMITS['mesh vertices']} mesh vertices")
+    try:
+        return read_mesh_file(path)
+    except MeshFileError as exc:
+        raise SourceError(f"cannot read {path.name}: {exc}") from None
+
+
 def bundled_scenes() -> list[Path]:
     """The bundled scene scripts (not starting with an underscore), sorted by name."""
     root = files(SCENES_PACKAGE)
@@ -143,7 +192,7 @@ def discover(directory: Path) -> list[Path]:
 def select(scripts: Sequence[Path], only: Sequence[str] | None) -> list[Path]:
     """The scripts named (a name, part of a name, or a path; comma-separated), in order, without repeats.
 
-    Raises ``SystemExit`` listing the scenes when a name matches none.
+    Raises :class:`SourceError` listing the scenes when a name matches none.
     """
     if not only:
         return list(scripts)
@@ -160,6 +209,6 @@ def select(scripts: Sequence[Path], only: Sequence[str] | None) -> list[Path]:
             hits = [s for s in scripts if s.stem == t] or [s for s in scripts if t in s.stem]
             if not hits:
                 names = ", ".join(s.stem for s in scripts)
-                raise SystemExit(f"gallery: no scene matches {t!r}; scenes are: {names}")
+                raise SourceError(f"no scene matches {t!r}; scenes are: {names}")
             chosen += hits
     return list(dict.fromkeys(chosen))

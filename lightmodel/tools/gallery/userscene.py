@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import csv
 import functools
+import io
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -80,13 +81,9 @@ def _read(path: Path) -> dict[str, Any]:
         from ...scenefile import load_scene
 
         return load_scene(path)
-    import pyvista as pv
+    from .sources import read_mesh
 
-    mesh = pv.read(path)
-    if isinstance(mesh, pv.MultiBlock):
-        mesh = mesh.combine()
-    if not isinstance(mesh, pv.PolyData):
-        mesh = mesh.extract_surface(algorithm="dataset_surface")
+    mesh = read_mesh(path)
     if mesh.GetNumberOfPolys() + mesh.GetNumberOfStrips() == 0:
         raise ValueError(f"{path}: pyvista.read found no surface to show ({mesh.n_points} points, "
                          f"{mesh.n_cells} cells, none of them polygons)")
@@ -199,10 +196,11 @@ def user_scene_builder(path: Path) -> Callable[[Scene], None]:
                     [[r["shading"], r["backend"], f"{r['ms_per_frame']:.1f}", f"{r['de_mean']:.2f}",
                       f"{r['de_p95']:.2f}", f"{r['de_max']:.2f}"] for r in rows],
                     note="NumPy rows: frames of the colours the NumPy backend computed (it has no Phong mode).")
-        with open(scene.outdir / "speed_accuracy.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        f = io.StringIO(newline="")
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+        scene.write_text("speed_accuracy.csv", f.getvalue())
 
     return build
 

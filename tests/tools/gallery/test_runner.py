@@ -203,9 +203,10 @@ def test_exit_status_zero_when_all_scenes_render(tiny_run):
     assert rc == 0
 
 
-def test_unknown_scene_name_lists_the_scenes(scenes_dir, tmp_path):
-    with pytest.raises(SystemExit, match="01_tiny"):
-        g.main(["--scenes", str(scenes_dir), "--out", str(tmp_path), "--only", "nosuchscene"])
+def test_unknown_scene_name_lists_the_scenes(scenes_dir, tmp_path, capsys):
+    assert g.main(["--scenes", str(scenes_dir), "--out", str(tmp_path), "--only", "nosuchscene"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "01_tiny, 02_broken, 03_crash" in err
 
 
 def test_rerun_gives_identical_images(scenes_dir, tmp_path):
@@ -238,6 +239,6 @@ def test_own_script_named_on_the_command_line(scenes_dir, tmp_path):
     assert "A tiny scene" in text and "Gouraud against Phong" not in text  # the bundled scenes are not listed
 
 
-def test_missing_file_is_named(tmp_path):
-    with pytest.raises(SystemExit, match="no such file: nothere.vtp"):
-        g.main(["nothere.vtp", "--out", str(tmp_path)])
+def test_missing_file_is_named(tmp_path, capsys):
+    assert g.main(["nothere.vtp", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err == "gallery: no such file: nothere.vtp\n"

@@ -43,5 +43,5 @@ def test_names_of_other_files_keep_their_kind():
 def test_select_by_part_of_a_name_without_repeats():
     lib = [Path("01_gouraud.py"), Path("02_frog.py"), Path("03_frogs.py")]
     assert sources.select(lib, ["02_frog", "frog,01"]) == [Path("02_frog.py"), Path("03_frogs.py"), Path("01_gouraud.py")]
-    with pytest.raises(SystemExit, match="01_gouraud, 02_frog, 03_frogs"):
+    with pytest.raises(sources.SourceError, match="01_gouraud, 02_frog, 03_frogs"):
         sources.select(lib, ["nothing"])
