@@ -41,7 +41,10 @@ from .pages import write_index
 from .runner import SCENE_TIMEOUT, build, die_with_parent, earlier_results, render_scene
 from .sources import SCRIPT_SUFFIX, SourceError, bundled_scenes, check_source, discover, select
 
-__all__ = ["main", "run_script"]
+__all__ = ["main", "run_script", "MAX_TIMEOUT"]
+
+#: The longest ``--timeout`` (seconds per scene).
+MAX_TIMEOUT = 86400.0
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -76,7 +79,8 @@ def _choose(a: argparse.Namespace, library: list[Path]) -> list[Path]:
     files, names = [], list(a.only or [])
     for token in a.scenes:
         p = Path(token)
-        if os.path.lexists(p) or p.suffix and p.suffix != SCRIPT_SUFFIX or os.sep in token:
+        looks_like_a_path = os.sep in token or bool(p.suffix) and p.suffix != SCRIPT_SUFFIX
+        if looks_like_a_path or os.path.lexists(p) and not p.is_dir():
             files.append(check_source(token))
         else:
             names.append(token)
@@ -102,6 +106,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _run(a: argparse.Namespace) -> int:
+    if not (0 < a.timeout <= MAX_TIMEOUT):
+        raise SourceError(f"--timeout must be a number of seconds above 0 and at most {MAX_TIMEOUT:g}, got {a.timeout:g}")
+    if a.jobs < 1:
+        raise SourceError(f"--jobs must be 1 or more, got {a.jobs}")
     if a.force and a.page_only:
         raise OutputFolderError("--force with --page-only would remove the results the pages are made from")
     library = discover(Path(a.scenes_dir)) if a.scenes_dir else bundled_scenes()

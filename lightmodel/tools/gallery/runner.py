@@ -287,12 +287,14 @@ def build(out: Path, paths: Sequence[Path], *, bench: Path, jobs: int = 1, timeo
           keep: Sequence[Path] = ()) -> tuple[Path, list[dict[str, Any]]]:
     """Render ``paths`` (each in a subprocess) and write the index; returns ``(index, results)``.
 
+    ``out`` must be missing, empty or a folder the gallery made (:func:`lightmodel.tools.gallery.outdir.prepare`;
+    :class:`~lightmodel.tools.gallery.outdir.OutputFolderError` else).
+
     ``keep``: further sources whose earlier results in ``out`` are shown too (marked "from an earlier run")
     when their files are unchanged; the page lists them in the order of ``keep``.
     """
     t0 = time.perf_counter()
-    out = Path(out).resolve()
-    out.mkdir(parents=True, exist_ok=True)
+    out = outdir.prepare(Path(out), force=False)
     results = _run_workers(list(paths), out, max(1, jobs), timeout)
     fresh = {r["name"] for r in results}
     allres = results + earlier_results(out, keep, fresh)

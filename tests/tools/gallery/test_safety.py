@@ -334,6 +334,33 @@ def build(scene):
             os.kill(int(started.read_text()), signal.SIGKILL)
 
 
+def _processes_naming(text: str) -> list[int]:
+    pids = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit() and d.name != str(os.getpid()):
+            try:
+                cmd = (d / "cmdline").read_bytes()
+            except OSError:
+                continue
+            if text.encode() in cmd and _alive(int(d.name)):
+                pids.append(int(d.name))
+    return pids
+
+
+def test_the_time_limit_stops_the_scene_and_its_process(tmp_path):
+    script = tmp_path / "01_forever.py"
+    script.write_text('"""A scene that never ends"""\nimport time\n\n\ndef build(scene):\n    time.sleep(600)\n')
+    out = tmp_path / "out"
+    try:
+        assert g.main([str(script), "--out", str(out), "--timeout", "2", "--bench", str(tmp_path / "nobench")]) == 1
+        res = json.loads((out / "scenes" / "01_forever" / "result.json").read_text())
+        assert res["status"] == "failed" and res["error"].startswith("stopped after 2 s")
+        assert _processes_naming(str(script)) == []
+    finally:
+        for pid in _processes_naming(str(script)):
+            os.kill(pid, signal.SIGKILL)
+
+
 def test_what_a_scene_leaves_running_is_stopped_with_it(tmp_path):
     pidfile = tmp_path / "grandchild"
     (tmp_path / "01_orphan.py").write_text(f'''

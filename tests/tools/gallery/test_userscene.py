@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import warnings
 
 import pytest
 
@@ -85,6 +86,10 @@ def test_mesh_file_is_framed_and_gets_speed_and_accuracy(small, tmp_path):
 def test_unreadable_mesh_is_a_failed_scene_naming_the_file(tmp_path):
     bad = tmp_path / "broken.vtp"
     bad.write_text("not a mesh")
-    with pytest.warns(UserWarning, match="raised an error while reading"):  # pyvista's own warning, then ours
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
         res = runner.render_scene(bad, tmp_path / "g")
-    assert res["status"] == "failed" and "broken.vtp" in res["error"] and "no surface to show" in res["error"]
+    assert [str(w.message) for w in seen] == []  # read in the guarded child: nothing of the reader's reaches here
+    assert res["status"] == "failed"
+    assert res["error"].splitlines()[0] == ("SourceError: cannot read broken.vtp: vtkXMLDataParser: Error parsing "
+                                            "XML in stream at line 1, column 0, byte index 0: syntax error")
