@@ -156,9 +156,26 @@ def _package_home() -> Path | None:
     return home if home == cwd and on_path else None
 
 
+#: What a scene's process runs first, before anything heavy is imported: ask to be killed with the parent
+#: (Linux ``PR_SET_PDEATHSIG``), leave at once if the parent is already gone, then run the gallery's worker.
+_LAUNCH = (
+    "import os, sys\n"
+    "try:\n"
+    "    import ctypes\n"
+    "    ctypes.CDLL(None).prctl(1, 9)\n"
+    "except (OSError, AttributeError):\n"
+    "    pass\n"
+    "if os.getppid() != int(sys.argv[sys.argv.index('--parent') + 1]):\n"
+    "    os._exit(3)\n"
+    "import runpy\n"
+    "runpy.run_module('lightmodel.tools.gallery', run_name='__main__', alter_sys=True)\n"
+)
+
+
 def worker_command(source: Path, out: Path, timeout: float) -> list[str]:
-    """The command line of a scene's process (``-P``: nothing is imported from its script's or working folder)."""
-    return [sys.executable, "-P", "-m", "lightmodel.tools.gallery", "--worker", str(source), "--out", str(out),
+    """The command line of a scene's process: ``python -P`` (nothing imported from its working folder or a
+    script's), which asks to die with this process before it imports anything else."""
+    return [sys.executable, "-P", "-c", _LAUNCH, "--worker", str(source), "--out", str(out),
             "--timeout", repr(float(timeout)), "--parent", str(os.getpid())]
 
 
@@ -168,7 +185,7 @@ def die_with_parent(parent: int, timeout: float) -> None:
     try:
         import ctypes
 
-        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG = 1
+        ctypes.CDLL(None).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG = 1
     except (OSError, AttributeError):  # pragma: no cover - not Linux: the alarm below still holds
         pass
     if os.getppid() != parent:  # the parent died before the request was in place

@@ -71,10 +71,11 @@ def note_scene(tmp_path):
 
 @pytest.fixture
 def made(tmp_path, note_scene):
-    """A gallery folder made by a first run of the note scene."""
-    out = tmp_path / "out"
-    assert g.main([str(note_scene), "--out", str(out), "--bench", str(tmp_path / "nobench")]) == 0
-    assert (out / outdir.MARKER).is_file() and (out / "src" / "01_note.html").is_file()
+    """A gallery folder as a run of the note scene leaves it (written here: no scene runs)."""
+    out = outdir.prepare(tmp_path / "out", force=False)
+    outdir.write_text(out, "index.html", "<title>lightmodel gallery</title>")
+    outdir.write_text(out, "src/01_note.html", "source")
+    outdir.write_text(out, "scenes/01_note/result.json", json.dumps({"name": "01_note", "panels": []}))
     return out
 
 
@@ -109,7 +110,7 @@ def test_worker_command_and_environment_import_nothing_relative(tmp_path, monkey
     assert env["PYTHONPATH"].split(os.pathsep)[0] == "/abs/dir"
     assert all(Path(p).is_absolute() and out not in Path(p).parents for p in env["PYTHONPATH"].split(os.pathsep))
     cmd = runner.worker_command(tmp_path / "s.py", out, 5.0)
-    assert cmd[:3] == [sys.executable, "-P", "-m"]
+    assert cmd[:3] == [sys.executable, "-P", "-c"] and cmd[cmd.index("--parent") + 1] == str(os.getpid())
 
 
 # --------------------------------------------------------------------------- which folder it writes into
@@ -178,23 +179,22 @@ def test_layout_of_the_versions_before_the_marker_is_accepted(tmp_path):
         outdir.prepare(tmp_path / "other", force=False)
 
 
-def test_out_a_file_or_unwritable_is_one_line_naming_it(tmp_path):
+def test_out_a_file_or_unwritable_is_one_line_naming_it(tmp_path, capsys):
     afile = tmp_path / "afile"
     afile.write_text("x")
+    r = _cli(["--out", afile, "--page-only"], cwd=tmp_path)  # the command itself: no traceback
+    assert (r.returncode, r.stderr) == (2, f"gallery: --out {afile} is a file, not a folder\n")
     unwritable = tmp_path / "ro"
     unwritable.mkdir()
     unwritable.chmod(0o555)
-    if os.geteuid() == 0:  # root writes anywhere a mode allows nothing: take a folder no one may make
+    if os.geteuid() == 0:  # root writes where a mode allows nothing: take a folder no one may make
         unwritable = Path("/sys/lightmodel-gallery-test")
     try:
-        for out, words in ((afile, "is a file, not a folder"), (afile / "sub", "cannot use it"),
-                           (unwritable, "")):
-            r = _cli(["--out", out, "--page-only"], cwd=tmp_path)
-            assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
-            assert r.stderr.startswith(f"gallery: --out {out}") and words in r.stderr, r.stderr
+        _refused(capsys, ["--out", afile / "sub", "--page-only"], f"--out {afile / 'sub'}: cannot use it")
+        _refused(capsys, ["--out", unwritable, "--page-only"], f"--out {unwritable}")
     finally:
         (tmp_path / "ro").chmod(0o755)
-    assert afile.read_text() == "x"
+    assert afile.read_text() == "x" and not (tmp_path / "ro" / outdir.MARKER).exists()
 
 
 # --------------------------------------------------------------------------- never through a link
