@@ -90,8 +90,9 @@ def render_scene(path: Path, out: Path) -> dict[str, Any]:
     out.mkdir(parents=True, exist_ok=True)
     name = source_name(path)
     sdir = out / "scenes" / name
+    earlier = _written_by_gallery(out, name)
     outdir.remove_files(out, sdir, ["result.json"])
-    outdir.remove_files(out, sdir, _written_by_gallery(out, name))
+    outdir.remove_files(out, sdir, earlier)
     t0 = time.perf_counter()
     title, desc = doc_parts(docstring_of(path))
     text = path.read_text(encoding="utf-8", errors="replace") if path.suffix in (".py", ".toml") else path.name

@@ -256,9 +256,13 @@ def test_writes_are_renamed_into_place(tmp_path, monkeypatch):
 def test_files_of_the_user_in_a_scene_folder_are_kept(made, note_scene, tmp_path):
     sdir = made / "scenes" / "01_note"
     (sdir / "notes.txt").write_text("my notes")
+    (sdir / "panel.png").write_bytes(b"an image an earlier run wrote")
+    (made / "scenes" / "keep.txt").write_text("mine")
+    (sdir / "result.json").write_text(json.dumps({"panels": [{"image": "panel.png", "heatmap": "../keep.txt"}]}))
     (sdir / f"{outdir.TEMP_PREFIX}123-abcd").write_text("left by a killed run")
     assert g.main([str(note_scene), "--out", str(made), "--bench", str(tmp_path / "nobench")]) == 0
     assert sorted(p.name for p in sdir.iterdir()) == ["notes.txt", "result.json"]
+    assert (made / "scenes" / "keep.txt").read_text() == "mine"  # a name with a folder in it removes nothing
 
 
 # --------------------------------------------------------------------------- names in links
