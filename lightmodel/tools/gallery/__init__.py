@@ -33,6 +33,8 @@ pages, findings, templates/
     The web pages, from templates; the Trade-offs page's measured findings.
 runner, cli
     Rendering scenes in worker processes; the command line.
+outdir
+    The output folder: which one may be used, and writing only below it, through no link.
 
 Examples
 --------
