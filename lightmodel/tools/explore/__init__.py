@@ -3,10 +3,15 @@
 Usage::
 
     lightmodel explore [SCENE.toml | MESH_FILE | --example NAME] [--port N] [--no-browser]
+                       [--save PATH] [--force] [--host HOST]
 
-Serves a page on 127.0.0.1 (a free port unless ``--port``) and prints its URL;
-opens a browser when there is a display (``--no-browser`` never does). The
-page shows the scene lit by lightmodel beside the same scene lit by VTK's
+Serves a page on 127.0.0.1 (a free port unless ``--port``) and prints its URL,
+which carries a secret made for this run: only that page can drive the
+explorer (a WebSocket from another site, or without the secret, is refused).
+It opens a browser on that URL when there is a display (``--no-browser``
+never does). ``--host`` listens elsewhere, only when given (``TRAME_ARGS`` and
+trame's other settings do not change it): then anyone who can reach the
+address and learns the URL controls the explorer. The page shows the scene lit by lightmodel beside the same scene lit by VTK's
 built-in lighting (its closest equivalent: see the notes under the views),
 rendered on the server (lightmodel's shaders run there) with one camera for
 both: drag either view.
@@ -20,16 +25,22 @@ CIEDE2000 mean/p95/max of the lightmodel view against its per-pixel NumPy
 reference (computed after the controls rest, never while they move); the
 mode ``auto`` picks; the size of the shader variant. "Save scene" writes a
 scene file that ``lightmodel render`` draws as the lightmodel view is drawn
-(camera included).
+(camera included), to ``--save PATH`` or ``./lightmodel-scene.toml`` in the
+folder it was started from (the page cannot choose another); an existing
+file is replaced only once the page's "Replace it" confirms it, or with
+``--force``.
 
-Needs the ``explore`` extra (``pip install 'lightmodel[explore]'``). A bad
-scene or mesh file is reported as ``lightmodel render`` reports it (one line,
-exit status 2).
+Needs the ``explore`` extra (``pip install 'lightmodel[explore]'``): without
+it, one line saying so and exit status 2. A bad scene or mesh file is reported
+as ``lightmodel render`` reports it (one line, exit status 2).
 
 Defines
 -------
 main
     The command line.
+EXTRA_PACKAGES
+    What the ``explore`` extra installs: a missing one is reported as the
+    extra, in one line.
 """
 
 from __future__ import annotations
@@ -38,8 +49,14 @@ import argparse
 import os
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
-__all__ = ["main"]
+__all__ = ["main", "EXTRA_PACKAGES"]
+
+#: The top-level packages the ``explore`` extra brings (a missing one is named as the extra).
+EXTRA_PACKAGES = ("trame", "trame_server", "trame_client", "trame_common", "trame_vuetify", "trame_pyvista",
+                  "trame_vtk", "trame_rca", "wslink", "aiohttp", "msgpack")
+EXTRA_HINT = "pip install 'lightmodel[explore]'"
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -49,6 +66,13 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--port", type=int, default=0, help="the port on 127.0.0.1 (default: a free one)")
     p.add_argument("--no-browser", action="store_true",
                    help="do not open a browser (the default without a display)")
+    p.add_argument("--save", metavar="PATH", type=Path, default=None,
+                   help="where Save scene writes (default: ./lightmodel-scene.toml); the page cannot change it")
+    p.add_argument("--force", action="store_true",
+                   help="let Save scene replace an existing file without asking in the page")
+    p.add_argument("--host", default=None,
+                   help="listen on this interface instead of 127.0.0.1 (e.g. 0.0.0.0): anyone who can reach it "
+                        "and learns the URL controls the explorer")
     return p
 
 
@@ -73,6 +97,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not 0 <= args.port <= 65535:
         print(f"lightmodel explore: --port must be 0..65535, got {args.port}", file=sys.stderr)
         return 2
+    if args.host is not None and not args.host.strip():
+        print("lightmodel explore: --host must name an interface, got ''", file=sys.stderr)
+        return 2
+    from .saving import DEFAULT_NAME, SaveTarget, check_target
+
+    save = Path.cwd() / DEFAULT_NAME if args.save is None else args.save
+    problem = None if args.save is None else check_target(save)  # the default is checked when the page saves
+    if problem is not None:
+        print(f"lightmodel explore: {problem}", file=sys.stderr)
+        return 2
+    try:
+        from .app import serve  # imports trame
+    except ModuleNotFoundError as exc:
+        if (exc.name or "").split(".")[0] not in EXTRA_PACKAGES:
+            raise
+        print(f"lightmodel explore: needs the explore extra, {EXTRA_HINT} (no module {exc.name!r})",
+              file=sys.stderr)
+        return 2
     try:
         from .scene import scene_from_argument
 
@@ -80,12 +122,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SceneError as exc:
         print(f"lightmodel: {exc}", file=sys.stderr)
         return 2
-    try:
-        from .app import serve
-    except ImportError as exc:  # trame is the `explore` extra
-        print(f"lightmodel explore: needs the explore extra (pip install 'lightmodel[explore]'): {exc}",
-              file=sys.stderr)
-        return 2
     open_browser = not args.no_browser and bool(os.environ.get("DISPLAY") or sys.platform in ("darwin", "win32"))
-    serve(scene, port=args.port, open_browser=open_browser)
+    serve(scene, port=args.port, host=args.host, save=SaveTarget(save, force=args.force), open_browser=open_browser)
     return 0

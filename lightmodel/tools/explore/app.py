@@ -5,7 +5,18 @@ Defines
 build
     The trame server, page and controls for a scene (not started).
 serve
-    Build and run it on 127.0.0.1, printing the URL.
+    Build and run it on 127.0.0.1 (unless told otherwise), printing its URL
+    with the run's secret.
+TITLE
+    The page's title.
+
+Only the page the explorer served can drive it: the URL carries a per-run
+secret that every WebSocket must present before any state is exchanged,
+requests whose ``Host`` or (for a WebSocket) ``Origin`` is not the served
+page's get 403 (:mod:`lightmodel.tools.explore.guard`), and the options trame
+would read from ``sys.argv`` or ``TRAME_ARGS`` are the explorer's own. The
+page never says where to save (:mod:`lightmodel.tools.explore.saving`) and
+every value it sets is checked (:mod:`lightmodel.tools.explore.controls`).
 
 The views are trame-pyvista's server-rendering views (``mode="server"``): the
 images are rendered by VTK on the server, so lightmodel's shaders draw the
@@ -17,9 +28,11 @@ reference waits until the controls and the camera have rested for
 
 from __future__ import annotations
 
+import argparse
 import asyncio
 import importlib
 import math
+import sys
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -27,15 +40,23 @@ from typing import Any
 import lightmodel as lm
 from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
 
+from .controls import LIGHT_TYPES, Accepted
+from .guard import LOOPBACK, new_secret
+from .saving import DEFAULT_NAME, SaveTarget
 from .scene import ExploreScene
 from .session import ExploreSession
 
-__all__ = ["build", "serve", "SETTLE_S"]
+# trame is the `explore` extra: importing this module without it raises ModuleNotFoundError naming trame
+# (trame ships no type information: its modules are read as Any)
+_trame_app: Any = importlib.import_module("trame.app")
+
+__all__ = ["build", "serve", "SETTLE_S", "TITLE"]
+
+#: The page's title (the browser's tab).
+TITLE = "lightmodel explore"
 
 #: Seconds the controls and the camera must rest before the ΔE readout is recomputed.
 SETTLE_S = 0.6
-
-LIGHT_TYPES = ("point", "directional", "spot", "ambient")
 
 
 def _hex(rgb: Iterable[float]) -> str:
@@ -85,39 +106,59 @@ def _light_from_state(d: dict[str, Any]) -> lm.Light:
     return lm.DirectionalLight(direction, _rgb(d["La"]), frame=d["frame"], **common)
 
 
-def build(scene: ExploreScene, *, server: Any = None) -> tuple[Any, ExploreSession]:
+def build(scene: ExploreScene, *, server: Any = None,
+          save: SaveTarget | None = None) -> tuple[Any, ExploreSession]:
     """The trame server with the explorer's page for ``scene``, and its session.
+
+    Parameters
+    ----------
+    scene : ExploreScene
+        What to show.
+    server : trame_server.Server, optional
+        The server to build on (default: a new one).
+    save : SaveTarget, optional
+        Where "Save scene" writes (default: ``./lightmodel-scene.toml`` in the
+        current folder, asking before it replaces a file). The page shows the
+        path; it cannot change it.
+
+    Every value the page sets is checked on the server
+    (:mod:`lightmodel.tools.explore.controls`); a bad one is put back and
+    named in the page's error line.
 
     Returns
     -------
     (trame_server.Server, ExploreSession)
     """
-    # trame ships no type information: its modules are read as Any
-    get_server = importlib.import_module("trame.app").get_server
+    get_server = _trame_app.get_server
     SinglePageWithDrawerLayout = importlib.import_module("trame.ui.vuetify3").SinglePageWithDrawerLayout
     html = importlib.import_module("trame.widgets.html")
     v3 = importlib.import_module("trame.widgets.vuetify3")
     from trame_pyvista.ui import get_viewer
 
+    target = save if save is not None else SaveTarget(Path.cwd() / DEFAULT_NAME)
     session = ExploreSession(scene)
     if server is None:
         server = get_server("lightmodel-explore", client_type="vue3")
     state, ctrl = server.state, server.controller
     m = session.material
-    state.update(dict(
+    lights: list[dict[str, Any]] = [_light_state(light) for light in session.lights]  # the server's own copy
+    settable: dict[str, Any] = dict(
         ka=_split(m.ka)[0], ka_color=_split(m.ka)[1], kd=_split(m.kd)[0], kd_color=_split(m.kd)[1],
         ks=_split(m.ks)[0], ks_color=_split(m.ks)[1],
         shininess_zero=m.ns == 0, shininess_log=math.log10(m.ns) if m.ns > 0 else 1.0,
-        lights=[_light_state(light) for light in session.lights], light_index=0,
         shading=session.scene.shading, backend=session.scene.backend, color_space=session.scene.color_space,
-        tolerance=float(session.scene.tolerance), save_path=str(Path.cwd() / "lightmodel-scene.toml"),
+        tolerance=float(session.scene.tolerance), **_light_fields(lights[0]),
+    )
+    accepted = Accepted(settable)
+    state.update(dict(
+        settable, trame__title=TITLE, lights=[dict(d) for d in lights], light_index=0,
+        save_target=str(target.path), save_confirm=False,
         readout_lm="", readout_vtk="", readout_de="computing...", readout_info="", readout_error="",
         save_status="", readout_count=0,
     ))
-    state.update(_light_fields(state.lights[0]))
 
     viewers = [get_viewer(pl, server=server) for pl in (session.lm_plotter, session.vtk_plotter)]
-    pending: dict[str, asyncio.TimerHandle | None] = {"handle": None}
+    pending: dict[str, Any] = {"handle": None, "confirm": False}
 
     def push_images() -> None:
         for viewer in viewers:
@@ -155,16 +196,29 @@ def build(scene: ExploreScene, *, server: Any = None) -> tuple[Any, ExploreSessi
         fast_readouts()
         schedule_slow()
 
-    # each control changes its own part of the material, so the others keep their exact values
-    def coefficient(key: str) -> list[float]:
-        return [float(state[key]) * c for c in _rgb(state[f"{key}_color"])]
+    def take(*keys: str) -> dict[str, Any] | None:
+        """The checked values of ``keys`` when one of them changed; a bad one is put back and named."""
+        values, errors, new = accepted.take({k: state[k] for k in keys})
+        if errors:
+            state.update({k: v for k, v in values.items() if not _same_value(state[k], v)})
+            state.readout_error = "ignored: " + "; ".join(errors)
+            return None
+        return values if new else None
 
+    def show_light(i: int) -> None:
+        fields = _light_fields(lights[i])
+        accepted.set(fields)
+        state.update(fields)
+
+    # each control changes its own part of the material, so the others keep their exact values
     def on_coefficient(key: str, name: str) -> None:
         @state.change(key, f"{key}_color")
         def _(**__: Any) -> None:
-            if _split(getattr(session.material, name)) == (state[key], state[f"{key}_color"]):
-                return  # the control shows the value already (first flush): keep it exact
-            session.update(material=session.material.replace(**{name: coefficient(key)}))
+            values = take(key, f"{key}_color")
+            if values is None:
+                return
+            rgb = [values[key] * c for c in _rgb(values[f"{key}_color"])]
+            session.update(material=session.material.replace(**{name: rgb}))
             changed()
 
     for key, name in (("ka", "ambient"), ("kd", "diffuse"), ("ks", "specular")):
@@ -172,67 +226,108 @@ def build(scene: ExploreScene, *, server: Any = None) -> tuple[Any, ExploreSessi
 
     @state.change("shininess_zero", "shininess_log")
     def on_shininess(**_: Any) -> None:
-        ns = session.material.ns
-        if (ns == 0) == bool(state.shininess_zero) and (ns == 0 or math.log10(ns) == state.shininess_log):
-            return  # the control shows the value already (first flush): keep it exact
-        session.update(shininess=0.0 if state.shininess_zero else 10.0 ** float(state.shininess_log))
+        values = take("shininess_zero", "shininess_log")
+        if values is None:
+            return
+        session.update(shininess=0.0 if values["shininess_zero"] else 10.0 ** values["shininess_log"])
         changed()
 
     @state.change("shading", "backend", "color_space", "tolerance")
     def on_apply_keywords(**_: Any) -> None:
-        session.update(shading=state.shading, backend=state.backend, color_space=state.color_space,
-                       tolerance=float(state.tolerance))
+        values = take("shading", "backend", "color_space", "tolerance")
+        if values is None:
+            return
+        session.update(**values)
         changed()
 
-    light_keys = ("l_type", "l_px", "l_py", "l_pz", "l_dx", "l_dy", "l_dz", "l_La", "l_Ld", "l_Ls",
-                  "l_intensity", "l_temperature", "l_frame", "l_cone_angle")
+    light_keys = tuple(_light_fields(lights[0]))
 
     @state.change(*light_keys)
     def on_light(**_: Any) -> None:
-        i = int(state.light_index)
-        lights = list(state.lights)
-        lights[i] = {k[2:]: state[k] for k in light_keys}
-        try:
-            new = [_light_from_state(d) for d in lights]
-        except (TypeError, ValueError) as exc:
-            state.readout_error = f"light {i + 1}: {exc}"
+        values = take(*light_keys)
+        if values is None:
             return
-        state.lights = lights
+        i = pending.get("light", 0)
+        proposed = list(lights)
+        proposed[i] = {k[2:]: values[k] for k in light_keys}
+        try:
+            new = [_light_from_state(d) for d in proposed]
+        except (TypeError, ValueError) as exc:
+            show_light(i)  # back to the light as it is
+            state.readout_error = f"ignored: light {i + 1}: {exc}"
+            return
+        lights[:] = proposed
+        state.lights = [dict(d) for d in lights]
         session.update(lights=new)
         changed()
 
     @state.change("light_index")
     def on_select(light_index: Any, **_: Any) -> None:
-        i = min(max(int(light_index), 0), len(state.lights) - 1)
-        state.update(_light_fields(state.lights[i]))
+        i = pending.get("light", 0)
+        if isinstance(light_index, bool) or not isinstance(light_index, int) \
+                or not 0 <= light_index < len(lights):
+            state.light_index = i
+            state.readout_error = f"ignored: light_index must be a light's number 0..{len(lights) - 1}, " \
+                                  f"got {repr(light_index)[:60]}"
+            return
+        if light_index != i:
+            pending["light"] = light_index
+            show_light(light_index)
+
+    def select(i: int) -> None:
+        pending["light"] = i
+        state.light_index = i
+        show_light(i)
 
     def add_light() -> None:
-        state.lights = [*state.lights, _light_state(lm.PointLight((3.0, 3.0, 3.0)))]
-        state.light_index = len(state.lights) - 1
-        state.update(_light_fields(state.lights[-1]))
-        session.update(lights=[_light_from_state(d) for d in state.lights])
+        lights.append(_light_state(lm.PointLight((3.0, 3.0, 3.0))))
+        state.lights = [dict(d) for d in lights]
+        select(len(lights) - 1)
+        session.update(lights=[_light_from_state(d) for d in lights])
         changed()
 
     def remove_light() -> None:
-        if len(state.lights) <= 1:
+        if len(lights) <= 1:
             state.readout_error = "keep one light at least (an AmbientLight of 0 for none)"
             return
-        i = int(state.light_index)
-        state.lights = [d for j, d in enumerate(state.lights) if j != i]
-        state.light_index = max(0, i - 1)
-        state.update(_light_fields(state.lights[state.light_index]))
-        session.update(lights=[_light_from_state(d) for d in state.lights])
+        i = pending.get("light", 0)
+        del lights[i]
+        state.lights = [dict(d) for d in lights]
+        select(max(0, i - 1))
+        session.update(lights=[_light_from_state(d) for d in lights])
         changed()
 
-    def save_scene() -> None:
+    def write(replace: bool) -> None:
+        pending["confirm"] = False
+        state.save_confirm = False
         try:
-            path = session.save(state.save_path)
+            result = target.write(session.scene_text(), replace=replace)
         except OSError as exc:
             state.save_status = f"not saved: {exc}"
             return
-        state.save_status = f"saved {path}"
+        if result == "exists":
+            pending["confirm"] = True
+            state.save_confirm = True
+            state.save_status = f"{target.path} exists: replace it?"
+            return
+        state.save_status = f"saved {target.path}"
 
-    ctrl.add_light, ctrl.remove_light, ctrl.save_scene = add_light, remove_light, save_scene
+    def save_scene() -> None:
+        write(replace=False)
+
+    def replace_scene() -> None:
+        if not pending["confirm"]:  # only as the answer to the question Save scene asked
+            state.save_status = "press Save scene first"
+            return
+        write(replace=True)
+
+    def keep_scene() -> None:
+        pending["confirm"] = False
+        state.save_confirm = False
+        state.save_status = f"not saved: {target.path} kept as it was"
+
+    ctrl.add_light, ctrl.remove_light = add_light, remove_light
+    ctrl.save_scene, ctrl.replace_scene, ctrl.keep_scene = save_scene, replace_scene, keep_scene
 
     # a camera moved in either view re-renders the other, and the ΔE follows once it rests
     camera = session.lm_plotter.camera
@@ -246,8 +341,17 @@ def build(scene: ExploreScene, *, server: Any = None) -> tuple[Any, ExploreSessi
 
     camera.AddObserver("ModifiedEvent", on_camera)
 
+    def slider(key: str, label: str, low: float, high: float, step: float, digits: int, **kwargs: Any) -> None:
+        """A slider with its value beside it, shown always (not only while it is dragged)."""
+        shown = {"v_if": kwargs.pop("v_if")} if "v_if" in kwargs else {}
+        with html.Div(classes="d-flex align-center", style="flex: 1", **shown):
+            v3.VSlider(v_model=(key,), label=label, min=low, max=high, step=step, hide_details=True,
+                       density="compact", thumb_label=True, id=f"slider-{key}", **kwargs)
+            html.Span(f"{{{{ Number({key}).toFixed({digits}) }}}}", id=f"value-{key}", classes="ml-2",
+                      style="min-width: 3em; text-align: right")
+
     with SinglePageWithDrawerLayout(server, full_height=True) as layout:
-        layout.title.set_text("lightmodel explore")
+        layout.title.set_text(TITLE)
         with layout.toolbar:
             v3.VSpacer()
             html.Div("{{ readout_de }}", classes="text-body-2 mr-4", id="readout-de")
@@ -257,22 +361,18 @@ def build(scene: ExploreScene, *, server: Any = None) -> tuple[Any, ExploreSessi
                 html.Div("Material", classes="text-subtitle-2")
                 for key, label in (("ka", "ka (ambient)"), ("kd", "kd (diffuse)"), ("ks", "ks (specular)")):
                     with html.Div(classes="d-flex align-center"):
-                        v3.VSlider(v_model=(key,), label=label, min=0, max=1, step=0.01, hide_details=True,
-                                   density="compact", thumb_label=True, id=f"slider-{key}")
+                        slider(key, label, 0, 1, 0.01, 2)
                         html.Input(type="color", v_model=(f"{key}_color",), id=f"colour-{key}",
                                    style="width: 32px; height: 24px; margin-left: 6px")
                 v3.VCheckbox(v_model=("shininess_zero",), label="shininess 0", density="compact",
                              hide_details=True)
-                v3.VSlider(v_model=("shininess_log",), label="log10 ns", min=-1, max=6, step=0.05,
-                           disabled=("shininess_zero",), thumb_label=True, hide_details=True, density="compact",
-                           id="slider-shininess")
+                slider("shininess_log", "log10 ns", -1, 6, 0.05, 2, disabled=("shininess_zero",))
                 html.Div("ns = {{ shininess_zero ? 0 : Math.pow(10, shininess_log).toPrecision(4) }}")
                 v3.VDivider(classes="my-2")
                 html.Div("Shading", classes="text-subtitle-2")
                 v3.VSelect(v_model=("shading",), items=("shadings", list(SHADINGS)), label="shading",
                            density="compact", hide_details=True, id="select-shading")
-                v3.VSlider(v_model=("tolerance",), label="ΔE tolerance", min=0.1, max=10, step=0.1,
-                           v_if=("shading === 'auto'",), thumb_label=True, hide_details=True, density="compact")
+                slider("tolerance", "ΔE tolerance", 0.1, 10, 0.1, 1, v_if=("shading === 'auto'",))
                 v3.VSelect(v_model=("backend",), items=("backends", list(BACKENDS)), label="backend",
                            density="compact", hide_details=True)
                 v3.VSelect(v_model=("color_space",), items=("color_spaces", list(COLOR_SPACES)),
@@ -297,21 +397,23 @@ def build(scene: ExploreScene, *, server: Any = None) -> tuple[Any, ExploreSessi
                     for k in ("dx", "dy", "dz"):
                         v3.VTextField(v_model_number=(f"l_{k}",), label=k, type="number", density="compact",
                                       hide_details=True)
-                v3.VSlider(v_model=("l_cone_angle",), label="cone", min=1, max=89, step=1, thumb_label=True,
-                           v_if=("l_type === 'spot'",), hide_details=True, density="compact")
+                slider("l_cone_angle", "cone", 1, 89, 1, 0, v_if=("l_type === 'spot'",))
                 with html.Div(classes="d-flex align-center"):
                     for k in ("La", "Ld", "Ls"):
                         html.Span(k, classes="ml-2 mr-1")
                         html.Input(type="color", v_model=(f"l_{k}",), style="width: 32px; height: 24px")
-                v3.VSlider(v_model=("l_intensity",), label="intensity", min=0, max=3, step=0.01, thumb_label=True,
-                           hide_details=True, density="compact")
+                slider("l_intensity", "intensity", 0, 3, 0.01, 2)
                 v3.VTextField(v_model_number=("l_temperature",), label="temperature K (0: colours)", type="number",
                               density="compact", hide_details=True)
                 v3.VDivider(classes="my-2")
-                v3.VTextField(v_model=("save_path",), label="scene file", density="compact", hide_details=True,
-                              id="save-path")
+                html.Div("scene file: {{ save_target }}", classes="text-caption", id="save-target",
+                         style="overflow-wrap: anywhere")
                 v3.VBtn("Save scene", click=ctrl.save_scene, block=True, classes="mt-1", id="save-scene")
-                html.Div("{{ save_status }}", id="save-status")
+                with html.Div(classes="d-flex mt-1", v_if=("save_confirm",)):
+                    v3.VBtn("Replace it", click=ctrl.replace_scene, size="small", color="error",
+                            id="save-replace")
+                    v3.VBtn("Keep it", click=ctrl.keep_scene, size="small", classes="ml-1", id="save-keep")
+                html.Div("{{ save_status }}", id="save-status", style="overflow-wrap: anywhere")
         with layout.content:
             with v3.VContainer(fluid=True, classes="pa-0 fill-height d-flex flex-column"):
                 with html.Div(classes="d-flex", style="gap: 4px"):
@@ -335,20 +437,81 @@ def _light_fields(d: dict[str, Any]) -> dict[str, Any]:
     return {f"l_{k}": v for k, v in d.items()}
 
 
-def serve(scene: ExploreScene, *, port: int = 0, open_browser: bool = False) -> None:
-    """Serve the explorer on 127.0.0.1:``port`` (0: a free one) and print its URL; returns when stopped."""
+def _same_value(a: Any, b: Any) -> bool:
+    return type(a) is type(b) and bool(a == b)
+
+
+def _own_options(server: Any, **defaults: Any) -> None:
+    """trame reads its options from ``sys.argv`` or ``TRAME_ARGS``; the explorer's come from its own
+    command line only (``TRAME_ARGS="--host 0.0.0.0"`` or ``--authKey`` there change nothing)."""
+    parser = server.cli
+    parser.set_defaults(**defaults)
+
+    def parse_known_args(args: Sequence[str] | None = None, namespace: Any = None) -> Any:
+        return argparse.ArgumentParser.parse_known_args(parser, [] if args is None else list(args), namespace)
+
+    parser.parse_known_args = parse_known_args
+
+
+def serve(scene: ExploreScene, *, port: int = 0, host: str | None = None, save: SaveTarget | None = None,
+          open_browser: bool = False) -> None:
+    """Serve the explorer and print its URL (with the run's secret); returns when stopped.
+
+    Parameters
+    ----------
+    scene : ExploreScene
+        What to show.
+    port : int
+        The port (0: a free one).
+    host : str, optional
+        The interface to listen on: 127.0.0.1 unless given (then the real
+        address is printed, with a warning that anyone who can reach it
+        controls the explorer). Nothing in the environment changes it.
+    save : SaveTarget, optional
+        Where "Save scene" writes (default: ``./lightmodel-scene.toml``).
+    open_browser : bool
+        Open the page (with its secret) in the system's browser.
+    """
     import time
+    import webbrowser
+
+    from .guard import origin_middleware
 
     start = time.perf_counter()
-    server, session = build(scene)
+    secret = new_secret()
+    bind = "127.0.0.1" if host is None else host
+    server, session = build(scene, save=save)
+    _own_options(server, host=bind, port=port, authKey=secret)
+    bound: dict[str, Any] = {}
+
+    def refused(reason: str) -> None:
+        print(f"lightmodel explore: refused {reason}", file=sys.stderr, flush=True)
+
+    def on_bind(wslink_server: Any) -> None:
+        if wslink_server.host != bind:  # trame applied an option the explorer did not give
+            raise RuntimeError(f"lightmodel explore: would listen on {wslink_server.host!r}, not {bind!r}")
+        wslink_server.app.middlewares.insert(0, origin_middleware(() if host is None else (host,), refused))
+        bound["server"] = wslink_server
 
     def announce(**_: Any) -> None:
-        print(f"lightmodel explore: {server.port and f'http://127.0.0.1:{server.port}/'} "
-              f"(ready in {time.perf_counter() - start:.1f} s; Ctrl+C stops)", flush=True)
+        addresses = [a for a in bound["server"].runner.addresses]
+        real_port = int(addresses[0][1])
+        url = f"http://127.0.0.1:{real_port}/?secret={secret}"
+        if host is not None and host not in LOOPBACK:
+            listening = ", ".join(f"{a[0]}:{a[1]}" for a in addresses)
+            print(f"lightmodel explore: warning: listening on {listening} (--host {host}): anyone who can reach "
+                  f"it and has the URL controls the explorer", file=sys.stderr, flush=True)
+            if host not in ("0.0.0.0", "::"):
+                url = f"http://{host if ':' not in host else f'[{host}]'}:{real_port}/?secret={secret}"
+        print(f"lightmodel explore: {url} (ready in {time.perf_counter() - start:.1f} s; Ctrl+C stops)",
+              flush=True)
+        if open_browser:
+            webbrowser.open(url)
 
+    server.controller.on_server_bind.add(on_bind)
     server.controller.on_server_ready.add(announce)
     try:
-        server.start(host="127.0.0.1", port=port, open_browser=open_browser, show_connection_info=False,
-                     disable_logging=True)
+        server.start(host=bind, port=port, open_browser=False, show_connection_info=False, disable_logging=True,
+                     backend="aiohttp")
     finally:
         session.close()

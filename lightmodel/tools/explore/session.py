@@ -28,6 +28,7 @@ import pyvista as pv
 import lightmodel as lm
 from lightmodel.options import MODEL_SHADINGS
 
+from .saving import SaveTarget
 from .scene import ExploreScene, scene_to_toml
 
 __all__ = ["ExploreSession", "vtk_equivalent"]
@@ -247,12 +248,17 @@ class ExploreSession:
         return out
 
     # ------------------------------------------------------------------ saving
+    def scene_text(self) -> str:
+        """The scene file of the lightmodel view as it is now (camera included)."""
+        return scene_to_toml(dataclasses.replace(self.scene, camera=self.camera_now()))
+
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write the scene file of the lightmodel view as it is now (camera included)."""
-        target = Path(path)
-        scene = dataclasses.replace(self.scene, camera=self.camera_now())
-        target.write_text(scene_to_toml(scene), encoding="utf-8")
-        return target
+        """Write :meth:`scene_text` to ``path``, replacing a file there (a temporary file renamed into
+        place; a symlink is refused). The page saves through its :class:`SaveTarget` instead, which asks
+        before replacing."""
+        target = SaveTarget(path)
+        target.write(self.scene_text(), replace=True)
+        return target.path
 
     def close(self) -> None:
         for pl in (self.lm_plotter, self.vtk_plotter):
