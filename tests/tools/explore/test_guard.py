@@ -1,0 +1,283 @@
+"""``lightmodel explore`` as an attacker tries it: only the page it served can drive it.
+
+Each test runs a real explorer (a child process on 127.0.0.1, a free port)
+and talks to it with a raw WebSocket client: a foreign ``Origin``, a foreign
+``Host`` (DNS rebinding), no secret, a path sent by the client, a bad value.
+"""
+
+from __future__ import annotations
+
+import math
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+from lightmodel.tools.explore.guard import allowed_hosts, refusal
+
+VICTIM_TEXT = "notes the user keeps\n"
+
+
+def _listening(port: int) -> set[str]:
+    """The local addresses of the TCP sockets listening on ``port`` (Linux's /proc/net/tcp and tcp6)."""
+    out = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            rows = Path(table).read_text().splitlines()[1:]
+        except FileNotFoundError:
+            continue
+        for row in rows:
+            local, state = row.split()[1], row.split()[3]
+            address, hex_port = local.split(":")
+            if state == "0A" and int(hex_port, 16) == port:  # 0A: LISTEN
+                if len(address) == 8:
+                    out.add(".".join(str(int(address[i:i + 2], 16)) for i in (6, 4, 2, 0)))
+                else:
+                    out.add("::" if set(address) == {"0"} else address)
+    return out
+
+
+def _victim(folder: Path) -> Path:
+    victim = folder / "notes.txt"
+    victim.write_text(VICTIM_TEXT)
+    return victim
+
+
+# --------------------------------------------------------------------------- the checks themselves
+def test_hosts_allowed_are_the_address_reached():
+    assert allowed_hosts("127.0.0.1", 5000) == {"127.0.0.1:5000", "localhost:5000"}
+    assert allowed_hosts("10.0.0.7", 5000, ["0.0.0.0"]) == {"10.0.0.7:5000"}
+    assert allowed_hosts("::1", 5000) == {"127.0.0.1:5000", "localhost:5000"}
+
+
+@pytest.mark.parametrize("headers, websocket, refused", [
+    ({"Host": "127.0.0.1:5000", "Origin": "http://127.0.0.1:5000"}, True, False),
+    ({"Host": "localhost:5000", "Origin": "http://localhost:5000"}, True, False),
+    ({"Host": "127.0.0.1:5000"}, False, False),  # a page load carries no Origin
+    ({"Host": "127.0.0.1:5000"}, True, True),  # a WebSocket must say where it comes from
+    ({"Host": "127.0.0.1:5000", "Origin": "http://evil.example"}, True, True),
+    ({"Host": "127.0.0.1:5000", "Origin": "http://127.0.0.1:5001"}, True, True),  # another local page
+    ({"Host": "127.0.0.1:5000", "Origin": "null"}, True, True),  # a sandboxed frame, a file:// page
+    ({"Host": "evil.example:5000", "Origin": "http://evil.example:5000"}, True, True),  # DNS rebinding
+    ({"Host": "evil.example:5000"}, False, True),
+    ({}, False, True),
+])
+def test_refusal(headers, websocket, refused):
+    reason = refusal(headers, {"127.0.0.1:5000", "localhost:5000"}, websocket=websocket)
+    assert (reason is not None) == refused, reason
+
+
+# --------------------------------------------------------------------------- a live explorer
+def test_a_foreign_origin_is_refused_before_the_handshake(explorer, wslink):
+    talk, _, Refused = wslink
+    victim = _victim(explorer.folder)
+    for origin in ("http://evil.example", f"http://127.0.0.1:{explorer.port + 1}", None):
+        with pytest.raises(Refused) as refused:
+            talk(explorer, lambda c: c.hello(explorer.secret), origin=origin)  # even with the secret
+        assert refused.value.status == 403
+    assert victim.read_text() == VICTIM_TEXT
+    assert sorted(p.name for p in explorer.folder.iterdir()) == ["coarse.toml", "explore.err", "notes.txt"]
+    assert explorer.stderr().count("refused WebSocket") == 3  # one line each, naming why
+    assert "Origin 'http://evil.example' is not this page's" in explorer.stderr()
+
+
+def test_a_foreign_host_is_refused(explorer, wslink):
+    """DNS rebinding: a page of evil.example whose name now points at 127.0.0.1 is same-origin to itself."""
+    talk, _, Refused = wslink
+    rebound = f"evil.example:{explorer.port}"
+    with pytest.raises(Refused) as refused:
+        talk(explorer, lambda c: c.hello(explorer.secret), origin=f"http://{rebound}", host=rebound)
+    assert refused.value.status == 403
+    request = urllib.request.Request(f"http://127.0.0.1:{explorer.port}/index.html", headers={"Host": rebound})
+    with pytest.raises(urllib.error.HTTPError) as page:
+        urllib.request.urlopen(request, timeout=60)
+    assert page.value.code == 403
+    # the same requests with the served page's Host are answered
+    with urllib.request.urlopen(f"http://127.0.0.1:{explorer.port}/index.html", timeout=60) as ok:
+        assert ok.status == 200
+
+
+def test_without_the_secret_nothing_is_exchanged(explorer, wslink):
+    talk, trigger_of, _ = wslink
+    victim = _victim(explorer.folder)
+
+    async def without_secret(c):
+        hello = await c.hello("wslink-secret")  # wslink's default, what any client used to get in with
+        state = await c.call("trame.state.get")
+        update = await c.update(ka=0.9, save_path=str(victim))
+        trigger = await c.trigger("trigger__1")
+        return hello, state, update, trigger, c.published
+
+    hello, state, update, trigger, published = talk(explorer, without_secret)
+    assert hello["error"]["message"] == "Authentication failed"
+    for answer in (state, update, trigger):
+        assert "result" not in answer and answer["error"]["message"].startswith("Unauthorized")
+    assert published == []  # no state pushed to it either
+
+    async def with_secret(c):
+        assert "result" in await c.hello(explorer.secret)
+        return await c.state()
+
+    state = talk(explorer, with_secret)
+    assert state["ka"] == 0.1  # the unauthenticated update changed nothing
+    assert victim.read_text() == VICTIM_TEXT and not (explorer.folder / "lightmodel-scene.toml").exists()
+
+
+def test_the_secret_is_in_no_page_or_state(explorer, wslink):
+    talk, _, _ = wslink
+    pages = []
+    for path in ("/", "/index.html", "/loading.tpl"):
+        with urllib.request.urlopen(f"http://127.0.0.1:{explorer.port}{path}", timeout=60) as r:
+            pages.append(r.read().decode("utf-8", "replace"))
+
+    async def state(c):
+        await c.hello(explorer.secret)
+        return await c.call("trame.state.get")
+
+    answer = talk(explorer, state)
+    assert len(explorer.secret) >= 43
+    assert all(explorer.secret not in page for page in pages)
+    assert explorer.secret not in repr(answer)
+    assert explorer.secret not in explorer.stderr()
+
+
+def test_trame_args_do_not_widen_or_unlock_it(explore_with, wslink):
+    talk, _, _ = wslink
+    e = explore_with(env={"TRAME_ARGS": "--host 0.0.0.0 --authKey wslink-secret --content /"})
+    assert _listening(e.port) == {"127.0.0.1"}
+
+    async def default_secret(c):
+        return await c.hello("wslink-secret")
+
+    assert talk(e, default_secret)["error"]["message"] == "Authentication failed"
+    with pytest.raises(urllib.error.HTTPError) as outside:  # --content / would serve the whole disk
+        urllib.request.urlopen(f"http://127.0.0.1:{e.port}/etc/hostname", timeout=60)
+    assert outside.value.code == 404
+    assert "warning" not in e.stderr()
+
+
+def test_an_explicit_host_widens_it_with_one_warning(explore_with):
+    e = explore_with("--host", "0.0.0.0")
+    assert _listening(e.port) == {"0.0.0.0"}
+    warnings = [line for line in e.stderr().splitlines() if "warning" in line]
+    assert len(warnings) == 1, e.stderr()
+    assert f"0.0.0.0:{e.port}" in warnings[0] and "controls the explorer" in warnings[0]
+
+
+def test_the_client_cannot_choose_where_to_save(explorer, wslink):
+    talk, trigger_of, _ = wslink
+    victim = _victim(explorer.folder)
+
+    async def attack(c):
+        await c.hello(explorer.secret)
+        state = await c.state()
+        await c.update(save_path=str(victim), save_target=str(victim))
+        answer = await c.trigger(trigger_of(state, "save-scene"))
+        return state, answer, await c.state()
+
+    before, answer, after = talk(explorer, attack)
+    assert "result" in answer
+    assert victim.read_text() == VICTIM_TEXT  # untouched
+    saved = explorer.folder / "lightmodel-scene.toml"  # where the server said it saves
+    assert before["save_target"] == str(saved) and "save_path" not in before
+    assert saved.read_text().startswith("# Saved by `lightmodel explore`")
+    assert after["save_status"] == f"saved {saved}"
+
+
+def test_an_existing_file_is_replaced_only_when_confirmed(explorer, wslink):
+    talk, trigger_of, _ = wslink
+    saved = explorer.folder / "lightmodel-scene.toml"
+    saved.write_text(VICTIM_TEXT)
+
+    async def save_twice(c):
+        await c.hello(explorer.secret)
+        state = await c.state()
+        replace = trigger_of(state, "save-replace")
+        early = await c.trigger(replace)  # "Replace it" before Save scene asked: nothing
+        after_early = saved.read_text()
+        await c.trigger(trigger_of(state, "save-scene"))
+        asked = await c.state()
+        after_save = saved.read_text()
+        await c.trigger(replace)
+        return early, after_early, asked, after_save, await c.state()
+
+    early, after_early, asked, after_save, done = talk(explorer, save_twice)
+    assert "result" in early and after_early == VICTIM_TEXT
+    assert asked["save_confirm"] is True and "exists" in asked["save_status"] and after_save == VICTIM_TEXT
+    assert saved.read_text().startswith("# Saved by") and done["save_status"] == f"saved {saved}"
+    assert not done["save_confirm"]
+
+
+def test_force_replaces_without_asking(explore_with, wslink, tmp_path):
+    talk, trigger_of, _ = wslink
+    saved = tmp_path / "mine.toml"
+    saved.write_text(VICTIM_TEXT)
+    e = explore_with("--save", str(saved), "--force")
+
+    async def save(c):
+        await c.hello(e.secret)
+        await c.trigger(trigger_of(await c.state(), "save-scene"))
+        return await c.state()
+
+    state = talk(e, save)
+    assert state["save_status"] == f"saved {saved}" and saved.read_text().startswith("# Saved by")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["coarse.toml", "explore.err", "mine.toml"]  # no temp
+
+
+BAD_VALUES = [
+    ("ka", "lots"), ("kd", 2.0), ("ks", math.nan), ("ks", True), ("kd_color", "red; x"), ("shading", "smooth"),
+    ("tolerance", [1]), ("l_px", 1e300), ("l_temperature", 100.0), ("l_type", {"x": 1}), ("light_index", 7),
+    ("shininess_zero", "no"),
+]
+
+
+def test_a_bad_value_is_ignored_with_a_message(explorer, wslink):
+    talk, _, _ = wslink
+
+    async def send_bad(c, key, bad):
+        await c.hello(explorer.secret)
+        before = await c.state()
+        await c.update(**{key: bad})
+        await c.wait_pushed("readout_error")
+        after = await c.state()
+        await c.update(kd=before["kd"] / 2)  # and the server goes on: a good value is taken
+        await c.wait_pushed("readout_lm")
+        return before, after, await c.state(), c.pushed(key)
+
+    for key, bad in BAD_VALUES:
+        before, after, later, pushed = talk(explorer, lambda c: send_bad(c, key, bad))  # noqa: B023
+        assert after[key] == before[key], key  # put back on the server...
+        assert pushed and pushed[-1] == before[key], key  # ...and in the page
+        assert after["readout_error"].startswith("ignored: ") and key in after["readout_error"], after
+        assert later["kd"] == before["kd"] / 2 and later["readout_error"] == "", (key, later["readout_error"])
+    assert explorer.proc.poll() is None
+
+
+def test_a_light_lightmodel_rejects_is_put_back(explorer, wslink):
+    """Values each within range that make no light (a spot pointing nowhere)."""
+    talk, _, _ = wslink
+
+    async def zero_direction(c):
+        await c.hello(explorer.secret)
+        await c.update(light_index=1)
+        await c.wait_pushed("l_type")
+        await c.update(l_type="spot", l_dx=0.0, l_dy=0.0, l_dz=0.0)
+        await c.wait_pushed("readout_error")
+        return await c.state()
+
+    state = talk(explorer, zero_direction)
+    assert state["readout_error"].startswith("ignored: light 2") and "direction" in state["readout_error"]
+    assert state["l_type"] == "point" and state["lights"][1]["type"] == "point"
+
+
+def test_refusals_do_not_stop_the_server(explorer, wslink):
+    talk, _, Refused = wslink
+    for _ in range(5):
+        with pytest.raises(Refused):
+            talk(explorer, lambda c: c.hello(explorer.secret), origin="http://evil.example")
+
+    async def ok(c):
+        return await c.hello(explorer.secret)
+
+    assert "result" in talk(explorer, ok)
