@@ -46,9 +46,13 @@ from .saving import DEFAULT_NAME, SaveTarget
 from .scene import ExploreScene
 from .session import ExploreSession
 
-# trame is the `explore` extra: importing this module without it raises ModuleNotFoundError naming trame
-# (trame ships no type information: its modules are read as Any)
+# trame is the `explore` extra: importing this module without it raises ModuleNotFoundError naming the
+# missing package (trame ships no type information: its modules are read as Any)
 _trame_app: Any = importlib.import_module("trame.app")
+_vuetify3_ui: Any = importlib.import_module("trame.ui.vuetify3")
+_html: Any = importlib.import_module("trame.widgets.html")
+_v3: Any = importlib.import_module("trame.widgets.vuetify3")
+_pyvista_ui: Any = importlib.import_module("trame_pyvista.ui")
 
 __all__ = ["build", "serve", "SETTLE_S", "TITLE"]
 
@@ -129,11 +133,8 @@ def build(scene: ExploreScene, *, server: Any = None,
     -------
     (trame_server.Server, ExploreSession)
     """
-    get_server = _trame_app.get_server
-    SinglePageWithDrawerLayout = importlib.import_module("trame.ui.vuetify3").SinglePageWithDrawerLayout
-    html = importlib.import_module("trame.widgets.html")
-    v3 = importlib.import_module("trame.widgets.vuetify3")
-    from trame_pyvista.ui import get_viewer
+    get_server, html, v3 = _trame_app.get_server, _html, _v3
+    SinglePageWithDrawerLayout, get_viewer = _vuetify3_ui.SinglePageWithDrawerLayout, _pyvista_ui.get_viewer
 
     target = save if save is not None else SaveTarget(Path.cwd() / DEFAULT_NAME)
     session = ExploreSession(scene)

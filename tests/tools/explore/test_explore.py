@@ -151,6 +151,10 @@ def test_vtk_view_follows_the_material(session):
     (["--example", "teapot"], "unknown example 'teapot'"),
     (["nonexistent.ply"], "no such file"),
     (["--port", "70000"], "--port"),
+    (["--save", "/nonexistent-folder/scene.toml"], "--save: no folder /nonexistent-folder"),
+    (["--save", "/"], "--save: / is a folder"),
+    (["--save", "/dev/null"], "--save: /dev/null is not a regular file"),
+    (["--host", " "], "--host"),
 ])
 def test_bad_arguments_are_one_line(args, message, capsys):
     assert main(args) == 2
@@ -175,9 +179,11 @@ def test_page_controls_drive_the_session(coarse):
     from trame.app import get_server
 
     from lightmodel.tools.explore.app import build
+    from lightmodel.tools.explore.saving import SaveTarget
 
+    target = SaveTarget(coarse.parent / "page.toml")
     server, session = build(scene_from_argument(str(coarse)),
-                            server=get_server("lightmodel-explore-test", client_type="vue3"))
+                            server=get_server("lightmodel-explore-test", client_type="vue3"), save=target)
     state, ctrl = server.state, server.controller
     try:
         before = session.scene.material
@@ -198,9 +204,81 @@ def test_page_controls_drive_the_session(coarse):
         with state:
             state.shading = "gouraud"
         assert lm.lighting_of(session.lm_actor).shading == "gouraud"
-        with state:
-            state.save_path = str(coarse.parent / "page.toml")
         ctrl.save_scene()
-        assert "saved" in state.save_status and load_scene(coarse.parent / "page.toml")["shading"] == "gouraud"
+        assert state.save_status == f"saved {target.path}" and load_scene(target.path)["shading"] == "gouraud"
+        with state:
+            state.shading = "flat"
+        ctrl.save_scene()  # the file is there now: the page asks first
+        assert state.save_confirm and "exists" in state.save_status
+        assert load_scene(target.path)["shading"] == "gouraud"
+        ctrl.keep_scene()
+        assert not state.save_confirm and load_scene(target.path)["shading"] == "gouraud"
+        ctrl.replace_scene()  # not asked: nothing
+        assert load_scene(target.path)["shading"] == "gouraud"
+        ctrl.save_scene()
+        ctrl.replace_scene()
+        assert load_scene(target.path)["shading"] == "flat" and not state.save_confirm
     finally:
         session.close()
+
+
+def test_page_values_are_checked_on_the_server(coarse):
+    """A value no control sends is put back and named; the scene stays as it was."""
+    require_gl()
+    from trame.app import get_server
+
+    from lightmodel.tools.explore.app import build
+
+    server, session = build(scene_from_argument(str(coarse)),
+                            server=get_server("lightmodel-explore-checks", client_type="vue3"))
+    state = server.state
+    try:
+        state.ready()
+        before = session.scene.material, session.scene.lights, session.scene.shading
+        for key, bad in (("kd", -1), ("ks_color", "#12345"), ("shading", None), ("shininess_log", "1e3"),
+                         ("l_intensity", 99.0), ("l_frame", "screen"), ("light_index", -1), ("light_index", "0")):
+            previous = state[key]
+            with state:
+                state[key] = bad
+            assert state[key] == previous, key
+            assert state.readout_error.startswith("ignored: ") and key in state.readout_error, state.readout_error
+        assert (session.scene.material, session.scene.lights, session.scene.shading) == before
+    finally:
+        session.close()
+
+
+def test_a_symlink_as_save_is_refused(tmp_path, capsys):
+    outside = tmp_path / "outside.txt"
+    outside.write_text("keep me")
+    (tmp_path / "link.toml").symlink_to(outside)
+    assert main(["--save", str(tmp_path / "link.toml")]) == 2
+    err = capsys.readouterr().err
+    assert "symlink" in err and len(err.strip().splitlines()) == 1
+    assert outside.read_text() == "keep me"
+
+
+# Simulated missing modules, in a fresh interpreter: a finder that refuses them, or None in sys.modules.
+_BLOCK = """
+import sys
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in {blocked!r}:
+            raise ModuleNotFoundError(f"No module named {{name!r}}", name=name)
+sys.meta_path.insert(0, Block())
+"""
+
+
+@pytest.mark.parametrize("how", [
+    _BLOCK.format(blocked=["trame"]),
+    _BLOCK.format(blocked=["trame_vuetify"]),
+    _BLOCK.format(blocked=["trame_pyvista", "wslink"]),
+    "import sys; sys.modules['trame'] = None\n",
+])
+def test_without_the_explore_extra_one_line(how, tmp_path):
+    code = how + "from lightmodel.cli import main; raise SystemExit(main(['explore', '--example', 'sphere', "\
+                 "'--no-browser']))"
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "pip install 'lightmodel[explore]'" in lines[0] and "Traceback" not in proc.stderr
+    assert proc.stdout == "" and list(tmp_path.iterdir()) == []
