@@ -7,6 +7,8 @@ build
 serve
     Build and run it on 127.0.0.1 (unless told otherwise), printing its URL
     with the run's secret.
+page_url
+    The URL it prints and opens.
 TITLE
     The page's title.
 
@@ -54,7 +56,7 @@ _html: Any = importlib.import_module("trame.widgets.html")
 _v3: Any = importlib.import_module("trame.widgets.vuetify3")
 _pyvista_ui: Any = importlib.import_module("trame_pyvista.ui")
 
-__all__ = ["build", "serve", "SETTLE_S", "TITLE"]
+__all__ = ["build", "serve", "page_url", "SETTLE_S", "TITLE"]
 
 #: The page's title (the browser's tab).
 TITLE = "lightmodel explore"
@@ -454,6 +456,19 @@ def _own_options(server: Any, **defaults: Any) -> None:
     parser.parse_known_args = parse_known_args
 
 
+def page_url(name: str, port: int, secret: str) -> str:
+    """The page's URL: its secret, and its WebSocket's address (so the page asks no launcher for it first).
+
+    Examples
+    --------
+    >>> page_url("127.0.0.1", 8080, "s3cret")
+    'http://127.0.0.1:8080/?secret=s3cret&sessionURL=ws%3A%2F%2F127.0.0.1%3A8080%2Fws'
+    """
+    from urllib.parse import urlencode
+
+    return f"http://{name}:{port}/?" + urlencode({"secret": secret, "sessionURL": f"ws://{name}:{port}/ws"})
+
+
 def serve(scene: ExploreScene, *, port: int = 0, host: str | None = None, save: SaveTarget | None = None,
           open_browser: bool = False) -> None:
     """Serve the explorer and print its URL (with the run's secret); returns when stopped.
@@ -497,13 +512,14 @@ def serve(scene: ExploreScene, *, port: int = 0, host: str | None = None, save: 
     def announce(**_: Any) -> None:
         addresses = [a for a in bound["server"].runner.addresses]
         real_port = int(addresses[0][1])
-        url = f"http://127.0.0.1:{real_port}/?secret={secret}"
+        name = "127.0.0.1"
         if host is not None and host not in LOOPBACK:
             listening = ", ".join(f"{a[0]}:{a[1]}" for a in addresses)
             print(f"lightmodel explore: warning: listening on {listening} (--host {host}): anyone who can reach "
                   f"it and has the URL controls the explorer", file=sys.stderr, flush=True)
             if host not in ("0.0.0.0", "::"):
-                url = f"http://{host if ':' not in host else f'[{host}]'}:{real_port}/?secret={secret}"
+                name = host if ":" not in host else f"[{host}]"
+        url = page_url(name, real_port, secret)
         print(f"lightmodel explore: {url} (ready in {time.perf_counter() - start:.1f} s; Ctrl+C stops)",
               flush=True)
         if open_browser:

@@ -16,6 +16,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from urllib.parse import parse_qs, urlsplit
 
 import pytest
 
@@ -94,9 +95,10 @@ def start_explorer(folder: Path, *args: str, env: dict[str, str] | None = None) 
             if sel.select(timeout=1.0):
                 line = proc.stdout.readline()
                 lines.append(line)
-                found = re.search(r"(http://127\.0\.0\.1:(\d+)/\?secret=(\S+))", line)
+                found = re.search(r"(http://127\.0\.0\.1:(\d+)/\?\S+)", line)
                 if found:
-                    return Explorer(proc, found[1], int(found[2]), found[3], folder, lines)
+                    secret = parse_qs(urlsplit(found[1]).query)["secret"][0]
+                    return Explorer(proc, found[1], int(found[2]), secret, folder, lines)
     finally:
         sel.close()
     stop(proc)

@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import io
-import os
 import subprocess
 import sys
-import textwrap
 import time
 
 import numpy as np
@@ -14,39 +12,6 @@ import pytest
 from PIL import Image
 
 from tests.support.browser import chromium, delta_e_covered
-from tests.support.render import require_gl
-
-SCENE = textwrap.dedent(
-    """
-    shading = "phong"
-    window_size = [320, 280]
-    background = "black"
-
-    [mesh]
-    example = "sphere"
-    options = { theta_resolution = 10, phi_resolution = 10 }
-    smooth_shading = true
-
-    [material]
-    ambient = 0.1
-    diffuse = "tab:orange"
-    specular = 0.9
-    shininess = 80
-
-    [[lights]]
-    type = "ambient"
-    ambient = 0.2
-
-    [[lights]]
-    type = "point"
-    position = [1, -4, 3]
-
-    [camera]
-    position = [0, -4, 2]
-    focal_point = [0, 0, 0]
-    view_up = [0, 0, 1]
-    """
-)
 
 
 def _element(page, selector) -> np.ndarray:
@@ -92,43 +57,35 @@ def _settled(page, name, previous, timeout_s=20.0):
 
 
 @pytest.fixture
-def explore(tmp_path):
-    require_gl()
-    (tmp_path / "coarse.toml").write_text(SCENE)
-    env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
-    env.pop("DISPLAY", None)  # --no-browser is the default without a display
+def explore(explore_with, tmp_path):
+    """An explorer on a coarse sphere (the conftest's scene), its URL with the run's secret."""
     started = time.perf_counter()
-    log = open(tmp_path / "explore.log", "w")
-    proc = subprocess.Popen([sys.executable, "-c", "import sys; from lightmodel.tools.explore import main; "
-                             "sys.exit(main(sys.argv[1:]))", "coarse.toml"],
-                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=log, text=True, env=env)
-    url = None
-    for line in proc.stdout:
-        if "http://127.0.0.1:" in line:
-            url = line.split()[2]
-            break
-    if url is None:
-        proc.wait(10)
-        raise AssertionError((tmp_path / "explore.log").read_text()[-3000:])
-    try:
-        yield url, started, tmp_path
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-        log.close()
+    e = explore_with()
+    return e.url, started, tmp_path
+
+
+def _console(page) -> list[tuple[str, str]]:
+    messages: list[tuple[str, str]] = []
+    page.on("console", lambda m: messages.append((m.type, m.text)))
+    return messages
 
 
 def test_explore_in_a_browser(explore):
     url, started, tmp_path = explore
     assert url.startswith("http://127.0.0.1:")
+    assert "secret=" in url
     with chromium() as browser:
         page = browser.page(1100, 900)
+        console = _console(page)
         page.goto(url)
         _until(lambda: _not_blank(_view(page, "lightmodel")) and _not_blank(_view(page, "vtk")), page, 60,
                "a first image in both views")
+        assert page.title() == "lightmodel explore"
+        assert "secret" not in page.url  # the page takes it out of the address bar
+        # every slider shows its value, not only while it is dragged (the scene's values)
+        shown = {k: page.inner_text(f"#value-{k}") for k in ("ka", "kd", "ks", "shininess_log", "l_intensity")}
+        assert shown == {"ka": "0.10", "kd": "1.00", "ks": "0.90", "shininess_log": f"{np.log10(80):.2f}",
+                         "l_intensity": "1.00"}, shown
         first_image_s = time.perf_counter() - started
         page.wait_for_timeout(1500)
         lm_first, vtk_first = _view(page, "lightmodel"), _view(page, "vtk")
@@ -143,6 +100,10 @@ def test_explore_in_a_browser(explore):
         for _ in range(20):
             slider.press("ArrowLeft")
         lm_broad = _settled(page, "lightmodel", lm_first)
+        log_ns = float(page.inner_text("#value-shininess_log"))  # shown after the keys, nothing dragged
+        assert log_ns < np.log10(80) - 0.5
+        ns_line = page.get_by_text("ns = ").inner_text()
+        assert float(ns_line.split("=")[1]) == pytest.approx(10 ** log_ns, rel=1e-3), ns_line
         Image.fromarray(lm_broad).save(tmp_path / "2_lightmodel_low_shininess.png")
         de_broad = _until(lambda: _readout(page, "mean", not_=de_first), page, 30, "a new ΔE readout")
 
@@ -158,6 +119,8 @@ def test_explore_in_a_browser(explore):
         page.wait_for_timeout(500)
         view_saved = _view(page, "lightmodel")
         page.screenshot(path=tmp_path / "4_page.png")
+        errors = [text for kind, text in console if kind == "error"]
+        assert errors == [], errors  # no 405 from trame's launcher probe, nothing from lightmodel's page
     saved = tmp_path / "lightmodel-scene.toml"
     proc = subprocess.run([sys.executable, "-m", "lightmodel.cli", "render", str(saved), "-o",
                            str(tmp_path / "rendered.png")], capture_output=True, text=True, timeout=120)
@@ -175,3 +138,19 @@ def test_explore_in_a_browser(explore):
     print(f"saved scene vs page view: {match}")
     assert match["mean"] < 1.5 and match["p95"] < 3.0
     assert 'shading = "gouraud"' in saved.read_text()
+
+
+def test_a_page_without_the_secret_gets_nothing(explore):
+    url, _, tmp_path = explore
+    bare = url.split("?")[0]  # the address without the secret, as another page or a guess would have it
+    with chromium() as browser:
+        page = browser.page(1100, 900)
+        console = _console(page)
+        page.goto(bare)
+        _until(lambda: any("Authentication failed" in text for _, text in console), page, 60,
+               "the server's refusal")
+        page.wait_for_timeout(1000)
+        assert page.title() != "lightmodel explore"  # the title comes with the state: none came
+        assert page.locator("#view-lightmodel").count() == 0 and page.locator("#slider-kd").count() == 0
+        page.screenshot(path=tmp_path / "no_secret.png")
+    assert not (tmp_path / "lightmodel-scene.toml").exists()
