@@ -105,23 +105,16 @@ def start_explorer(folder: Path, *args: str, env: dict[str, str] | None = None) 
     raise AssertionError(f"no URL from lightmodel explore: {''.join(lines)}{(folder / 'explore.err').read_text()}")
 
 
-def stop(proc: subprocess.Popen) -> None:
-    proc.terminate()
-    try:
-        proc.wait(20)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait(20)
-
-
-@pytest.fixture
-def explorer(tmp_path):
-    """An explorer on a coarse sphere, started in ``tmp_path``; stopped after the test."""
-    e = start_explorer(tmp_path)
-    try:
-        yield e
-    finally:
-        stop(e.proc)
+def stop(*procs: subprocess.Popen) -> None:
+    """Stop the explorers: SIGTERM to all, then SIGKILL to any still running after 20 s."""
+    for proc in procs:
+        proc.terminate()
+    for proc in procs:
+        try:
+            proc.wait(20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(20)
 
 
 # --------------------------------------------------------------------------- a raw wslink client
@@ -242,18 +235,27 @@ def wslink():
     return talk, trigger_of, Refused
 
 
-@pytest.fixture
-def explore_with(tmp_path):
-    """``start(*args, env=..., folder=...)``: explorers with given arguments, all stopped after the test."""
+@pytest.fixture(scope="module")
+def shared_explorer(tmp_path_factory):
+    """One explorer for a whole test module (a server start is the slow part); tests compare before/after."""
+    e = start_explorer(tmp_path_factory.mktemp("explore"))
+    try:
+        yield e
+    finally:
+        stop(e.proc)
+
+
+@pytest.fixture(scope="module")
+def module_explorers(tmp_path_factory):
+    """``start(*args, env=...)``: explorers (each in a fresh folder) kept for a whole module, then stopped."""
     started: list[Explorer] = []
 
-    def start(*args: str, env: dict[str, str] | None = None, folder: Path | None = None) -> Explorer:
-        e = start_explorer(folder or tmp_path, *args, env=env)
+    def start(*args: str, env: dict[str, str] | None = None) -> Explorer:
+        e = start_explorer(tmp_path_factory.mktemp("explore"), *args, env=env)
         started.append(e)
         return e
 
     try:
         yield start
     finally:
-        for e in started:
-            stop(e.proc)
+        stop(*(e.proc for e in started))

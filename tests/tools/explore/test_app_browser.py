@@ -56,12 +56,10 @@ def _settled(page, name, previous, timeout_s=20.0):
         img = again
 
 
-@pytest.fixture
-def explore(explore_with, tmp_path):
-    """An explorer on a coarse sphere (the conftest's scene), its URL with the run's secret."""
-    started = time.perf_counter()
-    e = explore_with()
-    return e.url, started, tmp_path
+@pytest.fixture(scope="module")
+def explore(shared_explorer):
+    """The module's explorer on a coarse sphere (the conftest's scene): its URL with the run's secret."""
+    return shared_explorer.url, time.perf_counter(), shared_explorer.folder
 
 
 def _console(page) -> list[tuple[str, str]]:
@@ -126,7 +124,7 @@ def test_explore_in_a_browser(explore):
                            str(tmp_path / "rendered.png")], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     rendered = np.asarray(Image.open(tmp_path / "rendered.png").convert("RGB"))
-    print(f"first image after {first_image_s:.1f} s; readouts: {de_first!r} -> {de_broad!r}; "
+    print(f"first image {first_image_s:.1f} s after the page was asked for; readouts: {de_first!r} -> {de_broad!r}; "
           f"screenshots in {tmp_path}")
     # the controls changed the lightmodel view; VTK's view is the other one
     assert np.abs(lm_broad.astype(int) - lm_first.astype(int)).max() > 25
@@ -142,6 +140,7 @@ def test_explore_in_a_browser(explore):
 
 def test_a_page_without_the_secret_gets_nothing(explore):
     url, _, tmp_path = explore
+    files = {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.suffix != ".err"}
     bare = url.split("?")[0]  # the address without the secret, as another page or a guess would have it
     with chromium() as browser:
         page = browser.page(1100, 900)
@@ -153,4 +152,5 @@ def test_a_page_without_the_secret_gets_nothing(explore):
         assert page.title() != "lightmodel explore"  # the title comes with the state: none came
         assert page.locator("#view-lightmodel").count() == 0 and page.locator("#slider-kd").count() == 0
         page.screenshot(path=tmp_path / "no_secret.png")
-    assert not (tmp_path / "lightmodel-scene.toml").exists()
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.suffix != ".err" and p.suffix != ".png"} \
+        == {k: v for k, v in files.items() if not k.endswith(".png")}

@@ -44,6 +44,16 @@ def _victim(folder: Path) -> Path:
     return victim
 
 
+def _files(folder: Path) -> dict[str, tuple[int, bytes]]:
+    """Every file of ``folder`` with its modification time and content (what an attack must not change)."""
+    return {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in folder.iterdir() if p.name != "explore.err"}
+
+
+@pytest.fixture
+def explorer(shared_explorer):
+    return shared_explorer
+
+
 # --------------------------------------------------------------------------- the checks themselves
 def test_hosts_allowed_are_the_address_reached():
     assert allowed_hosts("127.0.0.1", 5000) == {"127.0.0.1:5000", "localhost:5000"}
@@ -72,13 +82,13 @@ def test_refusal(headers, websocket, refused):
 def test_a_foreign_origin_is_refused_before_the_handshake(explorer, wslink):
     talk, _, Refused = wslink
     victim = _victim(explorer.folder)
+    files, refusals = _files(explorer.folder), explorer.stderr().count("refused WebSocket")
     for origin in ("http://evil.example", f"http://127.0.0.1:{explorer.port + 1}", None):
         with pytest.raises(Refused) as refused:
             talk(explorer, lambda c: c.hello(explorer.secret), origin=origin)  # even with the secret
         assert refused.value.status == 403
-    assert victim.read_text() == VICTIM_TEXT
-    assert sorted(p.name for p in explorer.folder.iterdir()) == ["coarse.toml", "explore.err", "notes.txt"]
-    assert explorer.stderr().count("refused WebSocket") == 3  # one line each, naming why
+    assert victim.read_text() == VICTIM_TEXT and _files(explorer.folder) == files
+    assert explorer.stderr().count("refused WebSocket") == refusals + 3  # one line each, naming why
     assert "Origin 'http://evil.example' is not this page's" in explorer.stderr()
 
 
@@ -101,6 +111,13 @@ def test_a_foreign_host_is_refused(explorer, wslink):
 def test_without_the_secret_nothing_is_exchanged(explorer, wslink):
     talk, trigger_of, _ = wslink
     victim = _victim(explorer.folder)
+    files = _files(explorer.folder)
+
+    async def with_secret(c):
+        assert "result" in await c.hello(explorer.secret)
+        return await c.state()
+
+    before = talk(explorer, with_secret)
 
     async def without_secret(c):
         hello = await c.hello("wslink-secret")  # wslink's default, what any client used to get in with
@@ -115,13 +132,9 @@ def test_without_the_secret_nothing_is_exchanged(explorer, wslink):
         assert "result" not in answer and answer["error"]["message"].startswith("Unauthorized")
     assert published == []  # no state pushed to it either
 
-    async def with_secret(c):
-        assert "result" in await c.hello(explorer.secret)
-        return await c.state()
-
-    state = talk(explorer, with_secret)
-    assert state["ka"] == 0.1  # the unauthenticated update changed nothing
-    assert victim.read_text() == VICTIM_TEXT and not (explorer.folder / "lightmodel-scene.toml").exists()
+    after = talk(explorer, with_secret)
+    assert after["ka"] == before["ka"] != 0.9  # the unauthenticated update changed nothing
+    assert victim.read_text() == VICTIM_TEXT and _files(explorer.folder) == files
 
 
 def test_the_secret_is_in_no_page_or_state(explorer, wslink):
@@ -142,9 +155,9 @@ def test_the_secret_is_in_no_page_or_state(explorer, wslink):
     assert explorer.secret not in explorer.stderr()
 
 
-def test_trame_args_do_not_widen_or_unlock_it(explore_with, wslink):
+def test_trame_args_do_not_widen_or_unlock_it(module_explorers, wslink):
     talk, _, _ = wslink
-    e = explore_with(env={"TRAME_ARGS": "--host 0.0.0.0 --authKey wslink-secret --content /"})
+    e = module_explorers(env={"TRAME_ARGS": "--host 0.0.0.0 --authKey wslink-secret --content /"})
     assert _listening(e.port) == {"127.0.0.1"}
 
     async def default_secret(c):
@@ -157,17 +170,27 @@ def test_trame_args_do_not_widen_or_unlock_it(explore_with, wslink):
     assert "warning" not in e.stderr()
 
 
-def test_an_explicit_host_widens_it_with_one_warning(explore_with):
-    e = explore_with("--host", "0.0.0.0")
+@pytest.fixture(scope="module")
+def widened(module_explorers, tmp_path_factory):
+    """An explorer given --host 0.0.0.0, and --save of an existing file with --force."""
+    mine = tmp_path_factory.mktemp("saves") / "mine.toml"
+    mine.write_text(VICTIM_TEXT)
+    return module_explorers("--host", "0.0.0.0", "--save", str(mine), "--force"), mine
+
+
+def test_an_explicit_host_widens_it_with_one_warning(widened):
+    e, _ = widened
     assert _listening(e.port) == {"0.0.0.0"}
     warnings = [line for line in e.stderr().splitlines() if "warning" in line]
     assert len(warnings) == 1, e.stderr()
     assert f"0.0.0.0:{e.port}" in warnings[0] and "controls the explorer" in warnings[0]
 
 
-def test_the_client_cannot_choose_where_to_save(explorer, wslink):
+def test_the_client_cannot_choose_where_to_save_and_replacing_needs_confirmation(explorer, wslink):
     talk, trigger_of, _ = wslink
     victim = _victim(explorer.folder)
+    saved = explorer.folder / "lightmodel-scene.toml"  # where the server says it saves
+    saved.unlink(missing_ok=True)
 
     async def attack(c):
         await c.hello(explorer.secret)
@@ -179,16 +202,11 @@ def test_the_client_cannot_choose_where_to_save(explorer, wslink):
     before, answer, after = talk(explorer, attack)
     assert "result" in answer
     assert victim.read_text() == VICTIM_TEXT  # untouched
-    saved = explorer.folder / "lightmodel-scene.toml"  # where the server said it saves
     assert before["save_target"] == str(saved) and "save_path" not in before
     assert saved.read_text().startswith("# Saved by `lightmodel explore`")
     assert after["save_status"] == f"saved {saved}"
 
-
-def test_an_existing_file_is_replaced_only_when_confirmed(explorer, wslink):
-    talk, trigger_of, _ = wslink
-    saved = explorer.folder / "lightmodel-scene.toml"
-    saved.write_text(VICTIM_TEXT)
+    saved.write_text(VICTIM_TEXT)  # now a file the user has there
 
     async def save_twice(c):
         await c.hello(explorer.secret)
@@ -206,14 +224,12 @@ def test_an_existing_file_is_replaced_only_when_confirmed(explorer, wslink):
     assert "result" in early and after_early == VICTIM_TEXT
     assert asked["save_confirm"] is True and "exists" in asked["save_status"] and after_save == VICTIM_TEXT
     assert saved.read_text().startswith("# Saved by") and done["save_status"] == f"saved {saved}"
-    assert not done["save_confirm"]
+    assert not done["save_confirm"] and victim.read_text() == VICTIM_TEXT
 
 
-def test_force_replaces_without_asking(explore_with, wslink, tmp_path):
+def test_force_replaces_without_asking(widened, wslink):
     talk, trigger_of, _ = wslink
-    saved = tmp_path / "mine.toml"
-    saved.write_text(VICTIM_TEXT)
-    e = explore_with("--save", str(saved), "--force")
+    e, saved = widened
 
     async def save(c):
         await c.hello(e.secret)
@@ -222,7 +238,8 @@ def test_force_replaces_without_asking(explore_with, wslink, tmp_path):
 
     state = talk(e, save)
     assert state["save_status"] == f"saved {saved}" and saved.read_text().startswith("# Saved by")
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["coarse.toml", "explore.err", "mine.toml"]  # no temp
+    assert [p.name for p in saved.parent.iterdir()] == ["mine.toml"]  # no temporary file left
+    assert not (e.folder / "lightmodel-scene.toml").exists()
 
 
 BAD_VALUES = [
