@@ -7,8 +7,8 @@ new_secret
     of every WebSocket before any state is exchanged (wslink's ``hello``).
 allowed_hosts
     The ``Host`` values a request may carry: the address it reached, as
-    ``127.0.0.1:PORT`` / ``localhost:PORT`` (and the ``--host`` name when one
-    was given).
+    ``127.0.0.1:PORT`` / ``localhost:PORT`` / ``[::1]:PORT`` (and the
+    ``--host`` name when one was given).
 refusal
     Why a request is refused (its ``Host`` or, for a WebSocket, its ``Origin``
     is not the served page's), or None.
@@ -60,12 +60,12 @@ def allowed_hosts(local_ip: str, port: int, extra: Collection[str] = ()) -> set[
     Examples
     --------
     >>> sorted(allowed_hosts("127.0.0.1", 8080))
-    ['127.0.0.1:8080', 'localhost:8080']
+    ['127.0.0.1:8080', '[::1]:8080', 'localhost:8080']
     >>> sorted(allowed_hosts("192.168.1.5", 8080, extra=["0.0.0.0", "box.lan"]))
     ['192.168.1.5:8080', 'box.lan:8080']
     """
     if local_ip in ("127.0.0.1", "::1", "::ffff:127.0.0.1"):
-        return {_host_port(h, port) for h in LOOPBACK}
+        return {_host_port(h, port) for h in (*LOOPBACK, "::1")}
     names = {local_ip, *extra} - {"0.0.0.0", "::", ""}
     return {_host_port(h.lower(), port) for h in names}
 

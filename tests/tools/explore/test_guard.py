@@ -56,9 +56,11 @@ def explorer(shared_explorer):
 
 # --------------------------------------------------------------------------- the checks themselves
 def test_hosts_allowed_are_the_address_reached():
-    assert allowed_hosts("127.0.0.1", 5000) == {"127.0.0.1:5000", "localhost:5000"}
+    loopback = {"127.0.0.1:5000", "localhost:5000", "[::1]:5000"}
+    assert allowed_hosts("127.0.0.1", 5000) == allowed_hosts("::1", 5000) == loopback
     assert allowed_hosts("10.0.0.7", 5000, ["0.0.0.0"]) == {"10.0.0.7:5000"}
-    assert allowed_hosts("::1", 5000) == {"127.0.0.1:5000", "localhost:5000"}
+    assert allowed_hosts("10.0.0.7", 5000, ["Box.LAN"]) == {"10.0.0.7:5000", "box.lan:5000"}
+    assert allowed_hosts("fe80::1", 5000, ["::"]) == {"[fe80::1]:5000"}
 
 
 @pytest.mark.parametrize("headers, websocket, refused", [
