@@ -76,14 +76,17 @@ class Explorer:
 
 
 def start_explorer(folder: Path, *args: str, env: dict[str, str] | None = None) -> Explorer:
-    """``lightmodel explore coarse.toml ARGS`` started in ``folder``, once it has printed its URL."""
+    """``lightmodel explore coarse.toml --no-browser ARGS`` started in ``folder``, once it has printed its URL
+    (``env`` with a ``DISPLAY``: without ``--no-browser``)."""
     require_gl()
     (folder / "coarse.toml").write_text(SCENE)
-    environment = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow", **(env or {}))
+    environment = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
     environment.pop("DISPLAY", None)  # --no-browser is the default without a display
+    environment.update(env or {})
+    browser = [] if "DISPLAY" in environment else ["--no-browser"]
     err = open(folder / "explore.err", "w")
     proc = subprocess.Popen([sys.executable, "-c", "import sys; from lightmodel.cli import main; "
-                             "sys.exit(main(sys.argv[1:]))", "explore", "coarse.toml", "--no-browser", *args],
+                             "sys.exit(main(sys.argv[1:]))", "explore", "coarse.toml", *browser, *args],
                             cwd=folder, stdout=subprocess.PIPE, stderr=err, text=True, env=environment)
     err.close()
     lines: list[str] = []

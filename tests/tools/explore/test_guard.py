@@ -8,6 +8,7 @@ and talks to it with a raw WebSocket client: a foreign ``Origin``, a foreign
 from __future__ import annotations
 
 import math
+import time
 import urllib.error
 import urllib.request
 from pathlib import Path
@@ -170,6 +171,19 @@ def test_trame_args_do_not_widen_or_unlock_it(module_explorers, wslink):
         urllib.request.urlopen(f"http://127.0.0.1:{e.port}/etc/hostname", timeout=60)
     assert outside.value.code == 404
     assert "warning" not in e.stderr()
+
+
+def test_the_browser_opens_the_url_with_the_secret(module_explorers, tmp_path):
+    """The explorer opens the page itself (trame would open it without the secret): $BROWSER records it."""
+    opened = tmp_path / "opened.txt"
+    recorder = tmp_path / "browser.sh"
+    recorder.write_text(f'#!/bin/sh\nprintf "%s" "$1" > {opened}\n')
+    recorder.chmod(0o755)
+    e = module_explorers(env={"DISPLAY": ":lightmodel-test", "BROWSER": f"{recorder} %s"})
+    deadline = time.monotonic() + 60  # the browser starts just after the URL is printed (a bound, not a timing)
+    while not (opened.exists() and opened.read_text()) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert opened.read_text() == e.url and f"secret={e.secret}" in e.url
 
 
 @pytest.fixture(scope="module")
