@@ -51,6 +51,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from lightmodel import scenefile
+
 __all__ = ["main", "EXTRA_PACKAGES"]
 
 #: The top-level packages the ``explore`` extra brings (a missing one is named as the extra).
@@ -62,7 +64,8 @@ EXTRA_HINT = "pip install 'lightmodel[explore]'"
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="lightmodel explore", description=__doc__.split("\n\n")[0])
     p.add_argument("scene", nargs="?", help="a scene file (.toml, as `lightmodel render` reads) or a mesh file")
-    p.add_argument("--example", metavar="NAME", help="a built-in mesh instead (see `lightmodel render --help`)")
+    p.add_argument("--example", metavar="NAME",
+                   help=f"a bundled scene or a built-in mesh instead ({scenefile.examples_help()})")
     p.add_argument("--port", type=int, default=0, help="the port on 127.0.0.1 (default: a free one)")
     p.add_argument("--no-browser", action="store_true",
                    help="do not open a browser (the default without a display)")
@@ -121,6 +124,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         scene = scene_from_argument(args.scene, example=args.example)
     except SceneError as exc:
         print(f"lightmodel: {exc}", file=sys.stderr)
+        return 2
+    from lightmodel.glcheck import NoOpenGL, require_opengl
+
+    try:
+        require_opengl()  # before the server starts: no OpenGL is one line, not a crash in the first render
+    except NoOpenGL as exc:
+        print(f"lightmodel explore: {exc}", file=sys.stderr)
         return 2
     open_browser = not args.no_browser and bool(os.environ.get("DISPLAY") or sys.platform in ("darwin", "win32"))
     serve(scene, port=args.port, host=args.host, save=SaveTarget(save, force=args.force), open_browser=open_browser)

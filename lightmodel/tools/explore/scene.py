@@ -25,7 +25,7 @@ from typing import Any
 
 import lightmodel as lm
 from lightmodel.options import Backend, ColorSpace, Shading
-from lightmodel.scenefile import EXAMPLES, SceneError, load_scene
+from lightmodel.scenefile import EXAMPLES, MeshFileError, SceneError, bundled_scenes, load_scene, read_mesh_file
 
 __all__ = ["ExploreScene", "scene_from_argument", "light_to_table", "scene_to_toml", "APPLY_DEFAULTS"]
 
@@ -89,7 +89,8 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
         A scene file (``.toml``, the ``lightmodel render`` format) or a mesh
         file ``pyvista.read`` opens.
     example : str, optional
-        Instead: a built-in mesh (:data:`lightmodel.scenefile.EXAMPLES`).
+        Instead: a bundled scene file (:func:`lightmodel.scenefile.bundled_scenes`) or a built-in mesh
+        (:data:`lightmodel.scenefile.EXAMPLES`).
 
     Raises
     ------
@@ -109,8 +110,11 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
     if (scene is None) == (example is None):
         raise ValueError("give a scene file, a mesh file or --example NAME (one of them)")
     if example is not None:
+        scenes = bundled_scenes()
+        if example in scenes:
+            return scene_from_argument(str(scenes[example]))
         if example not in EXAMPLES:
-            raise SceneError("--example", f"unknown example {example!r} (valid: {', '.join(sorted(EXAMPLES))})")
+            raise SceneError("--example", f"unknown example {example!r} (valid: {', '.join([*scenes, *sorted(EXAMPLES)])})")
         return ExploreScene({"example": example}, {"smooth_shading": True})
     assert scene is not None  # exactly one of scene and example, checked above
     path = Path(scene)
@@ -126,14 +130,10 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
                             tolerance=_given(loaded, "tolerance"), color_space=_given(loaded, "color_space"),
                             window_size=tuple(loaded["window_size"]), background=loaded["background"],
                             camera=dict(loaded["camera"]), mesh=loaded["mesh"])
-    if not path.is_file():
-        raise SceneError(path, "no such file")
-    import pyvista as pv
-
     try:
-        mesh = pv.read(path)
-    except Exception as exc:  # noqa: BLE001 - any reader failure is one line, as `lightmodel render` says it
-        raise SceneError(path, f"cannot read {path}: {exc}") from None
+        mesh = read_mesh_file(path)  # the guarded reader of `lightmodel render`: its checks and its messages
+    except MeshFileError as exc:
+        raise SceneError(path, str(exc)) from None
     return ExploreScene({"path": str(path.resolve())}, {"smooth_shading": True}, mesh=mesh)
 
 

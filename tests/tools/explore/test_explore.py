@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import textwrap
@@ -10,7 +11,7 @@ import numpy as np
 import pytest
 
 import lightmodel as lm
-from lightmodel.cli import load_scene, render_scene
+from lightmodel.cli import SceneError, load_scene, render_scene
 from lightmodel.tools.explore import main
 from lightmodel.tools.explore.scene import light_to_table, scene_from_argument, scene_to_toml
 from lightmodel.tools.explore.session import ExploreSession
@@ -149,7 +150,7 @@ def test_vtk_view_follows_the_material(session):
 
 @pytest.mark.parametrize("args, message", [
     (["--example", "teapot"], "unknown example 'teapot'"),
-    (["nonexistent.ply"], "no such file"),
+    (["nonexistent.ply"], "no such mesh file"),
     (["--port", "70000"], "--port"),
     (["--save", "/nonexistent-folder/scene.toml"], "--save: no folder /nonexistent-folder"),
     (["--save", "/"], "--save: / is a folder"),
@@ -282,3 +283,26 @@ def test_without_the_explore_extra_one_line(how, tmp_path):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "pip install 'lightmodel[explore]'" in lines[0] and "Traceback" not in proc.stderr
     assert proc.stdout == "" and list(tmp_path.iterdir()) == []
+
+
+def test_without_opengl_explore_is_exit_2_and_one_line(tmp_path):
+    # the check runs before the server starts: no port is opened, nothing is written
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env["VTK_DEFAULT_OPENGL_WINDOW"] = "bogus"
+    proc = subprocess.run([sys.executable, "-m", "lightmodel.cli", "explore", "--no-browser", "--example", "sphere"],
+                          capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
+    assert proc.returncode == 2, (proc.returncode, proc.stderr)
+    assert proc.stderr.count("\n") == 1 and proc.stderr.startswith("lightmodel explore: no working OpenGL"), proc.stderr
+    assert "VTK_DEFAULT_OPENGL_WINDOW=bogus" in proc.stderr and list(tmp_path.iterdir()) == []
+
+
+def test_example_takes_the_bundled_scenes_and_mesh_files_are_read_as_render_reads_them(tmp_path):
+    from lightmodel.scenefile import bundled_scenes
+
+    s = scene_from_argument(example="torus_spot")
+    want = load_scene(bundled_scenes()["torus_spot"])
+    assert s.shading == want["shading"] and s.mesh.n_points == want["mesh"].n_points
+    fifo = tmp_path / "pipe.ply"
+    os.mkfifo(fifo)
+    with pytest.raises(SceneError, match="named pipe"):  # the guarded reader's words, without waiting on the pipe
+        scene_from_argument(str(fifo))
