@@ -13,10 +13,14 @@ render_scene
 read_mesh_file, mesh_file_problem, MeshFileError
     The one guarded reader of mesh files (a child process; one line for
     every failure), and what it refuses without reading.
+file_problem
+    What keeps a path from being opened as a file (missing, a folder, a
+    FIFO, a device, unreadable), in the words every reader here uses.
 bundled_scenes, example_scene, examples_help
     The scene files shipped with lightmodel, and ``--example NAME``.
 single_colour_note
-    A one-line note on an image that shows nothing of its lighting.
+    A one-line note on an image that shows nothing of its lighting (from
+    :mod:`lightmodel.onecolour`).
 EXAMPLES
     The built-in meshes a scene's ``[mesh] example`` may name.
 LIMITS
@@ -116,6 +120,7 @@ from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, Literal, Self, TypedDict, TypeVar
 
 from .inputs import show
+from .onecolour import single_colour_note
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
 
 if TYPE_CHECKING:
@@ -126,7 +131,7 @@ if TYPE_CHECKING:
     from .scene import Light, Material
 
 __all__ = ["SceneError", "load_scene", "render_scene", "bundled_scenes", "example_scene", "examples_help",
-           "single_colour_note", "declared_vertices", "mesh_file_problem", "check_window_size", "camera_problem", "mesh_problem",
+           "single_colour_note", "declared_vertices", "file_problem", "mesh_file_problem", "check_window_size", "camera_problem", "mesh_problem",
            "read_mesh_file", "MeshFileError", "cells_problem", "view_problem", "vtk_report", "show", "one_line",
            "example_keywords", "example_options", "EXAMPLES", "LIMITS", "MAX_MESSAGE"]
 
@@ -1247,6 +1252,38 @@ def _path_shown(path: Path, limit: int = 140) -> str:
     return f"'{text if len(text) <= limit else '…' + text[-(limit - 1):]}'"
 
 
+def file_problem(path: _PathLike, what: str = "mesh file") -> str | None:
+    """What keeps ``path`` from being opened as a ``what`` (None when nothing), checked without opening it.
+
+    A missing file, a folder, a FIFO, a device or a socket (named as what it
+    is), or a file that cannot be opened. Symlinks are followed: this is about
+    what would be read. The one place these words are decided, for mesh files
+    (:func:`mesh_file_problem`) and for the gallery's scene sources.
+
+    Examples
+    --------
+    >>> file_problem("/dev/null", "scene script")
+    "'/dev/null' is a device, not a scene script"
+    >>> file_problem("/no/such.py", "scene script")
+    "no such scene script: '/no/such.py'"
+    """
+    shown = _path_shown(Path(path))
+    try:
+        mode = os.stat(path).st_mode  # through symlinks: what would be read
+    except FileNotFoundError:
+        return f"no such {what}: {shown}"
+    except (OSError, ValueError) as exc:
+        return f"cannot read {shown}: {getattr(exc, 'strerror', None) or exc}"
+    for test, kind in _NOT_FILES:
+        if test(mode):
+            return f"{shown} is {kind}, not a {what}"
+    if not stat.S_ISREG(mode):
+        return f"{shown} is not a regular file"
+    if not os.access(path, os.R_OK):
+        return f"cannot read {shown}: permission denied"
+    return None
+
+
 def mesh_file_problem(path: _PathLike) -> str | None:
     """What keeps ``path`` from being read as a mesh file (None when nothing), checked without reading it.
 
@@ -1264,19 +1301,9 @@ def mesh_file_problem(path: _PathLike) -> str | None:
     """
     path = Path(path)
     shown = _path_shown(path)
-    try:
-        mode = os.stat(path).st_mode  # through symlinks: what would be read
-    except FileNotFoundError:
-        return f"no such mesh file: {shown}"
-    except (OSError, ValueError) as exc:
-        return f"cannot read {shown}: {getattr(exc, 'strerror', None) or exc}"
-    for test, kind in _NOT_FILES:
-        if test(mode):
-            return f"{shown} is {kind}, not a mesh file"
-    if not stat.S_ISREG(mode):
-        return f"{shown} is not a regular file"
-    if not os.access(path, os.R_OK):
-        return f"cannot read {shown}: permission denied"
+    problem = file_problem(path, "mesh file")
+    if problem:
+        return problem
     import pyvista as pv
 
     ext = "".join(path.suffixes[-2:]).lower() if path.suffixes else ""
@@ -1575,65 +1602,6 @@ def drawn_mask(plotter: Any) -> NDArray[np.bool_]:
 def drew_anything(plotter: Any) -> bool:
     """Whether the last render drew any fragment (the depth buffer is not all clear)."""
     return bool(drawn_mask(plotter).any())
-
-
-#: Channels further apart than this (of 255) make two colours.
-_SAME_COLOUR = 2
-
-
-def single_colour_note(image: NDArray[np.uint8], drawn: NDArray[np.bool_] | None = None,
-                       lights: Sequence[Light] | None = None) -> str | None:
-    """One line when an image says nothing of its lighting (None otherwise), naming the likely cause.
-
-    That is: the whole image is one colour, or every pixel of the mesh in it
-    (``drawn``, without its one-pixel rim) is black, or every channel of every
-    pixel of the mesh saturates (white). A mesh of one other colour (a flat
-    face seen head-on) is not flagged. ``lights``: the scene's lights (None:
-    pyvista's light kit), to tell "no light switched on" from "no light reaches".
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> print(single_colour_note(np.zeros((4, 4, 3), np.uint8)))
-    the image is one colour, #000000: no light reaches the surfaces the camera sees (behind them, or outside a spot light's cone)
-    >>> single_colour_note(np.arange(48, dtype=np.uint8).reshape(4, 4, 3)) is None
-    True
-    """
-    import numpy as np
-
-    rgb = np.asarray(image)[..., :3]
-    if rgb.size == 0:
-        return None
-    flat = rgb.reshape(-1, 3)
-    whole = bool(np.all(np.ptp(flat, axis=0) <= _SAME_COLOUR))
-    mesh = flat
-    if drawn is not None and not whole:
-        inner = np.asarray(drawn, dtype=bool).copy()
-        inner[1:, :] &= drawn[:-1, :]
-        inner[:-1, :] &= drawn[1:, :]
-        inner[:, 1:] &= drawn[:, :-1]
-        inner[:, :-1] &= drawn[:, 1:]
-        mesh = rgb[inner if inner.any() else np.asarray(drawn, dtype=bool)]
-        if mesh.size == 0 or np.any(np.ptp(mesh, axis=0) > _SAME_COLOUR):
-            return None
-    colour = np.median(mesh, axis=0).round().astype(int)
-    hex_ = "#" + "".join(f"{int(c):02x}" for c in colour)
-    what = "the image is one colour" if whole else "the mesh is one colour"
-    if np.all(colour >= 255 - _SAME_COLOUR):
-        return (f"{what}, {hex_}: every value saturates (lower the lights' intensity or the material's "
-                "ambient, diffuse and specular)")
-    if np.all(colour <= _SAME_COLOUR) or whole:
-        from .scene import AmbientLight
-
-        if lights is not None and not any(not isinstance(light, AmbientLight) and light.intensity > 0
-                                          for light in lights):
-            cause = "no light is switched on besides ambient light (add a point, directional or spot light)"
-        elif np.all(colour <= _SAME_COLOUR):
-            cause = "no light reaches the surfaces the camera sees (behind them, or outside a spot light's cone)"
-        else:
-            cause = "the mesh is drawn in the background's colour"
-        return f"{what}, {hex_}: {cause}"
-    return None
 
 
 def _set_camera(pl: Any, cam: dict[str, Any], mesh: Any, path: _PathLike) -> None:

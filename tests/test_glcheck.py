@@ -42,6 +42,19 @@ def test_render_without_opengl_is_exit_2_and_one_line(case, tmp_path):
     assert not out.exists()
 
 
+def test_gallery_without_opengl_is_exit_2_one_line_and_writes_nothing(tmp_path):
+    (tmp_path / "01_tiny.py").write_text('"""A tiny scene"""\n\n\ndef build(scene):\n    scene.note("nothing")\n')
+    out = tmp_path / "g"
+    proc = subprocess.run([sys.executable, "-m", "lightmodel.cli", "gallery", "--out", str(out),
+                           str(tmp_path / "01_tiny.py")], capture_output=True, text=True, timeout=300,
+                          env=_env(BROKEN["bogus window class"][0]), cwd=tmp_path)
+    assert proc.returncode == 2, (proc.returncode, proc.stderr)
+    assert proc.stderr.count("\n") == 1 and proc.stdout == "", proc.stderr
+    assert proc.stderr.startswith("gallery: no working OpenGL: a test window crashed (SIGSEGV)"), proc.stderr
+    assert "VTK_DEFAULT_OPENGL_WINDOW=bogus" in proc.stderr and "LIBGL_ALWAYS_SOFTWARE=1" in proc.stderr
+    assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["01_tiny.py"]
+
+
 def test_the_api_raises_no_opengl_before_its_first_window(tmp_path):
     script = ("import lightmodel as lm, lightmodel.scenefile as sf\n"
               "try:\n    sf.render_scene(sf.example_scene('sphere'), 'x.png')\n"

@@ -18,7 +18,9 @@ folder is refused unless ``--force`` (which first empties it: see
 through a link inside it. Exit status 0 when every scene rendered (a line
 says when an image came out one colour, and why that is likely), 1 when a
 scene failed (the page says why), 2 with one line when the command cannot
-run (a refused ``--out``, a source that is not a file).
+run (a refused ``--out``, a source that is not a file, no working OpenGL:
+:func:`lightmodel.glcheck.require_opengl`, checked before ``--out`` is
+touched or any scene starts).
 
 Defines
 -------
@@ -36,6 +38,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from ...glcheck import NoOpenGL, require_opengl
 from .outdir import OutputFolderError, prepare
 from .pages import write_index
 from .runner import SCENE_TIMEOUT, build, die_with_parent, earlier_results, render_scene
@@ -100,7 +103,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     try:
         return _run(a)
-    except (OutputFolderError, SourceError) as exc:
+    except (OutputFolderError, SourceError, NoOpenGL) as exc:
         print(f"gallery: {exc}", file=sys.stderr)
         return 2
 
@@ -115,6 +118,8 @@ def _run(a: argparse.Namespace) -> int:
     library = discover(Path(a.scenes_dir)) if a.scenes_dir else bundled_scenes()
     chosen = _choose(a, library)
     inputs = [*chosen, Path(a.bench)] + ([Path(a.scenes_dir)] if a.scenes_dir else [])
+    if not a.page_only:
+        require_opengl()  # here, in the parent: no OpenGL is one line before --out is touched or a worker starts
     out = prepare(Path(a.out), force=a.force, inputs=inputs)
     if a.page_only:
         results = earlier_results(out, chosen, set())

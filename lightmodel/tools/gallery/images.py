@@ -8,8 +8,6 @@ heatmap_image
     A ΔE image through a colour map, with a labelled colour bar.
 is_blank
     Whether an image is one colour everywhere.
-single_colour
-    Whether the drawn pixels of an image are all one colour, and the likely cause.
 colormap
     A matplotlib colour map by name.
 
@@ -22,15 +20,11 @@ Examples
 ((40, 118, 3), 'uint8')
 >>> is_blank(np.zeros((4, 4, 3), np.uint8)), is_blank(img)
 (True, False)
->>> unlit = np.full((4, 4, 3), 40, np.uint8); unlit[1:3, 1:3] = 0
->>> single_colour(unlit, (40, 40, 40))
-'the lit surfaces are all black (0, 0, 0): no light reaches them (no light switched on, every intensity 0, or the lights behind them)'
 """
 
 from __future__ import annotations
 
 import io
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -38,7 +32,7 @@ import numpy as np
 
 from . import outdir
 
-__all__ = ["save_png", "heatmap_image", "is_blank", "single_colour", "colormap", "DE_SCALE"]
+__all__ = ["save_png", "heatmap_image", "is_blank", "colormap", "DE_SCALE"]
 
 #: Heatmaps map ΔE2000 from 0 to this value (and saturate above it).
 DE_SCALE = 10.0
@@ -107,25 +101,3 @@ def heatmap_image(de: np.ndarray, mask: np.ndarray, scale: float = DE_SCALE) -> 
 def is_blank(img: np.ndarray) -> bool:
     a = np.asarray(img)[..., :3].reshape(-1, 3)
     return bool((a == a[0]).all())
-
-
-def single_colour(img: np.ndarray, background: Sequence[int], mask: np.ndarray | None = None) -> str | None:
-    """When every drawn pixel of ``img`` has one colour, a line saying so and naming the likely cause; else None.
-
-    Drawn pixels are those of ``mask`` when given, else those that differ from ``background`` (8-bit RGB).
-    An image that is the background everywhere is not judged (nothing was drawn).
-    """
-    a = np.asarray(img)[..., :3].reshape(-1, 3)
-    drawn = np.asarray(mask, bool).reshape(-1) if mask is not None else (a != np.asarray(background)).any(axis=1)
-    fg = a[drawn]
-    if fg.size == 0 or not (fg == fg[0]).all():
-        return None
-    c = tuple(int(v) for v in fg[0])
-    if max(c) == 0:
-        return (f"the lit surfaces are all black {c}: no light reaches them (no light switched on, every "
-                "intensity 0, or the lights behind them)")
-    if max(c) == 255:
-        return (f"the lit surfaces are all one colour {c}: every value saturates (the lights or the material "
-                "are too bright: lower the intensities, or the ambient, diffuse and specular values)")
-    return (f"the lit surfaces are all one colour {c}: only ambient light reaches them, or light that falls "
-            "evenly on them (a flat surface under a directional light)")

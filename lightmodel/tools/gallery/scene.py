@@ -6,8 +6,9 @@ Scene
     Collects a scene's panels, their ΔE2000 heatmaps against the scene's
     reference, statistics and frame times; a failing panel is recorded and
     the others still render. A panel whose lit surfaces came out one colour
-    (no light reaching them, or every value saturated) says so, with the
-    likely cause, on the page and in one line of the command's output.
+    (no light switched on or reaching them, or every value saturated) says
+    so, with the likely cause, on the page and in one line of the command's
+    output (:func:`lightmodel.onecolour.single_colour_note` decides).
 Panel, Section
     What the page shows of one image and one group of images.
 standard_panels
@@ -25,9 +26,10 @@ from pathlib import Path
 import numpy as np
 
 from ... import metrics
+from ...onecolour import single_colour_note
 from . import outdir as _outdir
 from .equivalent import describe_views, vtk_relation
-from .images import heatmap_image, is_blank, save_png, single_colour
+from .images import heatmap_image, is_blank, save_png
 from .pages import html_table
 from .render import render_lightmodel, render_reference, render_vtk
 from .views import BACKGROUND, Rendered, View
@@ -90,6 +92,7 @@ class Scene:
         self.notes: list[str] = []
         self.tables: list[dict] = []
         self._one_colour: list[tuple[str, str]] = []  # (image, cause)
+        self._lights: Sequence | None = None  # the current section's lights, where its views share them
 
     def write_text(self, name: str, text: str) -> Path:
         """Write a file of the scene's own (e.g. a table as CSV) into its folder."""
@@ -100,6 +103,7 @@ class Scene:
         """Start a group of panels; ``views`` are listed with their exact values."""
         s = Section(title, text, values=describe_views(views))
         self.sections.append(s)
+        self._lights = _shared_lights(views)
         return s
 
     def note(self, text: str) -> None:
@@ -164,7 +168,8 @@ class Scene:
             p.image_size = (img.shape[1], img.shape[0])
             p.ms, p.ms_label = r.ms, r.ms_label
             p.notes = [n for n in r.notes if n not in p.note]
-            cause = single_colour(img, np.round(np.asarray(BACKGROUND) * 255).astype(np.uint8), r.mask)
+            drawn = r.mask if r.mask is not None else (img != _background_rgb()).any(axis=-1)
+            cause = single_colour_note(img, drawn, self._lights)
             if cause:
                 p.notes.append(cause)
                 self._one_colour.append((p.image, cause))
@@ -193,8 +198,7 @@ class Scene:
         if img.shape != ref.shape:
             p.notes.append(f"no ΔE: sizes differ ({img.shape} vs {ref.shape})")
             return
-        bg = np.round(np.asarray(BACKGROUND) * 255).astype(np.uint8)
-        mask = metrics.covered_mask(img, ref, background=bg)
+        mask = metrics.covered_mask(img, ref, background=_background_rgb())
         for m in (mask_a, mask_b):
             if m is not None:
                 mask |= m
@@ -241,6 +245,20 @@ class Scene:
 
 
 NAMES = {"phong": "Phong", "gouraud": "Gouraud", "flat": "flat"}
+
+
+def _background_rgb() -> np.ndarray:
+    """The panels' background colour, 8-bit RGB."""
+    return np.round(np.asarray(BACKGROUND) * 255).astype(np.uint8)
+
+
+def _shared_lights(views: Sequence[View]) -> tuple | None:
+    """The lights every one of ``views`` has (None when there are no views or they differ): what the
+    one-colour note is told of a panel's lights."""
+    if not views:
+        return None
+    first = tuple(views[0].lights)
+    return first if all(tuple(v.lights) == first for v in views[1:]) else None
 
 
 def standard_panels(scene: Scene, view: View, shading: str = "phong", *, prefix: str = "", vtk: bool = True,

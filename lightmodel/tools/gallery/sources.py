@@ -43,7 +43,6 @@ from __future__ import annotations
 import ast
 import dataclasses
 import hashlib
-import stat
 import sys
 import types
 from collections.abc import Callable, Sequence
@@ -63,6 +62,8 @@ __all__ = ["Source", "load_source", "bundled_scenes", "select", "source_name", "
 SCENES_PACKAGE = "lightmodel.tools.gallery.scenes"
 SCRIPT_SUFFIX = ".py"
 SCENE_FILE_SUFFIX = ".toml"
+#: What a source is called in messages, by its suffix (any other: a mesh file).
+_KINDS = {SCRIPT_SUFFIX: "scene script", SCENE_FILE_SUFFIX: "scene file"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -139,20 +140,19 @@ def load_source(path: Path) -> Source:
 
 
 def check_source(token: str) -> Path:
-    """The resolved path of a source named on the command line; SourceError naming what it is when it is not
-    a regular file (a folder, a named pipe, a device), or when its name makes no scene folder."""
+    """The resolved path of a source named on the command line; SourceError when it is not a regular file it
+    can read (:func:`lightmodel.scenefile.file_problem`'s words: a folder, a named pipe, a device named as what
+    it is), or when its name makes no scene folder.
+
+    What a mesh file holds (its extension, the vertices it declares) is checked when its scene is rendered,
+    by :func:`read_mesh`, so that the page says what is wrong with it.
+    """
+    from ...scenefile import file_problem
+
     p = Path(token)
-    try:
-        mode = p.stat().st_mode
-    except FileNotFoundError:
-        raise SourceError(f"no such file: {token}") from None
-    except OSError as exc:
-        raise SourceError(f"cannot read {token}: {exc.strerror or exc}") from None
-    for test, what in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a named pipe (FIFO)"),
-                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-                       (stat.S_ISSOCK, "a socket")):
-        if test(mode):
-            raise SourceError(f"{token} is {what}, not a scene script, scene file or mesh file")
+    problem = file_problem(p, _KINDS.get(p.suffix.lower(), "mesh file"))
+    if problem:
+        raise SourceError(problem)
     name = source_name(p)
     if name in (".", "..") or any(c in name for c in "\x00\n\r"):
         raise SourceError(f"{token}: its scene name {name!r} cannot be a folder name in the gallery; rename the file")
@@ -160,20 +160,14 @@ def check_source(token: str) -> Path:
 
 
 def read_mesh(path: Path) -> pv.PolyData:
-    """A mesh file read by :func:`lightmodel.scenefile.read_mesh_file` (a child process: a reader that crashes
-    or runs away is one line), after the header check ``lightmodel render`` makes on vertex counts."""
-    from ...scenefile import LIMITS, MeshFileError, declared_vertices, read_mesh_file
+    """A mesh file read by :func:`lightmodel.scenefile.read_mesh_file`, the guarded reader ``lightmodel render``
+    uses (its checks and its one line, here as a SourceError)."""
+    from ...scenefile import MeshFileError, read_mesh_file
 
-    path = Path(path)
-    if path.suffix.lower() in (".ply", ".vtk"):
-        n = declared_vertices(path)
-        if n > LIMITS["mesh vertices"]:
-            raise SourceError(f"{path.name} declares {n} vertices, more than the limit of "
-                              f"{LIMITS['mesh vertices']} mesh vertices")
     try:
         return read_mesh_file(path)
     except MeshFileError as exc:
-        raise SourceError(f"cannot read {path.name}: {exc}") from None
+        raise SourceError(str(exc)) from None
 
 
 def bundled_scenes() -> list[Path]:

@@ -241,4 +241,4 @@ def test_own_script_named_on_the_command_line(scenes_dir, tmp_path):
 
 def test_missing_file_is_named(tmp_path, capsys):
     assert g.main(["nothere.vtp", "--out", str(tmp_path)]) == 2
-    assert capsys.readouterr().err == "gallery: no such file: nothere.vtp\n"
+    assert capsys.readouterr().err == "gallery: no such mesh file: 'nothere.vtp'\n"  # lightmodel render's words

@@ -7,6 +7,7 @@ Most scenes here render nothing (a script that only adds a note), so a run costs
 from __future__ import annotations
 
 import hashlib
+import html
 import json
 import os
 import signal
@@ -17,12 +18,11 @@ from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
-import numpy as np
 import pytest
 
+from lightmodel import scenefile as sf
 from lightmodel.tools import gallery as g
 from lightmodel.tools.gallery import outdir, runner
-from lightmodel.tools.gallery.images import single_colour
 from tests.support.render import require_gl
 
 NOTE_SCENE = '''
@@ -389,10 +389,14 @@ def build(scene):
 def test_fifo_folder_and_device_named_as_what_they_are(tmp_path, capsys):
     os.mkfifo(tmp_path / "pipe.ply")
     (tmp_path / "dir.ply").mkdir()
+    (tmp_path / "dir.py").mkdir()
     out = tmp_path / "out"
-    for src, what in ((tmp_path / "pipe.ply", "named pipe"), (tmp_path / "dir.ply", "a folder"),
-                      ("/dev/zero", "character device")):
-        _refused(capsys, [src, "--out", out], str(src), what)
+    for src, what in ((tmp_path / "pipe.ply", "is a named pipe (FIFO), not a mesh file"),
+                      (tmp_path / "dir.ply", "is a folder, not a mesh file"),
+                      (tmp_path / "dir.py", "is a folder, not a scene script"),
+                      ("/dev/zero", "is a device, not a mesh file")):
+        err = _refused(capsys, [src, "--out", out], str(src), what)
+        assert err == f"gallery: {sf.file_problem(src, 'scene script' if str(src).endswith('.py') else 'mesh file')}\n"
     assert not out.exists()
 
 
@@ -412,28 +416,18 @@ def test_bad_meshes_are_read_by_the_guarded_reader_and_named_on_the_page(tmp_pat
     errors = {n: json.loads((out / "scenes" / n / "result.json").read_text())["error"]
               for n in ("huge-ply", "trunc-ply")}
     assert "declares 400000000 vertices, more than the limit" in errors["huge-ply"]
-    for name, e in errors.items():
+    for e in errors.values():
         assert "exited with status" not in e and "killed by" not in e, e  # the worker lived to say it
-        assert e.startswith(f"SourceError: {name.replace('-', '.')}") or e.startswith("SourceError: cannot read"), e
-    text = (out / "index.html").read_text(encoding="utf-8")
-    assert "declares 400000000 vertices" in text and "cannot read trunc.ply" in text
+    # lightmodel render's words, from the one reader
+    with pytest.raises(sf.MeshFileError) as huge_error:
+        sf.read_mesh_file(huge)
+    assert errors["huge-ply"].splitlines()[0] == f"SourceError: {huge_error.value}"
+    assert errors["trunc-ply"].startswith("SourceError: cannot read 'trunc.ply': "), errors["trunc-ply"]
+    text = html.unescape((out / "index.html").read_text(encoding="utf-8"))
+    assert "'huge.ply' declares 400000000 vertices" in text and "cannot read 'trunc.ply'" in text
 
 
 # --------------------------------------------------------------------------- images of one colour
-def test_single_colour_names_the_likely_cause():
-    bg = (33, 33, 38)
-    img = np.zeros((8, 8, 3), np.uint8) + np.array(bg, np.uint8)
-    assert single_colour(img, bg) is None  # nothing drawn: not judged
-    img[2:6, 2:6] = 0
-    assert "no light reaches them" in single_colour(img, bg)
-    img[2:6, 2:6] = (255, 120, 255)
-    assert "saturates" in single_colour(img, bg)
-    img[2:6, 2:6] = (90, 60, 30)
-    assert "only ambient light" in single_colour(img, bg)
-    img[3, 3] = (91, 60, 30)
-    assert single_colour(img, bg) is None
-
-
 DARK_SCENE = '''
 """A sphere no light reaches"""
 import lightmodel as lm
@@ -456,5 +450,7 @@ def test_an_image_of_one_colour_is_one_line_and_still_exit_0(tmp_path, capsys):
     assert g.main([str(tmp_path / "01_dark.py"), "--out", str(out), "--bench", str(tmp_path / "nobench")]) == 0
     lines = [ln for ln in capsys.readouterr().err.splitlines() if "one colour" in ln or "black" in ln]
     assert len(lines) == 1 and lines[0].startswith("gallery: 01_dark: ref-phong.png: "), lines
-    assert "no light reaches them" in lines[0]
-    assert "no light reaches them" in (out / "index.html").read_text(encoding="utf-8")
+    # lightmodel render's note, told of the section's lights: the one point light is switched off
+    cause = "the mesh is one colour, #000000: no light is switched on besides ambient light"
+    assert cause in lines[0]
+    assert cause in (out / "index.html").read_text(encoding="utf-8")

@@ -91,5 +91,5 @@ def test_unreadable_mesh_is_a_failed_scene_naming_the_file(tmp_path):
         res = runner.render_scene(bad, tmp_path / "g")
     assert [str(w.message) for w in seen] == []  # read in the guarded child: nothing of the reader's reaches here
     assert res["status"] == "failed"
-    assert res["error"].splitlines()[0] == ("SourceError: cannot read broken.vtp: vtkXMLDataParser: Error parsing "
+    assert res["error"].splitlines()[0] == ("SourceError: cannot read 'broken.vtp': vtkXMLDataParser: Error parsing "
                                             "XML in stream at line 1, column 0, byte index 0: syntax error")
