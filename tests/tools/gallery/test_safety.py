@@ -428,6 +428,31 @@ def test_bad_meshes_are_read_by_the_guarded_reader_and_named_on_the_page(tmp_pat
 
 
 # --------------------------------------------------------------------------- images of one colour
+def test_a_panel_of_one_colour_gets_renders_note_told_the_sections_lights(tmp_path):
+    """No OpenGL needed: a panel whose render hands back an image without a mask (as VTK's panels do)."""
+    import numpy as np
+
+    import lightmodel as lm
+    from lightmodel.tools.gallery.views import BACKGROUND, Camera, Rendered, Surface, View, sphere
+
+    bg = np.round(np.asarray(BACKGROUND) * 255).astype(np.uint8)
+    img = np.zeros((12, 12, 3), np.uint8) + bg
+    img[3:9, 3:9] = 0  # the mesh: black, its rim too
+    surface = Surface(sphere(4), lm.Material())
+    off = View([surface], [lm.PointLight((0, 0, 5), intensity=0.0)], Camera((0, 0, 4), (0, 0, 0)))
+    kit = off.replace(lights=[lm.PointLight((0, 0, 5))])
+    notes = {}
+    for case, views in (("switched off", [off]), ("lights differ", [off, kit]), ("no views", [])):
+        s = g.Scene(case.replace(" ", "_"), tmp_path / case.replace(" ", "_"))
+        s.section("one", views=views)
+        notes[case] = s.panel("p", "p", lambda: Rendered(img.copy(), 1.0)).notes
+    expected = sf.single_colour_note(img, (img != bg).any(axis=-1), off.lights)
+    assert notes["switched off"] == [expected]
+    assert expected.startswith("the mesh is one colour, #000000: no light is switched on besides ambient light")
+    assert notes["lights differ"] == notes["no views"] == [sf.single_colour_note(img, (img != bg).any(axis=-1))]
+    assert "no light reaches the surfaces the camera sees" in notes["no views"][0]
+
+
 DARK_SCENE = '''
 """A sphere no light reaches"""
 import lightmodel as lm
