@@ -435,8 +435,17 @@ class _Ctx:
 
 # --------------------------------------------------------------------------- reading the file
 def _read_text(path: Path) -> str:
-    try:
-        with open(path, "rb") as f:
+    try:  # without blocking: a FIFO named as the scene file is refused, not waited on
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
+        try:
+            kind = _not_a_file(os.fstat(fd).st_mode)
+        except OSError:
+            os.close(fd)
+            raise
+        if kind:
+            os.close(fd)
+            raise SceneError(path, f"{kind}, not a scene file")
+        with open(fd, "rb") as f:
             data = f.read(LIMITS["scene file bytes"] + 1)
     except OSError as exc:
         raise SceneError(path, f"cannot read the scene file: {exc.strerror or exc}") from None
@@ -1231,6 +1240,14 @@ _NOT_FILES = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a named pipe (FIFO)")
               (stat.S_ISBLK, "a device"), (stat.S_ISSOCK, "a socket"))
 
 
+def _not_a_file(mode: int) -> str | None:
+    """What a file of this ``st_mode`` is when it is not a regular file ("a folder", "a device"...), else None."""
+    for test, kind in _NOT_FILES:
+        if test(mode):
+            return kind
+    return None if stat.S_ISREG(mode) else "a special file"
+
+
 def declared_vertices(path: _PathLike) -> int:
     """The vertex count a PLY or legacy VTK header declares (0 when none is found in its first 4 kB).
 
@@ -1274,11 +1291,9 @@ def file_problem(path: _PathLike, what: str = "mesh file") -> str | None:
         return f"no such {what}: {shown}"
     except (OSError, ValueError) as exc:
         return f"cannot read {shown}: {getattr(exc, 'strerror', None) or exc}"
-    for test, kind in _NOT_FILES:
-        if test(mode):
-            return f"{shown} is {kind}, not a {what}"
-    if not stat.S_ISREG(mode):
-        return f"{shown} is not a regular file"
+    kind = _not_a_file(mode)
+    if kind:
+        return f"{shown} is {kind}, not a {what}"
     if not os.access(path, os.R_OK):
         return f"cannot read {shown}: permission denied"
     return None

@@ -205,6 +205,19 @@ def test_what_is_not_a_mesh_file_is_named_for_what_it_is(tmp_path):
         sf.load_scene(s)
 
 
+def test_a_scene_file_that_is_not_a_file_is_named_without_waiting(tmp_path):
+    import os
+
+    os.mkfifo(tmp_path / "pipe.toml")  # nobody writes to it: a blocking open would wait for ever
+    (tmp_path / "folder.toml").mkdir()
+    for name, kind in (("pipe.toml", "a named pipe (FIFO)"), ("folder.toml", "a folder")):
+        with pytest.raises(sf.SceneError) as info:
+            sf.load_scene(tmp_path / name)
+        assert str(info.value) == f"{tmp_path / name}: {kind}, not a scene file"
+    with pytest.raises(sf.SceneError, match=r"gone\.toml: cannot read the scene file: No such file or directory"):
+        sf.load_scene(tmp_path / "gone.toml")
+
+
 BINARY_PLY = (b"ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nproperty float y\n"
               b"property float z\nelement face 500\nproperty list uchar int vertex_indices\nend_header\n")
 
