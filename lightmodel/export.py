@@ -118,15 +118,16 @@ _SENTINEL = (1.0, 1.0, 1.0 - 2.0**-19)
 _WARNED: set[str] = set()
 
 
-def warn_baking(what: str) -> None:
-    """Warn, once per kind of export, that lightmodel lighting is baked."""
+def warn_baking(what: str, why: str = "") -> None:
+    """Warn, once per kind of export, that lightmodel lighting is baked (``why``: the reason, if not the kind)."""
     if what in _WARNED:
         return
     _WARNED.add(what)
     detail = ("re-baked at every update from Python; the highlights stay put while the browser turns the camera"
               if what == VTKJS else "frozen for this camera")
+    carries = f"draws lightmodel's shaders live, but not for {why}" if why else "carries colours, not shaders"
     warnings.warn(
-        f"lightmodel: {what} carries colours, not shaders: lightmodel actors are shown with their current "
+        f"lightmodel: {what} {carries}: lightmodel actors are shown with their current "
         f"lighting baked into per-vertex colours ({detail}); the server modes (jupyter_backend='trame' or "
         "'server') keep lightmodel's shaders",
         UserWarning,
@@ -425,14 +426,14 @@ def lightmodel_actors(plotter: Any) -> dict[Any, Lighting]:
 
 
 @contextlib.contextmanager
-def baked_plotter(plotter: Any) -> Iterator[tuple[Any, ...]]:
+def baked_plotter(plotter: Any, select: Callable[[Any], bool] | None = None) -> Iterator[tuple[Any, ...]]:
     """Every lightmodel actor of ``plotter`` shows its current lighting as colours.
 
     ``plotter`` is a pyvista Plotter or a vtkRenderWindow. Each actor is taken off lightmodel (:func:`lightmodel.remove`, which
     restores the user's mapper and property), shows baked per-vertex colours
     (:func:`baked`), and on exit gets lightmodel back with the settings it had
     (material, lights, shading, backend). A plotter without lightmodel actors
-    is left alone.
+    is left alone. ``select(actor)``, when given, picks the actors to bake.
 
     Examples
     --------
@@ -448,7 +449,7 @@ def baked_plotter(plotter: Any) -> Iterator[tuple[Any, ...]]:
     'numpy'
     >>> pl.close()
     """
-    found = lightmodel_actors(plotter)
+    found = {a: lit for a, lit in lightmodel_actors(plotter).items() if select is None or select(a)}
     for lit in found.values():
         lit.suspend()  # the same Lighting comes back: handles the user holds stay valid
     try:
@@ -529,16 +530,21 @@ def export_gltf(plotter: Any, filename: str | os.PathLike[str], *, unlit: bool =
     return result
 
 
-def _baking_call(original: Callable[..., Any], scene_of: Callable[..., Any], what: str) -> Callable[..., Any]:
-    """``original`` with the lightmodel actors of ``scene_of(*args)`` baked for the call."""
+def _baking_call(original: Callable[..., Any], scene_of: Callable[..., Any], what: str,
+                 why_baked: Callable[[Any, Any], str | None] | None = None) -> Callable[..., Any]:
+    """``original`` with the lightmodel actors of ``scene_of(*args)`` baked for the call
+    (with ``why_baked(actor, lighting)``: only those it gives a reason for)."""
 
     @functools.wraps(original)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         scene = scene_of(*args)
-        if scene is None or not lightmodel_actors(scene):
+        found = {} if scene is None else lightmodel_actors(scene)
+        reasons = {a: "" if why_baked is None else why_baked(a, lit) for a, lit in found.items()}
+        bake = {a for a, why in reasons.items() if why is not None}
+        if not bake:
             return original(*args, **kwargs)
-        warn_baking(what)
-        with baked_plotter(scene):
+        warn_baking(what, "; ".join(sorted({why for why in reasons.values() if why})))
+        with baked_plotter(scene, select=bake.__contains__):
             return original(*args, **kwargs)
 
     wrapper.__dict__["_lightmodel_original"] = original  # what uninstalling puts back
@@ -631,12 +637,23 @@ def _when_imported(name: str, callback: Callable[[ModuleType], None]) -> None:
 
 def _hook_vtkjs(module: ModuleType) -> None:
     """Bake wherever trame serialises a render window for vtk.js (one method does all of it)."""
+    from . import webgl
+
     cls = module.vtkWebLocalRendering
 
     def window_of(protocol: Any, view_id: Any, *_: Any) -> Any:
         return protocol.get_view(view_id)
 
-    _hook(cls, "get_view_state", _baking_call(cls.__dict__["get_view_state"], window_of, VTKJS))
+    original = cls.__dict__["get_view_state"]
+    baking = _baking_call(original, window_of, VTKJS, webgl.why_baked)  # what vtk.js cannot draw live
+
+    @functools.wraps(original)
+    def get_view_state(*args: Any, **kwargs: Any) -> Any:
+        with webgl.serializing():  # the others carry lightmodel's shaders (lightmodel.webgl)
+            return baking(*args, **kwargs)
+
+    get_view_state.__dict__["_lightmodel_original"] = original
+    _hook(cls, "get_view_state", get_view_state)
 
 
 def _hook_wasm_exports(module: ModuleType) -> None:

@@ -1,0 +1,32 @@
+//VTK::Light::Impl
+#if __VERSION__ >= 300
+#ifndef LM_UNLIT
+  {
+  // lightmodel: ${mode} lighting per fragment in view coordinates (eye at the origin), after
+  // vtk.js's own code (kept, unused): its normal, position and colours are what is lit.
+  vec3 P = vertexVC.xyz;
+  vec3 N = lm_normalize(normalVCVSOutput);  // vtk.js's normal, two-sided
+  vec3 V = (lm_parallel != 0) ? vec3(0.0, 0.0, 1.0) : lm_normalize(-P);
+  vec3 D = vec3(0.0);
+  vec3 S = vec3(0.0);
+  vec3 L;
+  float NdotL;
+${arrays}
+#include <specular_setup>
+${lights}
+#include <specular_mask>
+#ifdef LM_VTK_MATERIAL
+  // vtk.js keeps the coefficients apart from the colours (VTK premultiplies them)
+  ambientColor *= ambient;
+  diffuseColor *= diffuse;
+#ifdef LM_SPECULAR
+  specularColor *= specular;
+#endif
+#else
+${scalar_colour}
+#endif
+#include <combine>
+  gl_FragData[0] = vec4(clamp(lm_rgb, 0.0, 1.0), opacity);
+  }
+#endif
+#endif
