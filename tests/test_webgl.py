@@ -1,0 +1,218 @@
+"""lightmodel's shaders for vtk.js pages (lightmodel.webgl), without a browser.
+
+The browser itself is in tests/behaviour/test_browser_live.py; here: vtk.js's
+coordinate shift rule, the light placement the replacement code gives (checked
+against view coordinates computed from the camera and actor in NumPy), which
+actors stay baked and why, and what the serialiser sends on updates.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import warnings
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+import pyvista as pv
+
+import lightmodel as lm
+from lightmodel import export, webgl
+from lightmodel.transforms import vtk_to_numpy_matrix
+
+MATERIAL = lm.Material(ambient=0.1, diffuse="tab:orange", specular=0.6, shininess=30)
+LIGHTS = (lm.AmbientLight(0.2), lm.PointLight((2, 3, 4), specular="gold"),
+          lm.DirectionalLight((1, 0, -1)), lm.DirectionalLight((0, 0, -1), intensity=0.3, frame="camera"))
+
+
+class TestShiftScale:
+    def test_small_mesh_near_the_origin_is_left_as_it_is(self):
+        # d² = 3 (the unit cube): |log10(3)| < 3 and the centre is near
+        np.testing.assert_array_equal(webgl.shift_scale([[0, 0, 0], [1, 1, 1]]), np.eye(4))
+
+    @pytest.mark.parametrize("pts", [[[0, 0, 0], [40, 0, 0]],  # d² = 1600 > 1e3
+                                     [[0, 0, 0], [0.01, 0.01, 0.01]],  # d² = 3e-4 < 1e-3
+                                     [[5000, 0, 0], [5001, 1, 1]]])  # |c|²/d² > 1e6
+    def test_far_from_unit_size_or_origin_is_shifted_and_scaled(self, pts):
+        p = np.asarray(pts, dtype=float)
+        lo, hi = p.min(0), p.max(0)
+        r = hi - lo
+        s = np.where(r > 0, 1 / np.where(r > 0, r, 1), 1.0)
+        m = webgl.shift_scale(p)
+        # each coordinate becomes (x - centre) / range, a zero range keeping scale 1
+        np.testing.assert_allclose((m @ np.c_[p, np.ones(len(p))].T).T[:, :3], (p - (lo + hi) / 2) * s)
+
+    def test_empty(self):
+        np.testing.assert_array_equal(webgl.shift_scale(np.zeros((0, 3))), np.eye(4))
+
+
+def _scene(plotter, mesh=None, shading="phong", lights=LIGHTS, **apply):
+    mesh = pv.Sphere(theta_resolution=24, phi_resolution=24) if mesh is None else mesh
+    actor = plotter.add_mesh(mesh, smooth_shading=True)
+    lm.apply(actor, MATERIAL, lights, shading=shading, **apply)
+    plotter.camera_position = [(0, -4, 2), (0, 0, 0), (0, 0, 1)]
+    plotter.render()
+    return actor
+
+
+_VEC4 = re.compile(r"lm_(\w+)\[(\d+)\]\[0\]\.xyz = \(MCVCMatrix \* vec4\(([^)]*)\)\)\.xyz;")
+_VEC3 = re.compile(r"lm_(\w+)\[(\d+)\]\[0\]\.xyz = lm_normalize\(mat3\(MCVCMatrix\) \* vec3\(([^)]*)\)\);")
+
+
+def _placed(code, mcvc):
+    """What the page computes for each light vector, with vtk.js's MCVCMatrix given."""
+    out = {}
+    for m in _VEC4.finditer(code):
+        out[(m.group(1), int(m.group(2)))] = (mcvc @ np.array([float(x) for x in m.group(3).split(",")]))[:3]
+    for m in _VEC3.finditer(code):
+        v = mcvc[:3, :3] @ np.array([float(x) for x in m.group(3).split(",")])
+        out[(m.group(1), int(m.group(2)))] = v / np.linalg.norm(v)
+    return out
+
+
+@pytest.mark.parametrize("big", [False, True])
+def test_world_lights_reach_view_coordinates_through_vtkjs_matrices(plotter, big):
+    """A mesh vtk.js shifts and scales (big) on a turned, scaled, mirrored actor: the constants times
+    the MCVCMatrix vtk.js passes (view · model · shift-scale⁻¹) give the light vectors lightmodel's
+    desktop shader gets (view · world light)."""
+    mesh = pv.Sphere(radius=60.0 if big else 1.0, center=(300.0, 0, 0) if big else (0, 0, 0))
+    actor = _scene(plotter, mesh)
+    actor.scale = (-1.5, 1.0, 2.0)
+    actor.orientation = (10, 20, 30)
+    actor.position = (1, 2, 3)
+    plotter.reset_camera()
+    plotter.render()
+    ss = webgl.shift_scale(mesh.points)
+    assert (ss != np.eye(4)).any() == big
+    (code,) = [r["replacementValue"] for r in webgl.replacements(actor, lm.lighting_of(actor))
+               if r["originalValue"] == "//VTK::Light::Impl"]
+    view = vtk_to_numpy_matrix(plotter.camera.GetViewTransformMatrix())
+    model = vtk_to_numpy_matrix(actor.GetMatrix())
+    placed = _placed(code, view @ model @ np.linalg.inv(ss))
+    point = (view @ np.append(LIGHTS[1].position, 1))[:3]
+    towards = view[:3, :3] @ -np.asarray(LIGHTS[2].direction, float)
+    np.testing.assert_allclose(placed[("pt", 0)], point, rtol=1e-6, atol=1e-6 * np.abs(point).max())
+    np.testing.assert_allclose(placed[("dir", 0)], towards / np.linalg.norm(towards), atol=1e-7)
+    # the camera headlight is a constant: no per-frame code for it, towards +z in view coordinates
+    assert ("dir", 1) not in placed
+    (arrays,) = re.findall(r"mat4 lm_dir\[2\] = mat4\[2\]\((.*)\);", code)
+    headlight = [float(x) for x in re.findall(r"mat4\(([^)]*)\)", arrays)[1].split(",")]
+    np.testing.assert_array_equal(headlight[:3], [0, 0, 1])
+
+
+def test_code_is_guarded_for_webgl2_and_safe_for_vtkjs(plotter):
+    actor = _scene(plotter)
+    reps = webgl.replacements(actor, lm.lighting_of(actor))
+    assert [r["originalValue"] for r in reps] == ["//VTK::PositionVC::Dec", "//VTK::Light::Impl",
+                                                  webgl._UNLIT]
+    for r in reps:
+        assert r["replaceAll"] is False and r["shaderType"] == "Fragment"
+        code = r["replacementValue"]
+        # vtk.js's String.replace expands '$', and its WebGL2 rewrite replaces the word 'varying'
+        assert "$" not in code and "varying" not in code
+        assert code.count(r["originalValue"]) == 1  # the tag stays for what comes after
+    assert "#if __VERSION__ >= 300" in reps[0]["replacementValue"]
+    assert "#if __VERSION__ >= 300" in reps[1]["replacementValue"]
+
+
+def test_mirrored_actor_flips_front_facing(plotter):
+    actor = _scene(plotter)
+    assert all(r["originalValue"] != "//VTK::Normal::Dec" for r in webgl.replacements(actor, lm.lighting_of(actor)))
+    actor.scale = (-1, 1, 1)
+    (mirror,) = [r for r in webgl.replacements(actor, lm.lighting_of(actor)) if r["originalValue"] == "//VTK::Normal::Dec"]
+    assert "#define gl_FrontFacing (!gl_FrontFacing)" in mirror["replacementValue"]
+
+
+@pytest.mark.parametrize("setup, reason", [
+    (dict(shading="gouraud"), "shading='gouraud'"),
+    (dict(shading="flat"), "shading='flat'"),
+    (dict(shading="gouraud", backend="numpy"), "the NumPy backend"),
+    (dict(color_space="linear"), "color_space='linear'"),
+    (dict(lights=(lm.PointLight((0, 0, 1), frame="camera"),)), "a camera-frame point or spot light"),
+])
+def test_what_stays_baked_says_why(plotter, setup, reason):
+    actor = _scene(plotter, **setup)
+    lit = lm.lighting_of(actor)
+    assert reason in webgl.why_baked(actor, lit)
+    with pytest.raises(ValueError, match="cannot be drawn live"):
+        webgl.replacements(actor, lit)
+    assert webgl.view_specific_properties(actor) is None
+
+
+def test_edges_stay_baked(plotter):
+    actor = _scene(plotter)
+    assert webgl.why_baked(actor, lm.lighting_of(actor)) is None
+    actor.prop.show_edges = True
+    assert webgl.why_baked(actor, lm.lighting_of(actor)) == "surface edges"
+
+
+def test_serialiser_sends_replacements_once_and_again_when_they_change(plotter):
+    """Deltas as trame-vtk sends them: the first push, nothing while unchanged, the new code after a
+    change in Python, an empty value once the actor is baked or plain again."""
+    actor = _scene(plotter)
+    serializer = webgl._wrap(lambda parent, mapper, mid, ctx, depth: {"id": mid, "properties": {"a": 1}})
+    first, update = SimpleNamespace(ignore_last_dependencies=True), SimpleNamespace(ignore_last_dependencies=False)
+    mid = "test-mapper"
+    try:
+        sent = serializer(actor, actor.GetMapper(), mid, first, 1)["properties"]
+        code = json.dumps(sent["viewSpecificProperties"])
+        assert "ShaderReplacements" in code and sent["a"] == 1
+        assert "viewSpecificProperties" not in serializer(actor, actor.GetMapper(), mid, update, 1)["properties"]
+        lm.apply(actor, lm.Material(diffuse="tab:blue", specular=0.6, shininess=30), LIGHTS, shading="phong")
+        again = serializer(actor, actor.GetMapper(), mid, update, 1)["properties"]["viewSpecificProperties"]
+        assert json.dumps(again) != code
+        lm.apply(actor, MATERIAL, LIGHTS, shading="gouraud")  # not carried: baked from now on
+        assert serializer(actor, actor.GetMapper(), mid, update, 1)["properties"]["viewSpecificProperties"] == {}
+        assert "viewSpecificProperties" not in serializer(actor, actor.GetMapper(), mid, update, 1)["properties"]
+    finally:
+        webgl._SENT.pop(mid, None)
+
+
+def test_plain_actor_is_serialised_as_before(plotter):
+    actor = plotter.add_mesh(pv.Sphere())
+    serializer = webgl._wrap(lambda parent, mapper, mid, ctx, depth: {"id": mid, "properties": {"a": 1}})
+    out = serializer(actor, actor.GetMapper(), "plain", SimpleNamespace(ignore_last_dependencies=True), 1)
+    assert out == {"id": "plain", "properties": {"a": 1}}
+
+
+# --------------------------------------------------------------------------- through trame
+import trame_pyvista  # noqa: E402,F401  (the notebook extra, part of the test extra)
+
+
+def _exported(plotter):
+    return json.loads(plotter.trame.export_vtksz(filename=None, format="json"))["scene"]
+
+
+def _mappers(node):
+    out = [node] if node.get("type") == "vtkMapper" else []
+    for dep in node.get("dependencies", []):
+        out += _mappers(dep)
+    return out
+
+
+def test_export_carries_live_shaders_and_baked_context_still_bakes(plotter):
+    from trame_vtk.modules.vtk.serializers import registry
+
+    import lightmodel_pyvista  # noqa: F401  (installs the export hooks)
+
+    actor = _scene(plotter)
+    export._WARNED.clear()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        (mapper,) = _mappers(_exported(plotter))
+        assert not any("lightmodel" in str(w.message) for w in caught)  # nothing baked, nothing to say
+        reps = mapper["properties"]["viewSpecificProperties"]["OpenGL"]["ShaderReplacements"]
+        assert any("lightmodel" in r["replacementValue"] for r in reps)
+        assert mapper["properties"]["colorByArrayName"] != export.BAKED_ARRAY
+        # trame's own serialiser is back in its table after the call
+        assert "_lightmodel_original" not in registry.SERIALIZERS["vtkMapper"].__dict__
+        with plotter.lightmodel.baked():
+            (baked,) = _mappers(_exported(plotter))
+        assert baked["properties"]["colorByArrayName"] == export.BAKED_ARRAY
+        assert not baked["properties"].get("viewSpecificProperties")
+        lm.apply(actor, MATERIAL, LIGHTS, shading="gouraud")
+        (gouraud,) = _mappers(_exported(plotter))
+    assert gouraud["properties"]["colorByArrayName"] == export.BAKED_ARRAY
+    (w,) = [w for w in caught if "lightmodel" in str(w.message)]
+    assert "not for shading='gouraud'" in str(w.message)
