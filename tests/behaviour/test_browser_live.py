@@ -1,0 +1,221 @@
+"""Exported vtk.js pages relight in the browser: lightmodel's shaders run in headless Chromium.
+
+``pl.export_html`` of a lightmodel actor carries lightmodel's GLSL (lightmodel.webgl); the page is
+opened offline (every request not to 127.0.0.1 aborted), its camera turned by mouse drags and by
+vtk.js's camera API, and each image compared by CIEDE2000 with the desktop lightmodel render at the
+camera the page reports. A camera light's highlight must stay where the light puts it while the
+camera turns; the same page baked (``with pl.lightmodel.baked():``) is the control that fails.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pyvista as pv
+from PIL import Image
+
+import lightmodel as lm
+from tests.support.browser import chromium, delta_e_covered, serve_directory, wait_until_drawn
+from tests.support.render import require_gl
+
+SIZE = (400, 400)
+MATERIAL = lm.Material(ambient=0.1, diffuse="tab:orange", specular=0.6, shininess=30)
+LIGHTS = (lm.AmbientLight(0.2), lm.PointLight((2, 3, 4), diffuse="white", specular="gold"),
+          lm.DirectionalLight((1, 1, -1), diffuse=(0.3, 0.4, 0.9), intensity=0.5),
+          lm.DirectionalLight((0, 0, -1), intensity=0.3, frame="camera"))
+
+#: vtk.js's camera, as the page reports it (the renderer that holds the actors)
+CAMERA_JS = """() => {
+  const r = window.global.renderWindow.getRenderers().find(x => x.getActors().length > 0);
+  const c = r.getActiveCamera();
+  return {position: c.getPosition(), focal_point: c.getFocalPoint(), up: c.getViewUp(),
+          view_angle: c.getViewAngle(), parallel: c.getParallelProjection()};
+}"""
+TURN_JS = """([az, el]) => {
+  const rw = window.global.renderWindow;
+  const c = rw.getRenderers().find(x => x.getActors().length > 0).getActiveCamera();
+  c.azimuth(az); c.elevation(el); c.orthogonalizeViewUp(); rw.render();
+}"""
+
+
+def _plotter():
+    pl = pv.Plotter(off_screen=True, window_size=SIZE)
+    pl.background_color = "black"
+    return pl
+
+
+def _scene():
+    """Four actors, one per case the vtk.js target carries, in one scene (one page for all)."""
+    pl = _plotter()
+
+    def sphere(scalars=True):
+        mesh = pv.Sphere(radius=0.9, theta_resolution=40, phi_resolution=40)
+        if scalars:
+            mesh["height"] = mesh.points[:, 2]
+        return mesh
+
+    lights = (LIGHTS[0], lm.PointLight((2, -3, 4), diffuse="white", specular="gold"), *LIGHTS[2:])
+    # world point and directional lights, a camera light, separate light colours
+    a = pl.add_mesh(sphere(scalars=False), smooth_shading=True)
+    a.position = (-1.1, 0, 1.1)
+    lm.apply(a, MATERIAL, lights, shading="phong")
+    # plain lm.apply: the drop-in default with pyvista's light kit, scalars through a colour map
+    b = pl.add_mesh(sphere(), scalars="height", cmap="viridis", smooth_shading=True, specular=0.5,
+                    show_scalar_bar=False)
+    b.position = (1.1, 0, 1.1)
+    lm.apply(b)
+    # a given material times the scalar colour
+    c = pl.add_mesh(sphere(), scalars="height", cmap="coolwarm", smooth_shading=True, show_scalar_bar=False)
+    c.position = (-1.1, 0, -1.1)
+    lm.apply(c, MATERIAL, lights, shading="phong")
+    # a mirrored, turned actor whose mesh vtk.js shifts and scales (its size is far from 1)
+    d = pl.add_mesh(pv.ParametricTorus(ringradius=30, crosssectionradius=12), smooth_shading=True)
+    d.scale = (-0.02, 0.02, 0.02)
+    d.orientation = (60, 0, 20)
+    d.position = (1.1, 0, -1.1)
+    lm.apply(d, MATERIAL, lights, shading="phong")
+    for name in list(pl.scalar_bars.keys()):  # 2D actors, drawn differently by vtk.js
+        pl.remove_scalar_bar(title=name, render=False)
+    pl.camera_position = [(0, -9, 3), (0, 0, 0), (0, 0, 1)]
+    pl.render()
+    return pl, (a, b, c, d)
+
+
+def _desktop_at(pl, cam):
+    c = pl.camera
+    c.position, c.focal_point, c.up = cam["position"], cam["focal_point"], cam["up"]
+    c.view_angle = cam["view_angle"]
+    c.parallel_projection = bool(cam["parallel"])
+    pl.renderer.ResetCameraClippingRange()
+    pl.render()
+    return pl.screenshot(return_img=True).copy()
+
+
+def _drag(page, dx, dy):
+    """A left-button drag from the middle of the view (vtk.js's trackball rotates the camera).
+
+    Drags right after the page's first frame were seen to be dropped: it is given 1.5 s first.
+    """
+    page.wait_for_timeout(1500)
+    page.mouse.move(200, 200)
+    page.wait_for_timeout(50)
+    page.mouse.down()
+    steps = 4  # each move is a frame of the page: seconds in SwiftShader on a busy machine
+    for i in range(1, steps + 1):
+        page.mouse.move(200 + dx * i / steps, 200 + dy * i / steps)
+        page.wait_for_timeout(30)
+    page.mouse.up()
+
+
+def _drag_turns(page, dx, dy, tries=3):
+    """Drag until the page's camera has turned (headless vtk.js pages drop a drag now and then)."""
+    start = page.evaluate(CAMERA_JS)["position"]
+    for _ in range(tries):
+        _drag(page, dx, dy)
+        wait_until_drawn(page)
+        if np.linalg.norm(np.subtract(page.evaluate(CAMERA_JS)["position"], start)) > 1e-3:
+            return
+    raise AssertionError(f"the page's camera did not turn after {tries} drags of ({dx}, {dy}) px")
+
+
+def _export(pl, path):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        pl.export_html(path)
+    return [str(w.message) for w in caught if "lightmodel" in str(w.message)]
+
+
+def test_page_relights_at_every_pose_like_the_desktop(tmp_path):
+    require_gl()
+    import lightmodel_pyvista  # noqa: F401  (the export hooks)
+
+    pl, actors = _scene()
+    try:
+        assert all(lm.lighting_of(a).backend == "shader" for a in actors)
+        assert not _export(pl, tmp_path / "live.html")  # carried live: nothing baked, no warning
+        with pl.lightmodel.baked():
+            _export(pl, tmp_path / "baked.html")
+        results = []
+        with chromium() as browser, serve_directory(tmp_path) as base:
+            page = browser.page(*SIZE)
+            page.goto(f"{base}/live.html")
+            wait_until_drawn(page)
+            poses = [None, ("api", (35, 0)), ("api", (-20, -15)), ("api", (-40, 10)), ("drag", (160, 0)),
+                     ("drag", (-150, 40))]
+            for k, pose in enumerate(poses):
+                if pose is not None:
+                    how, (a, b) = pose
+                    if how == "api":
+                        page.evaluate(TURN_JS, [a, b])
+                    else:  # each drag on a freshly opened page (after a drag, later ones were seen dropped)
+                        page.goto(f"{base}/live.html")
+                        wait_until_drawn(page)
+                        _drag_turns(page, a, b)
+                img = wait_until_drawn(page)
+                cam = page.evaluate(CAMERA_JS)
+                desktop = _desktop_at(pl, cam)
+                stats = delta_e_covered(desktop, img)
+                Image.fromarray(img).save(tmp_path / f"browser_{k}.png")
+                Image.fromarray(desktop).save(tmp_path / f"desktop_{k}.png")
+                results.append((pose, cam["position"], stats))
+            # the control: the baked page at the last pose is far from the desktop
+            page.goto(f"{base}/baked.html")
+            wait_until_drawn(page)
+            page.evaluate(TURN_JS, [35, 0])
+            baked = delta_e_covered(_desktop_at(pl, page.evaluate(CAMERA_JS)), wait_until_drawn(page))
+            blocked = list(browser.blocked)
+    finally:
+        pl.close()
+    for pose, position, stats in results:
+        print(f"{pose} camera {np.round(position, 3).tolist()}: {stats}")
+    sizes = {n: (tmp_path / f"{n}.html").stat().st_size for n in ("live", "baked")}
+    print(f"baked page, turned 35 degrees: {baked}; page sizes {sizes} ({tmp_path})")
+    positions = np.array([p for _, p, _ in results])
+    gaps = np.linalg.norm(positions[:, None] - positions[None], axis=-1) + np.eye(len(positions))
+    assert gaps.min() > 0.01 * np.linalg.norm(positions[0])  # six different cameras
+    for pose, _, stats in results:
+        assert stats["pixels"] > 30000, (pose, stats)
+        assert stats["mean"] < 1.0 and stats["p95"] < 3.0, (pose, stats)
+    assert baked["mean"] > 2.0  # the comparison sees lighting that does not follow the camera
+    assert all(not url.startswith("http://127.0.0.1") for url in blocked)  # only the web was refused
+
+
+def _highlight(img):
+    """Centroid (x, y) of the brightest pixels: the specular highlight."""
+    lum = img.astype(float).mean(axis=-1)
+    ys, xs = np.nonzero(lum >= lum.max() - 8)
+    return np.array([xs.mean(), ys.mean()])
+
+
+def test_camera_light_highlight_stays_put_while_the_camera_turns(tmp_path):
+    """A headlight's highlight on a sphere stays at the sphere's middle in the live page; in the
+    baked page (the control) it turns with the surface."""
+    require_gl()
+    import lightmodel_pyvista  # noqa: F401
+
+    pl = _plotter()
+    try:
+        actor = pl.add_mesh(pv.Sphere(theta_resolution=80, phi_resolution=80), smooth_shading=True)
+        lm.apply(actor, lm.Material(ambient=0.05, diffuse=0.5, specular=1.0, shininess=60),
+                 [lm.DirectionalLight((0, 0, -1), frame="camera")], shading="phong")
+        pl.camera_position = [(0, -4, 0), (0, 0, 0), (0, 0, 1)]
+        pl.render()
+        assert not _export(pl, tmp_path / "live.html")
+        with pl.lightmodel.baked():  # keeps forcing the bake
+            _export(pl, tmp_path / "baked.html")
+    finally:
+        pl.close()
+    moved = {}
+    with chromium() as browser, serve_directory(tmp_path) as base:
+        for name in ("live", "baked"):
+            page = browser.page(*SIZE)
+            page.goto(f"{base}/{name}.html")
+            before = _highlight(wait_until_drawn(page))
+            _drag_turns(page, 160, 0)
+            after = _highlight(wait_until_drawn(page))
+            moved[name] = float(np.linalg.norm(after - before))
+    sizes = {n: (tmp_path / f"{n}.html").stat().st_size for n in ("live", "baked")}
+    print(f"highlight moved by a 160 px drag: {moved}; page sizes {sizes} ({tmp_path})")
+    assert moved["live"] < 3.0
+    assert moved["baked"] > 20.0  # the test sees a highlight that turns with the surface
