@@ -910,3 +910,19 @@ def glsl(material: Material, lights: Light | Sequence[Light], shading: str = "ph
                 blocks.append(f"// ---- {r.tag} ({when} VTK)\n{r.code}")
         out[stage] = "\n\n".join(blocks)
     return out
+
+
+def render_template(name: str, key: VariantKey, subs: Mapping[str, object]) -> str:
+    """Template ``name`` of ``lightmodel/glsl`` for a variant, as :func:`assemble` makes each replacement.
+
+    ``${lights}`` is the variant's light blocks and ``${mode}`` its shading; ``subs`` fills the other
+    names. Chunks are included and the conditionals on the key's :func:`defines` evaluated. For other
+    targets of the same templates (vtk.js pages: :mod:`lightmodel.webgl`).
+    """
+    defs = defines(key)
+    return _resolve(_expand(name, {"lights": _lights_code(key, defs), "mode": key.shading, **subs}), defs)
+
+
+def declared(uniform: Uniform, key: VariantKey) -> bool:
+    """Whether a variant declares ``uniform`` (its ``when`` holds for the key's :func:`defines`)."""
+    return not uniform.when or _evaluate(uniform.when, defines(key))

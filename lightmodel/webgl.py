@@ -212,12 +212,11 @@ def _used_lights(impl: Any) -> list[Any]:
 
 def _constants(key: Any, values: Mapping[str, Any], mirror: bool, parallel: bool) -> str:
     """The values of the variant's static uniforms, as GLSL constants."""
-    from .variants import UNIFORMS, _evaluate, defines
+    from .variants import UNIFORMS, declared
 
-    defs = defines(key)
     lines = [f"const int lm_mirror = {1 if mirror else 0};", f"const int lm_parallel = {1 if parallel else 0};"]
     for u in UNIFORMS:
-        if u.per_render or u.type == "mat4[]" or (u.when and not _evaluate(u.when, defs)):
+        if u.per_render or u.type == "mat4[]" or not declared(u, key):
             continue
         v = values[u.name]
         if u.type == "vec3":
@@ -290,7 +289,7 @@ def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
         When :func:`why_baked` gives a reason.
     """
     from .transforms import vtk_to_numpy_matrix
-    from .variants import _expand, _lights_code, _resolve, defines, plan
+    from .variants import defines, plan, render_template
 
     reason = why_baked(actor, lit)
     if reason is not None:
@@ -311,20 +310,18 @@ def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
         "defines": "\n".join(f"#define {n} {v}" for n, v in defs.items()),
         "constants": _constants(key, values, mirror, bool(camera.GetParallelProjection())),
         "arrays": _arrays(key, values, used, to_vbo),
-        "lights": _lights_code(key, defs),
-        "mode": key.shading,
         "scalar_colour": scalar_colour,
     }
     parts: list[tuple[str, str, str, bool]] = [
-        ("Fragment", "//VTK::PositionVC::Dec", _expand("vtkjs_dec_fs", subs), True),
-        ("Fragment", "//VTK::Light::Impl", _expand("vtkjs_phong_fs", subs), False),
+        ("Fragment", "//VTK::PositionVC::Dec", render_template("vtkjs_dec_fs", key, subs), True),
+        ("Fragment", "//VTK::Light::Impl", render_template("vtkjs_phong_fs", key, subs), False),
         ("Fragment", _UNLIT, f"{_UNLIT}\n#define LM_UNLIT 1", False),
     ]
     if mirror:
-        parts.insert(1, ("Fragment", "//VTK::Normal::Dec", _expand("vtkjs_mirror_fs", subs), True))
+        parts.insert(1, ("Fragment", "//VTK::Normal::Dec", render_template("vtkjs_mirror_fs", key, subs), True))
     out = []
     for stage, tag, code, first in parts:
-        code = _resolve(code, defs).rstrip("\n")
+        code = code.rstrip("\n")
         if "$" in code or "varying" in code:  # vtk.js's String.replace and its WebGL2 rewrite
             raise ValueError("lightmodel's vtk.js shader code must not contain '$' or 'varying'")
         out.append({"shaderType": stage, "originalValue": tag, "replacementValue": code,
