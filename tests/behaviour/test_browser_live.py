@@ -108,10 +108,16 @@ def _drag(page, dx, dy):
     page.mouse.up()
 
 
-def _drag_turns(page, dx, dy, tries=3):
-    """Drag until the page's camera has turned (headless vtk.js pages drop a drag now and then)."""
-    start = page.evaluate(CAMERA_JS)["position"]
+def _drag_turns(page, url, dx, dy, tries=4):
+    """Open ``url`` and drag until the page's camera has turned.
+
+    Headless vtk.js pages were seen to drop a drag (most often on a page that had already taken
+    one): each try opens the page afresh, so every try starts from the exported camera.
+    """
     for _ in range(tries):
+        page.goto(url)
+        wait_until_drawn(page)
+        start = page.evaluate(CAMERA_JS)["position"]
         _drag(page, dx, dy)
         wait_until_drawn(page)
         if np.linalg.norm(np.subtract(page.evaluate(CAMERA_JS)["position"], start)) > 1e-3:
@@ -148,10 +154,8 @@ def test_page_relights_at_every_pose_like_the_desktop(tmp_path):
                     how, (a, b) = pose
                     if how == "api":
                         page.evaluate(TURN_JS, [a, b])
-                    else:  # each drag on a freshly opened page (after a drag, later ones were seen dropped)
-                        page.goto(f"{base}/live.html")
-                        wait_until_drawn(page)
-                        _drag_turns(page, a, b)
+                    else:
+                        _drag_turns(page, f"{base}/live.html", a, b)
                 img = wait_until_drawn(page)
                 cam = page.evaluate(CAMERA_JS)
                 desktop = _desktop_at(pl, cam)
@@ -212,7 +216,7 @@ def test_camera_light_highlight_stays_put_while_the_camera_turns(tmp_path):
             page = browser.page(*SIZE)
             page.goto(f"{base}/{name}.html")
             before = _highlight(wait_until_drawn(page))
-            _drag_turns(page, 160, 0)
+            _drag_turns(page, f"{base}/{name}.html", 160, 0)
             after = _highlight(wait_until_drawn(page))
             moved[name] = float(np.linalg.norm(after - before))
     sizes = {n: (tmp_path / f"{n}.html").stat().st_size for n in ("live", "baked")}
