@@ -67,6 +67,12 @@ __all__ = ["why_baked", "replacements", "shift_scale", "serializing", "VTKJS_SHA
 #: The shading modes the vtk.js target draws live.
 VTKJS_SHADINGS = ("vtk", "phong")
 
+#: The light loop style in vtk.js pages. Measured in headless Chromium (SwiftShader, 400x400, four
+#: Phong actors with 3 lights each, 7 interleaved rounds of 5 frames, same run as vtk.js's own
+#: lighting): unrolled 1.43x vtk.js's frame time (bootstrap 95 % interval 1.24-1.77), the
+#: fixed-count loop over local light arrays 2.67x (2.44-4.48).
+LOOP = "unrolled"
+
 #: vtk.js's unlit colour line (no light on, lighting off): its lighting code is skipped there.
 _UNLIT = "gl_FragData[0] = vec4(ambientColor * ambient + diffuseColor * diffuse, opacity);"
 
@@ -206,7 +212,7 @@ def _has_textures(prop: Any) -> bool:
 def _used_lights(impl: Any) -> list[Any]:
     from .variants import plan
 
-    return plan(impl.material, impl.lights, impl.key.shading, loop=impl.key.loop, color_space=impl.color_space,
+    return plan(impl.material, impl.lights, impl.key.shading, loop=LOOP, color_space=impl.color_space,
                 vtk_material=impl.key.vtk_material)[2]
 
 
@@ -295,7 +301,7 @@ def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
     if reason is not None:
         raise ValueError(f"this actor cannot be drawn live by vtk.js: {reason}")
     impl = lit.implementation
-    key, values, used = plan(impl.material, impl.lights, impl.key.shading, loop=impl.key.loop,
+    key, values, used = plan(impl.material, impl.lights, impl.key.shading, loop=LOOP,
                              color_space=impl.color_space, vtk_material=impl.key.vtk_material)
     defs = defines(key)
     model = vtk_to_numpy_matrix(actor.GetMatrix())
