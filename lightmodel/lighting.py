@@ -25,34 +25,43 @@ failed second :func:`apply` keeps the lighting that was there.
 
 A renderer ``StartEvent`` observer follows VTK's state on every render where
 :func:`apply` was told to (``material=None``, ``lights=None``,
-``shading="vtk"``): the property, the renderer's lights (switched, added,
-removed), the property's interpolation. It also notices an actor that left its
-renderer (``pl.remove_actor``, ``pl.clear``) and takes lightmodel off it.
+``shading="vtk"``): the property and the backface property (created or changed
+at any time), the renderer's lights (switched, added, removed), shadows, the
+property's interpolation, and a change of kind (an actor switched to PBR is
+left to VTK, and taken back when it leaves PBR).
+
+Leaving the renderer
+--------------------
+The moment a lit prop leaves the renderer it was lit in (``pl.remove_actor``,
+``pl.clear``, ``pl.close``, also for a plotter that never rendered, or
+``renderer.RemoveActor``), everything lightmodel made for it is released, as
+by :func:`remove`: a ``ModifiedEvent`` observer on the renderer's prop
+collection (which pyvista's ``close`` does not remove first, as it does the
+renderer's own observers) notices it; the observer holds only the prop's
+address, so it keeps nothing alive. :func:`lighting_of` then answers None, and
+an actor added back (``pl.add_actor``) is drawn by VTK's own lighting until
+:func:`apply` is called again.
 """
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Sequence
 from typing import Any
 
 import vtk
 
 from .backends import BackendUnavailable, VtkBackend
-from .bindings import bind, lighting_of, unbind
+from .bindings import bind, bound, key, lighting_of, unbind
 from .options import BACKENDS, COLOR_SPACES, SHADINGS, Backend, ColorSpace, Shading, check_choice
 from .plumbing import holds, plotter_of, renderer_of
 from .scene import Light, Material, as_lights, as_material
+from .userwarn import warn
 
 __all__ = ["apply", "remove", "Lighting", "lighting_of", "SHADINGS", "BACKENDS", "COLOR_SPACES"]
 
 _VTK_FLAT, _VTK_PBR = 0, 3
 
 _WARNED: set[str] = set()
-
-
-def _key(actor: Any) -> str:
-    return actor.GetAddressAsString("vtkObject")
 
 
 def _check_actor(actor: Any) -> None:
@@ -73,7 +82,23 @@ def _warn(message: str, *, once: bool = False) -> None:
         if message in _WARNED:
             return
         _WARNED.add(message)
-    warnings.warn(message, RuntimeWarning, stacklevel=3)
+    warn(message, RuntimeWarning)
+
+
+def _watch_props(renderer: vtk.vtkRenderer, address: str) -> tuple[Any, int]:
+    """Observe ``renderer``'s prop collection: the prop at ``address`` leaving it is released at once.
+
+    The callback holds the address only (no prop, renderer or Lighting), so the
+    observer keeps nothing alive.
+    """
+    props = renderer.GetViewProps()
+
+    def on_change(_obj: Any, _event: str) -> None:
+        lit = bound(address)
+        if lit is not None and not holds(lit.renderer, lit.actor):
+            lit._left_renderer()
+
+    return props, props.AddObserver(vtk.vtkCommand.ModifiedEvent, on_change)
 
 
 class Lighting:
@@ -115,6 +140,9 @@ class Lighting:
         self.user_mapper = actor.GetMapper() if hasattr(actor, "GetMapper") else None
         self._impl: Any = None
         self._observer: int | None = None
+        self._watch: tuple[Any, int] | None = None
+        self._kind: str | None = None
+        self._state: tuple = ()
         self._settings: tuple | None = None
         self.material: Material | None = None
         self.lights: tuple[Light, ...] = ()
@@ -173,10 +201,28 @@ class Lighting:
     def _impl_name(self) -> str | None:
         return None if self._impl is None else self._impl.name
 
+    def _vtk_state(self) -> tuple:
+        """What VTK draws with besides the front property and the lights: the backface
+        property's material (None without one) and whether shadows are on."""
+        from . import convert
+
+        back = self.actor.GetBackfaceProperty() if isinstance(self.actor, vtk.vtkActor) else None
+        b = None if back is None else convert.material_from_property(back, scalars=convert.scalars_shown(self.actor))
+        return b, self._lights is None and _shadows_on(self.renderer)
+
     def _on_render(self, _obj: Any, _event: str) -> None:
         # Runs before the backend's own StartEvent observer (higher priority).
         if not holds(self.renderer, self.actor):
             self._left_renderer()
+            return
+        from .backends.shader import unsupported_kind
+
+        if unsupported_kind(self.actor) != self._kind and self._settings is not None:
+            # switched to or from a kind left to VTK (a PBR interpolation): start again with the settings
+            if self._impl is not None:
+                self._impl.detach()
+                self._impl = None
+            self._configure(*self._settings)
             return
         if self._impl is None or self._impl.name == "vtk":
             return
@@ -185,7 +231,8 @@ class Lighting:
             return
         material, lights = self._resolve()
         shading = self._drawn_shading(self._impl.name)
-        if (material, lights, shading) != (self.material, self.lights, self._impl_shading):
+        state = self._vtk_state()
+        if (material, lights, shading, state) != (self.material, self.lights, self._impl_shading, self._state):
             self.material, self.lights = material, lights
             self._update_impl(shading)
 
@@ -210,6 +257,7 @@ class Lighting:
             kw["shadow_index"] = self._shadow_index()
         try:
             self._impl.update(self.material, self.lights, shading, **kw)
+            self._state = self._vtk_state()
         except BackendUnavailable as exc:
             if self._impl.name != "shader" or self.requested_backend != "auto":
                 raise
@@ -226,7 +274,8 @@ class Lighting:
         """Attach the backend the settings ask for (``self._impl`` set only when attached)."""
         from .backends.shader import ShaderBackend, unsupported_kind
 
-        kind = unsupported_kind(self.actor)
+        kind = self._kind = unsupported_kind(self.actor)
+        self._state = self._vtk_state()
         if kind is not None:
             _warn(f"lightmodel: {kind} is drawn by VTK's own lighting, unchanged", once=True)
             self._attach("vtk", VtkBackend, kind)
@@ -329,6 +378,8 @@ class Lighting:
         self.tolerance = tolerance
         from .backends.shader import unsupported_kind
 
+        if self._observer is None:
+            self._observer = self.renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render, 10.0)
         if unsupported_kind(self.actor) is not None:
             self.shading = shading
             if self._impl is not None:
@@ -343,8 +394,6 @@ class Lighting:
             shading = choose_shading(self.actor, self.material, self.lights, tolerance,
                                      backend="numpy" if backend == "numpy" else "shader")
         self.shading = shading
-        if self._observer is None:
-            self._observer = self.renderer.AddObserver(vtk.vtkCommand.StartEvent, self._on_render, 10.0)
         if not restart and self._impl is not None and self._impl.name != "vtk":
             self._update_impl(self._drawn_shading(self._impl.name))
             return
@@ -370,15 +419,27 @@ class Lighting:
         """Put the lighting back after :meth:`suspend`, with the settings it had."""
         if self._impl is None and self._settings is not None:
             self.configure(*self._settings)
-            bind(self.actor, self)
+            self._bind()
 
     def remove(self) -> None:
         """Restore VTK's own rendering of the actor (same as :func:`remove`)."""
+        unbind(self.actor, self)  # first: what detaching does to the renderer's props finds nothing to do
+        self._unwatch()
         self.suspend()
-        unbind(self.actor, self)
+
+    def _bind(self) -> None:
+        bind(self.actor, self)
+        if self._watch is None:
+            self._watch = _watch_props(self.renderer, key(self.actor))
+
+    def _unwatch(self) -> None:
+        if self._watch is not None:
+            props, tag = self._watch
+            props.RemoveObserver(tag)
+            self._watch = None
 
     def __repr__(self) -> str:
-        return (f"<lightmodel.Lighting on {type(self.actor).__name__} {_key(self.actor)}: shading={self.shading!r}, "
+        return (f"<lightmodel.Lighting on {type(self.actor).__name__} {key(self.actor)}: shading={self.shading!r}, "
                 f"backend={self.backend!r}>")
 
 
@@ -427,7 +488,8 @@ def apply(actor: Any, material: Material | None = None, lights: Light | Sequence
         (or leaves VTK's rendering where that cannot draw the actor), and the
         window is rendered again, so no frame is left black or unlit.
     renderer : vtkRenderer, optional
-        Where the actor is; found among open pyvista plotters by default.
+        Where the actor is (it must hold it, else ``ValueError``); found among
+        open pyvista plotters by default.
     tolerance : float, optional
         Accepted error in CIEDE2000 for ``shading="auto"`` (default 1, about a
         just-noticeable difference).
@@ -443,13 +505,27 @@ def apply(actor: Any, material: Material | None = None, lights: Light | Sequence
     -------
     Lighting
         Calling :func:`apply` again on the same actor updates it in place.
+        :func:`lighting_of` returns it for as long as the actor stays in its
+        renderer (the return value need not be kept). When the actor leaves
+        (``pl.remove_actor``, ``pl.clear``, ``pl.close``) everything lightmodel
+        made for it is released at once, as by :func:`remove`; an actor added
+        back with ``pl.add_actor`` is drawn by VTK until :func:`apply` is
+        called again.
+
+    Notes
+    -----
+    The first successful call installs lightmodel's export hooks
+    (:func:`lightmodel.export.install_export_hooks`): ``pl.export_gltf``,
+    ``export_html`` and trame's vtk.js views then show lightmodel actors with
+    their lighting baked into colours. Importing lightmodel installs nothing.
 
     Raises
     ------
     TypeError, ValueError
         For an actor that is not a VTK actor, an unknown shading or backend, a
-        material or lights of the wrong type; before any rendering. A failed
-        call leaves everything as it was.
+        material or lights of the wrong type, a ``renderer`` that does not
+        hold the actor; before any rendering. A failed call leaves everything
+        as it was.
 
     Examples
     --------
@@ -481,13 +557,23 @@ def apply(actor: Any, material: Material | None = None, lights: Light | Sequence
         renderer = renderer_of(actor)
     elif not isinstance(renderer, vtk.vtkRenderer):
         raise TypeError(f"renderer must be a vtkRenderer, got {renderer!r}")
+    elif not holds(renderer, actor):
+        raise ValueError(f"renderer={renderer.GetAddressAsString('vtkObject')} does not hold the actor "
+                         f"{type(actor).__name__} {key(actor)}: add it there first, or leave renderer= out to "
+                         "find the plotter that holds it")
     existing = lighting_of(actor)
+    if existing is not None and existing.renderer is not renderer:
+        existing.remove()  # lit in another renderer before: start afresh in this one
+        existing = None
     if existing is not None:
         existing.configure(given_material, given_lights, shading, backend, tolerance, color_space=color_space)
         return existing
     lit = Lighting(actor, renderer, given_material, given_lights, shading, backend, tolerance,
                    color_space=color_space)
-    bind(actor, lit)
+    lit._bind()
+    from .export import install_export_hooks
+
+    install_export_hooks()  # the first successful apply: exports from here on bake lightmodel actors
     return lit
 
 

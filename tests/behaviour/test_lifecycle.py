@@ -18,7 +18,7 @@ import pytest
 import pyvista as pv
 
 import lightmodel as lm
-from tests.support.render import offscreen_plotter
+from tests.support.render import grab, offscreen_plotter
 
 MAT = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
 LIGHTS = [lm.AmbientLight(0.2), lm.PointLight((2.0, 3.0, 4.0))]
@@ -234,4 +234,126 @@ def test_a_link_failure_moves_the_actor_and_lighting_of_says_where(broken_fragme
     assert lm.lighting_of(actor) is lit and lit.backend == "numpy"
     img = pl.screenshot(return_img=True)
     assert img.mean() > 5
+    pl.close()
+
+
+# --------------------------------------------------------------------------- leaving the renderer
+def _numpy_or_shader_actor(pl, backend):
+    mesh = pv.Sphere(theta_resolution=12, phi_resolution=12)
+    mesh["z"] = mesh.points[:, 2]
+    actor = pl.add_mesh(mesh, scalars="z", smooth_shading=True)
+    lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend=backend)
+    return actor
+
+
+@pytest.mark.parametrize("backend", ["shader", "numpy"])
+@pytest.mark.parametrize("how", ["remove_actor", "clear", "RemoveActor"])
+def test_leaving_the_renderer_releases_at_once_without_a_render(backend, how):
+    """No render after the removal: the observers, the back-face actor and the binding are gone at once."""
+    from lightmodel.bindings import bound, key
+
+    pl = offscreen_plotter((64, 64))
+    mesh = pv.Sphere(theta_resolution=12, phi_resolution=12)
+    actor = pl.add_mesh(mesh, smooth_shading=True)
+    if backend == "numpy":
+        pl.render()  # whether it rendered before or not makes no difference; test both backends' paths
+    empty = {"renderer": observers(pl.renderer), "window": observers(pl.ren_win),
+             "props": observers(pl.renderer.GetViewProps())}
+    user_prop, user_mapper = actor.GetProperty(), actor.GetMapper()
+    lit = lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend=backend)
+    address = key(actor)
+    assert observers(pl.renderer.GetViewProps()) == empty["props"] + 1
+    {"remove_actor": lambda: pl.remove_actor(actor), "clear": pl.clear,
+     "RemoveActor": lambda: pl.renderer.RemoveActor(actor)}[how]()
+    assert bound(address) is None and lm.lighting_of(actor) is None and lit.backend is None
+    assert pl.renderer.GetActors().GetNumberOfItems() == 0  # no back-face actor left
+    assert observers(pl.renderer) == empty["renderer"]
+    assert observers(pl.ren_win) == empty["window"]
+    assert observers(pl.renderer.GetViewProps()) == empty["props"]
+    assert actor.GetProperty() is user_prop and actor.GetMapper() is user_mapper
+    assert actor.GetShaderProperty().GetFragmentCustomUniforms().GetNumberOfUniforms() == 0
+    assert not {k: v for k, v in getattr(actor, "_shader_replacements", {}).items() if v}
+    pl.close()
+
+
+@pytest.mark.parametrize("backend", ["shader", "numpy", "vtk"])
+@pytest.mark.parametrize("rendered", [True, False])
+def test_closing_frees_the_binding_and_every_vtk_object(backend, rendered):
+    """pl.close, rendered or never: nothing of lightmodel's is referenced; the actor itself is deleted."""
+    from lightmodel.bindings import bound, key
+
+    gc.collect()
+    pl = offscreen_plotter((64, 64))
+    if backend == "vtk":
+        actor = pl.add_text("lightmodel")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            lm.apply(actor)
+    else:
+        actor = _numpy_or_shader_actor(pl, backend)
+    assert lm.lighting_of(actor).backend == backend  # the return value was not kept
+    if rendered:
+        pl.screenshot(return_img=True)
+    address = key(actor)
+    deleted = []
+    actor.AddObserver("DeleteEvent", lambda *_: deleted.append(True))
+    pl.close()
+    assert bound(address) is None
+    del actor, pl
+    gc.collect()
+    assert deleted == [True]
+
+
+def test_an_actor_added_back_is_drawn_by_vtk_until_applied_again():
+    """The decision: removal is lm.remove. Added back, VTK draws it (pixel for pixel) and lighting_of is None."""
+    pl = offscreen_plotter((64, 64))
+    actor = pl.add_mesh(pv.Sphere(theta_resolution=12, phi_resolution=12), smooth_shading=True, specular=0.5)
+    vtk_image = pl.screenshot(return_img=True)
+    lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend="numpy")
+    lit_image = grab(pl)
+    assert not np.array_equal(lit_image, vtk_image)
+    pl.remove_actor(actor)
+    pl.add_actor(actor)
+    assert lm.lighting_of(actor) is None
+    assert np.array_equal(grab(pl), vtk_image)
+    lm.apply(actor, MAT, LIGHTS, shading="gouraud", backend="numpy")
+    assert np.array_equal(grab(pl), lit_image)
+    pl.close()
+
+
+def test_lighting_of_answers_without_the_return_value_for_every_kind():
+    """Strongly held while the prop is in its renderer: shader, NumPy, and the kinds left to VTK."""
+    pl = offscreen_plotter((64, 64))
+    kinds = {
+        "shader": pl.add_mesh(pv.Sphere(theta_resolution=8, phi_resolution=8)),
+        "numpy": pl.add_mesh(pv.Cube(center=(2, 0, 0))),
+        "vtk": pl.add_mesh(pv.Sphere(center=(4, 0, 0)), pbr=True),
+        "text": pl.add_text("a label"),
+    }
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for kind, prop in kinds.items():
+            lm.apply(prop, backend="numpy" if kind == "numpy" else "auto")
+    gc.collect()
+    assert {k: lm.lighting_of(p).backend for k, p in kinds.items()} == {
+        "shader": "shader", "numpy": "numpy", "vtk": "vtk", "text": "vtk"}
+    pl.screenshot(return_img=True)
+    pl.remove_actor(kinds["text"])
+    assert lm.lighting_of(kinds["text"]) is None and lm.lighting_of(kinds["vtk"]).backend == "vtk"
+    pl.close()
+
+
+def test_renderer_must_hold_the_actor():
+    """renderer= another viewport: ValueError naming both, and nothing changed."""
+    pl = offscreen_plotter((64, 64), shape=(1, 2))
+    pl.subplot(0, 0)
+    actor = pl.add_mesh(pv.Sphere(theta_resolution=8, phi_resolution=8))
+    other = pl.renderers[1]
+    before, other_observers = state(pl, actor), observers(other)
+    with pytest.raises(ValueError, match="does not hold the actor") as info:
+        lm.apply(actor, renderer=other)
+    assert other.GetAddressAsString("vtkObject") in str(info.value)
+    assert actor.GetAddressAsString("vtkObject") in str(info.value)
+    assert state(pl, actor) == before and observers(other) == other_observers
+    assert lm.lighting_of(lm.apply(actor, renderer=pl.renderers[0]).actor).renderer is pl.renderers[0]
     pl.close()
