@@ -52,10 +52,3 @@ __all__ = [
 ]
 
 __version__ = "0.1.0"
-
-# Wherever pyvista or trame serialise a scene for another viewer (glTF, vtk.js pages, the
-# client-side notebook backends), lightmodel actors are baked into colours: the hooks act on
-# lightmodel actors only, and scenes without any are serialised exactly as before.
-from .export import install_export_hooks as _install_export_hooks  # noqa: E402
-
-_install_export_hooks()

@@ -106,7 +106,6 @@ frame at the place VTK last left it (``GetTransformedPosition``).
 
 from __future__ import annotations
 
-import warnings
 import weakref
 from typing import Any
 
@@ -134,7 +133,9 @@ ADD_MESH_MATERIAL_KEYWORDS = ("color", "ambient", "diffuse", "specular", "specul
 
 def _warn_once(message: str) -> None:
     # The default warnings filter shows a given message once per call site.
-    warnings.warn(message, UserWarning, stacklevel=3)
+    from .userwarn import warn
+
+    warn(message, UserWarning)
 
 
 # --------------------------------------------------------------------------- materials

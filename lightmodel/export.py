@@ -81,13 +81,14 @@ import functools
 import json
 import os
 import sys
-import warnings
 import weakref
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from types import ModuleType
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+
+from .userwarn import warn
 
 if TYPE_CHECKING:
     from importlib.abc import Loader
@@ -125,13 +126,9 @@ def warn_baking(what: str) -> None:
     _WARNED.add(what)
     detail = ("re-baked at every update from Python; the highlights stay put while the browser turns the camera"
               if what == VTKJS else "frozen for this camera")
-    warnings.warn(
-        f"lightmodel: {what} carries colours, not shaders: lightmodel actors are shown with their current "
-        f"lighting baked into per-vertex colours ({detail}); the server modes (jupyter_backend='trame' or "
-        "'server') keep lightmodel's shaders",
-        UserWarning,
-        stacklevel=3,
-    )
+    warn(f"lightmodel: {what} carries colours, not shaders: lightmodel actors are shown with their current "
+         f"lighting baked into per-vertex colours ({detail}); the server modes (jupyter_backend='trame' or "
+         "'server') keep lightmodel's shaders", UserWarning)
 
 
 def _mapped_point_colors(actor: Any, data: Any) -> np.ndarray | None:
@@ -478,8 +475,20 @@ def current_colors(actor: Any) -> np.ndarray:
         lit.resume()
 
 
-# The methods the hooks replaced, by "module.Class.method": put back by uninstall_export_hooks.
-_ORIGINALS: dict[str, Any] = {}
+class _Hook:
+    """One method lightmodel wrapped: where, what it replaced, and whether the wrapper bakes."""
+
+    def __init__(self, owner: type, name: str, original: Any) -> None:
+        self.owner, self.name, self.original = owner, name, original
+        self.active = True
+        self.wrapper: Any = None
+
+
+# The methods the hooks wrapped, by "module.Class.method" (uninstall_export_hooks puts them back, or
+# turns a wrapper another plugin wrapped in its turn into a pass-through).
+_HOOKS: dict[str, _Hook] = {}
+_GLTF = "pyvista.plotting.plotter.BasePlotter.export_gltf"
+_INSTALLED = False
 
 
 def export_gltf(plotter: Any, filename: str | os.PathLike[str], *, unlit: bool = True, **kwargs: Any) -> Any:
@@ -518,7 +527,8 @@ def export_gltf(plotter: Any, filename: str | os.PathLike[str], *, unlit: bool =
     """
     import pyvista as pv
 
-    export = _ORIGINALS.get("export_gltf") or pv.BasePlotter.export_gltf
+    hook = _HOOKS.get(_GLTF)
+    export = hook.original if hook is not None else pv.BasePlotter.export_gltf
     if not lightmodel_actors(plotter):
         return export(plotter, filename, **kwargs)
     warn_baking("glTF export")
@@ -532,8 +542,7 @@ def export_gltf(plotter: Any, filename: str | os.PathLike[str], *, unlit: bool =
 def _baking_call(original: Callable[..., Any], scene_of: Callable[..., Any], what: str) -> Callable[..., Any]:
     """``original`` with the lightmodel actors of ``scene_of(*args)`` baked for the call."""
 
-    @functools.wraps(original)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
+    def bake(*args: Any, **kwargs: Any) -> Any:
         scene = scene_of(*args)
         if scene is None or not lightmodel_actors(scene):
             return original(*args, **kwargs)
@@ -541,34 +550,44 @@ def _baking_call(original: Callable[..., Any], scene_of: Callable[..., Any], wha
         with baked_plotter(scene):
             return original(*args, **kwargs)
 
-    wrapper.__dict__["_lightmodel_original"] = original  # what uninstalling puts back
-    return wrapper
+    return bake
 
 
-def _hook(owner: type, name: str, replacement: Callable[..., Any]) -> None:
+def _hook(owner: type, name: str, make: Callable[[Callable[..., Any]], Callable[..., Any]]) -> None:
+    """Wrap ``owner.name`` with ``make(original)``, once; a wrapper left as a pass-through bakes again."""
     key = f"{owner.__module__}.{owner.__qualname__}.{name}"
-    if key not in _ORIGINALS:
-        _ORIGINALS[key] = (owner, name, owner.__dict__[name])
-        setattr(owner, name, replacement)
+    hook = _HOOKS.get(key)
+    if hook is not None:
+        hook.active = True
+        return
+    original = owner.__dict__[name]
+    hook = _HOOKS[key] = _Hook(owner, name, original)
+    baking = make(original)
+
+    @functools.wraps(original)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        if not hook.active:  # uninstalled while another plugin's wrapper still calls this one
+            return original(*args, **kwargs)
+        return baking(*args, **kwargs)
+
+    wrapper.__dict__["_lightmodel_original"] = original
+    hook.wrapper = wrapper
+    setattr(owner, name, wrapper)
 
 
 def _install_gltf_hook() -> None:
     import pyvista as pv
 
-    original = pv.BasePlotter.export_gltf
+    def make(original: Callable[..., Any]) -> Callable[..., Any]:
+        def gltf(self: Any, filename: str | os.PathLike[str], *args: Any, unlit: bool = True, **kwargs: Any) -> Any:
+            if args:  # pyvista's positional inline_data, rotate_scene, save_normals
+                kwargs.update(zip(("inline_data", "rotate_scene", "save_normals"), args))
+            return export_gltf(self, filename, unlit=unlit, **kwargs)
 
-    @functools.wraps(original)
-    def gltf(self: Any, filename: str | os.PathLike[str], *args: Any, unlit: bool = True, **kwargs: Any) -> Any:
-        if args:  # pyvista's positional inline_data, rotate_scene, save_normals
-            kwargs.update(zip(("inline_data", "rotate_scene", "save_normals"), args))
-        return export_gltf(self, filename, unlit=unlit, **kwargs)
+        return gltf
 
-    gltf.__dict__["_lightmodel_original"] = original
-    key = "pyvista.BasePlotter.export_gltf"
-    if key not in _ORIGINALS:
-        _ORIGINALS[key] = (pv.BasePlotter, "export_gltf", pv.BasePlotter.__dict__["export_gltf"])
-        _ORIGINALS["export_gltf"] = original
-        pv.BasePlotter.export_gltf = gltf
+    owner = next(c for c in pv.BasePlotter.__mro__ if "export_gltf" in c.__dict__)
+    _hook(owner, "export_gltf", make)
 
 
 class _AfterImport:
@@ -636,28 +655,29 @@ def _hook_vtkjs(module: ModuleType) -> None:
     def window_of(protocol: Any, view_id: Any, *_: Any) -> Any:
         return protocol.get_view(view_id)
 
-    _hook(cls, "get_view_state", _baking_call(cls.__dict__["get_view_state"], window_of, VTKJS))
+    _hook(cls, "get_view_state", lambda original: _baking_call(original, window_of, VTKJS))
 
 
 def _hook_wasm_exports(module: ModuleType) -> None:
     cls = module.TrameComponent
     for name in ("export_wazex", "export_wasm_html"):
         if name in cls.__dict__:
-            _hook(cls, name, _baking_call(cls.__dict__[name], lambda component, *_: component._plotter,
-                                          "a VTK.wasm export"))
+            _hook(cls, name, lambda original: _baking_call(original, lambda component, *_: component._plotter,
+                                                           "a VTK.wasm export"))
 
 
 def _hook_wasm_view(module: ModuleType) -> None:
     cls = module.PyVistaWasmView
-    original_init = cls.__dict__["__init__"]
 
-    @functools.wraps(original_init)
-    def __init__(self: Any, plotter: Any, *args: Any, **kwargs: Any) -> None:
-        if lightmodel_actors(plotter):
-            warnings.warn(WASM_VIEW_WARNING, UserWarning, stacklevel=2)
-        original_init(self, plotter, *args, **kwargs)
+    def make(original_init: Callable[..., Any]) -> Callable[..., Any]:
+        def __init__(self: Any, plotter: Any, *args: Any, **kwargs: Any) -> None:
+            if lightmodel_actors(plotter):
+                warn(WASM_VIEW_WARNING, UserWarning)
+            original_init(self, plotter, *args, **kwargs)
 
-    _hook(cls, "__init__", __init__)
+        return __init__
+
+    _hook(cls, "__init__", make)
 
 
 #: What the vtk.js baking warns about (once per process).
@@ -686,9 +706,13 @@ def install_export_hooks() -> None:
       warns that lightmodel actors there show VTK's own lighting.
 
     Each kind warns once per process that it carries baked colours. Scenes
-    without lightmodel actors are serialised exactly as before. Installed when
-    the lightmodel pyvista plugin (``lightmodel_pyvista``) is imported, which
-    pyvista does on the first ``pl.lightmodel`` or ``mesh.lightmodel``.
+    without lightmodel actors are serialised exactly as before. Importing
+    lightmodel installs nothing: the first successful :func:`lightmodel.apply`
+    calls this, and so does importing the lightmodel pyvista plugin
+    (``lightmodel_pyvista``, which pyvista does on the first ``pl.lightmodel``
+    or ``mesh.lightmodel``). trame's classes are patched when trame is
+    imported (an import hook on ``sys.meta_path`` until then), never imported
+    for it.
 
     Examples
     --------
@@ -697,19 +721,33 @@ def install_export_hooks() -> None:
     >>> hasattr(pv.BasePlotter.export_gltf, "_lightmodel_original")
     True
     """
+    global _INSTALLED
+    if _INSTALLED:
+        return
     _install_gltf_hook()
     _when_imported("trame_vtk.modules.vtk.protocols.local_rendering", _hook_vtkjs)
     _when_imported("trame_pyvista.components", _hook_wasm_exports)
     _when_imported("trame_pyvista.wasm_view", _hook_wasm_view)
+    _INSTALLED = True
 
 
 def uninstall_export_hooks() -> None:
-    """Put back every method :func:`install_export_hooks` replaced."""
-    for _key, entry in list(_ORIGINALS.items()):
-        if isinstance(entry, tuple):
-            owner, name, fn = entry
-            setattr(owner, name, fn)
-    _ORIGINALS.clear()
+    """Take lightmodel's layer off every method :func:`install_export_hooks` wrapped.
+
+    Where lightmodel's wrapper is still the method, the method it replaced is
+    put back. Where another plugin wrapped lightmodel's wrapper in its turn,
+    that plugin's wrapper stays and lightmodel's becomes a pass-through (it
+    calls what it replaced, baking nothing); installing again turns it back on.
+    The pending import hook for trame is removed from ``sys.meta_path``.
+    """
+    global _INSTALLED
+    for key, hook in list(_HOOKS.items()):
+        if hook.owner.__dict__.get(hook.name) is hook.wrapper:
+            setattr(hook.owner, hook.name, hook.original)
+            del _HOOKS[key]
+        else:
+            hook.active = False
     _AFTER_IMPORT.callbacks.clear()
     if _AFTER_IMPORT in sys.meta_path:
         sys.meta_path.remove(_AFTER_IMPORT)
+    _INSTALLED = False

@@ -88,7 +88,6 @@ Limitations
 from __future__ import annotations
 
 import re
-import warnings
 import weakref
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any, cast
@@ -101,6 +100,7 @@ from ..plumbing import mapper_input
 from ..safemath import unit
 from ..scene import DirectionalLight, Light, Material, PointLight, SpotLight, as_lights, as_material
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
+from ..userwarn import warn
 from ..variants import (
     DEFAULT_LOOP,
     LAYOUT,
@@ -497,9 +497,8 @@ class ShaderBackend:
 
         need = shading in ("phong", "gouraud") and not _has_point_normals(self.user_mapper)
         if need and self.mapper is self.user_mapper:
-            warnings.warn(f"lightmodel: shading={shading!r} interpolates point normals and the mesh has none: "
-                          "computed them on an internal copy, as pyvista's smooth_shading does", RuntimeWarning,
-                          stacklevel=4)
+            warn(f"lightmodel: shading={shading!r} interpolates point normals and the mesh has none: "
+                 "computed them on an internal copy, as pyvista's smooth_shading does", RuntimeWarning)
             self.mapper = _normals_mapper(self.user_mapper)
             draw_through(self.actor, self.user_mapper)
             self.actor.SetMapper(self.mapper)
@@ -803,10 +802,9 @@ class ShaderBackend:
             return
         log = "\n".join(m for m in msgs[:failed_at] if "vtkShaderProgram" in m) or msgs[failed_at]
         self.failed = True
-        warnings.warn(
-            f"lightmodel: the shader for {self.key} did not compile; "
-            f"{'falling back' if self.on_failure else 'restoring VTK lighting'}. Compiler log:\n{log}",
-            RuntimeWarning, stacklevel=2)
+        warn(f"lightmodel: the shader for {self.key} did not compile; "
+             f"{'falling back' if self.on_failure else 'restoring VTK lighting'}. Compiler log:\n{log}",
+             RuntimeWarning)
         callback = self.on_failure
         self.detach()
         if callback is not None:
