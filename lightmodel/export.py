@@ -33,8 +33,9 @@ export_gltf
 install_export_hooks, uninstall_export_hooks
     Make every serialisation for a browser viewer bake lightmodel actors by
     itself (a scene without lightmodel actors is serialised exactly as
-    before). Installed when the pyvista plugin (``lightmodel_pyvista``) is
-    imported; never by :func:`lightmodel.apply`.
+    before). Installed by the first successful :func:`lightmodel.apply` and
+    when the pyvista plugin (``lightmodel_pyvista``) is imported; never by
+    ``import lightmodel``. Uninstalling takes off lightmodel's layer only.
 
 Where to hook, and why there
 ----------------------------
