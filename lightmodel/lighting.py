@@ -191,12 +191,18 @@ class Lighting:
         """The shading the backend ``name`` draws for the requested one (``"vtk"`` resolved for NumPy)."""
         shading = self.shading
         if name == "numpy":
-            if shading == "vtk":
+            if shading == "vtk":  # per face where VTK draws faces flat; points and lines per point, as VTK
                 flat = self._user_prop is not None and self._user_prop.GetInterpolation() == _VTK_FLAT
-                return "flat" if flat else "gouraud"
+                return "flat" if flat and self._polygons_only() else "gouraud"
             if shading == "phong":
                 return "gouraud"
         return shading
+
+    def _polygons_only(self) -> bool:
+        from .plumbing import polygons_only, user_mapper
+
+        mapper = user_mapper(self.actor)
+        return mapper is None or polygons_only(mapper)
 
     def _impl_name(self) -> str | None:
         return None if self._impl is None else self._impl.name
@@ -393,6 +399,8 @@ class Lighting:
 
             shading = choose_shading(self.actor, self.material, self.lights, tolerance,
                                      backend="numpy" if backend == "numpy" else "shader")
+            if shading == "flat" and backend == "numpy" and not self._polygons_only():
+                shading = "gouraud"  # points and lines have no faces: per point is what works
         self.shading = shading
         if not restart and self._impl is not None and self._impl.name != "vtk":
             self._update_impl(self._drawn_shading(self._impl.name))

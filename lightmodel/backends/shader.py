@@ -476,6 +476,8 @@ class ShaderBackend:
         self._watch_mark = 0
         prop = actor.GetProperty()
         self._saved = {"interpolation": prop.GetInterpolation()}
+        self._forced: int | None = None  # the interpolation this backend set (put back by detach only if still so)
+        self._back_present = actor.GetBackfaceProperty() is not None
         _WATCH.acquire()
         # Released at detach, or when this backend is collected (its plotter closed without detaching).
         self._watch_release = weakref.finalize(self, _WATCH.release)
@@ -543,7 +545,7 @@ class ShaderBackend:
             self.vtk_material = bool(vtk_material)
         self.shadow_index = shadow_index
         key, values, used = self._plan(material, lights, shading)
-        if key == self.key:
+        if key == self.key and self._back_present == (self.actor.GetBackfaceProperty() is not None):
             self.material, self.lights = material, lights
             self._set_used(used)
             for name, v in values.items():
@@ -601,8 +603,12 @@ class ShaderBackend:
         # need VTK to upload point normals, which it does for a non-flat interpolation only.
         if shading in ("phong", "gouraud") and prop.GetInterpolation() == _VTK_FLAT:
             prop.SetInterpolation(_VTK_GOURAUD)
-        elif shading in ("vtk", "flat") and prop.GetInterpolation() != self._saved["interpolation"]:
-            prop.SetInterpolation(self._saved["interpolation"])
+            self._forced = _VTK_GOURAUD
+        elif shading in ("vtk", "flat"):
+            self._unforce(prop)
+        # VTK declares the backface colours in its shader only when it builds it with a backface
+        # property: a property created later needs a new program (a new set of replacements makes one)
+        self._back_present = self.actor.GetBackfaceProperty() is not None
         # uniforms first (declarations), then replacements
         self._set_static_uniforms(initial=True)
         self._set_view_uniforms(self.renderer)
@@ -612,6 +618,13 @@ class ShaderBackend:
                 self._reps.append(r)
         except ValueError as exc:
             raise BackendUnavailable(f"another shader feature on this actor conflicts with lightmodel: {exc}") from exc
+
+    def _unforce(self, prop: Any) -> None:
+        """Put the interpolation back where this backend changed it and the user has not since
+        (a user's later change, to PBR say, stays)."""
+        if self._forced is not None and prop.GetInterpolation() == self._forced:
+            prop.SetInterpolation(self._saved["interpolation"])
+        self._forced = None
 
     def _uninstall(self) -> None:
         if self._reps:
@@ -634,9 +647,7 @@ class ShaderBackend:
         if self._poly is not None and self._poly_tag is not None:
             self._poly.RemoveObserver(self._poly_tag)
         self._poly, self._poly_tag = None, None
-        prop = self.actor.GetProperty()
-        if prop.GetInterpolation() != self._saved["interpolation"]:
-            prop.SetInterpolation(self._saved["interpolation"])
+        self._unforce(self.actor.GetProperty())
         if self.actor.GetMapper() is not self.user_mapper:
             from ..plumbing import stop_drawing_through
 

@@ -18,6 +18,7 @@ Tolerances are derived in the docstrings of the tests that use them.
 from __future__ import annotations
 
 import warnings
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -750,7 +751,8 @@ KIT_CAMERAS = [[(1.5, 2, 2.5), (0, 0, 0), (0, 0, 1)], [(-3.0, 0.5, 1.0), (0, 0, 
 
 def _follow_camera(backend, setup=None, move=None):
     """Images (one per camera of KIT_CAMERAS, or per step of ``move``) of one plotter with VTK's
-    lighting (backend None) or lm.apply reading the renderer's lights (camera lights included)."""
+    lighting (backend None) or lm.apply reading the renderer's lights (camera lights included), and
+    what the lighting was before the plotter closed (closing releases it): backend, compilations, lights."""
     pl = offscreen_plotter(SIZE)
     try:
         if setup is not None:
@@ -770,7 +772,10 @@ def _follow_camera(backend, setup=None, move=None):
                 step(pl.camera)
             pl.renderer.ResetCameraClippingRange()
             imgs.append(snap(pl))
-        return imgs, lit
+        seen = None if lit is None else SimpleNamespace(
+            backend=lit.backend, lights=lit.lights,
+            implementation=SimpleNamespace(compilations=getattr(lit.implementation, "compilations", None)))
+        return imgs, seen
     finally:
         pl.close()
 
