@@ -14,6 +14,9 @@ surface_of
 point_normals
     The point normals of a surface: its own, or computed as pyvista's
     ``smooth_shading`` does, on a copy.
+cell_kinds
+    How many vertex, line, polygon and strip cells a polydata has (what a
+    per-face or per-point lighting can draw).
 read_window
     The RGB pixels of a render window after a render.
 user_mapper, draw_through, stop_drawing_through
@@ -35,7 +38,7 @@ import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
 __all__ = ["renderer_of", "plotter_of", "holds", "mapper_input", "surface_of", "point_normals", "read_window", "NoSurface", "user_mapper",
-           "draw_through", "stop_drawing_through"]
+           "draw_through", "stop_drawing_through", "cell_kinds", "polygons_only"]
 
 # actor address -> the user's mapper, while a backend draws the actor through its own
 # (weak: a closed plotter's mappers are not kept alive here)
@@ -160,6 +163,34 @@ def surface_of(mapper: vtk.vtkMapper) -> vtk.vtkPolyData:
     return surface
 
 
+def cell_kinds(data: Any) -> dict[str, int]:
+    """How many cells of each kind a polydata has: ``verts``, ``lines``, ``polys``, ``strips``.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> cell_kinds(pv.PolyData([[0.0, 0, 0], [1, 0, 0]]))
+    {'verts': 2, 'lines': 0, 'polys': 0, 'strips': 0}
+    >>> cell_kinds(pv.Plane(i_resolution=2, j_resolution=1))["polys"]
+    2
+    """
+    return {"verts": data.GetNumberOfVerts(), "lines": data.GetNumberOfLines(), "polys": data.GetNumberOfPolys(),
+            "strips": data.GetNumberOfStrips()}
+
+
+def polygons_only(mapper: vtk.vtkMapper) -> bool:
+    """Whether ``mapper`` draws polygons only (no points, lines or strips), so per-face lighting fits.
+
+    A dataset that is not polydata counts as polygons (its outer surface is
+    made of faces); an empty one too.
+    """
+    data = mapper_input(mapper)
+    if data is None or not data.IsA("vtkPolyData"):
+        return True
+    kinds = cell_kinds(data)
+    return kinds["polys"] == data.GetNumberOfCells()
+
+
 def read_window(win: vtk.vtkRenderWindow) -> np.ndarray:
     """The RGB pixels of a render window after a render, row 0 at the top, uint8 (the back buffer)."""
     w2i = vtk.vtkWindowToImageFilter()
@@ -217,4 +248,11 @@ def point_normals(surface: vtk.vtkDataSet) -> np.ndarray:
     out = f.GetOutput()
     if out.GetNumberOfPoints() != surface.GetNumberOfPoints():  # pragma: no cover - splitting is off
         raise NoSurface("could not compute point normals")
-    return vtk_to_numpy(out.GetPointData().GetNormals())
+    normals = out.GetPointData().GetNormals()
+    if normals is None:  # no polygon to compute them from: points, lines, or nothing at all
+        if not surface.GetNumberOfPoints():
+            return np.zeros((0, 3), np.float32)
+        kinds = cell_kinds(surface)
+        raise NoSurface(f"the mesh has no point normals and no polygons to compute them from "
+                        f"({kinds['verts']} vertex and {kinds['lines']} line cells)")
+    return vtk_to_numpy(normals)

@@ -75,7 +75,15 @@ from ..frames import has_camera_lights, lights_in_world, lights_moved
 from ..kernel import to_bytes
 from ..model import has_specular, shade_facing, shade_sides
 from ..options import COLOR_SPACES, check_choice
-from ..plumbing import NoSurface, draw_through, mapper_input, point_normals, stop_drawing_through, surface_of
+from ..plumbing import (
+    NoSurface,
+    cell_kinds,
+    draw_through,
+    mapper_input,
+    point_normals,
+    stop_drawing_through,
+    surface_of,
+)
 from ..scene import Light, Material, as_lights, as_material
 from ..transforms import normal_matrix, side_planes, vtk_to_numpy_matrix
 from . import BackendUnavailable
@@ -150,8 +158,12 @@ def _surface_of(mapper: Any) -> Any:
 def _point_normals(surface: Any) -> np.ndarray:
     try:
         return point_normals(surface)
-    except NoSurface as exc:  # pragma: no cover - splitting is off
-        raise BackendUnavailable(str(exc)) from exc
+    except NoSurface as exc:  # points or lines without normals
+        raise BackendUnavailable(
+            f"{exc}: VTK draws such points and lines unlit (and lights points drawn as spheres and lines drawn "
+            "as tubes with normals it makes per fragment, which the NumPy backend cannot evaluate); give the mesh "
+            "point normals (mesh.point_data['Normals']) to light them per point, or use backend='shader', "
+            "which draws them as VTK does") from exc
 
 
 _CHUNK = 1 << 20  # polygons per step of the flat build (bounded temporaries)
@@ -160,7 +172,11 @@ _CHUNK = 1 << 20  # polygons per step of the flat build (bounded temporaries)
 def _polygons(surface: Any) -> tuple[np.ndarray, np.ndarray]:
     polys = surface.GetPolys()
     if surface.GetNumberOfCells() != polys.GetNumberOfCells():
-        raise BackendUnavailable("flat shading in the NumPy backend needs a surface of polygons only")
+        k = cell_kinds(surface)
+        raise BackendUnavailable(
+            f"shading='flat' lights per face, and besides its {k['polys']} polygons this mesh has {k['verts']} "
+            f"vertex, {k['lines']} line and {k['strips']} triangle-strip cells, which have no face of their own: "
+            "use shading='gouraud' (per point)")
     offsets = vtk_to_numpy(polys.GetOffsetsArray())
     conn = vtk_to_numpy(polys.GetConnectivityArray())
     return offsets, conn
@@ -358,7 +374,7 @@ class NumpyBackend:
 
     def _place_back(self) -> None:
         """The back-face actor in the renderer when this mode draws one, out of it when not."""
-        if self._one_actor:
+        if self._one_actor or self._faceless:
             self.renderer.RemoveActor(self._back)
         elif not self.renderer.HasViewProp(self._back):
             self.renderer.AddActor(self._back)
@@ -378,7 +394,7 @@ class NumpyBackend:
         s = self._surface
         # VTK's own arrays, viewed, not copied (no (n, 3) float64 survives the build but the
         # transformed positions the model needs in float64)
-        pts = vtk_to_numpy(s.GetPoints().GetData()) if s.GetPoints() else np.zeros((0, 3))
+        pts = vtk_to_numpy(s.GetPoints().GetData()) if s.GetPoints() else np.zeros((0, 3), np.float32)
         self._points = pts
         if self.shading == "gouraud":
             own = s.GetPointData().GetNormals()
@@ -390,6 +406,9 @@ class NumpyBackend:
         # Flat triangles: one actor, each face in the colour of its side facing the eye (a polygon
         # of more vertices is drawn as triangles whose sides can differ: two actors, as Gouraud).
         self._one_actor = self.shading == "flat" and _all_triangles(s)
+        # Points and lines only: VTK lights them from their normal (no back side), so no back-face actor
+        k = cell_kinds(s)
+        self._faceless = k["polys"] + k["strips"] == 0
         self._extent: float | None = None  # largest polygon's bounding-box diagonal (model space), when needed
         self._mesh = vtk.vtkPolyData()
         self._mesh.ShallowCopy(s)
