@@ -29,6 +29,16 @@ mapper while attached, yours is ``lm.lighting_of(actor).user_mapper``
 puts your mapper and property back, so a render afterwards is pixel-identical
 to one that never had lightmodel.
 
+Points and lines
+----------------
+Points and lines are lit per point (``shading="vtk"`` and ``"auto"`` choose Gouraud for them;
+``"flat"`` is refused: they have no faces), from their normal only, as VTK lights them: no
+back-face actor. Without normals, points drawn as spheres and lines drawn as tubes take the
+normal VTK's impostor has at each one's middle (towards the eye; for a tube, the part of that
+across the line), recomputed at every camera move, so each sphere or tube is one colour, that
+of its middle; plain points and lines without normals, which VTK draws unlit, are refused
+(``BackendUnavailable``). An empty mesh draws nothing and keeps the backend attached.
+
 When it recomputes
 ------------------
 On every render (a renderer ``StartEvent`` observer) it compares the actor's
@@ -160,10 +170,9 @@ def _point_normals(surface: Any) -> np.ndarray:
         return point_normals(surface)
     except NoSurface as exc:  # points or lines without normals
         raise BackendUnavailable(
-            f"{exc}: VTK draws such points and lines unlit (and lights points drawn as spheres and lines drawn "
-            "as tubes with normals it makes per fragment, which the NumPy backend cannot evaluate); give the mesh "
-            "point normals (mesh.point_data['Normals']) to light them per point, or use backend='shader', "
-            "which draws them as VTK does") from exc
+            f"{exc}: VTK draws such points and lines unlit (drawn as spheres or tubes, they are lit here with "
+            "the normal at each one's middle); give the mesh point normals (mesh.point_data.active_normals) to "
+            "light them per point, or use backend='shader', which draws them as VTK does") from exc
 
 
 _CHUNK = 1 << 20  # polygons per step of the flat build (bounded temporaries)
@@ -278,6 +287,36 @@ def _put(a: np.ndarray, sel: slice | np.ndarray, values: np.ndarray) -> None:
         return
     row = np.dtype((np.void, a.dtype.itemsize * a.shape[1]))
     np.put(a.view(row).ravel(), sel, np.ascontiguousarray(values, a.dtype).view(row).ravel())
+
+
+def _impostor(surface: Any, prop: Any) -> str | None:
+    """``"spheres"`` or ``"tubes"`` where VTK draws points as spheres or lines as tubes with normals
+    it makes itself (the mesh has none and no faces), else None."""
+    k = cell_kinds(surface)
+    if k["polys"] + k["strips"] or surface.GetPointData().GetNormals() is not None or not surface.GetNumberOfPoints():
+        return None
+    as_points = prop.GetRepresentation() == vtk.VTK_POINTS or not k["lines"]
+    if as_points:
+        return "spheres" if prop.GetRenderPointsAsSpheres() else None
+    return "tubes" if not k["verts"] and prop.GetRenderLinesAsTubes() else None
+
+
+def _tangents(surface: Any, points: np.ndarray) -> np.ndarray:
+    """Unit tangents of the polylines at each point: the sum of its segments' directions."""
+    lines = surface.GetLines()
+    offsets = vtk_to_numpy(lines.GetOffsetsArray()).astype(np.int64)
+    conn = vtk_to_numpy(lines.GetConnectivityArray()).astype(np.int64)
+    T = np.zeros((len(points), 3))
+    if len(conn) > 1:
+        starts = np.arange(len(conn) - 1)
+        within = np.ones(len(conn) - 1, bool)
+        within[offsets[1:-1] - 1] = False  # no segment from one line's end to the next line's start
+        a, b = conn[starts[within]], conn[starts[within] + 1]
+        d = points[b].astype(np.float64) - points[a]
+        np.add.at(T, a, d)
+        np.add.at(T, b, d)
+    length = np.linalg.norm(T, axis=1, keepdims=True)
+    return np.divide(T, length, out=np.zeros_like(T), where=length > 0)
 
 
 def _all_triangles(surface: Any) -> bool:
@@ -396,7 +435,13 @@ class NumpyBackend:
         # transformed positions the model needs in float64)
         pts = vtk_to_numpy(s.GetPoints().GetData()) if s.GetPoints() else np.zeros((0, 3), np.float32)
         self._points = pts
-        if self.shading == "gouraud":
+        self._impostor = None if self.shading != "gouraud" else _impostor(s, self._user_prop)
+        self._tangents: np.ndarray | None = None
+        if self._impostor is not None:  # normals from the eye at every view (_impostor_normals)
+            self._normals = np.zeros((len(pts), 3), np.float32)
+            self._tangents = _tangents(s, pts) if self._impostor == "tubes" else None
+            self._n = len(pts)
+        elif self.shading == "gouraud":
             own = s.GetPointData().GetNormals()
             self._normals = vtk_to_numpy(own) if own is not None else _point_normals(s).astype(np.float32)
             self._n = len(pts)
@@ -530,7 +575,7 @@ class NumpyBackend:
         key_view = (parallel, view, None if planes is None else planes.tobytes())
         camera_lights = has_camera_lights(self.lights)
         lights = lights_in_world(self.lights, cam) if camera_lights else self.lights
-        key_static = (M.tobytes(), self.material, lights)
+        key_static = (M.tobytes(), self.material, lights) + ((key_view,) if self._impostor else ())
         c = self._cache
         if c.get("static") != key_static:
             P = self._points if self.shading == "gouraud" else self._centroids
@@ -543,6 +588,8 @@ class NumpyBackend:
             s = np.abs(nm).max()
             nm = nm / s if s > 0 else nm
             c["N"] = N if np.array_equal(nm, np.eye(3)) else _transform(N, nm.astype(np.float32), None, np.float32)
+            if self._impostor is not None:
+                c["N"] = self._impostor_normals(c["P"], M, parallel, view, c["origin"])
             c["lights"] = lights_moved(lights, -c["origin"]) if c["origin"].any() else lights
             c["static"], c["view"], c["facing"], c["ad"] = key_static, None, None, None
             if self._one_actor:  # ambient + diffuse of the side each face shows: with the view (_show_faces)
@@ -562,6 +609,21 @@ class NumpyBackend:
             # the first view after the static part changed lights every row (they all need colours)
             self._show_view(parallel, view, None if c.get("view") is None else planes)
             c["view"] = key_view
+
+    def _impostor_normals(self, P: np.ndarray, M: np.ndarray, parallel: bool, view: tuple[float, ...],
+                          origin: np.ndarray) -> np.ndarray:
+        """The normal at the middle of each sphere or tube VTK draws: towards the eye (spheres), or
+        the part of it across the line (tubes), in the world (``P`` relative to ``origin``)."""
+        if parallel:
+            V = np.broadcast_to(-np.asarray(view, np.float64), P.shape)
+        else:
+            V = (np.asarray(view, np.float64) - origin) - P
+        if self._tangents is not None:
+            T = self._tangents @ M[:3, :3].T
+            T /= np.maximum(np.linalg.norm(T, axis=1, keepdims=True), 1e-300)
+            V = V - np.sum(V * T, axis=1, keepdims=True) * T
+        length = np.linalg.norm(V, axis=1, keepdims=True)
+        return np.divide(V, length, out=np.zeros_like(V), where=length > 0).astype(np.float32)
 
     def _frustum(self, cam: Any) -> np.ndarray | None:
         """The view's four side planes in world coordinates, or None where nothing is culled.

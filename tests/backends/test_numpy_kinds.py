@@ -1,8 +1,11 @@
 """The NumPy backend on points, lines, points drawn as spheres, lines drawn as tubes, and empty meshes.
 
 Points and lines with normals are lit per point (Gouraud, as VTK lights them from their
-normal: no back side); without normals, and for ``shading="flat"``, the backend refuses
-with ``BackendUnavailable`` naming why, before anything changes. An empty mesh is a
+normal: no back side). Without normals, points drawn as spheres and lines drawn as tubes are
+lit per point with the normal VTK's impostor has at each one's middle (towards the eye, across
+the line), again at every camera move; plain points and lines without normals (VTK draws them
+unlit), and ``shading="flat"``, are refused with ``BackendUnavailable`` naming why, before
+anything changes. An empty mesh is a
 no-op that keeps its binding, and is lit once it has points.
 """
 
@@ -68,7 +71,21 @@ def test_points_and_lines_with_normals_are_lit_per_point(kind, shading):
     pl.close()
 
 
-@pytest.mark.parametrize("kind", list(KINDS))
+@pytest.mark.parametrize("kind", ["points as spheres", "lines as tubes"])
+def test_spheres_and_tubes_without_normals_take_the_normal_at_their_middle(kind):
+    """Eye on the axis: N = (0, 0, 1), 0.7; eye moved to (3, 0, 4): a sphere's N = (0.6, 0, 0.8), so
+    0.1 + 0.6·0.8 = 0.58 → 148, a tube along x keeps N = (0, 0, 1) (0.7) - by hand."""
+    pl, actor = _plotter(kind, normals=False)
+    lit = lm.apply(actor, MAT, LIGHTS, backend="numpy")
+    assert np.abs(grab(pl)[32, 32].astype(int) - EXPECTED).max() <= 1
+    pl.camera_position = [(3, 0, 4), (0, 0, 0), (0, 1, 0)]
+    moved = round((0.1 + 0.6 * 0.8) * 255) if kind == "points as spheres" else EXPECTED
+    assert np.abs(grab(pl)[32, 32].astype(int) - moved).max() <= 1
+    assert lit.backend == "numpy"
+    pl.close()
+
+
+@pytest.mark.parametrize("kind", ["points", "lines"])
 def test_without_normals_it_refuses_naming_why_and_changes_nothing(kind):
     pl, actor = _plotter(kind, normals=False)
     before = grab(pl)
