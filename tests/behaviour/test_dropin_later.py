@@ -39,6 +39,11 @@ def _add_light(pl, actor):
     pl.add_light(light)
 
 
+def _lone_headlight(pl, actor):
+    pl.remove_all_lights()
+    pl.add_light(pv.Light(light_type="headlight"))
+
+
 def _lights_off(pl, actor):
     for light in pl.renderer.lights:
         light.switch_off()
@@ -71,7 +76,9 @@ CHANGES = {
     "light added": (None, _add_light),
     "scalars shown": (lambda pl, a: a.mapper.SetScalarVisibility(False), lambda pl, a: a.mapper.SetScalarVisibility(True)),
     "wireframe": (None, lambda pl, a: setattr(a.prop, "style", "wireframe")),
+    "points": (None, lambda pl, a: (setattr(a.prop, "style", "points"), setattr(a.prop, "point_size", 5))),
     "points as spheres": (None, _points_as_spheres),
+    "a lone headlight": (None, _lone_headlight),
     "lines as tubes": (None, _lines_as_tubes),
     "edges shown": (None, lambda pl, a: setattr(a.prop, "show_edges", True)),
     "shadows": (None, lambda pl, a: pl.enable_shadows()),
