@@ -216,14 +216,22 @@ class Lighting:
         b = None if back is None else convert.material_from_property(back, scalars=convert.scalars_shown(self.actor))
         return b, self._lights is None and _shadows_on(self.renderer)
 
+    def _kind_now(self) -> str | None:
+        """The kind lightmodel leaves to VTK the actor is now, or None (the NumPy backend draws through
+        an internal property: the user's tells whether it became PBR)."""
+        from .backends.shader import unsupported_kind
+
+        if self._impl_name() == "numpy":
+            pbr = self._user_prop is not None and self._user_prop.GetInterpolation() == _VTK_PBR
+            return "a PBR actor" if pbr else None
+        return unsupported_kind(self.actor)
+
     def _on_render(self, _obj: Any, _event: str) -> None:
         # Runs before the backend's own StartEvent observer (higher priority).
         if not holds(self.renderer, self.actor):
             self._left_renderer()
             return
-        from .backends.shader import unsupported_kind
-
-        if unsupported_kind(self.actor) != self._kind and self._settings is not None:
+        if (self._kind_now() is None) != (self._kind is None) and self._settings is not None:
             # switched to or from a kind left to VTK (a PBR interpolation): start again with the settings
             if self._impl is not None:
                 self._impl.detach()

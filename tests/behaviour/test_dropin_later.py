@@ -121,3 +121,20 @@ def test_a_change_after_apply_draws_as_applying_after_the_change(name):
     assert backend_later == backend_first
     assert not np.array_equal(later, before), "the change shows"
     assert np.array_equal(later, first)
+
+
+def test_pbr_switched_on_under_the_numpy_backend_is_left_to_vtk():
+    """The NumPy backend draws through an internal property; the user's tells that it became PBR."""
+    pl, actor = _plotter(None)
+    vtk_pl, vtk_actor = _plotter(None)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        lit = lm.apply(actor, backend="numpy")
+        grab(pl)
+        actor.prop.interpolation = "pbr"
+        img = grab(pl)
+    vtk_actor.prop.interpolation = "pbr"
+    assert lit.backend == "vtk" and actor.GetProperty() is lit.user_property
+    assert np.array_equal(img, grab(vtk_pl))
+    pl.close()
+    vtk_pl.close()
