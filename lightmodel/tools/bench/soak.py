@@ -25,8 +25,24 @@ objects (Python wrappers of VTK classes the garbage collector sees), the memory 
 bindings equal, traced memory less than 1 MB more.
 
 Measured (2026-12-19, 2-core VM shared with other jobs, Mesa llvmpipe, VTK 9.7.2, pyvista 0.49.3,
-1000 cycles): see the report of the change that added this module; the figures are printed by
-the command itself.
+``--cycles 1000``; after the warm-up → at the end)::
+
+    kind                        VTK objects  traced MB change  RSS MB      props  bound
+    remove_actor shader vtk     24 → 24      +30.7 kB          385 → 387   0 → 0  0 → 0
+    remove_actor shader phong   25 → 25      +40.5 kB          388 → 388   0 → 0  0 → 0
+    remove_actor shader gouraud 24 → 24      +42.4 kB          386 → 387   0 → 0  0 → 0
+    remove_actor shader flat    24 → 24      +49.4 kB          388 → 388   0 → 0  0 → 0
+    remove_actor numpy vtk      24 → 24      +25.6 kB          489 → 490   0 → 0  0 → 0
+    remove_actor numpy gouraud  24 → 24      +40.1 kB          498 → 498   0 → 0  0 → 0
+    remove_actor numpy flat     24 → 24      +25.4 kB          498 → 498   0 → 0  0 → 0
+    lights+shading shader       24 → 24      +32.8 kB          386 → 389   0 → 0  0 → 0
+    lights+shading numpy        24 → 24      +31.1 kB          489 → 490   0 → 0  0 → 0
+    apply/remove shader         25 → 25      +18.7 kB          497 → 487   1 → 1  0 → 0
+    apply/remove numpy          25 → 25      +40.4 kB          495 → 495   1 → 1  0 → 0
+    plotters (100)               1 → 1       +37.9 kB          486 → 486   0 → 0  0 → 0
+
+Every kind flat: the same VTK objects, props and bindings, at most 50 kB more traced memory over
+1000 cycles (0.05 kB a cycle), RSS within 3 MB.
 """
 
 from __future__ import annotations
