@@ -26,6 +26,7 @@ if TYPE_CHECKING:  # what the names below are, for type checkers; at run time th
     from .autoshade import choose_shading
     from .backends import BackendUnavailable
     from .color import temperature_to_rgb
+    from .export import install_export_hooks
     from .convert import lights_from_renderer, lights_from_vtk, material_from_add_mesh_kwargs, material_from_property
     from .frames import lights_in_world
     from .lighting import Lighting, apply, lighting_of, remove
@@ -63,6 +64,7 @@ __all__ = [
     "Torus",
     "Superquadric",
     "choose_shading",
+    "install_export_hooks",
     "require_opengl",
     "NoOpenGL",
 ]
@@ -78,23 +80,20 @@ _FROM = {
     "temperature_to_rgb": "color", "apply": "lighting", "remove": "lighting", "Lighting": "lighting",
     "lighting_of": "lighting", "BackendUnavailable": "backends", "glsl": "variants",
     "render_reference": "reference", "render_analytic": "reference", "Sphere": "reference", "Torus": "reference",
-    "Superquadric": "reference", "choose_shading": "autoshade",
+    "Superquadric": "reference", "choose_shading": "autoshade", "install_export_hooks": "export",
 }
 
 
 def _load() -> None:
     """Import the package's heavy part (VTK, pyvista) and bind its public names here."""
-    from . import autoshade, backends, color, convert, frames, lighting, model, reference, scene, transforms, variants
+    from . import (autoshade, backends, color, convert, export, frames, lighting, model, reference, scene, transforms,
+                   variants)
 
-    modules = {m.__name__.rpartition(".")[2]: m for m in (autoshade, backends, color, convert, frames, lighting,
-                                                            model, reference, scene, transforms, variants)}
+    modules = {m.__name__.rpartition(".")[2]: m for m in (autoshade, backends, color, convert, export, frames,
+                                                            lighting, model, reference, scene, transforms, variants)}
     globals().update({name: getattr(modules[where], name) for name, where in _FROM.items()})
-    # Wherever pyvista or trame serialise a scene for another viewer (glTF, vtk.js pages, the
-    # client-side notebook backends), lightmodel actors are baked into colours: the hooks act on
-    # lightmodel actors only, and scenes without any are serialised exactly as before.
-    from .export import install_export_hooks
-
-    install_export_hooks()
+    # Importing patches nothing outside lightmodel: the export hooks are installed by the first
+    # successful lm.apply (or lm.install_export_hooks()), see lightmodel.export.
 
 
 def __getattr__(name: str) -> Any:
