@@ -84,24 +84,38 @@ def test_toml_writer_round_trips():
     assert math.isnan(tomllib.loads(fuzz_scenes.dumps({"x": float("nan")}))["x"])
 
 
-def test_hang_is_cpu_time_or_a_long_wait_not_a_slow_clock(monkeypatch):
-    """A child busy past HANG_SECONDS of CPU is a hang; one that sleeps is one only past WALL_FACTOR times it."""
-    monkeypatch.setattr(fuzz_scenes, "HANG_SECONDS", 0.3)
-    monkeypatch.setattr(fuzz_scenes, "WALL_FACTOR", 8.0)
-    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
-    sleepy = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
-    try:
-        import time
+def test_hang_is_cpu_time_or_a_long_wait_not_a_slow_clock():
+    """A child busy past HANG_SECONDS of CPU is a hang; one that waits is one only past WALL_FACTOR times it.
 
-        t0 = time.monotonic()
-        while fuzz_scenes._cpu_seconds(busy.pid) < 0.6 and time.monotonic() - t0 < 20:
-            time.sleep(0.05)
-        wall = time.monotonic() - t0
-        assert fuzz_scenes._hung(busy.pid, wall)
-        assert not fuzz_scenes._hung(sleepy.pid, wall)  # same clock time, no CPU
-        assert fuzz_scenes._cpu_seconds(sleepy.pid) < 0.3
-        assert fuzz_scenes._hung(sleepy.pid, 8.0 * 0.3 + 0.1)
-        assert not fuzz_scenes._hung(busy.pid, 0.2)  # not before HANG_SECONDS on the clock
+    The CPU counter is injected, so the verdicts do not depend on how fast this machine runs.
+    """
+    h, f = fuzz_scenes.HANG_SECONDS, fuzz_scenes.WALL_FACTOR
+    cpu = {1: h + 5.0, 2: 0.5, 3: 0.0}  # busy, waiting (a deadlock, or a loaded machine), already gone
+    def hung(pid, wall):
+        return fuzz_scenes._hung(pid, wall, cpu_seconds=cpu.__getitem__)
+
+    assert hung(1, h + 10.0)
+    assert not hung(2, h + 10.0)  # the same clock time, little CPU: a slow clock is not a hang
+    assert not hung(2, f * h)  # not up to WALL_FACTOR times HANG_SECONDS on the clock
+    assert hung(2, f * h + 0.5)  # past it: a long wait is one
+    assert not hung(3, h + 10.0)
+    assert not hung(1, h)  # never before HANG_SECONDS on the clock, whatever the CPU (several threads)
+    assert not hung(1, h - 5.0)
+
+
+def test_cpu_seconds_reads_the_childs_own_cpu_time():
+    """``_cpu_seconds`` agrees with the CPU time the child measures itself, however long that took on the clock."""
+    code = ("import sys, time\n"
+            "while time.process_time() < 0.3: pass\n"
+            "print(repr(time.process_time()), flush=True)\n"
+            "sys.stdin.readline()\n")
+    child = subprocess.Popen([sys.executable, "-c", code], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        own = float(child.stdout.readline())  # the child now waits, using no CPU
+        read = fuzz_scenes._cpu_seconds(child.pid)
+        tick = 1 / os.sysconf("SC_CLK_TCK")
+        assert own >= 0.3 and abs(read - own) <= 2 * tick + 0.02, (read, own)
     finally:
-        busy.kill(), sleepy.kill()
-        busy.wait(), sleepy.wait()
+        child.kill()
+        child.wait()
+    assert fuzz_scenes._cpu_seconds(child.pid) == 0.0  # gone

@@ -79,8 +79,9 @@ def _cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / _TICKS
 
 
-def _hung(pid: int, wall: float) -> bool:
-    return wall > HANG_SECONDS and (_cpu_seconds(pid) > HANG_SECONDS or wall > WALL_FACTOR * HANG_SECONDS)
+def _hung(pid: int, wall: float, cpu_seconds=_cpu_seconds) -> bool:
+    """Whether child ``pid``, ``wall`` seconds after it started, is a hang (``cpu_seconds`` reads its CPU time)."""
+    return wall > HANG_SECONDS and (cpu_seconds(pid) > HANG_SECONDS or wall > WALL_FACTOR * HANG_SECONDS)
 BAD_OUTCOMES = ("blank", "traceback", "multi-line", "long-line", "unnamed", "hang")
 
 
