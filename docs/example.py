@@ -1,3 +1,5 @@
+from pathlib import Path
+
 import pyvista as pv
 import lightmodel as lm
 
@@ -8,4 +10,4 @@ for col, shading in enumerate(["gouraud", "phong"]):
     lm.apply(ball, lm.Material(ambient=0.15, diffuse="tab:blue", specular=0.8, shininess=80),
              [lm.AmbientLight(), lm.PointLight((2, 3, 4), specular="gold")], shading=shading)
     pl.add_text(shading, font_size=12)
-pl.screenshot("docs/images/example.png")
+pl.screenshot(Path(__file__).resolve().parent / "images" / "example.png")  # the README's image

@@ -1,9 +1,11 @@
 """The same scene lit in display values (VTK's way, the default) and in linear light.
 
-Run from the repository root: ``python docs/linear.py`` writes docs/images/linear_vs_srgb.png.
+``python docs/linear.py`` writes docs/images/linear_vs_srgb.png (beside this script, from any folder).
 In linear light the fall-off across the ball and under the spot is smoother (half the light
 shows as sRGB 0.74, not 0.5), the shadow side keeps less ambient, and colours mix as light does.
 """
+from pathlib import Path
+
 import pyvista as pv
 import lightmodel as lm
 
@@ -26,5 +28,5 @@ for col, space in enumerate(["srgb", "linear"]):
     pl.camera_position = [(4.2, -4.6, 2.6), (-0.2, 0.2, -0.5), (0, 0, 1)]
     label = 'color_space="srgb" (default, as VTK)' if space == "srgb" else 'color_space="linear"'
     pl.add_text(label, position=(0.02, 0.93), viewport=True, font_size=12, color="white")
-pl.screenshot("docs/images/linear_vs_srgb.png")
+pl.screenshot(Path(__file__).resolve().parent / "images" / "linear_vs_srgb.png")
 pl.close()
