@@ -83,10 +83,11 @@ import os
 import re
 import sys
 import tempfile
-from collections.abc import Callable, Collection, Iterable, Sequence
+from collections.abc import Callable, Collection
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, Literal, Self, TypedDict, TypeVar
 
+from .camera import _plain, camera_problem, place_camera
 from .inputs import show
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
 
@@ -153,10 +154,6 @@ _HEADLIGHT_KEYS = ("ambient", "diffuse", "specular", "intensity", "temperature")
 _VIEW_ANGLE = (0.01, 179.0)
 _ZOOM = (1e-3, 1e3)
 _TOLERANCE_MAX = 100.0
-#: Smallest relative distance between the camera's position and focal point,
-#: and smallest sine of the angle between view_up and the view direction.
-_MIN_SEPARATION = 1e-9
-_MIN_SINE = 1e-6
 
 _T = TypeVar("_T")
 #: A scene file's path as the functions here take it.
@@ -630,39 +627,6 @@ def _load_camera(ctx: _Ctx, cam: dict[str, Any]) -> dict[str, Any]:
             key = "view_up" if "view_up" in problem else "position"
             raise ctx.error(problem, table="camera", key=key)
     return camera
-
-
-def camera_problem(position: Sequence[float], focal_point: Sequence[float],
-                   view_up: Sequence[float] | None = None) -> str | None:
-    """What is wrong with a camera (None when nothing): position at the focal point, view_up along the view.
-
-    Examples
-    --------
-    >>> camera_problem((0, 0, 5), (0, 0, 0), (0, 1, 0)) is None
-    True
-    >>> camera_problem((0, 0, 5), (0, 0, 0), (0, 0, 2))
-    'view_up (0, 0, 2) is parallel to the view direction (focal_point - position)'
-    """
-    d = [f - p for p, f in zip(position, focal_point, strict=False)]
-    size = max(max(abs(c) for c in position), max(abs(c) for c in focal_point))
-    dist = math.sqrt(sum(c * c for c in d))
-    if not dist > _MIN_SEPARATION * size or dist == 0:
-        return f"position {show(tuple(position))} is at the focal_point {show(tuple(focal_point))}"
-    if view_up is not None:
-        u = [float(c) for c in view_up]
-        nu = math.sqrt(sum(c * c for c in u))
-        if nu == 0:
-            return "view_up must not be the zero vector"
-        cross = (d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0])
-        sine = math.sqrt(sum(c * c for c in cross)) / (dist * nu)
-        if not sine > _MIN_SINE:
-            return (f"view_up {show(_plain(view_up))} is parallel to the view direction "
-                    "(focal_point - position)")
-    return None
-
-
-def _plain(v: Iterable[float]) -> tuple[float, ...]:
-    return tuple(int(c) if float(c).is_integer() and abs(c) < 1e15 else c for c in v)
 
 
 # --------------------------------------------------------------------------- meshes
@@ -1366,7 +1330,7 @@ def render_scene(scene: dict[str, Any], output: _PathLike, *, off_screen: bool =
                 next((k for k in apply_kwargs if k in msg), None)
             raise SceneError(path, msg, key=key, line=_find_line(scene.get("text", ""), None, key)
                              if key else None) from None
-        _set_camera(pl, scene["camera"], scene["mesh"], path)
+        _set_camera(pl, scene["camera"], path)
         problem = view_problem(pl, scene["mesh"])
         if problem:
             raise SceneError(path, problem, table="camera")
@@ -1399,35 +1363,8 @@ def drew_anything(plotter: Any) -> bool:
     return bool(np.any(vtk_to_numpy(z) < 1.0))
 
 
-def _set_camera(pl: Any, cam: dict[str, Any], mesh: Any, path: _PathLike) -> None:
-    camera = pl.camera
-    if "parallel_projection" in cam:
-        camera.parallel_projection = cam["parallel_projection"]
-    if "position" in cam or "focal_point" in cam:
-        pl.reset_camera()  # pyvista's view of the whole mesh gives what the file leaves out
-        focal = cam.get("focal_point", tuple(mesh.center))
-        position = cam.get("position", tuple(camera.position))
-        if "position" not in cam:  # keep pyvista's viewing direction and distance
-            old_focal = camera.focal_point
-            position = tuple(p - f + g for p, f, g in zip(position, old_focal, focal, strict=False))
-        up = cam.get("view_up", tuple(camera.up))
-        if "view_up" not in cam and camera_problem(position, focal, up):  # pyvista's up along the view: another
-            up = min(((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)),
-                     key=lambda a: abs(sum(x * (f - p) for x, f, p in zip(a, focal, position, strict=False))))
-        problem = camera_problem(position, focal, up)
-        if problem:
-            raise SceneError(path, problem, table="camera")
-        camera.position, camera.focal_point = position, focal
-        camera.up = up
-        pl.reset_camera_clipping_range()
-    else:
-        if "view_up" in cam:
-            problem = camera_problem(camera.position, camera.focal_point, cam["view_up"])
-            if problem:
-                raise SceneError(path, problem, table="camera")
-            camera.up = cam["view_up"]
-        pl.reset_camera()
-    if "view_angle" in cam:
-        camera.view_angle = cam["view_angle"]
-    if "zoom" in cam:
-        camera.zoom(cam["zoom"])
+def _set_camera(pl: Any, cam: dict[str, Any], path: _PathLike) -> None:
+    try:
+        place_camera(pl, cam)  # the one placement, shared with explore and the gallery
+    except ValueError as exc:
+        raise SceneError(path, str(exc), table="camera") from None

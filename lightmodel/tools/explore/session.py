@@ -26,6 +26,7 @@ import numpy as np
 import pyvista as pv
 
 import lightmodel as lm
+from lightmodel.camera import place_camera
 from lightmodel.options import MODEL_SHADINGS
 
 from .scene import ExploreScene, scene_to_toml
@@ -99,26 +100,8 @@ class ExploreSession:
 
     # ------------------------------------------------------------------ settings
     def _place_camera(self, cam: dict[str, Any]) -> None:
-        """As ``lightmodel render`` places it (:func:`lightmodel.cli.render_scene`)."""
-        pl, camera = self.lm_plotter, self.lm_plotter.camera
-        if "parallel_projection" in cam:
-            camera.parallel_projection = cam["parallel_projection"]
-        if "position" in cam or "focal_point" in cam:
-            if "position" in cam:
-                camera.position = cam["position"]
-            if "focal_point" in cam:
-                camera.focal_point = cam["focal_point"]
-            if "view_up" in cam:
-                camera.up = cam["view_up"]
-            pl.reset_camera_clipping_range()
-        else:
-            if "view_up" in cam:
-                camera.up = cam["view_up"]
-            pl.reset_camera()
-        if "view_angle" in cam:
-            camera.view_angle = cam["view_angle"]
-        if "zoom" in cam:
-            camera.zoom(cam["zoom"])
+        """As ``lightmodel render`` places it (:func:`lightmodel.camera.place_camera`)."""
+        place_camera(self.lm_plotter, cam)
 
     def camera_now(self) -> dict[str, Any]:
         """The shared camera as scene-file keys (what :meth:`save` writes)."""

@@ -1,7 +1,8 @@
 """Gallery scenes made from the user's own files: a scene TOML or any mesh :func:`pyvista.read` opens.
 
-Each becomes one gallery scene, framed automatically (the camera of the scene
-file when it gives a position and focal point, else one that fits the mesh),
+Each becomes one gallery scene, framed by the camera ``lightmodel render`` gives
+it (:func:`lightmodel.camera.place_camera`: the scene file's ``[camera]``, pyvista's
+view of the mesh for what it leaves out, or all of it for a bare mesh),
 with the standard panels of the three shading modes (NumPy reference, VTK's
 built-in lighting, lightmodel's shader and NumPy backends, heatmaps and
 statistics) and its own speed/accuracy table: every shading of both
@@ -34,13 +35,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ...camera import place_camera
 from ...frames import has_camera_lights, lights_in_world
 from ...metrics import delta_e_image, summarize
 from ...options import MODEL_SHADINGS
 from ...scene import AmbientLight, DirectionalLight, Light, Material, PointLight
 from .render import screenshot, setup_lightmodel, setup_vtk
 from .scene import NAMES, standard_panels
-from .views import Camera, Surface, View, fit_camera
+from .views import Camera, Surface, View
 
 if TYPE_CHECKING:
     from .scene import Scene
@@ -99,12 +101,19 @@ def _panel_size(window: tuple[int, int]) -> tuple[int, int]:
     return max(16, round(w * k)), max(16, round(h * k))
 
 
-def _camera(cam: dict[str, Any], surface: Surface, aspect: float) -> Camera:
-    if "position" in cam and "focal_point" in cam:
-        return Camera(tuple(cam["position"]), tuple(cam["focal_point"]), tuple(cam.get("view_up", (0.0, 1.0, 0.0))),
-                      float(cam.get("view_angle", 30.0)))
-    return fit_camera([surface], view_up=tuple(cam.get("view_up", (0, 1, 0))),
-                      view_angle=float(cam.get("view_angle", 30.0)), aspect=aspect)
+def _camera(cam: dict[str, Any], mesh: Any, window: tuple[int, int]) -> Camera:
+    """The camera ``lightmodel render`` gives the file (:func:`lightmodel.camera.place_camera`), for a panel."""
+    import pyvista as pv
+
+    pl = pv.Plotter(off_screen=True, window_size=list(window))
+    try:
+        pl.add_mesh(mesh)
+        place_camera(pl, cam)
+        c = pl.camera
+        return Camera(tuple(map(float, c.position)), tuple(map(float, c.focal_point)), tuple(map(float, c.up)),
+                      float(c.view_angle))
+    finally:
+        pl.close()
 
 
 def _world_lights(lights: tuple[Light, ...], camera: Camera) -> tuple[Light, ...]:
@@ -129,7 +138,10 @@ def view_of(path: Path) -> tuple[View, list[str]]:
     mesh = data["mesh"]
     surface = Surface(mesh, material, name=f"{path.name} ({mesh.n_points} points, {mesh.n_cells} cells)")
     window = _panel_size(tuple(data["window_size"]))
-    camera = _camera(data["camera"], surface, window[0] / window[1])
+    camera = _camera(data["camera"], mesh, window)
+    if data["camera"].get("parallel_projection"):
+        notes.append("camera: parallel_projection is shown in perspective (the gallery's panels and references "
+                     "are perspective), from the same position")
     lights = data["lights"]
     if lights is None:
         lights = default_lights(camera, surface)

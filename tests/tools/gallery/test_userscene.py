@@ -88,3 +88,77 @@ def test_unreadable_mesh_is_a_failed_scene_naming_the_file(tmp_path):
     with pytest.warns(UserWarning, match="raised an error while reading"):  # pyvista's own warning, then ours
         res = runner.render_scene(bad, tmp_path / "g")
     assert res["status"] == "failed" and "broken.vtp" in res["error"] and "no surface to show" in res["error"]
+
+
+def _render_camera(path, monkeypatch):
+    """The camera ``lightmodel render`` drew the scene with, and its image."""
+    import lightmodel.scenefile as sf
+
+    seen = {}
+    real = sf.drew_anything
+
+    def spy(pl):
+        c = pl.camera
+        seen.update(position=c.position, focal_point=c.focal_point, up=c.up, view_angle=c.view_angle)
+        return real(pl)
+
+    monkeypatch.setattr(sf, "drew_anything", spy)
+    img = sf.render_scene(sf.load_scene(path), path.with_suffix(".png"))
+    return seen, img
+
+
+CAMERAS = {
+    "position and focal point": "[camera]\nposition = [0.5, 1.0, 4.0]\nfocal_point = [0.1, 0.0, 0.0]\n",
+    "none": "",
+    "view_up and zoom only": "[camera]\nview_up = [0, 1, 0]\nzoom = 1.5\n",
+    "position only": "[camera]\nposition = [3.0, -2.0, 1.0]\n",
+}
+
+
+@pytest.mark.parametrize("camera", list(CAMERAS), ids=list(CAMERAS))
+def test_a_scene_file_is_framed_by_the_camera_render_gives_it(camera, tmp_path, monkeypatch):
+    require_gl()
+    import numpy as np
+
+    src = tmp_path / "my.toml"
+    src.write_text(TOML.split("[camera]")[0] + CAMERAS[camera])
+    seen, _ = _render_camera(src, monkeypatch)
+    view, _ = userscene.view_of(src)
+    got = view.camera
+    assert np.allclose(got.position, seen["position"], atol=1e-9)
+    assert np.allclose(got.focal_point, seen["focal_point"], atol=1e-9)
+    assert np.allclose(got.view_up, seen["up"], atol=1e-9) and got.view_angle == pytest.approx(seen["view_angle"])
+    assert tuple(view.window_size) == (200, 100)  # within MAX_PANEL: the panel is render's window
+
+
+def test_the_lightmodel_panel_is_renders_image_on_the_gallery_background(tmp_path, monkeypatch):
+    """The scene's own shading, drawn by the gallery's lightmodel panel and by ``lightmodel render``
+    on the gallery's background: the same picture."""
+    require_gl()
+    from lightmodel.metrics import delta_e_image, summarize
+    from lightmodel.tools.gallery.render import screenshot, setup_lightmodel
+    from lightmodel.tools.gallery.views import BACKGROUND
+
+    src = tmp_path / "own.toml"
+    src.write_text(f'shading = "gouraud"\nbackground = {list(BACKGROUND)}\n' + TOML.replace(
+        "theta_resolution = 24, phi_resolution = 24", "theta_resolution = 12, phi_resolution = 12")
+        .replace("position = [0.0, 0.0, 4.0]", "position = [0.6, 0.9, 1.9]"))
+    _, rendered = _render_camera(src, monkeypatch)
+    view, _ = userscene.view_of(src)
+    pl = setup_lightmodel(view, "gouraud")
+    try:
+        panel = screenshot(pl)
+    finally:
+        pl.close()
+    assert panel.shape == rendered.shape == (100, 200, 3)
+    drawn = (rendered != rendered[0, 0]).any(axis=2)
+    assert drawn.mean() > 0.2  # the ball fills a good part of the window
+    de = summarize(delta_e_image(panel / 255.0, rendered[..., :3] / 255.0))
+    assert de["mean"] < 0.5 and de["p95"] < 1.0, de
+    # a different shading is visibly different: the comparison can tell
+    pl = setup_lightmodel(view, "flat")
+    try:
+        other = screenshot(pl)
+    finally:
+        pl.close()
+    assert summarize(delta_e_image(other / 255.0, rendered[..., :3] / 255.0), drawn)["mean"] > 1.0
