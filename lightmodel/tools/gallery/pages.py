@@ -191,19 +191,35 @@ def _agreement_html(panels: list[dict]) -> str:
 
 
 def compare_pair(res: dict) -> tuple[dict, dict, dict] | None:
-    """The first VTK built-in panel and lightmodel shader panel of one shading in one section (``KEY``
-    and its ``lm-`` twin, e.g. ``vtk-phong`` and ``lm-phong``), both rendered: ``(vtk, lm, section)``."""
+    """A VTK built-in panel and the lightmodel shader panel of the same shading and section (``KEY``
+    and its ``lm-`` twin, e.g. ``vtk-gouraud`` and ``lm-gouraud``), both rendered, of one view and size:
+    ``(vtk, lm, section)``. A pair whose lightmodel panel differs from VTK's on purpose comes first
+    (the slider then shows what the page is about), else the first pair.
+
+    Examples
+    --------
+    >>> def p(key, relation=None):
+    ...     return {"key": key, "image": key + ".png", "section": 0, "image_size": (4, 2), "relation": relation}
+    >>> res = {"panels": [p("vtk-phong"), p("vtk-gouraud"), p("lm-phong"), p("lm-gouraud", "differs")],
+    ...        "sections": [{"title": "S"}]}
+    >>> [x["key"] for x in compare_pair(res)[:2]]
+    ['vtk-gouraud', 'lm-gouraud']
+    """
     panels = res.get("panels", [])
     by_key = {p["key"]: p for p in panels}
+    pairs = []
     for p in panels:
         if "vtk-" not in p["key"] or not p["image"]:
             continue
         twin = by_key.get(p["key"].replace("vtk-", "lm-", 1))
         if twin is not None and twin["image"] and twin["section"] == p["section"] \
                 and twin.get("image_size") == p.get("image_size"):
-            sections = res.get("sections", [])
-            return p, twin, sections[p["section"]] if p["section"] < len(sections) else {"title": ""}
-    return None
+            pairs.append((p, twin))
+    if not pairs:
+        return None
+    vtk, lm = next(((v, t) for v, t in pairs if t.get("relation") == "differs"), pairs[0])
+    sections = res.get("sections", [])
+    return vtk, lm, sections[vtk["section"]] if vtk["section"] < len(sections) else {"title": ""}
 
 
 def _compare_html(res: dict, scene_dir: str) -> str:
@@ -329,6 +345,10 @@ def _bench_summary(results: dict) -> str:
     return out
 
 
+#: Where the Trade-offs page goes, beside the index; without benchmark results the index says how to make them.
+TRADEOFFS_HREF = "tradeoffs.html"
+
+
 @extra_page
 def tradeoffs_page(out: Path, bench: Path) -> Link | None:
     """The "Trade-offs" page, when the benchmark has written ``pareto.png`` (and tables) in ``bench``."""
@@ -350,8 +370,8 @@ def tradeoffs_page(out: Path, bench: Path) -> Link | None:
     for jsf in sorted(bench.glob("*.json")):
         shutil.copyfile(jsf, dest / jsf.name)
         body += _frag("file_link", href=_esc(f"tradeoffs/{jsf.name}"), name=_esc(jsf.name))
-    (out / "tradeoffs.html").write_text(page("Trade-offs: speed against accuracy", body), encoding="utf-8")
-    return ("Trade-offs", "tradeoffs.html")
+    (out / TRADEOFFS_HREF).write_text(page("Trade-offs: speed against accuracy", body), encoding="utf-8")
+    return ("Trade-offs", TRADEOFFS_HREF)
 
 
 # --------------------------------------------------------------------------- the index
@@ -367,7 +387,8 @@ def write_index(out: Path, results: list[dict], *, bench: Path, elapsed: float |
     summary = f"{len(results)} scenes, {n_failed} failed." if n_failed else f"{len(results)} scenes."
     if elapsed is not None:
         summary += f" Built in {elapsed:.0f} s."
-    body = _summary_html(results) + "".join(scene_html(r, f"scenes/{r['name']}") for r in results)
+    body = "" if any(href == TRADEOFFS_HREF for _, href in links) else _frag("no_tradeoffs", bench=_esc(str(bench)))
+    body += _summary_html(results) + "".join(scene_html(r, f"scenes/{r['name']}") for r in results)
     text = _fill("index.html", de_scale=f"{DE_SCALE:g}", timed_frames=TIMED_FRAMES, summary=_esc(summary), nav=nav,
                  body=body) + "\n"
     path = out / "index.html"

@@ -116,3 +116,32 @@ def test_tradeoffs_page_states_the_measured_findings(tmp_path):
     assert "fell from the coarsest to the finest mesh at 1 of the 2 shininess values" in text
     assert "at every one of the 3 sizes" in text and "at none of the 6 (size, shininess) points" in text
     assert "does not depend on shininess" not in text and "silhouette" not in text  # no fixed claims
+
+
+def test_the_index_says_when_the_tradeoffs_page_is_missing_and_how_to_make_it(tmp_path):
+    import html
+    import re
+
+    page_html = g.write_index(tmp_path / "out", [], bench=tmp_path / "no bench").read_text(encoding="utf-8")
+    text = html.unescape(re.sub(r"<[^>]+>", "", page_html))
+    assert "No Trade-offs page" in text and f"no benchmark results in {tmp_path / 'no bench'}" in text
+    assert "make bench" in text and "lightmodel bench --quick --out DIR" in text and "--bench DIR" in text
+    assert not (tmp_path / "out" / pages.TRADEOFFS_HREF).exists()
+
+
+def test_no_missing_note_when_the_tradeoffs_page_is_made(tmp_path):
+    from PIL import Image
+
+    bench = tmp_path / "bench"
+    bench.mkdir()
+    Image.new("RGB", (40, 30), (200, 30, 30)).save(bench / "pareto.png")
+    text = g.write_index(tmp_path / "out", [], bench=bench).read_text(encoding="utf-8")
+    assert f'href="{pages.TRADEOFFS_HREF}"' in text and "No Trade-offs page" not in text
+
+
+def test_the_slider_prefers_the_pair_where_lightmodel_differs_on_purpose():
+    differs = dict(_panel("lm-gouraud"), relation="differs")
+    res = _result([_panel("vtk-phong"), _panel("vtk-gouraud"), _panel("lm-phong"), differs])
+    vtk, lm, _ = pages.compare_pair(res)  # the same view and size, the shading the page talks about
+    assert (vtk["key"], lm["key"]) == ("vtk-gouraud", "lm-gouraud")
+    assert pages.compare_pair(_result([_panel("vtk-phong"), _panel("lm-phong")]))[1]["key"] == "lm-phong"
