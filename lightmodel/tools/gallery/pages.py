@@ -222,20 +222,54 @@ def compare_pair(res: dict) -> tuple[dict, dict, dict] | None:
     return vtk, lm, sections[vtk["section"]] if vtk["section"] < len(sections) else {"title": ""}
 
 
-def _compare_html(res: dict, scene_dir: str) -> str:
+def split_at_difference(before: Path, after: Path) -> int:
+    """Where the slider starts, in percent of the width: the middle of the columns where the two
+    images differ (weighted by how much), so both sides of the line show the same part of the view;
+    50 where they are the same, unreadable or of different sizes.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from PIL import Image
+    >>> d = Path(tempfile.mkdtemp())
+    >>> a, b = Image.new("RGB", (100, 10)), Image.new("RGB", (100, 10))
+    >>> b.paste((255, 255, 255), (10, 0, 30, 10))
+    >>> a.save(d / "a.png"); b.save(d / "b.png")
+    >>> split_at_difference(d / "a.png", d / "b.png")
+    20
+    """
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(before) as a, Image.open(after) as b:
+            x, y = np.asarray(a.convert("RGB"), float), np.asarray(b.convert("RGB"), float)
+    except (OSError, UnidentifiedImageError):
+        return 50
+    if x.shape != y.shape:
+        return 50
+    weight = np.abs(x - y).sum(axis=(0, 2))
+    if not weight.sum() > 0:
+        return 50
+    centre = float((weight * (np.arange(weight.size) + 0.5)).sum() / weight.sum())
+    return int(np.clip(round(100 * centre / weight.size), 5, 95))
+
+
+def _compare_html(res: dict, scene_dir: str, root: Path | None = None) -> str:
     pair = compare_pair(res)
     if pair is None:
         return ""
     vtk, lm, sec = pair
     wh = vtk.get("image_size") or (320, 320)
+    pos = 50 if root is None else split_at_difference(root / scene_dir / vtk["image"], root / scene_dir / lm["image"])
     return _fill("compare.html", before=_esc(f"{scene_dir}/{vtk['image']}"), after=_esc(f"{scene_dir}/{lm['image']}"),
-                 before_label=_esc(vtk["label"]), after_label=_esc(lm["label"]),
+                 before_label=_esc(vtk["label"]), after_label=_esc(lm["label"]), pos=pos,
                  size=_size(vtk, "image", COMPARE_SCALE), width=round(wh[0] * COMPARE_SCALE),
                  section=_esc(sec.get("title") or res["title"]))
 
 
-def scene_html(res: dict, scene_dir: str) -> str:
-    """One scene's section of the index page."""
+def scene_html(res: dict, scene_dir: str, root: Path | None = None) -> str:
+    """One scene's section of the index page (``root``: the folder ``scene_dir`` is relative to, where
+    the slider's images are read to place its line; without it the line starts in the middle)."""
     failed = res["status"] != "ok"
     badges = " " + _frag("badge", kind="failed", text="failed") if failed else ""
     if res.get("stale"):
@@ -254,7 +288,7 @@ def scene_html(res: dict, scene_dir: str) -> str:
         h += _frag("error", text=_esc(res["error"]))
     for n in res.get("notes", []):
         h += _frag("note", text=_esc(n))
-    h += _compare_html(res, scene_dir)
+    h += _compare_html(res, scene_dir, root)
     panels = res.get("panels", [])
     for i, sec in enumerate(res.get("sections", [])):
         ps = [p for p in panels if p["section"] == i]
@@ -388,7 +422,7 @@ def write_index(out: Path, results: list[dict], *, bench: Path, elapsed: float |
     if elapsed is not None:
         summary += f" Built in {elapsed:.0f} s."
     body = "" if any(href == TRADEOFFS_HREF for _, href in links) else _frag("no_tradeoffs", bench=_esc(str(bench)))
-    body += _summary_html(results) + "".join(scene_html(r, f"scenes/{r['name']}") for r in results)
+    body += _summary_html(results) + "".join(scene_html(r, f"scenes/{r['name']}", out) for r in results)
     text = _fill("index.html", de_scale=f"{DE_SCALE:g}", timed_frames=TIMED_FRAMES, summary=_esc(summary), nav=nav,
                  body=body) + "\n"
     path = out / "index.html"
