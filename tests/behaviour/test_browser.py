@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests.support.browser import chromium, delta_e_covered, screenshot, serve_directory, wait_until_drawn
+from tests.support.browser import WAIT_S, chromium, delta_e_covered, screenshot, serve_directory, wait_until_drawn
 from tests.support.render import require_gl
 
 #: run as a script by the served-scene tests, imported (lazily: it installs the plugin's hooks) by the others
@@ -126,7 +126,7 @@ def served(tmp_path):
         s.close()
 
 
-def _wait_for_change(page, before, timeout_ms=20000):
+def _wait_for_change(page, before, timeout_ms=int(WAIT_S * 1000)):
     for _ in range(timeout_ms // 250):
         page.wait_for_timeout(250)
         img = screenshot(page)

@@ -23,6 +23,9 @@ import pytest
 from tests.support.render import in_ci
 
 CHROMIUM = os.environ.get("LIGHTMODEL_CHROMIUM", "/usr/bin/chromium")
+#: How long a browser test waits for something that will happen: a deadline, never a measure of speed,
+#: so it is generous enough for a machine with every core busy.
+WAIT_S = 120.0
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
         "--disable-component-update", "--disable-sync"]
 INSTALL_HINT = ("needs Chromium and Playwright: `apt-get install -y chromium` and `pip install -e '.[test]'` "
@@ -59,6 +62,7 @@ class Browser:
 
     def page(self, width: int, height: int):
         context = self.browser.new_context(viewport={"width": width, "height": height}, device_scale_factor=1)
+        context.set_default_timeout(WAIT_S * 1000)  # Playwright's own waits (goto, load, locators): 30 s by default
 
         def route(r):
             if _local(r.request.url):
@@ -115,7 +119,7 @@ def screenshot(page) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(page.screenshot())).convert("RGB"))
 
 
-def wait_until_drawn(page, background=(0, 0, 0), timeout_s: float = 30.0, settle_ms: int = 500) -> np.ndarray:
+def wait_until_drawn(page, background=(0, 0, 0), timeout_s: float = WAIT_S, settle_ms: int = 500) -> np.ndarray:
     """Screenshots until the page shows the scene (its ``background`` in the corner, something else
     on 1 % of it at least) and stops changing."""
     import time
