@@ -35,7 +35,7 @@ from importlib.resources import files
 from pathlib import Path
 from string import Template
 from typing import Any
-from urllib.parse import quote
+from urllib.parse import quote, unquote
 
 import numpy as np
 
@@ -190,36 +190,87 @@ def _agreement_html(panels: list[dict]) -> str:
 
 
 def compare_pair(res: dict) -> tuple[dict, dict, dict] | None:
-    """The first VTK built-in panel and lightmodel shader panel of one shading in one section (``KEY``
-    and its ``lm-`` twin, e.g. ``vtk-phong`` and ``lm-phong``), both rendered: ``(vtk, lm, section)``."""
+    """A VTK built-in panel and the lightmodel shader panel of the same shading and section (``KEY``
+    and its ``lm-`` twin, e.g. ``vtk-gouraud`` and ``lm-gouraud``), both rendered, of one view and size:
+    ``(vtk, lm, section)``. A pair whose lightmodel panel differs from VTK's on purpose comes first
+    (the slider then shows what the page is about), else the first pair.
+
+    Examples
+    --------
+    >>> def p(key, relation=None):
+    ...     return {"key": key, "image": key + ".png", "section": 0, "image_size": (4, 2), "relation": relation}
+    >>> res = {"panels": [p("vtk-phong"), p("vtk-gouraud"), p("lm-phong"), p("lm-gouraud", "differs")],
+    ...        "sections": [{"title": "S"}]}
+    >>> [x["key"] for x in compare_pair(res)[:2]]
+    ['vtk-gouraud', 'lm-gouraud']
+    """
     panels = res.get("panels", [])
     by_key = {p["key"]: p for p in panels}
+    pairs = []
     for p in panels:
         if "vtk-" not in p["key"] or not p["image"]:
             continue
         twin = by_key.get(p["key"].replace("vtk-", "lm-", 1))
         if twin is not None and twin["image"] and twin["section"] == p["section"] \
                 and twin.get("image_size") == p.get("image_size"):
-            sections = res.get("sections", [])
-            return p, twin, sections[p["section"]] if p["section"] < len(sections) else {"title": ""}
-    return None
+            pairs.append((p, twin))
+    if not pairs:
+        return None
+    vtk, lm = next(((v, t) for v, t in pairs if t.get("relation") == "differs"), pairs[0])
+    sections = res.get("sections", [])
+    return vtk, lm, sections[vtk["section"]] if vtk["section"] < len(sections) else {"title": ""}
 
 
-def _compare_html(res: dict, scene_dir: str) -> str:
+def split_at_difference(before: Path, after: Path) -> int:
+    """Where the slider starts, in percent of the width: the middle of the columns where the two
+    images differ (weighted by how much), so both sides of the line show the same part of the view;
+    50 where they are the same, unreadable or of different sizes.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from PIL import Image
+    >>> d = Path(tempfile.mkdtemp())
+    >>> a, b = Image.new("RGB", (100, 10)), Image.new("RGB", (100, 10))
+    >>> b.paste((255, 255, 255), (10, 0, 30, 10))
+    >>> a.save(d / "a.png"); b.save(d / "b.png")
+    >>> split_at_difference(d / "a.png", d / "b.png")
+    20
+    """
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(before) as a, Image.open(after) as b:
+            x, y = np.asarray(a.convert("RGB"), float), np.asarray(b.convert("RGB"), float)
+    except (OSError, UnidentifiedImageError):
+        return 50
+    if x.shape != y.shape:
+        return 50
+    weight = np.abs(x - y).sum(axis=(0, 2))
+    if not weight.sum() > 0:
+        return 50
+    centre = float((weight * (np.arange(weight.size) + 0.5)).sum() / weight.sum())
+    return int(np.clip(round(100 * centre / weight.size), 5, 95))
+
+
+def _compare_html(res: dict, scene_dir: str, root: Path | None = None) -> str:
     pair = compare_pair(res)
     if pair is None:
         return ""
     vtk, lm, sec = pair
     wh = vtk.get("image_size") or (320, 320)
+    files = None if root is None else root / unquote(scene_dir)  # scene_dir is URL-encoded
+    pos = 50 if files is None else split_at_difference(files / vtk["image"], files / lm["image"])
     return _fill("compare.html", before=_esc(f"{scene_dir}/{quote(vtk['image'])}"),
                  after=_esc(f"{scene_dir}/{quote(lm['image'])}"),
-                 before_label=_esc(vtk["label"]), after_label=_esc(lm["label"]),
+                 before_label=_esc(vtk["label"]), after_label=_esc(lm["label"]), pos=pos,
                  size=_size(vtk, "image", COMPARE_SCALE), width=round(wh[0] * COMPARE_SCALE),
                  section=_esc(sec.get("title") or res["title"]))
 
 
-def scene_html(res: dict, scene_dir: str) -> str:
-    """One scene's section of the index page."""
+def scene_html(res: dict, scene_dir: str, root: Path | None = None) -> str:
+    """One scene's section of the index page (``root``: the folder ``scene_dir`` is relative to, where
+    the slider's images are read to place its line; without it the line starts in the middle)."""
     failed = res["status"] != "ok"
     badges = " " + _frag("badge", kind="failed", text="failed") if failed else ""
     if res.get("stale"):
@@ -238,7 +289,7 @@ def scene_html(res: dict, scene_dir: str) -> str:
         h += _frag("error", text=_esc(res["error"]))
     for n in res.get("notes", []):
         h += _frag("note", text=_esc(n))
-    h += _compare_html(res, scene_dir)
+    h += _compare_html(res, scene_dir, root)
     panels = res.get("panels", [])
     for i, sec in enumerate(res.get("sections", [])):
         ps = [p for p in panels if p["section"] == i]
@@ -329,6 +380,10 @@ def _bench_summary(results: dict) -> str:
     return out
 
 
+#: Where the Trade-offs page goes, beside the index; without benchmark results the index says how to make them.
+TRADEOFFS_HREF = "tradeoffs.html"
+
+
 @extra_page
 def tradeoffs_page(out: Path, bench: Path) -> Link | None:
     """The "Trade-offs" page, when the benchmark has written ``pareto.png`` (and tables) in ``bench``."""
@@ -348,8 +403,8 @@ def tradeoffs_page(out: Path, bench: Path) -> Link | None:
     for jsf in sorted(bench.glob("*.json")):
         outdir.write_bytes(out, f"tradeoffs/{jsf.name}", jsf.read_bytes())
         body += _frag("file_link", href=_esc(f"tradeoffs/{quote(jsf.name)}"), name=_esc(jsf.name))
-    outdir.write_text(out, "tradeoffs.html", page("Trade-offs: speed against accuracy", body))
-    return ("Trade-offs", "tradeoffs.html")
+    outdir.write_text(out, TRADEOFFS_HREF, page("Trade-offs: speed against accuracy", body))
+    return ("Trade-offs", TRADEOFFS_HREF)
 
 
 # --------------------------------------------------------------------------- the index
@@ -365,7 +420,8 @@ def write_index(out: Path, results: list[dict], *, bench: Path, elapsed: float |
     summary = f"{len(results)} scenes, {n_failed} failed." if n_failed else f"{len(results)} scenes."
     if elapsed is not None:
         summary += f" Built in {elapsed:.0f} s."
-    body = _summary_html(results) + "".join(scene_html(r, f"scenes/{quote(r['name'])}") for r in results)
+    body = "" if any(href == TRADEOFFS_HREF for _, href in links) else _frag("no_tradeoffs", bench=_esc(str(bench)))
+    body += _summary_html(results) + "".join(scene_html(r, f"scenes/{quote(r['name'])}", out) for r in results)
     text = _fill("index.html", de_scale=f"{DE_SCALE:g}", timed_frames=TIMED_FRAMES, summary=_esc(summary), nav=nav,
                  body=body) + "\n"
     return outdir.write_text(out, "index.html", text)
