@@ -14,6 +14,10 @@ lobe_lipschitz
     The largest slope of that lobe in α (ns >= 1).
 RENDER_TOL, RENDER_FRACTION
     Shader (float32 on the GPU) against NumPy (float64), in 8-bit levels.
+pow_specular_error, needs_precise_specular
+    What GLSL's ``pow`` adds to the specular factor at the highlight's peak, and
+    whether that exceeds half a display level (:data:`HALF_LEVEL`): the shader
+    compiles its precise specular form only there (``lightmodel.variants``).
 
 Derivation (u = 2**-24, the unit roundoff of float32)
 -----------------------------------------------------
@@ -58,7 +62,8 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     from .scene import Material
 
-__all__ = ["U32", "lobe_lipschitz", "lobe_error", "shade_f32_tolerance", "RENDER_TOL", "RENDER_FRACTION"]
+__all__ = ["U32", "lobe_lipschitz", "lobe_error", "shade_f32_tolerance", "RENDER_TOL", "RENDER_FRACTION",
+           "GLSL_LOG2_ABS", "HALF_LEVEL", "pow_specular_error", "needs_precise_specular"]
 
 #: Unit roundoff of float32.
 U32 = 2.0**-24
@@ -70,6 +75,57 @@ U32 = 2.0**-24
 #: ``lightmodel.tools.bench.oracles.singular_pixels``), which callers handle explicitly.
 RENDER_TOL = 2
 RENDER_FRACTION = 0.995
+
+#: GLSL's bound on ``log2``'s absolute error for x in [0.5, 2] (the GLSL 4.60 specification, 4.7.1
+#: "Range and Precision": 3 ULP outside that range; ``pow(x, y)`` is inherited from
+#: ``exp2(y * log2(x))``, ``exp2(x)`` is within 3 + 2·|x| ULP).
+GLSL_LOG2_ABS = 2.0**-21
+
+#: Half a display level (8 bits): what the cheap specular form may add to a channel.
+HALF_LEVEL = 0.5 / 255
+
+
+def pow_specular_error(ns: float) -> float:
+    """Bound on how far GLSL's ``pow(1 − q/2, ns)`` lies from ``(1 − q/2)^ns`` at the highlight's peak.
+
+    The shader's cheap specular form (``glsl/specular.glsl`` without ``LM_SPECULAR_PRECISE``) rounds
+    x = 1 − q/2 to float32 (relative error ≤ u) and evaluates ``exp2(ns·log2(x))``, whose ``log2``
+    may err by :data:`GLSL_LOG2_ABS` for x in [1/2, 1]. Both move ``ns·log2(x)`` by
+    ``ns·(u/ln 2 + 2^-21)``, so the factor f = x^ns by a relative ``expm1(ns·(u + ln 2·2^-21))``; the
+    largest f is 1, at the peak, so that is the absolute bound there and below it (at most 1). The rest (the
+    product's and ``exp2``'s 3 + 2|y| ULP, y = log2 f, and ``log2``'s 3 ULP for x < 1/2, where
+    f ≤ 2^-ns) is below 16u wherever f·|y| ≤ 1/(e·ln 2). The precise form (log2 from a series near
+    the peak) has no such ns-proportional term: its error is the lobe's own (:func:`lobe_error`).
+
+    The error is relative to f, so a channel moves by at most this much whatever the specular
+    weight ks·Ls·i: the clamp to [0, 1] is 1-Lipschitz and stops the term at 1. In the linear
+    colour space a relative error r of a term t ≤ T (the channel's total) moves the encoded value by
+    encode'(T)·t·r ≤ encode'(T)·T·r ≤ 0.44·r (1.055/2.4·T^(1/2.4) above sRGB's linear segment,
+    12.92·T ≤ 0.041 in it): less than in the sRGB space.
+
+    Examples
+    --------
+    >>> round(pow_specular_error(128.0) * 255, 3), round(pow_specular_error(1e6) * 255, 1)
+    (0.013, 121.7)
+    """
+    if not ns >= 0:
+        raise ValueError(f"ns must be >= 0, got {ns!r}")
+    # the factor lies in [0, 1]: so does its error
+    return min(1.0, math.expm1(min(1.0, ns * (U32 + math.log(2.0) * GLSL_LOG2_ABS))) + 16 * U32)
+
+
+def needs_precise_specular(ns: float) -> bool:
+    """Whether ``pow`` may move the specular factor by more than half a display level at the peak.
+
+    True from ns ≈ 5000 on (:func:`pow_specular_error` > :data:`HALF_LEVEL`); the shader compiles its
+    precise form there only.
+
+    Examples
+    --------
+    >>> needs_precise_specular(128.0), needs_precise_specular(1e4), needs_precise_specular(1e6)
+    (False, True, True)
+    """
+    return pow_specular_error(ns) > HALF_LEVEL
 
 
 def lobe_lipschitz(ns: float) -> float:

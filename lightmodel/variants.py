@@ -6,7 +6,8 @@ VariantKey
     The structure of a scene as the shader sees it: shading mode, the kinds
     of the lights in order (point, spot, directional), which lights fade with
     distance, which terms (ambient, diffuse, specular) exist, the colour space
-    lighting happens in, and whether lights are unrolled or looped. Two scenes with the same key
+    lighting happens in, whether lights are unrolled or looped, and which specular form (GLSL's
+    ``pow``, or the precise one where the shininess needs it). Two scenes with the same key
     share one program; changing values (a light moving, kd, shininess,
     intensity) only changes uniforms.
 variant_key
@@ -74,6 +75,7 @@ import numpy as np
 
 from .options import COLOR_SPACES, DRAWN_SHADINGS, check_choice
 from .scene import AmbientLight, Light, Material, PointLight, SpotLight, as_lights, as_material
+from .tolerance import needs_precise_specular
 
 __all__ = ["VariantKey", "variant_key", "plan", "contributing_lights", "defines", "DEFINE_NAMES", "assemble",
            "Assembly", "glsl", "uniform_values", "UNIFORMS", "Uniform", "SHADINGS", "Replacement", "COLOR_SPACES",
@@ -154,6 +156,13 @@ class VariantKey:
         For each light in ``lights``, its index among the renderer's lights
         (VTK's shadow pass names its factors ``factor<index>``), or -1 for a
         light with no shadow map. Empty: no light casts shadows.
+    precise_specular : bool
+        The specular factor from ``log2`` via a series near the peak and
+        ``exp2`` (``LM_SPECULAR_PRECISE``), instead of GLSL's ``pow``: chosen
+        where ``pow`` may err by more than half a display level at the
+        highlight's peak (:func:`lightmodel.tolerance.needs_precise_specular`,
+        from ns ≈ 5000 on). Measured on llvmpipe (800x600, 8 lights, 1e3
+        vertices): the precise form made Phong 6 % dearer than VTK's.
     """
 
     shading: str
@@ -167,6 +176,7 @@ class VariantKey:
     color_space: str = "srgb"
     vtk_material: bool = False
     shadows: tuple[int, ...] = ()
+    precise_specular: bool = False
 
     def __post_init__(self) -> None:
         if self.shading not in SHADINGS:
@@ -292,9 +302,16 @@ def variant_key(material: Material, lights: Light | Sequence[Light], shading: st
                 shadow_index=shadow_index)[0]
 
 
+def _precise_specular(ns: float, vtk_material: bool) -> bool:
+    """The specular form a shininess needs. With ``vtk_material`` ns is VTK's ``specularPower``,
+    which vtkProperty clamps to [0, 128]: ``pow`` is always precise enough there."""
+    return not vtk_material and needs_precise_specular(ns)
+
+
 def _key_of(plan: _Plan, shading: str, loop: str, color_space: str = "srgb", vtk_material: bool = False,
-            shadow_index: Sequence[int | None] | None = None) -> VariantKey:
+            shadow_index: Sequence[int | None] | None = None, ns: float = 0.0) -> VariantKey:
     used, la, (ka, kd, ks) = plan
+    specular = any(ks) and any(any(s) for _, _, s, _ in used)
     shadows: tuple[int, ...] = ()
     if shadow_index is not None and shading != "gouraud":
         shadows = tuple(-1 if (j := shadow_index[n]) is None else int(j) for *_, n in used)
@@ -306,13 +323,14 @@ def _key_of(plan: _Plan, shading: str, loop: str, color_space: str = "srgb", vtk
         # VTK's ambientColor also carries what VTK mixes into it (surface edges), whatever ka is
         ambient=any(la) if vtk_material else any(k * a for k, a in zip(ka, la)),
         diffuse=any(kd) and any(any(d) for _, d, _, _ in used),
-        specular=any(ks) and any(any(s) for _, _, s, _ in used),
+        specular=specular,
         loop=loop,
         shared_colour=all(d == s for _, d, s, _ in used),
         attenuated=tuple(i for i, (light, *_) in enumerate(used) if _varying_attenuation(light)),
         color_space=color_space,
         vtk_material=vtk_material,
         shadows=shadows,
+        precise_specular=specular and _precise_specular(ns, vtk_material),
     )
 
 
@@ -349,7 +367,7 @@ def plan(material: Material, lights: Light | Sequence[Light], shading: str = "ph
     if shadow_index is not None and len(shadow_index) != len(lights):
         raise ValueError(f"shadow_index must give one index per light ({len(lights)}), got {len(shadow_index)}")
     p = _scene_lights(material, lights, color_space)
-    key = _key_of(p, shading, loop, color_space, vtk_material, shadow_index)
+    key = _key_of(p, shading, loop, color_space, vtk_material, shadow_index, material.ns)
     return key, _values_of(material, p, key), [light for light, *_ in p[0]]
 
 
@@ -446,7 +464,7 @@ def light_uniform(values: Values, key: VariantKey, i: int) -> dict[str, tuple[fl
 #: (always defined) and the shadow-factor lists. Conditions on these names alone are evaluated
 #: when a variant is assembled; every other ``#if`` (VTK's markers) is left to the GLSL compiler.
 DEFINE_NAMES = ("LM_SHADING_VTK", "LM_SHADING_PHONG", "LM_SHADING_GOURAUD", "LM_SHADING_FLAT", "LM_LIT",
-                "LM_AMBIENT", "LM_DIFFUSE", "LM_SPECULAR", "LM_LOOP", "LM_SHARED_COLOUR", "LM_LINEAR",
+                "LM_AMBIENT", "LM_DIFFUSE", "LM_SPECULAR", "LM_SPECULAR_PRECISE", "LM_LOOP", "LM_SHARED_COLOUR", "LM_LINEAR",
                 "LM_VTK_MATERIAL", "LM_N_DIR", "LM_N_PT", "LM_N_FO", "LM_SH_DIR", "LM_SH_PT", "LM_SH_FO")
 
 
@@ -459,6 +477,7 @@ def defines(key: VariantKey) -> dict[str, int | str]:
     ``LM_AMBIENT``            the ambient term exists (``key.ambient``)
     ``LM_DIFFUSE``            the diffuse term exists (lit)
     ``LM_SPECULAR``           the specular term exists (lit)
+    ``LM_SPECULAR_PRECISE``   the precise specular form (``key.precise_specular``); absent: ``pow``
     ``LM_LOOP``               fixed-count loops over the light arrays (absent: unrolled); lit only
     ``LM_SHARED_COLOUR``      every light has Ld == Ls; only where there is specular light
     ``LM_LINEAR``             ``color_space="linear"``
@@ -490,6 +509,7 @@ def defines(key: VariantKey) -> dict[str, int | str]:
         "LM_AMBIENT": key.ambient,
         "LM_DIFFUSE": lit and key.diffuse,
         "LM_SPECULAR": lit and key.specular,
+        "LM_SPECULAR_PRECISE": lit and key.specular and key.precise_specular,
         "LM_LOOP": lit and key.loop == "loop",
         "LM_SHARED_COLOUR": lit and key.specular and key.shared_colour,
         "LM_LINEAR": key.color_space == "linear",

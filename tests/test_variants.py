@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import lightmodel as lm
+from lightmodel.tolerance import HALF_LEVEL, U32, needs_precise_specular, pow_specular_error
 from lightmodel.variants import (
     SHADINGS,
     VariantKey,
@@ -132,11 +133,16 @@ class TestAssembly:
             for word in ("pow(", "exp", "log", "lm_specular"):
                 assert word not in c
 
-    def test_no_pow_anywhere(self):
+    def test_pow_only_in_the_cheap_specular_form(self):
         for shading in SHADINGS:
-            src = glsl(MAT, LIGHTS, shading)
-            assert all("pow(" not in code_only(src[s]) for s in ("vertex", "fragment", "geometry"))
-            assert "exp2(" in code_only(src["vertex" if shading == "gouraud" else "fragment"])
+            for ns, precise in ((20.0, False), (1e6, True)):
+                src = glsl(MAT.replace(shininess=ns), LIGHTS, shading)
+                light = code_only(src["vertex" if shading == "gouraud" else "fragment"])
+                assert ("exp2(" in light, "pow(" in light) == (precise, not precise), (shading, ns)
+                assert ("#define LM_SPECULAR_PRECISE 1" in light) == precise
+                assert all("pow(" not in code_only(src[s]) and "exp2(" not in code_only(src[s])
+                           for s in ("vertex", "fragment", "geometry") if s != ("vertex" if shading == "gouraud"
+                                                                               else "fragment"))
 
     def test_gouraud_lights_in_the_vertex_shader(self):
         src = glsl(MAT, LIGHTS, "gouraud")
@@ -177,8 +183,70 @@ class TestAssembly:
                     assert r.tag in r.code, (shading, r.tag)
 
 
+class TestSpecularForm:
+    """Which specular form a variant compiles: ``pow`` unless it may err by more than half a level."""
+
+    def test_threshold_by_hand(self):
+        # pow(x, ns) = exp2(ns·log2(x)): x = 1 − q/2 rounded (relative u) and log2 off by 2^-21 move the
+        # factor at the peak (f = 1) by expm1(ns·(u + ln 2·2^-21)), plus 16u; that reaches 0.5/255 where
+        # ns·(5.960e-8 + 3.305e-7) = ln(1 + 1.9608e-3 − 9.5e-7), i.e. ns ≈ 1.9580e-3 / 3.9012e-7 ≈ 5019
+        assert abs(U32 - 5.960e-8) < 1e-11 and HALF_LEVEL == 0.5 / 255
+        assert abs(pow_specular_error(5019.0) - HALF_LEVEL) < 2e-6
+        assert abs(pow_specular_error(0.0) - 16 * U32) < 1e-15
+        assert abs(pow_specular_error(128.0) - (128 * 3.9012e-7 + 9.5e-7)) < 1e-8  # 0.013 of a level
+        for ns in (0.0, 1e-3, 1.0, 20.0, 128.0, 1000.0, 4900.0):
+            assert not needs_precise_specular(ns), ns
+        for ns in (5100.0, 1e4, 1e5, 1e6, 1e30):
+            assert needs_precise_specular(ns), ns
+        with pytest.raises(ValueError, match="ns"):
+            pow_specular_error(-1.0)
+
+    @pytest.mark.parametrize("shading", SHADINGS)
+    @pytest.mark.parametrize("ns,precise", [(0.0, False), (30.0, False), (128.0, False), (4900.0, False),
+                                            (5100.0, True), (1e6, True)])
+    def test_key_from_the_shininess(self, shading, ns, precise):
+        key = variant_key(MAT.replace(shininess=ns), LIGHTS, shading)
+        assert key.precise_specular is precise
+        assert key != variant_key(MAT.replace(shininess=5100.0 if not precise else 30.0), LIGHTS, shading)
+
+    def test_no_specular_term_no_form(self):
+        assert not variant_key(MAT.replace(specular=0, shininess=1e6), LIGHTS).precise_specular
+        assert not variant_key(MAT.replace(shininess=1e6), [lm.AmbientLight()]).precise_specular
+
+    def test_vtk_material_is_pow(self):
+        """VTK's specularPower (the per-fragment ns with ``vtk_material``) is clamped to 128 by vtkProperty."""
+        import vtk
+
+        p = vtk.vtkProperty()
+        p.SetSpecularPower(1e6)
+        assert p.GetSpecularPower() == 128.0
+        assert not variant_key(MAT.replace(shininess=128.0), LIGHTS, "vtk", vtk_material=True).precise_specular
+        assert not variant_key(MAT.replace(shininess=1e6), LIGHTS, "vtk", vtk_material=True).precise_specular
+
+    @pytest.mark.parametrize("ns", [0.0, 1e-3, 0.5, 1.0, 20.0, 128.0, 1e3, 4900.0])
+    def test_pow_form_transcribed(self, ns):
+        """The cheap form in float32 (NumPy's correctly rounded power: the rounding of x = 1 − q/2 and
+        the guards; GLSL's log2 error is the rest of the bound) within pow_specular_error of exact."""
+        h = np.concatenate([np.geomspace(1e-12, 1, 4000, endpoint=False), np.linspace(0, 1.5, 3001)])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            exact = np.where(h < 1, np.exp(ns * np.log1p(-np.minimum(h, 1))), 1.0 if ns == 0 else 0.0)
+        got = glsl_specular_pow(h, ns)
+        assert np.isfinite(got).all()
+        # q = 2h rounded to float32 moves h by u·h: the lobe moves by ns·u·h·f <= u/e·... < 1e-6 here
+        assert np.abs(got - exact).max() <= pow_specular_error(ns) + 1e-6, ns
+        assert glsl_specular_pow(np.array([1.0, 2.0]), ns).tolist() == ([1.0, 1.0] if ns == 0 else [0.0, 0.0])
+
+
+def glsl_specular_pow(h, ns):
+    """NumPy float32 transcription of lm_specular's pow form (glsl/specular.glsl), from h."""
+    q = np.float32(2) * np.asarray(h, np.float32)
+    with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
+        f = np.power(np.maximum(np.float32(1) - np.float32(0.5) * q, np.float32(1e-30)), np.float32(ns))
+    return np.where(q < 2.0, f, 1.0 if ns == 0 else 0.0).astype(np.float32)
+
+
 def glsl_specular(h, ns):
-    """NumPy float32 transcription of lm_specular's formula (glsl/specular.glsl), from h."""
+    """NumPy float32 transcription of lm_specular's precise form (glsl/specular.glsl), from h."""
     h = np.float32(h)
     q = np.float32(2) * h
     series = -q * (np.float32(0.72134752) + q * (np.float32(0.18033688) + q * np.float32(0.060112293)))

@@ -1,31 +1,43 @@
 
 // lm_specular(V, R, ns, zero_pow)
-//   max(V.R, 0)^ns for unit V and R, mirroring safemath.specular_factor:
-//   from q = |V - R|^2 = 2h (h = 1 - V.R exactly for unit vectors, and
-//   accurate where V.R is within a few ulp of 1, unlike 1 - dot(V, R)) as
-//   exp2(ns * log2(1 - h)). GLSL has no log1p, and llvmpipe's log2 near 1 has
-//   an absolute error of ~1e-7 (a relative ~ns * 1e-7 on the factor: 7 % at
-//   ns = 1e6), so below h = 1/32 log2(1 - h) comes from the series
-//   -(h + h^2/2 + h^3/3) / ln 2 (truncation < h^4/4, which moves the factor by
-//   < ns h^4 / 4 < 2e-4 wherever the factor is not negligible, ns h < 25).
-//   Above it log2(1 - h) loses nothing that matters (ns < 800 there).
-//   Both are computed and selected: branches cost both sides on llvmpipe.
-//   Measured (tests/test_variants.py, float32 transcription): error < 1e-4
-//   for ns from 0 to 1e6; rendered highlights within 1/255 of lm.shade up to
-//   ns = 1e6 (tests/test_shader.py), where pow(dot(V, R), ns) is 13/255 off.
-//   q >= 2 (V.R <= 0) gives zero_pow: 0, or 1 when ns = 0 (0^0 = 1); the
-//   caller computes it once. GLSL pow is never called: it is undefined for
-//   x < 0, and for x = 0 with y <= 0.
+//   max(V.R, 0)^ns for unit V and R, from q = |V - R|^2 = 2h (h = 1 - V.R exactly
+//   for unit vectors, and accurate where V.R is within a few ulp of 1, unlike
+//   1 - dot(V, R)). Two forms, chosen per variant from ns
+//   (lightmodel.tolerance.needs_precise_specular):
+//
+//   LM_SPECULAR_PRECISE (ns >~ 5000): as safemath.specular_factor, exp2(ns * log2(1 - h)).
+//   GLSL has no log1p, and log2 near 1 may err by 2^-21 absolute (GLSL's bound;
+//   llvmpipe's ~1e-7: a relative ~ns * 1e-7 on the factor, 7 % at ns = 1e6), so
+//   below h = 1/32 log2(1 - h) comes from the series -(h + h^2/2 + h^3/3) / ln 2
+//   (truncation < h^4/4, which moves the factor by < ns h^4 / 4 < 2e-4 wherever
+//   the factor is not negligible, ns h < 25). Above it log2(1 - h) loses nothing
+//   that matters (ns < 800 there). Both are computed and selected: branches cost
+//   both sides on llvmpipe. Measured (tests/test_variants.py, float32
+//   transcription): error < 1e-4 for ns from 0 to 1e6; rendered highlights within
+//   1/255 of lm.shade up to ns = 1e6 (tests/backends/test_shader.py).
+//
+//   otherwise: pow(1 - q/2, ns), which errs by at most
+//   lightmodel.tolerance.pow_specular_error(ns) (< half a display level below
+//   ns ~ 5000; 0.013 level at ns = 128). Its argument is in (0, 1] wherever
+//   q < 2 (1 - q/2 is exact there, Sterbenz), so pow is defined; the max keeps
+//   the discarded side (q >= 2) defined too, and pow(x > 0, 0) = 1.
+//
+//   q >= 2 (V.R <= 0) gives zero_pow: 0, or 1 when ns = 0 (0^0 = 1); the caller
+//   computes it once. pow(0, y) is never evaluated for the result.
 //   The eye exactly at the point (V = 0) is handled once per fragment by the
-//   caller (lm_Vmask): V = 0 gives h = 1/2 and exp2(0) = 1 when ns = 0, as the
+//   caller (lm_Vmask): V = 0 gives h = 1/2 and a factor of 1 when ns = 0, as the
 //   model wants, and the caller zeroes the term for ns > 0.
 
 float lm_specular(vec3 V, vec3 R, float ns, float zero_pow)
 {
   vec3 d = V - R;
   float q = dot(d, d);  // 2h
+#ifdef LM_SPECULAR_PRECISE
   // log2(1 - h) = log2(1 - q/2)
   float series = -q * (0.72134752 + q * (0.18033688 + q * 0.060112293));
   float l2 = (q < 0.0625) ? series : log2(max(1.0 - 0.5 * q, 1e-30));
   return (q < 2.0) ? exp2(ns * l2) : zero_pow;
+#else
+  return (q < 2.0) ? pow(max(1.0 - 0.5 * q, 1e-30), ns) : zero_pow;
+#endif
 }

@@ -393,6 +393,9 @@ def test_detach_restores_vtk_pixel_for_pixel(plotter, smooth, shading):
          [lm.AmbientLight(0.5), lm.PointLight((0.05, 0.03, 2.0))]),
         ("shininess 1e3", lm.Material(ambient=0.1, diffuse=0.4, specular=1.0, shininess=1e3),
          [lm.AmbientLight(0.5), lm.PointLight((0.2, 0.1, 2.0))]),
+        # the largest shininess that gets GLSL's pow (needs_precise_specular), a tight highlight
+        ("shininess 4900", lm.Material(ambient=0.1, diffuse=0.4, specular=1.0, shininess=4900),
+         [lm.AmbientLight(0.5), lm.PointLight((0.05, 0.03, 2.0))]),
         ("grazing", lm.Material(ambient=0.1, diffuse=0.8, specular=0.5, shininess=10),
          [lm.AmbientLight(0.5), lm.DirectionalLight((1, 0, -1e-3))]),
         ("light on the surface", lm.Material(ambient=0.1, diffuse=0.8, specular=0.5, shininess=10),
@@ -413,18 +416,22 @@ def test_extremes_match_shade_per_pixel(name, material, lights):
     So 1 level plus 1 for the exp/log and interpolation slack: 2/255. Pixels
     near the plane's edges (partial coverage) are left out.
 
-    For ns >= 1e5 the view is narrowed (10 degrees) so that the highlight
+    For ns >= 4900 the view is narrowed (10 degrees) so that the highlight
     spans several pixels and is compared too; measured: at most 1 level off
     everywhere, where ``pow(dot(V, R), ns)`` (VTK's form) is 13 levels off at
-    the peak for ns = 1e6 and 2 for ns = 1e5.
+    the peak for ns = 1e6 and 2 for ns = 1e5. Both specular forms are
+    compared: ``pow(1 - q/2, ns)`` up to ns = 4900 (its own error there at most
+    ``pow_specular_error(4900)``, under half a level) and the precise form from
+    ns ~ 5000 on (1e5, 1e6).
     """
     zero = name == "zero normals"
     pl = offscreen_plotter(SIZE)
     try:
         actor = pl.add_mesh(plane_scene(zero), color="white")
         pl.camera_position = [(0, 0, 3), (0, 0, 0), (0, 1, 0)]
-        pl.camera.view_angle = 10 if material.ns >= 1e5 else 40
-        ShaderBackend(actor, pl.renderer, material, lights, "phong")
+        pl.camera.view_angle = 10 if material.ns >= 4900 else 40
+        b = ShaderBackend(actor, pl.renderer, material, lights, "phong")
+        assert b.key.precise_specular is (material.ns >= 1e5)  # the form compiled for this shininess
         img = snap(pl)
         P, eye = pixel_points(pl, img.shape[:2])
     finally:
@@ -435,7 +442,7 @@ def test_extremes_match_shade_per_pixel(name, material, lights):
     ref8 = np.round(ref * 255)
     got = img[inside].astype(float)
     diff = np.abs(got - ref8).max(axis=-1)
-    if material.ns >= 1e5:  # the highlight is resolved and compared
+    if material.ns >= 4900:  # the highlight is resolved and compared
         spec = lm.shade(P[inside], normals[inside], material.replace(specular=0), lights, eye=eye)
         assert (np.abs(ref - spec).max(axis=-1) > 0.02).sum() >= 3
     assert np.isfinite(img).all()
@@ -454,7 +461,11 @@ def test_pruned_variant_omits_specular_code():
     for stage in ("vertex", "fragment"):
         for word in ("pow(", "exp", "log", "lm_specular", "lm_ks", "lm_ns"):
             assert word not in code(diffuse_only[stage])
-    assert "exp2(" in code(full["fragment"]) and "pow(" not in code(full["fragment"])
+    # ns = 10: GLSL's pow, guarded (tolerance.needs_precise_specular); ns = 1e6: the precise form
+    assert "pow(" in code(full["fragment"]) and "exp2(" not in code(full["fragment"])
+    precise = glsl(lm.Material(diffuse=0.8, specular=0.5, shininess=1e6), [lm.PointLight((1, 2, 3))])
+    assert "exp2(" in code(precise["fragment"]) and "pow(" not in code(precise["fragment"])
+    assert "#define LM_SPECULAR_PRECISE 1" in precise["fragment"]
     # a light whose every contribution is zero is not compiled in
     k = variant_key(lm.Material(diffuse=0.8), [lm.PointLight((0, 0, 1)), lm.PointLight((0, 0, 1), intensity=0)])
     assert k.lights == ("point",)

@@ -48,7 +48,8 @@ class TestVariant:
             src = glsl(MAT, plain, shading)
             for stage in ("vertex", "fragment", "geometry"):
                 c = code_only_src(src[stage])
-                for word in ("lm_attenuation", "lm_spot", "lm_fo", "pow("):
+                # (the specular factor's pow, ns < 5000, is not fall-off code: the spot's is pow(max(cd, ...)))
+                for word in ("lm_attenuation", "lm_spot", "lm_fo", "pow(max(cd"):
                     assert word not in c, (shading, stage, word)
 
     def test_constant_attenuation_is_folded(self):
