@@ -9,6 +9,28 @@
 #endif
 #include <light_${group}>
     NdotL = dot(N, L);
+#ifdef LM_BOTH_SIDES
+    // N.L > 0 lights the front (N), N.L < 0 the back (-N): the same |N.L| and the same
+    // R = 2(N.L)N - L, so each light is evaluated once and added to the side it lights
+    if (NdotL > 0.0 || NdotL < 0.0)  // (not NaN)
+    {
+      bool lm_front = NdotL > 0.0;
+#ifdef LM_DIFFUSE
+      vec3 lm_d = LM_F(abs(NdotL)) * lm_m[1].rgb;
+      ${D} += lm_front ? lm_d : vec3(0.0);
+      Db += lm_front ? vec3(0.0) : lm_d;
+#endif
+#if defined(LM_SPECULAR) && defined(LM_SHARED_COLOUR)
+      vec3 lm_s = LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[1].rgb;
+#elif defined(LM_SPECULAR)
+      vec3 lm_s = LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[2].rgb;
+#endif
+#ifdef LM_SPECULAR
+      ${S} += lm_front ? lm_s : vec3(0.0);
+      Sb += lm_front ? vec3(0.0) : lm_s;
+#endif
+    }
+#else
     if (NdotL > 0.0)
     {
 #ifdef LM_DIFFUSE
@@ -18,18 +40,6 @@
       ${S} += LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[1].rgb;
 #elif defined(LM_SPECULAR)
       ${S} += LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[2].rgb;
-#endif
-    }
-#ifdef LM_BOTH_SIDES
-    else if (NdotL < 0.0)
-    {
-#ifdef LM_DIFFUSE
-      Db -= LM_F(NdotL) * lm_m[1].rgb;
-#endif
-#if defined(LM_SPECULAR) && defined(LM_SHARED_COLOUR)
-      Sb += LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[1].rgb;
-#elif defined(LM_SPECULAR)
-      Sb += LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[2].rgb;
 #endif
     }
 #endif
