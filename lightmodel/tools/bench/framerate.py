@@ -10,10 +10,16 @@ Method
   actor of the same mesh in that window; only one is visible at a time, so
   all programs are compiled before timing starts and nothing is rebuilt.
   The contenders: ``empty`` (nothing visible), ``vtk`` (VTK's Phong with the
-  same number of directional lights), ``phong``, ``gouraud`` and, where
-  asked, ``phong-diffuse`` (ks = 0), ``phong-unrolled`` (lights written
-  out instead of the default fixed-count loops) and ``phong-moving`` (a light moved every
-  frame through ``update``).
+  same number of directional lights), ``phong``, ``gouraud`` (both with the
+  lights given as lightmodel lights), ``dropin`` (plain ``lm.apply(actor)`` on
+  the actor pyvista drew: VTK's colours and the renderer's lights, read on
+  every render) and, where asked, ``phong-diffuse`` (ks = 0), ``phong-unrolled``
+  (lights written out instead of the default fixed-count loops) and
+  ``phong-moving`` (a light moved every frame through ``update``).
+* A row with shadows on (``pl.enable_shadows()``, 1 light) per mesh size and
+  window: ``vtk`` against ``dropin`` (lights given to ``apply`` cast no
+  shadows, so ``phong`` and ``gouraud`` are not in it); the empty frame runs the
+  shadow pass too.
 * Interleaved: each run visits every contender in turn (A B C ... A B C ...);
   a run renders one warm-up frame then ``--frames`` timed frames, each
   followed by ``glFinish`` (``WaitForCompletion``).
@@ -120,8 +126,9 @@ _clock = time.process_time
 
 
 def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Sequence[str], runs: int = 7,
-                   frames: int = 3, msaa: int = 0) -> tuple[dict[str, list[float]], dict[str, int], int]:
-    """Time the contenders on one mesh/window/light count.
+                   frames: int = 3, msaa: int = 0,
+                   shadows: bool = False) -> tuple[dict[str, list[float]], dict[str, int], int]:
+    """Time the contenders on one mesh/window/light count (``shadows``: with VTK's shadow pass).
 
     Returns per-run frame times (s) per contender, the backends' program
     counts and the number of pixels the mesh covers.
@@ -143,6 +150,8 @@ def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, cont
         pl.add_light(pv.Light(position=tuple(-d), focal_point=(0, 0, 0), color=col, intensity=0.6 / np.sqrt(n_lights),
                               light_type="scene light"))
         lights.append(lm.DirectionalLight(d, diffuse=col, specular=col, intensity=0.6 / np.sqrt(n_lights)))
+    if shadows:
+        pl.enable_shadows()
     kw = dict(color=(0.8, 0.6, 0.4), ambient=0.1, diffuse=0.7, specular=0.4, specular_power=30, smooth_shading=True)
     mat = lm.Material(ambient=0.1 * np.array((0.8, 0.6, 0.4)), diffuse=0.7 * np.array((0.8, 0.6, 0.4)),
                       specular=0.4, shininess=30)
@@ -153,6 +162,12 @@ def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, cont
         a = pl.add_mesh(mesh, **kw)
         actors[name] = a
         if name == "vtk":
+            continue
+        if name == "dropin":
+            lit = lm.apply(a)
+            if lit.backend != "shader":
+                raise RuntimeError(f"dropin: lm.apply chose the {lit.backend} backend, not the shader")
+            backends[name] = lit.implementation
             continue
         shading = "gouraud" if name.startswith("gouraud") else "phong"
         m = mat.replace(specular=0) if name.endswith("diffuse") else mat
@@ -284,6 +299,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     p.add_argument("--wall", action="store_true", help="wall time with llvmpipe's threads (default: CPU time, "
                    "LP_NUM_THREADS=0)")
     p.add_argument("--msaa", type=int, default=0, help="multisamples of the render window (default 0)")
+    p.add_argument("--no-shadows", action="store_true", help="leave out the rows with shadows on")
     p.add_argument("--mesa-cache", action="store_true", help="keep Mesa's on-disk shader cache (default: "
                    "disabled, so recompiles are measured cold)")
     args = p.parse_args(argv)
@@ -314,34 +330,39 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     t_start = time.perf_counter()
     grid: list[dict[str, Any]] = []
     results: dict[str, Any] = {"grid": grid, "runs": runs, "frames": frames}
-    hdr = (f"{'verts':>8} {'window':>10} {'pixels':>7} {'L':>2} {'empty':>7} {'vtk':>7}  "
-           f"{'phong/vtk [95% CI]':>22}  {'gouraud/vtk [95% CI]':>22}  {'diffuse/vtk':>12} {'unroll/vtk':>10} "
-           f"{'moving/vtk':>10}")
+    hdr = (f"{'verts':>8} {'window':>10} {'pixels':>7} {'L':>3} {'empty':>7} {'vtk':>7}  "
+           f"{'phong/vtk [95% CI]':>22}  {'gouraud/vtk [95% CI]':>22}  {'dropin/vtk [95% CI]':>22}  "
+           f"{'diffuse/vtk':>12} {'unroll/vtk':>10} {'moving/vtk':>10}")
     print(hdr)
-    for window in windows:
-        for n in sizes:
-            for k in lights:
-                contenders = ["empty", "vtk", "phong", "gouraud"]
-                if k == max(lights):
-                    contenders += ["phong-diffuse", "phong-unrolled", "phong-moving"]
-                times, comps, covered = run_grid_point(n, window, k, contenders, runs=runs, frames=frames,
-                                                       msaa=args.msaa)
-                s = summarize_point(times)
-                grid.append({"vertices": n, "window": window, "lights": k, "covered_pixels": covered,
-                                        "summary": s, "times_s": times, "compilations": comps})
+    points = [(window, n, k, False) for window in windows for n in sizes for k in lights]
+    if not args.no_shadows:  # a row with shadows on after each window's rows
+        points = [p for w in windows for p in [q for q in points if q[0] == w] + [(w, n, 1, True) for n in sizes]]
+    for window, n, k, shadows in points:
+        if shadows:
+            contenders = ["empty", "vtk", "dropin"]
+        else:
+            contenders = ["empty", "vtk", "phong", "gouraud", "dropin"]
+            if k == max(lights):
+                contenders += ["phong-diffuse", "phong-unrolled", "phong-moving"]
+        times, comps, covered = run_grid_point(n, window, k, contenders, runs=runs, frames=frames,
+                                               msaa=args.msaa, shadows=shadows)
+        s = summarize_point(times)
+        grid.append({"vertices": n, "window": window, "lights": k, "shadows": shadows,
+                     "covered_pixels": covered, "summary": s, "times_s": times, "compilations": comps})
 
-                def fmt(name: str, width: int = 22, s: dict[str, Any] = s) -> str:
-                    e = s.get(name)
-                    if not e:
-                        return " " * width
-                    if width < 20:
-                        return f"{e['ratio']:>{width}.2f}"
-                    return f"{e['ratio']:.2f} [{e['ci_lo']:.2f}, {e['ci_hi']:.2f}]".rjust(width)
+        def fmt(name: str, width: int = 22, s: dict[str, Any] = s) -> str:
+            e = s.get(name)
+            if not e:
+                return " " * width
+            if width < 20:
+                return f"{e['ratio']:>{width}.2f}"
+            return f"{e['ratio']:.2f} [{e['ci_lo']:.2f}, {e['ci_hi']:.2f}]".rjust(width)
 
-                print(f"{n:>8} {window[0]:>4}x{window[1]:<5} {covered:>7} {k:>2} {s['empty_ms']:7.1f} "
-                      f"{s['vtk']['frame_ms']:7.1f}  "
-                      f"{fmt('phong')}  {fmt('gouraud')}  {fmt('phong-diffuse', 12)} {fmt('phong-unrolled', 10)} "
-                      f"{fmt('phong-moving', 10)}", flush=True)
+        tag = f"{k}s" if shadows else str(k)
+        print(f"{n:>8} {window[0]:>4}x{window[1]:<5} {covered:>7} {tag:>3} {s['empty_ms']:7.1f} "
+              f"{s['vtk']['frame_ms']:7.1f}  "
+              f"{fmt('phong')}  {fmt('gouraud')}  {fmt('dropin')}  {fmt('phong-diffuse', 12)} "
+              f"{fmt('phong-unrolled', 10)} {fmt('phong-moving', 10)}", flush=True)
     rc = recompile_cost()
     results["recompile"] = rc
     print(f"recompile at a structural transition: {rc['recompile_ms_median']:.0f} ms over a steady "

@@ -1,0 +1,167 @@
+"""What each part of lightmodel's per-fragment block costs, beside VTK's own lighting.
+
+Run ``python -m lightmodel.tools.bench.terms`` (about 3-5 minutes on 2 cores).
+Not a test: nothing here asserts a time.
+
+Method: the frame-rate bench's (:mod:`lightmodel.tools.bench.framerate`): one
+window, every contender its own actor of the same sphere, interleaved runs,
+CPU time with llvmpipe in the calling thread, shading cost = frame − empty
+frame, ratio to VTK's cost per run, median and bootstrap 95 % interval. The
+contenders are Phong variants that differ from the default (``phong``: the
+key's own choices, GLSL's ``pow`` at ns = 30) by one part each, made by
+editing the assembled source (so the pictures differ; only the cost is
+compared):
+
+``precise``      the precise specular form (``LM_SPECULAR_PRECISE``: series, ``log2``, ``exp2``)
+``unrolled``     lights written out instead of the fixed-count loop
+``no-normalize`` VTK's normal and ``V`` used as they come (no ``lm_normalize`` of N and of −P:
+                 VTK's interpolated normal is renormalised by VTK already)
+``no-colour``    without the colour wrapper (``color_fs``: the scalar colour c taken as 1)
+``diffuse``      ks = 0 (no specular code)
+``dropin``       plain ``lm.apply(actor)`` (VTK's colours and the renderer's lights)
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import os
+import sys
+import time
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
+
+import numpy as np
+
+from .framerate import _directions, _sphere, summarize_point
+
+__all__ = ["main", "EDITS"]
+
+#: Source edits per contender: (stage, tag, old, new) applied to the assembled replacements.
+EDITS: dict[str, list[tuple[str, str, str, str]]] = {
+    "no-normalize": [("fragment", "//VTK::Light::Impl", "vec3 N = lm_normalize(normalVCVSOutput);",
+                      "vec3 N = normalVCVSOutput;"),
+                     ("fragment", "//VTK::Light::Impl", "lm_normalize(-P)", "normalize(-P)")],
+    "no-colour": [("fragment", "//VTK::Color::Impl", "", "//VTK::Color::Impl\n  vec3 lm_c = vec3(1.0);")],
+}
+
+
+@contextlib.contextmanager
+def _edited(name: str, precise: bool) -> Iterator[None]:
+    """The shader backend assembling ``name``'s edited source (and the precise form if asked)."""
+    import dataclasses
+
+    from lightmodel.backends import shader
+
+    original = shader.assemble
+
+    def assemble(key: Any) -> Any:
+        if precise:
+            key = dataclasses.replace(key, precise_specular=True)
+        a = original(key)
+        reps = []
+        for r in a["replacements"]:
+            code = r.code
+            for stage, tag, old, new in EDITS.get(name, []):
+                if r.stage == stage and r.tag == tag:
+                    if old and old not in code:
+                        raise RuntimeError(f"{name}: {old!r} is not in the {tag} replacement")
+                    code = code.replace(old, new) if old else new
+            reps.append(dataclasses.replace(r, code=code))
+        return {"replacements": reps, "uniforms": a["uniforms"]}
+
+    shader.assemble = assemble
+    try:
+        yield
+    finally:
+        shader.assemble = original
+
+
+_clock: Callable[[], float] = time.process_time  # CPU time: llvmpipe draws in this thread
+
+
+def run(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Sequence[str], runs: int = 9,
+        frames: int = 2) -> dict[str, list[float]]:
+    """Per-run frame times (s) of each contender (``empty`` and ``vtk`` included)."""
+    import pyvista as pv
+
+    import lightmodel as lm
+    from lightmodel.backends.shader import ShaderBackend
+
+    mesh = _sphere(n_vertices)
+    pl = pv.Plotter(off_screen=True, window_size=window)
+    pl.render_window.SetMultiSamples(0)
+    pl.set_background("black")
+    pl.remove_all_lights()
+    lights: list[lm.Light] = [lm.AmbientLight(1.0)]
+    col = (1.0, 0.9, 0.8)
+    for d in _directions(n_lights):
+        pl.add_light(pv.Light(position=tuple(-d), focal_point=(0, 0, 0), color=col, intensity=0.6 / np.sqrt(n_lights),
+                              light_type="scene light"))
+        lights.append(lm.DirectionalLight(d, diffuse=col, specular=col, intensity=0.6 / np.sqrt(n_lights)))
+    kw = dict(color=(0.8, 0.6, 0.4), ambient=0.1, diffuse=0.7, specular=0.4, specular_power=30, smooth_shading=True)
+    mat = lm.Material(ambient=0.1 * np.array((0.8, 0.6, 0.4)), diffuse=0.7 * np.array((0.8, 0.6, 0.4)),
+                      specular=0.4, shininess=30)
+    actors: dict[str, Any] = {}
+    keep: list[object] = []  # the lightings, alive until the plotter closes
+    for name in contenders:
+        if name == "empty":
+            continue
+        a = actors[name] = pl.add_mesh(mesh, **kw)
+        if name == "vtk":
+            continue
+        if name == "dropin":
+            keep.append(lm.apply(a))
+            continue
+        with _edited(name, precise=name == "precise"):
+            keep.append(ShaderBackend(a, pl.renderer, mat.replace(specular=0) if name == "diffuse" else mat, lights,
+                                      "phong", loop="unrolled" if name == "unrolled" else "loop"))
+    pl.camera_position = [(0, 0, 3.2), (0, 0, 0), (0, 1, 0)]
+    win = pl.render_window
+    for name in actors:  # compile everything once
+        for a in actors.values():
+            a.SetVisibility(a is actors[name])
+        win.Render()
+    times: dict[str, list[float]] = {name: [] for name in contenders}
+    for _run in range(runs):
+        for name in contenders:
+            for key, a in actors.items():
+                a.SetVisibility(key == name)
+            win.Render()
+            win.WaitForCompletion()
+            t0 = _clock()
+            for _ in range(frames):
+                win.Render()
+                win.WaitForCompletion()
+            times[name].append((_clock() - t0) / frames)
+    pl.close()
+    return times
+
+
+def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
+    """Command line: ``python -m lightmodel.tools.bench.terms [--vertices N] [--lights K] [--window WxH]``."""
+    p = argparse.ArgumentParser(prog="python -m lightmodel.tools.bench.terms", description=(__doc__ or "").split("\n")[0])
+    p.add_argument("--vertices", type=int, default=10_000)
+    p.add_argument("--lights", type=str, default="1,8", help="comma-separated light counts")
+    p.add_argument("--window", type=str, default="800x600")
+    p.add_argument("--runs", type=int, default=9)
+    p.add_argument("--frames", type=int, default=2)
+    args = p.parse_args(argv)
+    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+    os.environ.setdefault("LP_NUM_THREADS", "0")
+    window = (int(args.window.split("x")[0]), int(args.window.split("x")[1]))
+    names = ["phong", "precise", "unrolled", "no-normalize", "no-colour", "diffuse", "dropin"]
+    out: dict[str, Any] = {}
+    print(f"{'L':>2} {'vtk ms':>7}  " + "  ".join(f"{n + '/vtk':>20}" for n in names))
+    for k in (int(x) for x in args.lights.split(",")):
+        s = summarize_point(run(args.vertices, window, k, ["empty", "vtk", *names], max(7, args.runs), args.frames))
+        out[str(k)] = s
+        print(f"{k:>2} {s['vtk']['cost_ms']:7.2f}  " + "  ".join(
+            f"{s[n]['ratio']:.3f} [{s[n]['ci_lo']:.3f}, {s[n]['ci_hi']:.3f}]".rjust(20) for n in names), flush=True)
+    print(f"{args.vertices} vertices, {window[0]}x{window[1]}; ratios: shading cost / VTK's, median of "
+          f"{max(7, args.runs)} interleaved runs [bootstrap 95 % CI], CPU time")
+    return out
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main(sys.argv[1:])
