@@ -161,8 +161,9 @@ class VariantKey:
         ``exp2`` (``LM_SPECULAR_PRECISE``), instead of GLSL's ``pow``: chosen
         where ``pow`` may err by more than half a display level at the
         highlight's peak (:func:`lightmodel.tolerance.needs_precise_specular`,
-        from ns ≈ 5000 on). Measured on llvmpipe (800x600, 8 lights, 1e3
-        vertices): the precise form made Phong 6 % dearer than VTK's.
+        from ns ≈ 5000 on). Measured on llvmpipe (callgrind, instructions per
+        frame, 10k-vertex sphere at 300x300, 8 lights): Phong's shading cost
+        1.026 of VTK's with the precise form, 1.018 with ``pow``.
     """
 
     shading: str
@@ -914,6 +915,13 @@ def glsl(material: Material, lights: Light | Sequence[Light], shading: str = "ph
     >>> src = glsl(lm.Material(diffuse=0.8), [lm.DirectionalLight((0, 0, -1))])
     >>> "exp(" in src["fragment"] or "pow(" in src["fragment"]
     False
+
+    The specular form shows as a define: GLSL's ``pow`` up to ns ≈ 5000, the precise form above
+    (:func:`lightmodel.tolerance.needs_precise_specular`):
+
+    >>> [("#define LM_SPECULAR_PRECISE 1" in glsl(lm.Material(specular=0.5, shininess=ns),
+    ...                                          [lm.PointLight((0, 0, 5))])["fragment"]) for ns in (30, 1e6)]
+    [False, True]
     """
     key = variant_key(material, lights, shading, loop=loop, color_space=color_space)
     a = assemble(key)

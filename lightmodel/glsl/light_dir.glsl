@@ -1,7 +1,7 @@
     // directional: m[0].xyz the unit vector towards the light, m[1] Ld·i, m[2] Ls·i (LAYOUT)
     mat4 lm_m = lm_dir[k];
     L = lm_m[0].xyz;
-#ifdef LM_SH_DIR
+#if defined(LM_SH_DIR) && defined(LM_SHADOWS)
     float lm_f = lm_dir_sh[k];
 #define LM_F(x) (x * lm_f)
 #else

@@ -1,11 +1,10 @@
 #if defined(LM_LIT) && (defined(LM_SH_DIR) || defined(LM_SH_PT) || defined(LM_SH_FO))
-  // per light array, VTK's shadow factor of each light where its shadow pass ran (LM_SHADOWS),
-  // else 1; LM_SH_<array> names each light's factor (1.0: a light without shadow map)
+  // per light array, VTK's shadow factor of each light where its shadow pass ran (LM_SHADOWS);
+  // LM_SH_<array> names each light's factor (1.0: a light without shadow map). Without the pass
+  // there are no factors at all (the light blocks test LM_SHADOWS too), rather than an array of
+  // 1.0 left for the compiler to fold (it does on llvmpipe: the same instruction count).
 #ifdef LM_SHADOWS
 #define LM_SHADOW_FACTOR(factor) factor.r
-#else
-#define LM_SHADOW_FACTOR(factor) 1.0
-#endif
 #ifdef LM_SH_DIR
   float lm_dir_sh[LM_N_DIR] = float[LM_N_DIR](LM_SH_DIR);
 #endif
@@ -14,5 +13,6 @@
 #endif
 #ifdef LM_SH_FO
   float lm_fo_sh[LM_N_FO] = float[LM_N_FO](LM_SH_FO);
+#endif
 #endif
 #endif

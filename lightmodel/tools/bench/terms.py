@@ -19,6 +19,7 @@ compared):
 ``no-colour``    without the colour wrapper (``color_fs``: the scalar colour c taken as 1)
 ``diffuse``      ks = 0 (no specular code)
 ``dropin``       plain ``lm.apply(actor)`` (VTK's colours and the renderer's lights)
+``gouraud``      per-vertex lighting (``gouraud-precise``: with the precise specular form)
 """
 
 from __future__ import annotations
@@ -80,9 +81,10 @@ def _edited(name: str, precise: bool) -> Iterator[None]:
 _clock: Callable[[], float] = time.process_time  # CPU time: llvmpipe draws in this thread
 
 
-def run(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Sequence[str], runs: int = 9,
-        frames: int = 2) -> dict[str, list[float]]:
-    """Per-run frame times (s) of each contender (``empty`` and ``vtk`` included)."""
+def scene(n_vertices: int, window: tuple[int, int], n_lights: int,
+          contenders: Sequence[str]) -> tuple[Any, dict[str, Any], list[object]]:
+    """The plotter, one actor per contender (``vtk`` and the edited variants; ``empty`` has none), every
+    program compiled, and the lightings (kept alive with the plotter)."""
     import pyvista as pv
 
     import lightmodel as lm
@@ -113,15 +115,24 @@ def run(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Seq
         if name == "dropin":
             keep.append(lm.apply(a))
             continue
-        with _edited(name, precise=name == "precise"):
+        with _edited(name, precise=name.endswith("precise")):
             keep.append(ShaderBackend(a, pl.renderer, mat.replace(specular=0) if name == "diffuse" else mat, lights,
-                                      "phong", loop="unrolled" if name == "unrolled" else "loop"))
+                                      "gouraud" if name.startswith("gouraud") else "phong",
+                                      loop="unrolled" if name == "unrolled" else "loop"))
     pl.camera_position = [(0, 0, 3.2), (0, 0, 0), (0, 1, 0)]
     win = pl.render_window
     for name in actors:  # compile everything once
         for a in actors.values():
             a.SetVisibility(a is actors[name])
         win.Render()
+    return pl, actors, keep
+
+
+def run(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Sequence[str], runs: int = 9,
+        frames: int = 2) -> dict[str, list[float]]:
+    """Per-run frame times (s) of each contender (``empty`` and ``vtk`` included)."""
+    pl, actors, _keep = scene(n_vertices, window, n_lights, contenders)
+    win = pl.render_window
     times: dict[str, list[float]] = {name: [] for name in contenders}
     for _run in range(runs):
         for name in contenders:
