@@ -66,6 +66,13 @@ directional lights; ratio = shading cost / VTK's, median [95 % CI])
   plain-Python pass, 0.19 ms, re-measured at 1e3 vertices / 8 lights: moving
   1.05 [1.04, 1.07] against static 1.01 [1.00, 1.02]); 1 program compiled
   over 100 frames.
+* Re-measured 2026-12-19 (``--quick``, the same VM shared with ~6 other jobs, load 8-12 on 2 cores,
+  so intervals are wide; before = f159166, after = the pow specular form, one evaluation per light in
+  Gouraud; two back-to-back pairs): Phong 1e3 vertices / 8 lights 1.18 and 1.06 before, 1.06 and 1.02
+  after; ``dropin`` 1.02-1.16 both before and after. Instruction counts (callgrind, which the load
+  does not move; ``lightmodel.tools.bench.terms``' contenders, 10k vertices, 300x300): Phong 1.026 →
+  1.018 of VTK's cost at 8 lights, 1.009 → 1.007 at 1; ``dropin`` 1.058 → 1.047 and 1.053 → 1.047;
+  Gouraud 0.708 → 0.675 and 0.938 → 0.937.
 * Recompile at a structural transition (800x600, 1e4 vertices): 139 and
   166 ms in two runs (median of 6 transitions, each to a new light count
   from 2 to 7 lights; it grows with the count, 117-219 ms) on top of a
