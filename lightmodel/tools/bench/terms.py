@@ -20,6 +20,35 @@ compared):
 ``diffuse``      ks = 0 (no specular code)
 ``dropin``       plain ``lm.apply(actor)`` (VTK's colours and the renderer's lights)
 ``gouraud``      per-vertex lighting (``gouraud-precise``: with the precise specular form)
+
+Measured (2026-12-19, 2-core VM under load 8-14 from other jobs, Mesa llvmpipe, VTK 9.7): time
+intervals were ±10 % wide, too wide for parts of a few per cent, so the parts were counted with
+callgrind instead (``LP_NUM_THREADS=0 valgrind --tool=callgrind --instr-atstart=no
+--smc-check=all-non-file``, instrumentation started after compiling and the counters zeroed and
+dumped around each contender's frames with callgrind's client requests; :func:`scene` builds the
+same actors; 10k vertices, 300x300, 2 frames). Shading cost (instructions per frame minus the
+empty frame's) over VTK's, before (f159166: precise form always) and after:
+
+=================  ===========  ===========  ===========  ===========
+contender          8 lights     8 lights     1 light      1 light
+                   before       after        before       after
+=================  ===========  ===========  ===========  ===========
+phong              1.026        1.018        1.009        1.007
+precise            (= phong)    1.026        (= phong)    1.009
+unrolled           1.026        1.018        1.009        1.007
+no-normalize       1.022        1.012        1.003        1.001
+no-colour          1.026        1.018        1.009        1.007
+diffuse            0.821        0.821        0.906        0.906
+dropin             1.058        1.047        1.053        1.047
+gouraud            0.708        0.675        0.938        0.937
+=================  ===========  ===========  ===========  ===========
+
+So at 8 lights, of VTK's cost: the precise specular form 0.8 %, the loop 0 (llvmpipe unrolls
+the fixed-count loop itself: the same count), normalising N and V 0.6 %, the colour wrapper 0
+(folded), the whole specular term 20 %; Gouraud's one evaluation per light per vertex 3 %. The
+drop-in's extra 3-4 % over ``phong`` goes with lighting VTK's per-fragment colour locals
+(``ambientColor``, ``diffuseColor``, ``specularColor``): constants in their place give 0.971 at 1
+light (4000 vertices, 200x200), VTK's colour uniforms read directly 1.028; not resolved further.
 """
 
 from __future__ import annotations
