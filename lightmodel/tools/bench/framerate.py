@@ -72,7 +72,8 @@ directional lights; ratio = shading cost / VTK's, median [95 % CI])
   after; ``dropin`` 1.02-1.16 both before and after. Instruction counts (callgrind, which the load
   does not move; ``lightmodel.tools.bench.terms``' contenders, 10k vertices, 300x300): Phong 1.026 →
   1.018 of VTK's cost at 8 lights, 1.009 → 1.007 at 1; ``dropin`` 1.058 → 1.047 and 1.053 → 1.047;
-  Gouraud 0.708 → 0.675 and 0.938 → 0.937.
+  Gouraud 0.708 → 0.675 and 0.938 → 0.937. Gouraud at 1e6 vertices, 800x600 (10 vertices per
+  covered pixel; timed, one pair): 1.17 → 0.98 at 1 light, 1.47 → 1.22 at 8 lights.
 * Recompile at a structural transition (800x600, 1e4 vertices): 139 and
   166 ms in two runs (median of 6 transitions, each to a new light count
   from 2 to 7 lights; it grows with the count, 117-219 ms) on top of a
