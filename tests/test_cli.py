@@ -485,7 +485,7 @@ def test_the_command_line_loads_neither_vtk_nor_pyvista_for_help():
             except SystemExit:
                 pass
         print(sorted(m for m in sys.modules if m.split(".")[0] in ("vtk", "vtkmodules", "pyvista")))
-        print(set(lm.__all__) <= set(dir(lm)), lm.Material.__name__, "pyvista" in sys.modules)
+        print(set(lm.__all__) <= set(dir(lm)), lm.Material.__name__, "lightmodel.lighting" in sys.modules)
     """)
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests.support.browser import chromium, delta_e_covered
+from tests.support.browser import WAIT_S, chromium, delta_e_covered
 
 
 def _element(page, selector) -> np.ndarray:
@@ -31,7 +31,7 @@ def _not_blank(img) -> bool:
     return np.any(img != img[0, 0], axis=-1).mean() > 0.05
 
 
-def _until(predicate, page, timeout_s=30.0, what="the page"):
+def _until(predicate, page, timeout_s=WAIT_S, what="the page"):
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         value = predicate()
@@ -41,7 +41,7 @@ def _until(predicate, page, timeout_s=30.0, what="the page"):
     raise AssertionError(f"{what} did not happen within {timeout_s} s")
 
 
-def _settled(page, name, previous, timeout_s=20.0):
+def _settled(page, name, previous, timeout_s=WAIT_S):
     """The view once it differs from ``previous`` and stops changing."""
     def changed():
         img = _view(page, name)
@@ -76,7 +76,7 @@ def test_explore_in_a_browser(explore):
         page = browser.page(1100, 900)
         console = _console(page)
         page.goto(url)
-        _until(lambda: _not_blank(_view(page, "lightmodel")) and _not_blank(_view(page, "vtk")), page, 60,
+        _until(lambda: _not_blank(_view(page, "lightmodel")) and _not_blank(_view(page, "vtk")), page, WAIT_S,
                "a first image in both views")
         assert page.title() == "lightmodel explore"
         assert "secret" not in page.url  # the page takes it out of the address bar
@@ -90,7 +90,7 @@ def test_explore_in_a_browser(explore):
         Image.fromarray(lm_first).save(tmp_path / "1_lightmodel.png")
         Image.fromarray(vtk_first).save(tmp_path / "1_vtk.png")
         page.screenshot(path=tmp_path / "1_page.png")
-        de_first = _until(lambda: _readout(page, "mean"), page, 30, "the ΔE readout")
+        de_first = _until(lambda: _readout(page, "mean"), page, WAIT_S, "the ΔE readout")
 
         # the shininess slider (log scale): to its low end, a broad highlight
         slider = page.get_by_role("slider").nth(3)
@@ -103,7 +103,7 @@ def test_explore_in_a_browser(explore):
         ns_line = page.get_by_text("ns = ").inner_text()
         assert float(ns_line.split("=")[1]) == pytest.approx(10 ** log_ns, rel=1e-3), ns_line
         Image.fromarray(lm_broad).save(tmp_path / "2_lightmodel_low_shininess.png")
-        de_broad = _until(lambda: _readout(page, "mean", not_=de_first), page, 30, "a new ΔE readout")
+        de_broad = _until(lambda: _readout(page, "mean", not_=de_first), page, WAIT_S, "a new ΔE readout")
 
         # Gouraud on a 10×10 sphere: the highlight changes
         page.locator(".v-select", has_text="shading").first.click()
@@ -113,7 +113,7 @@ def test_explore_in_a_browser(explore):
         assert "gouraud" in page.inner_text("#readout-lightmodel")
 
         page.locator("#save-scene").click()
-        _until(lambda: "saved" in page.inner_text("#save-status"), page, 20, "Save scene")
+        _until(lambda: "saved" in page.inner_text("#save-status"), page, WAIT_S, "Save scene")
         page.wait_for_timeout(500)
         view_saved = _view(page, "lightmodel")
         page.screenshot(path=tmp_path / "4_page.png")
@@ -146,7 +146,7 @@ def test_a_page_without_the_secret_gets_nothing(explore):
         page = browser.page(1100, 900)
         console = _console(page)
         page.goto(bare)
-        _until(lambda: any("Authentication failed" in text for _, text in console), page, 60,
+        _until(lambda: any("Authentication failed" in text for _, text in console), page, WAIT_S,
                "the server's refusal")
         page.wait_for_timeout(1000)
         assert page.title() != "lightmodel explore"  # the title comes with the state: none came
