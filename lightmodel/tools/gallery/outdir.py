@@ -4,8 +4,9 @@
 empty, or a folder a previous run made (it holds :data:`MARKER`; a folder in
 the layout of the versions before the marker, :data:`LAYOUT` with the
 gallery's ``index.html``, is accepted and marked). Any other folder is
-refused; ``--force`` first empties it, removing only what lies below its
-resolved path (links inside are removed, never followed), but never the
+refused, and so is a ``DIR`` that is itself a symbolic link; ``--force``
+first empties it, removing only what lies below its resolved path (links
+inside are removed, never followed), but never the
 working folder or a folder above it, or a folder that holds what is being
 rendered. The root of the file system, the home folder and the folders above
 it are refused whatever they hold.
@@ -306,6 +307,9 @@ def prepare(out: Path, *, force: bool, inputs: Iterable[Path] = ()) -> Path:
         With one line naming ``--out`` and why; the folder is then left as it was.
     """
     shown = f"--out {out}"
+    if Path(out).is_symlink():  # resolving it would write (and with force, empty) wherever it points
+        raise OutputFolderError(f"{shown} is a symbolic link (to {os.readlink(out)}): the gallery never writes "
+                                "through one (name the folder itself)")
     root = Path(out).resolve()
     try:
         if root.exists() and not root.is_dir():
