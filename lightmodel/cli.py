@@ -35,12 +35,16 @@ import textwrap
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn, TextIO
+from typing import TYPE_CHECKING, Any, NoReturn, TextIO
 
 from . import scenefile
 from .glcheck import NoOpenGL, require_opengl
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
 from .scenefile import EXAMPLES, LIMITS, SceneError, example_scene, load_scene, render_scene
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
 
 __all__ = ["main", "SceneError", "load_scene", "render_scene", "EXAMPLES", "require_opengl"]
 
@@ -140,10 +144,16 @@ def _render(args: argparse.Namespace) -> int:
         if value is not None:
             scene[key] = scene["apply"][key] = value
     out = Path(output)
+    if out.is_symlink():
+        raise SceneError(args.scene, f"the output {scenefile.one_line(out, 120)} is a symbolic link: render never "
+                                     "writes through one (name the file itself)")
     if not out.parent.is_dir():
         raise SceneError(args.scene, f"the output folder {scenefile.one_line(out.parent, 120)} does not exist")
     if out.is_dir():
         raise SceneError(args.scene, f"the output {scenefile.one_line(out, 120)} is a folder, not a file name")
+    if out.exists() and not out.is_file():
+        raise SceneError(args.scene, f"the output {scenefile.one_line(out, 120)} is not a regular file "
+                                     "(a named pipe, a device, a socket)")
     if out.suffix.lower() not in _IMAGE_SUFFIXES:
         raise SceneError(args.scene, f"the output {scenefile.one_line(out.name, 80)} must end in "
                                      f"{', '.join(_IMAGE_SUFFIXES)}")
@@ -156,7 +166,7 @@ def _render(args: argparse.Namespace) -> int:
     notes: list[str] = []
     try:
         with scenefile._CapturedStderr() as captured, warnings.catch_warnings(record=True) as caught:
-            img = render_scene(scene, out, notes=notes)
+            img = _render_to(scene, out, notes)
     finally:
         root.removeHandler(logged)
     for w in caught[:3]:
@@ -173,6 +183,28 @@ def _render(args: argparse.Namespace) -> int:
         height, width = img.shape[:2]
         _print(f"lightmodel: wrote {scenefile.one_line(out, 200)} ({width}×{height})", sys.stdout)
     return 0
+
+
+def _render_to(scene: dict[str, Any], out: Path, notes: list[str]) -> NDArray[np.uint8]:
+    """Render ``scene`` into ``out``: written under a temporary name in its folder, then renamed into place.
+
+    So a killed run leaves no half image under ``out``'s name, and a link planted at ``out`` since it was
+    checked is replaced, never written through. An existing regular file ``out`` is replaced (as ``cp`` would).
+    """
+    import tempfile
+
+    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.stem}.", suffix=out.suffix)  # the suffix: the format
+    try:
+        mask = os.umask(0)
+        os.umask(mask)
+        os.fchmod(fd, 0o666 & ~mask)  # the mode a plain file gets (mkstemp's is 0600)
+        os.close(fd)
+        img = render_scene(scene, tmp, notes=notes)
+        os.replace(tmp, out)
+        return img
+    finally:
+        if os.path.lexists(tmp):
+            os.unlink(tmp)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
