@@ -16,7 +16,8 @@ Only the page the explorer served can drive it: the URL carries a per-run
 secret that every WebSocket must present before any state is exchanged,
 requests whose ``Host`` or (for a WebSocket) ``Origin`` is not the served
 page's get 403 (:mod:`lightmodel.tools.explore.guard`), and the options trame
-would read from ``sys.argv`` or ``TRAME_ARGS`` are the explorer's own. The
+would read from ``sys.argv``, ``TRAME_ARGS`` or ``TRAME_LOG_NETWORK`` are the
+explorer's own. The
 page never says where to save (:mod:`lightmodel.tools.explore.saving`) and
 every value it sets is checked (:mod:`lightmodel.tools.explore.controls`).
 
@@ -141,7 +142,9 @@ def build(scene: ExploreScene, *, server: Any = None,
     target = save if save is not None else SaveTarget(Path.cwd() / DEFAULT_NAME)
     session = ExploreSession(scene)
     if server is None:
-        server = get_server("lightmodel-explore", client_type="vue3")
+        # log_network: trame would otherwise take TRAME_LOG_NETWORK=PATH from the environment, delete PATH
+        # and append every state change to it (through a link too)
+        server = get_server("lightmodel-explore", client_type="vue3", log_network=False)
     state, ctrl = server.state, server.controller
     m = session.material
     lights: list[dict[str, Any]] = [_light_state(light) for light in session.lights]  # the server's own copy
