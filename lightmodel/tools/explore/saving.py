@@ -104,13 +104,18 @@ class SaveTarget:
             with os.fdopen(fd, "w", encoding="utf-8") as f:
                 f.write(text)
                 f.flush()
+                os.fchmod(f.fileno(), 0o666 & ~_umask())  # the file itself: a name swapped for a link is not
                 os.fsync(f.fileno())
-            os.chmod(tmp, 0o666 & ~_umask())
+                written = os.fstat(f.fileno())
+            now = os.lstat(tmp)
+            if (now.st_dev, now.st_ino) != (written.st_dev, written.st_ino):
+                raise OSError(errno.EEXIST, "the temporary file was replaced meanwhile: nothing saved", tmp)
             if overwrite:
                 os.replace(tmp, target)  # a symlink planted since the check is replaced, not followed
             else:
                 try:
-                    os.link(tmp, target)  # fails if anything appeared there meanwhile: never clobbers
+                    # fails if anything appeared there meanwhile: never clobbers; a link at tmp is not followed
+                    os.link(tmp, target, follow_symlinks=False)
                 except FileExistsError:
                     return "exists"
                 except OSError as exc:  # a file system without hard links (FAT, some network mounts)
