@@ -19,8 +19,8 @@ def test_trame_log_network_writes_and_deletes_nothing(module_explorers, wslink, 
     for path in (victim, link):
         e = module_explorers(env={"TRAME_LOG_NETWORK": str(path)})
 
-        async def drive(c):
-            await c.hello(e.secret)
+        async def drive(c, secret=e.secret):
+            await c.hello(secret)
             await c.update(kd=0.25)
             await c.wait_pushed("readout_lm")
             return await c.state()
