@@ -9,6 +9,9 @@ serve
     with the run's secret.
 page_url
     The URL it prints and opens.
+redirect_page
+    The private file it opens the browser on (the URL's secret is not in
+    the browser's command line, which every user of the machine can read).
 TITLE
     The page's title.
 
@@ -33,8 +36,10 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import contextlib
 import importlib
 import math
+import os
 import sys
 from collections.abc import Iterable, Sequence
 from pathlib import Path
@@ -57,7 +62,7 @@ _html: Any = importlib.import_module("trame.widgets.html")
 _v3: Any = importlib.import_module("trame.widgets.vuetify3")
 _pyvista_ui: Any = importlib.import_module("trame_pyvista.ui")
 
-__all__ = ["build", "serve", "page_url", "SETTLE_S", "TITLE"]
+__all__ = ["build", "serve", "page_url", "redirect_page", "SETTLE_S", "TITLE"]
 
 #: The page's title (the browser's tab).
 TITLE = "lightmodel explore"
@@ -472,6 +477,33 @@ def page_url(name: str, port: int, secret: str) -> str:
     return f"http://{name}:{port}/?" + urlencode({"secret": secret, "sessionURL": f"ws://{name}:{port}/ws"})
 
 
+def redirect_page(url: str) -> Path:
+    """A page only this user can read that sends the browser on to ``url`` (the secret stays out of argv).
+
+    Examples
+    --------
+    >>> page = redirect_page("http://127.0.0.1:8080/?secret=s3cret&a=b")
+    >>> oct(page.stat().st_mode & 0o777), oct(page.parent.stat().st_mode & 0o777)
+    ('0o600', '0o700')
+    >>> 'url=http://127.0.0.1:8080/?secret=s3cret&amp;a=b' in page.read_text()
+    True
+    >>> page.unlink(); page.parent.rmdir()
+    """
+    import html
+    import tempfile
+
+    folder = Path(tempfile.mkdtemp(prefix="lightmodel-explore-"))  # 0700, a fresh name
+    page = folder / "open.html"
+    target = html.escape(url, quote=True)
+    text = (f'<!DOCTYPE html><meta charset="utf-8"><meta name="referrer" content="no-referrer">'
+            f'<meta http-equiv="refresh" content="0;url={target}"><title>{TITLE}</title>'
+            f'<a href="{target}">{TITLE}</a>\n')
+    fd = os.open(page, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600)
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        f.write(text)
+    return page
+
+
 def serve(scene: ExploreScene, *, port: int = 0, host: str | None = None, save: SaveTarget | None = None,
           open_browser: bool = False) -> None:
     """Serve the explorer and print its URL (with the run's secret); returns when stopped.
@@ -502,6 +534,7 @@ def serve(scene: ExploreScene, *, port: int = 0, host: str | None = None, save: 
     server, session = build(scene, save=save)
     _own_options(server, host=bind, port=port, authKey=secret)
     bound: dict[str, Any] = {}
+    opener: list[Path] = []
 
     def refused(reason: str) -> None:
         print(f"lightmodel explore: refused {reason}", file=sys.stderr, flush=True)
@@ -525,8 +558,9 @@ def serve(scene: ExploreScene, *, port: int = 0, host: str | None = None, save: 
         url = page_url(name, real_port, secret)
         print(f"lightmodel explore: {url} (ready in {time.perf_counter() - start:.1f} s; Ctrl+C stops)",
               flush=True)
-        if open_browser:
-            webbrowser.open(url)
+        if open_browser:  # through a private file: a URL in the browser's arguments is in every user's `ps`
+            opener.append(redirect_page(url))
+            webbrowser.open(opener[-1].as_uri())
 
     server.controller.on_server_bind.add(on_bind)
     server.controller.on_server_ready.add(announce)
@@ -535,3 +569,7 @@ def serve(scene: ExploreScene, *, port: int = 0, host: str | None = None, save: 
                      backend="aiohttp")
     finally:
         session.close()
+        for page in opener:
+            with contextlib.suppress(FileNotFoundError):
+                page.unlink()
+                page.parent.rmdir()

@@ -7,9 +7,11 @@ and talks to it with a raw WebSocket client: a foreign ``Origin``, a foreign
 
 from __future__ import annotations
 
+import html
 import math
 import time
 import urllib.error
+import urllib.parse
 import urllib.request
 from pathlib import Path
 
@@ -174,7 +176,11 @@ def test_trame_args_do_not_widen_or_unlock_it(module_explorers, wslink):
 
 
 def test_the_browser_opens_the_url_with_the_secret(module_explorers, tmp_path):
-    """The explorer opens the page itself (trame would open it without the secret): $BROWSER records it."""
+    """The explorer opens the page itself (trame would open it without the secret): $BROWSER records it.
+
+    It opens a file only this user can read that goes on to the URL: a browser's arguments are in every
+    user's ``ps``, and anyone on the machine can reach 127.0.0.1.
+    """
     opened = tmp_path / "opened.txt"
     recorder = tmp_path / "browser.sh"
     recorder.write_text(f'#!/bin/sh\nprintf "%s" "$1" > {opened}\n')
@@ -183,7 +189,11 @@ def test_the_browser_opens_the_url_with_the_secret(module_explorers, tmp_path):
     deadline = time.monotonic() + 60  # the browser starts just after the URL is printed (a bound, not a timing)
     while not (opened.exists() and opened.read_text()) and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert opened.read_text() == e.url and f"secret={e.secret}" in e.url
+    argument = opened.read_text()
+    assert argument.startswith("file:///") and e.secret not in argument
+    page = Path(urllib.parse.unquote(urllib.parse.urlsplit(argument).path))
+    assert page.stat().st_mode & 0o777 == 0o600 and page.parent.stat().st_mode & 0o777 == 0o700
+    assert f'url={html.escape(e.url, quote=True)}"' in page.read_text() and f"secret={e.secret}" in e.url
 
 
 @pytest.fixture(scope="module")
