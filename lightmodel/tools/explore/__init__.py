@@ -46,7 +46,9 @@ EXTRA_PACKAGES
 from __future__ import annotations
 
 import argparse
+import errno
 import os
+import socket
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -133,5 +135,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"lightmodel explore: {exc}", file=sys.stderr)
         return 2
     open_browser = not args.no_browser and bool(os.environ.get("DISPLAY") or sys.platform in ("darwin", "win32"))
-    serve(scene, port=args.port, host=args.host, save=SaveTarget(save, force=args.force), open_browser=open_browser)
+    try:
+        serve(scene, port=args.port, host=args.host, save=SaveTarget(save, force=args.force),
+              open_browser=open_browser)
+    except OSError as exc:  # binding: the port taken or not allowed, the --host unknown or not this machine's
+        if not isinstance(exc, socket.gaierror) and exc.errno not in (errno.EADDRINUSE, errno.EADDRNOTAVAIL,
+                                                                       errno.EACCES):
+            raise
+        where = f"{args.host or '127.0.0.1'}:{args.port}"
+        print(f"lightmodel explore: cannot listen on {where} (--host/--port): {exc.strerror or exc}",
+              file=sys.stderr)
+        return 2
     return 0
