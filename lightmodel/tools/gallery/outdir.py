@@ -113,7 +113,12 @@ def _folder(root: Path, parts: Sequence[str], *, create: bool) -> Iterator[int |
 
     Missing folders are made when ``create``; otherwise the descriptor is None for a missing one.
     """
-    fd = os.open(root, _DIR)
+    try:
+        fd = os.open(root, _DIR)
+    except OSError as exc:  # swapped for a link (or removed) since it was checked
+        what = "is now a symbolic link or not a folder" if exc.errno in (errno.ENOTDIR, errno.ELOOP) \
+            else f"cannot be opened: {exc.strerror or exc}"
+        raise OutputFolderError(f"the output folder {root} {what}: nothing written through it") from None
     try:
         for i, part in enumerate(parts):
             try:

@@ -55,3 +55,33 @@ def test_a_marker_planted_in_a_folder_does_not_make_it_removable(tmp_path):
     root = outdir.prepare(folder, force=False)
     assert outdir.remove_files(root, "scenes/x", ["result.json", "../thesis.tex", "notes.txt/.."]) == []
     assert (folder / "thesis.tex").read_text() == "precious" and (folder / "scenes/x/notes.txt").exists()
+
+
+def test_hard_links_inside_are_replaced_or_unlinked_never_written(tmp_path):
+    victim = tmp_path / "victim.txt"
+    victim.write_text("victim")
+    root = outdir.prepare(tmp_path / "out", force=False)
+    (root / "scenes" / "x").mkdir(parents=True)
+    (root / "scenes" / "x" / "result.json").hardlink_to(victim)
+    (root / "scenes" / "x" / "b.png").hardlink_to(victim)
+    outdir.write_text(root, "scenes/x/result.json", "{}")
+    assert outdir.remove_files(root, "scenes/x", ["b.png"]) == ["b.png"]
+    assert victim.read_text() == "victim" and victim.stat().st_nlink == 1
+    assert (root / "scenes" / "x" / "result.json").read_text() == "{}"
+
+
+def test_the_output_folder_swapped_for_a_link_during_a_run_is_refused(tmp_path):
+    root = outdir.prepare(tmp_path / "out", force=False)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    root.rename(tmp_path / "moved")
+    root.symlink_to(elsewhere)
+    for attempt in (lambda: outdir.write_text(root, "scenes/x/result.json", "{}"),
+                    lambda: outdir.read_text(root, outdir.MARKER)):
+        try:
+            attempt()
+        except outdir.OutputFolderError as exc:
+            assert "symbolic link" in str(exc) and str(root) in str(exc)
+        else:
+            raise AssertionError("wrote or read through a swapped output folder")
+    assert list(elsewhere.iterdir()) == []
