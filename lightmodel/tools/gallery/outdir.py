@@ -4,7 +4,8 @@
 empty, or a folder a previous run made (it holds :data:`MARKER`; a folder in
 the layout of the versions before the marker, :data:`LAYOUT` with the
 gallery's ``index.html``, is accepted and marked). Any other folder is
-refused, and so is a ``DIR`` that is itself a symbolic link; ``--force``
+refused, and so is a ``DIR`` that is itself a symbolic link or belongs to
+another user (``/tmp/g`` made first by someone else); ``--force``
 first empties it, removing only what lies below its resolved path (links
 inside are removed, never followed), but never the
 working folder or a folder above it, or a folder that holds what is being
@@ -321,6 +322,10 @@ def prepare(out: Path, *, force: bool, inputs: Iterable[Path] = ()) -> Path:
             raise OutputFolderError(f"{shown} is {_kind(root)}, not a folder")
         if not root.exists():
             root.mkdir(parents=True)
+        owner = root.stat().st_uid
+        if hasattr(os, "getuid") and owner != os.getuid():  # e.g. /tmp/g made first by someone else
+            raise OutputFolderError(f"{shown} belongs to another user (uid {owner}), who could change what the "
+                                    "gallery writes there: name a folder of your own")
         entries = sorted(os.listdir(root))
     except OutputFolderError:
         raise

@@ -85,3 +85,14 @@ def test_the_output_folder_swapped_for_a_link_during_a_run_is_refused(tmp_path):
         else:
             raise AssertionError("wrote or read through a swapped output folder")
     assert list(elsewhere.iterdir()) == []
+
+
+def test_an_out_of_another_user_is_refused(tmp_path, monkeypatch, capsys):
+    """``/tmp/g`` made (empty) by another user first: they could rewrite the page the gallery leaves there."""
+    theirs = tmp_path / "g"
+    theirs.mkdir()
+    monkeypatch.setattr(outdir.os, "getuid", lambda: theirs.stat().st_uid + 1)  # as seen by someone else
+    rc = g.main(["--out", str(theirs)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "--out" in err and "another user" in err, err
+    assert list(theirs.iterdir()) == []
