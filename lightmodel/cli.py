@@ -100,7 +100,7 @@ def _parser() -> argparse.ArgumentParser:
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("scene", nargs="?", help="the scene file (.toml)")
     r.add_argument("output_file", nargs="?", metavar="OUTPUT", help="the PNG file to write (or -o)")
-    r.add_argument("-o", "--output", help="the PNG file to write")
+    r.add_argument("-o", "--output", help="the PNG file to write (an existing file is replaced, whole; a symbolic link is refused)")
     r.add_argument("--example", metavar="NAME",
                    help="a bundled scene or a built-in mesh instead of a scene file (listed below)")
     r.add_argument("-q", "--quiet", action="store_true", help="do not print the name of the file written")

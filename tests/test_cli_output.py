@@ -85,3 +85,9 @@ def test_a_failed_render_leaves_nothing(tmp_path, capsys):
     code, _, err = _run(["render", scene, "-o", out, *SMALL], capsys)
     assert code == 2 and err.count("\n") == 1, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
+
+
+def test_help_says_what_happens_to_an_existing_output(capsys):
+    code, out, _ = _run(["render", "--help"], capsys)
+    assert code == 0 and "existing file is replaced" in " ".join(out.split()) and "symbolic link is refused" in \
+        " ".join(out.split())
