@@ -4,8 +4,10 @@
 empty, or a folder a previous run made (it holds :data:`MARKER`; a folder in
 the layout of the versions before the marker, :data:`LAYOUT` with the
 gallery's ``index.html``, is accepted and marked). Any other folder is
-refused; ``--force`` first empties it, removing only what lies below its
-resolved path (links inside are removed, never followed), but never the
+refused, and so is a ``DIR`` that is itself a symbolic link or belongs to
+another user (``/tmp/g`` made first by someone else); ``--force``
+first empties it, removing only what lies below its resolved path (links
+inside are removed, never followed), but never the
 working folder or a folder above it, or a folder that holds what is being
 rendered. The root of the file system, the home folder and the folders above
 it are refused whatever they hold.
@@ -112,7 +114,12 @@ def _folder(root: Path, parts: Sequence[str], *, create: bool) -> Iterator[int |
 
     Missing folders are made when ``create``; otherwise the descriptor is None for a missing one.
     """
-    fd = os.open(root, _DIR)
+    try:
+        fd = os.open(root, _DIR)
+    except OSError as exc:  # swapped for a link (or removed) since it was checked
+        what = "is now a symbolic link or not a folder" if exc.errno in (errno.ENOTDIR, errno.ELOOP) \
+            else f"cannot be opened: {exc.strerror or exc}"
+        raise OutputFolderError(f"the output folder {root} {what}: nothing written through it") from None
     try:
         for i, part in enumerate(parts):
             try:
@@ -306,12 +313,19 @@ def prepare(out: Path, *, force: bool, inputs: Iterable[Path] = ()) -> Path:
         With one line naming ``--out`` and why; the folder is then left as it was.
     """
     shown = f"--out {out}"
+    if Path(out).is_symlink():  # resolving it would write (and with force, empty) wherever it points
+        raise OutputFolderError(f"{shown} is a symbolic link (to {os.readlink(out)}): the gallery never writes "
+                                "through one (name the folder itself)")
     root = Path(out).resolve()
     try:
         if root.exists() and not root.is_dir():
             raise OutputFolderError(f"{shown} is {_kind(root)}, not a folder")
         if not root.exists():
             root.mkdir(parents=True)
+        owner = root.stat().st_uid
+        if hasattr(os, "getuid") and owner != os.getuid():  # e.g. /tmp/g made first by someone else
+            raise OutputFolderError(f"{shown} belongs to another user (uid {owner}), who could change what the "
+                                    "gallery writes there: name a folder of your own")
         entries = sorted(os.listdir(root))
     except OutputFolderError:
         raise
