@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["lighting_of", "bind", "unbind", "bound", "key"]
+__all__ = ["lighting_of", "bind", "unbind", "bound", "key", "count"]
 
 # prop address -> its Lighting (strong: released when the prop leaves its renderer, or by remove)
 _BINDINGS: dict[str, Any] = {}
@@ -45,6 +45,11 @@ def unbind(prop: Any, lighting: Any) -> None:
     k = key(prop)
     if _BINDINGS.get(k) is lighting:
         del _BINDINGS[k]
+
+
+def count() -> int:
+    """How many props hold a binding now (the soak's measure of what is left behind)."""
+    return len(_BINDINGS)
 
 
 def bound(address: str) -> Any:

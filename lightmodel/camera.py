@@ -64,12 +64,12 @@ def camera_problem(position: Sequence[float], focal_point: Sequence[float],
         cross = (d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0])
         sine = math.sqrt(sum(c * c for c in cross)) / (dist * nu)
         if not sine > _MIN_SINE:
-            return (f"view_up {show(_plain(view_up))} is parallel to the view direction "
+            return (f"view_up {show(plain(view_up))} is parallel to the view direction "
                     "(focal_point - position)")
     return None
 
 
-def _plain(v: Iterable[float]) -> tuple[float, ...]:
+def plain(v: Iterable[float]) -> tuple[float, ...]:
     """Whole numbers shown as integers, as a user types them."""
     return tuple(int(c) if float(c).is_integer() and abs(c) < 1e15 else c for c in v)
 

@@ -23,7 +23,8 @@ the registers: no (k, 3, m) temporaries, no second pass over memory. It mirrors
 * the specular factor as ``exp(ns·log1p(-h))`` with ``h = |V − R|²/2``, only
   where N·L > 0 and h < 1, ``0^0 = 1``, ``ns`` at least the dtype's smallest
   normal number; ``log1p`` and ``exp`` are evaluated in float64 by branch-free
-  polynomials (within 2 ulp of float64's correctly rounded values), so the
+  polynomials (within 3 ulp of float64's correctly rounded values: 2.1 for
+  ``log1p`` where LLVM fuses multiply-adds for the host CPU), so the
   points that need them are computed on SIMD lanes rather than by a libm call
   each (on every lane of a block when most points need them, on those gathered
   otherwise); a factor below the dtype's smallest normal number is 0, so no

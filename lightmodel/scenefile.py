@@ -119,7 +119,7 @@ from collections.abc import Callable, Collection
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, Literal, Self, TypedDict, TypeVar
 
-from .camera import _plain, camera_problem, place_camera
+from .camera import camera_problem, place_camera, plain
 from .inputs import show
 from .onecolour import single_colour_note
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
@@ -971,7 +971,7 @@ def mesh_problem(mesh: Any) -> str | None:
             return f"the mesh's {where} normals are not finite (NaN or inf)"
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     if not np.any(hi > lo):
-        return f"the mesh is a single point (all its points are at {show(_plain(lo.tolist()))})"
+        return f"the mesh is a single point (all its points are at {show(plain(lo.tolist()))})"
     if mesh.GetNumberOfPolys() + mesh.GetNumberOfStrips() == 0:
         return "the mesh has no faces to light (only points or lines)"
     if mesh.n_cells <= 2_000_000:  # a few tenths of a second at most
@@ -1576,11 +1576,6 @@ def drawn_mask(plotter: Any) -> NDArray[np.bool_]:
     z = vtk.vtkFloatArray()
     win.GetZbufferData(0, 0, w - 1, h - 1, z)  # raw depth: exactly 1 where nothing was drawn
     return np.asarray(vtk_to_numpy(z) < 1.0).reshape(h, w)[::-1]
-
-
-def drew_anything(plotter: Any) -> bool:
-    """Whether the last render drew any fragment (the depth buffer is not all clear)."""
-    return bool(drawn_mask(plotter).any())
 
 
 def _set_camera(pl: Any, cam: dict[str, Any], path: _PathLike) -> None:

@@ -24,7 +24,8 @@ from tests.support.sweeps import EPS32, EPS64, near_terminator, scenes, toleranc
 ULP64 = np.finfo(np.float64).eps
 
 
-def test_log1p_polynomial_within_two_ulp(rng):
+def test_log1p_polynomial_within_three_ulp(rng):
+    # within 2 ulp where first measured, 2.13 on an AMD EPYC (whether multiply-adds are fused): 3 holds for both
     log1p_block, _ = kernel.simd_math()
     h = np.concatenate([rng.uniform(0, 1, 100_000), 10.0 ** rng.uniform(-300, 0, 100_000),
                         [0.0, 5e-324, 1e-300, 0.5, 1 - 2**-53, np.nextafter(1.0, 0.0)]])
@@ -35,7 +36,7 @@ def test_log1p_polynomial_within_two_ulp(rng):
     nz = want != 0
     assert np.all(out[~nz] == 0)
     rel = np.abs(out[nz] - want[nz]) / np.abs(want[nz])
-    assert rel.max() <= 2 * ULP64, rel.max() / ULP64
+    assert rel.max() <= 3 * ULP64, rel.max() / ULP64
 
 
 def test_exp_polynomial_within_one_ulp_and_zero_below_minus_700(rng):

@@ -116,14 +116,14 @@ def bootstrap_median_ci(x: ArrayLike, n_boot: int = 2000, seed: int = 0) -> tupl
     return float(np.median(a)), float(np.percentile(meds, 2.5)), float(np.percentile(meds, 97.5))
 
 
-def _sphere(n_vertices: int) -> Any:
+def sphere_mesh(n_vertices: int) -> Any:
     import pyvista as pv
 
     r = max(4, int(round(np.sqrt(n_vertices))))
     return pv.Sphere(theta_resolution=r, phi_resolution=r + 2)
 
 
-def _directions(n: int) -> np.ndarray:
+def light_directions(n: int) -> np.ndarray:
     rng = np.random.default_rng(7)
     d = rng.normal(size=(n, 3))
     d[:, 2] = -np.abs(d[:, 2]) - 0.5  # towards the scene, from the camera's side
@@ -146,12 +146,12 @@ def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, cont
     import lightmodel as lm
     from lightmodel.backends.shader import ShaderBackend
 
-    mesh = _sphere(n_vertices)
+    mesh = sphere_mesh(n_vertices)
     pl = pv.Plotter(off_screen=True, window_size=window)
     pl.render_window.SetMultiSamples(msaa)
     pl.set_background("black")
     pl.remove_all_lights()
-    dirs = _directions(n_lights)
+    dirs = light_directions(n_lights)
     lights: list[lm.Light] = [lm.AmbientLight(1.0)]
     for d in dirs:
         col = (1.0, 0.9, 0.8)
@@ -247,7 +247,7 @@ def recompile_cost(window: tuple[int, int] = (800, 600), n_vertices: int = 10_00
 
     pl = pv.Plotter(off_screen=True, window_size=window)
     pl.render_window.SetMultiSamples(0)
-    a = pl.add_mesh(_sphere(n_vertices), smooth_shading=True)
+    a = pl.add_mesh(sphere_mesh(n_vertices), smooth_shading=True)
     mat = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
     b = ShaderBackend(a, pl.renderer, mat, [lm.DirectionalLight((0, 0, -1))], "phong")
     win = pl.render_window
@@ -281,7 +281,7 @@ def moving_light_compilations(frames: int = 100) -> int:
     from lightmodel.backends.shader import ShaderBackend
 
     pl = pv.Plotter(off_screen=True, window_size=(400, 300))
-    a = pl.add_mesh(_sphere(10_000), smooth_shading=True)
+    a = pl.add_mesh(sphere_mesh(10_000), smooth_shading=True)
     mat = lm.Material(ambient=0.1, diffuse=0.7, specular=0.3, shininess=20)
     b = ShaderBackend(a, pl.renderer, mat, [lm.PointLight((2, 2, 2))], "phong")
     pl.render_window.Render()

@@ -101,7 +101,8 @@ def _vtk_objects() -> int:
     from vtkmodules.vtkCommonCore import vtkObjectBase
 
     gc.collect()
-    return sum(1 for o in gc.get_objects() if isinstance(o, vtkObjectBase))
+    # by type, not isinstance: a dead weakref.proxy among the objects raises on isinstance
+    return sum(1 for o in gc.get_objects() if issubclass(type(o), vtkObjectBase))
 
 
 def _rss_mb() -> float:
@@ -115,11 +116,11 @@ def _rss_mb() -> float:
 
 
 def _sample(props: Callable[[], int]) -> Sample:
-    from lightmodel.bindings import _BINDINGS
+    from lightmodel import bindings
 
     objects = _vtk_objects()
     return Sample(vtk_objects=objects, traced_mb=tracemalloc.get_traced_memory()[0] / 2**20, rss_mb=_rss_mb(),
-                  props=props(), bindings=len(_BINDINGS))
+                  props=props(), bindings=bindings.count())
 
 
 def _mesh() -> Any:

@@ -63,7 +63,7 @@ from typing import Any
 
 import numpy as np
 
-from .framerate import _directions, _sphere, summarize_point
+from .framerate import light_directions, sphere_mesh, summarize_point
 
 __all__ = ["main", "EDITS"]
 
@@ -119,14 +119,14 @@ def scene(n_vertices: int, window: tuple[int, int], n_lights: int,
     import lightmodel as lm
     from lightmodel.backends.shader import ShaderBackend
 
-    mesh = _sphere(n_vertices)
+    mesh = sphere_mesh(n_vertices)
     pl = pv.Plotter(off_screen=True, window_size=window)
     pl.render_window.SetMultiSamples(0)
     pl.set_background("black")
     pl.remove_all_lights()
     lights: list[lm.Light] = [lm.AmbientLight(1.0)]
     col = (1.0, 0.9, 0.8)
-    for d in _directions(n_lights):
+    for d in light_directions(n_lights):
         pl.add_light(pv.Light(position=tuple(-d), focal_point=(0, 0, 0), color=col, intensity=0.6 / np.sqrt(n_lights),
                               light_type="scene light"))
         lights.append(lm.DirectionalLight(d, diffuse=col, specular=col, intensity=0.6 / np.sqrt(n_lights)))

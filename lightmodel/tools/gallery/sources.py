@@ -24,8 +24,6 @@ bundled_scenes
     The bundled scene scripts, sorted by name.
 select
     Scene files chosen by name, part of a name or path.
-read_mesh
-    A mesh file, read by the guarded child reader ``lightmodel render`` uses.
 SourceError
     A source that cannot be used (one line).
 
@@ -51,12 +49,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    import pyvista as pv
 
     from .scene import Scene
 
 __all__ = ["Source", "load_source", "bundled_scenes", "select", "source_name", "docstring_of", "doc_parts",
-           "read_mesh", "check_source", "SourceError", "SCENES_PACKAGE", "SCRIPT_SUFFIX", "SCENE_FILE_SUFFIX"]
+           "check_source", "SourceError", "SCENES_PACKAGE", "SCRIPT_SUFFIX", "SCENE_FILE_SUFFIX"]
 
 #: The package that holds the bundled scene scripts (the project's ``gallery/`` folder).
 SCENES_PACKAGE = "lightmodel.tools.gallery.scenes"
@@ -157,17 +154,6 @@ def check_source(token: str) -> Path:
     if name in (".", "..") or any(c in name for c in "\x00\n\r"):
         raise SourceError(f"{token}: its scene name {name!r} cannot be a folder name in the gallery; rename the file")
     return p.resolve()
-
-
-def read_mesh(path: Path) -> pv.PolyData:
-    """A mesh file read by :func:`lightmodel.scenefile.read_mesh_file`, the guarded reader ``lightmodel render``
-    uses (its checks and its one line, here as a SourceError)."""
-    from ...scenefile import MeshFileError, read_mesh_file
-
-    try:
-        return read_mesh_file(path)
-    except MeshFileError as exc:
-        raise SourceError(str(exc)) from None
 
 
 def bundled_scenes() -> list[Path]:

@@ -83,9 +83,9 @@ def _read(path: Path) -> dict[str, Any]:
         from ...scenefile import load_scene
 
         return load_scene(path)
-    from .sources import read_mesh
+    from ...scenefile import read_mesh_file
 
-    mesh = read_mesh(path)
+    mesh = read_mesh_file(path)  # the guarded reader of `lightmodel render`: its checks, its one line
     if mesh.GetNumberOfPolys() + mesh.GetNumberOfStrips() == 0:
         raise ValueError(f"{path}: pyvista.read found no surface to show ({mesh.n_points} points, "
                          f"{mesh.n_cells} cells, none of them polygons)")

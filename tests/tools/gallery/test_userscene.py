@@ -91,7 +91,7 @@ def test_unreadable_mesh_is_a_failed_scene_naming_the_file(tmp_path):
         res = runner.render_scene(bad, tmp_path / "g")
     assert [str(w.message) for w in seen] == []  # read in the guarded child: nothing of the reader's reaches here
     assert res["status"] == "failed"
-    assert res["error"].splitlines()[0] == ("SourceError: cannot read 'broken.vtp': vtkXMLDataParser: Error parsing "
+    assert res["error"].splitlines()[0] == ("MeshFileError: cannot read 'broken.vtp': vtkXMLDataParser: Error parsing "
                                             "XML in stream at line 1, column 0, byte index 0: syntax error")
 
 
@@ -100,14 +100,14 @@ def _render_camera(path, monkeypatch):
     import lightmodel.scenefile as sf
 
     seen = {}
-    real = sf.drew_anything
+    real = sf.drawn_mask
 
     def spy(pl):
         c = pl.camera
         seen.update(position=c.position, focal_point=c.focal_point, up=c.up, view_angle=c.view_angle)
         return real(pl)
 
-    monkeypatch.setattr(sf, "drew_anything", spy)
+    monkeypatch.setattr(sf, "drawn_mask", spy)
     img = sf.render_scene(sf.load_scene(path), path.with_suffix(".png"))
     return seen, img
 
