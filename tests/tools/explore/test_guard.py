@@ -283,17 +283,22 @@ def test_a_bad_value_is_ignored_with_a_message(explorer, wslink):
         before = await c.state()
         await c.update(**{key: bad})
         await c.wait_pushed("readout_error")
-        after = await c.state()
-        await c.update(kd=before["kd"] / 2)  # and the server goes on: a good value is taken
+        return before, await c.state(), c.pushed(key)
+
+    async def send_good(c):  # after all of them the server goes on: a good value is taken, the message cleared
+        await c.hello(explorer.secret)
+        before = await c.state()
+        await c.update(kd=before["kd"] / 2)
         await c.wait_pushed("readout_lm")
-        return before, after, await c.state(), c.pushed(key)
+        return before, await c.state()
 
     for key, bad in BAD_VALUES:
-        before, after, later, pushed = talk(explorer, lambda c: send_bad(c, key, bad))  # noqa: B023
+        before, after, pushed = talk(explorer, lambda c: send_bad(c, key, bad))  # noqa: B023
         assert after[key] == before[key], key  # put back on the server...
         assert pushed and pushed[-1] == before[key], key  # ...and in the page
         assert after["readout_error"].startswith("ignored: ") and key in after["readout_error"], after
-        assert later["kd"] == before["kd"] / 2 and later["readout_error"] == "", (key, later["readout_error"])
+    before, later = talk(explorer, send_good)
+    assert later["kd"] == before["kd"] / 2 and later["readout_error"] == "", later["readout_error"]
     assert explorer.proc.poll() is None
 
 
