@@ -321,7 +321,9 @@ def build(scene):
     pathlib.Path({str(started)!r}).write_text(str(os.getpid()))
     time.sleep(600)
 ''')
-    env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
+    # the killed parent cannot remove its workers' (empty) working folder: let it be made in tmp_path
+    (tmp_path / "tmp").mkdir()
+    env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow", TMPDIR=str(tmp_path / "tmp"))
     parent = subprocess.Popen([sys.executable, "-P", "-m", "lightmodel.tools.gallery", str(tmp_path / "01_sleep.py"),
                                "--out", str(tmp_path / "out"), "--timeout", "600"], cwd=tmp_path, env=env,
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
