@@ -423,8 +423,8 @@ def test_bad_meshes_are_read_by_the_guarded_reader_and_named_on_the_page(tmp_pat
     # lightmodel render's words, from the one reader
     with pytest.raises(sf.MeshFileError) as huge_error:
         sf.read_mesh_file(huge)
-    assert errors["huge-ply"].splitlines()[0] == f"SourceError: {huge_error.value}"
-    assert errors["trunc-ply"].startswith("SourceError: cannot read 'trunc.ply': "), errors["trunc-ply"]
+    assert errors["huge-ply"].splitlines()[0] == f"MeshFileError: {huge_error.value}"
+    assert errors["trunc-ply"].startswith("MeshFileError: cannot read 'trunc.ply': "), errors["trunc-ply"]
     text = html.unescape((out / "index.html").read_text(encoding="utf-8"))
     assert "'huge.ply' declares 400000000 vertices" in text and "cannot read 'trunc.ply'" in text
 
