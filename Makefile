@@ -25,7 +25,7 @@ lint: $(STAMP)
 	$(BIN)/mypy
 	$(BIN)/lint-imports --no-cache
 
-# The trade-off page needs benchmark results: a quick run (3 to 5 minutes on 2 cores) when no
+# The trade-off page needs benchmark results: a quick run (about 20 s on 2 idle cores) when no
 # fuller ones are there (`make bench` writes the full grid to build/bench/).
 gallery: $(STAMP)
 	test -f build/bench/results.csv || $(BIN)/lightmodel bench --quick --out build/bench

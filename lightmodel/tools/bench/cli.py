@@ -35,8 +35,8 @@ def _parser() -> argparse.ArgumentParser:
                                 epilog="The property sweeps need the 'bench' extra (pip install 'lightmodel[bench]'); "
                                        "without it they are skipped, with one line saying so.")
     p.add_argument("--quick", action="store_true",
-                   help="fewer sizes and scenes: 3 to 5 minutes on 2 CPU cores with Mesa's llvmpipe (the property "
-                        "sweeps about a quarter of it)")
+                   help="fewer sizes and scenes: about 20 s on 2 idle CPU cores with Mesa's llvmpipe (measured "
+                        "15-18 s), several minutes on a busy machine")
     p.add_argument("--out", default=str(Path("build") / "bench"), help="output folder (default ./build/bench)")
     p.add_argument("--sizes", type=float, nargs="+", help="target vertex counts")
     p.add_argument("--shininess", type=float, nargs="+")
