@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from html.parser import HTMLParser
 from pathlib import Path
 
 SUBSET = ["05_separate_light_colours"]
@@ -13,3 +14,22 @@ def build_subset(out: Path):
     from lightmodel.tools.gallery import sources
 
     return g.build(out, sources.select(sources.bundled_scenes(), SUBSET), bench=out / "no-bench")
+
+
+class _Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.links: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        for key in ("src", "href"):
+            if a.get(key) and tag in ("img", "a", "link", "script"):
+                self.links.append(a[key])
+
+
+def page_links(text: str) -> list[str]:
+    """Every ``src`` and ``href`` of the page's images, links, style sheets and scripts, in order."""
+    p = _Links()
+    p.feed(text)
+    return p.links

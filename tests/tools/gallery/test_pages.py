@@ -4,31 +4,18 @@ its before/after pair, all from results written here (no rendering)."""
 from __future__ import annotations
 
 import json
-from html.parser import HTMLParser
 from importlib.resources import files
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 from lightmodel.tools import gallery as g
 from lightmodel.tools.gallery import pages
-
-
-class _Links(HTMLParser):
-    def __init__(self):
-        super().__init__()
-        self.links: list[str] = []
-
-    def handle_starttag(self, tag, attrs):
-        a = dict(attrs)
-        for key in ("src", "href"):
-            if a.get(key) and tag in ("img", "a", "link", "script"):
-                self.links.append(a[key])
+from tests.support.gallery import page_links
 
 
 def _local_targets(page: Path):
-    p = _Links()
-    p.feed(page.read_text(encoding="utf-8"))
-    return [(link, (page.parent / unquote(urlparse(link).path)).resolve()) for link in p.links
+    links = page_links(page.read_text(encoding="utf-8"))
+    return [(link, (page.parent / unquote(urlparse(link).path)).resolve()) for link in links
             if not urlparse(link).scheme and not link.startswith("#")]
 
 

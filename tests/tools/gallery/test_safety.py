@@ -14,7 +14,6 @@ import signal
 import subprocess
 import sys
 import time
-from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
@@ -23,6 +22,7 @@ import pytest
 from lightmodel import scenefile as sf
 from lightmodel.tools import gallery as g
 from lightmodel.tools.gallery import outdir, runner
+from tests.support.gallery import page_links
 from tests.support.render import require_gl
 
 NOTE_SCENE = '''
@@ -266,29 +266,17 @@ def test_files_of_the_user_in_a_scene_folder_are_kept(made, note_scene, tmp_path
 
 
 # --------------------------------------------------------------------------- names in links
-class _Links(HTMLParser):
-    def __init__(self):
-        super().__init__()
-        self.hrefs: list[str] = []
-
-    def handle_starttag(self, tag, attrs):
-        a = dict(attrs)
-        if tag == "a" and a.get("href"):
-            self.hrefs.append(a["href"])
-
-
 def test_scene_names_with_hash_and_question_mark_are_url_encoded(tmp_path):
     d = tmp_path / "scenes"
     d.mkdir()
     (d / "01_a#b?c.py").write_text(NOTE_SCENE)
     out = tmp_path / "out"
     assert g.main([str(d / "01_a#b?c.py"), "--out", str(out), "--bench", str(tmp_path / "nobench")]) == 0
-    p = _Links()
-    p.feed((out / "index.html").read_text(encoding="utf-8"))
-    src = [h for h in p.hrefs if h.startswith("src/")]
+    hrefs = page_links((out / "index.html").read_text(encoding="utf-8"))
+    src = [h for h in hrefs if h.startswith("src/")]
     assert src == ["src/01_a%23b%3Fc.html"]
     assert (out / unquote(urlparse(src[0]).path)).is_file()
-    assert "#01_a%23b%3Fc" in p.hrefs
+    assert "#01_a%23b%3Fc" in hrefs
 
 
 # --------------------------------------------------------------------------- workers end with their parent
