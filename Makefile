@@ -16,8 +16,11 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
+# The test files are spread over the cores (at most 4 workers; a file's tests stay in one worker, so
+# its module fixtures are built once). `$(PY) -m pytest FILE` alone runs in one process.
+PYTEST_WORKERS ?= auto
 test: lint
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --maxprocesses 4 --dist loadfile
 
 # ruff, mypy and the layers contract (import-linter: each layer imports only from those below it) must pass.
 lint: $(STAMP)
