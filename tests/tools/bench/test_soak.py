@@ -1,11 +1,12 @@
 """The soak script's cycles leave nothing behind (lightmodel.tools.bench.soak).
 
-Every cycle kind runs a warm-up and then its cycles; live VTK objects, the renderer's props
-(the open plotters for the plotter kind) and lightmodel's bindings must be the same after as
-after the warm-up, and the traced memory less than 1 MB more. 8 cycles of each kind after a
-warm-up of 3 (8 plotters, half never rendered) rather than 200: a cycle renders real frames and
-costs about 0.05 s of CPU (0.15 s of wall time on a loaded 2-core machine with llvmpipe), so 200 of
-each kind would take minutes; ``python -m lightmodel.tools.bench.soak`` runs 1000.
+Every cycle kind runs a warm-up (a tenth of its cycles) and then 200 cycles (200 plotters, half of
+them never rendered, for the plotter kind); live VTK objects, the renderer's props (the open
+plotters for the plotter kind) and lightmodel's bindings must be the same after as after the
+warm-up, and the traced memory less than 1 MB more. A cycle renders real frames (a 64 x 64
+window): about 30 ms of CPU (a plotter about 120 ms), so the file takes a minute or two of one
+core; ``make test`` spreads the test files over the cores. ``python -m lightmodel.tools.bench.soak``
+runs 1000 of each.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import pytest
 from lightmodel.tools.bench import soak
 from tests.support.render import require_gl
 
-CYCLES = 8
+CYCLES = 200
 
 
 @pytest.mark.parametrize("kind", list(soak.KINDS))
