@@ -119,17 +119,17 @@ from collections.abc import Callable, Collection
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, Literal, Self, TypedDict, TypeVar
 
-from .camera import camera_problem, place_camera, plain
-from .inputs import show
-from .onecolour import single_colour_note
-from .options import BACKENDS, COLOR_SPACES, SHADINGS
+from ..camera import camera_problem, place_camera, plain
+from ..inputs import show
+from ..onecolour import single_colour_note
+from ..options import BACKENDS, COLOR_SPACES, SHADINGS
 
 if TYPE_CHECKING:
     import numpy as np
     import pyvista as pv
     from numpy.typing import NDArray
 
-    from .scene import Light, Material
+    from ..scene import Light, Material
 
 __all__ = ["SceneError", "load_scene", "render_scene", "bundled_scenes", "example_scene", "examples_help",
            "single_colour_note", "declared_vertices", "file_problem", "mesh_file_problem", "check_window_size", "camera_problem", "mesh_problem",
@@ -1025,7 +1025,7 @@ def view_problem(plotter: Any, mesh: Any) -> str | None:
     """
     import numpy as np
 
-    from .transforms import vtk_to_numpy_matrix
+    from ..transforms import vtk_to_numpy_matrix
 
     w, h = plotter.window_size
     cam = plotter.renderer.GetActiveCamera()
@@ -1514,7 +1514,7 @@ def render_scene(scene: dict[str, Any], output: _PathLike, *, off_screen: bool =
         Where no working OpenGL context can be made (found out before the
         first window, instead of VTK's crash).
     """
-    from .glcheck import require_opengl
+    from ..glcheck import require_opengl
 
     require_opengl()
     import pyvista as pv
@@ -1528,7 +1528,7 @@ def render_scene(scene: dict[str, Any], output: _PathLike, *, off_screen: bool =
         apply_kwargs = scene.get("apply") or {k: scene[k] for k in ("shading", "backend", "color_space", "tolerance")
                                               if scene.get(k) is not None}
         path = scene.get("path", "scene")
-        from .backends import BackendUnavailable
+        from ..backends import BackendUnavailable
 
         try:
             lm.apply(actor, material=scene["material"], lights=scene["lights"], **apply_kwargs)
