@@ -165,7 +165,7 @@ def _render(args: argparse.Namespace) -> int:
     root.addHandler(logged)
     notes: list[str] = []
     try:
-        with scenefile._CapturedStderr() as captured, warnings.catch_warnings(record=True) as caught:
+        with scenefile.CapturedStderr() as captured, warnings.catch_warnings(record=True) as caught:
             img = _render_to(scene, out, notes)
     finally:
         root.removeHandler(logged)

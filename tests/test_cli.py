@@ -15,7 +15,8 @@ import pytest
 from tests.support.render import require_gl
 from lightmodel import cli
 from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
-from lightmodel.scenefile import _ZOOM, LIMITS
+from lightmodel.scenefile import LIMITS
+from lightmodel.scenefile.load import _ZOOM
 
 # the limits the messages name, read from the source that checks them
 _MAX_LIGHTS = LIMITS["lights"]

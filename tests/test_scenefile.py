@@ -12,6 +12,7 @@ import pyvista as pv
 
 from lightmodel import scenefile as sf
 from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
+from lightmodel.scenefile import meshes
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
@@ -33,7 +34,7 @@ def test_limits_admit_the_bundled_scenes_and_the_benchmark_sizes():
     assert sf.LIMITS["mesh vertices"] >= 10_000_000
 
 
-@pytest.mark.parametrize("name", sorted(sf._VERTEX_BOUNDS))
+@pytest.mark.parametrize("name", sorted(meshes._VERTEX_BOUNDS))
 def test_vertex_bounds_bound_the_meshes_made(name, rng):
     """The bound checked before building is at least the vertex count of the mesh built."""
     keywords = sf.example_keywords(name)
@@ -48,7 +49,7 @@ def test_vertex_bounds_bound_the_meshes_made(name, rng):
         full = {k: d for k, (_, d) in keywords.items()}
         full.update(kwargs)
         made = fn(**kwargs).n_points
-        assert sf._VERTEX_BOUNDS[name](full) >= made, (name, opts, made)
+        assert meshes._VERTEX_BOUNDS[name](full) >= made, (name, opts, made)
 
 
 @pytest.mark.parametrize("name", sorted(sf.EXAMPLES))

@@ -98,16 +98,17 @@ def test_unreadable_mesh_is_a_failed_scene_naming_the_file(tmp_path):
 def _render_camera(path, monkeypatch):
     """The camera ``lightmodel render`` drew the scene with, and its image."""
     import lightmodel.scenefile as sf
+    import lightmodel.scenefile.render as sf_render  # where render_scene looks drawn_mask up
 
     seen = {}
-    real = sf.drawn_mask
+    real = sf_render.drawn_mask
 
     def spy(pl):
         c = pl.camera
         seen.update(position=c.position, focal_point=c.focal_point, up=c.up, view_angle=c.view_angle)
         return real(pl)
 
-    monkeypatch.setattr(sf, "drawn_mask", spy)
+    monkeypatch.setattr(sf_render, "drawn_mask", spy)
     img = sf.render_scene(sf.load_scene(path), path.with_suffix(".png"))
     return seen, img
 
