@@ -31,7 +31,8 @@ if TYPE_CHECKING:  # what the names below are, for type checkers; at run time th
     from .frames import lights_in_world
     from .lighting import Lighting, apply, lighting_of, remove
     from .model import shade, shade_terms
-    from .reference import Sphere, Superquadric, Torus, render_analytic, render_reference
+    from .analytic import Sphere, Superquadric, Torus, render_analytic
+    from .reference import render_reference
     from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
     from .transforms import normal_matrix
     from .variants import glsl
@@ -79,17 +80,17 @@ _FROM = {
     "lights_from_vtk": "convert", "lights_from_renderer": "convert", "lights_in_world": "frames",
     "temperature_to_rgb": "color", "apply": "lighting", "remove": "lighting", "Lighting": "lighting",
     "lighting_of": "lighting", "BackendUnavailable": "backends", "glsl": "variants",
-    "render_reference": "reference", "render_analytic": "reference", "Sphere": "reference", "Torus": "reference",
-    "Superquadric": "reference", "choose_shading": "autoshade", "install_export_hooks": "export",
+    "render_reference": "reference", "render_analytic": "analytic", "Sphere": "analytic", "Torus": "analytic",
+    "Superquadric": "analytic", "choose_shading": "autoshade", "install_export_hooks": "export",
 }
 
 
 def _load() -> None:
     """Import the package's heavy part (VTK, pyvista) and bind its public names here."""
-    from . import (autoshade, backends, color, convert, export, frames, lighting, model, reference, scene, transforms,
-                   variants)
+    from . import (analytic, autoshade, backends, color, convert, export, frames, lighting, model, reference, scene,
+                   transforms, variants)
 
-    modules = {m.__name__.rpartition(".")[2]: m for m in (autoshade, backends, color, convert, export, frames,
+    modules = {m.__name__.rpartition(".")[2]: m for m in (analytic, autoshade, backends, color, convert, export, frames,
                                                             lighting, model, reference, scene, transforms, variants)}
     globals().update({name: getattr(modules[where], name) for name, where in _FROM.items()})
     # Importing patches nothing outside lightmodel: the export hooks are installed by the first

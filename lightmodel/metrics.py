@@ -8,6 +8,15 @@ summarize
     Mean, 95th percentile and maximum of a ΔE image over a mask.
 covered_mask
     Pixels that differ from the background colour in either image.
+compare
+    CIEDE2000 statistics (mean, 95th percentile, max) between a render and a
+    reference (:func:`lightmodel.render_reference`,
+    :func:`lightmodel.render_analytic`) over the pixels both cover.
+erode, to_float_rgb
+    A mask without its silhouette pixels; an image as float RGB in [0, 1].
+
+Everything here works on images already made (arrays); rendering them, and
+the references, are other modules' jobs.
 """
 
 from __future__ import annotations
@@ -19,7 +28,7 @@ from numpy.typing import ArrayLike
 
 from .color import import_colour
 
-__all__ = ["delta_e_image", "summarize", "covered_mask", "erode", "to_float_rgb"]
+__all__ = ["delta_e_image", "summarize", "covered_mask", "compare", "erode", "to_float_rgb"]
 
 
 def to_float_rgb(img: ArrayLike) -> np.ndarray:
@@ -97,3 +106,60 @@ def erode(mask: ArrayLike, n: int = 1) -> np.ndarray:
         m[:, 1:] &= m[:, :-1].copy()
         m[:, :-1] &= m[:, 1:].copy()
     return m
+
+
+def compare(image: ArrayLike, reference: ArrayLike, mask: ArrayLike | None = None, *, quantize: bool = True,
+            return_image: bool = False) -> dict[str, Any]:
+    """CIEDE2000 of a render against a reference over the pixels both cover.
+
+    Parameters
+    ----------
+    image : array_like, (H, W, 3[+1])
+        uint8 or float in [0, 1].
+    reference : array_like, (H, W, 3)
+        A reference from :func:`lightmodel.render_reference` or
+        :func:`lightmodel.render_analytic`.
+    mask : array_like of bool, optional
+        Pixels to compare (default: not background in either image).
+    quantize : bool
+        Round a float reference to 8 bits first, as the render was, so that
+        identical lighting gives ΔE = 0.
+    return_image : bool
+        Also return the ΔE image under ``"de"``.
+
+    Returns
+    -------
+    dict
+        ``de_mean``, ``de_p95``, ``de_max``, ``pixels``, and ``rgb_within_2``:
+        the fraction of compared pixels whose largest channel difference is at
+        most 2/255.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.zeros((2, 2, 3)); a[0, 0] = 0.5
+    >>> compare(a, a)["de_max"]
+    0.0
+    """
+    img = np.asarray(image)
+    ref = np.asarray(reference)
+    if img.ndim == 3 and img.shape[2] == 4:
+        img = img[..., :3]
+    if np.issubdtype(img.dtype, np.integer):
+        img8 = img.astype(np.int64)
+    else:
+        img8 = np.round(np.clip(img, 0, 1) * 255).astype(np.int64)
+    ref8 = np.round(np.clip(to_float_rgb(ref), 0, 1) * 255).astype(np.int64)
+    if mask is None:
+        mask = covered_mask(img8, ref8)
+    mask = np.asarray(mask, dtype=bool)
+    reff = ref8 / 255.0 if quantize else to_float_rgb(ref)
+    de = delta_e_image(img8 / 255.0, reff)
+    s = summarize(de, mask)
+    diff = np.abs(img8 - ref8).max(axis=-1)
+    within = float((diff[mask] <= 2).mean()) if mask.any() else float("nan")
+    out = {"de_mean": s["mean"], "de_p95": s["p95"], "de_max": s["max"], "pixels": s["pixels"],
+           "rgb_within_2": within}
+    if return_image:
+        out["de"] = de
+    return out

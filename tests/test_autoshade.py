@@ -8,8 +8,9 @@ import pytest
 import lightmodel as lm
 from tests.support.render import grab, offscreen_plotter
 from lightmodel.autoshade import ORDER, angular_size, choose_shading, predict_error
-from lightmodel.reference import Sphere, compare, render_analytic, render_reference
-from lightmodel.metrics import erode
+from lightmodel.analytic import Sphere, render_analytic
+from lightmodel.reference import render_reference
+from lightmodel.metrics import compare, erode
 
 import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 

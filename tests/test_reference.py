@@ -1,4 +1,4 @@
-"""Tests of lightmodel/reference.py: the per-pixel NumPy reference and the analytic surfaces.
+"""Tests of lightmodel/reference.py and analytic.py: the per-pixel NumPy reference and the analytic surfaces.
 
 Acceptance (issue 6): ``render_reference`` agrees with the Phong shader to
 |ΔRGB| <= 2/255 on at least 99.5 % of covered pixels. Anti-aliasing is off
@@ -13,7 +13,9 @@ import pytest
 
 import lightmodel as lm
 from tests.support.render import grab, offscreen_plotter
-from lightmodel.reference import Sphere, Superquadric, Torus, compare, fan_triangles, render_analytic, render_reference
+from lightmodel.analytic import Sphere, Superquadric, Torus, render_analytic
+from lightmodel.metrics import compare
+from lightmodel.reference import fan_triangles, render_reference
 
 import pyvista as pv  # noqa: E402 - a runtime dependency: never skip without it
 

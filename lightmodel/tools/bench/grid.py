@@ -121,7 +121,7 @@ def scene_lights() -> list[Light]:
 
 
 def surface_of(name: str) -> Any:
-    from ...reference import Sphere, Superquadric, Torus
+    from ...analytic import Sphere, Superquadric, Torus
 
     return {"sphere": Sphere(1.0), "torus": Torus(1.0, 0.4), "superquadric": Superquadric((1, 1, 1), 0.5, 0.5)}.get(name)
 
@@ -222,8 +222,10 @@ def measure_point(name: str, size: int | None, shininess_list: Sequence[float], 
     import pyvista as pv
 
     from ... import lighting as lmlight
+    from ...analytic import render_analytic
     from ...autoshade import choose_shading, predict_error
-    from ...reference import compare, render_analytic, render_reference
+    from ...metrics import compare
+    from ...reference import render_reference
 
     mesh, surf = scene_mesh(name, size)
     lights = scene_lights()

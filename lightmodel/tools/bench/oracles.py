@@ -100,7 +100,7 @@ def render_case(case: Case, window: int = 64) -> tuple[Any, Any, np.ndarray, Any
     """
     import pyvista as pv
 
-    from ...reference import Sphere
+    from ...analytic import Sphere
     from ...scene import AmbientLight, DirectionalLight, Light, Material, PointLight
 
     mesh = Sphere(1.0).mesh(400)
