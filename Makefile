@@ -32,7 +32,7 @@ gallery: $(STAMP)
 	$(BIN)/lightmodel gallery --out build/gallery --bench build/bench
 
 bench: $(STAMP)
-	$(PY) -m lightmodel.bench shade
+	$(BIN)/lightmodel bench shade
 	$(PY) -m lightmodel.tools.bench.framerate --quick
 	$(BIN)/lightmodel bench --out build/bench
 

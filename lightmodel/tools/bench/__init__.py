@@ -1,4 +1,4 @@
-"""The benchmarks, as a tool: ``lightmodel bench`` and the frame-rate benchmark.
+"""The benchmarks, as a tool: ``lightmodel bench`` (the grid, or one micro-benchmark) and the frame-rate benchmark.
 
 Modules, by job
 ---------------
@@ -16,13 +16,18 @@ framerate
     (``python -m lightmodel.tools.bench.framerate``).
 window
     Pixels and frame times of a render window.
+micro
+    The micro-benchmarks, ``lightmodel bench shade|compile|numpy-backend|dask-disk``:
+    :func:`lightmodel.shade` against a plain transcription, shader compile cost
+    against the light count, the NumPy backend against VTK's frame, dask
+    arrays from disk.
 meshread
     What reading a scene's mesh file in a child process costs, against
     reading it in-process (``python -m lightmodel.tools.bench.meshread``).
 cli
     The command line.
 names
-    The grid's scene names, without VTK (for the command's help).
+    The grid's scene names and the micro-benchmarks' names, without VTK (for the command's help).
 
 The names below load on first use (PEP 562), so ``lightmodel bench --help``
 imports neither VTK nor pyvista.

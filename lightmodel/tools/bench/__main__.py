@@ -1,4 +1,4 @@
-"""``python -m lightmodel.tools.bench``: the same as ``lightmodel bench``."""
+"""``python -m lightmodel.tools.bench [NAME]``: the same as ``lightmodel bench [NAME]``."""
 
 import sys
 

@@ -1,5 +1,11 @@
 """``lightmodel bench``: measure the speed/accuracy grid into ``--out`` (default ``./build/bench``).
 
+``lightmodel bench NAME [...]`` runs one of the micro-benchmarks instead
+(NAME one of :data:`~lightmodel.tools.bench.names.MICRO`: ``shade``,
+``compile``, ``numpy-backend``, ``dask-disk``; see
+:mod:`lightmodel.tools.bench.micro`), which print their figures and write
+nothing.
+
 The property sweeps at the end need hypothesis (the ``bench`` extra). Without
 it, a run measures the grid, says in one line that the sweeps were skipped
 and how to add them, and exits 0; asking for them (``--examples N``, N > 0)
@@ -10,7 +16,9 @@ Defines
 -------
 main
     The command line (see :mod:`lightmodel.tools.bench.grid` for what is
-    measured and :func:`lightmodel.tools.bench.campaign.run` for the files).
+    measured and :func:`lightmodel.tools.bench.campaign.run` for the files;
+    a first argument naming a micro-benchmark goes to
+    :func:`lightmodel.tools.bench.micro.main`).
 """
 
 from __future__ import annotations
@@ -21,7 +29,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .names import SCENES
+from .names import MICRO, SCENES
 
 __all__ = ["main"]
 
@@ -33,7 +41,9 @@ SKIPPED = ("lightmodel bench: the property sweeps are skipped (they need hypothe
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="lightmodel bench", description=(__doc__ or "").splitlines()[0],
                                 epilog="The property sweeps need the 'bench' extra (pip install 'lightmodel[bench]'); "
-                                       "without it they are skipped, with one line saying so.")
+                                       "without it they are skipped, with one line saying so. "
+                                       f"lightmodel bench NAME [...] runs one micro-benchmark instead, NAME one of "
+                                       f"{', '.join(MICRO)} (lightmodel bench NAME --help).")
     p.add_argument("--quick", action="store_true",
                    help="fewer sizes and scenes: about 20 s on 2 idle CPU cores with Mesa's llvmpipe (measured "
                         "15-18 s), several minutes on a busy machine")
@@ -50,7 +60,16 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``lightmodel bench``; returns the exit status (2: an option or an extra asked for is missing)."""
+    """Run ``lightmodel bench``; returns the exit status (2: an option or an extra asked for is missing).
+
+    With a first argument in :data:`~lightmodel.tools.bench.names.MICRO`, that micro-benchmark runs
+    (:func:`lightmodel.tools.bench.micro.main`) instead of the grid.
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in MICRO:
+        from .micro import main as micro
+
+        return micro(argv)
     parser = _parser()
     a = parser.parse_args(argv)
     if a.examples is not None and a.examples < 0:

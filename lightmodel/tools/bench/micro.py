@@ -1,15 +1,36 @@
-"""Benchmarks of the NumPy model (``python -m lightmodel.bench shade``) and of shader compile cost
-against the light count (``python -m lightmodel.bench compile``).
+"""``lightmodel bench shade|compile|numpy-backend|dask-disk``: the micro-benchmarks, one cost each.
 
-Prints points/s of :func:`lightmodel.shade` for 1e6 points with 1 and 4 lights
-in float32 and float64, on 1 and 2 threads (``LIGHTMODEL_THREADS``), beside a
-plain transcription of the formula measured in the same run, interleaved
-(A B C A B C ...), with medians and a bootstrap 95% interval for each ratio;
-with numba installed, the NumPy path (``LIGHTMODEL_ENGINE=numpy``) is timed in
-the same loop. Then a diffuse-only scene against the full one (three times the runs: its
-calls are short, so their medians need more), and the peak
-extra memory of ``shade`` at 1e6 and 1e7 points (tracemalloc, which sees
-NumPy's allocations; the kernel's few block buffers are not NumPy's).
+Defines
+-------
+bench_shade
+    Points/s of :func:`lightmodel.shade` for 1e6 points with 1 and 4 lights
+    in float32 and float64, on 1 and 2 threads (``LIGHTMODEL_THREADS``),
+    beside a plain transcription of the formula measured in the same run,
+    interleaved (A B C A B C ...), with medians and a bootstrap 95% interval
+    for each ratio; with numba installed, the NumPy path
+    (``LIGHTMODEL_ENGINE=numpy``) is timed in the same loop. Then a
+    diffuse-only scene against the full one (three times the runs: its calls
+    are short, so their medians need more), and the peak extra memory of
+    ``shade`` at 1e6 and 1e7 points (tracemalloc, which sees NumPy's
+    allocations; the kernel's few block buffers are not NumPy's).
+bench_compile
+    Shader compile cost against the light count, cold shader cache, each
+    measurement a fresh process.
+bench_numpy_backend
+    The NumPy backend's camera-move latency above VTK's own frame, and peak
+    memory against VTK's.
+bench_dask_disk
+    :func:`lightmodel.shade` on dask arrays memory-mapped from disk: time,
+    peak RSS, and a check of a few blocks against the in-memory result.
+transcription
+    The baseline of :func:`bench_shade`.
+main
+    The command line, run by ``lightmodel bench NAME`` (:mod:`lightmodel.tools.bench.cli`
+    hands it the arguments); the grid behind the Trade-offs page is
+    ``lightmodel bench`` without a name.
+
+Each prints its figures as it goes and returns an exit status; none writes
+files outside a temporary folder (``dask-disk --dir`` names another).
 
 The transcription is the formula written term by term over whole (n, 3)
 arrays: ``np.linalg.norm`` for every normalisation, row-wise sums for dot
@@ -30,7 +51,10 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import ArrayLike, DTypeLike
 
-from . import AmbientLight, DirectionalLight, Light, Material, PointLight, kernel, shade
+from ... import AmbientLight, DirectionalLight, Light, Material, PointLight, kernel, shade
+from .names import MICRO
+
+__all__ = ["bench_shade", "bench_compile", "bench_numpy_backend", "bench_dask_disk", "transcription", "main"]
 
 #: A benchmark scene: points, normals, material, lights, eye.
 _Scene = tuple[np.ndarray, np.ndarray, Material, list[Light], np.ndarray]
@@ -140,6 +164,8 @@ def _engine_note() -> str:
 
 def bench_shade(n: int = 1_000_000, repeats: int = 7, memory_sizes: Iterable[int] = (1_000_000, 10_000_000),
                 threads: Iterable[int] = (1, 2)) -> None:
+    """Print points/s of :func:`lightmodel.shade` against :func:`transcription`, then the diffuse-only ratio and
+    the peak memory (see the module's notes); ``n`` points, ``repeats`` interleaved runs, each of ``threads``."""
     rng = np.random.default_rng(1)
     print(f"lightmodel.shade vs plain transcription, n = {n:.0e} points, {repeats} interleaved runs each")
     print(_engine_note())
@@ -257,8 +283,8 @@ def bench_dask_disk(n: int = 100_000_000, folder: str | None = None, chunk: int 
     env = dict(os.environ, LIGHTMODEL_THREADS=os.environ.get("LIGHTMODEL_THREADS", "1"))
 
     def child(code: str) -> str:
-        res = subprocess.run([sys.executable, "-c", f"from lightmodel import bench; {code}"], env=env,
-                             capture_output=True, text=True)
+        res = subprocess.run([sys.executable, "-c", f"from lightmodel.tools.bench import micro as bench; {code}"],
+                             env=env, capture_output=True, text=True)
         if res.returncode:
             raise RuntimeError(f"{code} failed:\n{res.stderr}")
         return res.stdout
@@ -434,8 +460,11 @@ def bench_numpy_backend(sizes: Iterable[int] = (1_000_000, 10_000_000), moves: i
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m lightmodel.bench", description=__doc__.splitlines()[0])
-    p.add_argument("what", choices=["shade", "dask-disk", "compile", "numpy-backend"], help="which benchmark")
+    """Run ``lightmodel bench NAME [options]`` (``argv`` starts with the NAME); returns the exit status."""
+    p = argparse.ArgumentParser(prog="lightmodel bench", description=(__doc__ or "").splitlines()[0],
+                                epilog="Without a NAME, lightmodel bench measures the speed/accuracy grid "
+                                       "(lightmodel bench --help).")
+    p.add_argument("what", choices=MICRO, help="which benchmark")
     p.add_argument("-n", type=float, default=1e6, help="points (default 1e6)")
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--quick", action="store_true", help="fewer points and no 1e7 memory run")
@@ -457,7 +486,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     else:
         bench_shade(int(a.n), repeats=a.repeats, threads=a.threads)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
