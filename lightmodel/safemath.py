@@ -8,8 +8,30 @@ normalize_rows
 specular_factor
     ``max(V·R, 0)^ns`` computed from ``h = 1 - V·R = |V - R|²/2`` as
     ``exp(ns·log1p(-h))``, with ``0^0 = 1`` and no NaN for any input.
+log1p_accurate
+    ``log(1 + x)`` for x in [-1, 0], accurate for small x (Goldberg's identity).
+dot3, unit
+    Dot products along an axis of length 3; one vector scaled to length 1.
 
-The GLSL templates in ``glsl/common.glsl`` mirror these functions term by term.
+The shaders have their own safe functions for the same two jobs
+(``glsl/common.glsl``, ``glsl/specular.glsl``), written for float32 on the GPU
+rather than as a copy of these; they are tested against this module to stated
+tolerances, not bit for bit:
+
+- ``lm_normalize`` divides by the square root of the squared length, without
+  the scaling by the largest component that :func:`normalize_rows` falls back
+  to, so in float32 a vector shorter than about 1e-19 or longer than about
+  1e19 becomes zero there (and a unit vector here). The vectors a shader
+  normalises are far inside that range.
+- ``lm_specular`` takes V and R and forms ``q = |V - R|² = 2h`` itself. Where
+  :func:`lightmodel.tolerance.needs_precise_specular` says the plain form is
+  enough (ns below about 5000) it is ``pow(1 - q/2, ns)``, within
+  :func:`lightmodel.tolerance.pow_specular_error` of :func:`specular_factor`;
+  above, ``exp2(ns·log2(1 - h))``, where ``log2(1 - h)`` comes from the series
+  ``-(h + h²/2 + h³/3)/ln 2`` below h = 1/32 and from ``log2`` above it. GLSL
+  has no ``log1p``, and the shaders do not use :func:`log1p_accurate`'s
+  identity: it needs ``log(u)`` accurate relative to its value near u = 1,
+  where GLSL bounds ``log2``'s error only in absolute terms (2^-21).
 
 Why ``|V - R|²/2``: near the centre of a highlight V·R is within a few ulp of 1,
 so ``(V·R)^ns`` computed from the dot product has an error of about
@@ -85,9 +107,9 @@ def log1p_accurate(x: np.ndarray) -> np.ndarray:
     """``log(1 + x)`` accurate for small ``x``, for x in [-1, 0].
 
     Uses Goldberg's identity ``log1p(x) = log(u)·x/(u - 1)`` with ``u = 1 + x``
-    (exact ``x`` where ``u == 1``), which keeps NumPy's vectorised ``log``
-    instead of the slower scalar ``log1p``; the GLSL side uses the same identity
-    because GLSL has no ``log1p``. ``x = -1`` gives ``-inf``.
+    (exactly ``x`` where ``u == 1``): a few ulp from ``numpy.log1p`` in float32
+    and float64. The shaders compute their logarithm otherwise (a series near
+    1, see the module's notes). ``x = -1`` gives ``-inf``.
     """
     u = 1 + x
     d = u - 1
