@@ -94,9 +94,10 @@ frames a built-in mesh of :data:`EXAMPLES` with the defaults.
 
 Modules, by job
 ---------------
-Bottom first; each imports only from those above it in this list (names
-with a leading underscore are private to this package, shared between its
-modules).
+Bottom first; each imports only from those above it in this list (a layers
+contract in ``pyproject.toml`` checks it). What one module takes from another
+is public there (in its ``__all__``); a name with a leading underscore is its
+own module's.
 
 :mod:`~lightmodel.scenefile.errors`
     :class:`SceneError` and the one-line text it is made of.

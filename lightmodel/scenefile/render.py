@@ -13,10 +13,11 @@ view_problem
 drawn_mask
     Where the last render drew a fragment (from depth, not colour).
 
-It draws a checked scene and checks nothing of the file: every value was
-checked by :mod:`~lightmodel.scenefile.load`. What ``lightmodel render``
-does around it (the output path, VTK's messages as warnings) is
-:mod:`lightmodel.cli`'s.
+It draws a scene whose every value :mod:`~lightmodel.scenefile.load` has
+checked; what it checks itself is what only the placed camera can tell
+(:func:`view_problem` before the render, :func:`drawn_mask` after it).
+What ``lightmodel render`` does around it (the output path, VTK's messages
+as warnings) is :mod:`lightmodel.cli`'s.
 """
 
 from __future__ import annotations
