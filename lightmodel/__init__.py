@@ -34,7 +34,7 @@ if TYPE_CHECKING:  # what the names below are, for type checkers; at run time th
     from .reference import Sphere, Superquadric, Torus, render_analytic, render_reference
     from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
     from .transforms import normal_matrix
-    from .variants import glsl
+    from .shaders import glsl
 
 __all__ = [
     "Material",
@@ -78,7 +78,7 @@ _FROM = {
     "normal_matrix": "transforms", "material_from_property": "convert", "material_from_add_mesh_kwargs": "convert",
     "lights_from_vtk": "convert", "lights_from_renderer": "convert", "lights_in_world": "frames",
     "temperature_to_rgb": "color", "apply": "lighting", "remove": "lighting", "Lighting": "lighting",
-    "lighting_of": "lighting", "BackendUnavailable": "backends", "glsl": "variants",
+    "lighting_of": "lighting", "BackendUnavailable": "backends", "glsl": "shaders",
     "render_reference": "reference", "render_analytic": "reference", "Sphere": "reference", "Torus": "reference",
     "Superquadric": "reference", "choose_shading": "autoshade", "install_export_hooks": "export",
 }
@@ -86,11 +86,11 @@ _FROM = {
 
 def _load() -> None:
     """Import the package's heavy part (VTK, pyvista) and bind its public names here."""
-    from . import (autoshade, backends, color, convert, export, frames, lighting, model, reference, scene, transforms,
-                   variants)
+    from . import (autoshade, backends, color, convert, export, frames, lighting, model, reference, scene, shaders,
+                   transforms)
 
     modules = {m.__name__.rpartition(".")[2]: m for m in (autoshade, backends, color, convert, export, frames,
-                                                            lighting, model, reference, scene, transforms, variants)}
+                                                            lighting, model, reference, scene, shaders, transforms)}
     globals().update({name: getattr(modules[where], name) for name, where in _FROM.items()})
     # Importing patches nothing outside lightmodel: the export hooks are installed by the first
     # successful lm.apply (or lm.install_export_hooks()), see lightmodel.export.

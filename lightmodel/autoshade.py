@@ -74,7 +74,8 @@ from typing import Any
 
 import numpy as np
 
-from .scene import AmbientLight, Light, Material, as_lights, as_material
+from .plan import light_plan
+from .scene import Light, Material, as_lights, as_material
 
 __all__ = ["choose_shading", "predict_error", "angular_size", "DE_PER_RGB", "ORDER"]
 
@@ -160,14 +161,11 @@ def _lobe_slope(ns: float) -> float:
 
 
 def _light_sums(material: Material, lights: Iterable[Light]) -> tuple[float, float]:
-    kd, ks = np.asarray(material.kd, float), np.asarray(material.ks, float)
     d = np.zeros(3)
     s = np.zeros(3)
-    for light in lights:
-        if isinstance(light, AmbientLight):
-            continue
-        d += kd * np.asarray(light.Ld, float) * light.intensity
-        s += ks * np.asarray(light.Ls, float) * light.intensity
+    for t in light_plan(material, tuple(lights)).lit:
+        d += t.d
+        s += t.s
     return float(min(d.max(), 1.0)), float(min(s.max(), 1.0))
 
 

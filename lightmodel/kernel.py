@@ -67,13 +67,14 @@ import pickle
 import sys
 import threading
 from collections.abc import Callable, Iterator
-from typing import TYPE_CHECKING, Any
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 from numpy.typing import DTypeLike
 
-if TYPE_CHECKING:
-    from .model import _Plan
+from .plan import DirectionalTerm, FalloffTerm, LightPlan, PointTerm
+from .simdmath import exp_block as _exp_block
+from .simdmath import log1p_block as _log1p_block
 
 __all__ = ["available", "pack", "evaluate", "to_bytes", "in_view", "largest_polygon"]
 
@@ -183,92 +184,6 @@ def _stable(value: Any) -> Any:
     if py is None:
         return value
     return ("jit", _code_key(py.__code__), tuple(_stable(c.cell_contents) for c in (py.__closure__ or ())))
-
-
-# Constants of the float64 log1p and exp the specular factor uses (see _make_kernel).
-LN2_HI = 6.93147180369123816490e-01  # ln 2 split: LN2_HI·k is exact for |k| < 2^20
-LN2_LO = 1.90821492927058770002e-10
-INV_LN2 = 1.4426950408889634
-SQRT2 = 1.4142135623730951
-MAGIC = 6755399441055744.0  # 1.5·2^52: adding it rounds to an integer kept in the low mantissa bits
-MAGIC_BITS = int(np.float64(MAGIC).view(np.int64))
-LOGC = tuple(2.0 / (2 * k + 1) for k in range(12))  # log m = 2·atanh(s) = Σ 2 s^(2k+1)/(2k+1)
-EXPC = tuple(1.0 / math.factorial(k) for k in range(14))  # exp r = Σ r^k/k!
-
-
-def _log1p_block(x: np.ndarray, out: np.ndarray, e_out: np.ndarray, b: int) -> None:
-    """``out[:b] = log1p(x[:b])`` for float64 x in (-1, 0]: branch-free, so it runs on SIMD lanes.
-
-    u = 1 + x, split into 2^e·m with m in [√½, √2) through its bits; log m = 2·atanh(s),
-    s = (m − 1)/(m + 1), summed to 2^-53; ``− c/u`` with c = (u − 1) − x restores what rounding
-    1 + x lost (Goldberg's correction), so small x keep their relative accuracy.
-    """
-    ub = out.view(np.int64)
-    for i in range(b):
-        u = 1.0 + x[i]
-        out[i] = u
-    for i in range(b):
-        bits = ub[i]
-        e_out[i] = np.float64((bits >> 52) - 1023)
-        ub[i] = (bits & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000
-    for i in range(b):
-        m = out[i]
-        big = m > SQRT2
-        m = m * 0.5 if big else m
-        e = e_out[i] + (1.0 if big else 0.0)
-        s_ = (m - 1.0) / (m + 1.0)
-        z = s_ * s_
-        p = LOGC[11]
-        p = p * z + LOGC[10]
-        p = p * z + LOGC[9]
-        p = p * z + LOGC[8]
-        p = p * z + LOGC[7]
-        p = p * z + LOGC[6]
-        p = p * z + LOGC[5]
-        p = p * z + LOGC[4]
-        p = p * z + LOGC[3]
-        p = p * z + LOGC[2]
-        p = p * z + LOGC[1]
-        p = p * z + LOGC[0]
-        u = 1.0 + x[i]
-        c = (u - 1.0) - x[i]
-        out[i] = e * LN2_HI + (s_ * p + e * LN2_LO) - c / u
-
-
-def _exp_block(y: np.ndarray, out: np.ndarray, kb: np.ndarray, b: int) -> None:
-    """``out[:b] = exp(y[:b])`` for float64 y <= 0 (0 below -700), branch-free.
-
-    y = k·ln2 + r with |r| <= ln2/2 (k rounded through the 1.5·2^52 trick, so it is read
-    from the bits without a conversion), exp r by its Taylor series to r^13 (below 2^-53),
-    then 2^k added to the exponent bits.
-    """
-    ob = out.view(np.int64)
-    kbits = kb.view(np.int64)
-    for i in range(b):
-        v = max(y[i], -700.0)
-        t = v * INV_LN2 + MAGIC
-        kb[i] = t
-        k_ = t - MAGIC
-        r = (v - k_ * LN2_HI) - k_ * LN2_LO
-        p = EXPC[13]
-        p = p * r + EXPC[12]
-        p = p * r + EXPC[11]
-        p = p * r + EXPC[10]
-        p = p * r + EXPC[9]
-        p = p * r + EXPC[8]
-        p = p * r + EXPC[7]
-        p = p * r + EXPC[6]
-        p = p * r + EXPC[5]
-        p = p * r + EXPC[4]
-        p = p * r + EXPC[3]
-        p = p * r + EXPC[2]
-        p = p * r + EXPC[1]
-        p = p * r + EXPC[0]
-        out[i] = p
-    for i in range(b):
-        ob[i] = ob[i] + ((kbits[i] - MAGIC_BITS) << 52)
-    for i in range(b):
-        out[i] = out[i] if y[i] > -700.0 else 0.0
 
 
 def _make_kernel(ft: type[Any]) -> Callable[..., int]:
@@ -654,15 +569,30 @@ def _kernel(dtype: DTypeLike) -> Any:
         return _KERNELS[key]
 
 
-def pack(plan: _Plan) -> tuple[Any, ...]:
-    """The plan's constants as the kernel's flat arrays (one row per light)."""
-    dt = plan.dtype
-    rows = plan.lights
-    k = len(rows)
-    kind = np.array([POINT if r[0] == "point" else DIRECTIONAL for r in rows], dtype=np.int8)
-    vec = np.array([r[1] for r in rows], dtype=dt).reshape(k, 3)
-    dcol = np.array([r[2] for r in rows], dtype=dt).reshape(k, 3)
-    scol = np.array([r[3] for r in rows], dtype=dt).reshape(k, 3)
+class Packed(NamedTuple):
+    """A plan's constants in one dtype, for one eye: what :func:`evaluate` hands the kernel."""
+
+    dtype: np.dtype[np.floating[Any]]
+    any_specular: bool
+    origin: np.ndarray | None  # float64; positions are taken relative to it (float32 only)
+    eye: bool  # V = unit(eye − P), else the constant v_const
+    arrays: tuple[Any, ...]  # the kernel's per-light arguments, eye_h .. ns
+
+
+def pack(plan: LightPlan, dtype: DTypeLike, eye: np.ndarray | None, view_direction: np.ndarray | None) -> Packed:
+    """The plan's constants as the kernel's flat arrays (one row per light with a term, in scene order)."""
+    from .safemath import unit
+
+    dt = cast(np.dtype[np.floating[Any]], np.dtype(dtype))
+    origin = plan.origin(eye) if dt == np.float32 else None
+    o = np.zeros(3) if origin is None else origin
+    terms = plan.lit
+    k = len(terms)
+    kind = np.array([DIRECTIONAL if isinstance(t, DirectionalTerm) else POINT for t in terms], dtype=np.int8)
+    vec = np.array([-unit(t.direction) if isinstance(t, DirectionalTerm) else
+                    (np.asarray(cast(PointTerm, t).position, float) - o) * 0.5 for t in terms], dtype=dt).reshape(k, 3)
+    dcol = np.array([t.d for t in terms], dtype=dt).reshape(k, 3)
+    scol = np.array([t.s for t in terms], dtype=dt).reshape(k, 3)
     has_d, has_s = dcol.any(axis=1), scol.any(axis=1)
     att = np.zeros((k, 3), dt)
     axis = np.zeros((k, 3), dt)
@@ -670,24 +600,31 @@ def pack(plan: _Plan) -> tuple[Any, ...]:
     spot_exp = np.zeros(k, dt)
     has_att = np.zeros(k, bool)
     has_spot = np.zeros(k, bool)
-    for j, r in enumerate(rows):
-        extra = r[4]
-        if extra is None:
+    for j, t in enumerate(terms):
+        if not isinstance(t, FalloffTerm):
             continue
-        a, ax, cc, ex = extra
-        if a is not None:
-            att[j], has_att[j] = a, True
-        if ax is not None:
-            axis[j], cos_cut[j], spot_exp[j], has_spot[j] = ax, cc, ex, True
-    origin = np.zeros(3) if plan.origin is None else np.asarray(plan.origin, dtype=np.float64)
-    eye_h = np.zeros(3, dt) if plan.eye_h is None else plan.eye_h.astype(dt)
-    v_const = np.zeros(3, dt) if plan.v_const is None else plan.v_const.astype(dt)
+        if t.attenuation is not None:
+            att[j], has_att[j] = t.attenuation, True
+        if t.spot is not None:
+            axis[j], cos_cut[j] = unit(t.spot.axis).astype(dt), dt.type(t.spot.cos_cut)
+            spot_exp[j], has_spot[j] = t.spot.exponent, True
+    eye_h = np.zeros(3, dt) if eye is None else ((np.asarray(eye, float) - o) * 0.5).astype(dt)
+    v_const = np.zeros(3, dt) if view_direction is None else (-unit(view_direction)).astype(dt)
     ns = dt.type(0) if plan.ns == 0 else max(dt.type(plan.ns), np.finfo(dt).tiny)
-    return (origin, plan.origin is not None, eye_h, plan.eye_h is not None, v_const, plan.ambient.astype(dt), kind,
-            vec, dcol, has_d, scol, has_s, att, has_att, axis, cos_cut, spot_exp, has_spot, ns)
+    ambient = np.asarray(plan.kaLa, dtype=np.float64).astype(dt)
+    return Packed(dt, plan.any_specular, origin, eye is not None,
+                  (eye_h, v_const, ambient, kind, vec, dcol, has_d, scol, has_s, att, has_att, axis, cos_cut,
+                   spot_exp, has_spot, ns))
 
 
-def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray, C: np.ndarray | None, terms: str,
+def _needs_positions(packed: Packed, want_ad: bool, want_s: bool) -> bool:
+    """Whether the points' positions are read: a light at a position with a wanted term, or V = unit(eye − P)."""
+    kind, has_d, has_s = packed.arrays[3], packed.arrays[6], packed.arrays[8]
+    point = kind == POINT
+    return bool(np.any(point & ((want_ad & has_d) | (want_s & has_s)))) or (want_s and packed.eye)
+
+
+def evaluate(packed: Packed, P: np.ndarray, N: np.ndarray, C: np.ndarray | None, terms: str,
              out: np.ndarray, out_back: np.ndarray | None = None, facing: np.ndarray | None = None) -> int:
     """Evaluate one chunk with the kernel; P, N, C (or None) are (m, 3), out an (m, 3) block of the result dtype.
 
@@ -706,14 +643,14 @@ def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray,
     that validates afterwards (:func:`lightmodel.shade`) saves a pass over memory, and raises
     before returning anything.
     """
-    dt = plan.dtype
+    dt = packed.dtype
     want_ad = terms != "view_dependent"
-    want_s = terms != "view_independent" and plan.any_specular
-    need_pos = plan._needs_positions(want_ad, want_s) or (facing is not None and plan.eye_h is not None)
+    want_s = terms != "view_independent" and packed.any_specular
+    need_pos = _needs_positions(packed, want_ad, want_s) or (facing is not None and packed.eye)
     # Positions: float32 results keep float32 points (relative to the origin in float64 in the kernel);
     # everything else is given in the working dtype.
     # float32 results from float64 points keep them float64 up to the origin's subtraction.
-    pdt = np.float32 if (dt == np.float32 and P.dtype == np.float32) else np.float64 if plan.origin is not None else dt
+    pdt = np.float32 if (dt == np.float32 and P.dtype == np.float32) else np.float64 if packed.origin is not None else dt
     P = np.ascontiguousarray(P, dtype=pdt) if need_pos else np.zeros((0, 3), pdt)
     N = np.ascontiguousarray(N, dtype=dt)
     C_given = C is not None
@@ -729,7 +666,9 @@ def evaluate(plan: _Plan, packed: tuple[Any, ...], P: np.ndarray, N: np.ndarray,
                                or not facing.flags.c_contiguous):
         raise ValueError("facing needs a contiguous (m,) bool array, and no out_back")
     fm = facing if facing is not None else np.zeros(0, np.bool_)
-    origin, use_origin, eye_h, use_eye, v_const, ambient, *rest, ns = packed
+    use_origin, use_eye = packed.origin is not None, packed.eye
+    origin = np.zeros(3) if packed.origin is None else packed.origin
+    eye_h, v_const, ambient, *rest, ns = packed.arrays
     origin_lo = np.zeros(3, np.float32)
     if use_origin and pdt == np.float32:  # the origin as hi + lo in float32 (see the module's notes)
         with np.errstate(over="ignore", invalid="ignore"):

@@ -71,9 +71,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import kernel, lazy, threads
+from .color import RGB
 from .options import COLOR_SPACES, check_choice
+from .plan import DirectionalTerm, FalloffTerm, LightPlan, PointTerm, light_plan
 from .safemath import dot3, normalize_rows, specular_factor, unit
-from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, as_lights, as_material, vector3
+from .scene import Light, Material, as_lights, as_material, vector3
 
 __all__ = ["shade", "shade_terms", "shade_sides", "shade_facing", "has_specular", "CHUNK", "COLOR_SPACES"]
 
@@ -90,10 +92,7 @@ _Validated: TypeAlias = tuple[np.ndarray, np.ndarray, Material, tuple[Light, ...
 _FloatDType: TypeAlias = np.dtype[np.floating[Any]]
 #: How a caller names it: ``np.float32``, ``np.float64`` or their dtypes.
 _FloatDTypeLike: TypeAlias = type[np.floating[Any]] | np.dtype[np.floating[Any]]
-#: A light's fall-off as :func:`_extra` gives it: (attenuation or None, spot axis or None, cone angle (a float
-#: where there is an axis), exponent).
-_Extra: TypeAlias = tuple[tuple[float, ...] | None, tuple[float, float, float] | None, Any, float]
-#: The same as a group evaluates it: (attenuation or None, unit axis or None, cos(cone) or None, exponent).
+#: A fall-off light as its batch evaluates it: (attenuation or None, unit axis or None, cos(cone) or None, exponent).
 _Falloff: TypeAlias = tuple[tuple[float, ...] | None, np.ndarray | None, Any, float]
 
 
@@ -191,32 +190,20 @@ def _result_dtype(points: np.ndarray, normals: np.ndarray) -> _FloatDType:
     return np.dtype(np.float64)
 
 
-def _extra(light: Light) -> _Extra | None:
-    """(attenuation or None, spot axis or None, cone angle, exponent), or None for a plain light."""
-    if light.kind not in ("point", "spot"):
-        return None
-    att = getattr(light, "attenuation", (1.0, 0.0, 0.0))
-    att = None if tuple(att) == (1.0, 0.0, 0.0) else tuple(att)
-    axis = getattr(light, "direction", None) if light.kind == "spot" else None
-    if att is None and axis is None:
-        return None
-    return att, axis, getattr(light, "cone_angle", None), getattr(light, "exponent", 1.0)
-
-
 # --------------------------------------------------------------------------- evaluation
-class _LightGroup:
-    """Lights of one kind, batched: per-point work runs once for the whole group.
+class _Batch:
+    """Lights of one group of the plan, batched: per-point work runs once for the whole batch.
 
-    ``vec`` is (k, 3): half-coordinates of point lights (relative to the plan's
+    ``vec`` is (k, 3): half-coordinates of point lights (relative to the evaluation's
     origin) or the unit vectors L = -unit(direction) of directional lights.
     ``d`` and ``s`` are (3, k): kd·Ld·intensity and ks·Ls·intensity per light
     (columns of zeros where a light has no such term); ``spec`` indexes the
-    lights that have a specular term.
+    lights that have a specular term. A fall-off light is a batch of its own (``falloff``).
     """
 
-    def __init__(self, kind: str, vecs: Sequence[ArrayLike], ds: Sequence[ArrayLike], ss: Sequence[ArrayLike],
-                 dtype: _FloatDType) -> None:
-        self.kind = kind
+    def __init__(self, positional: bool, vecs: Sequence[ArrayLike], ds: Sequence[ArrayLike],
+                 ss: Sequence[ArrayLike], dtype: _FloatDType, falloff: _Falloff | None = None) -> None:
+        self.positional = positional
         self.vec = np.array(vecs, dtype=dtype).reshape(-1, 3)
         self.d = np.array(ds, dtype=dtype).reshape(-1, 3).T.copy()
         s = np.array(ss, dtype=dtype).reshape(-1, 3)
@@ -224,11 +211,11 @@ class _LightGroup:
         self.all_spec = len(self.spec) == len(s)
         self.s = s[self.spec].T.copy()
         self.any_diffuse = bool(self.d.any())
-        self.extra: _Falloff | None = None  # (attenuation or None, spot axis or None, cos(cone), exponent): one light
+        self.extra = falloff  # (attenuation or None, unit spot axis or None, cos(cone), exponent): one light
 
     def falloff(self, D: np.ndarray, L: np.ndarray) -> np.ndarray | None:
         """``att·spot`` per point, (1, m), from D = half(P_light − P) and L = unit(D)."""
-        att, axis, cos_cut, exponent = cast(_Falloff, self.extra)  # set: falloff runs for groups with an extra
+        att, axis, cos_cut, exponent = cast(_Falloff, self.extra)  # set: falloff runs for batches with an extra
         dt = L.dtype
         f = None
         if att is not None:
@@ -256,65 +243,46 @@ class _LightGroup:
         return len(self.vec)
 
 
-class _Plan:
-    """What a scene needs evaluated, with every per-light constant folded in."""
+class _Evaluation:
+    """A :class:`~lightmodel.plan.LightPlan` made ready for the NumPy model in one dtype, for one eye."""
 
-    def __init__(self, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
-                 view_direction: np.ndarray | None, dtype: _FloatDType, has_colors: bool) -> None:
+    def __init__(self, plan: LightPlan, eye: np.ndarray | None, view_direction: np.ndarray | None,
+                 dtype: _FloatDType) -> None:
+        self.plan = plan
         self.dtype = dt = np.dtype(dtype)
-        ka, kd, ks = (np.asarray(c, dtype=np.float64) for c in (material.ka, material.kd, material.ks))
-        self.ns = material.ns
-        point_positions = [np.asarray(l.position, float) for l in lights if isinstance(l, PointLight)]
+        self.ns = plan.ns
         # float32: positions relative to a float64 origin near the scene, rounded afterwards.
-        self.origin: np.ndarray | None = None
-        if dt == np.float32:
-            if eye is not None:
-                self.origin = np.asarray(eye, dtype=np.float64)
-            elif point_positions:
-                self.origin = point_positions[0]
+        self.origin = plan.origin(eye) if dt == np.float32 else None
         o = self.origin if self.origin is not None else np.zeros(3)
-        ambient = np.zeros(3)
-        groups: dict[str, tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]] = {
-            "point": ([], [], []), "directional": ([], [], [])}
-        extras: list[tuple[np.ndarray, np.ndarray, np.ndarray, _Extra, list[Any]]] = []  # point lights with attenuation or a cone: one group each
-        self.lights: list[list[Any]] = []  # (kind, vec, d, s, falloff or None) per light with a term: the kernel's view
-        for light in lights:
-            i = light.intensity
-            ambient += i * np.asarray(light.La)
-            if isinstance(light, AmbientLight):
-                continue
-            d = kd * np.asarray(light.Ld) * i
-            s = ks * np.asarray(light.Ls) * i
-            if not (d.any() or s.any()):
-                continue
-            if isinstance(light, DirectionalLight):
-                vec = -unit(light.direction)
+        self.vectors: dict[int, np.ndarray] = {}  # per term (by scene index): its half-position or unit L
+        batches: dict[bool, tuple[list[np.ndarray], list[RGB], list[RGB]]] = {True: ([], [], []), False: ([], [], [])}
+        for t in plan.lit:
+            if isinstance(t, DirectionalTerm):
+                vec = -unit(t.direction)
             else:
-                vec = (np.asarray(cast(PointLight, light).position, float) - o) * 0.5
-            extra = _extra(light)
-            self.lights.append([light.kind if light.kind != "spot" else "point", vec, d, s, extra])
-            if extra is not None:
-                extras.append((vec, d, s, extra, self.lights[-1]))
-                continue
-            g = groups[light.kind]
-            g[0].append(vec)
-            g[1].append(d)
-            g[2].append(s)
-        self.groups = [_LightGroup(k, *g, dt) for k, g in groups.items() if g[0]]
-        for vec, d, s, (att, axis, cone, exponent), row in extras:
-            group = _LightGroup("point", [vec], [d], [s], dt)
-            group.extra = row[4] = (
-                att,
-                None if axis is None else unit(axis).astype(dt),
-                dt.type(np.cos(np.radians(cone))) if axis is not None else None,
-                exponent,
+                vec = (np.asarray(cast(PointTerm, t).position, float) - o) * 0.5
+            self.vectors[t.index] = vec
+            if not isinstance(t, FalloffTerm):
+                b = batches[not isinstance(t, DirectionalTerm)]
+                b[0].append(vec)
+                b[1].append(t.d)
+                b[2].append(t.s)
+        # the batched groups first (point, then directional), then one batch per fall-off light
+        self.groups = [_Batch(k, *b, dt) for k, b in batches.items() if b[0]]
+        self.falloffs: dict[int, _Falloff] = {}
+        for t in plan.falloff:
+            spot = t.spot
+            extra = self.falloffs[t.index] = (
+                t.attenuation,
+                None if spot is None else unit(spot.axis).astype(dt),
+                None if spot is None else dt.type(spot.cos_cut),
+                1.0 if spot is None else spot.exponent,
             )
-            self.groups.append(group)
-        self.ambient = (ka * ambient).astype(dt)
-        self.any_specular = any(len(g.spec) for g in self.groups)
+            self.groups.append(_Batch(True, [self.vectors[t.index]], [t.d], [t.s], dt, extra))
+        self.ambient = np.asarray(plan.kaLa, dtype=np.float64).astype(dt)
+        self.any_specular = plan.any_specular
         self.eye_h = None if eye is None else ((np.asarray(eye, float) - o) * 0.5).astype(dt)
         self.v_const = None if view_direction is None else (-unit(view_direction)).astype(dt)
-        self.has_colors = has_colors
         self.n_lights = sum(len(g) for g in self.groups)
 
     def chunk_size(self) -> int:
@@ -322,7 +290,7 @@ class _Plan:
         return max(2048, CHUNK // max(1, self.n_lights))
 
     def _needs_positions(self, want_ad: bool, want_s: bool) -> bool:
-        point_used = any(g.kind == "point" and ((want_ad and g.any_diffuse) or (want_s and len(g.spec))) for g in self.groups)
+        point_used = any(g.positional and ((want_ad and g.any_diffuse) or (want_s and len(g.spec))) for g in self.groups)
         return point_used or (want_s and self.eye_h is not None)
 
     def evaluate(self, P: np.ndarray, N: np.ndarray, C: np.ndarray | None, terms: str, out: np.ndarray) -> None:
@@ -357,7 +325,7 @@ class _Plan:
             use_s = want_s and len(g.spec) > 0
             if not (use_d or use_s):
                 continue
-            if g.kind == "directional":
+            if not g.positional:
                 L = g.vec[:, :, None]  # (k, 3, 1)
                 ndl = g.vec @ Nt  # (k, m)
             else:
@@ -417,22 +385,24 @@ def _engine() -> str:
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ...,
          two_sided: Literal[False] = ..., dtype: _FloatDTypeLike | None = ...,
-         verify_offset: int | None = ..., facing: Literal[False] = ...) -> np.ndarray: ...
+         verify_offset: int | None = ..., facing: Literal[False] = ..., color_space: str = ...) -> np.ndarray: ...
 @overload
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ...,
          two_sided: Literal[False] = ..., dtype: _FloatDTypeLike | None = ...,
-         verify_offset: int | None = ..., *, facing: Literal[True]) -> tuple[np.ndarray, NDArray[np.bool_]]: ...
+         verify_offset: int | None = ..., *, facing: Literal[True],
+         color_space: str = ...) -> tuple[np.ndarray, NDArray[np.bool_]]: ...
 @overload
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = ..., *,
          two_sided: Literal[True], dtype: _FloatDTypeLike | None = ...,
-         verify_offset: int | None = ..., facing: Literal[False] = ...) -> tuple[np.ndarray, np.ndarray]: ...
+         verify_offset: int | None = ..., facing: Literal[False] = ...,
+         color_space: str = ...) -> tuple[np.ndarray, np.ndarray]: ...
 def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Sequence[Light], eye: np.ndarray | None,
          view_direction: np.ndarray | None, colors: np.ndarray | None, terms: str, engine: str | None = None,
          two_sided: bool = False, dtype: _FloatDTypeLike | None = None,
-         verify_offset: int | None = None,
-         facing: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray | None] | tuple[np.ndarray, np.ndarray]:
+         verify_offset: int | None = None, facing: bool = False,
+         color_space: str = "srgb") -> np.ndarray | tuple[np.ndarray, np.ndarray | None] | tuple[np.ndarray, np.ndarray]:
     """The model on validated arrays: ``out``, or ``(out, out_back)`` with ``two_sided`` (see :func:`shade_sides`).
 
     ``dtype`` (float32 or float64) overrides the working and result dtype the inputs imply.
@@ -440,7 +410,8 @@ def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Se
     checked yet (:func:`_validate` with ``check_values=False``): checked here, by the kernel as
     it reads them where it runs, so nothing is returned for bad input either way.
     With ``facing``: ``(out, facing)``, each point lit on its side that faces the viewer (see
-    :func:`shade_facing`).
+    :func:`shade_facing`). ``color_space`` is the one the plan folds the colours in (the
+    per-point ``colors`` are decoded already: :func:`_to_linear`).
     """
     if engine is None:
         engine = _engine()
@@ -449,12 +420,12 @@ def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Se
         verify_offset = None
     workers = threads.count()
     dtype = _result_dtype(points, normals) if dtype is None else np.dtype(dtype)
-    plan = _Plan(material, lights, eye, view_direction, dtype, colors is not None)
+    lp = light_plan(material, lights, color_space)
     n = len(points)
     out = np.empty((n, 3), dtype=dtype)
     back = np.empty((n, 3), dtype=dtype) if two_sided else None
     fmask = np.empty(n, np.bool_) if facing else None
-    if terms == "view_dependent" and not plan.any_specular and not facing:
+    if terms == "view_dependent" and not lp.any_specular and not facing:
         if verify_offset is not None:
             _check_values(points, normals, colors, verify_offset)
         out[:] = 0
@@ -463,15 +434,16 @@ def _run(points: np.ndarray, normals: np.ndarray, material: Material, lights: Se
         return (out, back) if two_sided else out
     suspects: list[int] = []  # what each kernel call leaves to check (kernel.SUSPECT_* bits)
     if engine == "numba":
-        packed = kernel.pack(plan)
+        packed = kernel.pack(lp, dtype, eye, view_direction)
         # The kernel's memory does not grow with the chunk: one chunk per thread (each call and
         # hand-over costs time), cut at KERNEL_CHUNK rows to bound the copies of inputs it converts.
         step = min(KERNEL_CHUNK, max(CHUNK, -(-n // workers)))
 
         def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray,
                      ob: np.ndarray | None, fm: np.ndarray | None) -> None:
-            suspects.append(kernel.evaluate(plan, packed, P, N, C, terms, o, ob, fm))
+            suspects.append(kernel.evaluate(packed, P, N, C, terms, o, ob, fm))
     else:
+        plan = _Evaluation(lp, eye, view_direction, dtype)
         step = plan.chunk_size()
 
         def evaluate(P: np.ndarray, N: np.ndarray, C: np.ndarray | None, o: np.ndarray,
@@ -508,25 +480,14 @@ def _check_color_space(color_space: str) -> None:
 
 
 def _to_linear(args: _Validated) -> _Validated:
-    """Decode every colour input from sRGB display values to linear light."""
+    """Decode the per-point colours from sRGB display values to linear light (the plan decodes the
+    material's and the lights' colours: :func:`lightmodel.plan.light_plan`)."""
     from .color import srgb_to_linear
-    from .scene import AmbientLight
 
     points, normals, material, lights, eye, view_direction, colors = args
-
-    def dec(rgb: tuple[float, float, float]) -> tuple[float, ...]:
-        return tuple(float(c) for c in np.clip(srgb_to_linear(np.asarray(rgb, float)), 0, 1))
-
-    material = material.replace(ambient=dec(material.ka), diffuse=dec(material.kd), specular=dec(material.ks))
-    out: list[Light] = []
-    for light in lights:
-        if isinstance(light, AmbientLight):
-            out.append(AmbientLight(dec(light.La), light.intensity))
-        else:
-            out.append(light.replace(ambient=dec(light.La), diffuse=dec(light.Ld), specular=dec(light.Ls), temperature=None))
     if colors is not None:
         colors = srgb_to_linear(np.asarray(colors, dtype=np.float64)).clip(0, 1).astype(_result_dtype(points, normals))
-    return points, normals, material, tuple(out), eye, view_direction, colors
+    return points, normals, material, lights, eye, view_direction, colors
 
 
 def _encode(out: np.ndarray) -> np.ndarray:
@@ -623,7 +584,7 @@ def _shade_arrays(points: ArrayLike, normals: ArrayLike, material: Material, lig
     """
     if color_space == "linear":
         args = _validate(points, normals, material, lights, eye, view_direction, colors, offset)
-        out = _run(*_to_linear(args), terms=terms)
+        out = _run(*_to_linear(args), terms=terms, color_space="linear")
         return _encode(out) if terms == "all" else out
     args = _validate(points, normals, material, lights, eye, view_direction, colors, offset, check_values=False)
     return _run(*args, terms=terms, verify_offset=offset)
@@ -678,11 +639,7 @@ def has_specular(material: Any, lights: Any) -> bool:
     >>> has_specular(lm.Material(specular=0.5), [lm.AmbientLight(0.2), lm.PointLight((0, 0, 1))])
     True
     """
-    ks = np.asarray(as_material(material).ks, dtype=np.float64)
-    return any(
-        not isinstance(light, AmbientLight) and bool(np.any(ks * np.asarray(light.Ls) * light.intensity))
-        for light in as_lights(lights)
-    )
+    return light_plan(as_material(material), as_lights(lights)).any_specular
 
 
 def _side_args(points: ArrayLike, normals: ArrayLike, material: Material, lights: Light | Iterable[Light],
@@ -746,7 +703,7 @@ def shade_sides(
     args = _side_args(points, normals, material, lights, eye, view_direction, colors, terms, color_space, validate,
                       dtype)
     if color_space == "linear":
-        front, back = _run(*_to_linear(args), terms=terms, two_sided=True, dtype=dtype)
+        front, back = _run(*_to_linear(args), terms=terms, two_sided=True, dtype=dtype, color_space="linear")
         return (_encode(front), _encode(back)) if terms == "all" else (front, back)
     return _run(*args, terms=terms, two_sided=True, dtype=dtype)
 
@@ -782,7 +739,7 @@ def shade_facing(
     args = _side_args(points, normals, material, lights, eye, view_direction, colors, terms, color_space, validate,
                       dtype)
     if color_space == "linear":
-        out, facing = _run(*_to_linear(args), terms=terms, facing=True, dtype=dtype)
+        out, facing = _run(*_to_linear(args), terms=terms, facing=True, dtype=dtype, color_space="linear")
         return (_encode(out) if terms == "all" else out), facing
     return _run(*args, terms=terms, facing=True, dtype=dtype)
 

@@ -83,10 +83,11 @@ def single_colour_note(image: NDArray[np.uint8], drawn: NDArray[np.bool_] | None
         return (f"{what}, {hex_}: every value saturates (lower the lights' intensity or the material's "
                 "ambient, diffuse and specular)")
     if np.all(colour <= _SAME_COLOUR) or whole:
-        from .scene import AmbientLight
+        from .plan import light_plan
+        from .scene import Material
 
-        if lights is not None and not any(not isinstance(light, AmbientLight) and light.intensity > 0
-                                          for light in lights):
+        # no light gives a diffuse or specular term to a white surface
+        if lights is not None and not light_plan(Material(diffuse=1.0, specular=1.0), lights).lit:
             cause = "no light is switched on besides ambient light (add a point, directional or spot light)"
         elif np.all(colour <= _SAME_COLOUR):
             cause = "no light reaches the surfaces the camera sees (behind them, or outside a spot light's cone)"

@@ -17,7 +17,7 @@ RENDER_TOL, RENDER_FRACTION
 pow_specular_error, needs_precise_specular
     What GLSL's ``pow`` adds to the specular factor at the highlight's peak, and
     whether that exceeds half a display level (:data:`HALF_LEVEL`): the shader
-    compiles its precise specular form only there (``lightmodel.variants``).
+    compiles its precise specular form only there (``lightmodel.shaders``).
 
 Derivation (u = 2**-24, the unit roundoff of float32)
 -----------------------------------------------------
@@ -54,7 +54,7 @@ Derivation (u = 2**-24, the unit roundoff of float32)
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -204,21 +204,18 @@ def shade_f32_tolerance(points: ArrayLike, normals: ArrayLike, material: Materia
     >>> tol.shape, bool(1e-4 < tol.max() < 0.1)
     ((1, 3), True)
     """
-    from .scene import DirectionalLight, PointLight, as_lights, as_material
+    from .plan import DirectionalTerm, PointTerm, light_plan
+    from .scene import as_lights, as_material
 
     material, lights = as_material(material), as_lights(lights)
+    plan = light_plan(material, lights)
     u = U32
     P = np.asarray(points, np.float64)
     N, _ = _unit_rows(np.asarray(normals, np.float64))
     zero_n = ~np.any(np.asarray(normals) != 0, axis=1)
     ns = float(material.ns)
-    point_positions = [np.asarray(lt.position, float) for lt in lights if isinstance(lt, PointLight)]
-    if eye is not None:
-        o = np.asarray(eye, float)
-    elif point_positions:
-        o = point_positions[0]
-    else:
-        o = np.zeros(3)
+    origin = plan.origin(eye)  # as the model's float32 evaluation
+    o = np.zeros(3) if origin is None else origin
     rP = np.linalg.norm(P, axis=1) + np.linalg.norm(P - o, axis=1)  # rounding of P, then of P − o
     with np.errstate(divide="ignore", invalid="ignore"):
         if eye is not None:
@@ -230,20 +227,17 @@ def shade_f32_tolerance(points: ArrayLike, normals: ArrayLike, material: Materia
             dV = np.full(len(P), 2 * u)
     dN = 3 * u
     tol = np.full((len(P), 3), 4 * u)
-    ka, kd, ks = (np.asarray(c, float) for c in (material.ka, material.kd, material.ks))
-    for light in lights:
-        if isinstance(light, PointLight):
-            pos = np.asarray(light.position, float)
+    for t in plan.lit:  # the lights with a term (a fall-off factor is not part of this bound)
+        if isinstance(t, DirectionalTerm):
+            L = np.broadcast_to(-np.asarray(t.direction, float) / np.linalg.norm(t.direction), P.shape)
+            dL = np.full(len(P), 2 * u)
+        else:
+            pos = np.asarray(cast(PointTerm, t).position, float)
             L, dl = _unit_rows(pos - P)
             with np.errstate(divide="ignore", invalid="ignore"):
                 dL = u * (4 + np.where(dl > 0, (rP + np.linalg.norm(pos - o)) / dl, np.inf))
-        elif isinstance(light, DirectionalLight):
-            L = np.broadcast_to(-np.asarray(light.direction, float) / np.linalg.norm(light.direction), P.shape)
-            dL = np.full(len(P), 2 * u)
-        else:
-            continue
-        d = kd * np.asarray(light.Ld) * light.intensity  # (3,)
-        s = ks * np.asarray(light.Ls) * light.intensity
+        d = np.asarray(t.d)  # kd·Ld·i (3,)
+        s = np.asarray(t.s)
         ndl = np.einsum("ij,ij->i", N, L)
         dNL = np.minimum(dN + dL + 3 * u, 2.0)
         R = 2 * ndl[:, None] * N - L

@@ -168,7 +168,6 @@ def why_baked(actor: Any, lit: Any) -> str | None:
         A short reason (it goes into the baking warning).
     """
     from .frames import has_camera_lights
-    from .scene import DirectionalLight
 
     if lit.backend != "shader":
         return "the NumPy backend" if lit.backend == "numpy" else "a kind lightmodel leaves to VTK"
@@ -182,7 +181,7 @@ def why_baked(actor: Any, lit: Any) -> str | None:
     if getattr(passes, "_shadow_map_pass", None) is not None:  # pl.enable_shadows(): vtk.js has no shadow pass
         return "shadows"
     used = _used_lights(impl)
-    if has_camera_lights(used) and any(not isinstance(light, DirectionalLight) for light in used
+    if has_camera_lights(used) and any(kind != "directional" for light, kind in zip(used, key.lights, strict=True)
                                        if getattr(light, "frame", "world") == "camera"):
         return "a camera-frame point or spot light"
     prop = actor.GetProperty()
@@ -210,7 +209,7 @@ def _has_textures(prop: Any) -> bool:
 
 
 def _used_lights(impl: Any) -> list[Any]:
-    from .variants import plan
+    from .shaders import plan
 
     return plan(impl.material, impl.lights, impl.key.shading, loop=LOOP, color_space=impl.color_space,
                 vtk_material=impl.key.vtk_material)[2]
@@ -218,7 +217,7 @@ def _used_lights(impl: Any) -> list[Any]:
 
 def _constants(key: Any, values: Mapping[str, Any], mirror: bool, parallel: bool) -> str:
     """The values of the variant's static uniforms, as GLSL constants."""
-    from .variants import UNIFORMS, declared
+    from .shaders import UNIFORMS, declared
 
     lines = [f"const int lm_mirror = {1 if mirror else 0};", f"const int lm_parallel = {1 if parallel else 0};"]
     for u in UNIFORMS:
@@ -242,8 +241,7 @@ def _arrays(key: Any, values: Mapping[str, Any], used: Sequence[Any], to_vbo: np
     ``MCVCMatrix`` takes them to view coordinates at every frame.
     """
     from .safemath import unit
-    from .scene import DirectionalLight, PointLight, SpotLight
-    from .variants import LAYOUT, light_groups
+    from .shaders import LAYOUT, light_groups
 
     out = []
     lin = to_vbo[:3, :3]
@@ -254,10 +252,10 @@ def _arrays(key: Any, values: Mapping[str, Any], used: Sequence[Any], to_vbo: np
         m = np.array(values[f"lm_{group}"], dtype=np.float64, copy=True)
         sets = []
         for k, i in enumerate(idx):
-            light = used[i]
+            light, kind = used[i], key.lights[i]  # the kind as the plan named it (shaders.light_groups)
             row = k * per
             camera = getattr(light, "frame", "world") == "camera"
-            if isinstance(light, PointLight):
+            if kind != "directional":
                 q = to_vbo @ np.append(np.asarray(light.position, dtype=np.float64), 1.0)
                 sets.append(f"  lm_{group}[{row}][0].xyz = (MCVCMatrix * {_vec(q)}).xyz;")
             elif camera:  # a camera-frame directional light: fixed in view coordinates
@@ -265,10 +263,9 @@ def _arrays(key: Any, values: Mapping[str, Any], used: Sequence[Any], to_vbo: np
             else:
                 d = lin @ -np.asarray(light.direction, dtype=np.float64)
                 sets.append(f"  lm_{group}[{row}][0].xyz = lm_normalize(mat3(MCVCMatrix) * {_vec(d)});")
-            if isinstance(light, SpotLight):
+            if kind == "spot":
                 a = lin @ np.asarray(light.direction, dtype=np.float64)
                 sets.append(f"  lm_{group}[{row + 1}][0].xyz = lm_normalize(mat3(MCVCMatrix) * {_vec(a)});")
-            assert isinstance(light, (PointLight, DirectionalLight))
         mats = ", ".join("mat4(" + ", ".join(_glsl_float(x) for x in mat.ravel()) + ")" for mat in m)
         out.append(f"  mat4 lm_{group}[{len(m)}] = mat4[{len(m)}]({mats});")
         out.extend(sets)
@@ -294,8 +291,8 @@ def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
     ValueError
         When :func:`why_baked` gives a reason.
     """
+    from .shaders import defines, plan, render_template
     from .transforms import vtk_to_numpy_matrix
-    from .variants import defines, plan, render_template
 
     reason = why_baked(actor, lit)
     if reason is not None:

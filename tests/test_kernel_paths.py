@@ -19,6 +19,7 @@ from hypothesis import HealthCheck, given, settings
 
 import lightmodel as lm
 from lightmodel import kernel, model
+from lightmodel.plan import light_plan
 from tests.support.sweeps import EPS32, EPS64, near_terminator, scenes, tolerance
 
 ULP64 = np.finfo(np.float64).eps
@@ -148,16 +149,15 @@ def test_float32_points_less_the_origin_in_float32(rng, scale):
     nrm = rng.normal(size=(n, 3)).astype(np.float32)
     m = lm.Material(ambient=0.1, diffuse=0.7, specular=0.5, shininess=25)
     lights = [lm.PointLight(tuple(np.array([0.5, 0.2, 1.3]) * scale + 0.7)), lm.PointLight((0.1, 0.2, 0.3))]
-    plan = model._Plan(m, lights, eye, None, np.dtype(np.float32), False)
-    assert np.array_equal(plan.origin, eye) and pts32.dtype == np.float32
-    packed = kernel.pack(plan)
+    packed = kernel.pack(light_plan(m, lights), np.float32, eye, None)
+    assert np.array_equal(packed.origin, eye) and pts32.dtype == np.float32
     p64 = pts32.astype(np.float64)
     tol = 2 * tolerance(p64, m, lights, eye, EPS32)
     finite = np.isfinite(p64 - eye).all(axis=1) & (np.abs(p64).max(axis=1) < 1e38)
     for terms in ("all", "view_independent", "view_dependent"):
         a, b = np.empty((n, 3), np.float32), np.empty((n, 3), np.float32)
-        kernel.evaluate(plan, packed, pts32, nrm, None, terms, a)
-        kernel.evaluate(plan, packed, p64, nrm, None, terms, b)
+        kernel.evaluate(packed, pts32, nrm, None, terms, a)
+        kernel.evaluate(packed, p64, nrm, None, terms, b)
         err = np.abs(a.astype(float) - b).max(axis=1)
         assert np.all(err[finite] <= tol[finite]), (terms, err[finite].max())
         assert np.array_equal(np.isfinite(a), np.isfinite(b))

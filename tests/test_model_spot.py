@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 import lightmodel as lm
 from lightmodel import model
 from lightmodel.color import linear_to_srgb, srgb_to_linear, temperature_to_rgb
+from lightmodel.plan import light_plan
 
 UP = [[0.0, 0.0, 1.0]]
 MAT = lm.Material(diffuse=1.0)
@@ -126,14 +127,21 @@ class TestSpot:
 class TestPaysNothing:
     def test_plain_lights_stay_batched(self):
         lights = [lm.PointLight((0, 0, 1)), lm.PointLight((1, 0, 1)), lm.DirectionalLight((0, 0, -1))]
-        plan = model._Plan(MAT, lights, (0, 0, 5), None, np.float64, False)
+        plan = model._Evaluation(light_plan(MAT, lights), np.array([0, 0, 5.0]), None, np.dtype(np.float64))
         assert len(plan.groups) == 2 and all(g.extra is None for g in plan.groups)
 
     def test_fading_lights_get_their_own_group(self):
         lights = [lm.PointLight((0, 0, 1)), lm.PointLight((1, 0, 1), attenuation=(1, 1, 0)),
                   lm.SpotLight((0, 0, 2), (0, 0, -1))]
-        plan = model._Plan(MAT, lights, (0, 0, 5), None, np.float64, False)
+        plan = model._Evaluation(light_plan(MAT, lights), np.array([0, 0, 5.0]), None, np.dtype(np.float64))
         assert sorted(g.extra is None for g in plan.groups) == [False, False, True]
+
+    def test_constant_attenuation_is_folded(self):
+        # (a0, 0, 0) is 1/a0 at every point: folded into the colours, the light stays batched
+        lights = [lm.PointLight((0, 0, 1), attenuation=(4, 0, 0)), lm.PointLight((1, 0, 1))]
+        plan = light_plan(MAT, lights)
+        assert [type(t).__name__ for t in plan.lit] == ["PointTerm", "PointTerm"]
+        assert plan.lit[0].Ld == (0.25, 0.25, 0.25) and plan.lit[0].d == tuple(0.25 * k for k in MAT.kd)
 
     def test_default_attenuation_equals_plain(self):
         rng = np.random.default_rng(2)

@@ -3,7 +3,7 @@
 Defines
 -------
 ShaderBackend
-    Attaches lightmodel's GLSL (see :mod:`lightmodel.variants`) to an actor as
+    Attaches lightmodel's GLSL (see :mod:`lightmodel.shaders`) to an actor as
     shader replacements and custom uniforms, refreshes the view-dependent
     uniforms before every render, and restores the actor on :meth:`detach`.
 add_replacement, clear_replacements
@@ -39,7 +39,7 @@ How it works
   coordinates is set per render like the light vectors.
 * ``color_space="linear"``: colours are decoded on the CPU before they become
   uniforms, the scalar colour is decoded and the result encoded per fragment
-  (see :mod:`lightmodel.variants`).
+  (see :mod:`lightmodel.shaders`).
 * What the shader needs from VTK: VTK's lit shader path (a VTK light switched
   on in the renderer, the property's lighting on) for ``vertexVC``, and, for
   Phong and Gouraud, point normals in the vertex buffer. VTK uploads point
@@ -99,9 +99,7 @@ from ..options import COLOR_SPACES, check_choice
 from ..plumbing import mapper_input
 from ..safemath import unit
 from ..scene import DirectionalLight, Light, Material, PointLight, SpotLight, as_lights, as_material
-from ..transforms import normal_matrix, vtk_to_numpy_matrix
-from ..userwarn import warn
-from ..variants import (
+from ..shaders import (
     DEFAULT_LOOP,
     LAYOUT,
     SHADINGS,
@@ -114,6 +112,8 @@ from ..variants import (
     plan,
     uniform_values,
 )
+from ..transforms import normal_matrix, vtk_to_numpy_matrix
+from ..userwarn import warn
 from . import BackendUnavailable
 
 __all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_replacements", "FEATURE",
@@ -123,7 +123,7 @@ __all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_repl
 FEATURE = "lightmodel"
 
 _VTK_FLAT, _VTK_GOURAUD, _VTK_PBR = 0, 1, 3
-#: The light arrays (see lightmodel.variants.LAYOUT): completed with their per-render columns before a render.
+#: The light arrays (see lightmodel.shaders.LAYOUT): completed with their per-render columns before a render.
 _LIGHT_ARRAYS = tuple(u.name for u in UNIFORMS if u.type == "mat4[]")
 
 
@@ -741,14 +741,13 @@ class ShaderBackend:
             m = self._light_arrays[f"lm_{group}"].copy()
             per = LAYOUT[group][1]
             for k, i in enumerate(idx):
-                light = used[i]
-                if isinstance(light, PointLight):
-                    m[k * per, 0, :3] = r @ np.asarray(light.position, float) + view[:3, 3]
+                light, kind = used[i], self.key.lights[i]  # the kind as the plan named it (shaders.light_groups)
+                if kind == "directional":
+                    m[k * per, 0, :3] = unit(r @ -np.asarray(cast(DirectionalLight, light).direction, np.float64))
                 else:
-                    direction = np.asarray(cast(DirectionalLight, light).direction, dtype=np.float64)
-                    m[k * per, 0, :3] = unit(r @ -direction)
-                if isinstance(light, SpotLight):
-                    m[k * per + 1, 0, :3] = unit(r @ np.asarray(light.direction, float))
+                    m[k * per, 0, :3] = r @ np.asarray(cast(PointLight, light).position, float) + view[:3, 3]
+                if kind == "spot":
+                    m[k * per + 1, 0, :3] = unit(r @ np.asarray(cast(SpotLight, light).direction, float))
             self._set(f"lm_{group}", m)
         self._set("lm_parallel", 1 if parallel else 0)
 

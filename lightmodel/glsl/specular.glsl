@@ -12,7 +12,7 @@
 //   (truncation < h^4/4, which moves the factor by < ns h^4 / 4 < 2e-4 wherever
 //   the factor is not negligible, ns h < 25). Above it log2(1 - h) loses nothing
 //   that matters (ns < 800 there). Both are computed and selected: branches cost
-//   both sides on llvmpipe. Measured (tests/test_variants.py, float32
+//   both sides on llvmpipe. Measured (tests/test_shaders.py, float32
 //   transcription): error < 1e-4 for ns from 0 to 1e6; rendered highlights within
 //   1/255 of lm.shade up to ns = 1e6 (tests/backends/test_shader.py).
 //

@@ -28,7 +28,7 @@ import vtk
 import lightmodel as lm
 from lightmodel.backends.shader import BackendUnavailable, ShaderBackend
 from lightmodel.metrics import covered_mask, delta_e_image, erode, summarize
-from lightmodel.variants import glsl, variant_key
+from lightmodel.shaders import glsl, variant_key
 from tests.support.render import offscreen_plotter
 from tests.support.scenes import (
     SCENE_LIGHTS,

@@ -17,7 +17,7 @@ import lightmodel as lm
 from lightmodel.backends.numpy import NumpyBackend
 from lightmodel.backends.shader import ShaderBackend
 from lightmodel.convert import lights_from_renderer, material_from_actor
-from lightmodel.variants import glsl, light_groups, light_uniform, uniform_values, variant_key
+from lightmodel.shaders import glsl, light_groups, light_uniform, uniform_values, variant_key
 from tests.support.render import offscreen_plotter
 from tests.support.scenes import compare, plane_differences, snap, sphere
 

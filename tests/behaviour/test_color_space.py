@@ -14,7 +14,7 @@ import pytest
 import lightmodel as lm
 from lightmodel.backends.numpy import NumpyBackend
 from lightmodel.backends.shader import ShaderBackend
-from lightmodel.variants import assemble, glsl, light_uniform, uniform_values, variant_key
+from lightmodel.shaders import assemble, glsl, light_uniform, uniform_values, variant_key
 from tests.support.render import offscreen_plotter
 from tests.support.scenes import SCENE_LIGHTS, SCENE_MATERIAL, compare, plane_differences, scene_camera, snap, sphere
 

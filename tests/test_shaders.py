@@ -1,4 +1,4 @@
-"""Tests of the variant key and the GLSL assembly (lightmodel/variants.py); no OpenGL needed."""
+"""Tests of the variant key and the GLSL assembly (lightmodel/shaders/); no OpenGL needed."""
 
 from __future__ import annotations
 
@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 import lightmodel as lm
-from lightmodel.tolerance import HALF_LEVEL, U32, needs_precise_specular, pow_specular_error
-from lightmodel.variants import (
+from lightmodel.shaders import (
     SHADINGS,
     VariantKey,
     assemble,
@@ -20,6 +19,7 @@ from lightmodel.variants import (
     uniform_values,
     variant_key,
 )
+from lightmodel.tolerance import HALF_LEVEL, U32, needs_precise_specular, pow_specular_error
 
 MAT = lm.Material(ambient=0.1, diffuse=(0.6, 0.5, 0.4), specular=0.3, shininess=20)
 LIGHTS = [lm.AmbientLight(0.2), lm.PointLight((1, 2, 3)), lm.DirectionalLight((0, 0, -1), diffuse=0.5)]
