@@ -37,7 +37,9 @@ at most ``d`` (``d`` = the largest channel of Σ kd·Ld·intensity); the
 specular lobe ``s·cos^ns ψ`` with ψ the angle between R and V, which turns
 twice as fast as the normal, has first derivative at most ``2·s·g1(ns)``
 with ``g1(ns) = max_ψ ns·sin ψ·cos^(ns−1) ψ ≈ √ns·e^(−1/2)`` and second
-derivative ``4·s·ns`` at its peak (its width is about ``1/√ns``). Every
+derivative ``4·s·ns`` at its peak (its width is about ``1/√ns``). Blinn's
+lobe (``specular_model="blinn"``) has ψ the angle between N and H = unit(L + V),
+which turns as fast as the normal: ``s·g1(ns)`` and ``s·ns``. Every
 specular estimate is capped at ``s`` (a highlight entirely missed or
 misplaced) and the sum at 1.
 
@@ -203,13 +205,14 @@ def predict_error(mesh_or_actor: Any, material: Material, lights: Light | Iterab
     theta = float(np.percentile(th, percentile)) if len(th) else 0.0
     d, s = _light_sums(material, lights)
     ns = float(material.ns)
+    turn = 1.0 if material.specular_model == "blinn" else 2.0  # how fast ψ turns with the normal
     g1 = _lobe_slope(ns) if ns > 0 else 0.0
     g2 = ns  # second derivative of cos^ns at its peak (per ψ²)
 
     sag = theta**2 / 8  # the normal's tilt from seeing the flat triangle instead of the surface
-    flat = d * float(np.sin(theta / 2)) + s * min(1.0, 2 * g1 * theta / 2)
-    gouraud = d * 2 * sag + s * min(1.0, (4 * g2 + 2 * g1) * sag)
-    phong = d * sag + s * min(1.0, 2 * g1 * sag)
+    flat = d * float(np.sin(theta / 2)) + s * min(1.0, turn * g1 * theta / 2)
+    gouraud = d * 2 * sag + s * min(1.0, (turn**2 * g2 + turn * g1) * sag)
+    phong = d * sag + s * min(1.0, turn * g1 * sag)
     return {
         "flat": DE_PER_RGB * min(1.0, flat),
         "gouraud": DE_PER_RGB * min(1.0, gouraud),

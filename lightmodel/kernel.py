@@ -253,7 +253,8 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
                need_pos: Any, eye_h: Any,
                use_eye: Any, v_const: Any, ambient: Any, kind: Any, vec: Any, dcol: Any, has_d: Any, scol: Any,
                has_s: Any, att: Any, has_att: Any, axis: Any, cos_cut: Any, spot_exp: Any, has_spot: Any, ns: Any,
-               want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any, facing: Any, fm: Any) -> int:
+               blinn: Any, want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any, facing: Any,
+               fm: Any) -> int:
         m = N.shape[0]
         k = kind.shape[0]
         B = 512
@@ -463,20 +464,39 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
                     # h = 1 - V·R = |V - R|²/2 with R = 2(N·L)N - L; V = 0 means V·R = 0 (h = 1).
                     # R is the same for N and -N, so one factor serves both sides: the front where
                     # N·L > 0, the back where N·L < 0.
-                    if ns == zero:
+                    if ns == zero:  # both lobes: 1 on the lit side (0^0 = 1)
                         for i in range(b):
                             sf[i] = one if (ndl[i] > zero) | (two_sided & (ndl[i] < zero)) else zero
                     else:
-                        for i in range(b):
-                            w = -two * ndl[i]
-                            wx = nx[i] * w + lx[i] + vx[i]
-                            wy = ny[i] * w + ly[i] + vy[i]
-                            wz = nz[i] * w + lz[i] + vz[i]
-                            hh = (wx * wx + wy * wy + wz * wz) * half
-                            hh = one if vzero[i] else hh
-                            h[i] = hh
-                            need[i] = ((ndl[i] > zero) | (two_sided & (ndl[i] < zero))) & (hh < one)
-                            sf[i] = zero
+                        if blinn:
+                            # h = 1 - N'·H = |N' - H|²/2, H = unit(L + V), N' the side N·L lights (N, or -N
+                            # behind): one factor per point again, as a point is lit on one side only.
+                            for i in range(b):
+                                hx, hy, hz = lx[i] + vx[i], ly[i] + vy[i], lz[i] + vz[i]
+                                l2 = hx * hx + hy * hy + hz * hz
+                                if (l2 > lo) & (l2 < hi):
+                                    r = one / math.sqrt(l2)
+                                    hx, hy, hz = hx * r, hy * r, hz * r
+                                else:
+                                    hx, hy, hz = robust_unit(hx, hy, hz)
+                                sg = one if ndl[i] >= zero else -one
+                                wx, wy, wz = nx[i] * sg - hx, ny[i] * sg - hy, nz[i] * sg - hz
+                                hh = (wx * wx + wy * wy + wz * wz) * half
+                                hh = one if vzero[i] | ((hx == zero) & (hy == zero) & (hz == zero)) else hh
+                                h[i] = hh
+                                need[i] = ((ndl[i] > zero) | (two_sided & (ndl[i] < zero))) & (hh < one)
+                                sf[i] = zero
+                        else:
+                            for i in range(b):
+                                w = -two * ndl[i]
+                                wx = nx[i] * w + lx[i] + vx[i]
+                                wy = ny[i] * w + ly[i] + vy[i]
+                                wz = nz[i] * w + lz[i] + vz[i]
+                                hh = (wx * wx + wy * wy + wz * wz) * half
+                                hh = one if vzero[i] else hh
+                                h[i] = hh
+                                need[i] = ((ndl[i] > zero) | (two_sided & (ndl[i] < zero))) & (hh < one)
+                                sf[i] = zero
                         # exp(ns·log1p(-h)) only where the lobe is not 0 (lit side, V·R > 0), in
                         # float64 on dense SIMD lanes: y = ns·log1p(-h), then exp(y). When most points
                         # need it, on all of them (log1p(0) = 0 elsewhere, then dropped); otherwise on
@@ -576,7 +596,7 @@ class Packed(NamedTuple):
     any_specular: bool
     origin: np.ndarray | None  # float64; positions are taken relative to it (float32 only)
     eye: bool  # V = unit(eye − P), else the constant v_const
-    arrays: tuple[Any, ...]  # the kernel's per-light arguments, eye_h .. ns
+    arrays: tuple[Any, ...]  # the kernel's per-light arguments, eye_h .. ns and blinn
 
 
 def pack(plan: LightPlan, dtype: DTypeLike, eye: np.ndarray | None, view_direction: np.ndarray | None) -> Packed:
@@ -614,7 +634,7 @@ def pack(plan: LightPlan, dtype: DTypeLike, eye: np.ndarray | None, view_directi
     ambient = np.asarray(plan.kaLa, dtype=np.float64).astype(dt)
     return Packed(dt, plan.any_specular, origin, eye is not None,
                   (eye_h, v_const, ambient, kind, vec, dcol, has_d, scol, has_s, att, has_att, axis, cos_cut,
-                   spot_exp, has_spot, ns))
+                   spot_exp, has_spot, ns, plan.specular_model == "blinn"))
 
 
 def _needs_positions(packed: Packed, want_ad: bool, want_s: bool) -> bool:
@@ -668,7 +688,7 @@ def evaluate(packed: Packed, P: np.ndarray, N: np.ndarray, C: np.ndarray | None,
     fm = facing if facing is not None else np.zeros(0, np.bool_)
     use_origin, use_eye = packed.origin is not None, packed.eye
     origin = np.zeros(3) if packed.origin is None else packed.origin
-    eye_h, v_const, ambient, *rest, ns = packed.arrays
+    eye_h, v_const, ambient, *rest = packed.arrays
     origin_lo = np.zeros(3, np.float32)
     if use_origin and pdt == np.float32:  # the origin as hi + lo in float32 (see the module's notes)
         with np.errstate(over="ignore", invalid="ignore"):
@@ -678,7 +698,7 @@ def evaluate(packed: Packed, P: np.ndarray, N: np.ndarray, C: np.ndarray | None,
             origin, origin_lo = hi, lo
     suspect = _kernel(dt)(P, N, C, target, back, origin, origin_lo, use_origin, need_pos, eye_h, use_eye, v_const,
                           ambient,
-                          *rest, ns, want_ad, want_s, use_colors, terms == "all", two_sided, facing is not None, fm)
+                          *rest, want_ad, want_s, use_colors, terms == "all", two_sided, facing is not None, fm)
     if target is not out:
         out[...] = target
     if out_back is not None and back is not out_back:

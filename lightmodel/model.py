@@ -243,6 +243,30 @@ class _Batch:
         return len(self.vec)
 
 
+def _lobe_argument(Nt: np.ndarray, L: np.ndarray, ndl: np.ndarray, V: np.ndarray, blinn: bool) -> np.ndarray:
+    """``h = 1 − cos`` of the specular lobe per light and point, (k, m), from unit N (3, m), L (k, 3, m or 1),
+    N·L (k, m) and V (3, m or 1): the rule of the specular vectors (the factor is ``(1 − h)^ns``).
+
+    Phong: ``1 − V·R = |V − R|²/2`` with R = 2(N·L)N − L. Blinn: ``1 − N·H = |N − H|²/2`` with
+    H = unit(L + V), and h = 1 where L + V = 0 (no half vector: N·H = 0). Both are exact for unit
+    vectors and accurate near the peak, where ``1 − dot`` would lose the digits that matter.
+    """
+    dt = Nt.dtype
+    if blinn:
+        H = normalize_rows(L + V)
+        W = Nt[None] - H
+        h = dot3(W, W)
+        h *= dt.type(0.5)
+        np.copyto(h, 1, where=(H[:, 0] == 0) & (H[:, 1] == 0) & (H[:, 2] == 0))
+        return h
+    W = Nt[None] * (-2 * ndl)[:, None, :]
+    W += L
+    W += V
+    h = dot3(W, W)
+    h *= dt.type(0.5)
+    return h
+
+
 class _Evaluation:
     """A :class:`~lightmodel.plan.LightPlan` made ready for the NumPy model in one dtype, for one eye."""
 
@@ -251,6 +275,7 @@ class _Evaluation:
         self.plan = plan
         self.dtype = dt = np.dtype(dtype)
         self.ns = plan.ns
+        self.blinn = plan.specular_model == "blinn"
         # float32: positions relative to a float64 origin near the scene, rounded afterwards.
         self.origin = plan.origin(eye) if dt == np.float32 else None
         o = self.origin if self.origin is not None else np.zeros(3)
@@ -341,14 +366,9 @@ class _Evaluation:
             if use_s:
                 if not g.all_spec:
                     ndl, L = ndl[g.spec], L[g.spec]
-                # V - R with R = 2(N·L)N - L, then h = 1 - V·R = |V - R|²/2.
-                W = Nt[None] * (-2 * ndl)[:, None, :]
-                W += L
-                W += V
-                h = dot3(W, W)
-                h *= dt.type(0.5)
+                h = _lobe_argument(Nt, L, ndl, cast(np.ndarray, V), self.blinn)  # V: set where want_s
                 if v_zero is not None:
-                    # |V - R|²/2 = 1 - V·R holds for unit V only; V = 0 means V·R = 0.
+                    # both forms hold for unit V only; V = 0 means no highlight (h = 1)
                     np.copyto(h, 1, where=v_zero)
                 sf = specular_factor(h, self.ns, ndl > 0)
                 if f is not None:

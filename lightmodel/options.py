@@ -16,6 +16,9 @@ Backend, BACKENDS
     ``"auto"``, ``"shader"``, ``"numpy"``.
 ColorSpace, COLOR_SPACES
     ``"srgb"`` (light display values, as VTK) or ``"linear"``.
+SpecularModel, SPECULAR_MODELS
+    A material's specular lobe: ``"phong"`` (``max(V·R, 0)^ns``) or ``"blinn"``
+    (``max(N·H, 0)^ns`` with the half vector H = unit(L + V)).
 
 Every other module, the CLI, scene files and the plugin read these tuples;
 none keeps its own copy.
@@ -36,7 +39,7 @@ from __future__ import annotations
 from typing import Literal, get_args
 
 __all__ = ["Shading", "SHADINGS", "DRAWN_SHADINGS", "MODEL_SHADINGS", "Backend", "BACKENDS", "ColorSpace",
-           "COLOR_SPACES", "check_choice"]
+           "COLOR_SPACES", "SpecularModel", "SPECULAR_MODELS", "check_choice"]
 
 Shading = Literal["vtk", "phong", "gouraud", "flat", "auto"]
 SHADINGS: tuple[str, ...] = get_args(Shading)
@@ -50,6 +53,9 @@ BACKENDS: tuple[str, ...] = get_args(Backend)
 
 ColorSpace = Literal["srgb", "linear"]
 COLOR_SPACES: tuple[str, ...] = get_args(ColorSpace)
+
+SpecularModel = Literal["phong", "blinn"]
+SPECULAR_MODELS: tuple[str, ...] = get_args(SpecularModel)
 
 
 def check_choice(value: object, name: str, options: tuple[str, ...]) -> None:

@@ -167,6 +167,9 @@ class LightPlan:
         The material's coefficients in the lighting colour space.
     ns : float
         The shininess.
+    specular_model : str
+        ``"phong"`` (the factor ``max(V·R, 0)^ns``) or ``"blinn"`` (``max(N·H, 0)^ns``,
+        H = unit(L + V)): the material's.
     color_space : str
         ``"srgb"`` or ``"linear"``.
     La, kaLa : tuple of 3 floats
@@ -179,6 +182,7 @@ class LightPlan:
     kd: RGB
     ks: RGB
     ns: float
+    specular_model: str
     color_space: str
     La: RGB
     kaLa: RGB
@@ -313,6 +317,7 @@ def light_plan(material: Material, lights: Sequence[Light], color_space: str = "
         else:
             lit.append(PointTerm(*common, position=cast(PointLight, light).position))
     La = (la[0], la[1], la[2])
-    return LightPlan(ka=ka, kd=kd, ks=ks, ns=material.ns, color_space=color_space, La=La,
+    return LightPlan(ka=ka, kd=kd, ks=ks, ns=material.ns, specular_model=material.specular_model,
+                     color_space=color_space, La=La,
                      kaLa=(ka[0] * La[0], ka[1] * La[1], ka[2] * La[2]), lit=tuple(lit))
 

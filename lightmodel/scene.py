@@ -3,7 +3,8 @@
 Defines
 -------
 Material
-    Ambient, diffuse and specular reflection coefficients (RGB) and a shininess.
+    Ambient, diffuse and specular reflection coefficients (RGB), a shininess and
+    the specular lobe (Phong's or Blinn's).
 Light, PointLight, SpotLight, DirectionalLight, AmbientLight
     Light sources with separate ambient, diffuse and specular colours (RGB) and
     an intensity that scales all three. Colours may instead be given by a
@@ -29,6 +30,7 @@ from numpy.typing import ArrayLike
 
 from .color import RGB, ColorLike, as_rgb, check_finite_scalar
 from .inputs import real_array, show
+from .options import SPECULAR_MODELS, check_choice
 
 __all__ = ["Material", "Light", "PointLight", "SpotLight", "DirectionalLight", "AmbientLight", "as_lights", "FRAMES",
            "vector3"]
@@ -104,6 +106,14 @@ class Material(_Frozen):
         [0, 1]. The defaults are vtkProperty's: 0, 1 and 0.
     shininess : float, optional
         The specular exponent ns, finite and >= 0. Default 1 (vtkProperty's).
+    specular_model : {"phong", "blinn"}, optional
+        The specular lobe. ``"phong"`` (default, VTK's): ``max(V·R, 0)^ns`` with
+        R = 2(N·L)N − L. ``"blinn"``: ``max(N·H, 0)^ns`` with the half vector
+        H = unit(L + V), the lobe of OpenGL's fixed-function pipeline (three.js's
+        MeshPhongMaterial uses the same half vector, with a normalisation, a
+        Fresnel term and an extra N·L on top). Both only where N·L > 0. At equal
+        ns Blinn's highlight is wider: near the peak N·H turns half as fast as V·R,
+        so ``"blinn"`` with 4·ns is close to ``"phong"`` with ns.
 
     Examples
     --------
@@ -113,21 +123,31 @@ class Material(_Frozen):
     (0.1, 0.1, 0.1)
     >>> m.ns
     40.0
+    >>> lm.Material(specular=0.5, specular_model="blinn")
+    Material(ambient=(0.0, 0.0, 0.0), diffuse=(1.0, 1.0, 1.0), specular=(0.5, 0.5, 0.5), shininess=1.0, specular_model='blinn')
     """
 
-    __slots__ = ("ambient", "diffuse", "specular", "shininess")
+    __slots__ = ("ambient", "diffuse", "specular", "shininess", "specular_model")
     _field_names = __slots__
     ambient: RGB
     diffuse: RGB
     specular: RGB
     shininess: float
+    specular_model: str
 
     def __init__(self, ambient: ColorLike = 0.0, diffuse: ColorLike = 1.0, specular: ColorLike = 0.0,
-                 shininess: float = 1.0) -> None:
+                 shininess: float = 1.0, specular_model: str = "phong") -> None:
+        check_choice(specular_model, "specular_model", SPECULAR_MODELS)
         self._set("ambient", as_rgb(ambient, "ambient"))
         self._set("diffuse", as_rgb(diffuse, "diffuse"))
         self._set("specular", as_rgb(specular, "specular"))
         self._set("shininess", check_finite_scalar(shininess, "shininess", minimum=0.0))
+        self._set("specular_model", specular_model)
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self._fields().items()
+                         if not (k == "specular_model" and v == "phong"))  # the default is left out
+        return f"Material({args})"
 
     @property
     def ka(self) -> RGB:

@@ -42,6 +42,11 @@ Derivation (u = 2**-24, the unit roundoff of float32)
    ns >= 1: ``Λ(ns)·δα`` with ``Λ(ns) = √ns·(1 − 1/ns)^((ns−1)/2)``
    (1 at ns = 1, → √(ns/e) ≈ 0.61·√ns for large ns, i.e. ~√(2ns)·u·c).
    exp/log in float32 add a relative 3u·|ns·log(V·R)|, at most 3u/e absolute.
+   Blinn's lobe (``specular_model="blinn"``) is the same factor of the angle α between N
+   and H = unit(L + V), computed as ``1 − N·H = |N − H|²/2``: H turns by at most
+   ``(δL + δV)/|L + V|`` (the sum's error over its length), so
+   ``δα <= 2δN + 2(δL + δV + 4u)/|L + V| + 30u`` (twice the first-order terms, for the rounding
+   of H and of W = N − H), unbounded (capped at π) where L + V vanishes.
 4. The cut-off: where ``|N·L| <= δ(N·L)`` float32 may decide the other
    side, so the whole specular term of that light (ks·Ls·I times the
    largest lobe value within δα) may switch. A light or eye *on* the point
@@ -214,6 +219,7 @@ def shade_f32_tolerance(points: ArrayLike, normals: ArrayLike, material: Materia
     N, _ = _unit_rows(np.asarray(normals, np.float64))
     zero_n = ~np.any(np.asarray(normals) != 0, axis=1)
     ns = float(material.ns)
+    blinn = plan.specular_model == "blinn"
     origin = plan.origin(eye)  # as the model's float32 evaluation
     o = np.zeros(3) if origin is None else origin
     rP = np.linalg.norm(P, axis=1) + np.linalg.norm(P - o, axis=1)  # rounding of P, then of P − o
@@ -240,11 +246,20 @@ def shade_f32_tolerance(points: ArrayLike, normals: ArrayLike, material: Materia
         s = np.asarray(t.s)
         ndl = np.einsum("ij,ij->i", N, L)
         dNL = np.minimum(dN + dL + 3 * u, 2.0)
-        R = 2 * ndl[:, None] * N - L
-        vr = np.einsum("ij,ij->i", np.broadcast_to(V, P.shape), R)
-        v_zero = ~np.any(np.broadcast_to(V, P.shape) != 0, axis=1)
-        vr = np.where(v_zero, 0.0, vr)  # V = 0: V·R = 0 (model.py)
-        dA = np.minimum(dV + 3 * dL + 4 * dN + 30 * u, np.pi)
+        Vb = np.broadcast_to(V, P.shape)
+        if blinn:
+            # N·H, H = unit(L + V): H turns by at most (δL + δV)/|L + V| (and rounding), N·H's angle by
+            # that and N's own error (counted twice, with the rounding of H, for margin)
+            H, hl = _unit_rows(L + Vb)
+            vr = np.einsum("ij,ij->i", N, H)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                dA = np.minimum(2 * dN + np.where(hl > 0, 2 * (dL + dV + 4 * u) / hl, np.inf) + 30 * u, np.pi)
+        else:
+            R = 2 * ndl[:, None] * N - L
+            vr = np.einsum("ij,ij->i", Vb, R)
+            dA = np.minimum(dV + 3 * dL + 4 * dN + 30 * u, np.pi)
+        v_zero = ~np.any(Vb != 0, axis=1)
+        vr = np.where(v_zero, 0.0, vr)  # V = 0: no highlight (model.py)
         diff_err = np.minimum(dNL, 1.0)
         if ns == 0:
             spec_err = np.zeros(len(P))

@@ -122,3 +122,16 @@ def test_choice_meets_tolerance_when_measured(size, ns):
         assert predicted * 3 >= measured or measured < 1.5, (choice, predicted, measured)
     finally:
         pl.close()
+
+
+def test_blinns_lobe_turns_as_fast_as_the_normal():
+    """Blinn's ψ (between N and H) turns as fast as the normal, Phong's (between V and R) twice as
+    fast: with no diffuse term and no cap reached, Phong's per-pixel prediction is twice Blinn's."""
+    mesh = pv.Sphere(theta_resolution=200, phi_resolution=100)
+    light = lm.PointLight((3, 3, 3))
+    mat = lm.Material(diffuse=0.0, specular=0.3, shininess=50)
+    phong = predict_error(mesh, mat, light)
+    blinn = predict_error(mesh, mat.replace(specular_model="blinn"), light)
+    assert phong["phong"] < 100 * 0.3  # no cap
+    assert phong["phong"] == pytest.approx(2 * blinn["phong"], rel=1e-12)
+    assert phong["flat"] > blinn["flat"] and phong["gouraud"] > blinn["gouraud"]

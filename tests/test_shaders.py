@@ -164,10 +164,12 @@ class TestAssembly:
         lights = [lm.DirectionalLight((0, 0, -1))] * 4
         unrolled = code_only(glsl(MAT, lights, "phong", loop="unrolled")["fragment"])
         looped = code_only(glsl(MAT, lights, "phong", loop="loop")["fragment"])
-        # one call per light, plus the function's definition
+        # one call of the lobe per light, plus the function's definition
         # (twice: the back-side branch exists under LM_BOTH_SIDES, defined in Gouraud's vertex shader only)
-        assert unrolled.count("lm_specular(") == 2 * 4 + 1 and "const int k = 3;" in unrolled
-        assert looped.count("lm_specular(") == 2 * 1 + 1 and "k < 4" in looped
+        assert unrolled.count("lm_lobe(") == 2 * 4 + 1 and "const int k = 3;" in unrolled
+        assert looped.count("lm_lobe(") == 2 * 1 + 1 and "k < 4" in looped
+        # the lobe is one function: lm_specular is defined once and called once, in it
+        assert unrolled.count("lm_specular(") == looped.count("lm_specular(") == 2
 
     def test_the_vtk_light_tag_is_kept_and_lighting_goes_after_vtk(self):
         # render passes (shadows, SSAO) hook //VTK::Light::Impl: lightmodel keeps the tag and

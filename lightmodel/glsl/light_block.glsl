@@ -21,9 +21,9 @@
       Db += lm_front ? vec3(0.0) : lm_d;
 #endif
 #if defined(LM_SPECULAR) && defined(LM_SHARED_COLOUR)
-      vec3 lm_s = LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[1].rgb;
+      vec3 lm_s = LM_F(lm_lobe(N, L, V, NdotL, lm_ns, lm_zero_pow)) * lm_m[1].rgb;
 #elif defined(LM_SPECULAR)
-      vec3 lm_s = LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[2].rgb;
+      vec3 lm_s = LM_F(lm_lobe(N, L, V, NdotL, lm_ns, lm_zero_pow)) * lm_m[2].rgb;
 #endif
 #ifdef LM_SPECULAR
       ${S} += lm_front ? lm_s : vec3(0.0);
@@ -37,9 +37,9 @@
       ${D} += LM_F(NdotL) * lm_m[1].rgb;
 #endif
 #if defined(LM_SPECULAR) && defined(LM_SHARED_COLOUR)
-      ${S} += LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[1].rgb;
+      ${S} += LM_F(lm_lobe(N, L, V, NdotL, lm_ns, lm_zero_pow)) * lm_m[1].rgb;
 #elif defined(LM_SPECULAR)
-      ${S} += LM_F(lm_specular(V, 2.0 * NdotL * N - L, lm_ns, lm_zero_pow)) * lm_m[2].rgb;
+      ${S} += LM_F(lm_lobe(N, L, V, NdotL, lm_ns, lm_zero_pow)) * lm_m[2].rgb;
 #endif
     }
 #endif

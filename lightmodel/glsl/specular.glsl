@@ -41,3 +41,24 @@ float lm_specular(vec3 V, vec3 R, float ns, float zero_pow)
   return (q < 2.0) ? pow(max(1.0 - 0.5 * q, 1e-30), ns) : zero_pow;
 #endif
 }
+
+// lm_lobe(N, L, V, NdotL, ns, zero_pow)
+//   The specular factor of one light, N.L = NdotL != 0: the one place of the rule of the
+//   specular vectors (lightmodel.model._lobe_argument is the NumPy side). Phong (default):
+//   max(V.R, 0)^ns with R = 2(N.L)N - L; R is the same for N and -N, so one factor serves both
+//   sides. LM_BLINN: max(N'.H, 0)^ns with H = unit(L + V) and N' the side N.L lights (N where
+//   N.L > 0, -N where N.L < 0: Gouraud sums both sides at once); lm_specular's q = |N' - H|^2 =
+//   2(1 - N'.H), exact for unit vectors. L + V = 0 (no half vector) gives N'.H = 0: zero_pow.
+
+#ifdef LM_BLINN
+float lm_lobe(vec3 N, vec3 L, vec3 V, float NdotL, float ns, float zero_pow)
+{
+  vec3 H = lm_normalize(L + V);
+  return (dot(H, H) > 0.0) ? lm_specular(H, (NdotL < 0.0) ? -N : N, ns, zero_pow) : zero_pow;
+}
+#else
+float lm_lobe(vec3 N, vec3 L, vec3 V, float NdotL, float ns, float zero_pow)
+{
+  return lm_specular(V, 2.0 * NdotL * N - L, ns, zero_pow);
+}
+#endif

@@ -26,7 +26,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 
-from ..options import COLOR_SPACES, DRAWN_SHADINGS, check_choice
+from ..options import COLOR_SPACES, DRAWN_SHADINGS, SPECULAR_MODELS, check_choice
 from ..plan import FalloffTerm, LightPlan, light_plan
 from ..scene import Light, Material, as_lights, as_material
 from ..tolerance import needs_precise_specular
@@ -101,6 +101,9 @@ class VariantKey:
         from ns ≈ 5000 on). Measured on llvmpipe (callgrind, instructions per
         frame, 10k-vertex sphere at 300x300, 8 lights): Phong's shading cost
         1.026 of VTK's with the precise form, 1.018 with ``pow``.
+    specular_model : str
+        The specular lobe, ``"phong"`` (V·R) or ``"blinn"`` (N·H): the material's where there
+        is a specular term, else ``"phong"`` (no lobe is compiled).
     """
 
     shading: str
@@ -115,6 +118,7 @@ class VariantKey:
     vtk_material: bool = False
     shadows: tuple[int, ...] = ()
     precise_specular: bool = False
+    specular_model: str = "phong"
 
     def __post_init__(self) -> None:
         if self.shading not in SHADINGS:
@@ -132,6 +136,9 @@ class VariantKey:
                 raise ValueError(f"attenuated={self.attenuated!r}: index {i} is not a point or spot light")
         if self.shadows and len(self.shadows) != len(self.lights):
             raise ValueError(f"shadows={self.shadows!r} must give one index per light ({len(self.lights)})")
+        check_choice(self.specular_model, "specular_model", SPECULAR_MODELS)
+        if self.specular_model != "phong" and not self.specular:
+            raise ValueError(f"specular_model={self.specular_model!r} needs a specular term (specular=True)")
         if self.vtk_material and (self.shading == "gouraud" or self.color_space != "srgb"):
             raise ValueError("vtk_material needs per-fragment shading in the srgb colour space")
 
@@ -225,6 +232,8 @@ def key_of(plan: LightPlan, shading: str, loop: str = DEFAULT_LOOP, vtk_material
         vtk_material=vtk_material,
         shadows=shadows,
         precise_specular=specular and _precise_specular(plan.ns, vtk_material),
+        # the lobe is structure only where there is a specular term
+        specular_model=plan.specular_model if specular else "phong",
     )
 
 
@@ -257,7 +266,7 @@ def light_groups(key: VariantKey) -> dict[str, list[int]]:
 #: (always defined) and the shadow-factor lists. Conditions on these names alone are evaluated
 #: when a variant is assembled; every other ``#if`` (VTK's markers) is left to the GLSL compiler.
 DEFINE_NAMES = ("LM_SHADING_VTK", "LM_SHADING_PHONG", "LM_SHADING_GOURAUD", "LM_SHADING_FLAT", "LM_LIT",
-                "LM_AMBIENT", "LM_DIFFUSE", "LM_SPECULAR", "LM_SPECULAR_PRECISE", "LM_LOOP", "LM_SHARED_COLOUR", "LM_LINEAR",
+                "LM_AMBIENT", "LM_DIFFUSE", "LM_SPECULAR", "LM_SPECULAR_PRECISE", "LM_BLINN", "LM_LOOP", "LM_SHARED_COLOUR", "LM_LINEAR",
                 "LM_VTK_MATERIAL", "LM_N_DIR", "LM_N_PT", "LM_N_FO", "LM_SH_DIR", "LM_SH_PT", "LM_SH_FO")
 
 
@@ -271,6 +280,7 @@ def defines(key: VariantKey) -> dict[str, int | str]:
     ``LM_DIFFUSE``            the diffuse term exists (lit)
     ``LM_SPECULAR``           the specular term exists (lit)
     ``LM_SPECULAR_PRECISE``   the precise specular form (``key.precise_specular``); absent: ``pow``
+    ``LM_BLINN``              Blinn's lobe, N·H (``key.specular_model``); absent: Phong's, V·R
     ``LM_LOOP``               fixed-count loops over the light arrays (absent: unrolled); lit only
     ``LM_SHARED_COLOUR``      every light has Ld == Ls; only where there is specular light
     ``LM_LINEAR``             ``color_space="linear"``
@@ -303,6 +313,7 @@ def defines(key: VariantKey) -> dict[str, int | str]:
         "LM_DIFFUSE": lit and key.diffuse,
         "LM_SPECULAR": lit and key.specular,
         "LM_SPECULAR_PRECISE": lit and key.specular and key.precise_specular,
+        "LM_BLINN": lit and key.specular and key.specular_model == "blinn",
         "LM_LOOP": lit and key.loop == "loop",
         "LM_SHARED_COLOUR": lit and key.specular and key.shared_colour,
         "LM_LINEAR": key.color_space == "linear",
