@@ -272,3 +272,21 @@ def test_single_colour_notes_name_the_likely_cause():
     assert sf.single_colour_note(img, drawn) is None
     grey = np.full((8, 8, 3), 77, np.uint8)  # the mesh drawn in the background's colour
     assert sf.single_colour_note(grey, np.ones((8, 8), bool)).endswith("the mesh is drawn in the background's colour")
+
+
+# --------------------------------------------------------------------------- the material's specular model
+@pytest.mark.parametrize("model", ["phong", "blinn"])
+def test_specular_model_is_passed_to_the_material(model, tmp_path):
+    scene = sf.load_scene(_scene(tmp_path, f'[material]\nspecular = 0.5\nspecular_model = "{model}"\n'))
+    assert scene["material"].specular_model == model
+    assert sf.load_scene(_scene(tmp_path, "[material]\nspecular = 0.5\n"))["material"].specular_model == "phong"
+
+
+@pytest.mark.parametrize("value, shown", [('"Blinn"', "'Blinn'"), ('"cook-torrance"', "'cook-torrance'"),
+                                          ('""', "''"), ("3", "3"), ("nan", "nan"), ("true", "True"),
+                                          ('["blinn"]', "['blinn']"), ("{ model = 1 }", "{'model': 1}")])
+def test_a_bad_specular_model_names_the_key_the_choices_and_the_value(value, shown, tmp_path):
+    p = _scene(tmp_path, f"[material]\nspecular = 0.5\nspecular_model = {value}\n")
+    with pytest.raises(sf.SceneError) as info:
+        sf.load_scene(p)
+    assert str(info.value) == f"{p}: line 3: [material] specular_model: must be one of phong, blinn, got {shown}"

@@ -59,6 +59,7 @@ Top-level keys come first, then tables::
     diffuse = "tab:blue"
     specular = 0.5
     shininess = 40
+    specular_model = "phong"     # or "blinn": max(N·H, 0)^ns, H = unit(L + V)
 
     [[lights]]                   # absent: pyvista's default light kit
     type = "point"               # ambient | point | directional | spot | headlight

@@ -35,7 +35,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from ..camera import camera_problem
 from ..inputs import show
-from ..options import BACKENDS, COLOR_SPACES, SHADINGS
+from ..options import BACKENDS, COLOR_SPACES, SHADINGS, SPECULAR_MODELS
 from .errors import AnyPath, BadValue, SceneError
 from .meshes import EXAMPLES, example_options, mesh_problem, scalars_problem
 from .meshfiles import MeshFileError, not_a_file, read_mesh_file
@@ -233,7 +233,7 @@ def load_scene(path: AnyPath) -> dict[str, Any]:
     ...     load_scene(p)
     ... except SceneError as e:
     ...     print(str(e).split(": ", 1)[1])
-    line 2: [material] difuse: unknown key (valid: ambient, diffuse, shininess, specular)
+    line 2: [material] difuse: unknown key (valid: ambient, diffuse, shininess, specular, specular_model)
     """
     path = Path(path)
     return _load_text(path, _read_text(path))
@@ -355,6 +355,7 @@ def _any_scalar(v: object) -> object:
 _KINDS: dict[str, Callable[[Any], object]] = {
     "ambient": check_colour, "diffuse": check_colour, "specular": check_colour,
     "shininess": lambda v: check_number(v, lo=0.0, hi=1e6),
+    "specular_model": lambda v: check_choice(v, SPECULAR_MODELS),
     "intensity": lambda v: check_number(v, lo=0.0, hi=1e6),
     "temperature": lambda v: check_number(v, what="a temperature in kelvin"),
     "position": check_vector, "direction": lambda v: check_vector(v, nonzero=True),

@@ -205,7 +205,8 @@ def scene_to_toml(scene: ExploreScene) -> str:
         lines.append(f"{key} = {_toml_value(value)}")
     m = scene.material
     lines += ["", "[material]"]
-    for key, value in (("ambient", m.ka), ("diffuse", m.kd), ("specular", m.ks), ("shininess", m.ns)):
+    for key, value in (("ambient", m.ka), ("diffuse", m.kd), ("specular", m.ks), ("shininess", m.ns),
+                       ("specular_model", m.specular_model)):
         lines.append(f"{key} = {_toml_value(value)}")
     for light in scene.lights:
         lines += ["", "[[lights]]"]

@@ -86,6 +86,17 @@ def test_lights_round_trip_through_scene_files(tmp_path, light):
     assert light_to_table(light)["type"] in ("point", "spot", "directional", "ambient")
 
 
+@pytest.mark.parametrize("model", ["phong", "blinn"])
+def test_the_specular_model_round_trips_through_scene_files(tmp_path, model):
+    s = scene_from_argument(example="cube")
+    s.material = lm.Material(specular=0.5, shininess=33.0, specular_model=model)
+    s.lights = (lm.PointLight((1, 2, 3)),)
+    path = tmp_path / "s.toml"
+    path.write_text(scene_to_toml(s))
+    assert f'specular_model = "{model}"' in path.read_text().splitlines()
+    assert load_scene(path)["material"] == s.material
+
+
 def test_saved_scene_renders_exactly_as_the_view(session, tmp_path):
     """The saved file, drawn by `lightmodel render`, against the server's render window (not a JPEG)."""
     session.update(shininess=250.0, shading="gouraud")
