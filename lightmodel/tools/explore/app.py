@@ -46,7 +46,7 @@ from pathlib import Path
 from typing import Any
 
 import lightmodel as lm
-from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
+from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS, SPECULAR_MODELS
 
 from .controls import LIGHT_TYPES, Accepted
 from .guard import LOOPBACK, new_secret
@@ -157,6 +157,7 @@ def build(scene: ExploreScene, *, server: Any = None,
         ka=_split(m.ka)[0], ka_color=_split(m.ka)[1], kd=_split(m.kd)[0], kd_color=_split(m.kd)[1],
         ks=_split(m.ks)[0], ks_color=_split(m.ks)[1],
         shininess_zero=m.ns == 0, shininess_log=math.log10(m.ns) if m.ns > 0 else 1.0,
+        specular_model=m.specular_model,
         shading=session.scene.shading, backend=session.scene.backend, color_space=session.scene.color_space,
         tolerance=float(session.scene.tolerance), **_light_fields(lights[0]),
     )
@@ -241,6 +242,14 @@ def build(scene: ExploreScene, *, server: Any = None,
         if values is None:
             return
         session.update(shininess=0.0 if values["shininess_zero"] else 10.0 ** values["shininess_log"])
+        changed()
+
+    @state.change("specular_model")
+    def on_specular_model(**_: Any) -> None:
+        values = take("specular_model")
+        if values is None:
+            return
+        session.update(material=session.material.replace(specular_model=values["specular_model"]))
         changed()
 
     @state.change("shading", "backend", "color_space", "tolerance")
@@ -379,6 +388,9 @@ def build(scene: ExploreScene, *, server: Any = None,
                              hide_details=True)
                 slider("shininess_log", "log10 ns", -1, 6, 0.05, 2, disabled=("shininess_zero",))
                 html.Div("ns = {{ shininess_zero ? 0 : Math.pow(10, shininess_log).toPrecision(4) }}")
+                v3.VSelect(v_model=("specular_model",), items=("specular_models", list(SPECULAR_MODELS)),
+                           label="specular model (phong: R·V, blinn: N·H)", density="compact", hide_details=True,
+                           id="select-specular-model")
                 v3.VDivider(classes="my-2")
                 html.Div("Shading", classes="text-subtitle-2")
                 v3.VSelect(v_model=("shading",), items=("shadings", list(SHADINGS)), label="shading",

@@ -24,7 +24,7 @@ from collections.abc import Callable, Iterable
 from typing import Any
 
 from lightmodel.color import TEMPERATURE_RANGE
-from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
+from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS, SPECULAR_MODELS
 from lightmodel.scene import FRAMES
 
 __all__ = ["RULES", "LIGHT_TYPES", "check_value", "Accepted"]
@@ -83,6 +83,7 @@ RULES: dict[str, Check] = {
     **{f"{k}_color": _colour for k in ("ka", "kd", "ks")},
     "shininess_zero": _flag,
     "shininess_log": _number(-1.0, 6.0),
+    "specular_model": _choice(SPECULAR_MODELS),
     "shading": _choice(SHADINGS),
     "backend": _choice(BACKENDS),
     "color_space": _choice(COLOR_SPACES),

@@ -58,7 +58,8 @@ def vtk_equivalent(material: Material, lights: Any, *,
     colour (its ``DiffuseColor × Intensity``, for diffuse and specular alike).
     So every light's ``La·intensity`` is summed into the property's ambient
     colour (``ka·ΣLa``), each light's colour is its ``Ld``, and the specular
-    power is ``min(ns, 128)``. With scalar colours shown, VTK replaces the
+    power is ``min(ns, 128)``; VTK's lobe is Phong's (a Blinn material is
+    noted as not expressed). With scalar colours shown, VTK replaces the
     property's ambient and diffuse *colours* by the mapped colour, keeping the
     scalar coefficients: ka and kd must then be grey.
 
@@ -100,6 +101,9 @@ def vtk_equivalent(material: Material, lights: Any, *,
     prop["specular_power"] = min(material.ns, 128.0)
     if material.ns > 128:
         notes.append(f"VTK clamps the specular power to 128 (ns = {material.ns:g})")
+    if material.specular_model != "phong" and np.any(ks > 0):
+        notes.append(f"VTK's lobe is Phong's, max(R·V, 0)^ns; the {material.specular_model} lobe "
+                     "max(N·H, 0)^ns (H = unit(L + V)) is not expressed")
     vtk_lights = []
     for light in lights:
         if isinstance(light, AmbientLight):

@@ -204,6 +204,10 @@ def test_page_controls_drive_the_session(coarse):
         with state:
             state.ks = 0.25
         assert session.scene.material == before.replace(specular=0.25)  # ks only; kd and ns as they were
+        with state:
+            state.specular_model = "blinn"
+        assert session.scene.material == before.replace(specular=0.25, specular_model="blinn")
+        assert lm.lighting_of(session.lm_actor).material.specular_model == "blinn"  # what the view draws
         n = len(session.scene.lights)
         with state:
             ctrl.add_light()
@@ -218,6 +222,7 @@ def test_page_controls_drive_the_session(coarse):
         assert lm.lighting_of(session.lm_actor).shading == "gouraud"
         ctrl.save_scene()
         assert state.save_status == f"saved {target.path}" and load_scene(target.path)["shading"] == "gouraud"
+        assert load_scene(target.path)["material"] == session.scene.material  # Blinn's lobe saved as shown
         with state:
             state.shading = "flat"
         ctrl.save_scene()  # the file is there now: the page asks first
@@ -248,7 +253,8 @@ def test_page_values_are_checked_on_the_server(coarse):
         state.ready()
         before = session.scene.material, session.scene.lights, session.scene.shading
         for key, bad in (("kd", -1), ("ks_color", "#12345"), ("shading", None), ("shininess_log", "1e3"),
-                         ("l_intensity", 99.0), ("l_frame", "screen"), ("light_index", -1), ("light_index", "0")):
+                         ("l_intensity", 99.0), ("l_frame", "screen"), ("light_index", -1), ("light_index", "0"),
+                         ("specular_model", "cook-torrance"), ("specular_model", None)):
             previous = state[key]
             with state:
                 state[key] = bad

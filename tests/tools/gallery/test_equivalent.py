@@ -19,6 +19,10 @@ def test_vtk_equivalent_folds_ambient_and_names_what_vtk_cannot_do():
     assert any("128" in n for n in notes) and any("Ls" in n for n in notes)
     _, _, none = g.vtk_equivalent(m.replace(shininess=20), [lm.AmbientLight(), lm.DirectionalLight((0, 0, -1))])
     assert none == []
+    _, _, blinn = g.vtk_equivalent(m.replace(shininess=20, specular_model="blinn"), [lm.DirectionalLight((0, 0, -1))])
+    assert len(blinn) == 1 and "blinn lobe max(N·H, 0)^ns" in blinn[0] and "not expressed" in blinn[0]
+    matte = lm.Material(specular=0.0, specular_model="blinn")  # no specular term: nothing lost
+    assert g.vtk_equivalent(matte, [lm.DirectionalLight((0, 0, -1))])[2] == []
 
 
 def test_vtk_relation_names_vtk_gouraud_as_per_fragment():
