@@ -1,40 +1,41 @@
-  // I = c (ka ΣLa·i + kd D) + ks S with the terms this variant has (clamped by finish_fs)
+  // I = c (ka ΣLa·i + kd D) + ks S with the terms this variant has (clamped by finish_fs).
+  // One ladder of terms for both sources of the material:
 #ifdef LM_VTK_MATERIAL
   // VTK's per-fragment colours carry c (and the backface property, textures and edges)
-#if defined(LM_AMBIENT) && defined(LM_DIFFUSE) && defined(LM_SPECULAR)
-  vec3 lm_rgb = ambientColor * lm_La + diffuseColor * D + specularColor * S;
-#elif defined(LM_AMBIENT) && defined(LM_DIFFUSE)
-  vec3 lm_rgb = ambientColor * lm_La + diffuseColor * D;
-#elif defined(LM_AMBIENT) && defined(LM_SPECULAR)
-  vec3 lm_rgb = ambientColor * lm_La + specularColor * S;
-#elif defined(LM_AMBIENT)
-  vec3 lm_rgb = ambientColor * lm_La;
-#elif defined(LM_DIFFUSE) && defined(LM_SPECULAR)
-  vec3 lm_rgb = diffuseColor * D + specularColor * S;
-#elif defined(LM_DIFFUSE)
-  vec3 lm_rgb = diffuseColor * D;
-#elif defined(LM_SPECULAR)
-  vec3 lm_rgb = specularColor * S;
-#else
-  vec3 lm_rgb = vec3(0.0);
+#define LM_C(x) (x)
+#ifdef LM_AMBIENT
+#define LM_KALA (ambientColor * lm_La)
 #endif
+#define LM_KD diffuseColor
+#define LM_KS specularColor
 #else
   // the material as uniforms, times the scalar colour c (lm_c, see color_fs)
+#define LM_C(x) lm_c * (x)
+#ifdef LM_AMBIENT
+#define LM_KALA lm_kaLa
+#endif
+#ifdef LM_DIFFUSE
+#define LM_KD lm_kd
+#endif
+#ifdef LM_SPECULAR
+#define LM_KS lm_ks
+#endif
+#endif
+#define LM_A LM_KALA
 #if defined(LM_AMBIENT) && defined(LM_DIFFUSE) && defined(LM_SPECULAR)
-  vec3 lm_rgb = lm_c * (lm_kaLa + lm_kd * D) + lm_ks * S;
+  vec3 lm_rgb = LM_C(LM_A + LM_KD * D) + LM_KS * S;
 #elif defined(LM_AMBIENT) && defined(LM_DIFFUSE)
-  vec3 lm_rgb = lm_c * (lm_kaLa + lm_kd * D);
+  vec3 lm_rgb = LM_C(LM_A + LM_KD * D);
 #elif defined(LM_AMBIENT) && defined(LM_SPECULAR)
-  vec3 lm_rgb = lm_c * (lm_kaLa) + lm_ks * S;
+  vec3 lm_rgb = LM_C(LM_A) + LM_KS * S;
 #elif defined(LM_AMBIENT)
-  vec3 lm_rgb = lm_c * (lm_kaLa);
+  vec3 lm_rgb = LM_C(LM_A);
 #elif defined(LM_DIFFUSE) && defined(LM_SPECULAR)
-  vec3 lm_rgb = lm_c * (lm_kd * D) + lm_ks * S;
+  vec3 lm_rgb = LM_C(LM_KD * D) + LM_KS * S;
 #elif defined(LM_DIFFUSE)
-  vec3 lm_rgb = lm_c * (lm_kd * D);
+  vec3 lm_rgb = LM_C(LM_KD * D);
 #elif defined(LM_SPECULAR)
-  vec3 lm_rgb = lm_ks * S;
+  vec3 lm_rgb = LM_KS * S;
 #else
   vec3 lm_rgb = vec3(0.0);
-#endif
 #endif
