@@ -32,7 +32,7 @@ if TYPE_CHECKING:  # what the names below are, for type checkers; at run time th
     from .lighting import Lighting, apply, lighting_of, remove
     from .model import shade, shade_terms
     from .reference import Sphere, Superquadric, Torus, render_analytic, render_reference
-    from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
+    from .scene import AmbientLight, DirectionalLight, HemisphereLight, Light, Material, PointLight, SpotLight
     from .transforms import normal_matrix
     from .shaders import glsl
 
@@ -43,6 +43,7 @@ __all__ = [
     "SpotLight",
     "DirectionalLight",
     "AmbientLight",
+    "HemisphereLight",
     "shade",
     "shade_terms",
     "normal_matrix",
@@ -74,7 +75,7 @@ __version__ = "0.1.0"
 #: Where each public name of the heavy part comes from (a submodule of this package).
 _FROM = {
     "Material": "scene", "Light": "scene", "PointLight": "scene", "SpotLight": "scene",
-    "DirectionalLight": "scene", "AmbientLight": "scene", "shade": "model", "shade_terms": "model",
+    "DirectionalLight": "scene", "AmbientLight": "scene", "HemisphereLight": "scene", "shade": "model", "shade_terms": "model",
     "normal_matrix": "transforms", "material_from_property": "convert", "material_from_add_mesh_kwargs": "convert",
     "lights_from_vtk": "convert", "lights_from_renderer": "convert", "lights_in_world": "frames",
     "temperature_to_rgb": "color", "apply": "lighting", "remove": "lighting", "Lighting": "lighting",

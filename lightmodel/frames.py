@@ -146,8 +146,9 @@ def lights_in_world(lights: Any, camera: Any) -> tuple[Light, ...]:
         changes: dict[str, object] = {"frame": "world"}
         if hasattr(light, "position"):
             changes["position"] = tuple(float(c) for c in m[:3, :3] @ light.position + m[:3, 3])
-        if hasattr(light, "direction"):
-            changes["direction"] = tuple(float(c) for c in unit(rot @ np.asarray(light.direction, float)))
+        for name in ("direction", "up"):  # directions: a light's, a hemisphere's sky
+            if hasattr(light, name):
+                changes[name] = tuple(float(c) for c in unit(rot @ np.asarray(getattr(light, name), float)))
         out.append(light.replace(**changes))
     return tuple(out)
 

@@ -253,7 +253,7 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
                need_pos: Any, eye_h: Any,
                use_eye: Any, v_const: Any, ambient: Any, kind: Any, vec: Any, dcol: Any, has_d: Any, scol: Any,
                has_s: Any, att: Any, has_att: Any, axis: Any, cos_cut: Any, spot_exp: Any, has_spot: Any, ns: Any,
-               blinn: Any, want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any, facing: Any,
+               blinn: Any, hemi_up: Any, hemi_sky: Any, hemi_ground: Any, want_ad: Any, want_s: Any, use_colors: Any, clamp: Any, two_sided: Any, facing: Any,
                fm: Any) -> int:
         m = N.shape[0]
         k = kind.shape[0]
@@ -340,6 +340,27 @@ def _make_kernel(ft: type[Any]) -> Callable[..., int]:
             if two_sided:
                 for i in range(b):
                     rb0[i], rb1[i], rb2[i] = a0, a1, a2
+            # hemisphere lights: ka·(sky·(1 + N·û)/2 + ground·(1 − N·û)/2); the back side swaps the weights
+            for j in range(hemi_up.shape[0] if want_ad else 0):
+                u0, u1, u2 = hemi_up[j, 0], hemi_up[j, 1], hemi_up[j, 2]
+                k0, k1, k2 = hemi_sky[j, 0], hemi_sky[j, 1], hemi_sky[j, 2]
+                g0, g1, g2 = hemi_ground[j, 0], hemi_ground[j, 1], hemi_ground[j, 2]
+                for i in range(b):
+                    d = nx[i] * u0 + ny[i] * u1 + nz[i] * u2
+                    ws, wg = (one + d) * half, (one - d) * half
+                    r0[i] += k0 * ws
+                    r1[i] += k1 * ws
+                    r2[i] += k2 * ws
+                    r0[i] += g0 * wg
+                    r1[i] += g1 * wg
+                    r2[i] += g2 * wg
+                    if two_sided:
+                        rb0[i] += k0 * wg
+                        rb1[i] += k1 * wg
+                        rb2[i] += k2 * wg
+                        rb0[i] += g0 * ws
+                        rb1[i] += g1 * ws
+                        rb2[i] += g2 * ws
             if want_s:  # the specular sums (none without a specular term)
                 for i in range(b):
                     s0[i] = s1[i] = s2[i] = zero
@@ -596,7 +617,7 @@ class Packed(NamedTuple):
     any_specular: bool
     origin: np.ndarray | None  # float64; positions are taken relative to it (float32 only)
     eye: bool  # V = unit(eye − P), else the constant v_const
-    arrays: tuple[Any, ...]  # the kernel's per-light arguments, eye_h .. ns and blinn
+    arrays: tuple[Any, ...]  # the kernel's per-light arguments, eye_h .. ns, blinn and the hemisphere arrays
 
 
 def pack(plan: LightPlan, dtype: DTypeLike, eye: np.ndarray | None, view_direction: np.ndarray | None) -> Packed:
@@ -632,9 +653,12 @@ def pack(plan: LightPlan, dtype: DTypeLike, eye: np.ndarray | None, view_directi
     v_const = np.zeros(3, dt) if view_direction is None else (-unit(view_direction)).astype(dt)
     ns = dt.type(0) if plan.ns == 0 else max(dt.type(plan.ns), np.finfo(dt).tiny)
     ambient = np.asarray(plan.kaLa, dtype=np.float64).astype(dt)
+    hs = plan.hemisphere
+    hemi = tuple(np.array([getattr(t, name) if name != "up" else unit(t.up) for t in hs], dtype=dt).reshape(len(hs), 3)
+                 for name in ("up", "ka_sky", "ka_ground"))
     return Packed(dt, plan.any_specular, origin, eye is not None,
                   (eye_h, v_const, ambient, kind, vec, dcol, has_d, scol, has_s, att, has_att, axis, cos_cut,
-                   spot_exp, has_spot, ns, plan.specular_model == "blinn"))
+                   spot_exp, has_spot, ns, plan.specular_model == "blinn", *hemi))
 
 
 def _needs_positions(packed: Packed, want_ad: bool, want_s: bool) -> bool:

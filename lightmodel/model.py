@@ -19,6 +19,13 @@ V = unit(eye − P) or −unit(view_direction) (a viewer at infinity),
 R = 2(N·L)N − L, and the sum clamped to [0, 1]. Optional per-point colours c
 multiply ka and kd (as VTK applies scalar colours); ks is unchanged.
 
+With ``Material(specular_model="blinn")`` the specular factor is Blinn's,
+``max(N·H, 0)^ns`` with H = unit(L + V) (still only where N·L > 0). A
+:class:`~lightmodel.HemisphereLight` adds ``ka·La(N)`` with
+``La(N) = intensity·(sky·(1 + N·û)/2 + ground·(1 − N·û)/2)``, û = unit(up), and
+no diffuse or specular term. The lights come to the engines as one
+:class:`~lightmodel.plan.LightPlan` (colours folded once).
+
 Point and spot lights may fade: their diffuse and specular terms are
 multiplied by ``f = att·spot`` with ``att = 1/(a0 + a1·d + a2·d²)`` at distance
 d (ambient is not attenuated) and, for a :class:`~lightmodel.SpotLight` with
@@ -305,6 +312,9 @@ class _Evaluation:
             )
             self.groups.append(_Batch(True, [self.vectors[t.index]], [t.d], [t.s], dt, extra))
         self.ambient = np.asarray(plan.kaLa, dtype=np.float64).astype(dt)
+        # hemisphere lights: (unit up, ka·sky·i, ka·ground·i), each (3, 1)
+        self.hemispheres = [tuple(np.asarray(v, dtype=np.float64).astype(dt)[:, None]
+                                  for v in (unit(t.up), t.ka_sky, t.ka_ground)) for t in plan.hemisphere]
         self.any_specular = plan.any_specular
         self.eye_h = None if eye is None else ((np.asarray(eye, float) - o) * 0.5).astype(dt)
         self.v_const = None if view_direction is None else (-unit(view_direction)).astype(dt)
@@ -344,6 +354,11 @@ class _Evaluation:
                 V = cast(np.ndarray, self.v_const)[:, None]  # set: no eye, so a view direction
         res = np.empty((3, m), dtype=dt)
         res[:] = self.ambient[:, None] if want_ad else 0
+        if want_ad:
+            for up, sky, ground in self.hemispheres:  # ka·(sky·(1 + N·û)/2 + ground·(1 − N·û)/2)
+                d = dot3(Nt, up)
+                res += sky * ((1 + d) * dt.type(0.5))
+                res += ground * ((1 - d) * dt.type(0.5))
         S = np.zeros((3, m), dtype=dt) if want_s else None
         for g in self.groups:
             use_d = want_ad and g.any_diffuse

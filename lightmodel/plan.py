@@ -13,6 +13,9 @@ DirectionalTerm, PointTerm, FalloffTerm, Spot
     One light of a group: a directional light; a point light with a constant attenuation; a
     point or spot light whose diffuse and specular terms fall off per point (attenuation that
     varies with distance, or a cone).
+HemisphereTerm
+    A hemisphere light: an ambient term that depends on the normal,
+    ``ka·(sky·(1 + N·û)/2 + ground·(1 − N·û)/2)``.
 
 Every engine reads the same plan: the NumPy model (:mod:`lightmodel.model`) evaluates it, the
 compiled kernel (:mod:`lightmodel.kernel`) packs it, the shader key and uniform values
@@ -58,10 +61,10 @@ from numpy.typing import ArrayLike
 
 from .color import RGB, srgb_to_linear
 from .options import COLOR_SPACES, check_choice
-from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
+from .scene import AmbientLight, DirectionalLight, HemisphereLight, Light, Material, PointLight, SpotLight
 
 __all__ = ["LightPlan", "light_plan", "Term", "DirectionalTerm", "PointTerm", "FalloffTerm", "Spot",
-           "decoded"]
+           "HemisphereTerm", "decoded"]
 
 
 @lru_cache(maxsize=1024)
@@ -157,6 +160,32 @@ class FalloffTerm(Term):
         return "point" if self.spot is None else "spot"
 
 
+@dataclasses.dataclass(frozen=True, slots=True)
+class HemisphereTerm:
+    """A hemisphere light: ``La(N) = sky·(1 + N·û)/2 + ground·(1 − N·û)/2``, times ka.
+
+    Attributes
+    ----------
+    index : int
+        Its position in the scene's lights.
+    light : HemisphereLight
+    up : tuple of 3 floats
+        The light's ``up`` (in its own frame, not normalised: each engine takes unit(up)).
+    sky, ground : tuple of 3 floats
+        sky·i and ground·i in the lighting colour space (what the shaders multiply by ka).
+    ka_sky, ka_ground : tuple of 3 floats
+        ka ⊙ sky·i and ka ⊙ ground·i (what the NumPy model and the kernel add).
+    """
+
+    index: int
+    light: HemisphereLight
+    up: tuple[float, float, float]
+    sky: RGB
+    ground: RGB
+    ka_sky: RGB
+    ka_ground: RGB
+
+
 @dataclasses.dataclass(frozen=True)
 class LightPlan:
     """A material and lights as the engines evaluate them (see the module's notes).
@@ -176,6 +205,8 @@ class LightPlan:
         Σ La·i over all lights, and ka ⊙ Σ La·i (the ambient term, a constant).
     lit : tuple of Term
         The lights with a diffuse or specular term, in scene order.
+    hemisphere : tuple of HemisphereTerm
+        The hemisphere lights with a non-zero term (ka ⊙ sky·i or ka ⊙ ground·i), in scene order.
     """
 
     ka: RGB
@@ -187,6 +218,7 @@ class LightPlan:
     La: RGB
     kaLa: RGB
     lit: tuple[Term, ...]
+    hemisphere: tuple[HemisphereTerm, ...] = ()
 
     @property
     def directional(self) -> tuple[DirectionalTerm, ...]:
@@ -270,6 +302,7 @@ def light_plan(material: Material, lights: Sequence[Light], color_space: str = "
     ka, kd, ks = colour(material.ka), colour(material.kd), colour(material.ks)
     la = [0.0, 0.0, 0.0]
     lit: list[Term] = []
+    hemi: list[HemisphereTerm] = []
     for n, light in enumerate(lights):
         # The one dispatch on light kinds: every kind is named here, in order (SpotLight before
         # the PointLight it extends); anything else is refused.
@@ -281,10 +314,17 @@ def light_plan(material: Material, lights: Sequence[Light], color_space: str = "
             kind = "point"
         elif isinstance(light, DirectionalLight):
             kind = "directional"
+        elif isinstance(light, HemisphereLight):
+            i = light.intensity
+            sky, ground = _times(i, colour(light.sky)), _times(i, colour(light.ground))
+            ka_sky, ka_ground = _product(ka, colour(light.sky), i), _product(ka, colour(light.ground), i)
+            if any(ka_sky) or any(ka_ground):
+                hemi.append(HemisphereTerm(n, light, light.up, sky, ground, ka_sky, ka_ground))
+            continue
         else:
             raise TypeError(
                 f"lights[{n}] is a light of kind {type(light).__name__}, which lightmodel has no plan for "
-                "(it knows AmbientLight, PointLight, SpotLight, DirectionalLight)")
+                "(it knows AmbientLight, PointLight, SpotLight, DirectionalLight, HemisphereLight)")
         i = light.intensity
         a = colour(light.La)
         la[0] += i * a[0]
@@ -319,5 +359,5 @@ def light_plan(material: Material, lights: Sequence[Light], color_space: str = "
     La = (la[0], la[1], la[2])
     return LightPlan(ka=ka, kd=kd, ks=ks, ns=material.ns, specular_model=material.specular_model,
                      color_space=color_space, La=La,
-                     kaLa=(ka[0] * La[0], ka[1] * La[1], ka[2] * La[2]), lit=tuple(lit))
+                     kaLa=(ka[0] * La[0], ka[1] * La[1], ka[2] * La[2]), lit=tuple(lit), hemisphere=tuple(hemi))
 

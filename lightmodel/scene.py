@@ -5,7 +5,7 @@ Defines
 Material
     Ambient, diffuse and specular reflection coefficients (RGB), a shininess and
     the specular lobe (Phong's or Blinn's).
-Light, PointLight, SpotLight, DirectionalLight, AmbientLight
+Light, PointLight, SpotLight, DirectionalLight, AmbientLight, HemisphereLight
     Light sources with separate ambient, diffuse and specular colours (RGB) and
     an intensity that scales all three. Colours may instead be given by a
     correlated colour temperature (``temperature=3200``). Point and spot lights
@@ -32,8 +32,8 @@ from .color import RGB, ColorLike, as_rgb, check_finite_scalar
 from .inputs import real_array, show
 from .options import SPECULAR_MODELS, check_choice
 
-__all__ = ["Material", "Light", "PointLight", "SpotLight", "DirectionalLight", "AmbientLight", "as_lights", "FRAMES",
-           "vector3"]
+__all__ = ["Material", "Light", "PointLight", "SpotLight", "DirectionalLight", "AmbientLight", "HemisphereLight",
+           "as_lights", "FRAMES", "vector3"]
 
 #: The frames a light's position and direction can be given in.
 FRAMES = ("world", "camera")
@@ -477,6 +477,58 @@ class AmbientLight(Light):
         self._set("intensity", check_finite_scalar(intensity, "intensity", minimum=0.0))
 
 
+class HemisphereLight(Light):
+    """Ambient light that depends on direction: a sky above and a ground below.
+
+    At a point with (shading) normal N it contributes ``ka·La(N)`` per channel, as an
+    :class:`AmbientLight` contributes ``ka·La``, with
+
+    ``La(N) = intensity·(sky·(1 + N·û)/2 + ground·(1 − N·û)/2)``, û = unit(up):
+
+    the sky's colour where the normal points up, the ground's where it points down, their mean
+    on a vertical face (and for a zero normal). No diffuse or specular term. Two-sided as every
+    light: the back of a surface is lit with −N. This is three.js's hemisphere irradiance,
+    which three.js weights by the diffuse colour (kd/π) and points ``up`` at +y: its images
+    agree with these only where ka = kd/π.
+
+    Parameters
+    ----------
+    sky, ground : float, sequence of 3 floats or str, optional
+        The colours towards ``up`` and away from it. Defaults 1 (white) and 0 (black).
+    up : sequence of 3 floats, optional
+        The direction of the sky, not zero. Default (0, 0, 1).
+    intensity : float, optional
+        Scales both colours. Default 1.
+    frame : {"world", "camera"}, optional
+        ``"camera"``: ``up`` is in the camera frame and turns with the camera. Default ``"world"``.
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> h = lm.HemisphereLight(sky="skyblue", ground=0.2, up=(0, 1, 0))
+    >>> h.ground, h.kind
+    ((0.2, 0.2, 0.2), 'hemisphere')
+    """
+
+    __slots__ = ("sky", "ground", "up", "intensity", "frame")
+    _field_names = __slots__
+    kind = "hemisphere"
+    ambient = (0.0, 0.0, 0.0)  # no constant ambient, diffuse or specular colour: the sky and ground instead
+    diffuse = (0.0, 0.0, 0.0)
+    specular = (0.0, 0.0, 0.0)
+    sky: RGB
+    ground: RGB
+    up: tuple[float, float, float]
+
+    def __init__(self, sky: ColorLike = 1.0, ground: ColorLike = 0.0, up: ArrayLike = (0.0, 0.0, 1.0),
+                 intensity: float = 1.0, *, frame: str = "world") -> None:
+        self._set("sky", as_rgb(sky, "sky"))
+        self._set("ground", as_rgb(ground, "ground"))
+        self._set("up", vector3(up, "up", nonzero=True))
+        self._set("intensity", check_finite_scalar(intensity, "intensity", minimum=0.0))
+        self._set_frame(frame)
+
+
 def as_lights(lights: Light | Iterable[Light], name: str = "lights") -> tuple[Light, ...]:
     """Normalise a light or a sequence of lights to a tuple, checking types.
 
@@ -494,7 +546,8 @@ def as_lights(lights: Light | Iterable[Light], name: str = "lights") -> tuple[Li
     for i, light in enumerate(out):
         if not isinstance(light, Light):
             raise TypeError(
-                f"{name}[{i}] must be a lightmodel light (PointLight, SpotLight, DirectionalLight, AmbientLight), got {light!r}"
+                f"{name}[{i}] must be a lightmodel light (PointLight, SpotLight, DirectionalLight, AmbientLight, "
+                f"HemisphereLight), got {light!r}"
             )
     return out
 

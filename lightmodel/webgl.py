@@ -180,6 +180,8 @@ def why_baked(actor: Any, lit: Any) -> str | None:
     passes = getattr(lit.renderer, "_render_passes", None)
     if getattr(passes, "_shadow_map_pass", None) is not None:  # pl.enable_shadows(): vtk.js has no shadow pass
         return "shadows"
+    if key.hemispheres:
+        return "a hemisphere light"
     used = _used_lights(impl)
     if has_camera_lights(used) and any(kind != "directional" for light, kind in zip(used, key.lights, strict=True)
                                        if getattr(light, "frame", "world") == "camera"):

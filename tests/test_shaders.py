@@ -83,14 +83,16 @@ class TestAssembly:
     @pytest.mark.parametrize("shading", SHADINGS)
     @pytest.mark.parametrize("loop", ["unrolled", "loop"])
     @pytest.mark.parametrize("material", [MAT, MAT.replace(specular=0), MAT.replace(diffuse=0), MAT.replace(ambient=0)])
-    @pytest.mark.parametrize("lights,color_space", [(LIGHTS, "srgb"), (FALLOFF_LIGHTS, "linear")])
+    @pytest.mark.parametrize("lights,color_space", [(LIGHTS, "srgb"), (FALLOFF_LIGHTS, "linear"),
+                                                    ([lm.HemisphereLight(sky=0.7)], "srgb"),
+                                                    (LIGHTS + [lm.HemisphereLight(ground=0.3)], "linear")])
     def test_declared_uniforms_are_the_used_ones(self, shading, loop, material, lights, color_space):
         key = variant_key(material, lights, shading, loop=loop, color_space=color_space)
         a = assemble(key)
         vals = uniform_values(material, lights, key)
         for stage in ("vertex", "fragment"):
             code = code_only("\n".join(r.code for r in a["replacements"] if r.stage == stage))
-            used = set(re.findall(r"\blm_(?:dir|pt|fo|ka|kd|ks|ns|kaLa|La|parallel|mirror|nm\d)\b", code))
+            used = set(re.findall(r"\blm_(?:dir|pt|fo|hemi|ka|kd|ks|ns|kaLa|La|parallel|mirror|nm\d)\b", code))
             declared = set(a["uniforms"][stage])
             assert used == declared, (stage, used ^ declared)
             for name in declared:  # every declared uniform gets a value (static or per render)

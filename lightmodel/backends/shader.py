@@ -98,7 +98,7 @@ from ..frames import has_camera_lights, lights_in_world
 from ..options import COLOR_SPACES, check_choice
 from ..plumbing import mapper_input
 from ..safemath import unit
-from ..scene import DirectionalLight, Light, Material, PointLight, SpotLight, as_lights, as_material
+from ..scene import DirectionalLight, HemisphereLight, Light, Material, PointLight, SpotLight, as_lights, as_material
 from ..shaders import (
     DEFAULT_LOOP,
     LAYOUT,
@@ -749,6 +749,12 @@ class ShaderBackend:
                 if kind == "spot":
                     m[k * per + 1, 0, :3] = unit(r @ np.asarray(cast(SpotLight, light).direction, float))
             self._set(f"lm_{group}", m)
+        if self.key.hemispheres:  # after the lit lights in the plan's list: their sky's direction
+            m = self._light_arrays["lm_hemi"].copy()
+            first = len(self.key.lights)
+            for k in range(self.key.hemispheres):
+                m[k, 0, :3] = unit(r @ np.asarray(cast(HemisphereLight, used[first + k]).up, float))
+            self._set("lm_hemi", m)
         self._set("lm_parallel", 1 if parallel else 0)
 
     # ------------------------------------------------------------------ observers

@@ -1,11 +1,13 @@
-  // I = c (ka ΣLa·i + kd D) + ks S with the terms this variant has (clamped by finish_fs).
-  // One ladder of terms for both sources of the material:
+  // I = c (ka ΣLa·i + ka A + kd D) + ks S with the terms this variant has (clamped by finish_fs);
+  // A = Σ La(N) of the hemisphere lights (hemi.glsl). One ladder of terms for both sources of
+  // the material:
 #ifdef LM_VTK_MATERIAL
   // VTK's per-fragment colours carry c (and the backface property, textures and edges)
 #define LM_C(x) (x)
 #ifdef LM_AMBIENT
 #define LM_KALA (ambientColor * lm_La)
 #endif
+#define LM_KA ambientColor
 #define LM_KD diffuseColor
 #define LM_KS specularColor
 #else
@@ -14,6 +16,9 @@
 #ifdef LM_AMBIENT
 #define LM_KALA lm_kaLa
 #endif
+#ifdef LM_HEMI
+#define LM_KA lm_ka
+#endif
 #ifdef LM_DIFFUSE
 #define LM_KD lm_kd
 #endif
@@ -21,7 +26,11 @@
 #define LM_KS lm_ks
 #endif
 #endif
+#ifdef LM_HEMI
+#define LM_A (LM_KALA + LM_KA * A)
+#else
 #define LM_A LM_KALA
+#endif
 #if defined(LM_AMBIENT) && defined(LM_DIFFUSE) && defined(LM_SPECULAR)
   vec3 lm_rgb = LM_C(LM_A + LM_KD * D) + LM_KS * S;
 #elif defined(LM_AMBIENT) && defined(LM_DIFFUSE)

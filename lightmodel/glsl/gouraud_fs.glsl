@@ -13,6 +13,9 @@
 #else
   vec3 S = vec3(0.0);
 #endif
+#ifdef LM_HEMI
+  vec3 A = gl_FrontFacing ? lm_Af : lm_Ab;
+#endif
 #include <combine>
 #include <finish_fs>
   }

@@ -13,3 +13,9 @@ out vec3 lm_SfGSOutput;
 in vec3 lm_SbVSOutput[];
 out vec3 lm_SbGSOutput;
 #endif
+#ifdef LM_HEMI
+in vec3 lm_AfVSOutput[];
+out vec3 lm_AfGSOutput;
+in vec3 lm_AbVSOutput[];
+out vec3 lm_AbGSOutput;
+#endif

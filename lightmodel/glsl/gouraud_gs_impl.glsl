@@ -7,3 +7,7 @@
     lm_SfGSOutput = lm_SfVSOutput[i];
     lm_SbGSOutput = lm_SbVSOutput[i];
 #endif
+#ifdef LM_HEMI
+    lm_AfGSOutput = lm_AfVSOutput[i];
+    lm_AbGSOutput = lm_AbVSOutput[i];
+#endif

@@ -10,6 +10,11 @@
   vec3 Sb = vec3(0.0);
   vec3 L;
   float NdotL;
+#ifdef LM_HEMI
+  vec3 Af = vec3(0.0);
+  vec3 Ab = vec3(0.0);
+#endif
+#include <hemi>
 #include <specular_setup>
 ${lights}
 #include <specular_mask>
@@ -20,4 +25,8 @@ ${lights}
 #ifdef LM_SPECULAR
   lm_SfVSOutput = Sf;
   lm_SbVSOutput = Sb;
+#endif
+#ifdef LM_HEMI
+  lm_AfVSOutput = Af;
+  lm_AbVSOutput = Ab;
 #endif

@@ -40,3 +40,16 @@ in vec3 lm_SbVSOutput;
 #define lm_Sb lm_SbVSOutput
 #endif
 #endif
+#if defined(LM_SHADING_GOURAUD) && defined(LM_HEMI)
+#ifdef LM_GS
+in vec3 lm_AfGSOutput;
+#define lm_Af lm_AfGSOutput
+in vec3 lm_AbGSOutput;
+#define lm_Ab lm_AbGSOutput
+#else
+in vec3 lm_AfVSOutput;
+#define lm_Af lm_AfVSOutput
+in vec3 lm_AbVSOutput;
+#define lm_Ab lm_AbVSOutput
+#endif
+#endif

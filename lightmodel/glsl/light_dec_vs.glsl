@@ -18,4 +18,8 @@ out vec3 lm_DbVSOutput;
 out vec3 lm_SfVSOutput;
 out vec3 lm_SbVSOutput;
 #endif
+#ifdef LM_HEMI
+out vec3 lm_AfVSOutput;
+out vec3 lm_AbVSOutput;
+#endif
 #endif

@@ -18,6 +18,10 @@
   vec3 S = vec3(0.0);
   vec3 L;
   float NdotL;
+#ifdef LM_HEMI
+  vec3 A = vec3(0.0);
+#endif
+#include <hemi>
 #include <shadows_fs>
 #include <specular_setup>
 #ifndef LM_LIT

@@ -89,7 +89,7 @@ class _Part:
         return expand(self.template, subs).rstrip("\n")
 
 
-_GOURAUD_LIT = "defined(LM_SHADING_GOURAUD) && defined(LM_LIT)"
+_GOURAUD_LIT = "defined(LM_SHADING_GOURAUD) && (defined(LM_LIT) || defined(LM_HEMI))"
 
 #: What :func:`assemble` adds to VTK's shaders, in order (see its notes).
 _PARTS = (
@@ -123,6 +123,11 @@ def _lights_code(key: VariantKey, defs: Mapping[str, int | str]) -> str:
             blocks.append(expand("light_block", dict(group=group, kind=kind, n=n, k=k, D=front[0],
                                                       S=front[1])))
     return "".join(blocks).rstrip("\n")
+
+
+def _hemi_names(key: VariantKey) -> dict[str, object]:
+    """The names ``glsl/hemi.glsl`` fills: the sum it adds to (Gouraud's front side, or A) and the count."""
+    return {"A": "Af" if key.shading == "gouraud" else "A", "n_hemi": key.hemispheres}
 
 
 class Assembly(TypedDict):
@@ -185,7 +190,8 @@ def assemble(key: VariantKey) -> Assembly:
       pass (``LM_SHADOWS``: its ``calcShadow``).
     """
     defs = defines(key)
-    subs: dict[str, object] = {"defines": define_lines(defs), "lights": _lights_code(key, defs), "mode": key.shading}
+    subs: dict[str, object] = {"defines": define_lines(defs), "lights": _lights_code(key, defs), "mode": key.shading,
+                               **_hemi_names(key)}
     reps = [Replacement(p.stage, p.tag, resolve(p.code(subs), defs, DEFINE_NAMES), p.replace_first)
             for p in _PARTS if not p.when or evaluate(p.when, defs)]
     return {"replacements": reps, "uniforms": declarations(key, defs)}
@@ -252,4 +258,5 @@ def render_template(name: str, key: VariantKey, subs: Mapping[str, object]) -> s
     targets of the same templates (vtk.js pages: :mod:`lightmodel.webgl`).
     """
     defs = defines(key)
-    return resolve(expand(name, {"lights": _lights_code(key, defs), "mode": key.shading, **subs}), defs, DEFINE_NAMES)
+    return resolve(expand(name, {"lights": _lights_code(key, defs), "mode": key.shading, **_hemi_names(key), **subs}),
+                   defs, DEFINE_NAMES)

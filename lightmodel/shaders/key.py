@@ -101,6 +101,9 @@ class VariantKey:
         from ns ≈ 5000 on). Measured on llvmpipe (callgrind, instructions per
         frame, 10k-vertex sphere at 300x300, 8 lights): Phong's shading cost
         1.026 of VTK's with the precise form, 1.018 with ``pow``.
+    hemispheres : int
+        The number of hemisphere lights (an ambient term that depends on the normal: one
+        fixed-count loop over ``lm_hemi``); they make the ambient term exist.
     specular_model : str
         The specular lobe, ``"phong"`` (V·R) or ``"blinn"`` (N·H): the material's where there
         is a specular term, else ``"phong"`` (no lobe is compiled).
@@ -119,6 +122,7 @@ class VariantKey:
     shadows: tuple[int, ...] = ()
     precise_specular: bool = False
     specular_model: str = "phong"
+    hemispheres: int = 0
 
     def __post_init__(self) -> None:
         if self.shading not in SHADINGS:
@@ -222,7 +226,7 @@ def key_of(plan: LightPlan, shading: str, loop: str = DEFAULT_LOOP, vtk_material
         shading=shading,
         lights=tuple(t.kind for t in plan.lit),
         # VTK's ambientColor also carries what VTK mixes into it (surface edges), whatever ka is
-        ambient=any(plan.La) if vtk_material else any(plan.kaLa),
+        ambient=bool(plan.hemisphere) or (any(plan.La) if vtk_material else any(plan.kaLa)),
         diffuse=plan.any_diffuse,
         specular=specular,
         loop=loop,
@@ -234,6 +238,7 @@ def key_of(plan: LightPlan, shading: str, loop: str = DEFAULT_LOOP, vtk_material
         precise_specular=specular and _precise_specular(plan.ns, vtk_material),
         # the lobe is structure only where there is a specular term
         specular_model=plan.specular_model if specular else "phong",
+        hemispheres=len(plan.hemisphere),
     )
 
 
@@ -267,7 +272,7 @@ def light_groups(key: VariantKey) -> dict[str, list[int]]:
 #: when a variant is assembled; every other ``#if`` (VTK's markers) is left to the GLSL compiler.
 DEFINE_NAMES = ("LM_SHADING_VTK", "LM_SHADING_PHONG", "LM_SHADING_GOURAUD", "LM_SHADING_FLAT", "LM_LIT",
                 "LM_AMBIENT", "LM_DIFFUSE", "LM_SPECULAR", "LM_SPECULAR_PRECISE", "LM_BLINN", "LM_LOOP", "LM_SHARED_COLOUR", "LM_LINEAR",
-                "LM_VTK_MATERIAL", "LM_N_DIR", "LM_N_PT", "LM_N_FO", "LM_SH_DIR", "LM_SH_PT", "LM_SH_FO")
+                "LM_VTK_MATERIAL", "LM_HEMI", "LM_N_DIR", "LM_N_PT", "LM_N_FO", "LM_N_HEMI", "LM_SH_DIR", "LM_SH_PT", "LM_SH_FO")
 
 
 def defines(key: VariantKey) -> dict[str, int | str]:
@@ -287,6 +292,7 @@ def defines(key: VariantKey) -> dict[str, int | str]:
     ``LM_VTK_MATERIAL``       ka, kd, ks, ns are VTK's per-fragment colours
     ``LM_N_DIR|PT|FO``        lights per uniform array (:data:`LAYOUT`): directional, point with
                               constant attenuation, point or spot with fall-off (0 when unlit)
+    ``LM_HEMI``, ``LM_N_HEMI``  hemisphere lights, and how many (``lm_hemi``); absent without
     ``LM_SH_DIR|PT|FO``       per light of that array, VTK's shadow factor
                               (``LM_SHADOW_FACTOR(factor<j>)``) or ``1.0``; absent without shadows
     ========================  ==================================================================
@@ -318,11 +324,14 @@ def defines(key: VariantKey) -> dict[str, int | str]:
         "LM_SHARED_COLOUR": lit and key.specular and key.shared_colour,
         "LM_LINEAR": key.color_space == "linear",
         "LM_VTK_MATERIAL": key.vtk_material,
+        "LM_HEMI": key.hemispheres > 0,
     }
     out: dict[str, int | str] = {name: 1 for name, on in flags.items() if on}
     groups = light_groups(key)
     for group, idx in groups.items():
         out[f"LM_N_{group.upper()}"] = len(idx) if lit else 0
+    if key.hemispheres:
+        out["LM_N_HEMI"] = key.hemispheres
     for group, idx in groups.items():
         if any(_shadowed(key, i) for i in idx):
             out[f"LM_SH_{group.upper()}"] = ", ".join(

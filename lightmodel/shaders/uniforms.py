@@ -69,10 +69,14 @@ UNIFORMS = (
     Uniform("lm_kd", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_DIFFUSE)"),
     Uniform("lm_ks", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_SPECULAR)"),
     # V, and the orientation of flat's face normal
-    Uniform("lm_parallel", "int", "light", "defined(LM_LIT) || !defined(LM_SHADING_GOURAUD)", per_render=True),
+    Uniform("lm_parallel", "int", "light", "defined(LM_LIT) || defined(LM_HEMI) || !defined(LM_SHADING_GOURAUD)",
+            per_render=True),
     Uniform("lm_dir", "mat4[]", "light", "LM_N_DIR > 0"),  # the light arrays: LAYOUT
     Uniform("lm_pt", "mat4[]", "light", "LM_N_PT > 0"),
     Uniform("lm_fo", "mat4[]", "light", "LM_N_FO > 0"),
+    # hemisphere lights: m[0].xyz unit(up) in view coordinates (per render), m[1].rgb sky·i, m[2].rgb ground·i
+    Uniform("lm_hemi", "mat4[]", "light", "defined(LM_HEMI)"),
+    Uniform("lm_ka", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_HEMI)"),
     Uniform("lm_ns", "float", "light", "defined(LM_SPECULAR) && !defined(LM_VTK_MATERIAL)"),
 )
 
@@ -87,7 +91,8 @@ def declarations(key: VariantKey, defs: Mapping[str, int | str]) -> dict[str, di
         typ = u.type
         if typ == "mat4[]":
             group = u.name[3:]
-            typ = f"mat4[{int(defs[f'LM_N_{group.upper()}']) * LAYOUT[group][1]}]"
+            per = 1 if group == "hemi" else LAYOUT[group][1]
+            typ = f"mat4[{int(defs[f'LM_N_{group.upper()}']) * per}]"
         out[light_stage if u.stage == "light" else u.stage][u.name] = typ
     return out
 
@@ -115,12 +120,13 @@ def plan(material: Material, lights: Light | Sequence[Light], shading: str = "ph
     Returns
     -------
     tuple
-        ``(VariantKey, dict of uniform values, list of lights)``.
+        ``(VariantKey, dict of uniform values, list of lights)``: the lights that contribute
+        diffuse or specular light (``key.lights`` in order), then the hemisphere lights.
     """
     material, lights = check_scene(material, lights, shading, color_space, shadow_index)
     lp = light_plan(material, lights, color_space)
     key = key_of(lp, shading, loop, vtk_material, shadow_index)
-    return key, values_of(lp, key), [t.light for t in lp.lit]
+    return key, values_of(lp, key), [t.light for t in lp.lit] + [t.light for t in lp.hemisphere]
 
 
 def uniform_values(material: Material, lights: Light | Sequence[Light], key: VariantKey) -> Values:
@@ -151,6 +157,7 @@ def values_of(plan: LightPlan, key: VariantKey) -> Values:
         "lm_ks": plan.ks,
         "lm_La": plan.La,
         "lm_kaLa": plan.kaLa,
+        "lm_ka": plan.ka,
         # a positive ns must stay positive in float32 (0 would mean 0^0 = 1)
         "lm_ns": float(ns) if ns == 0 else max(float(ns), float(np.finfo(np.float32).tiny)),
     }
@@ -170,6 +177,11 @@ def values_of(plan: LightPlan, key: VariantKey) -> Values:
                     # (cos(cone angle), exponent): the cut-off compared with cos directly
                     col[0, 3], col[1, 3] = t.spot.cos_cut, float(t.spot.exponent)
         vals[f"lm_{group}"] = m
+    if plan.hemisphere:
+        m = np.zeros((len(plan.hemisphere), 4, 4))
+        for k, h in enumerate(plan.hemisphere):
+            m[k, 1, :3], m[k, 2, :3] = h.sky, h.ground
+        vals["lm_hemi"] = m
     return vals
 
 
