@@ -290,3 +290,77 @@ def test_a_bad_specular_model_names_the_key_the_choices_and_the_value(value, sho
     with pytest.raises(sf.SceneError) as info:
         sf.load_scene(p)
     assert str(info.value) == f"{p}: line 3: [material] specular_model: must be one of phong, blinn, got {shown}"
+
+
+# --------------------------------------------------------------------------- hemisphere lights
+def test_a_hemisphere_light_takes_every_parameter_and_the_colours_other_lights_take(tmp_path):
+    import lightmodel as lm
+
+    scene = sf.load_scene(_scene(tmp_path, """
+        [[lights]]
+        type = "hemisphere"
+        sky = "lightskyblue"
+        ground = [0.3, 0.25, 0.2]
+        up = [0, 1, 0]
+        intensity = 0.75
+        frame = "camera"
+
+        [[lights]]
+        type = "hemisphere"
+        sky = "#ff8800"
+        ground = 0.5
+
+        [[lights]]
+        type = "hemisphere"
+        """))
+    assert scene["lights"] == (
+        lm.HemisphereLight(sky="lightskyblue", ground=(0.3, 0.25, 0.2), up=(0, 1, 0), intensity=0.75, frame="camera"),
+        lm.HemisphereLight(sky=(1.0, 0x88 / 255, 0.0), ground=(0.5, 0.5, 0.5)),
+        lm.HemisphereLight())  # the defaults: a white sky over a black ground, up = +z, in the world
+
+
+@pytest.mark.parametrize("key, value, problem", [
+    ("sky", '"blurple"', "not a colour pyvista knows: 'blurple' (a name such as 'white', a hex string such as "
+                         "'#ff8800', a number in [0, 1] or 3 numbers in [0, 1])"),
+    ("sky", "1.5", "must be a colour value in [0, 1], got 1.5"),
+    ("sky", "nan", "must be finite, got nan"),
+    ("ground", "[0.1, 0.2]", "must be a colour (a name, a hex string, a number in [0, 1] or 3 numbers in [0, 1]), "
+                             "got [0.1, 0.2] (array)"),
+    ("ground", "[0.1, -0.2, 0.3]", "must be each colour channel in [0, 1], got -0.2"),
+    ("ground", "true", "must be a colour (a name, a hex string, a number in [0, 1] or 3 numbers in [0, 1]), "
+                       "got True (boolean)"),
+    ("up", "[0, 0, 0]", "must not be the zero vector, got [0, 0, 0]"),
+    ("up", "[0, nan, 1]", "must be finite, got [0, nan, 1]"),
+    ("up", "[0, inf, 1]", "must be finite, got [0, inf, 1]"),
+    ("up", '"z"', "must be a list of 3 numbers, got 'z'"),
+    ("up", "[0, 1]", "must be a list of 3 numbers, got [0, 1]"),
+    ("intensity", "-1", "must be a number in [0, 1e+06], got -1"),
+    ("intensity", "nan", "must be finite, got nan"),
+    ("intensity", '"bright"', "must be a number, got 'bright' (string)"),
+    ("frame", '"screen"', "must be one of world, camera, got 'screen'"),
+    ("diffuse", "0.5", "unknown key (valid: frame, ground, intensity, sky, up)"),
+    ("temperature", "3000", "unknown key (valid: frame, ground, intensity, sky, up)"),
+])
+def test_a_bad_hemisphere_value_names_the_light_the_key_and_the_value(key, value, problem, tmp_path):
+    p = _scene(tmp_path, f'[[lights]]\ntype = "ambient"\n\n[[lights]]\ntype = "hemisphere"\n{key} = {value}\n')
+    with pytest.raises(sf.SceneError) as info:
+        sf.load_scene(p)
+    assert str(info.value) == f"{p}: line 6: [lights #2] {key}: {problem}"
+
+
+def test_the_light_types_listed_include_hemisphere(tmp_path):
+    p = _scene(tmp_path, '[[lights]]\ntype = "sky"\n')
+    with pytest.raises(sf.SceneError, match=r"\[lights #1\] type: unknown light type 'sky' \(valid: ambient, "
+                                            r"directional, headlight, hemisphere, point, spot\)"):
+        sf.load_scene(p)
+
+
+def test_a_tiny_up_is_a_direction_and_a_huge_one_is_past_the_limit(tmp_path):
+    import lightmodel as lm
+
+    scene = sf.load_scene(_scene(tmp_path, '[[lights]]\ntype = "hemisphere"\nsky = 0.75\nup = [1e-300, 0, 0]\n'))
+    rgb = lm.shade([[0, 0, 0]], [[1, 0, 0]], lm.Material(ambient=1.0, diffuse=0.0), scene["lights"], eye=(5, 0, 0))
+    assert rgb.tolist() == [[0.75, 0.75, 0.75]]  # facing up (+x): the sky
+    p = _scene(tmp_path, '[[lights]]\ntype = "hemisphere"\nup = [1e300, 1e300, 0]\n')
+    with pytest.raises(sf.SceneError, match=r"line 3: \[lights #1\] up: coordinates must be within ±1e\+18"):
+        sf.load_scene(p)

@@ -62,9 +62,15 @@ Top-level keys come first, then tables::
     specular_model = "phong"     # or "blinn": max(N·H, 0)^ns, H = unit(L + V)
 
     [[lights]]                   # absent: pyvista's default light kit
-    type = "point"               # ambient | point | directional | spot | headlight
+    type = "point"               # ambient | point | directional | spot | headlight | hemisphere
     position = [5, 5, 5]         # other keys: the light class's parameters
     temperature = 3200
+
+    [[lights]]                   # lightmodel.HemisphereLight: ka·La(N), La(N) from ground to sky
+    type = "hemisphere"
+    sky = "lightskyblue"         # any colour a light takes
+    ground = [0.3, 0.25, 0.2]
+    up = [0, 0, 1]               # default [0, 0, 1]; also intensity, frame
 
     [camera]                     # all optional
     position = [3, 3, 3]         # default: pyvista's view of the whole mesh

@@ -363,6 +363,7 @@ _KINDS: dict[str, Callable[[Any], object]] = {
     "cone_angle": lambda v: check_number(v, lo=0.0, what="an angle in degrees"),
     "exponent": lambda v: check_number(v, lo=0.0, hi=1e6),
     "frame": lambda v: check_choice(v, ("world", "camera")),
+    "sky": check_colour, "ground": check_colour, "up": lambda v: check_vector(v, nonzero=True),
 }
 
 
@@ -370,7 +371,7 @@ def _light_classes() -> dict[str, type[Light]]:
     import lightmodel as lm
 
     return {"ambient": lm.AmbientLight, "point": lm.PointLight, "directional": lm.DirectionalLight,
-            "spot": lm.SpotLight}
+            "spot": lm.SpotLight, "hemisphere": lm.HemisphereLight}
 
 
 def _load_lights(ctx: _Ctx, lights: list[dict[str, Any]]) -> tuple[Light, ...]:
