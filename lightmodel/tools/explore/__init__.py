@@ -16,9 +16,11 @@ built-in lighting (its closest equivalent: see the notes under the views),
 rendered on the server (lightmodel's shaders run there) with one camera for
 both: drag either view.
 
-Controls: the material's ka, kd, ks (colour and coefficient) and shininess
-(0, or a log scale from 0.1 to 1e6); the lights (type, position or direction,
-La, Ld, Ls, intensity, colour temperature, frame; add and remove); shading
+Controls: the material's ka, kd, ks (colour and coefficient), shininess
+(0, or a log scale from 0.1 to 1e6) and specular model (phong or blinn); the
+lights (type, position or direction, La, Ld, Ls, intensity, colour
+temperature, frame; a hemisphere light's sky and ground colours and up;
+add and remove); shading
 (lightmodel's default, phong, gouraud, flat, auto with its ΔE tolerance),
 backend and colour space. Readouts: the frame time of each view; the
 CIEDE2000 mean/p95/max of the lightmodel view against its per-pixel NumPy

@@ -89,13 +89,15 @@ def _split(rgb: Sequence[float]) -> tuple[float, str]:
 
 def _light_state(light: lm.Light) -> dict[str, Any]:
     d = {"type": {lm.AmbientLight: "ambient", lm.PointLight: "point", lm.DirectionalLight: "directional",
-                  lm.SpotLight: "spot"}[type(light)],
+                  lm.SpotLight: "spot", lm.HemisphereLight: "hemisphere"}[type(light)],
          "intensity": float(light.intensity), "temperature": float(light.temperature or 0.0),
          "La": _hex(light.La), "Ld": _hex(light.Ld), "Ls": _hex(light.Ls), "frame": light.frame}
     pos = getattr(light, "position", (0.0, 0.0, 1.0))
     direction = getattr(light, "direction", (0.0, 0.0, -1.0))
+    up = getattr(light, "up", (0.0, 0.0, 1.0))
     d.update(px=pos[0], py=pos[1], pz=pos[2], dx=direction[0], dy=direction[1], dz=direction[2],
-             cone_angle=float(getattr(light, "cone_angle", 30.0)))
+             cone_angle=float(getattr(light, "cone_angle", 30.0)), ux=up[0], uy=up[1], uz=up[2],
+             sky=_hex(getattr(light, "sky", (0.6, 0.75, 1.0))), ground=_hex(getattr(light, "ground", (0.3, 0.25, 0.2))))
     return d
 
 
@@ -110,6 +112,9 @@ def _light_from_state(d: dict[str, Any]) -> lm.Light:
     if kind == "ambient":
         return lm.AmbientLight(None if temperature else _rgb(d["La"]), float(d["intensity"]),
                                temperature=temperature)
+    if kind == "hemisphere":  # its own colours; no temperature
+        return lm.HemisphereLight(_rgb(d["sky"]), _rgb(d["ground"]), (float(d["ux"]), float(d["uy"]), float(d["uz"])),
+                                  float(d["intensity"]), frame=d["frame"])
     if kind == "point":
         return lm.PointLight(pos, _rgb(d["La"]), frame=d["frame"], **common)
     if kind == "spot":
@@ -421,13 +426,22 @@ def build(scene: ExploreScene, *, server: Any = None,
                         v3.VTextField(v_model_number=(f"l_{k}",), label=k, type="number", density="compact",
                                       hide_details=True)
                 slider("l_cone_angle", "cone", 1, 89, 1, 0, v_if=("l_type === 'spot'",))
-                with html.Div(classes="d-flex align-center"):
+                with html.Div(classes="d-flex", v_if=("l_type === 'hemisphere'",)):
+                    for k in ("ux", "uy", "uz"):
+                        v3.VTextField(v_model_number=(f"l_{k}",), label=f"up {k[1]}", type="number",
+                                      density="compact", hide_details=True, id=f"light-{k}")
+                with html.Div(classes="d-flex align-center", v_if=("l_type === 'hemisphere'",)):
+                    for k in ("sky", "ground"):
+                        html.Span(k, classes="ml-2 mr-1")
+                        html.Input(type="color", v_model=(f"l_{k}",), style="width: 32px; height: 24px",
+                                   id=f"colour-{k}")
+                with html.Div(classes="d-flex align-center", v_if=("l_type !== 'hemisphere'",)):
                     for k in ("La", "Ld", "Ls"):
                         html.Span(k, classes="ml-2 mr-1")
                         html.Input(type="color", v_model=(f"l_{k}",), style="width: 32px; height: 24px")
                 slider("l_intensity", "intensity", 0, 3, 0.01, 2)
                 v3.VTextField(v_model_number=("l_temperature",), label="temperature K (0: colours)", type="number",
-                              density="compact", hide_details=True)
+                              density="compact", hide_details=True, v_if=("l_type !== 'hemisphere'",))
                 v3.VDivider(classes="my-2")
                 html.Div("scene file: {{ save_target }}", classes="text-caption", id="save-target",
                          style="overflow-wrap: anywhere")

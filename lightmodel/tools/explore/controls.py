@@ -29,7 +29,7 @@ from lightmodel.scene import FRAMES
 
 __all__ = ["RULES", "LIGHT_TYPES", "check_value", "Accepted"]
 
-LIGHT_TYPES = ("point", "directional", "spot", "ambient")
+LIGHT_TYPES = ("point", "directional", "spot", "ambient", "hemisphere")
 
 _HEX = re.compile(r"#[0-9a-fA-F]{6}")
 Check = Callable[[Any], Any]
@@ -90,8 +90,8 @@ RULES: dict[str, Check] = {
     "tolerance": _number(0.1, 10.0),
     "l_type": _choice(LIGHT_TYPES),
     "l_frame": _choice(FRAMES),
-    **{f"l_{k}": _number(-1e6, 1e6) for k in ("px", "py", "pz", "dx", "dy", "dz")},
-    **{f"l_{k}": _colour for k in ("La", "Ld", "Ls")},
+    **{f"l_{k}": _number(-1e6, 1e6) for k in ("px", "py", "pz", "dx", "dy", "dz", "ux", "uy", "uz")},
+    **{f"l_{k}": _colour for k in ("La", "Ld", "Ls", "sky", "ground")},
     "l_intensity": _number(0.0, 3.0),
     "l_temperature": _temperature,
     "l_cone_angle": _number(1.0, 89.0),

@@ -34,7 +34,7 @@ APPLY_DEFAULTS: dict[str, Any] = {name: p.default for name, p in inspect.signatu
                                   if p.default is not inspect.Parameter.empty}
 
 _LIGHT_TYPES = {"ambient": lm.AmbientLight, "point": lm.PointLight, "directional": lm.DirectionalLight,
-                "spot": lm.SpotLight}
+                "spot": lm.SpotLight, "hemisphere": lm.HemisphereLight}
 
 
 @dataclasses.dataclass

@@ -150,7 +150,9 @@ class ExploreSession:
         set_vtk_property(self.vtk_actor.GetProperty(), prop)
         renderer = self.vtk_plotter.renderer
         renderer.RemoveAllLights()
-        lit_lights = [light for light in self.lights if not isinstance(light, lm.AmbientLight)]
+        # the lights vtk_equivalent gives a VTK light, in order (ambient and hemisphere lights are folded into
+        # the property's ambient colour)
+        lit_lights = [light for light in self.lights if isinstance(light, (lm.PointLight, lm.DirectionalLight))]
         for spec, light in zip(vtk_lights, lit_lights, strict=False):
             vl = pv.Light(position=spec["position"], focal_point=spec["focal_point"], color=spec["color"],
                           intensity=spec["intensity"], positional=spec["kind"] == "positional",

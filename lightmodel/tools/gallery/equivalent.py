@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ...scene import AmbientLight, DirectionalLight, Material, PointLight, as_lights
+from ...scene import AmbientLight, DirectionalLight, HemisphereLight, Material, PointLight, as_lights
 from .views import View
 
 __all__ = ["vtk_equivalent", "set_vtk_property", "describe_vtk", "describe_views", "add_vtk_lights", "vtk_relation"]
@@ -57,7 +57,8 @@ def vtk_equivalent(material: Material, lights: Any, *,
     VTK adds ``Ambient × AmbientColor`` once and lights each light with one
     colour (its ``DiffuseColor × Intensity``, for diffuse and specular alike).
     So every light's ``La·intensity`` is summed into the property's ambient
-    colour (``ka·ΣLa``), each light's colour is its ``Ld``, and the specular
+    colour (``ka·ΣLa``; a hemisphere light's mean over directions,
+    ``intensity·(sky + ground)/2``, noted as not expressed), each light's colour is its ``Ld``, and the specular
     power is ``min(ns, 128)``; VTK's lobe is Phong's (a Blinn material is
     noted as not expressed). With scalar colours shown, VTK replaces the
     property's ambient and diffuse *colours* by the mapped colour, keeping the
@@ -81,6 +82,11 @@ def vtk_equivalent(material: Material, lights: Any, *,
     la_sum = np.zeros(3)
     for light in lights:
         la_sum += light.intensity * np.asarray(light.La)
+        if isinstance(light, HemisphereLight):  # its mean over all directions, as a constant
+            la_sum += light.intensity * (np.asarray(light.sky) + np.asarray(light.ground)) / 2
+            if light.sky != light.ground and np.any(ka > 0):
+                notes.append("VTK has no hemisphere light: its mean, intensity·(sky + ground)/2, is added "
+                             "as a constant ambient colour")
     amb = ka * la_sum
     if np.any(amb > 1):
         notes.append(f"ka·ΣLa = {_fmt(amb)} exceeds 1; vtkProperty clamps colours to [0, 1]")

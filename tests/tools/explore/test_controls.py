@@ -18,9 +18,9 @@ GOOD = {
     "ka": [0, 0.0, 1, 0.37], "kd": [1.0], "ks": [0.5], "ka_color": ["#000000", "#FFaa00"], "kd_color": ["#ffffff"],
     "ks_color": ["#123456"], "shininess_zero": [True, False], "shininess_log": [-1, 6, 2.5],
     "specular_model": list(SPECULAR_MODELS), "shading": list(SHADINGS), "backend": list(BACKENDS), "color_space": list(COLOR_SPACES),
-    "tolerance": [0.1, 10], "l_type": ["point", "directional", "spot", "ambient"], "l_frame": ["world", "camera"],
-    **{f"l_{k}": [-1e6, 0, 3.5, 1e6] for k in ("px", "py", "pz", "dx", "dy", "dz")},
-    "l_La": ["#010203"], "l_Ld": ["#ffffff"], "l_Ls": ["#000000"], "l_intensity": [0, 3],
+    "tolerance": [0.1, 10], "l_type": ["point", "directional", "spot", "ambient", "hemisphere"], "l_frame": ["world", "camera"],
+    **{f"l_{k}": [-1e6, 0, 3.5, 1e6] for k in ("px", "py", "pz", "dx", "dy", "dz", "ux", "uy", "uz")},
+    "l_La": ["#010203"], "l_Ld": ["#ffffff"], "l_Ls": ["#000000"], "l_sky": ["#87CEFA"], "l_ground": ["#332211"], "l_intensity": [0, 3],
     "l_temperature": [0, 1667, 6500, 25000], "l_cone_angle": [1, 89],
 }
 
@@ -52,7 +52,8 @@ def test_hostile_values_fail_naming_the_key(key):
 @pytest.mark.parametrize("key, value", [
     ("ka", -0.01), ("kd", 1.01), ("shininess_log", 6.5), ("tolerance", 0.0), ("l_intensity", 3.5),
     ("l_temperature", 1000), ("l_temperature", 30000), ("l_cone_angle", 90), ("l_px", 1.5e6),
-    ("shading", "PHONG"), ("backend", "opengl"), ("l_type", "area"), ("specular_model", "Blinn"),
+    ("shading", "PHONG"), ("backend", "opengl"), ("l_type", "area"), ("specular_model", "Blinn"), ("l_uz", -1.5e6),
+    ("l_sky", "skyblue"), ("l_ground", "#3322"), ("l_type", "Hemisphere"),
     ("specular_model", "cook-torrance"),
 ])
 def test_out_of_range(key, value):

@@ -75,6 +75,8 @@ def session(coarse):
     lm.SpotLight((1, 2, 3), (-1, -2, -3), cone_angle=20.0, exponent=3.0, temperature=2900, frame="camera"),
     lm.DirectionalLight((0.1, -0.2, -1.0), diffuse=(0.3, 0.2, 0.1), specular=1 / 3),
     lm.AmbientLight((0.1, 0.2, 0.3), 0.5),
+    lm.HemisphereLight((0.1, 0.2, 0.3), 1 / 3, up=(0.1, -2.0, 5.0), intensity=0.7, frame="camera"),
+    lm.HemisphereLight(),
 ])
 def test_lights_round_trip_through_scene_files(tmp_path, light):
     s = scene_from_argument(example="cube")
@@ -83,7 +85,9 @@ def test_lights_round_trip_through_scene_files(tmp_path, light):
     path.write_text(scene_to_toml(s))
     loaded = load_scene(path)
     assert loaded["lights"] == (light,) and loaded["material"] == s.material  # exact, not approximate
-    assert light_to_table(light)["type"] in ("point", "spot", "directional", "ambient")
+    assert light_to_table(light)["type"] == {lm.PointLight: "point", lm.SpotLight: "spot",
+                                             lm.DirectionalLight: "directional", lm.AmbientLight: "ambient",
+                                             lm.HemisphereLight: "hemisphere"}[type(light)]
 
 
 @pytest.mark.parametrize("model", ["phong", "blinn"])
@@ -214,6 +218,20 @@ def test_page_controls_drive_the_session(coarse):
         with state:
             state.l_type, state.l_dx, state.l_dy, state.l_dz, state.l_temperature = "spot", -1.0, -1.0, -1.0, 3000
         assert session.scene.lights[-1] == lm.SpotLight((3, 3, 3), (-1, -1, -1), temperature=3000)
+        with state:
+            state.l_type, state.l_sky, state.l_ground, state.l_intensity = "hemisphere", "#3366ff", "#402000", 0.5
+            state.l_ux, state.l_uy, state.l_uz = 0.0, 1.0, 0.0
+        hemisphere = lm.HemisphereLight((0x33 / 255, 0x66 / 255, 1.0), (0x40 / 255, 0x20 / 255, 0.0), up=(0, 1, 0),
+                                        intensity=0.5)
+        assert session.scene.lights[-1] == hemisphere  # the colours, up and intensity: no temperature
+        assert lm.lighting_of(session.lm_actor).lights[-1] == hemisphere  # what the view draws
+        with state:
+            state.l_uy = 0.0  # up = (0, 0, 0): refused by HemisphereLight, put back
+        assert session.scene.lights[-1] == hemisphere and state.l_uy == 1.0
+        assert state.readout_error.startswith(f"ignored: light {n + 1}: ") and "up" in state.readout_error
+        ctrl.save_scene()
+        assert load_scene(target.path)["lights"][-1] == hemisphere
+        target.path.unlink()
         with state:
             ctrl.remove_light()
         assert len(session.scene.lights) == n

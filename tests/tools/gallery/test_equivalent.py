@@ -25,6 +25,22 @@ def test_vtk_equivalent_folds_ambient_and_names_what_vtk_cannot_do():
     assert g.vtk_equivalent(matte, [lm.DirectionalLight((0, 0, -1))])[2] == []
 
 
+def test_a_hemisphere_light_becomes_its_mean_ambient_colour_and_a_note():
+    import lightmodel as lm
+
+    m = lm.Material(ambient=(0.5, 1.0, 0.25), diffuse=0.5)
+    sky, ground = (0.2, 0.6, 1.0), (0.4, 0.2, 0.0)
+    lights = [lm.HemisphereLight(sky, ground, up=(0, 1, 0), intensity=0.5), lm.AmbientLight(0.1),
+              lm.DirectionalLight((0, 0, -1))]
+    prop, vl, notes = g.vtk_equivalent(m, lights)
+    # ka·(0.5·(sky + ground)/2 + 0.1), by hand: (0.5·0.25, 1.0·0.3, 0.25·0.35)
+    assert prop["ambient_color"] == pytest.approx((0.125, 0.3, 0.0875))
+    assert [v["kind"] for v in vl] == ["directional"]  # no VTK light for it
+    assert len(notes) == 1 and "no hemisphere light" in notes[0]
+    even = [lm.HemisphereLight(0.3, 0.3), lm.DirectionalLight((0, 0, -1))]  # sky = ground: a constant, exactly
+    assert g.vtk_equivalent(m, even)[2] == []
+
+
 def test_vtk_relation_names_vtk_gouraud_as_per_fragment():
     import lightmodel as lm
 
