@@ -163,6 +163,17 @@ def test_vtk_view_follows_the_material(session):
     assert session.vtk_plotter.renderer.camera is session.lm_plotter.renderer.camera
 
 
+def test_vtk_view_of_a_hemisphere_light_is_its_mean_as_ambient(session):
+    session.update(material=lm.Material(ambient=0.5, diffuse=0.5),
+                   lights=[lm.HemisphereLight((0.2, 0.6, 1.0), (0.4, 0.2, 0.0)), lm.PointLight((1, 2, 3))])
+    assert session.error is None
+    vtk_lights = list(session.vtk_plotter.renderer.lights)
+    assert [tuple(v.position) for v in vtk_lights] == [(1.0, 2.0, 3.0)]  # the point light only
+    ambient = session.vtk_actor.GetProperty().GetAmbientColor()
+    assert tuple(ambient) == pytest.approx((0.15, 0.2, 0.25))  # ka·(sky + ground)/2, by hand
+    assert any("no hemisphere light" in note for note in session.vtk_notes)
+
+
 @pytest.mark.parametrize("args, message", [
     (["--example", "teapot"], "unknown example 'teapot'"),
     (["nonexistent.ply"], "no such mesh file"),
