@@ -9,7 +9,7 @@ the mapper's ``viewSpecificProperties.OpenGL.ShaderReplacements``
 before and after its own code, as VTK does), and the synchroniser sets that
 property from the serialised state. This module writes lightmodel's model
 there, as GLSL ES 3.00 from the same templates (``lightmodel/glsl``), so the
-browser evaluates it per fragment at every frame.
+browser evaluates it per fragment (per vertex for Gouraud) at every frame.
 
 Defines
 -------
@@ -37,15 +37,27 @@ mesh's own (shifted and scaled, :func:`shift_scale`) model coordinates, to view
 coordinates at every frame. Camera-frame directional lights are constants in
 view coordinates.
 
+Where the model is evaluated
+----------------------------
+``"phong"`` and ``"vtk"``: per fragment at vtk.js's ``//VTK::Light::Impl``, on
+its normal. ``"flat"``: the same, on the face normal from the derivatives of
+vtk.js's view position (``glsl/flat_fs.glsl``, as on the desktop).
+``"gouraud"``: per vertex at the vertex stage's ``//VTK::Light::Impl`` (after
+vtk.js's normal and position; WebGL2 has no geometry shader, and none is
+needed), where vtk.js uploads point normals (its line ``normalVCVSOutput =
+normalMatrix * normalMC;`` marks it); the four per-side sums travel to the
+fragment stage as ``out``/``in`` variables and are combined with the colour
+there, as on the desktop.
+
 What the vtk.js target carries, and what stays baked
 ----------------------------------------------------
-Carried: the shader backend's per-fragment modes (``"phong"`` and the drop-in
-``"vtk"``), point and directional world lights, spot lights, camera-frame
-directional lights, separate light colours, the material as given or the
-actor's property (with scalars), mirrored actors, in the sRGB colour space.
-Baked, with the reason in the one warning (:func:`why_baked`): ``"gouraud"``
-and ``"flat"`` shading, ``color_space="linear"``, camera-frame point and spot
-lights (their position scales with the camera's distance, which vtk.js does
+Carried: every shading mode of the shader backend (``"phong"``, ``"gouraud"``,
+``"flat"`` and the drop-in ``"vtk"``), point and directional world lights, spot
+lights, camera-frame directional lights, separate light colours, the material
+as given or the actor's property (with scalars), mirrored actors, in the sRGB
+colour space.
+Baked, with the reason in the one warning (:func:`why_baked`):
+``color_space="linear"``, camera-frame point and spot lights (their position scales with the camera's distance, which vtk.js does
 not pass to shaders), shadows, edges, backface properties, textures under a
 given material, impostor spheres and tubes, composite mappers, singular actor
 matrices, the NumPy backend and kinds lightmodel leaves to VTK. A browser
@@ -65,7 +77,7 @@ import numpy as np
 __all__ = ["why_baked", "replacements", "shift_scale", "serializing", "VTKJS_SHADINGS"]
 
 #: The shading modes the vtk.js target draws live.
-VTKJS_SHADINGS = ("vtk", "phong")
+VTKJS_SHADINGS = ("vtk", "phong", "gouraud", "flat")
 
 #: The light loop style in vtk.js pages. Measured in headless Chromium (SwiftShader, 400x400, four
 #: Phong actors with 3 lights each, 7 interleaved rounds of 5 frames, same run as vtk.js's own
@@ -75,6 +87,10 @@ LOOP = "unrolled"
 
 #: vtk.js's unlit colour line (no light on, lighting off): its lighting code is skipped there.
 _UNLIT = "gl_FragData[0] = vec4(ambientColor * ambient + diffuseColor * diffuse, opacity);"
+#: vtk.js's vertex-stage normal (a lit program of a mesh with point normals): Gouraud lights there.
+_VS_NORMALS = "normalVCVSOutput = normalMatrix * normalMC;"
+#: vtk.js's view position in the fragment stage (a lit program): flat's derivatives read it.
+_VERTEX_VC = "vec4 vertexVC = vertexVCVSOutput;"
 
 
 def _glsl_float(x: float) -> str:
@@ -175,7 +191,7 @@ def why_baked(actor: Any, lit: Any) -> str | None:
     impl = lit.implementation
     key = impl.key
     if key.shading not in VTKJS_SHADINGS:
-        return f"shading={key.shading!r} (vtk.js pages draw 'phong' and the default 'vtk' live)"
+        return f"shading={key.shading!r} (vtk.js pages draw {', '.join(map(repr, VTKJS_SHADINGS))} live)"
     if impl.color_space != "srgb":
         return "color_space='linear'"
     passes = getattr(lit.renderer, "_render_passes", None)
@@ -319,12 +335,22 @@ def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
         "scalar_colour": scalar_colour,
     }
     parts: list[tuple[str, str, str, bool]] = [
-        ("Fragment", "//VTK::PositionVC::Dec", render_template("vtkjs_dec_fs", key, subs), True),
-        ("Fragment", "//VTK::Light::Impl", render_template("vtkjs_phong_fs", key, subs), False),
-        ("Fragment", _UNLIT, f"{_UNLIT}\n#define LM_UNLIT 1", False),
-    ]
+        ("Fragment", "//VTK::PositionVC::Dec", render_template("vtkjs_dec_fs", key, subs), True)]
     if mirror:
-        parts.insert(1, ("Fragment", "//VTK::Normal::Dec", render_template("vtkjs_mirror_fs", key, subs), True))
+        parts.append(("Fragment", "//VTK::Normal::Dec", render_template("vtkjs_mirror_fs", key, subs), True))
+    if key.shading == "gouraud":  # per vertex in vtk.js's vertex stage (WebGL2 has no geometry shader)
+        parts += [
+            ("Vertex", "//VTK::Light::Dec", render_template("vtkjs_dec_vs", key, subs), True),
+            ("Vertex", "//VTK::Light::Impl", render_template("vtkjs_gouraud_vs", key, subs), True),
+            ("Vertex", _VS_NORMALS, f"{_VS_NORMALS}\n#define LM_VS_NORMALS 1", False),
+            ("Fragment", "//VTK::Light::Impl", render_template("vtkjs_gouraud_fs", key, subs), False)]
+    else:
+        if key.shading == "flat":  # the face normal from derivatives of vtk.js's view position
+            parts += [("Fragment", "//VTK::UniformFlow::Impl", render_template("flat_fs", key, subs), True),
+                      ("Fragment", _VERTEX_VC, f"#if __VERSION__ >= 300\n#define LM_VERTEX_VC 1\n#endif\n{_VERTEX_VC}",
+                       False)]
+        parts.append(("Fragment", "//VTK::Light::Impl", render_template("vtkjs_phong_fs", key, subs), False))
+    parts.append(("Fragment", _UNLIT, f"{_UNLIT}\n#define LM_UNLIT 1", False))
     out = []
     for stage, tag, code, first in parts:
         code = code.rstrip("\n")

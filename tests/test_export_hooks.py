@@ -108,8 +108,8 @@ def test_uninstalling_under_another_plugin_makes_lightmodel_a_pass_through(plott
 
 def test_the_export_warning_names_the_users_line(plotter, tmp_path):
     """Raised inside pyvista (glTF) and inside trame (vtk.js), the warning points at this file
-    (Gouraud: what vtk.js pages cannot draw live, so both exports bake and warn)."""
-    lm.apply(plotter.add_mesh(pv.Sphere(theta_resolution=8, phi_resolution=8)), shading="gouraud")
+    (color_space="linear": what vtk.js pages cannot draw live, so both exports bake and warn)."""
+    lm.apply(plotter.add_mesh(pv.Sphere(theta_resolution=8, phi_resolution=8)), color_space="linear")
     export._WARNED.clear()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

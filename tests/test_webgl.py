@@ -71,13 +71,26 @@ def _placed(code, mcvc):
     return out
 
 
+#: Where each shading's lights are summed in vtk.js: (stage, tag) of the replacement
+LIGHT_STAGE = {"phong": ("Fragment", "//VTK::Light::Impl"), "flat": ("Fragment", "//VTK::Light::Impl"),
+               "gouraud": ("Vertex", "//VTK::Light::Impl")}
+
+
+def _code(actor, stage, tag):
+    (code,) = [r["replacementValue"] for r in webgl.replacements(actor, lm.lighting_of(actor))
+               if r["shaderType"] == stage and r["originalValue"] == tag]
+    return code
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud"])
 @pytest.mark.parametrize("big", [False, True])
-def test_world_lights_reach_view_coordinates_through_vtkjs_matrices(plotter, big):
+def test_world_lights_reach_view_coordinates_through_vtkjs_matrices(plotter, big, shading):
     """A mesh vtk.js shifts and scales (big) on a turned, scaled, mirrored actor: the constants times
     the MCVCMatrix vtk.js passes (view · model · shift-scale⁻¹) give the light vectors lightmodel's
-    desktop shader gets (view · world light)."""
+    desktop shader gets (view · world light), in the stage that sums the lights (Gouraud: the vertex
+    stage)."""
     mesh = pv.Sphere(radius=60.0 if big else 1.0, center=(300.0, 0, 0) if big else (0, 0, 0))
-    actor = _scene(plotter, mesh)
+    actor = _scene(plotter, mesh, shading=shading)
     actor.scale = (-1.5, 1.0, 2.0)
     actor.orientation = (10, 20, 30)
     actor.position = (1, 2, 3)
@@ -85,8 +98,7 @@ def test_world_lights_reach_view_coordinates_through_vtkjs_matrices(plotter, big
     plotter.render()
     ss = webgl.shift_scale(mesh.points)
     assert (ss != np.eye(4)).any() == big
-    (code,) = [r["replacementValue"] for r in webgl.replacements(actor, lm.lighting_of(actor))
-               if r["originalValue"] == "//VTK::Light::Impl"]
+    code = _code(actor, *LIGHT_STAGE[shading])
     view = vtk_to_numpy_matrix(plotter.camera.GetViewTransformMatrix())
     model = vtk_to_numpy_matrix(actor.GetMatrix())
     placed = _placed(code, view @ model @ np.linalg.inv(ss))
@@ -101,19 +113,61 @@ def test_world_lights_reach_view_coordinates_through_vtkjs_matrices(plotter, big
     np.testing.assert_array_equal(headlight[:3], [0, 0, 1])
 
 
-def test_code_is_guarded_for_webgl2_and_safe_for_vtkjs(plotter):
-    actor = _scene(plotter)
+#: What each shading adds to vtk.js's shaders, in the order the replacements apply
+TAGS = {
+    "phong": [("Fragment", "//VTK::PositionVC::Dec"), ("Fragment", "//VTK::Light::Impl"), ("Fragment", webgl._UNLIT)],
+    "flat": [("Fragment", "//VTK::PositionVC::Dec"), ("Fragment", "//VTK::UniformFlow::Impl"),
+             ("Fragment", webgl._VERTEX_VC), ("Fragment", "//VTK::Light::Impl"), ("Fragment", webgl._UNLIT)],
+    "gouraud": [("Fragment", "//VTK::PositionVC::Dec"), ("Vertex", "//VTK::Light::Dec"), ("Vertex", "//VTK::Light::Impl"),
+                ("Vertex", webgl._VS_NORMALS), ("Fragment", "//VTK::Light::Impl"), ("Fragment", webgl._UNLIT)],
+}
+
+
+@pytest.mark.parametrize("shading", sorted(TAGS))
+def test_code_is_guarded_for_webgl2_and_safe_for_vtkjs(plotter, shading):
+    actor = _scene(plotter, shading=shading)
     reps = webgl.replacements(actor, lm.lighting_of(actor))
-    assert [r["originalValue"] for r in reps] == ["//VTK::PositionVC::Dec", "//VTK::Light::Impl",
-                                                  webgl._UNLIT]
+    assert [(r["shaderType"], r["originalValue"]) for r in reps] == TAGS[shading]
     for r in reps:
-        assert r["replaceAll"] is False and r["shaderType"] == "Fragment"
+        assert r["replaceAll"] is False
         code = r["replacementValue"]
         # vtk.js's String.replace expands '$', and its WebGL2 rewrite replaces the word 'varying'
         assert "$" not in code and "varying" not in code
         assert code.count(r["originalValue"]) == 1  # the tag stays for what comes after
-    assert "#if __VERSION__ >= 300" in reps[0]["replacementValue"]
-    assert "#if __VERSION__ >= 300" in reps[1]["replacementValue"]
+        if r["originalValue"].startswith("//VTK::") or "LM_VERTEX_VC" in code:  # code: WebGL2 only
+            # (flat's derivatives are under LM_VERTEX_VC, which only WebGL2 defines: the marker)
+            assert "#if __VERSION__ >= 300" in code or code.startswith("#ifdef LM_VERTEX_VC\n"), code
+        if r["originalValue"] == webgl._VERTEX_VC:
+            assert code.startswith("#if __VERSION__ >= 300\n#define LM_VERTEX_VC 1\n#endif\n")
+
+
+def _declared(code, word):
+    return set(re.findall(rf"^{word} vec3 (\w+);$", code, re.MULTILINE))
+
+
+def test_gouraud_passes_both_sides_sums_from_the_vertex_stage(plotter):
+    """Gouraud in vtk.js: lit per vertex where vtk.js uploads point normals (its normal line marks
+    it), the four sums written by the vertex stage and read by the fragment stage, picked per side
+    there."""
+    actor = _scene(plotter, shading="gouraud")
+    outs = _declared(_code(actor, "Vertex", "//VTK::Light::Dec"), "out")
+    ins = _declared(_code(actor, "Fragment", "//VTK::PositionVC::Dec"), "in")
+    assert outs == ins == {"lm_DfVSOutput", "lm_DbVSOutput", "lm_SfVSOutput", "lm_SbVSOutput"}
+    vs = _code(actor, "Vertex", "//VTK::Light::Impl")
+    assert vs.index("#ifdef LM_VS_NORMALS") < vs.index("vec3 N = lm_normalize(normalVCVSOutput);")
+    assert all(f"{name} = " in vs for name in outs)  # written whether lit or not
+    assert "#define LM_VS_NORMALS 1" in _code(actor, "Vertex", webgl._VS_NORMALS)
+    fs = _code(actor, "Fragment", "//VTK::Light::Impl")
+    assert "gl_FrontFacing ? lm_DfVSOutput : lm_DbVSOutput" in fs and "lm_specular" not in fs
+
+
+def test_flat_takes_the_face_normal_from_derivatives(plotter):
+    actor = _scene(plotter, shading="flat")
+    assert "dFdx(vertexVC.xyz)" in _code(actor, "Fragment", "//VTK::UniformFlow::Impl")
+    assert "#define LM_VERTEX_VC 1" in _code(actor, "Fragment", webgl._VERTEX_VC)
+    assert "cross(lm_dPdx, lm_dPdy)" in _code(actor, "Fragment", "//VTK::Light::Impl")
+    phong = _code(_scene(plotter, shading="phong"), "Fragment", "//VTK::Light::Impl")
+    assert "lm_dPdx" not in phong
 
 
 def test_mirrored_actor_flips_front_facing(plotter):
@@ -125,9 +179,8 @@ def test_mirrored_actor_flips_front_facing(plotter):
 
 
 @pytest.mark.parametrize("setup, reason", [
-    (dict(shading="gouraud"), "shading='gouraud'"),
-    (dict(shading="flat"), "shading='flat'"),
     (dict(shading="gouraud", backend="numpy"), "the NumPy backend"),
+    (dict(shading="gouraud", color_space="linear"), "color_space='linear'"),
     (dict(color_space="linear"), "color_space='linear'"),
     (dict(lights=(lm.PointLight((0, 0, 1), frame="camera"),)), "a camera-frame point or spot light"),
 ])
@@ -162,7 +215,7 @@ def test_serialiser_sends_replacements_once_and_again_when_they_change(plotter):
         lm.apply(actor, lm.Material(diffuse="tab:blue", specular=0.6, shininess=30), LIGHTS, shading="phong")
         again = serializer(actor, actor.GetMapper(), mid, update, 1)["properties"]["viewSpecificProperties"]
         assert json.dumps(again) != code
-        lm.apply(actor, MATERIAL, LIGHTS, shading="gouraud")  # not carried: baked from now on
+        lm.apply(actor, MATERIAL, LIGHTS, shading="gouraud", color_space="linear")  # baked from now on
         assert serializer(actor, actor.GetMapper(), mid, update, 1)["properties"]["viewSpecificProperties"] == {}
         assert "viewSpecificProperties" not in serializer(actor, actor.GetMapper(), mid, update, 1)["properties"]
     finally:
@@ -211,8 +264,13 @@ def test_export_carries_live_shaders_and_baked_context_still_bakes(plotter):
             (baked,) = _mappers(_exported(plotter))
         assert baked["properties"]["colorByArrayName"] == export.BAKED_ARRAY
         assert not baked["properties"].get("viewSpecificProperties")
-        lm.apply(actor, MATERIAL, LIGHTS, shading="gouraud")
+        lm.apply(actor, MATERIAL, LIGHTS, shading="gouraud")  # carried live too
         (gouraud,) = _mappers(_exported(plotter))
-    assert gouraud["properties"]["colorByArrayName"] == export.BAKED_ARRAY
-    (w,) = [w for w in caught if "lightmodel" in str(w.message)]
-    assert "not for shading='gouraud'" in str(w.message)
+        assert gouraud["properties"]["viewSpecificProperties"]["OpenGL"]["ShaderReplacements"]
+        assert not any("lightmodel" in str(w.message) for w in caught)
+        lm.apply(actor, MATERIAL, LIGHTS, shading="gouraud", color_space="linear")  # what vtk.js lacks
+        (linear,) = _mappers(_exported(plotter))
+    assert linear["properties"]["colorByArrayName"] == export.BAKED_ARRAY
+    assert not linear["properties"].get("viewSpecificProperties")
+    (w,) = [w for w in caught if "lightmodel" in str(w.message)]  # the one warning, naming why
+    assert "not for color_space='linear'" in str(w.message)

@@ -5,7 +5,15 @@
   // lightmodel: ${mode} lighting per fragment in view coordinates (eye at the origin), after
   // vtk.js's own code (kept, unused): its normal, position and colours are what is lit.
   vec3 P = vertexVC.xyz;
+#ifdef LM_SHADING_FLAT
+  // flat: the face normal from screen-space derivatives (flat_fs), towards the viewer;
+  // vtk.js's normal where there is no face (lines, points)
+  vec3 N = lm_normalize(cross(lm_dPdx, lm_dPdy));
+  if ((lm_parallel != 0) ? (N.z < 0.0) : (dot(N, P) > 0.0)) { N = -N; }
+  if (dot(N, N) == 0.0) { N = lm_normalize(normalVCVSOutput); }
+#else
   vec3 N = lm_normalize(normalVCVSOutput);  // vtk.js's normal, two-sided
+#endif
   vec3 V = (lm_parallel != 0) ? vec3(0.0, 0.0, 1.0) : lm_normalize(-P);
   vec3 D = vec3(0.0);
   vec3 S = vec3(0.0);

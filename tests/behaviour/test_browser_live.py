@@ -45,9 +45,25 @@ def _plotter():
     return pl
 
 
-def _scene():
-    """Four actors, one per case the vtk.js target carries, in one scene (one page for all)."""
-    pl = _plotter()
+#: The shading groups of the scene, each named by the modes its actors' vtk.js code says it draws
+GROUPS = {"phong": ("phong", "vtk"), "gouraud": ("gouraud",), "flat": ("flat",)}
+#: Shows the actors whose lightmodel code names one of the given modes (the code's own comment,
+#: ``lightmodel: <mode> lighting``), hides the others, and draws
+SHOW_JS = """(modes) => {
+  const rw = window.global.renderWindow;
+  const r = rw.getRenderers().find(x => x.getActors().length > 0);
+  for (const a of r.getActors()) {
+    const vsp = a.getMapper().getViewSpecificProperties() || {};
+    const code = ((vsp.OpenGL || {}).ShaderReplacements || []).map(x => x.replacementValue).join("\\n");
+    a.setVisibility(modes.some(m => code.includes(`lightmodel: ${m} lighting`)));
+  }
+  rw.render();
+  return r.getActors().filter(a => a.getVisibility()).length;
+}"""
+
+
+def _group(pl, shading):
+    """Four actors, one per case the vtk.js target carries, for one shading mode."""
 
     def sphere(scalars=True):
         mesh = pv.Sphere(radius=0.9, theta_resolution=40, phi_resolution=40)
@@ -59,27 +75,42 @@ def _scene():
     # world point and directional lights, a camera light, separate light colours
     a = pl.add_mesh(sphere(scalars=False), smooth_shading=True)
     a.position = (-1.1, 0, 1.1)
-    lm.apply(a, MATERIAL, lights, shading="phong")
-    # plain lm.apply: the drop-in default with pyvista's light kit, scalars through a colour map
+    lm.apply(a, MATERIAL, lights, shading=shading)
+    # the actor's own property with pyvista's light kit (camera lights), scalars through a colour
+    # map: for "phong" the drop-in default (plain lm.apply)
     b = pl.add_mesh(sphere(), scalars="height", cmap="viridis", smooth_shading=True, specular=0.5,
                     show_scalar_bar=False)
     b.position = (1.1, 0, 1.1)
-    lm.apply(b)
+    lm.apply(b) if shading == "phong" else lm.apply(b, shading=shading)
     # a given material times the scalar colour
     c = pl.add_mesh(sphere(), scalars="height", cmap="coolwarm", smooth_shading=True, show_scalar_bar=False)
     c.position = (-1.1, 0, -1.1)
-    lm.apply(c, MATERIAL, lights, shading="phong")
+    lm.apply(c, MATERIAL, lights, shading=shading)
     # a mirrored, turned actor whose mesh vtk.js shifts and scales (its size is far from 1)
     d = pl.add_mesh(pv.ParametricTorus(ringradius=30, crosssectionradius=12), smooth_shading=True)
     d.scale = (-0.02, 0.02, 0.02)
     d.orientation = (60, 0, 20)
     d.position = (1.1, 0, -1.1)
-    lm.apply(d, MATERIAL, lights, shading="phong")
+    lm.apply(d, MATERIAL, lights, shading=shading)
+    return (a, b, c, d)
+
+
+def _scene():
+    """One group of four actors per shading mode, all groups at the same places (one page for
+    all; one group is shown at a time)."""
+    pl = _plotter()
+    groups = {name: _group(pl, name) for name in GROUPS}
     for name in list(pl.scalar_bars.keys()):  # 2D actors, drawn differently by vtk.js
         pl.remove_scalar_bar(title=name, render=False)
     pl.camera_position = [(0, -9, 3), (0, 0, 0), (0, 0, 1)]
     pl.render()
-    return pl, (a, b, c, d)
+    return pl, groups
+
+
+def _show(groups, name):
+    for other, actors in groups.items():
+        for a in actors:
+            a.SetVisibility(other == name)
 
 
 def _desktop_at(pl, cam):
@@ -133,16 +164,22 @@ def _export(pl, path):
 
 
 def test_page_relights_at_every_pose_like_the_desktop(tmp_path):
+    """Phong with the drop-in default, Gouraud (per vertex in vtk.js's vertex stage) and flat
+    (per face), each with world and camera lights, separate light colours, scalars through a
+    colour map and a mirrored actor, at six poses of the page's camera."""
     require_gl()
     import lightmodel_pyvista  # noqa: F401  (the export hooks)
 
-    pl, actors = _scene()
+    pl, groups = _scene()
     try:
-        assert all(lm.lighting_of(a).backend == "shader" for a in actors)
+        assert {lm.lighting_of(a).implementation.key.shading for g in groups.values() for a in g} == {
+            "phong", "vtk", "gouraud", "flat"}
+        assert all(lm.lighting_of(a).backend == "shader" for g in groups.values() for a in g)
         assert not _export(pl, tmp_path / "live.html")  # carried live: nothing baked, no warning
+        _show(groups, "phong")  # the control: the phong group's page, baked
         with pl.lightmodel.baked():
             _export(pl, tmp_path / "baked.html")
-        results = []
+        results, images = [], {}
         with chromium() as browser, serve_directory(tmp_path) as base:
             page = browser.page(*SIZE)
             page.goto(f"{base}/live.html")
@@ -156,33 +193,44 @@ def test_page_relights_at_every_pose_like_the_desktop(tmp_path):
                         page.evaluate(TURN_JS, [a, b])
                     else:
                         _drag_turns(page, f"{base}/live.html", a, b)
-                img = wait_until_drawn(page)
-                cam = page.evaluate(CAMERA_JS)
-                desktop = _desktop_at(pl, cam)
-                stats = delta_e_covered(desktop, img)
-                Image.fromarray(img).save(tmp_path / f"browser_{k}.png")
-                Image.fromarray(desktop).save(tmp_path / f"desktop_{k}.png")
-                results.append((pose, cam["position"], stats))
-            # the control: the baked page at the last pose is far from the desktop
+                for name, modes in GROUPS.items():
+                    assert page.evaluate(SHOW_JS, list(modes)) == 4, name
+                    img = wait_until_drawn(page)
+                    cam = page.evaluate(CAMERA_JS)
+                    _show(groups, name)
+                    desktop = _desktop_at(pl, cam)
+                    stats = delta_e_covered(desktop, img)
+                    Image.fromarray(img).save(tmp_path / f"browser_{name}_{k}.png")
+                    Image.fromarray(desktop).save(tmp_path / f"desktop_{name}_{k}.png")
+                    results.append((name, pose, cam["position"], stats))
+                    images[k, name] = (img, desktop)
+            # the control: the baked page at the second pose is far from the desktop
             page.goto(f"{base}/baked.html")
             wait_until_drawn(page)
             page.evaluate(TURN_JS, [35, 0])
+            _show(groups, "phong")
             baked = delta_e_covered(_desktop_at(pl, page.evaluate(CAMERA_JS)), wait_until_drawn(page))
             blocked = list(browser.blocked)
     finally:
         pl.close()
-    for pose, position, stats in results:
-        print(f"{pose} camera {np.round(position, 3).tolist()}: {stats}")
+    for name, pose, position, stats in results:
+        print(f"{name} {pose} camera {np.round(position, 3).tolist()}: {stats}")
     sizes = {n: (tmp_path / f"{n}.html").stat().st_size for n in ("live", "baked")}
     print(f"baked page, turned 35 degrees: {baked}; page sizes {sizes} ({tmp_path})")
-    positions = np.array([p for _, p, _ in results])
+    positions = np.array([p for name, _, p, _ in results if name == "phong"])
     gaps = np.linalg.norm(positions[:, None] - positions[None], axis=-1) + np.eye(len(positions))
     assert gaps.min() > 0.01 * np.linalg.norm(positions[0])  # six different cameras
-    for pose, _, stats in results:
-        assert stats["pixels"] > 30000, (pose, stats)
-        assert stats["mean"] < 1.0 and stats["p95"] < 3.0, (pose, stats)
+    for name, pose, _, stats in results:
+        assert stats["pixels"] > 30000, (name, pose, stats)
+        assert stats["mean"] < 1.0 and stats["p95"] < 3.0, (name, pose, stats)
     assert baked["mean"] > 2.0  # the comparison sees lighting that does not follow the camera
     assert all(not url.startswith("http://127.0.0.1") for url in blocked)  # only the web was refused
+    # each group's page is its own mode: far closer to its desktop render than to the other modes'
+    # at the same camera (flat and Phong differ by a mean of 0.9 only on these spheres)
+    for (k, name), (img, _) in images.items():
+        own = delta_e_covered(images[k, name][1], img)["mean"]
+        others = {o: delta_e_covered(images[k, o][1], img)["mean"] for o in GROUPS if o != name}
+        assert own < 0.5 * min(others.values()), (name, poses[k], own, others)
 
 
 def _highlight(img):

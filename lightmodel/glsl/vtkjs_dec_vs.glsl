@@ -1,0 +1,22 @@
+//VTK::Light::Dec
+#if __VERSION__ >= 300
+// lightmodel for vtk.js (WebGL2): Gouraud's vertex stage, the variant's values as constants
+${defines}
+${constants}
+#define LM_BOTH_SIDES 1  // per vertex: N.L > 0 lights the front, N.L < 0 the back
+#include <common>
+#ifdef LM_SPECULAR
+#include <specular>
+#endif
+#if LM_N_FO > 0
+#include <falloff>
+#endif
+#ifdef LM_DIFFUSE
+out vec3 lm_DfVSOutput;
+out vec3 lm_DbVSOutput;
+#endif
+#ifdef LM_SPECULAR
+out vec3 lm_SfVSOutput;
+out vec3 lm_SbVSOutput;
+#endif
+#endif
