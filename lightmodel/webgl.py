@@ -40,7 +40,9 @@ view coordinates.
 Where the model is evaluated
 ----------------------------
 ``"phong"`` and ``"vtk"``: per fragment at vtk.js's ``//VTK::Light::Impl``, on
-its normal. ``"flat"``: the same, on the face normal from the derivatives of
+its normal, in place of vtk.js's lighting code, which is compiled out there
+(``glsl/vtkjs_light_fs.glsl``: kept as dead code it cost a whole vtk.js lighting
+pass per fragment) and kept where vtk.js draws unlit or without WebGL2. ``"flat"``: the same, on the face normal from the derivatives of
 vtk.js's view position (``glsl/flat_fs.glsl``, as on the desktop).
 ``"gouraud"``: per vertex at the vertex stage's ``//VTK::Light::Impl`` (after
 vtk.js's normal and position; WebGL2 has no geometry shader, and none is
@@ -85,11 +87,12 @@ VTKJS_SHADINGS = ("vtk", "phong", "gouraud", "flat")
 #: fixed-count loop over local light arrays 2.67x (2.44-4.48).
 LOOP = "unrolled"
 
-#: vtk.js's unlit colour line (no light on, lighting off): its lighting code is skipped there.
-_UNLIT = "gl_FragData[0] = vec4(ambientColor * ambient + diffuseColor * diffuse, opacity);"
+#: Where lightmodel's lighting goes in the fragment stage (glsl/vtkjs_light_fs.glsl).
+_LM_LIGHT = "//LM::Light::Impl"
 #: vtk.js's vertex-stage normal (a lit program of a mesh with point normals): Gouraud lights there.
 _VS_NORMALS = "normalVCVSOutput = normalMatrix * normalMC;"
-#: vtk.js's view position in the fragment stage (a lit program): flat's derivatives read it.
+#: vtk.js's view position in the fragment stage, there in a lit program only (no light on or lighting
+#: off: vtk.js's unlit colour line instead): lightmodel's lighting and flat's derivatives need it.
 _VERTEX_VC = "vec4 vertexVC = vertexVCVSOutput;"
 
 
@@ -338,19 +341,20 @@ def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
         ("Fragment", "//VTK::PositionVC::Dec", render_template("vtkjs_dec_fs", key, subs), True)]
     if mirror:
         parts.append(("Fragment", "//VTK::Normal::Dec", render_template("vtkjs_mirror_fs", key, subs), True))
+    # vtk.js's lighting code compiled out where lightmodel's replaces it (a lit program: its view position)
+    parts.append(("Fragment", "//VTK::Light::Impl", render_template("vtkjs_light_fs", key, subs), True))
+    if key.shading == "flat":  # the face normal from derivatives of vtk.js's view position
+        parts.append(("Fragment", "//VTK::UniformFlow::Impl", render_template("flat_fs", key, subs), True))
+    parts.append(("Fragment", _VERTEX_VC, f"#if __VERSION__ >= 300\n#define LM_VERTEX_VC 1\n#endif\n{_VERTEX_VC}",
+                  False))
     if key.shading == "gouraud":  # per vertex in vtk.js's vertex stage (WebGL2 has no geometry shader)
         parts += [
             ("Vertex", "//VTK::Light::Dec", render_template("vtkjs_dec_vs", key, subs), True),
             ("Vertex", "//VTK::Light::Impl", render_template("vtkjs_gouraud_vs", key, subs), True),
             ("Vertex", _VS_NORMALS, f"{_VS_NORMALS}\n#define LM_VS_NORMALS 1", False),
-            ("Fragment", "//VTK::Light::Impl", render_template("vtkjs_gouraud_fs", key, subs), False)]
+            ("Fragment", _LM_LIGHT, render_template("vtkjs_gouraud_fs", key, subs), False)]
     else:
-        if key.shading == "flat":  # the face normal from derivatives of vtk.js's view position
-            parts += [("Fragment", "//VTK::UniformFlow::Impl", render_template("flat_fs", key, subs), True),
-                      ("Fragment", _VERTEX_VC, f"#if __VERSION__ >= 300\n#define LM_VERTEX_VC 1\n#endif\n{_VERTEX_VC}",
-                       False)]
-        parts.append(("Fragment", "//VTK::Light::Impl", render_template("vtkjs_phong_fs", key, subs), False))
-    parts.append(("Fragment", _UNLIT, f"{_UNLIT}\n#define LM_UNLIT 1", False))
+        parts.append(("Fragment", _LM_LIGHT, render_template("vtkjs_phong_fs", key, subs), False))
     out = []
     for stage, tag, code, first in parts:
         code = code.rstrip("\n")

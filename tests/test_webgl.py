@@ -72,7 +72,7 @@ def _placed(code, mcvc):
 
 
 #: Where each shading's lights are summed in vtk.js: (stage, tag) of the replacement
-LIGHT_STAGE = {"phong": ("Fragment", "//VTK::Light::Impl"), "flat": ("Fragment", "//VTK::Light::Impl"),
+LIGHT_STAGE = {"phong": ("Fragment", webgl._LM_LIGHT), "flat": ("Fragment", webgl._LM_LIGHT),
                "gouraud": ("Vertex", "//VTK::Light::Impl")}
 
 
@@ -114,12 +114,13 @@ def test_world_lights_reach_view_coordinates_through_vtkjs_matrices(plotter, big
 
 
 #: What each shading adds to vtk.js's shaders, in the order the replacements apply
+_FS = [("Fragment", "//VTK::PositionVC::Dec"), ("Fragment", "//VTK::Light::Impl")]
 TAGS = {
-    "phong": [("Fragment", "//VTK::PositionVC::Dec"), ("Fragment", "//VTK::Light::Impl"), ("Fragment", webgl._UNLIT)],
-    "flat": [("Fragment", "//VTK::PositionVC::Dec"), ("Fragment", "//VTK::UniformFlow::Impl"),
-             ("Fragment", webgl._VERTEX_VC), ("Fragment", "//VTK::Light::Impl"), ("Fragment", webgl._UNLIT)],
-    "gouraud": [("Fragment", "//VTK::PositionVC::Dec"), ("Vertex", "//VTK::Light::Dec"), ("Vertex", "//VTK::Light::Impl"),
-                ("Vertex", webgl._VS_NORMALS), ("Fragment", "//VTK::Light::Impl"), ("Fragment", webgl._UNLIT)],
+    "phong": [*_FS, ("Fragment", webgl._VERTEX_VC), ("Fragment", webgl._LM_LIGHT)],
+    "flat": [*_FS, ("Fragment", "//VTK::UniformFlow::Impl"), ("Fragment", webgl._VERTEX_VC),
+             ("Fragment", webgl._LM_LIGHT)],
+    "gouraud": [*_FS, ("Fragment", webgl._VERTEX_VC), ("Vertex", "//VTK::Light::Dec"),
+                ("Vertex", "//VTK::Light::Impl"), ("Vertex", webgl._VS_NORMALS), ("Fragment", webgl._LM_LIGHT)],
 }
 
 
@@ -134,11 +135,17 @@ def test_code_is_guarded_for_webgl2_and_safe_for_vtkjs(plotter, shading):
         # vtk.js's String.replace expands '$', and its WebGL2 rewrite replaces the word 'varying'
         assert "$" not in code and "varying" not in code
         assert code.count(r["originalValue"]) == 1  # the tag stays for what comes after
-        if r["originalValue"].startswith("//VTK::") or "LM_VERTEX_VC" in code:  # code: WebGL2 only
-            # (flat's derivatives are under LM_VERTEX_VC, which only WebGL2 defines: the marker)
-            assert "#if __VERSION__ >= 300" in code or code.startswith("#ifdef LM_VERTEX_VC\n"), code
-        if r["originalValue"] == webgl._VERTEX_VC:
-            assert code.startswith("#if __VERSION__ >= 300\n#define LM_VERTEX_VC 1\n#endif\n")
+        if r["originalValue"] in ("//VTK::PositionVC::Dec", "//VTK::Light::Dec", "//VTK::Light::Impl"):
+            assert "#if __VERSION__ >= 300" in code  # WebGL2 only
+    by_tag = {(r["shaderType"], r["originalValue"]): r["replacementValue"] for r in reps}
+    # lightmodel's lighting replaces vtk.js's only in a lit WebGL2 program (vtk.js's view position
+    # marks it); elsewhere vtk.js's own code is what is compiled
+    switch = by_tag["Fragment", "//VTK::Light::Impl"]
+    assert switch.index("#if __VERSION__ >= 300 && defined(LM_VERTEX_VC)") < switch.index(webgl._LM_LIGHT) < \
+        switch.index("#else") < switch.index("//VTK::Light::Impl") < switch.index("#endif")
+    assert by_tag["Fragment", webgl._VERTEX_VC].startswith("#if __VERSION__ >= 300\n#define LM_VERTEX_VC 1\n#endif\n")
+    if shading == "flat":  # flat's derivatives are under LM_VERTEX_VC too
+        assert by_tag["Fragment", "//VTK::UniformFlow::Impl"].startswith("#ifdef LM_VERTEX_VC\n")
 
 
 def _declared(code, word):
@@ -157,7 +164,7 @@ def test_gouraud_passes_both_sides_sums_from_the_vertex_stage(plotter):
     assert vs.index("#ifdef LM_VS_NORMALS") < vs.index("vec3 N = lm_normalize(normalVCVSOutput);")
     assert all(f"{name} = " in vs for name in outs)  # written whether lit or not
     assert "#define LM_VS_NORMALS 1" in _code(actor, "Vertex", webgl._VS_NORMALS)
-    fs = _code(actor, "Fragment", "//VTK::Light::Impl")
+    fs = _code(actor, "Fragment", webgl._LM_LIGHT)
     assert "gl_FrontFacing ? lm_DfVSOutput : lm_DbVSOutput" in fs and "lm_specular" not in fs
 
 
@@ -165,8 +172,8 @@ def test_flat_takes_the_face_normal_from_derivatives(plotter):
     actor = _scene(plotter, shading="flat")
     assert "dFdx(vertexVC.xyz)" in _code(actor, "Fragment", "//VTK::UniformFlow::Impl")
     assert "#define LM_VERTEX_VC 1" in _code(actor, "Fragment", webgl._VERTEX_VC)
-    assert "cross(lm_dPdx, lm_dPdy)" in _code(actor, "Fragment", "//VTK::Light::Impl")
-    phong = _code(_scene(plotter, shading="phong"), "Fragment", "//VTK::Light::Impl")
+    assert "cross(lm_dPdx, lm_dPdy)" in _code(actor, "Fragment", webgl._LM_LIGHT)
+    phong = _code(_scene(plotter, shading="phong"), "Fragment", webgl._LM_LIGHT)
     assert "lm_dPdx" not in phong
 
 

@@ -1,6 +1,4 @@
-//VTK::Light::Impl
-#if __VERSION__ >= 300
-#ifndef LM_UNLIT
+//LM::Light::Impl
   {
   // lightmodel: Gouraud: the per-vertex light sums of the vertex stage, interpolated, picked
   // per side and combined with the colour per fragment, clamped per fragment
@@ -18,5 +16,3 @@ ${scalar_colour}
 #include <combine>
   gl_FragData[0] = vec4(clamp(lm_rgb, 0.0, 1.0), opacity);
   }
-#endif
-#endif

@@ -1,9 +1,7 @@
-//VTK::Light::Impl
-#if __VERSION__ >= 300
-#ifndef LM_UNLIT
+//LM::Light::Impl
   {
-  // lightmodel: ${mode} lighting per fragment in view coordinates (eye at the origin), after
-  // vtk.js's own code (kept, unused): its normal, position and colours are what is lit.
+  // lightmodel: ${mode} lighting per fragment in view coordinates (eye at the origin), in place
+  // of vtk.js's lighting code (vtkjs_light_fs): its normal, position and colours are what is lit.
   vec3 P = vertexVC.xyz;
 #ifdef LM_SHADING_FLAT
   // flat: the face normal from screen-space derivatives (flat_fs), towards the viewer;
@@ -36,5 +34,3 @@ ${scalar_colour}
 #include <combine>
   gl_FragData[0] = vec4(clamp(lm_rgb, 0.0, 1.0), opacity);
   }
-#endif
-#endif
