@@ -14,6 +14,10 @@ sweeps, oracles
 framerate
     Shader frame rates beside VTK's built-in lighting
     (``python -m lightmodel.tools.bench.framerate``).
+browser
+    Frame times of lightmodel's live vtk.js pages beside vtk.js's own
+    lighting, in headless Chromium
+    (``python -m lightmodel.tools.bench.browser``).
 window
     Pixels and frame times of a render window.
 meshread
