@@ -82,9 +82,10 @@ __all__ = ["why_baked", "replacements", "shift_scale", "serializing", "VTKJS_SHA
 VTKJS_SHADINGS = ("vtk", "phong", "gouraud", "flat")
 
 #: The light loop style in vtk.js pages. Measured in headless Chromium (SwiftShader, 400x400, four
-#: Phong actors with 3 lights each, 7 interleaved rounds of 5 frames, same run as vtk.js's own
-#: lighting): unrolled 1.43x vtk.js's frame time (bootstrap 95 % interval 1.24-1.77), the
-#: fixed-count loop over local light arrays 2.67x (2.44-4.48).
+#: Phong spheres with 3 lights each, 9 interleaved runs of 5 frames, same run as vtk.js's own lighting
+#: of the same lights, ``python -m lightmodel.tools.bench.browser``): unrolled 0.56x vtk.js's frame
+#: time (bootstrap 95 % interval 0.53-0.63), the fixed-count loop over local light arrays 1.33x
+#: (1.03-1.60). (Before vtk.js's own lighting code was compiled out: 1.43x and 2.67x.)
 LOOP = "unrolled"
 
 #: Where lightmodel's lighting goes in the fragment stage (glsl/vtkjs_light_fs.glsl).
