@@ -10,8 +10,10 @@ Method
 ------
 * One scene, 400x400: four spheres (``--resolution``), each with the same
   material (ambient, diffuse, specular), and three lights: a world point
-  light, a world directional light and a camera headlight. The renderer has
-  the same three as VTK lights, so vtk.js's own lighting draws the same scene.
+  light, a world directional light and a camera headlight (``--lights
+  directional``: the point light becomes a directional light from the same
+  place). The renderer has the same three as VTK lights, so vtk.js's own
+  lighting draws the same scene.
 * One page per contender, exported with ``pl.export_html``: ``vtkjs`` (no
   lightmodel: vtk.js's own lighting of those VTK lights), ``phong``,
   ``gouraud``, ``flat`` (lightmodel's lights, live) and ``phong-loop`` (the
@@ -31,6 +33,19 @@ Method
 
 Output: a table on stdout and, with ``--json PATH``, every number. The pages
 are written to a temporary folder, deleted at the end.
+
+Measured (2026-12-19, 2-core VM shared with other jobs, Chromium's SwiftShader;
+defaults: 9 runs of 5 frames; frame time / vtk.js's, median [95 % CI])
+---------------------------------------------------------------------------
+* ``--lights mixed``: phong 0.56 [0.53, 0.63], gouraud 0.40 [0.30, 0.43],
+  flat 0.59 [0.50, 0.72], phong-loop 1.33 [1.03, 1.60]; vtk.js 216 ms a frame.
+* ``--lights directional``: phong 0.94 [0.60, 1.02], gouraud 0.65 [0.45, 0.96],
+  flat 0.95 [0.63, 1.00], phong-loop 2.02 [1.77, 3.24]; vtk.js 139 ms a frame.
+* Before vtk.js's own lighting code was compiled out of lightmodel's programs
+  (it ran as dead code per fragment): phong 1.22 [0.98, 1.32], gouraud 1.25
+  [1.14, 1.32] (mixed, 7 runs of 3 frames).
+* ``empty`` is about 0.5 ms: the frame is the shading, so the cost ratio equals
+  the frame ratio here.
 """
 
 from __future__ import annotations
@@ -58,6 +73,10 @@ __all__ = ["main", "CONTENDERS"]
 CONTENDERS = ("vtkjs", "phong", "phong-loop", "gouraud", "flat", "empty")
 
 SIZE = (400, 400)
+#: The scene's lights (``--lights``): vtk.js compiles its positional-light code for "mixed", its
+#: cheaper directional-only code for "directional".
+LIGHTS = {"mixed": "a world point light, a world directional light, a headlight",
+          "directional": "two world directional lights, a headlight"}
 #: The lightmodel shading of each contender's page (the others: no lightmodel)
 _SHADING: dict[str, Literal["phong", "gouraud", "flat"]] = {"phong": "phong", "gouraud": "gouraud", "flat": "flat"}
 
@@ -84,8 +103,8 @@ _FRAMES_JS = """(n) => {
 _READY_JS = "() => !!(window.global && window.global.renderWindow && window.global.renderWindow.getViews().length)"
 
 
-def _scene(contender: str, resolution: int) -> Any:
-    """The plotter of one contender's page."""
+def _scene(contender: str, resolution: int, lights_kind: str = "mixed") -> Any:
+    """The plotter of one contender's page (``lights_kind``: see :data:`LIGHTS`)."""
     import pyvista as pv
 
     import lightmodel as lm
@@ -93,13 +112,16 @@ def _scene(contender: str, resolution: int) -> Any:
     pl = pv.Plotter(off_screen=True, window_size=SIZE)
     pl.background_color = "black"
     pl.remove_all_lights()
-    pl.add_light(pv.Light(position=(2, -3, 4), focal_point=(0, 0, 0), positional=True, cone_angle=180,
+    positional = lights_kind == "mixed"
+    # the first light: a point light at (2, -3, 4), or a directional light from there
+    pl.add_light(pv.Light(position=(2, -3, 4), focal_point=(0, 0, 0), positional=positional, cone_angle=180,
                           light_type="scene light"))
     pl.add_light(pv.Light(position=(-1, -1, 1), focal_point=(0, 0, 0), intensity=0.5, color=(0.3, 0.4, 0.9),
                           light_type="scene light"))
     pl.add_light(pv.Light(intensity=0.3, light_type="headlight"))
     material = lm.Material(ambient=0.1, diffuse="tab:orange", specular=0.6, shininess=30)
-    lights = (lm.AmbientLight(0.2), lm.PointLight((2, -3, 4)),
+    first = lm.PointLight((2, -3, 4)) if positional else lm.DirectionalLight((-2, 3, -4))
+    lights = (lm.AmbientLight(0.2), first,
               lm.DirectionalLight((1, 1, -1), diffuse=(0.3, 0.4, 0.9), intensity=0.5),
               lm.DirectionalLight((0, 0, -1), intensity=0.3, frame="camera"))
     shading = _SHADING.get(contender.split("-")[0])
@@ -115,7 +137,7 @@ def _scene(contender: str, resolution: int) -> Any:
     return pl
 
 
-def _export(contender: str, resolution: int, path: Path) -> None:
+def _export(contender: str, resolution: int, path: Path, lights_kind: str) -> None:
     import warnings
 
     from lightmodel import webgl
@@ -123,7 +145,7 @@ def _export(contender: str, resolution: int, path: Path) -> None:
 
     install_export_hooks()  # vtk.js serialisations carry lightmodel's shaders
 
-    pl = _scene(contender, resolution)
+    pl = _scene(contender, resolution, lights_kind)
     loop = webgl.LOOP
     try:
         webgl.LOOP = "loop" if contender.endswith("-loop") else loop
@@ -157,7 +179,7 @@ def _local(url: str) -> bool:
 
 
 def measure(chromium: str, runs: int = 9, frames: int = 5, resolution: int = 60,
-            contenders: Sequence[str] = CONTENDERS) -> dict[str, Any]:
+            contenders: Sequence[str] = CONTENDERS, lights_kind: str = "mixed") -> dict[str, Any]:
     """Frame times of each contender's page: ``{"times": {name: [per-run median ms]}, ...}``."""
     from playwright.sync_api import sync_playwright
 
@@ -165,7 +187,7 @@ def measure(chromium: str, runs: int = 9, frames: int = 5, resolution: int = 60,
     with tempfile.TemporaryDirectory(prefix="lightmodel-bench-browser-") as tmp:
         folder = Path(tmp)
         for c in contenders:
-            _export(c, resolution, folder / f"{c}.html")
+            _export(c, resolution, folder / f"{c}.html", lights_kind)
         with _served(folder) as base, sync_playwright() as p:
             browser = p.chromium.launch(executable_path=chromium, args=[
                 "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
@@ -192,7 +214,8 @@ def measure(chromium: str, runs: int = 9, frames: int = 5, resolution: int = 60,
                           file=sys.stderr)
             finally:
                 browser.close()
-    return {"times": times, "runs": runs, "frames": frames, "resolution": resolution, "size": SIZE}
+    return {"times": times, "runs": runs, "frames": frames, "resolution": resolution, "size": SIZE,
+            "lights": lights_kind}
 
 
 def summarize(times: dict[str, list[float]], baseline: str = "vtkjs") -> dict[str, dict[str, float]]:
@@ -231,6 +254,8 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     p.add_argument("--runs", type=int, default=9, help="interleaved runs (>= 7)")
     p.add_argument("--frames", type=int, default=5, help="timed frames per run and contender")
     p.add_argument("--resolution", type=int, default=60, help="theta and phi resolution of each sphere")
+    p.add_argument("--lights", choices=sorted(LIGHTS), default="mixed",
+                   help="; ".join(f"{k}: {v}" for k, v in LIGHTS.items()))
     p.add_argument("--contenders", type=str, default=",".join(CONTENDERS),
                    help=f"comma-separated, from {', '.join(CONTENDERS)} (vtkjs is always measured)")
     p.add_argument("--chromium", type=str, default=os.environ.get("LIGHTMODEL_CHROMIUM", "/usr/bin/chromium"))
@@ -251,9 +276,9 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     except ImportError:
         p.error("needs Playwright: pip install -e '.[test]' (it drives the system Chromium)")
     contenders = ["vtkjs", *[c for c in CONTENDERS if c in chosen and c != "vtkjs"]]
-    result = measure(args.chromium, max(7, args.runs), args.frames, args.resolution, contenders)
+    result = measure(args.chromium, max(7, args.runs), args.frames, args.resolution, contenders, args.lights)
     result["summary"] = summary = summarize(result["times"])
-    print(f"{SIZE[0]}x{SIZE[1]}, 4 spheres ({args.resolution}x{args.resolution}), 3 lights; "
+    print(f"{SIZE[0]}x{SIZE[1]}, 4 spheres ({args.resolution}x{args.resolution}), 3 lights ({LIGHTS[args.lights]}); "
           f"{result['runs']} interleaved runs of {args.frames} frames; ratio to vtk.js's own lighting, "
           "median [bootstrap 95 % CI]")
     for c, s in summary.items():
