@@ -230,6 +230,7 @@ def test_page_relights_at_every_pose_like_the_desktop(tmp_path):
     for (k, name), (img, _) in images.items():
         own = delta_e_covered(images[k, name][1], img)["mean"]
         others = {o: delta_e_covered(images[k, o][1], img)["mean"] for o in GROUPS if o != name}
+        print(f"{name} page at pose {k}: mean ΔE {own:.3f} to its desktop render, to the others' {others}")
         assert own < 0.5 * min(others.values()), (name, poses[k], own, others)
 
 
