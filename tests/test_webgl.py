@@ -281,3 +281,30 @@ def test_export_carries_live_shaders_and_baked_context_still_bakes(plotter):
     assert not linear["properties"].get("viewSpecificProperties")
     (w,) = [w for w in caught if "lightmodel" in str(w.message)]  # the one warning, naming why
     assert "not for color_space='linear'" in str(w.message)
+
+
+def test_one_export_carries_the_live_actors_and_bakes_the_others_with_one_warning(plotter):
+    """Gouraud and flat actors go live; beside them a linear-colour-space actor, which vtk.js cannot
+    carry, is baked, and the one warning names why."""
+    import lightmodel_pyvista  # noqa: F401
+
+    live = {shading: _scene(plotter, pv.Sphere(center=(3 * k, 0, 0)), shading=shading)
+            for k, shading in enumerate(("gouraud", "flat"))}
+    baked = _scene(plotter, pv.Sphere(center=(0, 3, 0)), shading="phong", color_space="linear")
+    export._WARNED.clear()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        mappers = _mappers(_exported(plotter))
+    assert len(mappers) == 3
+    by_code = {}
+    for m in mappers:
+        reps = m["properties"].get("viewSpecificProperties", {}).get("OpenGL", {}).get("ShaderReplacements", [])
+        code = "\n".join(r["replacementValue"] for r in reps)
+        kind = next((s for s in live if f"lightmodel: {s} lighting" in code), "baked" if not reps else "?")
+        by_code[kind] = m
+    assert sorted(by_code) == ["baked", "flat", "gouraud"]
+    assert by_code["baked"]["properties"]["colorByArrayName"] == export.BAKED_ARRAY
+    assert all(by_code[s]["properties"]["colorByArrayName"] != export.BAKED_ARRAY for s in live)
+    (w,) = [w for w in caught if "lightmodel" in str(w.message)]
+    assert "not for color_space='linear'" in str(w.message)
+    assert lm.lighting_of(baked).color_space == "linear"  # the actor is back on its shaders afterwards
