@@ -2,7 +2,7 @@
 
 Under ``CI=true`` a missing OpenGL context fails the run (a silently skipped
 rendering test would hide a broken install); elsewhere those tests skip with
-the reason.
+the reason (``fail_or_skip``, which the fixed-function oracle's check uses too).
 """
 
 from __future__ import annotations
@@ -41,7 +41,11 @@ def require_gl() -> None:
     reason = _probe_gl()
     if reason is None:
         return
-    msg = f"no offscreen OpenGL context: {reason}"
+    fail_or_skip(f"no offscreen OpenGL context: {reason}")
+
+
+def fail_or_skip(msg: str) -> None:
+    """Fail the test under ``CI=true`` (a rendering test must not skip there), skip it elsewhere."""
     if in_ci():
         pytest.fail(msg + " (CI=true: rendering tests must not skip)")
     pytest.skip(msg)
