@@ -176,8 +176,12 @@ class TestOracle:
             raise NoFixedFunction("eglInitialize failed (EGL error 0x3001)")
 
         monkeypatch.setattr(ff, "context_info", no_context)
+        monkeypatch.setattr(ff, "_INFO", {})
         monkeypatch.setenv("CI", "true")
         with pytest.raises(pytest.fail.Exception, match="fixed-function oracle: eglInitialize failed"):
+            ff.require_fixed_function()
+        monkeypatch.setenv("CI", "")  # on a developer's machine: skipped, with the reason
+        with pytest.raises(pytest.skip.Exception, match="fixed-function oracle: eglInitialize failed"):
             ff.require_fixed_function()
 
 

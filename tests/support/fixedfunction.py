@@ -435,12 +435,17 @@ def context_info() -> dict[str, str]:
                 "profile": "compatibility"}
 
 
+_INFO: dict[str, str] = {}  # context_info once it succeeded
+
+
 def require_fixed_function() -> dict[str, str]:
     """:func:`context_info`, or the test fails (``CI=true``) or skips (elsewhere) naming why there is none."""
     from tests.support.render import fail_or_skip
 
     try:
-        return context_info()
+        if not _INFO:
+            _INFO.update(context_info())
+        return dict(_INFO)
     except NoFixedFunction as exc:
         fail_or_skip(f"no compatibility-profile OpenGL context for the fixed-function oracle: {exc}")
         raise  # not reached: fail_or_skip raises
