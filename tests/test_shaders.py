@@ -1,4 +1,4 @@
-"""Tests of the variant key and the GLSL assembly (lightmodel/variants.py); no OpenGL needed."""
+"""Tests of the variant key and the GLSL assembly (lightmodel/shaders/); no OpenGL needed."""
 
 from __future__ import annotations
 
@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 import lightmodel as lm
-from lightmodel.tolerance import HALF_LEVEL, U32, needs_precise_specular, pow_specular_error
-from lightmodel.variants import (
+from lightmodel.shaders import (
     SHADINGS,
     VariantKey,
     assemble,
@@ -20,6 +19,7 @@ from lightmodel.variants import (
     uniform_values,
     variant_key,
 )
+from lightmodel.tolerance import HALF_LEVEL, U32, needs_precise_specular, pow_specular_error
 
 MAT = lm.Material(ambient=0.1, diffuse=(0.6, 0.5, 0.4), specular=0.3, shininess=20)
 LIGHTS = [lm.AmbientLight(0.2), lm.PointLight((1, 2, 3)), lm.DirectionalLight((0, 0, -1), diffuse=0.5)]
@@ -164,10 +164,12 @@ class TestAssembly:
         lights = [lm.DirectionalLight((0, 0, -1))] * 4
         unrolled = code_only(glsl(MAT, lights, "phong", loop="unrolled")["fragment"])
         looped = code_only(glsl(MAT, lights, "phong", loop="loop")["fragment"])
-        # one call per light, plus the function's definition
+        # one call of the lobe per light, plus the function's definition
         # (twice: the back-side branch exists under LM_BOTH_SIDES, defined in Gouraud's vertex shader only)
-        assert unrolled.count("lm_specular(") == 2 * 4 + 1 and "const int k = 3;" in unrolled
-        assert looped.count("lm_specular(") == 2 * 1 + 1 and "k < 4" in looped
+        assert unrolled.count("lm_lobe(") == 2 * 4 + 1 and "const int k = 3;" in unrolled
+        assert looped.count("lm_lobe(") == 2 * 1 + 1 and "k < 4" in looped
+        # the lobe is one function: lm_specular is defined once and called once, in it
+        assert unrolled.count("lm_specular(") == looped.count("lm_specular(") == 2
 
     def test_the_vtk_light_tag_is_kept_and_lighting_goes_after_vtk(self):
         # render passes (shadows, SSAO) hook //VTK::Light::Impl: lightmodel keeps the tag and
