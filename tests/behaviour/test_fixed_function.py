@@ -202,7 +202,8 @@ BOWL_CAMERA = [(0.4, -1.2, 3.5), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
 # The largest ΔE2000 allowed on any pixel: the mean bound alone does not tell Phong from Blinn here (Phong's
 # highlights are narrower, but small: lightmodel's Phong is at mean 0.59 and 0.30 against OpenGL at ns = 64
 # and 128, and at max 7.9 and 6.7). The NumPy backend hands VTK 8-bit vertex colours, which are interpolated
-# after rounding: max 2.0 without any specular term.
+# after rounding: max 2.0 without any specular term. Measured with Blinn (Mesa 22.3 llvmpipe): max 0.82 on the
+# shader backend, 2.09 on the NumPy one, no pixel more than 1 display level from OpenGL's on either.
 MAX_DE = {"shader": 2.0, "numpy": 3.0}
 
 
@@ -276,6 +277,21 @@ def differences(img, drawn, ff, ff_drawn):
 @pytest.mark.parametrize("backend", ["shader", "numpy"])
 class TestGouraudBlinn:
     """lightmodel's Gouraud with ``specular_model="blinn"`` draws what OpenGL's fixed-function pipeline draws."""
+
+    @pytest.mark.parametrize("ns", [8.0, 64.0, 128.0])
+    def test_sphere(self, backend, ns):
+        material = lm.Material(**MATERIAL, shininess=ns, specular_model="blinn")
+        assert unsaturated(material, LIGHTS)
+        de = differences(*both_images(sphere(), material, backend)[:4])
+        assert de["mean"] < 1.0 and de["max"] < MAX_DE[backend], de
+
+    def test_back_faces_of_an_open_bowl(self, backend):
+        material = lm.Material(**MATERIAL, shininess=64.0, specular_model="blinn")
+        img, drawn, ff, ff_drawn, args = both_images(bowl(), material, backend, BOWL_CAMERA)
+        _, fronts = render_fixed_function(*args, coverage=True, cull="back")
+        assert (ff_drawn & ~fronts).sum() > 0.5 * ff_drawn.sum()  # most of what is seen is the inside
+        de = differences(img, drawn, ff, ff_drawn)
+        assert de["mean"] < 1.0 and de["max"] < MAX_DE[backend], de
 
     def test_phong_is_told_apart(self, backend):
         """The same comparison with lightmodel's Phong (the default) fails: the bound can tell them apart."""
