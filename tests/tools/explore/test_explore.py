@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import os
 import subprocess
 import sys
@@ -174,7 +175,19 @@ def test_bad_scene_file_is_reported_as_render_reports_it(tmp_path):
     assert explore.stderr == render.stderr and "difuse" in explore.stderr
 
 
-def test_page_controls_drive_the_session(coarse):
+@pytest.fixture
+def thread_loop():
+    """An event loop of this thread, as the served page has (trame's): the page schedules its slow
+    readouts on it. Without it the test would depend on the tests before it (after an
+    ``asyncio.run`` the main thread has no current loop)."""
+    loop = asyncio.new_event_loop()
+    asyncio.set_event_loop(loop)
+    yield loop
+    asyncio.set_event_loop(None)
+    loop.close()
+
+
+def test_page_controls_drive_the_session(coarse, thread_loop):
     """The page's bindings, without a browser: each control changes its part of the scene, exactly."""
     require_gl()
     from trame.app import get_server
