@@ -1,8 +1,9 @@
 """lightmodel in a real browser: exported HTML and pyvista's trame Jupyter backends in headless Chromium.
 
 The desktop image is the server's own render window (lightmodel's shaders);
-the browser's is what Chromium shows: vtk.js drawing the baked colours
-(exported HTML, ``jupyter_backend="client"``) or the image stream of a server
+the browser's is what Chromium shows: vtk.js drawing lightmodel's GLSL, or the
+colours baked where a page cannot take it (exported HTML,
+``jupyter_backend="client"``; see lightmodel.webgl), or the image stream of a server
 view (``"server"``). Compared by CIEDE2000 over the pixels both cover,
 silhouettes left out. The pages are served over 127.0.0.1; every other
 request is aborted.
@@ -49,7 +50,7 @@ def test_exported_html_matches_the_desktop(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         pl.trame.export_html(tmp_path / "scene.html")
-        export.uninstall_export_hooks()  # control: the same export without baking
+        export.uninstall_export_hooks()  # control: the same export without lightmodel in it
         try:
             pl.trame.export_html(tmp_path / "unbaked.html")
         finally:
@@ -144,7 +145,7 @@ def test_client_mode_matches_the_desktop_and_rebakes(served, tmp_path):
         page.goto(scene.url)
         first = wait_until_drawn(page)
         assert page.locator("canvas").count() >= 1  # vtk.js draws it, in the browser
-        scene.send("diffuse tab:blue")  # a change in Python: the view is updated and re-baked
+        scene.send("diffuse tab:blue")  # a change in Python reaches the view at its next update
         moved = _wait_for_change(page, first)
         desktop_moved, _ = scene.shot("desktop_moved")
     for name, img in (("browser_client", first), ("browser_client_moved", moved)):
