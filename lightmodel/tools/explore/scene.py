@@ -105,7 +105,7 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
     >>> scene_from_argument(example="teapot")
     Traceback (most recent call last):
     ...
-    lightmodel.scenefile.SceneError: --example: unknown example 'teapot' (valid: ...)
+    lightmodel.scenefile.errors.SceneError: --example: unknown example 'teapot' (valid: ...)
     """
     if (scene is None) == (example is None):
         raise ValueError("give a scene file, a mesh file or --example NAME (one of them)")
