@@ -271,7 +271,7 @@ def bundled_scenes() -> dict[str, Path]:
     Examples
     --------
     >>> sorted(bundled_scenes())
-    ['airplane_lightkit', 'sphere_point', 'torus_spot']
+    ['airplane_lightkit', 'hemisphere_blinn', 'sphere_point', 'torus_spot']
     """
     from importlib.resources import files
 
