@@ -365,3 +365,27 @@ def test_example_takes_the_bundled_scenes_and_mesh_files_are_read_as_render_read
     os.mkfifo(fifo)
     with pytest.raises(SceneError, match="named pipe"):  # the guarded reader's words, without waiting on the pipe
         scene_from_argument(str(fifo))
+
+
+def test_the_page_shows_a_scene_files_hemisphere_light_and_specular_model():
+    """The bundled hemisphere_blinn scene: the page's controls start from its values, and showing them changes
+    nothing (the lights stay exactly as the file gives them until a control is moved)."""
+    require_gl()
+    from trame.app import get_server
+
+    from lightmodel.scenefile import bundled_scenes
+    from lightmodel.tools.explore.app import build
+
+    want = load_scene(bundled_scenes()["hemisphere_blinn"])
+    server, session = build(scene_from_argument(example="hemisphere_blinn"),
+                            server=get_server("lightmodel-explore-hemisphere", client_type="vue3"))
+    state = server.state
+    try:
+        state.ready()
+        assert state.specular_model == "blinn" and state.l_type == "hemisphere"
+        assert (state.l_sky, state.l_ground) == ("#87cefa", "#594026")  # lightskyblue; (0.35, 0.25, 0.15) in 8 bits
+        assert (state.l_ux, state.l_uy, state.l_uz) == (0.0, 0.0, 1.0)
+        assert session.scene.lights == want["lights"] and session.scene.material == want["material"]
+        assert lm.lighting_of(session.lm_actor).lights == want["lights"]
+    finally:
+        session.close()
