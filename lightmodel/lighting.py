@@ -50,6 +50,7 @@ from typing import Any
 
 import vtk
 
+from .backends import Backend as BackendProtocol
 from .backends import BackendUnavailable, VtkBackend
 from .bindings import bind, bound, key, lighting_of, unbind
 from .options import BACKENDS, COLOR_SPACES, SHADINGS, Backend, ColorSpace, Shading, check_choice
@@ -187,10 +188,12 @@ class Lighting:
                   once=True)
         return convert.renderer_light_indices(self.renderer)
 
-    def _drawn_shading(self, name: str) -> str:
-        """The shading the backend ``name`` draws for the requested one (``"vtk"`` resolved for NumPy)."""
+    def _drawn_shading(self, backend: type[BackendProtocol]) -> str:
+        """The shading a backend draws for the requested one: the requested one where it draws it (or
+        where it draws VTK's own picture), else the nearest it draws (``"vtk"`` resolved per vertex or
+        per face, ``"phong"`` per vertex, as the NumPy backend does)."""
         shading = self.shading
-        if name == "numpy":
+        if backend.shadings and shading not in backend.shadings:
             if shading == "vtk":  # per face where VTK draws faces flat; points and lines per point, as VTK
                 flat = self._user_prop is not None and self._user_prop.GetInterpolation() == _VTK_FLAT
                 return "flat" if flat and self._polygons_only() else "gouraud"
@@ -207,6 +210,9 @@ class Lighting:
     def _impl_name(self) -> str | None:
         return None if self._impl is None else self._impl.name
 
+    def _draws_through_own_mapper(self) -> bool:
+        return self._impl is not None and self._impl.own_mapper
+
     def _vtk_state(self) -> tuple:
         """What VTK draws with besides the front property and the lights: the backface
         property's material (None without one) and whether shadows are on."""
@@ -221,7 +227,7 @@ class Lighting:
         an internal property: the user's tells whether it became PBR)."""
         from .backends.shader import unsupported_kind
 
-        if self._impl_name() == "numpy":
+        if self._draws_through_own_mapper():
             pbr = self._user_prop is not None and self._user_prop.GetInterpolation() == _VTK_PBR
             return "a PBR actor" if pbr else None
         return unsupported_kind(self.actor)
@@ -238,13 +244,13 @@ class Lighting:
                 self._impl = None
             self._configure(*self._settings)
             return
-        if self._impl is None or self._impl.name == "vtk":
+        if self._impl is None or not self._impl.lights_actor:
             return
         following = self._material is None or self._lights is None or self.shading == "vtk"
         if not following:
             return
         material, lights = self._resolve()
-        shading = self._drawn_shading(self._impl.name)
+        shading = self._drawn_shading(type(self._impl))
         state = self._vtk_state()
         if (material, lights, shading, state) != (self.material, self.lights, self._impl_shading, self._state):
             self.material, self.lights = material, lights
@@ -257,7 +263,7 @@ class Lighting:
         the NumPy backend drew it that was an internal one, so the user's mapper's
         scalar bar is removed here, once the user's mapper is back on the actor.
         """
-        drew_through = self._impl is not None and self._impl.name == "numpy"
+        drew_through = self._draws_through_own_mapper()
         self.remove()
         if drew_through:
             plotter = plotter_of(self.renderer)
@@ -267,13 +273,13 @@ class Lighting:
 
     def _update_impl(self, shading: str) -> None:
         kw: dict[str, Any] = {}
-        if self._impl.name == "shader":
+        if self._impl.samples_shadows:
             kw["shadow_index"] = self._shadow_index()
         try:
             self._impl.update(self.material, self.lights, shading, **kw)
             self._state = self._vtk_state()
         except BackendUnavailable as exc:
-            if self._impl.name != "shader" or self.requested_backend != "auto":
+            if not self._impl.numpy_fallback or self.requested_backend != "auto":
                 raise
             # e.g. more lights than the context's uniforms hold: the shader stays as it was, NumPy draws
             _warn(f"lightmodel: the shader backend cannot draw this ({exc}); using the NumPy backend")
@@ -292,11 +298,11 @@ class Lighting:
         self._state = self._vtk_state()
         if kind is not None:
             _warn(f"lightmodel: {kind} is drawn by VTK's own lighting, unchanged", once=True)
-            self._attach("vtk", VtkBackend, kind)
+            self._attach(VtkBackend, kind)
             return
         if self.requested_backend in ("auto", "shader"):
             try:
-                self._attach("shader", ShaderBackend, on_failure=self._on_shader_failure,
+                self._attach(ShaderBackend, on_failure=self._on_shader_failure,
                              vtk_material=self._material is None, shadow_index=self._shadow_index(),
                              own_lights=self._lights is not None)
                 return
@@ -306,9 +312,9 @@ class Lighting:
                 _warn(f"lightmodel: the shader backend is unavailable ({exc}); using the NumPy backend")
         self._start_numpy()
 
-    def _attach(self, name: str, cls: Any, *args: Any, **kw: Any) -> None:
-        shading = self._drawn_shading(name)
-        if name == "vtk":
+    def _attach(self, cls: Any, *args: Any, **kw: Any) -> None:
+        shading = self._drawn_shading(cls)
+        if not cls.lights_actor:
             self._impl = cls(self.actor, *args)
         else:
             self._impl = cls(self.actor, self.renderer, self.material, self.lights, shading,
@@ -326,7 +332,7 @@ class Lighting:
                     "per-pixel NumPy image"
                 )
             _warn("lightmodel: the NumPy backend lights per vertex; showing shading='gouraud' instead of 'phong'")
-        self._attach("numpy", NumpyBackend)
+        self._attach(NumpyBackend)
 
     def _on_shader_failure(self, log: str) -> None:
         """The shader did not link at its first render: NumPy, else VTK's own rendering."""
@@ -336,7 +342,7 @@ class Lighting:
         except (BackendUnavailable, ValueError) as exc:
             _warn(f"lightmodel: the NumPy backend cannot draw this actor either ({exc}); "
                   "it is drawn by VTK's own lighting")
-            self._attach("vtk", VtkBackend, "an actor whose shader did not compile")
+            self._attach(VtkBackend, "an actor whose shader did not compile")
 
     # ----------------------------------------------------------------- public
     @property
@@ -410,8 +416,8 @@ class Lighting:
             if shading == "flat" and backend == "numpy" and not self._polygons_only():
                 shading = "gouraud"  # points and lines have no faces: per point is what works
         self.shading = shading
-        if not restart and self._impl is not None and self._impl.name != "vtk":
-            self._update_impl(self._drawn_shading(self._impl.name))
+        if not restart and self._impl is not None and self._impl.lights_actor:
+            self._update_impl(self._drawn_shading(type(self._impl)))
             return
         if self._impl is not None:
             self._impl.detach()

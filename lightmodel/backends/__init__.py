@@ -37,8 +37,17 @@ class Backend(Protocol):
 
     #: ``"shader"``, ``"numpy"`` or ``"vtk"``.
     name: ClassVar[str]
-    #: The shading modes it draws.
+    #: The shading modes it draws (empty: it draws VTK's own picture, whatever is asked).
     shadings: ClassVar[tuple[str, ...]]
+    #: Whether it draws lightmodel's lighting (False: VTK's own lighting, unchanged).
+    lights_actor: ClassVar[bool]
+    #: Whether it draws through a mapper and property of its own (the user's are kept aside).
+    own_mapper: ClassVar[bool]
+    #: Whether ``update`` takes ``shadow_index`` (it samples VTK's shadow maps).
+    samples_shadows: ClassVar[bool]
+    #: Whether, with ``backend="auto"``, what it refuses to draw (:class:`BackendUnavailable`) is left
+    #: to the NumPy backend.
+    numpy_fallback: ClassVar[bool]
     attached: bool
 
     def update(self, material: Any, lights: Any, shading: str | None = None, **kw: Any) -> None:
@@ -66,6 +75,10 @@ class VtkBackend:
 
     name: ClassVar[str] = "vtk"
     shadings: ClassVar[tuple[str, ...]] = ()
+    lights_actor: ClassVar[bool] = False
+    own_mapper: ClassVar[bool] = False
+    samples_shadows: ClassVar[bool] = False
+    numpy_fallback: ClassVar[bool] = False
 
     def __init__(self, actor: Any, reason: str) -> None:
         self.reason = reason

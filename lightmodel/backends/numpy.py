@@ -358,9 +358,13 @@ class NumpyBackend:
 
     name = "numpy"
     shadings = ("gouraud", "flat")
+    lights_actor = True
+    own_mapper = True
+    samples_shadows = False
+    numpy_fallback = False
 
     def __init__(self, actor: Any, renderer: Any, material: Material, lights: Light | Sequence[Light],
-                 shading: str = "gouraud", *, color_space: str = "srgb", **_ignored: Any) -> None:
+                 shading: str = "gouraud", *, color_space: str = "srgb") -> None:
         check_choice(color_space, "color_space", COLOR_SPACES)
         self.color_space = color_space
         if shading not in self.shadings:

@@ -437,6 +437,10 @@ class ShaderBackend:
 
     name = "shader"
     shadings = SHADINGS
+    lights_actor = True
+    own_mapper = False
+    samples_shadows = True
+    numpy_fallback = True
 
     def __init__(self, actor: Any, renderer: Any, material: Material, lights: Light | Sequence[Light],
                  shading: str = "vtk", *, on_failure: Callable[[str], object] | None = None,

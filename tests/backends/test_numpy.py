@@ -191,10 +191,11 @@ def test_only_specular_recomputed_when_only_the_camera_moves():
 def test_auto_falls_back_to_numpy_when_shader_unavailable(monkeypatch):
     from lightmodel.backends import shader
 
-    def refuse(*a, **k):
-        raise lm.BackendUnavailable("test: no shaders here")
+    class Refusing(shader.ShaderBackend):  # the shader backend, as it is where shaders cannot work
+        def __init__(self, *a, **k):
+            raise lm.BackendUnavailable("test: no shaders here")
 
-    monkeypatch.setattr(shader, "ShaderBackend", refuse)
+    monkeypatch.setattr(shader, "ShaderBackend", Refusing)
     pl = offscreen_plotter()
     actor = pl.add_mesh(_analytic_sphere(12), smooth_shading=True)
     with pytest.warns(RuntimeWarning, match="no shaders here"):
