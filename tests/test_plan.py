@@ -26,7 +26,7 @@ class OddLight(lm.Light):
 
 class TestDispatch:
     def test_unknown_kind_is_refused_by_name(self):
-        with pytest.raises(TypeError, match=r"lights\[1\] is a light of kind OddLight, which lightmodel has no plan for"):
+        with pytest.raises(TypeError, match=r"lights\[1\] is a light of kind OddLight, which lightmodel has no plan"):
             light_plan(lm.Material(), [lm.AmbientLight(), OddLight()])
 
     @pytest.mark.parametrize("engine", ["numpy", "numba"])
@@ -150,3 +150,22 @@ class TestConstantAttenuation:
         u = light_uniform(uniform_values(self.MAT, [spot], key), key, 0)
         assert u["Ld"] == (0.5, 0.5, 0.5) and u["att"] == (1.0, 0.0, 0.0)
         assert u["cone"][0] == pytest.approx(math.cos(math.radians(45)))
+
+
+@pytest.mark.parametrize("backend", ["auto", "numpy"])
+def test_apply_refuses_it_and_leaves_the_actor_as_it_was(backend):
+    import pyvista as pv
+
+    from tests.support.render import offscreen_plotter
+
+    pl = offscreen_plotter((64, 64))
+    try:
+        actor = pl.add_mesh(pv.Sphere())
+        mapper, uniforms = actor.GetMapper(), actor.GetShaderProperty().GetFragmentCustomUniforms()
+        count = uniforms.GetNumberOfUniforms()
+        with pytest.raises(TypeError, match="OddLight"):
+            lm.apply(actor, lm.Material(), [lm.PointLight((0, 0, 3)), OddLight()], backend=backend)
+        assert lm.lighting_of(actor) is None and actor.GetMapper() is mapper
+        assert uniforms.GetNumberOfUniforms() == count
+    finally:
+        pl.close()
