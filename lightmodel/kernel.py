@@ -5,7 +5,8 @@ Defines
 available
     Whether the kernel can be used here (numba installed, the ``fast`` extra).
 pack
-    The per-light constants of a scene plan as flat arrays, for the kernel.
+    The per-light constants of a :class:`~lightmodel.plan.LightPlan` as flat arrays (one row per
+    light with a term, and the hemisphere lights'), for the kernel.
 evaluate
     One chunk of points through the kernel, into an output block.
 to_bytes
@@ -20,7 +21,8 @@ the registers: no (k, 3, m) temporaries, no second pass over memory. It mirrors
   dtype's range, otherwise by first dividing by the largest component; a zero
   vector stays zero (zero normal: ambient only; light on the point: no diffuse
   or specular; eye on the point: V = 0, so V·R = 0);
-* the specular factor as ``exp(ns·log1p(-h))`` with ``h = |V − R|²/2``, only
+* the specular factor as ``exp(ns·log1p(-h))`` with ``h = |V − R|²/2`` (Blinn's lobe:
+  ``h = |N' − H|²/2``, H = unit(L + V), N' the side N·L lights), only
   where N·L > 0 and h < 1, ``0^0 = 1``, ``ns`` at least the dtype's smallest
   normal number; ``log1p`` and ``exp`` are evaluated in float64 by branch-free
   polynomials (within 3 ulp of float64's correctly rounded values: 2.1 for

@@ -21,7 +21,9 @@ exists only if the term can be non-zero (no specular code, no ``exp`` or
 uniform, and :data:`~lightmodel.shaders.UNIFORMS` declares them with conditions on the same
 defines.
 
-The GLSL mirrors :func:`lightmodel.shade` term by term with the same names:
+The GLSL evaluates :func:`lightmodel.shade`'s formula with the same names (Blinn's lobe behind
+``lm_lobe`` in ``glsl/specular.glsl`` where the key says so, hemisphere lights in
+``glsl/hemi.glsl``):
 ``N``, ``L``, ``V``, ``R``, ``D`` (Σ Ld·i·f·max(N·L, 0)), ``S`` (Σ Ls·i·f·spec),
 ``lm_kd``, ``lm_ks``, ``lm_ns``, ``lm_kaLa`` (ka ⊙ Σ La·i), colour ``lm_c``::
 
@@ -33,7 +35,7 @@ that denominator is not positive) and, for spot lights,
 ``spot = (−L·axis)^exponent`` inside the cone, 0 outside (a hard edge). Code for
 f exists only for lights that need it (``VariantKey.attenuated`` and kind
 ``"spot"``); a constant attenuation (a1 = a2 = 0) is folded into the light's
-colour on the CPU and costs nothing.
+colour by the plan (:mod:`lightmodel.plan`, as for every engine) and costs nothing.
 
 ``color_space="linear"``: the colour inputs (ka, kd, ks, La, Ld, Ls) are decoded
 from sRGB on the CPU before they become uniforms, the per-fragment scalar
