@@ -364,3 +364,17 @@ def test_a_tiny_up_is_a_direction_and_a_huge_one_is_past_the_limit(tmp_path):
     p = _scene(tmp_path, '[[lights]]\ntype = "hemisphere"\nup = [1e300, 1e300, 0]\n')
     with pytest.raises(sf.SceneError, match=r"line 3: \[lights #1\] up: coordinates must be within ±1e\+18"):
         sf.load_scene(p)
+
+
+def test_the_format_shown_in_the_help_is_a_scene_file_that_loads(tmp_path):
+    """``lightmodel render --help`` shows the package's format block: pasted into a file, it loads as described."""
+    import lightmodel as lm
+
+    doc = sf.__doc__
+    start = doc.index("Top-level keys come first, then tables::") + len("Top-level keys come first, then tables::")
+    text = textwrap.dedent(doc[start:doc.index("Keys left out")]).strip() + "\n"
+    scene = sf.load_scene(_scene(tmp_path, text))
+    assert scene["material"] == lm.Material(ambient=0.1, diffuse="tab:blue", specular=0.5, shininess=40,
+                                            specular_model="phong")
+    assert scene["lights"] == (lm.PointLight((5, 5, 5), temperature=3200),
+                               lm.HemisphereLight("lightskyblue", (0.3, 0.25, 0.2), up=(0, 0, 1)))
