@@ -76,10 +76,12 @@ from typing import Any
 
 import numpy as np
 
+from .options import DRAWN_SHADINGS
+
 __all__ = ["why_baked", "replacements", "shift_scale", "serializing", "VTKJS_SHADINGS"]
 
-#: The shading modes the vtk.js target draws live.
-VTKJS_SHADINGS = ("vtk", "phong", "gouraud", "flat")
+#: The shading modes the vtk.js target draws live: every mode lightmodel draws.
+VTKJS_SHADINGS = DRAWN_SHADINGS
 
 #: The light loop style in vtk.js pages. Measured in headless Chromium (SwiftShader, 400x400, four
 #: Phong spheres with 3 lights each, 9 interleaved runs of 5 frames, same run as vtk.js's own lighting
@@ -193,8 +195,6 @@ def why_baked(actor: Any, lit: Any) -> str | None:
         return "the NumPy backend" if lit.backend == "numpy" else "a kind lightmodel leaves to VTK"
     impl = lit.implementation
     key = impl.key
-    if key.shading not in VTKJS_SHADINGS:
-        return f"shading={key.shading!r} (vtk.js pages draw {', '.join(map(repr, VTKJS_SHADINGS))} live)"
     if impl.color_space != "srgb":
         return "color_space='linear'"
     passes = getattr(lit.renderer, "_render_passes", None)
@@ -218,6 +218,12 @@ def why_baked(actor: Any, lit: Any) -> str | None:
     mapper = actor.GetMapper()
     if mapper is None or "Composite" in mapper.GetClassName():
         return "a composite (MultiBlock) mapper"
+    if mapper.GetNumberOfInputConnections(0):  # what the page will get (a filter lightmodel put before the mapper)
+        mapper.GetInputAlgorithm().Update()
+    data = mapper.GetInput()
+    if data is not None and getattr(data, "GetNumberOfLines", lambda: 0)() > 0:
+        # vtk.js lights lines without the normals lightmodel gives them (Gouraud's vertex stage finds none)
+        return "lines (vtk.js draws them without lightmodel's normals)"
     from .transforms import vtk_to_numpy_matrix
 
     m = vtk_to_numpy_matrix(actor.GetMatrix())

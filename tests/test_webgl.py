@@ -200,6 +200,17 @@ def test_what_stays_baked_says_why(plotter, setup, reason):
     assert webgl.view_specific_properties(actor) is None
 
 
+@pytest.mark.parametrize("shading", ["gouraud", "phong", "flat", "vtk"])
+def test_lines_stay_baked(plotter, shading):
+    """vtk.js lights lines without lightmodel's normals (Gouraud's vertex stage would draw them black)."""
+    spline = pv.Spline(np.c_[np.linspace(-1, 1, 20), np.sin(np.linspace(0, 3, 20)), np.zeros(20)], 40)
+    actor = plotter.add_mesh(spline, line_width=4)
+    lm.apply(actor, MATERIAL, LIGHTS, shading=shading)
+    plotter.render()
+    assert webgl.why_baked(actor, lm.lighting_of(actor)) == "lines (vtk.js draws them without lightmodel's normals)"
+    assert webgl.view_specific_properties(actor) is None
+
+
 def test_edges_stay_baked(plotter):
     actor = _scene(plotter)
     assert webgl.why_baked(actor, lm.lighting_of(actor)) is None

@@ -271,7 +271,14 @@ def differences(img, drawn, ff, ff_drawn):
     assert (drawn ^ ff_drawn).sum() <= 0.002 * drawn.sum()
     both = drawn & ff_drawn
     de = delta_e(img[both], ff[both])
-    return {"mean": float(de.mean()), "p95": float(np.percentile(de, 95)), "max": float(de.max())}
+    levels = int(np.abs(img[both].astype(int) - ff[both].astype(int)).max())
+    return {"mean": float(de.mean()), "p95": float(np.percentile(de, 95)), "max": float(de.max()), "levels": levels}
+
+
+#: Measured: the shader backend's mean ΔE2000 3e-5 to 5e-5 and no channel more than 1 display level off;
+#: the NumPy backend's (8-bit vertex colours, rounded before VTK interpolates them) mean 0.26 to 0.29, 1 level.
+MEAN_DE = {"shader": 1e-3, "numpy": 0.5}
+LEVELS = {"shader": 1, "numpy": 2}
 
 
 @pytest.mark.parametrize("backend", ["shader", "numpy"])
@@ -283,7 +290,8 @@ class TestGouraudBlinn:
         material = lm.Material(**MATERIAL, shininess=ns, specular_model="blinn")
         assert unsaturated(material, LIGHTS)
         de = differences(*both_images(sphere(), material, backend)[:4])
-        assert de["mean"] < 1.0 and de["max"] < MAX_DE[backend], de
+        assert de["mean"] < MEAN_DE[backend] and de["max"] < MAX_DE[backend], de
+        assert de["levels"] <= LEVELS[backend], de
 
     def test_back_faces_of_an_open_bowl(self, backend):
         material = lm.Material(**MATERIAL, shininess=64.0, specular_model="blinn")
@@ -291,7 +299,8 @@ class TestGouraudBlinn:
         _, fronts = render_fixed_function(*args, coverage=True, cull="back")
         assert (ff_drawn & ~fronts).sum() > 0.5 * ff_drawn.sum()  # most of what is seen is the inside
         de = differences(img, drawn, ff, ff_drawn)
-        assert de["mean"] < 1.0 and de["max"] < MAX_DE[backend], de
+        assert de["mean"] < MEAN_DE[backend] and de["max"] < MAX_DE[backend], de
+        assert de["levels"] <= LEVELS[backend], de
 
     def test_phong_is_told_apart(self, backend):
         """The same comparison with lightmodel's Phong (the default) fails: the bound can tell them apart."""

@@ -45,6 +45,7 @@ NoFixedFunction
 Examples
 --------
 >>> import numpy as np
+>>> _ = require_fixed_function()  # fails under CI=true, skips elsewhere, without a context
 >>> quad = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], float)
 >>> normals = np.tile([0.0, 0.0, 1.0], (4, 1))
 >>> triangles = np.array([[0, 1, 2], [0, 2, 3]])
@@ -424,6 +425,7 @@ def context_info() -> dict[str, str]:
 
     Examples
     --------
+    >>> _ = require_fixed_function()
     >>> info = context_info()
     >>> info["profile"]
     'compatibility'
@@ -501,6 +503,7 @@ def render_fixed_function(points: object, normals: object, triangles: object, li
 
     Examples
     --------
+    >>> _ = require_fixed_function()
     >>> tri = np.array([[-1, -1, 0], [1, -1, 0], [0, 1, 0]], float)
     >>> img, drawn = render_fixed_function(tri, [[0, 0, 1]] * 3, [[0, 1, 2]], [GLLight((0, 0, 1, 1))],
     ...                                    GLMaterial(), np.eye(4), np.eye(4), (4, 4), coverage=True)
