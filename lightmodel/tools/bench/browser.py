@@ -234,7 +234,7 @@ def summarize(times: dict[str, list[float]], baseline: str = "vtkjs") -> dict[st
         a = np.asarray(t, dtype=float)
         entry = {"ms": float(np.median(a))}
         entry["ratio"], entry["ratio_lo"], entry["ratio_hi"] = bootstrap_median_ci(a / base)
-        if empty is not None and c != "empty":
+        if empty is not None and c != "empty" and np.all(base > empty):  # a cost only where the baseline has one
             entry["cost_ratio"], entry["cost_lo"], entry["cost_hi"] = bootstrap_median_ci((a - empty) / (base - empty))
         out[c] = entry
     return out
@@ -265,6 +265,8 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     bad = [c for c in chosen if c not in CONTENDERS]
     if bad:
         p.error(f"--contenders: unknown {', '.join(map(repr, bad))} (choose from {', '.join(CONTENDERS)})")
+    if args.runs < 7:
+        p.error(f"--runs must be at least 7 (a bootstrap interval of the median needs them), got {args.runs}")
     if args.frames < 1 or args.resolution < 3:
         p.error(f"--frames must be >= 1 and --resolution >= 3 (got {args.frames}, {args.resolution})")
     if args.json and (os.path.islink(args.json) or not Path(args.json).absolute().parent.is_dir()):
@@ -276,7 +278,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     except ImportError:
         p.error("needs Playwright: pip install -e '.[test]' (it drives the system Chromium)")
     contenders = ["vtkjs", *[c for c in CONTENDERS if c in chosen and c != "vtkjs"]]
-    result = measure(args.chromium, max(7, args.runs), args.frames, args.resolution, contenders, args.lights)
+    result = measure(args.chromium, args.runs, args.frames, args.resolution, contenders, args.lights)
     result["summary"] = summary = summarize(result["times"])
     print(f"{SIZE[0]}x{SIZE[1]}, 4 spheres ({args.resolution}x{args.resolution}), 3 lights ({LIGHTS[args.lights]}); "
           f"{result['runs']} interleaved runs of {args.frames} frames; ratio to vtk.js's own lighting, "
