@@ -34,7 +34,7 @@ APPLY_DEFAULTS: dict[str, Any] = {name: p.default for name, p in inspect.signatu
                                   if p.default is not inspect.Parameter.empty}
 
 _LIGHT_TYPES = {"ambient": lm.AmbientLight, "point": lm.PointLight, "directional": lm.DirectionalLight,
-                "spot": lm.SpotLight}
+                "spot": lm.SpotLight, "hemisphere": lm.HemisphereLight}
 
 
 @dataclasses.dataclass
@@ -105,7 +105,7 @@ def scene_from_argument(scene: str | None = None, *, example: str | None = None)
     >>> scene_from_argument(example="teapot")
     Traceback (most recent call last):
     ...
-    lightmodel.scenefile.SceneError: --example: unknown example 'teapot' (valid: ...)
+    lightmodel.scenefile.errors.SceneError: --example: unknown example 'teapot' (valid: ...)
     """
     if (scene is None) == (example is None):
         raise ValueError("give a scene file, a mesh file or --example NAME (one of them)")
@@ -205,7 +205,8 @@ def scene_to_toml(scene: ExploreScene) -> str:
         lines.append(f"{key} = {_toml_value(value)}")
     m = scene.material
     lines += ["", "[material]"]
-    for key, value in (("ambient", m.ka), ("diffuse", m.kd), ("specular", m.ks), ("shininess", m.ns)):
+    for key, value in (("ambient", m.ka), ("diffuse", m.kd), ("specular", m.ks), ("shininess", m.ns),
+                       ("specular_model", m.specular_model)):
         lines.append(f"{key} = {_toml_value(value)}")
     for light in scene.lights:
         lines += ["", "[[lights]]"]

@@ -76,6 +76,8 @@ def session(coarse):
     lm.SpotLight((1, 2, 3), (-1, -2, -3), cone_angle=20.0, exponent=3.0, temperature=2900, frame="camera"),
     lm.DirectionalLight((0.1, -0.2, -1.0), diffuse=(0.3, 0.2, 0.1), specular=1 / 3),
     lm.AmbientLight((0.1, 0.2, 0.3), 0.5),
+    lm.HemisphereLight((0.1, 0.2, 0.3), 1 / 3, up=(0.1, -2.0, 5.0), intensity=0.7, frame="camera"),
+    lm.HemisphereLight(),
 ])
 def test_lights_round_trip_through_scene_files(tmp_path, light):
     s = scene_from_argument(example="cube")
@@ -84,7 +86,20 @@ def test_lights_round_trip_through_scene_files(tmp_path, light):
     path.write_text(scene_to_toml(s))
     loaded = load_scene(path)
     assert loaded["lights"] == (light,) and loaded["material"] == s.material  # exact, not approximate
-    assert light_to_table(light)["type"] in ("point", "spot", "directional", "ambient")
+    assert light_to_table(light)["type"] == {lm.PointLight: "point", lm.SpotLight: "spot",
+                                             lm.DirectionalLight: "directional", lm.AmbientLight: "ambient",
+                                             lm.HemisphereLight: "hemisphere"}[type(light)]
+
+
+@pytest.mark.parametrize("model", ["phong", "blinn"])
+def test_the_specular_model_round_trips_through_scene_files(tmp_path, model):
+    s = scene_from_argument(example="cube")
+    s.material = lm.Material(specular=0.5, shininess=33.0, specular_model=model)
+    s.lights = (lm.PointLight((1, 2, 3)),)
+    path = tmp_path / "s.toml"
+    path.write_text(scene_to_toml(s))
+    assert f'specular_model = "{model}"' in path.read_text().splitlines()
+    assert load_scene(path)["material"] == s.material
 
 
 def test_saved_scene_renders_exactly_as_the_view(session, tmp_path):
@@ -149,6 +164,17 @@ def test_vtk_view_follows_the_material(session):
     assert session.vtk_plotter.renderer.camera is session.lm_plotter.renderer.camera
 
 
+def test_vtk_view_of_a_hemisphere_light_is_its_mean_as_ambient(session):
+    session.update(material=lm.Material(ambient=0.5, diffuse=0.5),
+                   lights=[lm.HemisphereLight((0.2, 0.6, 1.0), (0.4, 0.2, 0.0)), lm.PointLight((1, 2, 3))])
+    assert session.error is None
+    vtk_lights = list(session.vtk_plotter.renderer.lights)
+    assert [tuple(v.position) for v in vtk_lights] == [(1.0, 2.0, 3.0)]  # the point light only
+    ambient = session.vtk_actor.GetProperty().GetAmbientColor()
+    assert tuple(ambient) == pytest.approx((0.15, 0.2, 0.25))  # ka·(sky + ground)/2, by hand
+    assert any("no hemisphere light" in note for note in session.vtk_notes)
+
+
 @pytest.mark.parametrize("args, message", [
     (["--example", "teapot"], "unknown example 'teapot'"),
     (["nonexistent.ply"], "no such mesh file"),
@@ -206,12 +232,30 @@ def test_page_controls_drive_the_session(coarse, thread_loop):
         with state:
             state.ks = 0.25
         assert session.scene.material == before.replace(specular=0.25)  # ks only; kd and ns as they were
+        with state:
+            state.specular_model = "blinn"
+        assert session.scene.material == before.replace(specular=0.25, specular_model="blinn")
+        assert lm.lighting_of(session.lm_actor).material.specular_model == "blinn"  # what the view draws
         n = len(session.scene.lights)
         with state:
             ctrl.add_light()
         with state:
             state.l_type, state.l_dx, state.l_dy, state.l_dz, state.l_temperature = "spot", -1.0, -1.0, -1.0, 3000
         assert session.scene.lights[-1] == lm.SpotLight((3, 3, 3), (-1, -1, -1), temperature=3000)
+        with state:
+            state.l_type, state.l_sky, state.l_ground, state.l_intensity = "hemisphere", "#3366ff", "#402000", 0.5
+            state.l_ux, state.l_uy, state.l_uz = 0.0, 1.0, 0.0
+        hemisphere = lm.HemisphereLight((0x33 / 255, 0x66 / 255, 1.0), (0x40 / 255, 0x20 / 255, 0.0), up=(0, 1, 0),
+                                        intensity=0.5)
+        assert session.scene.lights[-1] == hemisphere  # the colours, up and intensity: no temperature
+        assert lm.lighting_of(session.lm_actor).lights[-1] == hemisphere  # what the view draws
+        with state:
+            state.l_uy = 0.0  # up = (0, 0, 0): refused by HemisphereLight, put back
+        assert session.scene.lights[-1] == hemisphere and state.l_uy == 1.0
+        assert state.readout_error.startswith(f"ignored: light {n + 1}: ") and "up" in state.readout_error
+        ctrl.save_scene()
+        assert load_scene(target.path)["lights"][-1] == hemisphere
+        target.path.unlink()
         with state:
             ctrl.remove_light()
         assert len(session.scene.lights) == n
@@ -220,6 +264,7 @@ def test_page_controls_drive_the_session(coarse, thread_loop):
         assert lm.lighting_of(session.lm_actor).shading == "gouraud"
         ctrl.save_scene()
         assert state.save_status == f"saved {target.path}" and load_scene(target.path)["shading"] == "gouraud"
+        assert load_scene(target.path)["material"] == session.scene.material  # Blinn's lobe saved as shown
         with state:
             state.shading = "flat"
         ctrl.save_scene()  # the file is there now: the page asks first
@@ -250,7 +295,8 @@ def test_page_values_are_checked_on_the_server(coarse):
         state.ready()
         before = session.scene.material, session.scene.lights, session.scene.shading
         for key, bad in (("kd", -1), ("ks_color", "#12345"), ("shading", None), ("shininess_log", "1e3"),
-                         ("l_intensity", 99.0), ("l_frame", "screen"), ("light_index", -1), ("light_index", "0")):
+                         ("l_intensity", 99.0), ("l_frame", "screen"), ("light_index", -1), ("light_index", "0"),
+                         ("specular_model", "cook-torrance"), ("specular_model", None)):
             previous = state[key]
             with state:
                 state[key] = bad
@@ -319,3 +365,27 @@ def test_example_takes_the_bundled_scenes_and_mesh_files_are_read_as_render_read
     os.mkfifo(fifo)
     with pytest.raises(SceneError, match="named pipe"):  # the guarded reader's words, without waiting on the pipe
         scene_from_argument(str(fifo))
+
+
+def test_the_page_shows_a_scene_files_hemisphere_light_and_specular_model():
+    """The bundled hemisphere_blinn scene: the page's controls start from its values, and showing them changes
+    nothing (the lights stay exactly as the file gives them until a control is moved)."""
+    require_gl()
+    from trame.app import get_server
+
+    from lightmodel.scenefile import bundled_scenes
+    from lightmodel.tools.explore.app import build
+
+    want = load_scene(bundled_scenes()["hemisphere_blinn"])
+    server, session = build(scene_from_argument(example="hemisphere_blinn"),
+                            server=get_server("lightmodel-explore-hemisphere", client_type="vue3"))
+    state = server.state
+    try:
+        state.ready()
+        assert state.specular_model == "blinn" and state.l_type == "hemisphere"
+        assert (state.l_sky, state.l_ground) == ("#87cefa", "#594026")  # lightskyblue; (0.35, 0.25, 0.15) in 8 bits
+        assert (state.l_ux, state.l_uy, state.l_uz) == (0.0, 0.0, 1.0)
+        assert session.scene.lights == want["lights"] and session.scene.material == want["material"]
+        assert lm.lighting_of(session.lm_actor).lights == want["lights"]
+    finally:
+        session.close()
