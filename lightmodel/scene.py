@@ -283,7 +283,15 @@ def _attenuation(value: ArrayLike) -> tuple[float, float, float]:
         raise ValueError(f"attenuation must be finite and >= 0, got {show(value)}")
     if not np.any(arr):
         raise ValueError(f"attenuation must not be all zero (1/0 everywhere), got {show(value)}")
+    if np.any((arr > 0) & (arr < ATTENUATION_MIN)):
+        # 1 / 1e-320 is inf in float64, and inf * 0 (a point facing away) a NaN in the colours
+        raise ValueError(f"attenuation terms must be 0 or at least {ATTENUATION_MIN:g} (smaller ones overflow "
+                         f"1/attenuation), got {show(value)}")
     return float(arr[0]), float(arr[1]), float(arr[2])
+
+
+#: The smallest non-zero attenuation term a light takes.
+ATTENUATION_MIN = 1e-300
 
 
 class PointLight(Light):

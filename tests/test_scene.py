@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 import lightmodel as lm
@@ -114,3 +115,20 @@ def test_huge_values_are_echoed_truncated():
             with pytest.raises((TypeError, ValueError)) as info:
                 make(value)
             assert len(str(info.value)) < 200, str(info.value)[:300]
+
+
+@pytest.mark.parametrize("attenuation", [(1e-320, 0, 0), (1e-320, 1e-320, 0), (0, 0, 5e-310)])
+def test_an_attenuation_term_too_small_to_invert_is_refused(attenuation):
+    """1/1e-320 overflows to inf, and inf * 0 (a point facing away) would put NaN in the colours."""
+    with pytest.raises(ValueError, match=r"attenuation terms must be 0 or at least 1e-300 .* got \(") as info:
+        lm.PointLight((0, 0, 1), attenuation=attenuation)
+    assert "overflow" in str(info.value)
+
+
+def test_the_smallest_attenuation_accepted_lights_finitely():
+    """At the bound the colours stay finite, lit and unlit points alike (clamped to 1 where lit)."""
+    light = lm.PointLight((0, 0, 1), attenuation=(1e-300, 0, 0))
+    rgb = lm.shade([[0, 0, 0], [0, 0, 0], [0, 0, 0]], [[0, 0, 1], [0, 0, -1], [1, 0, 0]], lm.Material(), [light],
+                   eye=(0, 0, 5))
+    assert np.all(np.isfinite(rgb))
+    assert np.allclose(rgb[0], 1.0)
