@@ -22,7 +22,8 @@ compiled kernel (:mod:`lightmodel.kernel`) packs it, the shader key and uniform 
 (:mod:`lightmodel.shaders`) derive from it, and :mod:`lightmodel.tolerance` and
 :mod:`lightmodel.autoshade` walk its groups. A light kind is therefore one class in
 :mod:`lightmodel.scene`, one group here and one evaluator per engine; a place that does not
-know a kind raises instead of mis-lighting. No module but this one tests a light's class.
+know a kind raises instead of mis-lighting. No module but this one tests a light's class
+(:func:`light_kind` names the kind; the test oracles, independent by design, test it their own way).
 
 What the plan folds, per light with intensity i (colours decoded from sRGB first in the
 ``"linear"`` colour space):
@@ -63,8 +64,8 @@ from .color import RGB, srgb_to_linear
 from .options import COLOR_SPACES, check_choice
 from .scene import AmbientLight, DirectionalLight, HemisphereLight, Light, Material, PointLight, SpotLight
 
-__all__ = ["LightPlan", "light_plan", "Term", "DirectionalTerm", "PointTerm", "FalloffTerm", "Spot",
-           "HemisphereTerm", "decoded"]
+__all__ = ["LightPlan", "light_plan", "light_kind", "LIGHT_KINDS", "Term", "DirectionalTerm", "PointTerm",
+           "FalloffTerm", "Spot", "HemisphereTerm", "decoded"]
 
 
 @lru_cache(maxsize=1024)
@@ -274,6 +275,43 @@ def _product(k: RGB, c: RGB, i: float) -> RGB:
     return k[0] * c[0] * i, k[1] * c[1] * i, k[2] * c[2] * i
 
 
+#: The light kinds :func:`light_kind` names.
+LIGHT_KINDS = ("ambient", "hemisphere", "directional", "point", "spot")
+
+
+def light_kind(light: Light, where: str = "light") -> str:
+    """The kind of a light, one of :data:`LIGHT_KINDS`: the one dispatch on light classes.
+
+    Every place that treats kinds differently (the plan's groups here; the tools' VTK equivalents)
+    asks this, so a kind it does not handle is a name it can refuse, never a class it misses.
+
+    Raises
+    ------
+    TypeError
+        For a light of a kind lightmodel has no plan for (a :class:`~lightmodel.Light` subclass of
+        its own), naming its class and ``where`` it was.
+
+    Examples
+    --------
+    >>> import lightmodel as lm
+    >>> light_kind(lm.SpotLight((0, 0, 5), (0, 0, -1))), light_kind(lm.AmbientLight(0.2))
+    ('spot', 'ambient')
+    """
+    # every kind is named here, SpotLight before the PointLight it extends; anything else is refused
+    if isinstance(light, AmbientLight):
+        return "ambient"
+    if isinstance(light, SpotLight):
+        return "spot"
+    if isinstance(light, PointLight):
+        return "point"
+    if isinstance(light, DirectionalLight):
+        return "directional"
+    if isinstance(light, HemisphereLight):
+        return "hemisphere"
+    raise TypeError(f"{where} is a light of kind {type(light).__name__}, which lightmodel has no plan for "
+                    "(it knows AmbientLight, PointLight, SpotLight, DirectionalLight, HemisphereLight)")
+
+
 def light_plan(material: Material, lights: Sequence[Light], color_space: str = "srgb") -> LightPlan:
     """The plan of a material and lights (already checked: :func:`lightmodel.scene.as_lights`).
 
@@ -304,27 +342,15 @@ def light_plan(material: Material, lights: Sequence[Light], color_space: str = "
     lit: list[Term] = []
     hemi: list[HemisphereTerm] = []
     for n, light in enumerate(lights):
-        # The one dispatch on light kinds: every kind is named here, in order (SpotLight before
-        # the PointLight it extends); anything else is refused.
-        if isinstance(light, AmbientLight):
-            kind = "ambient"
-        elif isinstance(light, SpotLight):
-            kind = "spot"
-        elif isinstance(light, PointLight):
-            kind = "point"
-        elif isinstance(light, DirectionalLight):
-            kind = "directional"
-        elif isinstance(light, HemisphereLight):
-            i = light.intensity
-            sky, ground = _times(i, colour(light.sky)), _times(i, colour(light.ground))
-            ka_sky, ka_ground = _product(ka, colour(light.sky), i), _product(ka, colour(light.ground), i)
+        kind = light_kind(light, f"lights[{n}]")
+        if kind == "hemisphere":
+            hl = cast(HemisphereLight, light)
+            i = hl.intensity
+            sky, ground = _times(i, colour(hl.sky)), _times(i, colour(hl.ground))
+            ka_sky, ka_ground = _product(ka, colour(hl.sky), i), _product(ka, colour(hl.ground), i)
             if any(ka_sky) or any(ka_ground):
-                hemi.append(HemisphereTerm(n, light, light.up, sky, ground, ka_sky, ka_ground))
+                hemi.append(HemisphereTerm(n, hl, hl.up, sky, ground, ka_sky, ka_ground))
             continue
-        else:
-            raise TypeError(
-                f"lights[{n}] is a light of kind {type(light).__name__}, which lightmodel has no plan for "
-                "(it knows AmbientLight, PointLight, SpotLight, DirectionalLight, HemisphereLight)")
         i = light.intensity
         a = colour(light.La)
         la[0] += i * a[0]

@@ -65,16 +65,15 @@ def _isinstance_on_light_kinds(path: Path, kinds: set[str]) -> list[str]:
 
 
 def test_only_the_plan_tests_a_lights_class():
-    """plan.py is the one dispatch on light kinds; the tools (and bench.py, moving under tools/) are
-    outside the core, and the test oracles are independent of it."""
+    """plan.py is the one dispatch on light kinds (the tools ask plan.light_kind too); the bench's
+    oracles are independent of it by design."""
     kinds = _light_classes()
-    assert {"PointLight", "SpotLight", "DirectionalLight", "AmbientLight"} <= kinds
-    skip = {PACKAGE / "plan.py", PACKAGE / "bench.py"}
+    assert {"PointLight", "SpotLight", "DirectionalLight", "AmbientLight", "HemisphereLight"} <= kinds
+    skip = {PACKAGE / "plan.py", PACKAGE / "tools" / "bench" / "oracles.py"}
     hits = []
     for path in sorted(PACKAGE.rglob("*.py")):
-        if path in skip or (PACKAGE / "tools") in path.parents:
-            continue
-        hits += _isinstance_on_light_kinds(path, kinds)
+        if path not in skip:
+            hits += _isinstance_on_light_kinds(path, kinds)
     assert hits == []
 
 

@@ -153,31 +153,14 @@ def _camera(pl: Any, name: str) -> None:
 
 
 def _vtk_setup(pl: Any, actor: Any, material: Material, lights: Sequence[Light]) -> None:
-    """VTK's own lighting equal to lightmodel's for white lights (as lightmodel.tools.gallery.vtk_equivalent does)."""
-    import pyvista as pv
+    """VTK's own lighting equal to lightmodel's for white lights: the gallery's VTK equivalent, with Phong's
+    interpolation."""
+    from ..gallery.equivalent import add_vtk_lights, set_vtk_property, vtk_equivalent
 
-    from ...scene import AmbientLight, DirectionalLight, PointLight
-
-    la = sum(light.intensity * np.asarray(light.La) for light in lights)
-    p = actor.GetProperty()
-    p.SetAmbient(1.0), p.SetAmbientColor(*np.minimum(np.asarray(material.ka) * la, 1))
-    p.SetDiffuse(1.0), p.SetDiffuseColor(*material.kd)
-    p.SetSpecular(1.0), p.SetSpecularColor(*material.ks)
-    p.SetSpecularPower(min(material.ns, VTK_MAX_POWER))
-    p.SetInterpolationToPhong()
-    pl.remove_all_lights()
-    for lt in lights:
-        if isinstance(lt, AmbientLight):
-            continue
-        if isinstance(lt, PointLight):
-            v = pv.Light(position=tuple(lt.position), focal_point=tuple(np.asarray(lt.position) - (0, 0, 1)),
-                         color=lt.Ld, intensity=lt.intensity, positional=True, light_type="scene light")
-            v.cone_angle = 90.0
-            v.attenuation_values = (1.0, 0.0, 0.0)
-        elif isinstance(lt, DirectionalLight):
-            v = pv.Light(position=tuple(-np.asarray(lt.direction)), focal_point=(0, 0, 0), color=lt.Ld,
-                         intensity=lt.intensity, light_type="scene light")
-        pl.add_light(v)
+    prop, vtk_lights, _ = vtk_equivalent(material, lights)
+    set_vtk_property(actor.GetProperty(), prop)
+    actor.GetProperty().SetInterpolationToPhong()
+    add_vtk_lights(pl, vtk_lights)
 
 
 # =========================================================================== measurement helpers

@@ -52,6 +52,7 @@ import numpy as np
 from numpy.typing import ArrayLike, DTypeLike
 
 from ... import AmbientLight, DirectionalLight, Light, Material, PointLight, kernel, shade
+from ...plan import light_kind
 from .names import MICRO
 
 __all__ = ["bench_shade", "bench_compile", "bench_numpy_backend", "bench_dask_disk", "transcription", "main"]
@@ -68,13 +69,20 @@ def transcription(points: np.ndarray, normals: np.ndarray, material: Material, l
     V = eye - points
     V = V / np.linalg.norm(V, axis=1, keepdims=True)
     total = np.zeros_like(points)
+    if material.specular_model != "phong":
+        raise ValueError(f"the transcription writes Phong's lobe only, got specular_model={material.specular_model!r}")
     for light in lights:
+        kind = light_kind(light)
+        if kind not in ("ambient", "directional", "point") or (
+                kind == "point" and cast(PointLight, light).attenuation != (1.0, 0.0, 0.0)):
+            raise ValueError(f"the transcription writes ambient, directional and unattenuated point lights only, "
+                             f"got {light!r}")
         La, Ld, Ls = (np.asarray(c, dtype=points.dtype) * light.intensity for c in (light.La, light.Ld, light.Ls))
         total += ka * La
-        if isinstance(light, AmbientLight):
+        if kind == "ambient":
             continue
-        if isinstance(light, DirectionalLight):
-            L = -np.asarray(light.direction, dtype=points.dtype)
+        if kind == "directional":
+            L = -np.asarray(cast(DirectionalLight, light).direction, dtype=points.dtype)
             L = np.broadcast_to(L / np.linalg.norm(L), points.shape)
         else:
             L = cast(PointLight, light).position - points

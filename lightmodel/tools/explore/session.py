@@ -20,7 +20,7 @@ import os
 import time
 from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 import pyvista as pv
@@ -28,6 +28,7 @@ import pyvista as pv
 import lightmodel as lm
 from lightmodel.camera import place_camera
 from lightmodel.options import MODEL_SHADINGS
+from lightmodel.plan import light_kind
 
 from .saving import SaveTarget
 from .scene import ExploreScene, scene_to_toml
@@ -152,15 +153,13 @@ class ExploreSession:
         renderer.RemoveAllLights()
         # the lights vtk_equivalent gives a VTK light, in order (ambient and hemisphere lights are folded into
         # the property's ambient colour)
-        lit_lights = [light for light in self.lights if isinstance(light, (lm.PointLight, lm.DirectionalLight))]
-        for spec, light in zip(vtk_lights, lit_lights, strict=False):
+        lit_lights = [light for light in self.lights if light_kind(light) in ("directional", "point", "spot")]
+        for spec, light in zip(vtk_lights, lit_lights, strict=True):
             vl = pv.Light(position=spec["position"], focal_point=spec["focal_point"], color=spec["color"],
                           intensity=spec["intensity"], positional=spec["kind"] == "positional",
                           light_type="camera light" if light.frame == "camera" else "scene light")
             if spec["kind"] == "positional":
-                vl.cone_angle = float(getattr(light, "cone_angle", 90.0))
-                vl.exponent = float(getattr(light, "exponent", 1.0))
-                vl.attenuation_values = tuple(cast(lm.PointLight, light).attenuation)
+                vl.cone_angle, vl.exponent, vl.attenuation_values = spec["cone_angle"], spec["exponent"], spec["attenuation"]
             renderer.AddLight(vl)
         self.vtk_notes = notes
 

@@ -25,12 +25,13 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ...scene import AmbientLight, DirectionalLight, HemisphereLight, Material, PointLight, as_lights
+from ...plan import light_kind
+from ...scene import DirectionalLight, HemisphereLight, Material, PointLight, SpotLight, as_lights
 from .views import View
 
 __all__ = ["vtk_equivalent", "set_vtk_property", "describe_vtk", "describe_views", "add_vtk_lights", "vtk_relation"]
@@ -82,9 +83,10 @@ def vtk_equivalent(material: Material, lights: Any, *,
     la_sum = np.zeros(3)
     for light in lights:
         la_sum += light.intensity * np.asarray(light.La)
-        if isinstance(light, HemisphereLight):  # its mean over all directions, as a constant
-            la_sum += light.intensity * (np.asarray(light.sky) + np.asarray(light.ground)) / 2
-            if light.sky != light.ground and np.any(ka > 0):
+        if light_kind(light) == "hemisphere":  # its mean over all directions, as a constant
+            hemi = cast(HemisphereLight, light)
+            la_sum += light.intensity * (np.asarray(hemi.sky) + np.asarray(hemi.ground)) / 2
+            if hemi.sky != hemi.ground and np.any(ka > 0):
                 notes.append("VTK has no hemisphere light: its mean, intensity·(sky + ground)/2, is added "
                              "as a constant ambient colour")
     amb = ka * la_sum
@@ -112,24 +114,29 @@ def vtk_equivalent(material: Material, lights: Any, *,
                      "max(N·H, 0)^ns (H = unit(L + V)) is not expressed")
     vtk_lights = []
     for light in lights:
-        if isinstance(light, AmbientLight):
+        kind = light_kind(light)
+        if kind in ("ambient", "hemisphere"):  # folded into the property's ambient colour above
             continue
         if light.Ld != light.Ls and np.any(ks > 0):
             notes.append(
                 f"VTK lights diffuse and specular with one colour: Ld = {_fmt(light.Ld)} is used, Ls = {_fmt(light.Ls)} is not"
             )
-        if isinstance(light, PointLight):
-            p = np.asarray(light.position, float)
-            vtk_lights.append(
-                dict(kind="positional", position=tuple(p), focal_point=tuple(p - (0, 0, 1)), color=light.Ld,
-                     intensity=light.intensity)
-            )
-        elif isinstance(light, DirectionalLight):
-            d = np.asarray(light.direction, float)
+        if kind == "directional":
+            d = np.asarray(cast(DirectionalLight, light).direction, float)
             vtk_lights.append(
                 dict(kind="directional", position=tuple(-d), focal_point=(0.0, 0.0, 0.0), color=light.Ld,
                      intensity=light.intensity)
             )
+            continue
+        pt = cast(PointLight, light)
+        p = np.asarray(pt.position, float)
+        spec = dict(kind="positional", position=tuple(p), focal_point=tuple(p - (0, 0, 1)), color=light.Ld,
+                    intensity=light.intensity, cone_angle=90.0, exponent=1.0, attenuation=tuple(pt.attenuation))
+        if kind == "spot":  # VTK's positional light with a cone: towards its focal point, cos^exponent inside
+            spot = cast(SpotLight, light)
+            spec.update(focal_point=tuple(p + np.asarray(spot.direction, float)), cone_angle=float(spot.cone_angle),
+                        exponent=float(spot.exponent))
+        vtk_lights.append(spec)
     return prop, vtk_lights, notes
 
 
@@ -170,8 +177,9 @@ def add_vtk_lights(plotter: Any, vtk_lights: Sequence[dict[str, Any]]) -> None:
             positional=lt["kind"] == "positional", light_type="scene light",
         )
         if lt["kind"] == "positional":
-            light.cone_angle = 90.0
-            light.attenuation_values = (1.0, 0.0, 0.0)
+            light.cone_angle = lt["cone_angle"]
+            light.exponent = lt["exponent"]
+            light.attenuation_values = lt["attenuation"]
         plotter.add_light(light)
 
 
