@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import pyvista as pv
 
+import lightmodel as lm
 from lightmodel import scenefile as sf
 from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
 from lightmodel.scenefile import meshes
@@ -272,3 +273,21 @@ def test_single_colour_notes_name_the_likely_cause():
     assert sf.single_colour_note(img, drawn) is None
     grey = np.full((8, 8, 3), 77, np.uint8)  # the mesh drawn in the background's colour
     assert sf.single_colour_note(grey, np.ones((8, 8), bool)).endswith("the mesh is drawn in the background's colour")
+
+
+def test_a_hemisphere_light_and_blinns_lobe(tmp_path):
+    scene = sf.load_scene(_scene(tmp_path, '[material]\nambient = 0.5\nspecular_model = "blinn"\n'
+                                           '[[lights]]\ntype = "hemisphere"\nsky = "white"\nground = [0.2, 0.1, 0]\n'
+                                           'up = [0, 1, 0]\nintensity = 0.5\n'))
+    assert scene["material"].specular_model == "blinn"
+    assert scene["lights"] == (lm.HemisphereLight(sky=1.0, ground=(0.2, 0.1, 0), up=(0, 1, 0), intensity=0.5),)
+
+
+@pytest.mark.parametrize("text,words", [
+    ('[material]\nspecular_model = "cook"\n', "specular_model: must be one of phong, blinn"),
+    ('[[lights]]\ntype = "hemisphere"\nup = [0, 0, 0]\n', "up: must not be the zero vector"),
+    ('[[lights]]\ntype = "hemisphere"\nsky = "nocolour"\n', "sky"),
+])
+def test_bad_hemisphere_and_lobe_values_are_named(tmp_path, text, words):
+    with pytest.raises(sf.SceneError, match=words):
+        sf.load_scene(_scene(tmp_path, text))

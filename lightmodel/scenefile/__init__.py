@@ -59,9 +59,10 @@ Top-level keys come first, then tables::
     diffuse = "tab:blue"
     specular = 0.5
     shininess = 40
+    # specular_model = "blinn"   # the specular lobe: "phong" (default) or "blinn"
 
     [[lights]]                   # absent: pyvista's default light kit
-    type = "point"               # ambient | point | directional | spot | headlight
+    type = "point"               # ambient | point | directional | spot | hemisphere | headlight
     position = [5, 5, 5]         # other keys: the light class's parameters
     temperature = 3200
 

@@ -35,7 +35,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from ..camera import camera_problem
 from ..inputs import show
-from ..options import BACKENDS, COLOR_SPACES, SHADINGS
+from ..options import BACKENDS, COLOR_SPACES, SHADINGS, SPECULAR_MODELS
 from .errors import AnyPath, BadValue, SceneError
 from .meshes import EXAMPLES, example_options, mesh_problem, scalars_problem
 from .meshfiles import MeshFileError, not_a_file, read_mesh_file
@@ -362,6 +362,8 @@ _KINDS: dict[str, Callable[[Any], object]] = {
     "cone_angle": lambda v: check_number(v, lo=0.0, what="an angle in degrees"),
     "exponent": lambda v: check_number(v, lo=0.0, hi=1e6),
     "frame": lambda v: check_choice(v, ("world", "camera")),
+    "specular_model": lambda v: check_choice(v, SPECULAR_MODELS),
+    "sky": check_colour, "ground": check_colour, "up": lambda v: check_vector(v, nonzero=True),
 }
 
 
@@ -369,7 +371,7 @@ def _light_classes() -> dict[str, type[Light]]:
     import lightmodel as lm
 
     return {"ambient": lm.AmbientLight, "point": lm.PointLight, "directional": lm.DirectionalLight,
-            "spot": lm.SpotLight}
+            "spot": lm.SpotLight, "hemisphere": lm.HemisphereLight}
 
 
 def _load_lights(ctx: _Ctx, lights: list[dict[str, Any]]) -> tuple[Light, ...]:
