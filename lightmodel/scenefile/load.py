@@ -233,7 +233,7 @@ def load_scene(path: AnyPath) -> dict[str, Any]:
     ...     load_scene(p)
     ... except SceneError as e:
     ...     print(str(e).split(": ", 1)[1])
-    line 2: [material] difuse: unknown key (valid: ambient, diffuse, shininess, specular)
+    line 2: [material] difuse: unknown key (valid: ambient, diffuse, shininess, specular, specular_model)
     """
     path = Path(path)
     return _load_text(path, _read_text(path))
@@ -271,7 +271,7 @@ def bundled_scenes() -> dict[str, Path]:
     Examples
     --------
     >>> sorted(bundled_scenes())
-    ['airplane_lightkit', 'sphere_point', 'torus_spot']
+    ['airplane_lightkit', 'hemisphere_blinn', 'sphere_point', 'torus_spot']
     """
     from importlib.resources import files
 
@@ -355,6 +355,7 @@ def _any_scalar(v: object) -> object:
 _KINDS: dict[str, Callable[[Any], object]] = {
     "ambient": check_colour, "diffuse": check_colour, "specular": check_colour,
     "shininess": lambda v: check_number(v, lo=0.0, hi=1e6),
+    "specular_model": lambda v: check_choice(v, SPECULAR_MODELS),
     "intensity": lambda v: check_number(v, lo=0.0, hi=1e6),
     "temperature": lambda v: check_number(v, what="a temperature in kelvin"),
     "position": check_vector, "direction": lambda v: check_vector(v, nonzero=True),
@@ -362,7 +363,6 @@ _KINDS: dict[str, Callable[[Any], object]] = {
     "cone_angle": lambda v: check_number(v, lo=0.0, what="an angle in degrees"),
     "exponent": lambda v: check_number(v, lo=0.0, hi=1e6),
     "frame": lambda v: check_choice(v, ("world", "camera")),
-    "specular_model": lambda v: check_choice(v, SPECULAR_MODELS),
     "sky": check_colour, "ground": check_colour, "up": lambda v: check_vector(v, nonzero=True),
 }
 

@@ -24,12 +24,12 @@ from collections.abc import Callable, Iterable
 from typing import Any
 
 from lightmodel.color import TEMPERATURE_RANGE
-from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS
+from lightmodel.options import BACKENDS, COLOR_SPACES, SHADINGS, SPECULAR_MODELS
 from lightmodel.scene import FRAMES
 
 __all__ = ["RULES", "LIGHT_TYPES", "check_value", "Accepted"]
 
-LIGHT_TYPES = ("point", "directional", "spot", "ambient")
+LIGHT_TYPES = ("point", "directional", "spot", "ambient", "hemisphere")
 
 _HEX = re.compile(r"#[0-9a-fA-F]{6}")
 Check = Callable[[Any], Any]
@@ -83,14 +83,15 @@ RULES: dict[str, Check] = {
     **{f"{k}_color": _colour for k in ("ka", "kd", "ks")},
     "shininess_zero": _flag,
     "shininess_log": _number(-1.0, 6.0),
+    "specular_model": _choice(SPECULAR_MODELS),
     "shading": _choice(SHADINGS),
     "backend": _choice(BACKENDS),
     "color_space": _choice(COLOR_SPACES),
     "tolerance": _number(0.1, 10.0),
     "l_type": _choice(LIGHT_TYPES),
     "l_frame": _choice(FRAMES),
-    **{f"l_{k}": _number(-1e6, 1e6) for k in ("px", "py", "pz", "dx", "dy", "dz")},
-    **{f"l_{k}": _colour for k in ("La", "Ld", "Ls")},
+    **{f"l_{k}": _number(-1e6, 1e6) for k in ("px", "py", "pz", "dx", "dy", "dz", "ux", "uy", "uz")},
+    **{f"l_{k}": _colour for k in ("La", "Ld", "Ls", "sky", "ground")},
     "l_intensity": _number(0.0, 3.0),
     "l_temperature": _temperature,
     "l_cone_angle": _number(1.0, 89.0),
