@@ -65,11 +65,11 @@ def _isinstance_on_light_kinds(path: Path, kinds: set[str]) -> list[str]:
 
 
 def test_only_the_plan_tests_a_lights_class():
-    """plan.py is the one dispatch on light kinds; the tools (and bench.py, moving under tools/) are
-    outside the core, and the test oracles are independent of it."""
+    """plan.py is the one dispatch on light kinds; the tools are outside the core, and the test
+    oracles (under tests/) are independent of it."""
     kinds = _light_classes()
     assert {"PointLight", "SpotLight", "DirectionalLight", "AmbientLight"} <= kinds
-    skip = {PACKAGE / "plan.py", PACKAGE / "bench.py"}
+    skip = {PACKAGE / "plan.py"}
     hits = []
     for path in sorted(PACKAGE.rglob("*.py")):
         if path in skip or (PACKAGE / "tools") in path.parents:
