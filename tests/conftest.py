@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
 
@@ -18,6 +19,15 @@ from tests.support.render import in_ci, offscreen_plotter, require_gl
 _hypothesis_settings.register_profile("ci", derandomize=True, database=None)
 if in_ci():
     _hypothesis_settings.load_profile("ci")
+
+
+@pytest.fixture(autouse=True)
+def _warnings_said_once_are_said_again_per_test(monkeypatch):
+    """lightmodel says some warnings once per process; each test starts as a fresh process would, so
+    a test that expects one does not depend on which tests ran before it in the same worker."""
+    lighting = sys.modules.get("lightmodel.lighting")
+    if lighting is not None:
+        monkeypatch.setattr(lighting, "_WARNED", set())
 
 
 @pytest.fixture(autouse=True, scope="session")
