@@ -69,10 +69,12 @@ def broken_fragment_shader(monkeypatch):
     real = shader_mod.assemble
 
     def broken(key):
-        a = real(key)
-        for r in a["replacements"]:
-            if r.stage == "fragment" and r.tag == "//VTK::Light::Impl":
-                object.__setattr__(r, "code", r.code + "\n  this_does_not_compile;\n")
+        import dataclasses
+
+        a = real(key)  # new Replacements: the ones assemble hands out are shared by every actor of the key
+        a["replacements"] = [dataclasses.replace(r, code=r.code + "\n  this_does_not_compile;\n")
+                             if r.stage == "fragment" and r.tag == "//VTK::Light::Impl" else r
+                             for r in a["replacements"]]
         return a
 
     monkeypatch.setattr(shader_mod, "assemble", broken)

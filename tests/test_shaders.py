@@ -279,3 +279,22 @@ class TestSpecularFormula:
     def test_zero_pow_zero(self):
         assert glsl_specular(np.array([0.0, 0.5, 1.0, 2.0]), 0.0).tolist() == [1.0, 1.0, 1.0, 1.0]
         assert glsl_specular(np.array([1.0, 2.0]), 5.0).tolist() == [0.0, 0.0]
+
+
+def test_assembly_is_made_once_per_key_and_handed_out_as_copies():
+    """The second assembly of a key is the first one's code, and changing what a caller got changes
+    nothing for the next caller."""
+    import importlib
+
+    assembly = importlib.import_module("lightmodel.shaders.assemble")  # the module (the package exports the function)
+
+    key = variant_key(lm.Material(specular=0.5), [lm.PointLight((0, 0, 3))], "phong")
+    assembly._assembled.cache_clear()
+    first = assembly.assemble(key)
+    first["replacements"].clear()
+    first["uniforms"]["fragment"].clear()
+    second = assembly.assemble(key)
+    assert assembly._assembled.cache_info().hits == 1
+    assert second["replacements"] and second["uniforms"]["fragment"]
+    assembly._assembled.cache_clear()
+    assert assembly.assemble(key) == second  # made again from the templates: the same code

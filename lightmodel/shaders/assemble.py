@@ -47,6 +47,7 @@ per fragment (``glsl/color_space.glsl``, IEC 61966-2-1 as colour-science's
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Mapping, Sequence
 from typing import Any, TypedDict
 
@@ -191,12 +192,23 @@ def assemble(key: VariantKey) -> Assembly:
       geometry shader (``LM_GS``), surface edges (``LM_EDGES``) and the shadow
       pass (``LM_SHADOWS``: its ``calcShadow``).
     """
+    reps, uniforms = _assembled(key)
+    return {"replacements": list(reps), "uniforms": {stage: dict(names) for stage, names in uniforms.items()}}
+
+
+@functools.lru_cache(maxsize=256)
+def _assembled(key: VariantKey) -> tuple[tuple[Replacement, ...], dict[str, dict[str, str]]]:
+    """:func:`assemble`'s work, once per key (a key is the whole structure: the same key, the same code).
+
+    Evaluating the templates' conditionals costs about 30 ms a variant, which every ``lm.apply`` of
+    an actor paid again; :func:`assemble` hands out copies, so the cached values are never changed.
+    """
     defs = defines(key)
     subs: dict[str, object] = {"defines": define_lines(defs), "lights": _lights_code(key, defs), "mode": key.shading,
                                **_hemi_names(key)}
     reps = [Replacement(p.stage, p.tag, resolve(p.code(subs), defs, DEFINE_NAMES), p.replace_first)
             for p in _PARTS if not p.when or evaluate(p.when, defs)]
-    return {"replacements": reps, "uniforms": declarations(key, defs)}
+    return tuple(reps), declarations(key, defs)
 
 
 def glsl(material: Material, lights: Light | Sequence[Light], shading: str = "phong", *, loop: str = DEFAULT_LOOP,
