@@ -35,12 +35,13 @@ import textwrap
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, NoReturn, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from . import scenefile
 from .glcheck import NoOpenGL, require_opengl
 from .options import BACKENDS, COLOR_SPACES, SHADINGS
 from .scenefile import EXAMPLES, LIMITS, SceneError, example_scene, load_scene, render_scene
+from .argparsing import OneLineParser
 
 if TYPE_CHECKING:
     import numpy as np
@@ -52,13 +53,6 @@ __all__ = ["main", "SceneError", "load_scene", "render_scene", "EXAMPLES", "requ
 # --------------------------------------------------------------------------- entry point
 #: What pyvista's screenshot writes.
 _IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
-
-
-class _OneLineParser(argparse.ArgumentParser):
-    """argparse, with its usage errors on one line."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)\n")
 
 
 def _render_help() -> str:
@@ -90,11 +84,11 @@ def _render_help() -> str:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = _OneLineParser(
+    p = OneLineParser(
         prog="lightmodel",
         description="The classic ambient/diffuse/specular lighting model on VTK/PyVista meshes.",
     )
-    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_OneLineParser)
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     r = sub.add_parser("render", help="render a scene file (TOML) to a PNG image",
                        description="Render a scene file (TOML), or a bundled example, to a PNG image.", epilog=_render_help(),
                        formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -50,7 +50,6 @@ defaults: 9 runs of 5 frames; frame time / vtk.js's, median [95 % CI])
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import functools
 import http.server
@@ -61,10 +60,11 @@ import tempfile
 import threading
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import Any, Literal, NoReturn
+from typing import Any, Literal
 
 import numpy as np
 
+from ...argparsing import OneLineParser
 from .framerate import bootstrap_median_ci
 
 __all__ = ["main", "CONTENDERS"]
@@ -240,16 +240,9 @@ def summarize(times: dict[str, list[float]], baseline: str = "vtkjs") -> dict[st
     return out
 
 
-class _OneLineParser(argparse.ArgumentParser):
-    """argparse, with its usage errors on one line (exit status 2)."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)\n")
-
-
 def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     """Command line: ``python -m lightmodel.tools.bench.browser [--runs N] [--frames N] [--json PATH]``."""
-    p = _OneLineParser(prog="python -m lightmodel.tools.bench.browser",
+    p = OneLineParser(prog="python -m lightmodel.tools.bench.browser",
                                 description=(__doc__ or "").split("\n")[0])
     p.add_argument("--runs", type=int, default=9, help="interleaved runs (>= 7)")
     p.add_argument("--frames", type=int, default=5, help="timed frames per run and contender")

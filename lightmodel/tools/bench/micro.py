@@ -40,7 +40,7 @@ purpose: it is the baseline, not a competitor.
 
 from __future__ import annotations
 
-import argparse
+import math
 import os
 import sys
 import time
@@ -52,6 +52,7 @@ import numpy as np
 from numpy.typing import ArrayLike, DTypeLike
 
 from ... import AmbientLight, DirectionalLight, Light, Material, PointLight, kernel, shade
+from ...argparsing import OneLineParser
 from ...plan import light_kind
 from .names import MICRO
 
@@ -469,17 +470,20 @@ def bench_numpy_backend(sizes: Iterable[int] = (1_000_000, 10_000_000), moves: i
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``lightmodel bench NAME [options]`` (``argv`` starts with the NAME); returns the exit status."""
-    p = argparse.ArgumentParser(prog="lightmodel bench", description=(__doc__ or "").splitlines()[0],
+    p = OneLineParser(prog="lightmodel bench", description=(__doc__ or "").splitlines()[0],
                                 epilog="Without a NAME, lightmodel bench measures the speed/accuracy grid "
                                        "(lightmodel bench --help).")
     p.add_argument("what", choices=MICRO, help="which benchmark")
-    p.add_argument("-n", type=float, default=1e6, help="points (default 1e6)")
+    p.add_argument("-n", type=float, default=None, help="points (default 1e6; dask-disk: 1e8)")
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--quick", action="store_true", help="fewer points and no 1e7 memory run")
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="LIGHTMODEL_THREADS values (default 1 2)")
-    p.add_argument("--dir", default=None, help="dask-disk: folder for the stacks (default: a temporary one)")
-    p.add_argument("--keep", action="store_true", help="dask-disk: keep the files")
+    p.add_argument("--dir", default=None, help="dask-disk: folder for the stacks, written there and left there "
+                   "(nothing is deleted in a folder you name; default: a temporary folder, removed after)")
+    p.add_argument("--keep", action="store_true", help="dask-disk: keep the temporary folder")
     a = p.parse_args(argv)
+    if a.n is not None and not (math.isfinite(a.n) and a.n >= 1):
+        p.error(f"-n must be a number of points, at least 1, got {a.n:g}")
     if a.what == "numpy-backend":
         return bench_numpy_backend(sizes=(int(2e5),) if a.quick else (1_000_000, 10_000_000),
                                    rounds=1 if a.quick else 3)
@@ -487,10 +491,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return bench_compile(counts=(1, 100, 500) if a.quick else (1, 10, 50, 100, 250, 500, 900),
                              repeats=1 if a.quick else 3)
     if a.what == "dask-disk":
-        n = int(a.n) if a.n != 1e6 else 100_000_000
+        n = int(a.n) if a.n is not None else 100_000_000
+        if not a.quick and n < 1_000_000:
+            p.error(f"dask-disk writes blocks of 1e6 points: -n must be at least 1e6, got {n:g}")
         return bench_dask_disk(int(1e7) if a.quick else n, a.dir, keep=a.keep)
     if a.quick:
         bench_shade(int(2e5), repeats=3, memory_sizes=(int(1e6),), threads=a.threads)
     else:
-        bench_shade(int(a.n), repeats=a.repeats, threads=a.threads)
+        bench_shade(int(a.n) if a.n is not None else 1_000_000, repeats=a.repeats, threads=a.threads)
     return 0

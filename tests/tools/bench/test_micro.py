@@ -64,3 +64,22 @@ def test_python_m_lightmodel_bench_says_where_it_went(argv, tmp_path):
     lines = res.stderr.splitlines()
     assert len(lines) == 1 and f"lightmodel bench {(argv or ['shade'])[0]}" in lines[0]
     assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["dask-disk", "-n", "5"], "dask-disk writes blocks of 1e6 points: -n must be at least 1e6, got 5"),
+    (["shade", "-n", "nan"], "-n must be a number of points, at least 1, got nan"),
+    (["shade", "-n", "0"], "-n must be a number of points, at least 1, got 0"),
+])
+def test_a_bad_point_count_is_one_line_before_anything_runs(argv, words, capsys):
+    with pytest.raises(SystemExit) as e:
+        micro.main(argv)
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and words in err and len(err.strip().splitlines()) == 1
+
+
+def test_dask_disk_takes_the_count_it_is_given(monkeypatch):
+    seen = []
+    monkeypatch.setattr(micro, "bench_dask_disk", lambda n, folder, keep: seen.append((n, folder, keep)) or 0)
+    assert micro.main(["dask-disk", "-n", "1e6"]) == 0 and micro.main(["dask-disk"]) == 0
+    assert seen == [(1_000_000, None, False), (100_000_000, None, False)]
