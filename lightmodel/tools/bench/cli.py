@@ -29,6 +29,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from ...argparsing import OneLineParser
 from .names import MICRO, SCENES
 
 __all__ = ["main"]
@@ -39,7 +40,7 @@ SKIPPED = ("lightmodel bench: the property sweeps are skipped (they need hypothe
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="lightmodel bench", description=(__doc__ or "").splitlines()[0],
+    p = OneLineParser(prog="lightmodel bench", description=(__doc__ or "").splitlines()[0],
                                 epilog="The property sweeps need the 'bench' extra (pip install 'lightmodel[bench]'); "
                                        "without it they are skipped, with one line saying so. "
                                        f"lightmodel bench NAME [...] runs one micro-benchmark instead, NAME one of "
@@ -71,6 +72,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         return micro(argv)
     parser = _parser()
+    if argv and not argv[0].startswith("-"):
+        parser.error(f"no benchmark named {argv[0]!r}: a NAME is one of {', '.join(MICRO)}; "
+                     "without one, lightmodel bench measures the grid")
     a = parser.parse_args(argv)
     if a.examples is not None and a.examples < 0:
         parser.error(f"--examples must be 0 or more, got {a.examples}")

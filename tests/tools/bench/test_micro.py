@@ -83,3 +83,11 @@ def test_dask_disk_takes_the_count_it_is_given(monkeypatch):
     monkeypatch.setattr(micro, "bench_dask_disk", lambda n, folder, keep: seen.append((n, folder, keep)) or 0)
     assert micro.main(["dask-disk", "-n", "1e6"]) == 0 and micro.main(["dask-disk"]) == 0
     assert seen == [(1_000_000, None, False), (100_000_000, None, False)]
+
+
+def test_an_unknown_benchmark_name_lists_the_names(capsys):
+    with pytest.raises(SystemExit) as e:
+        cli.main(["shde"])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and len(err.strip().splitlines()) == 1
+    assert "no benchmark named 'shde': a NAME is one of " + ", ".join(MICRO) in err
