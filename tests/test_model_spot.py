@@ -13,6 +13,7 @@ import lightmodel as lm
 from lightmodel import model
 from lightmodel.color import linear_to_srgb, srgb_to_linear, temperature_to_rgb
 from lightmodel.plan import light_plan
+from lightmodel.scene import ATTENUATION_MIN
 
 UP = [[0.0, 0.0, 1.0]]
 MAT = lm.Material(diffuse=1.0)
@@ -94,7 +95,8 @@ class TestSpot:
         st.tuples(*[st.floats(-3, 3)] * 2),
         st.floats(1, 89),
         st.floats(0, 20),
-        st.tuples(st.floats(0.01, 2), st.floats(0, 2), st.floats(0, 2)),
+        # a term is 0 or at least ATTENUATION_MIN (smaller ones are refused: 1/attenuation overflows)
+        st.tuples(st.floats(0.01, 2), *[st.just(0.0) | st.floats(ATTENUATION_MIN, 2)] * 2),
     )
     def test_against_scalar_transcription(self, xy, cone, exponent, att):
         spot = lm.SpotLight((0.1, -0.2, 2), (0.2, 0.1, -1), cone_angle=cone, exponent=exponent, attenuation=att)
