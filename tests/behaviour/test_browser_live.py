@@ -227,8 +227,10 @@ def test_page_relights_at_every_pose_like_the_desktop(tmp_path):
     assert all(not url.startswith("http://127.0.0.1") for url in blocked)  # only the web was refused
     # each group's page is its own mode: far closer to its desktop render than to the other modes'
     # at the same camera (flat and Phong differ by a mean of 0.9 only on these spheres)
+    own_means = {(k, name): stats["mean"] for k, (name, _, _, stats) in
+                 ((i // len(GROUPS), r) for i, r in enumerate(results))}
     for (k, name), (img, _) in images.items():
-        own = delta_e_covered(images[k, name][1], img)["mean"]
+        own = own_means[k, name]
         others = {o: delta_e_covered(images[k, o][1], img)["mean"] for o in GROUPS if o != name}
         print(f"{name} page at pose {k}: mean ΔE {own:.3f} to its desktop render, to the others' {others}")
         assert own < 0.5 * min(others.values()), (name, poses[k], own, others)

@@ -142,4 +142,5 @@ def delta_e_covered(a, b, background=(0, 0, 0), erode_px: int = 2) -> dict:
     from lightmodel.metrics import covered_mask, delta_e_image, erode, summarize
 
     mask = erode(covered_mask(a, background=background) & covered_mask(b, background=background), erode_px)
-    return summarize(delta_e_image(a, b), mask)
+    a, b = np.asarray(a)[..., :3], np.asarray(b)[..., :3]
+    return summarize(delta_e_image(a[mask][None], b[mask][None]))  # only the pixels compared (0.5 s a 400x400 image)

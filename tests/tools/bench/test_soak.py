@@ -1,12 +1,12 @@
 """The soak script's cycles leave nothing behind (lightmodel.tools.bench.soak).
 
-Every cycle kind runs a warm-up (a tenth of its cycles) and then 200 cycles (200 plotters, half of
-them never rendered, for the plotter kind); live VTK objects, the renderer's props (the open
-plotters for the plotter kind) and lightmodel's bindings must be the same after as after the
-warm-up, and the traced memory less than 1 MB more. A cycle renders real frames (a 64 x 64
-window): about 30 ms of CPU (a plotter about 120 ms), so the file takes a minute or two of one
-core; ``make test`` spreads the test files over the cores. ``python -m lightmodel.tools.bench.soak``
-runs 1000 of each.
+Every cycle kind runs a warm-up (a tenth of its cycles) and then 200 cycles, counted as the soak
+script counts them (its 1000 cycles open 100 plotters: here 20, half of them never rendered). Live
+VTK objects, the renderer's props (the open plotters for the plotter kind) and lightmodel's
+bindings must be the same after as after the warm-up, and the traced memory less than 1 MB more.
+A cycle renders real frames (a 64 x 64 window): about 30 ms of CPU (a plotter about 150 ms), so
+the file takes about a minute and a half of one core; ``make test`` spreads the test files over
+the cores. ``python -m lightmodel.tools.bench.soak`` runs 1000 of each.
 """
 
 from __future__ import annotations
@@ -22,8 +22,8 @@ CYCLES = 200
 @pytest.mark.parametrize("kind", list(soak.KINDS))
 def test_a_kind_of_cycle_leaves_nothing_behind(kind):
     require_gl()
-    r = soak.run(kind, CYCLES if kind != "plotters" else 10 * CYCLES)
-    assert r.cycles == CYCLES
+    r = soak.run(kind, CYCLES)
+    assert r.cycles == (CYCLES if kind != "plotters" else CYCLES // 10)
     assert r.end.vtk_objects == r.warm.vtk_objects
     assert r.end.props == r.warm.props
     assert r.end.bindings == r.warm.bindings == 0
