@@ -589,8 +589,8 @@ class ShaderBackend:
             from ..convert import material_from_property, scalars_shown
 
             b = material_from_property(back, scalars=scalars_shown(self.actor))
-            material = Material(ambient=_top(material.ka, b.ka), diffuse=_top(material.kd, b.kd),
-                                specular=_top(material.ks, b.ks), shininess=material.ns)
+            material = material.replace(ambient=_top(material.ka, b.ka), diffuse=_top(material.kd, b.kd),
+                                        specular=_top(material.ks, b.ks))
         return plan(material, lights, shading, loop=self.loop, color_space=self.color_space,
                     vtk_material=vtk_material, shadow_index=self.shadow_index)
 
