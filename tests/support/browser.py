@@ -11,11 +11,8 @@ skips with the install hint.
 from __future__ import annotations
 
 import contextlib
-import functools
-import http.server
 import os
 import shutil
-import threading
 
 import numpy as np
 import pytest
@@ -91,23 +88,12 @@ def chromium():
             b.browser.close()
 
 
-@contextlib.contextmanager
 def serve_directory(path):
-    """Serve ``path`` over http://127.0.0.1:PORT/ (a free port) for the duration of the block."""
-    handler = functools.partial(_QuietHandler, directory=str(path))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    try:
-        yield f"http://127.0.0.1:{server.server_address[1]}"
-    finally:
-        server.shutdown()
-        server.server_close()
+    """Serve ``path`` over http://127.0.0.1:PORT/ (a free port) for the duration of the block: the
+    browser bench's server (lightmodel.tools.bench.browser.serve_folder)."""
+    from lightmodel.tools.bench.browser import serve_folder
 
-
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):
-        pass
+    return serve_folder(path)
 
 
 def screenshot(page) -> np.ndarray:

@@ -67,7 +67,7 @@ import numpy as np
 from ...argparsing import OneLineParser
 from .framerate import bootstrap_median_ci
 
-__all__ = ["main", "CONTENDERS"]
+__all__ = ["main", "CONTENDERS", "serve_folder"]
 
 #: The pages measured, in the order of a run (before its rotation).
 CONTENDERS = ("vtkjs", "phong", "phong-loop", "gouraud", "flat", "empty")
@@ -163,7 +163,9 @@ class _Quiet(http.server.SimpleHTTPRequestHandler):
 
 
 @contextlib.contextmanager
-def _served(folder: Path) -> Iterator[str]:
+def serve_folder(folder: Path | str) -> Iterator[str]:
+    """Serve ``folder`` over ``http://127.0.0.1:PORT`` (a free port, loopback only) for the duration of the
+    block, quietly; yields the base URL."""
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(folder)))
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
@@ -188,7 +190,7 @@ def measure(chromium: str, runs: int = 9, frames: int = 5, resolution: int = 60,
         folder = Path(tmp)
         for c in contenders:
             _export(c, resolution, folder / f"{c}.html", lights_kind)
-        with _served(folder) as base, sync_playwright() as p:
+        with serve_folder(folder) as base, sync_playwright() as p:
             browser = p.chromium.launch(executable_path=chromium, args=[
                 "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
                 "--disable-component-update", "--disable-sync", "--disable-background-timer-throttling",
