@@ -113,7 +113,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .plumbing import mapper_input, user_mapper
-from .scene import AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
+from .scene import ATTENUATION_MIN, AmbientLight, DirectionalLight, Light, Material, PointLight, SpotLight
 
 __all__ = [
     "renderer_light_indices",
@@ -436,9 +436,11 @@ def lights_from_vtk(light: Any, *, follow_camera: bool = True) -> Light | None:
         if not np.any(direction) or not np.all(np.isfinite(direction)):
             return None
         return DirectionalLight(direction, **common)
-    att = np.asarray(light.GetAttenuationValues(), dtype=float)
+    given = tuple(light.GetAttenuationValues())
+    att = np.asarray(given, dtype=float)
+    att = np.where(att < ATTENUATION_MIN, np.minimum(att, 0.0), att)  # a term under 1e-300 adds nothing VTK can add
     if not np.all(np.isfinite(att)) or np.any(att < 0) or not np.any(att):
-        _warn_once(f"lightmodel: skipping the {_describe(light)}: attenuation {tuple(att)} is not usable")
+        _warn_once(f"lightmodel: skipping the {_describe(light)}: attenuation {given} is not usable")
         return None
     cone = abs(float(light.GetConeAngle()))
     if cone >= 90.0:

@@ -165,6 +165,14 @@ class TestLightsFromVtk:
         with pytest.warns(UserWarning, match="attenuation"):
             assert lights_from_vtk(bad) is None
 
+    def test_attenuation_terms_below_the_smallest_are_dropped(self):
+        """A term under 1e-300 adds nothing to VTK's a0 + a1·d + a2·d²; alone it is no attenuation at all."""
+        tiny = pv.Light(positional=True, cone_angle=90, attenuation_values=(1, 1e-320, 0), light_type="scene light")
+        assert lights_from_vtk(tiny).attenuation == (1.0, 0.0, 0.0)
+        only = pv.Light(positional=True, cone_angle=90, attenuation_values=(1e-320, 0, 0), light_type="scene light")
+        with pytest.warns(UserWarning, match=r"attenuation \(1e-320, 0\.0, 0\.0\) is not usable"):
+            assert lights_from_vtk(only) is None
+
     def test_bright_colour_moves_into_intensity(self):
         light = vtk.vtkLight()
         light.SetDiffuseColor(2.0, 1.0, 0.0)
