@@ -10,16 +10,5 @@ ${defines}
 #if LM_N_FO > 0
 #include <falloff>
 #endif
-#ifdef LM_DIFFUSE
-out vec3 lm_DfVSOutput;
-out vec3 lm_DbVSOutput;
-#endif
-#ifdef LM_SPECULAR
-out vec3 lm_SfVSOutput;
-out vec3 lm_SbVSOutput;
-#endif
-#ifdef LM_HEMI
-out vec3 lm_AfVSOutput;
-out vec3 lm_AbVSOutput;
-#endif
+#include <gouraud_out_vs>
 #endif

@@ -11,12 +11,5 @@ ${constants}
 #if LM_N_FO > 0
 #include <falloff>
 #endif
-#ifdef LM_DIFFUSE
-out vec3 lm_DfVSOutput;
-out vec3 lm_DbVSOutput;
-#endif
-#ifdef LM_SPECULAR
-out vec3 lm_SfVSOutput;
-out vec3 lm_SbVSOutput;
-#endif
+#include <gouraud_out_vs>
 #endif

@@ -19,13 +19,6 @@ ${lights}
 #include <specular_mask>
 #endif
   // (without point normals, or in vtk.js's unlit program, nothing is lit here)
-#ifdef LM_DIFFUSE
-  lm_DfVSOutput = Df;
-  lm_DbVSOutput = Db;
-#endif
-#ifdef LM_SPECULAR
-  lm_SfVSOutput = Sf;
-  lm_SbVSOutput = Sb;
-#endif
+#include <gouraud_write_vs>
   }
 #endif
