@@ -15,9 +15,8 @@ import os
 import shutil
 
 import numpy as np
-import pytest
 
-from tests.support.render import in_ci
+from tests.support.render import fail_or_skip
 
 CHROMIUM = os.environ.get("LIGHTMODEL_CHROMIUM", "/usr/bin/chromium")
 #: How long a browser test waits for something that will happen: a deadline, never a measure of speed,
@@ -39,10 +38,7 @@ def require_browser() -> None:
     if not (os.path.isfile(CHROMIUM) and os.access(CHROMIUM, os.X_OK)) and shutil.which(CHROMIUM) is None:
         missing.append(CHROMIUM)
     if missing:
-        message = f"browser test: {', '.join(missing)} missing; {INSTALL_HINT}"
-        if in_ci():
-            pytest.fail(message)
-        pytest.skip(message)
+        fail_or_skip(f"browser test: {', '.join(missing)} missing; {INSTALL_HINT}")
 
 
 def _local(url: str) -> bool:

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from lightmodel.tools import gallery as g
-from tests.support.render import in_ci
+from tests.support.render import fail_or_skip
 
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync"]
@@ -23,10 +23,7 @@ def _chromium() -> str:
     if exe is None and Path("/usr/bin/chromium").is_file():
         exe = "/usr/bin/chromium"
     if exe is None:
-        msg = "Chromium not found: install it with `apt-get install -y chromium` (Debian) to run this test"
-        if in_ci():
-            pytest.fail(msg + " (CI=true: this test must run)")
-        pytest.skip(msg)
+        fail_or_skip("Chromium not found: install it with `apt-get install -y chromium` (Debian) to run this test")
     return exe
 
 
@@ -34,10 +31,7 @@ def _playwright():
     try:
         from playwright.sync_api import sync_playwright
     except ImportError:
-        msg = "playwright is not installed (the 'dev' extra: pip install -e '.[dev]')"
-        if in_ci():
-            pytest.fail(msg + " (CI=true: this test must run)")
-        pytest.skip(msg)
+        fail_or_skip("playwright is not installed (the 'dev' extra: pip install -e '.[dev]')")
     return sync_playwright
 
 
