@@ -14,12 +14,8 @@ shaders, follows every camera move and needs none of this.
 
 Defines
 -------
-actor_colors
-    The colours an actor's points have right now (world-space points and
-    normals, the renderer's camera, its material and lights).
-baked
-    Context manager: the given actors show baked colours, unlit, and are
-    restored exactly on exit.
+actor_colors, baked
+    From :mod:`lightmodel.bake` (how a bake is made and shown).
 baked_plotter
     Context manager: every lightmodel actor of a plotter or render window
     (``lm.apply``) is taken off lightmodel, shows its baked colours, and is
@@ -45,7 +41,9 @@ leave the ordinary ones silently showing unlit meshes, the surprise this
 module exists to prevent. So the serialisers themselves are wrapped, at class
 level, once: ``BasePlotter.export_gltf``, and the one method of trame-vtk
 through which every vtk.js scene passes (``vtkWebLocalRendering.get_view_state``:
-exports, the first push of a view and each update after it). Each wrapper
+exports, the first push of a view and each update after it; there, each
+live actor also carries its baked twin for browsers without WebGL2,
+:mod:`lightmodel.twins`). Each wrapper
 looks for lightmodel actors (:func:`lightmodel.lighting_of`) and, only when
 it finds some, bakes them for the duration of the call and warns once per
 kind. trame is patched when it is imported, never imported for it.
@@ -78,17 +76,18 @@ Where baking is not exact
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import functools
 import json
 import os
 import sys
-import weakref
-from collections.abc import Callable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterator
 from types import ModuleType
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
+from .bake import BAKED_ARRAY, SENTINEL, actor_colors, baked
 from .userwarn import warn
 
 if TYPE_CHECKING:
@@ -96,7 +95,6 @@ if TYPE_CHECKING:
     from importlib.machinery import ModuleSpec
 
     from .lighting import Lighting
-    from .scene import Light, Material
 
 __all__ = [
     "actor_colors",
@@ -110,12 +108,6 @@ __all__ = [
     "BAKED_ARRAY",
     "warn_baking",
 ]
-
-#: Name of the point array holding baked colours during an export.
-BAKED_ARRAY = "lightmodel_baked"
-
-# A base colour no user picks by chance: marks baked actors' glTF materials.
-_SENTINEL = (1.0, 1.0, 1.0 - 2.0**-19)
 
 _WARNED: set[str] = set()
 
@@ -133,228 +125,6 @@ def warn_baking(what: str, why: str = "") -> None:
          "'server') keep lightmodel's shaders", UserWarning)
 
 
-def _mapped_point_colors(actor: Any, data: Any) -> np.ndarray | None:
-    """Per-point RGB in [0, 1] that the mapper's scalars give, or None."""
-    import vtk
-    from vtk.util.numpy_support import vtk_to_numpy
-
-    from .convert import scalars_shown
-
-    if not scalars_shown(actor):
-        return None
-    mapper = actor.GetMapper()
-    flag = vtk.reference(0)
-    arr = vtk.vtkAbstractMapper.GetScalars(
-        data, mapper.GetScalarMode(), mapper.GetArrayAccessMode(), mapper.GetArrayId(), mapper.GetArrayName(), flag
-    )
-    if mapper.GetColorMode() == 0 and arr.GetDataType() == vtk.VTK_UNSIGNED_CHAR:  # default mode, RGB(A) bytes
-        rgba = vtk_to_numpy(arr).reshape(arr.GetNumberOfTuples(), -1)
-        rgb = rgba[:, :3] / 255.0 if rgba.shape[1] >= 3 else np.repeat(rgba[:, :1] / 255.0, 3, axis=1)
-    else:
-        lut = mapper.GetLookupTable()
-        if lut is None:
-            return None
-        colours = lut.MapScalars(arr, mapper.GetColorMode(), -1)
-        rgb = vtk_to_numpy(colours)[:, :3] / 255.0
-    if int(flag):  # cell scalars: average to the points
-        import pyvista as pv
-
-        tmp = pv.wrap(data).copy(deep=False)
-        tmp.clear_data()
-        tmp.cell_data["_c"] = rgb
-        rgb = np.asarray(tmp.cell_data_to_point_data().point_data["_c"])
-    return np.clip(rgb, 0.0, 1.0)
-
-
-def actor_colors(actor: Any, renderer: Any, material: Material | None = None,
-                 lights: Light | Iterable[Light] | None = None, *, two_sided: bool = False,
-                 color_space: str = "srgb") -> np.ndarray:
-    """The colours of an actor's points under lightmodel, for the current camera.
-
-    Parameters
-    ----------
-    actor : pyvista.Actor or vtkActor
-        An actor with a dataset mapper.
-    renderer : pyvista.Renderer or vtkRenderer
-        Gives the camera and, when ``lights`` is None, the lights.
-    material : Material, optional
-        Default: the actor's property (:func:`lightmodel.convert.material_from_actor`).
-    lights : sequence of Light, optional
-        Default: the renderer's lights (:func:`lightmodel.convert.lights_from_renderer`).
-        Camera-frame lights are placed by the renderer's camera.
-    two_sided : bool, optional
-        Flip the normals of vertices facing away from the eye (VTK lights
-        back faces that way); right for what the camera sees now, wrong once
-        a viewer turns the model. Default False.
-    color_space : {"srgb", "linear"}, optional
-        As :func:`lightmodel.shade`; the actor's own setting when baking.
-
-    Returns
-    -------
-    ndarray, shape (n_points, 3)
-        RGB in [0, 1], for the points of the mapper's input.
-
-    Examples
-    --------
-    >>> import pyvista as pv
-    >>> import lightmodel as lm
-    >>> pl = pv.Plotter(off_screen=True)
-    >>> actor = pl.add_mesh(pv.Sphere(), color="white")
-    >>> c = actor_colors(actor, pl.renderer, lights=[lm.DirectionalLight((0, 0, -1), frame="camera")])
-    >>> c.shape
-    (842, 3)
-    >>> pl.close()
-    """
-    import pyvista as pv
-
-    from .convert import lights_from_renderer, mapper_input, material_from_actor
-    from .frames import lights_in_world
-    from .model import shade
-    from .plumbing import point_normals
-    from .transforms import normal_matrix, vtk_to_numpy_matrix
-
-    data = pv.wrap(mapper_input(actor.GetMapper()))
-    if material is None:
-        material = material_from_actor(actor)
-    if lights is None:
-        lights = lights_from_renderer(renderer)
-    camera = renderer.GetActiveCamera()
-    lights = lights_in_world(lights, camera)
-    m = vtk_to_numpy_matrix(actor.GetMatrix())
-    pts = np.asarray(data.points, dtype=np.float64) @ m[:3, :3].T + m[:3, 3]
-    normals = point_normals(data)
-    nrm = np.asarray(normals, dtype=np.float64) @ normal_matrix(m, name="the actor's matrix").T
-    if camera.GetParallelProjection():
-        view_direction = np.subtract(camera.GetFocalPoint(), camera.GetPosition())
-        eye = None
-        towards_eye = -view_direction[None, :]
-    else:
-        eye = np.asarray(camera.GetPosition(), dtype=float)
-        view_direction = None
-        towards_eye = eye - pts
-    if two_sided:
-        back = np.einsum("ij,ij->i", nrm, towards_eye) < 0
-        nrm[back] *= -1
-    colours = _mapped_point_colors(actor, data)
-    return shade(pts, nrm, material, lights, eye, view_direction=view_direction, colors=colours,
-                 color_space=color_space)
-
-
-@contextlib.contextmanager
-def baked(actors: Mapping[Any, tuple[Any, ...]] | Iterable[Any],
-          renderer_of: Callable[[Any], Any] | None = None) -> Iterator[None]:
-    """Show lightmodel actors with their current lighting baked into colours.
-
-    Parameters
-    ----------
-    actors : dict or sequence
-        ``{actor: (material, lights, renderer)}`` (material/lights None: from
-        the actor's property and the renderer's lights), or a sequence of
-        actors with ``renderer_of(actor)`` giving each one's renderer.
-    renderer_of : callable, optional
-        Needed when ``actors`` is a sequence.
-
-    While inside, each actor's mapper shows a copy of its input with a
-    ``lightmodel_baked`` RGB point array as direct colours, and its property is
-    unlit with a white base colour; everything (input, mapper settings,
-    property) is restored on exit, even after an exception.
-
-    Examples
-    --------
-    >>> import pyvista as pv
-    >>> pl = pv.Plotter(off_screen=True)
-    >>> actor = pl.add_mesh(pv.Sphere())
-    >>> with baked([actor], lambda a: pl.renderer):
-    ...     actor.mapper.GetArrayName()
-    'lightmodel_baked'
-    >>> actor.mapper.GetArrayName() == 'lightmodel_baked'
-    False
-    >>> pl.close()
-    """
-
-    if not isinstance(actors, dict):
-        actors = {a: (None, None, cast(Callable[[Any], Any], renderer_of)(a)) for a in actors}
-    saved: list[tuple[Any, dict[str, Any]]] = []
-    try:
-        for actor, (material, lights, renderer, *rest) in actors.items():
-            color_space = rest[0] if rest else "srgb"
-            from .convert import mapper_input
-
-            mapper = actor.GetMapper()
-            prop = actor.GetProperty()
-            data = mapper_input(mapper)
-            rgb = actor_colors(actor, renderer, material, lights, color_space=color_space)
-            copy = _baked_copy(actor, data)
-            copy.point_data[BAKED_ARRAY] = np.round(rgb * 255).astype(np.uint8)
-            state = dict(
-                input=data,
-                # keep the producer itself alive, not just its output port
-                producer=(mapper.GetInputAlgorithm(), mapper.GetInputConnection(0, 0).GetIndex())
-                if mapper.GetNumberOfInputConnections(0) and mapper.GetInputAlgorithm() is not None
-                else None,
-                scalar_visibility=mapper.GetScalarVisibility(),
-                scalar_mode=mapper.GetScalarMode(),
-                color_mode=mapper.GetColorMode(),
-                array_name=mapper.GetArrayName(),
-                array_access=mapper.GetArrayAccessMode(),
-                interpolate=mapper.GetInterpolateScalarsBeforeMapping(),
-                lighting=prop.GetLighting(),
-                diffuse_color=prop.GetDiffuseColor(),
-                ambient=prop.GetAmbient(),
-                diffuse=prop.GetDiffuse(),
-                specular=prop.GetSpecular(),
-            )
-            saved.append((actor, state))
-            mapper.SetInputData(copy)
-            mapper.ScalarVisibilityOn()
-            mapper.SetScalarModeToUsePointFieldData()
-            mapper.SelectColorArray(BAKED_ARRAY)
-            mapper.SetColorModeToDirectScalars()
-            mapper.InterpolateScalarsBeforeMappingOff()
-            prop.SetLighting(False)
-            prop.SetDiffuseColor(_SENTINEL)
-            prop.SetAmbient(0.0)
-            prop.SetDiffuse(1.0)
-            prop.SetSpecular(0.0)
-        yield
-    finally:
-        for actor, s in reversed(saved):
-            mapper, prop = actor.GetMapper(), actor.GetProperty()
-            if s["producer"] is not None:
-                algorithm, port = s["producer"]
-                mapper.SetInputConnection(algorithm.GetOutputPort(port))
-            else:
-                mapper.SetInputData(s["input"])
-            mapper.SetScalarVisibility(s["scalar_visibility"])
-            mapper.SetScalarMode(s["scalar_mode"])
-            mapper.SetColorMode(s["color_mode"])
-            mapper.SetArrayName(s["array_name"])
-            mapper.SetArrayAccessMode(s["array_access"])
-            mapper.SetInterpolateScalarsBeforeMapping(s["interpolate"])
-            prop.SetLighting(s["lighting"])
-            prop.SetDiffuseColor(s["diffuse_color"])
-            prop.SetAmbient(s["ambient"])
-            prop.SetDiffuse(s["diffuse"])
-            prop.SetSpecular(s["specular"])
-
-
-# One shown copy per actor, refilled at every bake: a vtk.js view that is updated
-# sees the same dataset (same id) with a new colour array, not a new object per update.
-_COPIES: weakref.WeakKeyDictionary[Any, Any] = weakref.WeakKeyDictionary()
-
-
-def _baked_copy(actor: Any, data: Any) -> Any:
-    """A shallow copy of ``data`` for ``actor`` to show baked colours on (reused across bakes)."""
-    import pyvista as pv
-
-    copy = _COPIES.get(actor)
-    if copy is None or copy.GetClassName() != data.GetClassName():
-        copy = pv.wrap(data.NewInstance())
-        _COPIES[actor] = copy
-    copy.ShallowCopy(data)
-    return copy
-
-
 def _mark_unlit(path: str | os.PathLike[str]) -> int:
     """Mark the baked materials of a .gltf file unlit (white base colour); count them."""
     try:
@@ -366,7 +136,7 @@ def _mark_unlit(path: str | os.PathLike[str]) -> int:
     for mat in doc.get("materials", []):
         pbr = mat.get("pbrMetallicRoughness", {})
         base = pbr.get("baseColorFactor")
-        if base and np.allclose(base[:3], _SENTINEL, rtol=0, atol=2.0**-22):
+        if base and np.allclose(base[:3], SENTINEL, rtol=0, atol=2.0**-22):
             pbr["baseColorFactor"] = [1.0, 1.0, 1.0, base[3] if len(base) > 3 else 1.0]
             pbr["metallicFactor"] = 0.0
             pbr["roughnessFactor"] = 1.0
@@ -658,6 +428,7 @@ def _when_imported(name: str, callback: Callable[[ModuleType], None]) -> None:
 def _hook_vtkjs(module: ModuleType) -> None:
     """Bake wherever trame serialises a render window for vtk.js (one method does all of it)."""
     from . import webgl
+    from .twins import twins
 
     cls = module.vtkWebLocalRendering
 
@@ -665,7 +436,12 @@ def _hook_vtkjs(module: ModuleType) -> None:
         return protocol.get_view(view_id)
 
     def make(original: Callable[..., Any]) -> Callable[..., Any]:
-        baking = _baking_call(original, window_of, VTKJS, webgl.why_baked)  # what vtk.js cannot draw live
+        def with_twins(*args: Any, **kwargs: Any) -> Any:  # the bake of each live actor, for WebGL1 browsers
+            scene = None if _STANDALONE.get() else window_of(*args)
+            with twins({} if scene is None else lightmodel_actors(scene)):
+                return original(*args, **kwargs)
+
+        baking = _baking_call(with_twins, window_of, VTKJS, webgl.why_baked)  # what vtk.js cannot draw live
 
         def get_view_state(*args: Any, **kwargs: Any) -> Any:
             with webgl.serializing():  # the others carry lightmodel's shaders (lightmodel.webgl)
@@ -674,6 +450,25 @@ def _hook_vtkjs(module: ModuleType) -> None:
         return get_view_state
 
     _hook(cls, "get_view_state", make)
+
+    def make_standalone(original: Callable[..., Any]) -> Callable[..., Any]:
+        def get_standalone_state(*args: Any, **kwargs: Any) -> Any:
+            token = _STANDALONE.set(True)
+            try:
+                return original(*args, **kwargs)
+            finally:
+                _STANDALONE.reset(token)
+
+        return get_standalone_state
+
+    if "get_standalone_state" in cls.__dict__:
+        _hook(cls, "get_standalone_state", make_standalone)
+
+
+#: Set inside trame-vtk's standalone export (``export_html``, ``export_vtksz``, the ``"html"`` Jupyter backend):
+#: its viewer (trame-vtk's static_viewer.html) opens WebGL2 only, so a live actor's baked twin
+#: (lightmodel.twins, drawn only without WebGL2) would be dead weight there and is left out.
+_STANDALONE: contextvars.ContextVar[bool] = contextvars.ContextVar("lightmodel_standalone", default=False)
 
 
 def _hook_wasm_exports(module: ModuleType) -> None:

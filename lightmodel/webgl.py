@@ -18,6 +18,9 @@ why_baked
     instead), or None.
 replacements
     The vtk.js shader replacements of a lightmodel actor.
+twin_replacements, mark_twin
+    The replacements of an actor's baked twin (:mod:`lightmodel.twins`,
+    drawn where the browser has no WebGL2), and the mark that gives them.
 shift_scale
     The coordinate shift and scale vtk.js applies to a mesh's points.
 serializing
@@ -62,15 +65,22 @@ Baked, with the reason in the one warning (:func:`why_baked`):
 ``color_space="linear"``, camera-frame point and spot lights (their position scales with the camera's distance, which vtk.js does
 not pass to shaders), shadows, edges, backface properties, textures under a
 given material, impostor spheres and tubes, composite mappers, singular actor
-matrices, the NumPy backend and kinds lightmodel leaves to VTK. A browser
-without WebGL2 compiles none of it (``#if __VERSION__ >= 300``) and shows
-vtk.js's own lighting.
+matrices, the NumPy backend and kinds lightmodel leaves to VTK.
+
+Without WebGL2
+--------------
+vtk.js picks WebGL2 or WebGL1 when the page opens. lightmodel's code is
+compiled only under ``#if __VERSION__ >= 300``; without WebGL2 the live actor
+hides (its vertex stage puts it outside the clip volume) and its baked twin,
+carried in the same page and hidden in WebGL2, draws it: the bake, as before
+(:mod:`lightmodel.twins`).
 """
 
 from __future__ import annotations
 
 import contextlib
 import math
+import weakref
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
@@ -78,7 +88,8 @@ import numpy as np
 
 from .options import DRAWN_SHADINGS
 
-__all__ = ["why_baked", "replacements", "shift_scale", "serializing", "VTKJS_SHADINGS"]
+__all__ = ["why_baked", "replacements", "twin_replacements", "mark_twin", "shift_scale", "serializing",
+           "VTKJS_SHADINGS", "TWIN_MARK"]
 
 #: The shading modes the vtk.js target draws live: every mode lightmodel draws.
 VTKJS_SHADINGS = DRAWN_SHADINGS
@@ -94,6 +105,13 @@ LOOP = "unrolled"
 _LM_LIGHT = "//LM::Light::Impl"
 #: vtk.js's vertex-stage normal (a lit program of a mesh with point normals): Gouraud lights there.
 _VS_NORMALS = "normalVCVSOutput = normalMatrix * normalMC;"
+#: vtk.js's vertex position, set in every vertex program: the code after it decides where the vertex goes
+_POSITION_VC = "//VTK::PositionVC::Impl"
+#: What the twin's code says of itself (lightmodel.twins); tests and pages find twins by it.
+TWIN_MARK = "lightmodel: baked twin"
+#: A live actor's vertex stage without WebGL2 (GLSL ES 1.00), and its twin's with it: hidden.
+_HIDE = {"live": ("< 300", "without WebGL2 this actor's baked twin draws it"),
+         "twin": (">= 300", f"{TWIN_MARK}, drawn only without WebGL2 (with it, the live actor draws itself)")}
 #: vtk.js's view position in the fragment stage, there in a lit program only (no light on or lighting
 #: off: vtk.js's unlit colour line instead): lightmodel's lighting and flat's derivatives need it.
 _VERTEX_VC = "vec4 vertexVC = vertexVCVSOutput;"
@@ -361,6 +379,30 @@ def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
             ("Fragment", _LM_LIGHT, render_template("vtkjs_gouraud_fs", key, subs), False)]
     else:
         parts.append(("Fragment", _LM_LIGHT, render_template("vtkjs_phong_fs", key, subs), False))
+    parts.append(("Vertex", _POSITION_VC, _hide("live"), True))  # WebGL1: the twin draws it (lightmodel.twins)
+    return _entries(parts)
+
+
+def _hide(who: str) -> str:
+    from .shaders.preprocess import template
+
+    when, why = _HIDE[who]
+    return template("vtkjs_hide_vs").substitute(when=when, why=why)
+
+
+def twin_replacements() -> list[dict[str, Any]]:
+    """The vtk.js shader replacements of a baked twin (:mod:`lightmodel.twins`): hidden in WebGL2.
+
+    Examples
+    --------
+    >>> (r,) = twin_replacements()
+    >>> r["shaderType"], TWIN_MARK in r["replacementValue"]
+    ('Vertex', True)
+    """
+    return _entries([("Vertex", _POSITION_VC, _hide("twin"), True)])
+
+
+def _entries(parts: Sequence[tuple[str, str, str, bool]]) -> list[dict[str, Any]]:
     out = []
     for stage, tag, code, first in parts:
         code = code.rstrip("\n")
@@ -375,10 +417,21 @@ def view_specific_properties(actor: Any) -> dict[str, Any] | None:
     """vtk.js's ``viewSpecificProperties`` of a mapper drawing ``actor``, or None (nothing to add)."""
     from .bindings import lighting_of
 
+    if actor in _TWIN_ACTORS:
+        return {"OpenGL": {"ShaderReplacements": twin_replacements()}}
     lit = lighting_of(actor)
     if lit is None or why_baked(actor, lit) is not None:
         return None
     return {"OpenGL": {"ShaderReplacements": replacements(actor, lit)}}
+
+
+# The baked twins lightmodel.twins made (weakly: a twin lives as long as its actor's Lighting)
+_TWIN_ACTORS: weakref.WeakSet[Any] = weakref.WeakSet()
+
+
+def mark_twin(actor: Any) -> None:
+    """Serialise ``actor`` as a baked twin (:func:`twin_replacements`)."""
+    _TWIN_ACTORS.add(actor)
 
 
 # What was last sent per mapper id: trame-vtk sends properties as deltas after the first push.

@@ -115,12 +115,14 @@ def test_world_lights_reach_view_coordinates_through_vtkjs_matrices(plotter, big
 
 #: What each shading adds to vtk.js's shaders, in the order the replacements apply
 _FS = [("Fragment", "//VTK::PositionVC::Dec"), ("Fragment", "//VTK::Light::Impl")]
+_HIDE = ("Vertex", "//VTK::PositionVC::Impl")  # without WebGL2 the live actor hides (lightmodel.twins)
 TAGS = {
-    "phong": [*_FS, ("Fragment", webgl._VERTEX_VC), ("Fragment", webgl._LM_LIGHT)],
+    "phong": [*_FS, ("Fragment", webgl._VERTEX_VC), ("Fragment", webgl._LM_LIGHT), _HIDE],
     "flat": [*_FS, ("Fragment", "//VTK::UniformFlow::Impl"), ("Fragment", webgl._VERTEX_VC),
-             ("Fragment", webgl._LM_LIGHT)],
+             ("Fragment", webgl._LM_LIGHT), _HIDE],
     "gouraud": [*_FS, ("Fragment", webgl._VERTEX_VC), ("Vertex", "//VTK::Light::Dec"),
-                ("Vertex", "//VTK::Light::Impl"), ("Vertex", webgl._VS_NORMALS), ("Fragment", webgl._LM_LIGHT)],
+                ("Vertex", "//VTK::Light::Impl"), ("Vertex", webgl._VS_NORMALS), ("Fragment", webgl._LM_LIGHT),
+                _HIDE],
 }
 
 
@@ -137,6 +139,8 @@ def test_code_is_guarded_for_webgl2_and_safe_for_vtkjs(plotter, shading):
         assert code.count(r["originalValue"]) == 1  # the tag stays for what comes after
         if r["originalValue"] in ("//VTK::PositionVC::Dec", "//VTK::Light::Dec", "//VTK::Light::Impl"):
             assert "#if __VERSION__ >= 300" in code  # WebGL2 only
+        if r["originalValue"] == "//VTK::PositionVC::Impl":
+            assert "#if __VERSION__ < 300" in code  # WebGL1 only: hidden
     by_tag = {(r["shaderType"], r["originalValue"]): r["replacementValue"] for r in reps}
     # lightmodel's lighting replaces vtk.js's only in a lit WebGL2 program (vtk.js's view position
     # marks it); elsewhere vtk.js's own code is what is compiled
@@ -319,3 +323,98 @@ def test_one_export_carries_the_live_actors_and_bakes_the_others_with_one_warnin
     (w,) = [w for w in caught if "lightmodel" in str(w.message)]
     assert "not for color_space='linear'" in str(w.message)
     assert lm.lighting_of(baked).color_space == "linear"  # the actor is back on its shaders afterwards
+
+
+# --------------------------------------------------------------------------- browsers without WebGL2
+def _view_state(plotter):
+    """The whole scene a client-mode view receives (trame-vtk's get_view_state, as the ``"client"``
+    Jupyter backend pushes it; not the standalone export)."""
+    from trame_pyvista.jupyter import elegantly_launch
+    from trame_pyvista.widgets import PyVistaLocalView, get_server
+
+    server = get_server(pv.global_theme.trame.jupyter_server_name)
+    if not server.running:
+        elegantly_launch(pv.global_theme.trame.jupyter_server_name)
+    view = PyVistaLocalView(plotter, trame_server=server)
+    try:
+        return view._helper.scene(view._VtkLocalView__view, new_state=True)
+    finally:
+        view.release_resources()
+        plotter._on_render_callbacks.discard(view._plotter_render_callback)
+
+
+def _code_of(mapper):
+    reps = mapper["properties"].get("viewSpecificProperties", {}).get("OpenGL", {}).get("ShaderReplacements", [])
+    return "\n".join(r["replacementValue"] for r in reps)
+
+
+def _props(plotter):
+    props = plotter.renderer.GetViewProps()
+    return [props.GetItemAsObject(i) for i in range(props.GetNumberOfItems())]
+
+
+def _baked_colours(mapper):
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    return vtk_to_numpy(mapper.GetInput().GetPointData().GetArray(export.BAKED_ARRAY)).copy()
+
+
+def test_client_view_carries_each_live_actor_with_its_baked_twin(plotter):
+    """The live actor hides without WebGL2 and its twin (the bake, unlit) hides with it; the
+    renderer is left with the props it had; standalone exports (a WebGL2-only viewer) carry no twin."""
+    import lightmodel_pyvista  # noqa: F401
+
+    actor = _scene(plotter)
+    actor.orientation = (30, 0, 10)  # the twin takes the actor's whole matrix
+    actor.scale = (-1.0, 1.2, 1.0)
+    plotter.render()
+    before = _props(plotter)
+    mappers = _mappers(_view_state(plotter))
+    assert _props(plotter) == before
+    live = [m for m in mappers if "lightmodel: phong lighting" in _code_of(m)]
+    twin = [m for m in mappers if webgl.TWIN_MARK in _code_of(m)]
+    assert len(live) == len(twin) == 1 and len(mappers) == 2
+    live_code, twin_code = _code_of(live[0]), _code_of(twin[0])
+    hide = "gl_Position = vec4(2.0, 2.0, 2.0, 1.0);"  # every vertex outside the clip volume
+    assert "#if __VERSION__ < 300\n  // lightmodel: without WebGL2 this actor's baked twin draws it" in live_code
+    assert hide in live_code.split("#if __VERSION__ < 300", 1)[1].split("#endif", 1)[0]
+    assert hide in twin_code.split("#if __VERSION__ >= 300", 1)[1].split("#endif", 1)[0]
+    assert twin_code.startswith("//VTK::PositionVC::Impl\n")  # vtk.js's own position code stays, before it
+    assert twin[0]["properties"]["colorByArrayName"] == export.BAKED_ARRAY
+    assert live[0]["properties"]["colorByArrayName"] != export.BAKED_ARRAY
+    assert len(_mappers(_exported(plotter))) == 1  # the standalone export: no twin
+
+    from lightmodel.twins import twins
+
+    with twins(export.lightmodel_actors(plotter)) as (made,):
+        np.testing.assert_array_equal(vtk_to_numpy_matrix(made.GetMatrix()), vtk_to_numpy_matrix(actor.GetMatrix()))
+        assert not made.GetProperty().GetLighting() and not made.GetPickable()
+        got = _baked_colours(made.GetMapper())
+    with plotter.lightmodel.baked():  # today's bake, by the baking context
+        want = _baked_colours(actor.GetMapper())
+    np.testing.assert_array_equal(got, want)
+    assert np.ptp(got.astype(int), axis=0).max() > 100  # lit: not one flat colour
+
+
+def test_twin_is_kept_refilled_and_dropped_with_its_lighting(plotter):
+    import gc
+    import weakref
+
+    import lightmodel_pyvista  # noqa: F401
+    from lightmodel.twins import twins
+
+    actor = _scene(plotter)
+    with twins(export.lightmodel_actors(plotter)) as (first,):
+        colours = _baked_colours(first.GetMapper())
+    lm.apply(actor, lm.Material(diffuse="tab:blue", specular=0.6, shininess=30), LIGHTS, shading="phong")
+    with twins(export.lightmodel_actors(plotter)) as (again,):
+        assert again is first  # a client view that is updated sees the same twin (same id) ...
+        assert not np.array_equal(_baked_colours(again.GetMapper()), colours)  # ... with new colours
+    ref = weakref.ref(first)
+    del first, again
+    lm.apply(actor, MATERIAL, LIGHTS, color_space="linear")  # baked from now on: no twin
+    with twins(export.lightmodel_actors(plotter)) as made:
+        assert made == ()
+    lm.remove(actor)
+    gc.collect()
+    assert ref() is None  # gone with the actor's Lighting

@@ -23,7 +23,15 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests.support.browser import WAIT_S, chromium, delta_e_covered, screenshot, serve_directory, wait_until_drawn
+from tests.support.browser import (
+    CONTEXT_JS,
+    WAIT_S,
+    chromium,
+    delta_e_covered,
+    screenshot,
+    serve_directory,
+    wait_until_drawn,
+)
 from tests.support.render import require_gl
 
 #: run as a script by the served-scene tests, imported (lazily: it installs the plugin's hooks) by the others
@@ -156,6 +164,60 @@ def test_client_mode_matches_the_desktop_and_rebakes(served, tmp_path):
     assert at_start["mean"] < 1.0 and at_start["p95"] < 2.0
     assert after["mean"] < 1.0 and after["p95"] < 2.0
     assert delta_e_covered(desktop, desktop_moved)["mean"] > 3.0  # the change shows
+
+
+def test_client_mode_without_webgl2_shows_the_bake_and_rebakes(served, tmp_path):
+    """A browser without WebGL2: vtk.js opens WebGL1, where lightmodel's GLSL ES 3.00 cannot run.
+    The page shows each live actor's baked twin (lightmodel.twins): the desktop's picture at the
+    view's camera, re-baked at the next update after a change in Python; never vtk.js's own
+    lighting (pyvista's light kit here, not the scene's lights: far from the desktop)."""
+    scene = served("client")
+    desktop, info = scene.shot("desktop")
+    assert info["backend"] == "shader"
+    with chromium() as browser:
+        page = browser.page(*SIZE, webgl2=False)
+        page.goto(scene.url)
+        first = wait_until_drawn(page)
+        assert page.evaluate(CONTEXT_JS) == "webgl"
+        scene.send("diffuse tab:blue")
+        moved = _wait_for_change(page, first)
+        desktop_moved, _ = scene.shot("desktop_moved")
+        live = browser.page(*SIZE)  # the same served view with WebGL2: live, the twin hidden
+        live.goto(scene.url)
+        live_img = wait_until_drawn(live)
+        assert live.evaluate(CONTEXT_JS) == "webgl2"
+    for name, img in (("webgl1_client", first), ("webgl1_client_moved", moved), ("webgl2_client", live_img)):
+        _save(img, tmp_path / f"{name}.png")
+    at_start = delta_e_covered(desktop, first)
+    after = delta_e_covered(desktop_moved, moved)
+    with_webgl2 = delta_e_covered(desktop_moved, live_img)
+    print(f"client mode without WebGL2 vs desktop: {at_start}; after a material change in Python: {after}; "
+          f"with WebGL2: {with_webgl2} ({tmp_path})")
+    assert at_start["pixels"] > 15000
+    assert at_start["mean"] < 1.0 and at_start["p95"] < 2.0
+    assert after["mean"] < 1.0 and after["p95"] < 2.0
+    assert with_webgl2["mean"] < 1.0 and with_webgl2["p95"] < 2.0
+    assert delta_e_covered(desktop, desktop_moved)["mean"] > 3.0  # the change shows
+
+
+def test_exported_pages_open_webgl2_only(tmp_path):
+    """Why exports carry no baked twin (lightmodel.twins): their viewer (trame-vtk's static viewer)
+    draws nothing without WebGL2, with or without lightmodel. Should it ever fall back to WebGL1,
+    this fails, and exports need twins too."""
+    import pyvista as pv
+
+    pl = pv.Plotter(off_screen=True, window_size=SIZE)
+    pl.add_mesh(pv.Sphere())
+    pl.trame.export_html(tmp_path / "plain.html")
+    pl.close()
+    with chromium() as browser, serve_directory(tmp_path) as base:
+        page = browser.page(*SIZE, webgl2=False)
+        page.goto(f"{base}/plain.html")
+        for _ in range(int(WAIT_S * 4)):
+            if any("no WebGL2 context" in m for m in browser.console):
+                break
+            page.wait_for_timeout(250)
+        assert any("no WebGL2 context" in m for m in browser.console), browser.console[-5:]
 
 
 def test_server_mode_renders_lightmodel_and_follows_the_camera(served, tmp_path):

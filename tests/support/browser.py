@@ -28,6 +28,25 @@ INSTALL_HINT = ("needs Chromium and Playwright: `apt-get install -y chromium` an
                 "(Playwright drives the system Chromium; never run `playwright install`)")
 
 
+#: Run in every frame before the page's scripts: the page sees a browser without WebGL2 (no
+#: ``WebGL2RenderingContext``, which vtk.js tests for, and no "webgl2" context from any canvas).
+NO_WEBGL2_JS = """
+delete window.WebGL2RenderingContext;
+const lmGetContext = HTMLCanvasElement.prototype.getContext;
+HTMLCanvasElement.prototype.getContext = function (type, ...rest) {
+  return type === "webgl2" ? null : lmGetContext.call(this, type, ...rest);
+};
+"""
+#: The kind of WebGL context the page's (first) canvas has: "webgl2" or "webgl". Ask it only of a
+#: page that has drawn: on a canvas without a context, asking makes a WebGL1 one.
+CONTEXT_JS = """() => {
+  const c = document.querySelector("canvas");
+  if (!c) return null;
+  if (c.getContext("webgl")) return "webgl";  // null when the canvas holds another kind
+  return c.getContext("webgl2") ? "webgl2" : null;
+}"""
+
+
 def require_browser() -> None:
     """Fail under CI, skip elsewhere, unless Playwright and the system Chromium are there."""
     missing = []
@@ -53,9 +72,12 @@ class Browser:
         self.blocked: list[str] = []
         self.console: list[str] = []
 
-    def page(self, width: int, height: int):
+    def page(self, width: int, height: int, webgl2: bool = True):
+        """An offline page; ``webgl2=False``: a browser without WebGL2 (vtk.js then opens WebGL1)."""
         context = self.browser.new_context(viewport={"width": width, "height": height}, device_scale_factor=1)
         context.set_default_timeout(WAIT_S * 1000)  # Playwright's own waits (goto, load, locators): 30 s by default
+        if not webgl2:
+            context.add_init_script(NO_WEBGL2_JS)
 
         def route(r):
             if _local(r.request.url):
