@@ -9,7 +9,9 @@ such a view receives carries, beside each live actor, its bake as a second
 actor (its *twin*), and the two are told apart by the context itself:
 
 * the live actor's vertex stage puts every vertex outside the clip volume
-  when ``__VERSION__ < 300`` (WebGL1), so it draws nothing there;
+  when ``__VERSION__ < 300`` (WebGL1), so it draws nothing there (only where
+  its twin is in the scene: :func:`lightmodel.webgl.replacements`'s
+  ``twinned``);
 * the twin is the actor as :func:`lightmodel.export.baked` shows it (the same
   mesh and matrix, the baked per-vertex colours, unlit), and its vertex stage
   does the same when ``__VERSION__ >= 300``.
@@ -109,16 +111,17 @@ def twins(found: Mapping[Any, Any]) -> Iterator[tuple[Any, ...]]:
     """
     from . import webgl
 
-    added: list[tuple[Any, Any]] = []
+    added: list[tuple[Any, Any, Any]] = []
     try:
         for actor, lit in found.items():
             if webgl.why_baked(actor, lit) is not None:
                 continue
             twin = _twin(actor, lit)
-            webgl.mark_twin(twin)
             lit.renderer.AddViewProp(twin)
-            added.append((lit.renderer, twin))
-        yield tuple(t for _, t in added)
+            added.append((actor, lit.renderer, twin))
+            webgl.mark_twin(twin, actor)
+        yield tuple(t for *_, t in added)
     finally:
-        for renderer, twin in reversed(added):
+        for actor, renderer, twin in reversed(added):
+            webgl.mark_twin(twin, actor, present=False)
             renderer.RemoveViewProp(twin)

@@ -318,7 +318,7 @@ def _arrays(key: Any, values: Mapping[str, Any], used: Sequence[Any], to_vbo: np
     return "\n".join(out)
 
 
-def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
+def replacements(actor: Any, lit: Any, twinned: bool = False) -> list[dict[str, Any]]:
     """The vtk.js shader replacements that draw ``actor`` with its lightmodel lighting.
 
     Parameters
@@ -326,6 +326,10 @@ def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
     actor : vtkActor
         Lit by lightmodel's shader backend, in a mode :func:`why_baked` accepts.
     lit : lightmodel.Lighting
+    twinned : bool, optional
+        The scene carries the actor's baked twin (:mod:`lightmodel.twins`):
+        without WebGL2 the actor hides and the twin draws it. Default False
+        (without WebGL2, vtk.js's own lighting).
 
     Returns
     -------
@@ -379,7 +383,8 @@ def replacements(actor: Any, lit: Any) -> list[dict[str, Any]]:
             ("Fragment", _LM_LIGHT, render_template("vtkjs_gouraud_fs", key, subs), False)]
     else:
         parts.append(("Fragment", _LM_LIGHT, render_template("vtkjs_phong_fs", key, subs), False))
-    parts.append(("Vertex", _POSITION_VC, _hide("live"), True))  # WebGL1: the twin draws it (lightmodel.twins)
+    if twinned:  # without WebGL2 the twin draws it (lightmodel.twins)
+        parts.append(("Vertex", _POSITION_VC, _hide("live"), True))
     return _entries(parts)
 
 
@@ -417,21 +422,28 @@ def view_specific_properties(actor: Any) -> dict[str, Any] | None:
     """vtk.js's ``viewSpecificProperties`` of a mapper drawing ``actor``, or None (nothing to add)."""
     from .bindings import lighting_of
 
-    if actor in _TWIN_ACTORS:
+    if actor in _TWINS:
         return {"OpenGL": {"ShaderReplacements": twin_replacements()}}
     lit = lighting_of(actor)
     if lit is None or why_baked(actor, lit) is not None:
         return None
-    return {"OpenGL": {"ShaderReplacements": replacements(actor, lit)}}
+    return {"OpenGL": {"ShaderReplacements": replacements(actor, lit, twinned=actor in _TWINNED)}}
 
 
-# The baked twins lightmodel.twins made (weakly: a twin lives as long as its actor's Lighting)
-_TWIN_ACTORS: weakref.WeakSet[Any] = weakref.WeakSet()
+# The baked twins lightmodel.twins made (weakly: a twin lives as long as its actor's Lighting), and the
+# live actors whose twin is in the scene being serialised
+_TWINS: weakref.WeakSet[Any] = weakref.WeakSet()
+_TWINNED: weakref.WeakSet[Any] = weakref.WeakSet()
 
 
-def mark_twin(actor: Any) -> None:
-    """Serialise ``actor`` as a baked twin (:func:`twin_replacements`)."""
-    _TWIN_ACTORS.add(actor)
+def mark_twin(twin: Any, actor: Any, present: bool = True) -> None:
+    """``twin`` is serialised as the baked twin of ``actor`` (:func:`twin_replacements`), and
+    ``actor`` hides without WebGL2 while ``present`` (False: the twin left the scene)."""
+    _TWINS.add(twin)
+    if present:
+        _TWINNED.add(actor)
+    else:
+        _TWINNED.discard(actor)
 
 
 # What was last sent per mapper id: trame-vtk sends properties as deltas after the first push.

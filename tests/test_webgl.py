@@ -115,22 +115,22 @@ def test_world_lights_reach_view_coordinates_through_vtkjs_matrices(plotter, big
 
 #: What each shading adds to vtk.js's shaders, in the order the replacements apply
 _FS = [("Fragment", "//VTK::PositionVC::Dec"), ("Fragment", "//VTK::Light::Impl")]
-_HIDE = ("Vertex", "//VTK::PositionVC::Impl")  # without WebGL2 the live actor hides (lightmodel.twins)
+_HIDE = ("Vertex", "//VTK::PositionVC::Impl")  # beside its twin, the live actor hides without WebGL2
 TAGS = {
-    "phong": [*_FS, ("Fragment", webgl._VERTEX_VC), ("Fragment", webgl._LM_LIGHT), _HIDE],
+    "phong": [*_FS, ("Fragment", webgl._VERTEX_VC), ("Fragment", webgl._LM_LIGHT)],
     "flat": [*_FS, ("Fragment", "//VTK::UniformFlow::Impl"), ("Fragment", webgl._VERTEX_VC),
-             ("Fragment", webgl._LM_LIGHT), _HIDE],
+             ("Fragment", webgl._LM_LIGHT)],
     "gouraud": [*_FS, ("Fragment", webgl._VERTEX_VC), ("Vertex", "//VTK::Light::Dec"),
-                ("Vertex", "//VTK::Light::Impl"), ("Vertex", webgl._VS_NORMALS), ("Fragment", webgl._LM_LIGHT),
-                _HIDE],
+                ("Vertex", "//VTK::Light::Impl"), ("Vertex", webgl._VS_NORMALS), ("Fragment", webgl._LM_LIGHT)],
 }
 
 
+@pytest.mark.parametrize("twinned", [False, True])
 @pytest.mark.parametrize("shading", sorted(TAGS))
-def test_code_is_guarded_for_webgl2_and_safe_for_vtkjs(plotter, shading):
+def test_code_is_guarded_for_webgl2_and_safe_for_vtkjs(plotter, shading, twinned):
     actor = _scene(plotter, shading=shading)
-    reps = webgl.replacements(actor, lm.lighting_of(actor))
-    assert [(r["shaderType"], r["originalValue"]) for r in reps] == TAGS[shading]
+    reps = webgl.replacements(actor, lm.lighting_of(actor), twinned=twinned)
+    assert [(r["shaderType"], r["originalValue"]) for r in reps] == TAGS[shading] + [_HIDE] * twinned
     for r in reps:
         assert r["replaceAll"] is False
         code = r["replacementValue"]
@@ -382,7 +382,8 @@ def test_client_view_carries_each_live_actor_with_its_baked_twin(plotter):
     assert twin_code.startswith("//VTK::PositionVC::Impl\n")  # vtk.js's own position code stays, before it
     assert twin[0]["properties"]["colorByArrayName"] == export.BAKED_ARRAY
     assert live[0]["properties"]["colorByArrayName"] != export.BAKED_ARRAY
-    assert len(_mappers(_exported(plotter))) == 1  # the standalone export: no twin
+    (exported,) = _mappers(_exported(plotter))  # the standalone export: no twin, so no hiding
+    assert "lightmodel: phong lighting" in _code_of(exported) and "__VERSION__ < 300" not in _code_of(exported)
 
     from lightmodel.twins import twins
 
