@@ -117,6 +117,8 @@ def twins(found: Mapping[Any, Any]) -> Iterator[tuple[Any, ...]]:
             if webgl.why_baked(actor, lit) is not None:
                 continue
             twin = _twin(actor, lit)
+            if lit.renderer.HasViewProp(twin):  # an enclosing block put it there and takes it out
+                continue
             lit.renderer.AddViewProp(twin)
             added.append((actor, lit.renderer, twin))
             webgl.mark_twin(twin, actor)

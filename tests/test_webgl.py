@@ -411,6 +411,10 @@ def test_twin_is_kept_refilled_and_dropped_with_its_lighting(plotter):
     with twins(export.lightmodel_actors(plotter)) as (again,):
         assert again is first  # a client view that is updated sees the same twin (same id) ...
         assert not np.array_equal(_baked_colours(again.GetMapper()), colours)  # ... with new colours
+        with twins(export.lightmodel_actors(plotter)) as inner:  # a serialisation inside the block
+            assert inner == ()
+        assert plotter.renderer.HasViewProp(again)  # still there for the enclosing block
+    assert not plotter.renderer.HasViewProp(again)
     ref = weakref.ref(first)
     del first, again
     lm.apply(actor, MATERIAL, LIGHTS, color_space="linear")  # baked from now on: no twin

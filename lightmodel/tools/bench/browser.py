@@ -18,8 +18,10 @@ Method
   lightmodel: vtk.js's own lighting of those VTK lights), ``phong``,
   ``gouraud``, ``flat`` (lightmodel's lights, live) and ``phong-loop`` (the
   light loop over local arrays instead of unrolled blocks,
-  :data:`lightmodel.webgl.LOOP`), and ``empty`` (the actors hidden: the fixed
-  cost of a frame).
+  :data:`lightmodel.webgl.LOOP`), ``phong-twin`` (``phong`` with each actor's
+  baked twin beside it, hidden in WebGL2, as a client-mode view receives it:
+  :mod:`lightmodel.twins`) and ``empty`` (the actors hidden: the fixed cost of
+  a frame).
 * Every page is open in its own tab before timing starts (programs compiled).
   Interleaved: each run visits every contender in turn, in an order rotated
   from run to run; a visit renders one warm-up frame and then ``--frames``
@@ -70,7 +72,7 @@ from .framerate import bootstrap_median_ci
 __all__ = ["main", "CONTENDERS", "serve_folder"]
 
 #: The pages measured, in the order of a run (before its rotation).
-CONTENDERS = ("vtkjs", "phong", "phong-loop", "gouraud", "flat", "empty")
+CONTENDERS = ("vtkjs", "phong", "phong-loop", "phong-twin", "gouraud", "flat", "empty")
 
 SIZE = (400, 400)
 #: The scene's lights (``--lights``): vtk.js compiles its positional-light code for "mixed", its
@@ -141,7 +143,8 @@ def _export(contender: str, resolution: int, path: Path, lights_kind: str) -> No
     import warnings
 
     from lightmodel import webgl
-    from lightmodel.export import install_export_hooks
+    from lightmodel.export import install_export_hooks, lightmodel_actors
+    from lightmodel.twins import twins
 
     install_export_hooks()  # vtk.js serialisations carry lightmodel's shaders
 
@@ -149,7 +152,8 @@ def _export(contender: str, resolution: int, path: Path, lights_kind: str) -> No
     loop = webgl.LOOP
     try:
         webgl.LOOP = "loop" if contender.endswith("-loop") else loop
-        with warnings.catch_warnings():
+        # exports carry no twin (their viewer opens WebGL2 only); here one is put in, as a client view has it
+        with warnings.catch_warnings(), twins(lightmodel_actors(pl) if contender.endswith("-twin") else {}):
             warnings.simplefilter("ignore")  # pyvista's deprecation of export_html
             pl.export_html(str(path))
     finally:
