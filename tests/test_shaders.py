@@ -227,6 +227,52 @@ class TestSpecularForm:
         assert not variant_key(MAT.replace(shininess=128.0), LIGHTS, "vtk", vtk_material=True).precise_specular
         assert not variant_key(MAT.replace(shininess=1e6), LIGHTS, "vtk", vtk_material=True).precise_specular
 
+    def test_vtk_material_is_the_dot_form_and_unit_ambient(self):
+        """The drop-in's key (VTK's material, VTK's lights: ambient exactly 1): V·R itself and VTK's
+        ambientColor with no product; any other ambient light keeps the uniform lm_La."""
+        vtk_lights = [lm.AmbientLight(1.0), lm.DirectionalLight((0, 0, -1)), lm.PointLight((1, 2, 3))]
+        key = variant_key(MAT, vtk_lights, "vtk", vtk_material=True)
+        assert key.dot_specular and key.unit_ambient and not key.precise_specular
+        src = glsl_of(key)
+        assert "#define LM_SPECULAR_DOT 1" in src and "#define LM_UNIT_AMBIENT 1" in src
+        assert "lm_La" not in code_only(src) and "float c = dot(V, R);" in src
+        for ambient in (lm.AmbientLight(0.5), lm.AmbientLight(intensity=1.0 + 1e-6), lm.AmbientLight((1.0, 1.0, 0.9))):
+            dim = variant_key(MAT, [ambient] + vtk_lights[1:], "vtk", vtk_material=True)
+            assert dim.dot_specular and not dim.unit_ambient, ambient
+            assert "lm_La" in code_only(glsl_of(dim)) and "lm_La" in assemble(dim)["uniforms"]["fragment"]
+        # 1 + 1e-9 is 1.0 as a float32 uniform: the product would change nothing
+        assert variant_key(MAT, [lm.AmbientLight(intensity=1.0 + 1e-9)] + vtk_lights[1:], "vtk",
+                           vtk_material=True).unit_ambient
+        for shading in ("phong", "flat", "gouraud", "vtk"):  # lightmodel's material: the |V - R|^2 forms
+            other = variant_key(MAT, vtk_lights, shading)
+            assert not other.dot_specular and not other.unit_ambient
+            assert "#define LM_SPECULAR_DOT" not in glsl_of(other) and "#define LM_UNIT_AMBIENT" not in glsl_of(other)
+        assert not variant_key(MAT.replace(specular=0), vtk_lights, "vtk", vtk_material=True).dot_specular
+        with pytest.raises(ValueError, match="one at most"):
+            VariantKey("phong", ("point",), True, True, True, precise_specular=True, dot_specular=True)
+        with pytest.raises(ValueError, match="vtk_material"):
+            VariantKey("phong", ("point",), True, True, True, unit_ambient=True)
+
+    @pytest.mark.parametrize("ns", [0.0, 1.0, 20.0, 128.0])
+    def test_dot_form_transcribed(self, ns):
+        """The dot form in float32 (V·R rounded as float32 products and sums, NumPy's correctly rounded
+        power): within a few ulp of 1 per unit of ns of the exact factor of the same vectors, under
+        0.01 of a display level at VTK's largest power, 128."""
+        rng = np.random.default_rng(3)
+        v = rng.normal(size=(20000, 3))
+        v /= np.linalg.norm(v, axis=1, keepdims=True)
+        r = v + rng.normal(size=v.shape) * np.geomspace(1e-8, 2.0, len(v))[:, None]  # from the peak to V.R < 0
+        r /= np.linalg.norm(r, axis=1, keepdims=True)
+        v32, r32 = v.astype(np.float32), r.astype(np.float32)
+        c64 = np.einsum("ij,ij->i", v32.astype(float), r32.astype(float))  # the same vectors, exactly
+        with np.errstate(invalid="ignore", divide="ignore"):
+            exact = np.where(c64 > 0, np.power(np.maximum(c64, 0), ns), 1.0 if ns == 0 else 0.0)
+        got = glsl_specular_dot(v32, r32, ns)
+        assert np.isfinite(got).all() and (c64 <= 0).any() and (c64 > 1 - 1e-7).any()
+        err = np.abs(got - exact)
+        assert err.max() <= ns * 4 * U32 + 16 * U32, (ns, err.max())
+        assert err.max() < 0.01 * HALF_LEVEL * 2, ns
+
     @pytest.mark.parametrize("ns", [0.0, 1e-3, 0.5, 1.0, 20.0, 128.0, 1e3, 4900.0])
     def test_pow_form_transcribed(self, ns):
         """The cheap form in float32 (NumPy's correctly rounded power: the rounding of x = 1 − q/2 and
@@ -247,6 +293,19 @@ def glsl_specular_pow(h, ns):
     with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
         f = np.power(np.maximum(np.float32(1) - np.float32(0.5) * q, np.float32(1e-30)), np.float32(ns))
     return np.where(q < 2.0, f, 1.0 if ns == 0 else 0.0).astype(np.float32)
+
+
+def glsl_specular_dot(v, r, ns):
+    """NumPy float32 transcription of lm_specular's dot form (glsl/specular.glsl), from float32 V and R."""
+    c = (v[:, 0] * r[:, 0] + v[:, 1] * r[:, 1]) + v[:, 2] * r[:, 2]  # float32 throughout
+    with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
+        f = np.power(np.maximum(c, np.float32(1e-30)), np.float32(ns))
+    return np.where(c > 0, f, 1.0 if ns == 0 else 0.0).astype(np.float32)
+
+
+def glsl_of(key):
+    """The fragment code of a key (every replacement), as assembled."""
+    return "\n".join(r.code for r in assemble(key)["replacements"] if r.stage == "fragment")
 
 
 def glsl_specular(h, ns):

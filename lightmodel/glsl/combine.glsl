@@ -4,7 +4,9 @@
 #ifdef LM_VTK_MATERIAL
   // VTK's per-fragment colours carry c (and the backface property, textures and edges)
 #define LM_C(x) (x)
-#ifdef LM_AMBIENT
+#if defined(LM_AMBIENT) && defined(LM_UNIT_AMBIENT)
+#define LM_KALA ambientColor  // Σ La·i is exactly 1 (VTK's lights): ka·La is VTK's ambient colour itself
+#elif defined(LM_AMBIENT)
 #define LM_KALA (ambientColor * lm_La)
 #endif
 #define LM_KA ambientColor

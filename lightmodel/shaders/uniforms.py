@@ -64,7 +64,8 @@ UNIFORMS = (
     Uniform("lm_nm1", "vec3", "vertex", per_render=True),
     Uniform("lm_nm2", "vec3", "vertex", per_render=True),
     Uniform("lm_mirror", "int", "fragment", per_render=True),  # the actor's matrix mirrors: glsl/mirror_fs.glsl
-    Uniform("lm_La", "vec3", "fragment", "defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT)"),  # Σ La·i
+    Uniform("lm_La", "vec3", "fragment",  # Σ La·i
+            "defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT) && !defined(LM_UNIT_AMBIENT)"),
     Uniform("lm_kaLa", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT)"),  # ka ⊙ Σ La·i
     Uniform("lm_kd", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_DIFFUSE)"),
     Uniform("lm_ks", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_SPECULAR)"),
