@@ -73,12 +73,21 @@ EDITS: dict[str, list[tuple[str, str, str, str]]] = {
                       "vec3 N = normalVCVSOutput;"),
                      ("fragment", "//VTK::Light::Impl", "lm_normalize(-P)", "normalize(-P)")],
     "no-colour": [("fragment", "//VTK::Color::Impl", "", "//VTK::Color::Impl\n  vec3 lm_c = vec3(1.0);")],
+    # measurement only (the pictures differ where back faces or silhouettes show): Gouraud lighting
+    # one side (no back sums: neither their arithmetic nor their varyings), and skipping the lights
+    # of vertices facing away from the eye
+    "gouraud-front": [("vertex", "//VTK::Light::Dec", "#define LM_BOTH_SIDES 1", ""),
+                      ("fragment", "//VTK::Light::Impl", "vec3 D = gl_FrontFacing ? lm_Df : lm_Db;", "vec3 D = lm_Df;"),
+                      ("fragment", "//VTK::Light::Impl", "vec3 S = gl_FrontFacing ? lm_Sf : lm_Sb;", "vec3 S = lm_Sf;")],
+    "gouraud-skip": [("vertex", "//VTK::Light::Impl", "  for (int k = 0; k < ",
+                      "  if (dot(N, V) >= 0.0) for (int k = 0; k < ")],
 }
 
 
 @contextlib.contextmanager
 def _edited(name: str, precise: bool) -> Iterator[None]:
-    """The shader backend assembling ``name``'s edited source (and the precise form if asked)."""
+    """The shader backend assembling ``name``'s edited source (and the precise form if asked;
+    ``dropin-q``: the drop-in's key without the dot specular form and the unit ambient)."""
     import dataclasses
 
     from lightmodel.backends import shader
@@ -87,7 +96,9 @@ def _edited(name: str, precise: bool) -> Iterator[None]:
 
     def assemble(key: Any) -> Any:
         if precise:
-            key = dataclasses.replace(key, precise_specular=True)
+            key = dataclasses.replace(key, precise_specular=True, dot_specular=False)
+        if name == "dropin-q":
+            key = dataclasses.replace(key, dot_specular=False, unit_ambient=False)
         a = original(key)
         reps = []
         for r in a["replacements"]:
@@ -141,8 +152,9 @@ def scene(n_vertices: int, window: tuple[int, int], n_lights: int,
         a = actors[name] = pl.add_mesh(mesh, **kw)
         if name == "vtk":
             continue
-        if name == "dropin":
-            keep.append(lm.apply(a))
+        if name.startswith("dropin"):
+            with _edited(name, precise=False):
+                keep.append(lm.apply(a))
             continue
         with _edited(name, precise=name.endswith("precise")):
             keep.append(ShaderBackend(a, pl.renderer, mat.replace(specular=0) if name == "diffuse" else mat, lights,
@@ -178,6 +190,74 @@ def run(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Seq
     return times
 
 
+_SHIM = r"""
+#include <valgrind/callgrind.h>
+int lm_cg_running(void) { return RUNNING_ON_VALGRIND; }
+void lm_cg_start(void) { CALLGRIND_START_INSTRUMENTATION; }
+void lm_cg_zero(void) { CALLGRIND_ZERO_STATS; }
+void lm_cg_dump(const char *s) { CALLGRIND_DUMP_STATS_AT(s); }
+"""
+
+
+def count(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Sequence[str],
+          frames: int = 2) -> None:
+    """Instruction counts per contender, under callgrind: the counters zeroed before and dumped after
+    each contender's frames (callgrind's client requests, through a shim compiled with ``cc`` in a
+    temporary folder), one dump named ``<contender>@<lights>`` each; :func:`read_counts` reads them."""
+    import ctypes
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        src, lib = os.path.join(folder, "shim.c"), os.path.join(folder, "shim.so")
+        with open(src, "w") as f:
+            f.write(_SHIM)
+        subprocess.run(["cc", "-O1", "-shared", "-fPIC", "-o", lib, src], check=True, capture_output=True)
+        cg = ctypes.CDLL(lib)
+    if not cg.lm_cg_running():
+        raise SystemExit("--callgrind: run under valgrind --tool=callgrind --instr-atstart=no (see the module notes)")
+    pl, actors, _keep = scene(n_vertices, window, n_lights, contenders)
+    win = pl.render_window
+    cg.lm_cg_start()
+    for name in contenders:
+        for key, a in actors.items():
+            a.SetVisibility(key == name)
+        win.Render()
+        win.WaitForCompletion()
+        cg.lm_cg_zero()
+        for _ in range(frames):
+            win.Render()
+            win.WaitForCompletion()
+        cg.lm_cg_dump(f"{name}@{n_lights}".encode())
+    pl.close()
+
+
+def read_counts(prefix: str, frames: int = 2) -> dict[str, dict[str, float]]:
+    """Per light count, per contender: instructions per frame (millions) and the shading cost's ratio
+    to VTK's (frame minus the empty frame), from the dumps ``<prefix>.<n>`` that :func:`count` made."""
+    import glob
+    import re
+
+    rows: dict[str, dict[str, int]] = {}
+    for path in glob.glob(glob.escape(prefix) + ".*"):
+        if not os.path.isfile(path) or os.path.islink(path):
+            continue
+        with open(path, errors="replace") as f:
+            text = f.read()
+        name = re.search(r"^desc: Trigger: Client Request: (\S+)@(\d+)$", text, re.M)
+        total = re.search(r"^(?:summary|totals): (\d+)", text, re.M)
+        if name and total:
+            rows.setdefault(name.group(2), {})[name.group(1)] = int(total.group(1))
+    out: dict[str, dict[str, float]] = {}
+    for k, r in rows.items():
+        if "empty" not in r or "vtk" not in r:
+            raise ValueError(f"{prefix}: the dumps of {k} light(s) lack the empty or the vtk contender")
+        base = r["vtk"] - r["empty"]
+        out[k] = {n: (v - r["empty"]) / base for n, v in r.items() if n != "empty"}
+        out[k]["vtk_Minstr"] = base / frames / 1e6
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     """Command line: ``python -m lightmodel.tools.bench.terms [--vertices N] [--lights K] [--window WxH]``."""
     p = argparse.ArgumentParser(prog="python -m lightmodel.tools.bench.terms", description=(__doc__ or "").split("\n")[0])
@@ -186,11 +266,28 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     p.add_argument("--window", type=str, default="800x600")
     p.add_argument("--runs", type=int, default=9)
     p.add_argument("--frames", type=int, default=2)
+    p.add_argument("--contenders", type=str, default="",
+                   help="comma-separated, after empty and vtk (default: the table's Phong variants and dropin)")
+    p.add_argument("--callgrind", action="store_true",
+                   help="count instructions instead of timing (under valgrind; one light count per run)")
+    p.add_argument("--counts", type=str, default="", metavar="PREFIX",
+                   help="print the ratios of the dumps PREFIX.* that --callgrind made, and stop")
     args = p.parse_args(argv)
+    if args.counts:
+        counts = read_counts(args.counts, args.frames)
+        for lights, r in counts.items():
+            ratios = {n: v for n, v in r.items() if n != "vtk_Minstr"}
+            print(f"{lights} light(s): VTK's shading {r['vtk_Minstr']:.2f} M instructions per frame; cost / VTK's: "
+                  + ", ".join(f"{n} {v:.4f}" for n, v in sorted(ratios.items(), key=lambda nv: nv[1])))
+        return {"counts": counts}
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     os.environ.setdefault("LP_NUM_THREADS", "0")
     window = (int(args.window.split("x")[0]), int(args.window.split("x")[1]))
-    names = ["phong", "precise", "unrolled", "no-normalize", "no-colour", "diffuse", "dropin"]
+    names = (args.contenders.split(",") if args.contenders else
+             ["phong", "precise", "unrolled", "no-normalize", "no-colour", "diffuse", "dropin"])
+    if args.callgrind:
+        count(args.vertices, window, int(args.lights.split(",")[0]), ["empty", "vtk", *names], args.frames)
+        return {}
     out: dict[str, Any] = {}
     print(f"{'L':>2} {'vtk ms':>7}  " + "  ".join(f"{n + '/vtk':>20}" for n in names))
     for k in (int(x) for x in args.lights.split(",")):
