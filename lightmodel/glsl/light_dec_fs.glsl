@@ -18,38 +18,50 @@ ${defines}
 #ifdef LM_GS
 in vec3 lm_DfGSOutput;
 #define lm_Df lm_DfGSOutput
+#ifndef LM_ONE_SIDE
 in vec3 lm_DbGSOutput;
 #define lm_Db lm_DbGSOutput
+#endif
 #else
 in vec3 lm_DfVSOutput;
 #define lm_Df lm_DfVSOutput
+#ifndef LM_ONE_SIDE
 in vec3 lm_DbVSOutput;
 #define lm_Db lm_DbVSOutput
+#endif
 #endif
 #endif
 #if defined(LM_SHADING_GOURAUD) && defined(LM_SPECULAR)
 #ifdef LM_GS
 in vec3 lm_SfGSOutput;
 #define lm_Sf lm_SfGSOutput
+#ifndef LM_ONE_SIDE
 in vec3 lm_SbGSOutput;
 #define lm_Sb lm_SbGSOutput
+#endif
 #else
 in vec3 lm_SfVSOutput;
 #define lm_Sf lm_SfVSOutput
+#ifndef LM_ONE_SIDE
 in vec3 lm_SbVSOutput;
 #define lm_Sb lm_SbVSOutput
+#endif
 #endif
 #endif
 #if defined(LM_SHADING_GOURAUD) && defined(LM_HEMI)
 #ifdef LM_GS
 in vec3 lm_AfGSOutput;
 #define lm_Af lm_AfGSOutput
+#ifndef LM_ONE_SIDE
 in vec3 lm_AbGSOutput;
 #define lm_Ab lm_AbGSOutput
+#endif
 #else
 in vec3 lm_AfVSOutput;
 #define lm_Af lm_AfVSOutput
+#ifndef LM_ONE_SIDE
 in vec3 lm_AbVSOutput;
 #define lm_Ab lm_AbVSOutput
+#endif
 #endif
 #endif

@@ -3,7 +3,9 @@
   float lm_Vmask = (dot(V, V) > 0.0 || lm_ns == 0.0) ? 1.0 : 0.0;
 #ifdef LM_SHADING_GOURAUD
   Sf *= lm_Vmask;
+#ifndef LM_ONE_SIDE
   Sb *= lm_Vmask;
+#endif
 #else
   S *= lm_Vmask;
 #endif

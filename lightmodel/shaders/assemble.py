@@ -212,7 +212,7 @@ def _assembled(key: VariantKey) -> tuple[tuple[Replacement, ...], dict[str, dict
 
 
 def glsl(material: Material, lights: Light | Sequence[Light], shading: str = "phong", *, loop: str = DEFAULT_LOOP,
-         color_space: str = "srgb") -> dict[str, Any]:
+         color_space: str = "srgb", backface_culling: bool = False) -> dict[str, Any]:
     """The GLSL lightmodel adds to VTK's shaders for a scene, readable.
 
     Parameters
@@ -222,6 +222,8 @@ def glsl(material: Material, lights: Light | Sequence[Light], shading: str = "ph
     shading : {"phong", "gouraud", "flat"}
     loop : {"unrolled", "loop"}
     color_space : {"srgb", "linear"}
+    backface_culling : bool
+        Back faces are culled: Gouraud lights the one side drawn (``#define LM_ONE_SIDE 1``).
 
     Returns
     -------
@@ -246,8 +248,15 @@ def glsl(material: Material, lights: Light | Sequence[Light], shading: str = "ph
     >>> [("#define LM_SPECULAR_PRECISE 1" in glsl(lm.Material(specular=0.5, shininess=ns),
     ...                                          [lm.PointLight((0, 0, 5))])["fragment"]) for ns in (30, 1e6)]
     [False, True]
+
+    Gouraud sums both sides per vertex, or only the side drawn where back faces are culled:
+
+    >>> [("lm_DbVSOutput" in glsl(lm.Material(), [lm.PointLight((0, 0, 5))], "gouraud",
+    ...                           backface_culling=culled)["vertex"]) for culled in (False, True)]
+    [True, False]
     """
-    key = variant_key(material, lights, shading, loop=loop, color_space=color_space)
+    key = variant_key(material, lights, shading, loop=loop, color_space=color_space,
+                      backface_culling=backface_culling)
     a = assemble(key)
     out: dict[str, Any] = {"key": key}
     for stage in ("vertex", "fragment", "geometry"):

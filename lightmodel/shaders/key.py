@@ -122,6 +122,14 @@ class VariantKey:
         the property's ambient colour once), so ka·La is VTK's ``ambientColor`` itself, with no
         product per fragment (``LM_UNIT_AMBIENT``; otherwise the uniform ``lm_La``). Measured as
         above: 2.2 % of VTK's cost at 1 light, 1.6 % at 8.
+    backface_culling : bool
+        Gouraud only: back faces are culled (the property's BackfaceCulling on, FrontfaceCulling
+        off), so every face drawn is a front face as GL winds it, and each vertex is lit on one side
+        (``LM_ONE_SIDE``): the outer, or the inner where the actor's matrix mirrors (``lm_mirror``,
+        then in the vertex stage too). Both sides are summed otherwise, for a back face may show.
+        Measured on llvmpipe (callgrind, 1e6-vertex sphere at 800x600, 10 vertices per covered
+        pixel): one side instead of two saves 3.8 % of VTK's shading cost at 1 light, 5.9 % at 8
+        (the back sums' arithmetic, their three varyings per term, their set-up per triangle).
     """
 
     shading: str
@@ -140,6 +148,7 @@ class VariantKey:
     hemispheres: int = 0
     dot_specular: bool = False
     unit_ambient: bool = False
+    backface_culling: bool = False
 
     def __post_init__(self) -> None:
         if self.shading not in SHADINGS:
@@ -164,6 +173,8 @@ class VariantKey:
             raise ValueError("vtk_material needs per-fragment shading in the srgb colour space")
         if self.dot_specular and self.precise_specular:
             raise ValueError("dot_specular and precise_specular are two specular forms: one at most")
+        if self.backface_culling and self.shading != "gouraud":
+            raise ValueError("backface_culling is a form of Gouraud's sides: it needs shading='gouraud'")
         if self.unit_ambient and not self.vtk_material:
             raise ValueError("unit_ambient is a form of VTK's ambient colour: it needs vtk_material")
 
@@ -200,14 +211,14 @@ def contributing_lights(material: Material, lights: Light | Sequence[Light]) -> 
 
 def variant_key(material: Material, lights: Light | Sequence[Light], shading: str = "phong", *,
                 loop: str = DEFAULT_LOOP, color_space: str = "srgb", vtk_material: bool = False,
-                shadow_index: Sequence[int | None] | None = None) -> VariantKey:
+                shadow_index: Sequence[int | None] | None = None, backface_culling: bool = False) -> VariantKey:
     """The variant a material, lights and shading mode need.
 
     Parameters
     ----------
     material, lights, shading, loop, color_space
         As for :func:`lightmodel.shaders.plan`.
-    vtk_material, shadow_index
+    vtk_material, shadow_index, backface_culling
         As for :func:`lightmodel.shaders.plan`.
 
     Examples
@@ -225,7 +236,8 @@ def variant_key(material: Material, lights: Light | Sequence[Light], shading: st
     (('spot', 'point'), (1,))
     """
     material, lights = check_scene(material, lights, shading, color_space, shadow_index)
-    return key_of(light_plan(material, lights, color_space), shading, loop, vtk_material, shadow_index)
+    return key_of(light_plan(material, lights, color_space), shading, loop, vtk_material, shadow_index,
+                  backface_culling)
 
 
 def _precise_specular(ns: float, vtk_material: bool) -> bool:
@@ -240,8 +252,9 @@ def _unit(rgb: Sequence[float]) -> bool:
 
 
 def key_of(plan: LightPlan, shading: str, loop: str = DEFAULT_LOOP, vtk_material: bool = False,
-           shadow_index: Sequence[int | None] | None = None) -> VariantKey:
-    """The key of a light plan (its colour space is the key's)."""
+           shadow_index: Sequence[int | None] | None = None, backface_culling: bool = False) -> VariantKey:
+    """The key of a light plan (its colour space is the key's; ``backface_culling`` counts for
+    Gouraud only: the other modes light per fragment, one side already)."""
     specular = plan.any_specular
     # VTK's ambientColor also carries what VTK mixes into it (surface edges), whatever ka is
     ambient = bool(plan.hemisphere) or (any(plan.La) if vtk_material else any(plan.kaLa))
@@ -268,6 +281,7 @@ def key_of(plan: LightPlan, shading: str, loop: str = DEFAULT_LOOP, vtk_material
         hemispheres=len(plan.hemisphere),
         dot_specular=specular and vtk_material,
         unit_ambient=vtk_material and ambient and _unit(plan.La),
+        backface_culling=bool(backface_culling) and shading == "gouraud",
     )
 
 
@@ -301,7 +315,7 @@ def light_groups(key: VariantKey) -> dict[str, list[int]]:
 #: when a variant is assembled; every other ``#if`` (VTK's markers) is left to the GLSL compiler.
 DEFINE_NAMES = ("LM_SHADING_VTK", "LM_SHADING_PHONG", "LM_SHADING_GOURAUD", "LM_SHADING_FLAT", "LM_LIT",
                 "LM_AMBIENT", "LM_DIFFUSE", "LM_SPECULAR", "LM_SPECULAR_PRECISE", "LM_SPECULAR_DOT", "LM_BLINN", "LM_LOOP",
-                "LM_SHARED_COLOUR", "LM_LINEAR", "LM_VTK_MATERIAL", "LM_UNIT_AMBIENT", "LM_HEMI", "LM_N_DIR", "LM_N_PT", "LM_N_FO", "LM_N_HEMI", "LM_SH_DIR", "LM_SH_PT", "LM_SH_FO")
+                "LM_SHARED_COLOUR", "LM_LINEAR", "LM_VTK_MATERIAL", "LM_UNIT_AMBIENT", "LM_ONE_SIDE", "LM_HEMI", "LM_N_DIR", "LM_N_PT", "LM_N_FO", "LM_N_HEMI", "LM_SH_DIR", "LM_SH_PT", "LM_SH_FO")
 
 
 def defines(key: VariantKey) -> dict[str, int | str]:
@@ -321,6 +335,7 @@ def defines(key: VariantKey) -> dict[str, int | str]:
     ``LM_LINEAR``             ``color_space="linear"``
     ``LM_VTK_MATERIAL``       ka, kd, ks, ns are VTK's per-fragment colours
     ``LM_UNIT_AMBIENT``       with it, Σ La·i is exactly 1: ka·La is VTK's ``ambientColor`` itself
+    ``LM_ONE_SIDE``           Gouraud with back faces culled: one side lit per vertex
     ``LM_N_DIR|PT|FO``        lights per uniform array (:data:`LAYOUT`): directional, point with
                               constant attenuation, point or spot with fall-off (0 when unlit)
     ``LM_HEMI``, ``LM_N_HEMI``  hemisphere lights, and how many (``lm_hemi``); absent without
@@ -357,6 +372,7 @@ def defines(key: VariantKey) -> dict[str, int | str]:
         "LM_LINEAR": key.color_space == "linear",
         "LM_VTK_MATERIAL": key.vtk_material,
         "LM_UNIT_AMBIENT": key.vtk_material and key.ambient and key.unit_ambient,
+        "LM_ONE_SIDE": key.shading == "gouraud" and key.backface_culling,
         "LM_HEMI": key.hemispheres > 0,
     }
     out: dict[str, int | str] = {name: 1 for name, on in flags.items() if on}

@@ -64,6 +64,7 @@ UNIFORMS = (
     Uniform("lm_nm1", "vec3", "vertex", per_render=True),
     Uniform("lm_nm2", "vec3", "vertex", per_render=True),
     Uniform("lm_mirror", "int", "fragment", per_render=True),  # the actor's matrix mirrors: glsl/mirror_fs.glsl
+    Uniform("lm_mirror", "int", "vertex", "defined(LM_ONE_SIDE)", per_render=True),  # the side Gouraud lights
     Uniform("lm_La", "vec3", "fragment",  # Σ La·i
             "defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT) && !defined(LM_UNIT_AMBIENT)"),
     Uniform("lm_kaLa", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT)"),  # ka ⊙ Σ La·i
@@ -100,7 +101,8 @@ def declarations(key: VariantKey, defs: Mapping[str, int | str]) -> dict[str, di
 
 def plan(material: Material, lights: Light | Sequence[Light], shading: str = "phong", *, loop: str = DEFAULT_LOOP,
          color_space: str = "srgb", vtk_material: bool = False,
-         shadow_index: Sequence[int | None] | None = None) -> tuple[VariantKey, Values, list[Light]]:
+         shadow_index: Sequence[int | None] | None = None,
+         backface_culling: bool = False) -> tuple[VariantKey, Values, list[Light]]:
     """Key, static uniform values and contributing lights in one pass (what ``update`` needs).
 
     Parameters
@@ -117,6 +119,10 @@ def plan(material: Material, lights: Light | Sequence[Light], shading: str = "ph
     shadow_index : sequence of int or None, optional
         For each of ``lights``, its index among the renderer's lights (None or
         -1: it casts no shadow). None: no shadows.
+    backface_culling : bool
+        Back faces are culled (the property's BackfaceCulling on, FrontfaceCulling off): Gouraud
+        lights the one side drawn (see :class:`~lightmodel.shaders.VariantKey`); the other modes
+        are the same either way.
 
     Returns
     -------
@@ -126,7 +132,7 @@ def plan(material: Material, lights: Light | Sequence[Light], shading: str = "ph
     """
     material, lights = check_scene(material, lights, shading, color_space, shadow_index)
     lp = light_plan(material, lights, color_space)
-    key = key_of(lp, shading, loop, vtk_material, shadow_index)
+    key = key_of(lp, shading, loop, vtk_material, shadow_index, backface_culling)
     return key, values_of(lp, key), [t.light for t in lp.lit] + [t.light for t in lp.hemisphere]
 
 
