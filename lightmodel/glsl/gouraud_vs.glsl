@@ -11,9 +11,11 @@
 #endif
   vec3 V = (lm_parallel != 0) ? vec3(0.0, 0.0, 1.0) : lm_normalize(-P);
   vec3 Df = vec3(0.0);
-  vec3 Sf = vec3(0.0);
 #ifndef LM_ONE_SIDE
   vec3 Db = vec3(0.0);
+#endif
+  vec3 Sf = vec3(0.0);
+#ifndef LM_ONE_SIDE
   vec3 Sb = vec3(0.0);
 #endif
   vec3 L;
