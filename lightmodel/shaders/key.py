@@ -128,7 +128,7 @@ class VariantKey:
         (``LM_ONE_SIDE``): the outer, or the inner where the actor's matrix mirrors (``lm_mirror``,
         then in the vertex stage too). Both sides are summed otherwise, for a back face may show.
         Measured on llvmpipe (callgrind, 1e6-vertex sphere at 800x600, 10 vertices per covered
-        pixel): one side instead of two saves 3.8 % of VTK's shading cost at 1 light, 5.9 % at 8
+        pixel, culled): Gouraud's shading cost 1.041 → 1.001 of VTK's at 1 light, 1.139 → 1.063 at 8
         (the back sums' arithmetic, their three varyings per term, their set-up per triangle).
     """
 

@@ -19,7 +19,23 @@ compared):
 ``no-colour``    without the colour wrapper (``color_fs``: the scalar colour c taken as 1)
 ``diffuse``      ks = 0 (no specular code)
 ``dropin``       plain ``lm.apply(actor)`` (VTK's colours and the renderer's lights)
+``dropin-q``     the drop-in as it was before 2026-12-20: the ``|V − R|²`` specular form and the
+                 product ka·La per fragment (no ``dot_specular``, no ``unit_ambient``)
 ``gouraud``      per-vertex lighting (``gouraud-precise``: with the precise specular form)
+``gouraud-front`` one side lit per vertex, the back sums dropped (measurement only: back faces
+                 would show the front sums)
+``gouraud-skip`` the lights of vertices facing away from the eye (N·V < 0) skipped (measurement
+                 only: wrong at silhouettes)
+
+Counting instructions (what the tables below are): ``--callgrind`` under valgrind, one light count
+per run, then ``--counts`` on the dumps::
+
+    LP_NUM_THREADS=0 valgrind --tool=callgrind --instr-atstart=no --smc-check=all-non-file \
+        --callgrind-out-file=/tmp/cg python -m lightmodel.tools.bench.terms --callgrind \
+        --vertices 10000 --window 300x300 --lights 8 --frames 2 --contenders phong,dropin,dropin-q
+    python -m lightmodel.tools.bench.terms --counts /tmp/cg --frames 2
+
+(about 1-2 minutes at 10k vertices, 6-8 minutes at 1e6; needs ``cc`` and valgrind's headers).
 
 Measured (2026-12-19, 2-core VM under load 8-14 from other jobs, Mesa llvmpipe, VTK 9.7): time
 intervals were ±10 % wide, too wide for parts of a few per cent, so the parts were counted with
@@ -49,6 +65,72 @@ the fixed-count loop itself: the same count), normalising N and V 0.6 %, the col
 drop-in's extra 3-4 % over ``phong`` goes with lighting VTK's per-fragment colour locals
 (``ambientColor``, ``diffuseColor``, ``specularColor``): constants in their place give 0.971 at 1
 light (4000 vertices, 200x200), VTK's colour uniforms read directly 1.028; not resolved further.
+
+Drop-in, re-measured 2026-12-20 (callgrind, same VM; ``--callgrind`` as above, 2 frames; before =
+b1d103d, after = the drop-in's key with ``dot_specular`` and ``unit_ambient``; ``phong`` is the
+same program before and after, within 0.0001):
+
+=====================  ========  ========  ========  ========
+point                  1 light   1 light   8 lights  8 lights
+                       before    after     before    after
+=====================  ========  ========  ========  ========
+10k vertices, 300x300  1.047     1.024     1.047     1.020
+1e3 vertices, 800x600  1.091     1.046     1.070     1.029
+phong, 1e3, 800x600    1.013     1.013     1.027     1.027
+=====================  ========  ========  ========  ========
+
+Where the drop-in's extra went (4000 vertices, 200x200, each part removed alone): the product
+ambientColor·La per fragment 2.2 % of VTK's cost at 1 light (1.6 % at 8; La is exactly 1 with
+VTK's lights, so ``unit_ambient`` drops it with no change of any pixel); the ``|V − R|²`` form
+over ``pow(V·R)`` 0.4 % (1.3 % at 8; for ns <= 128 the dot form errs by under 0.01 of a display
+level, and it is VTK's own arithmetic: of the 36 scenes of tests/behaviour/test_dropin.py, 34 draw
+the same pixels; "smooth specular" and "light kit" differ in 1 and 3 pixels by 1 level, 3 of the 4
+now equal to VTK's, 1 newly off it by 1). What
+stays at 1e3 vertices, 800x600, 1 light (large triangles: the per-fragment code is most of the
+cost), each removed alone from the new drop-in (1.046): V's choice between parallel and
+perspective projection (``lm_parallel``, per fragment) 1.4 %, the mirror test of
+``gl_FrontFacing`` (``lm_mirror``) 1.2 %, renormalising VTK's normal 0.7 % (VTK's tube, edge and
+glyph normals are not unit), the clamp 0.5 %, lm_normalize's zero guard on V 0.4 %, the V = 0 mask
+0.1 %; all of them together 0.996. The first two are per-render values read per fragment; as key
+flags (a program per projection and per mirroring) they would cost nothing per fragment. The
+masked ``if (N·L > 0)`` of the light block as selects saves 0.6 % at 8 lights but is not exact
+(0·Ld gives NaN where a light's colour overflows float32), so it is not used.
+
+Gouraud at 10 vertices per covered pixel (1e6 vertices, 800x600, 1 frame; before this round's
+changes, which leave Gouraud's two-sided program as it was):
+
+=======================  ========  ========
+contender                1 light   8 lights
+=======================  ========  ========
+gouraud                  1.035     1.097
+gouraud-front            0.997     1.038
+gouraud-skip             1.038     1.186
+gouraud-front + skip     0.998     1.116
+phong                    1.000     1.003
+=======================  ========  ========
+
+VTK's shading cost there is 2394 and 2570 M instructions per frame, most of it per triangle (2e6
+triangles, mostly smaller than a pixel). At 8 lights, per frame (M instructions in llvmpipe's
+compiled code: vertex shader, triangle set-up, fragment shader, vertex fetch): VTK 183, 164, 337,
+41; gouraud 591, 206, 131, 45; gouraud-front 516, 164, 120, 22: the back sums cost 75 in the vertex
+shader (the routing to two sums), 42 in set-up (three more varyings per term), 22 in fetch and 11
+per fragment, 5.9 % of VTK's cost (3.8 % at 1 light). Skipping the vertices facing away saves
+nothing on llvmpipe: a divergent ``if`` runs both ways under a mask, and the mask costs. One side
+is sound only where no back face is drawn: the property's BackfaceCulling (then every face drawn
+is a front face as GL winds it; the inner side where the matrix mirrors); FrontfaceCulling is not
+enough (points and lines are not culled and face the front). That is ``backface_culling`` in the
+key (``LM_ONE_SIDE``). With back faces culled on every actor (VTK's too: its shading cost falls to
+1440 and 1616 M, half the triangles culled before their fragments), the same point:
+
+===================================  ========  ========
+contender                            1 light   8 lights
+===================================  ========  ========
+gouraud, both sides                  1.041     1.139
+gouraud, one side (``LM_ONE_SIDE``)  1.001     1.063
+===================================  ========  ========
+
+and the same pixels (tests/backends/test_shader_culling.py). Which actors get the one-sided
+variant is the shader backend's choice (the property's culling, read where it plans the key).
 """
 
 from __future__ import annotations
