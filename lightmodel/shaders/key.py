@@ -116,7 +116,7 @@ class VariantKey:
         tight highlights: chosen with ``vtk_material``, whose ns (VTK's ``specularPower``) vtkProperty
         clamps to 128, where rounding V·R moves the factor by under 0.01 of a display level.
         Measured on llvmpipe (callgrind, instructions per frame, 4000-vertex sphere at 200x200):
-        the drop-in's shading cost 1.027 → 1.014 of VTK's at 8 lights.
+        the drop-in's shading cost 1.033 → 1.020 of VTK's at 8 lights (0.4 % of it at 1 light).
     unit_ambient : bool
         With ``vtk_material``: Σ La·i is exactly (1, 1, 1) in float32 (VTK's lights always: VTK adds
         the property's ambient colour once), so ka·La is VTK's ``ambientColor`` itself, with no
