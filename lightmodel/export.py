@@ -452,12 +452,20 @@ def _hook_vtkjs(module: ModuleType) -> None:
     _hook(cls, "get_view_state", make)
 
     def make_standalone(original: Callable[..., Any]) -> Callable[..., Any]:
-        def get_standalone_state(*args: Any, **kwargs: Any) -> Any:
+        def get_standalone_state(protocol: Any, *args: Any, **kwargs: Any) -> Any:
+            # An export shares the synchronisation context of the client views on the same trame
+            # server, and records the props it sent (no twins) as what those views have: the next
+            # update of a view would then never remove a twin it holds. What views have is put back.
+            context = getattr(protocol, "context", None)
+            sent = getattr(context, "last_dependencies_mapping", None)
+            saved = None if sent is None else {k: list(v) for k, v in sent.items()}
             token = _STANDALONE.set(True)
             try:
-                return original(*args, **kwargs)
+                return original(protocol, *args, **kwargs)
             finally:
                 _STANDALONE.reset(token)
+                if saved is not None:
+                    context.last_dependencies_mapping = saved
 
         return get_standalone_state
 

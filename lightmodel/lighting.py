@@ -50,6 +50,7 @@ from typing import Any
 
 import vtk
 
+from . import twins
 from .backends import Backend as BackendProtocol
 from .backends import BackendUnavailable, VtkBackend
 from .bindings import bind, bound, key, lighting_of, unbind
@@ -95,6 +96,8 @@ def _watch_props(renderer: vtk.vtkRenderer, address: str) -> tuple[Any, int]:
     props = renderer.GetViewProps()
 
     def on_change(_obj: Any, _event: str) -> None:
+        if twins.PLACING:  # twins going in and out for a serialisation: no lit actor leaves
+            return
         lit = bound(address)
         if lit is not None and not holds(lit.renderer, lit.actor):
             lit._left_renderer()
@@ -448,6 +451,7 @@ class Lighting:
         unbind(self.actor, self)  # first: what detaching does to the renderer's props finds nothing to do
         self._unwatch()
         self.suspend()
+        twins.forget(self)  # its baked twin for vtk.js pages, if a serialisation made one
 
     def _bind(self) -> None:
         bind(self.actor, self)

@@ -80,7 +80,8 @@ def holds(renderer: vtk.vtkRenderer, actor: vtk.vtkProp) -> bool:
     False
     >>> pl.close()
     """
-    return bool(renderer.GetActors().IsItemPresent(actor) or renderer.GetViewProps().IsItemPresent(actor))
+    # the view props first: they hold every prop; GetActors() builds a new collection at each call
+    return bool(renderer.GetViewProps().IsItemPresent(actor) or renderer.GetActors().IsItemPresent(actor))
 
 
 def renderer_of(actor: vtk.vtkProp) -> vtk.vtkRenderer:

@@ -26,8 +26,14 @@ trame-vtk stores once per content hash, so a page grows by the colour array
 the serialisation only and taken out after it (the renderer's props are as
 they were), and kept between serialisations with the actor's
 :class:`lightmodel.Lighting` (a weak key), so a client-mode view that is
-updated sees the same twin with new colours; :func:`lightmodel.remove` ends
-it with the Lighting.
+updated sees the same twin with new colours; :func:`lightmodel.remove` drops
+it.
+
+Where the twin differs from the live actor: it is the bake, so what baking
+does not carry (see :mod:`lightmodel.export`: per-vertex colours, cell scalars
+averaged to the points, flat shading shown smooth, a lookup table's alpha and
+``InterpolateScalarsBeforeMapping`` not kept) it does not either; and it is not
+pickable (a pick in a WebGL1 view finds no lightmodel actor).
 
 Defines
 -------
@@ -48,6 +54,28 @@ from .bake import actor_colors, baked_copy, show_colors
 __all__ = ["twins"]
 
 _TWINS: weakref.WeakKeyDictionary[Any, Any] = weakref.WeakKeyDictionary()
+
+#: Above 0 while a twin goes into or out of a renderer: :mod:`lightmodel.lighting`'s watchers of the
+#: renderer's props ignore those changes (no lit actor leaves; without it each of N twins placed
+#: woke N watchers, each scanning the renderer's N actors).
+PLACING = 0
+
+
+def forget(lit: Any) -> None:
+    """Drop the twin kept for ``lit`` (a :class:`lightmodel.Lighting` being removed)."""
+    _TWINS.pop(lit, None)
+
+
+def _place(renderer: Any, twin: Any, add: bool) -> None:
+    global PLACING
+    PLACING += 1
+    try:
+        if add:
+            renderer.AddViewProp(twin)
+        else:
+            renderer.RemoveViewProp(twin)
+    finally:
+        PLACING -= 1
 
 
 def _twin(actor: Any, lit: Any) -> Any:
@@ -75,6 +103,8 @@ def _twin(actor: Any, lit: Any) -> Any:
     m.DeepCopy(vtk_to_numpy_matrix(actor.GetMatrix()).ravel())  # position, orientation, scale, user matrix
     twin.SetUserMatrix(m)
     twin.SetVisibility(actor.GetVisibility())
+    for flag in ("UseBounds", "Dragable", "ForceOpaque", "ForceTranslucent"):  # what trame serialises of a prop
+        getattr(twin, f"Set{flag}")(getattr(actor, f"Get{flag}")())
     return twin
 
 
@@ -114,16 +144,25 @@ def twins(found: Mapping[Any, Any]) -> Iterator[tuple[Any, ...]]:
     added: list[tuple[Any, Any, Any]] = []
     try:
         for actor, lit in found.items():
-            if webgl.why_baked(actor, lit) is not None:
+            # not serialised (hidden), nothing to draw (an empty mesh), or carried baked already
+            if not actor.GetVisibility() or _points(actor) == 0 or webgl.why_baked(actor, lit) is not None:
                 continue
+            present = _TWINS.get(lit)
+            if present is not None and lit.renderer.HasViewProp(present):
+                continue  # an enclosing block put it there and takes it out
             twin = _twin(actor, lit)
-            if lit.renderer.HasViewProp(twin):  # an enclosing block put it there and takes it out
-                continue
-            lit.renderer.AddViewProp(twin)
+            _place(lit.renderer, twin, add=True)
             added.append((actor, lit.renderer, twin))
             webgl.mark_twin(twin, actor)
         yield tuple(t for *_, t in added)
     finally:
         for actor, renderer, twin in reversed(added):
             webgl.mark_twin(twin, actor, present=False)
-            renderer.RemoveViewProp(twin)
+            _place(renderer, twin, add=False)
+
+
+def _points(actor: Any) -> int:
+    from .plumbing import mapper_input
+
+    data = mapper_input(actor.GetMapper())
+    return 0 if data is None or not hasattr(data, "GetNumberOfPoints") else int(data.GetNumberOfPoints())

@@ -420,6 +420,66 @@ def test_twin_is_kept_refilled_and_dropped_with_its_lighting(plotter):
     lm.apply(actor, MATERIAL, LIGHTS, color_space="linear")  # baked from now on: no twin
     with twins(export.lightmodel_actors(plotter)) as made:
         assert made == ()
+    lit = lm.lighting_of(actor)  # a user's handle keeps the Lighting, not the twin
     lm.remove(actor)
     gc.collect()
-    assert ref() is None  # gone with the actor's Lighting
+    assert ref() is None and lit is not None  # lm.remove dropped it
+
+
+def _renderer_calls(node):
+    if "Renderer" in str(node.get("type")):
+        return node.get("calls", [])
+    for dep in node.get("dependencies", []):
+        found = _renderer_calls(dep)
+        if found is not None:
+            return found
+    return None
+
+
+def test_an_export_between_updates_leaves_the_client_view_s_twins_accounted_for(plotter):
+    """A standalone export shares the trame server (and its record of what views hold) with the
+    client views: the next update of a view still takes out the twin the view holds, once its
+    actor is baked."""
+    from trame_pyvista.jupyter import elegantly_launch
+    from trame_pyvista.widgets import PyVistaLocalView, get_server
+
+    import lightmodel_pyvista  # noqa: F401
+
+    actor = _scene(plotter)
+    server = get_server(pv.global_theme.trame.jupyter_server_name)
+    if not server.running:
+        elegantly_launch(pv.global_theme.trame.jupyter_server_name)
+    view = PyVistaLocalView(plotter, trame_server=server)  # its first push carries the twin
+    try:
+        inner = view._VtkLocalView__view
+        first = _renderer_calls(view._helper.scene(inner, new_state=False))
+        _exported(plotter)  # an export in between
+        lm.apply(actor, MATERIAL, LIGHTS, color_space="linear")  # baked from now on: no twin
+        calls = _renderer_calls(view._helper.scene(inner, new_state=False))
+    finally:
+        view.release_resources()
+        plotter._on_render_callbacks.discard(view._plotter_render_callback)
+    assert first == [] or all(c[0] != "removeViewProp" for c in first)
+    removed = [c for c in calls if c[0] == "removeViewProp"]
+    assert len(removed) == 1, calls  # the twin leaves the view
+
+
+def test_no_twin_for_a_hidden_actor_or_an_empty_mesh_and_the_prop_flags_follow(plotter):
+    import lightmodel_pyvista  # noqa: F401
+    from lightmodel.twins import twins
+
+    shown = _scene(plotter)
+    shown.SetUseBounds(False)
+    shown.SetForceOpaque(True)
+    hidden = _scene(plotter, pv.Sphere(center=(3, 0, 0)))
+    hidden.SetVisibility(False)
+    plotter.theme.allow_empty_mesh = True  # data not loaded yet, or clipped to nothing
+    empty = plotter.add_mesh(pv.PolyData())
+    lm.apply(empty, MATERIAL, LIGHTS)
+    found = export.lightmodel_actors(plotter)
+    assert set(found) == {shown, hidden, empty}
+    with twins(found) as made:
+        assert len(made) == 1
+        (twin,) = made
+        assert not twin.GetUseBounds() and twin.GetForceOpaque() and not twin.GetForceTranslucent()
+    assert len(_mappers(_view_state(plotter))) == 2  # the shown actor and its twin; the view is served

@@ -592,7 +592,13 @@ class ShaderBackend:
             material = material.replace(ambient=_top(material.ka, b.ka), diffuse=_top(material.kd, b.kd),
                                         specular=_top(material.ks, b.ks))
         return plan(material, lights, shading, loop=self.loop, color_space=self.color_space,
-                    vtk_material=vtk_material, shadow_index=self.shadow_index)
+                    vtk_material=vtk_material, shadow_index=self.shadow_index, backface_culling=self._culled())
+
+    def _culled(self) -> bool:
+        """Back faces are culled and front faces are not: every face drawn is a front face, so Gouraud
+        lights one side per vertex (the key's ``backface_culling``; a change shows at the next render)."""
+        prop = self.actor.GetProperty()
+        return bool(prop.GetBackfaceCulling()) and not prop.GetFrontfaceCulling()
 
     def _install(self, material: Material, lights: tuple[Light, ...], shading: str) -> None:
         key, _, used = self._plan(material, lights, shading)
@@ -804,6 +810,9 @@ class ShaderBackend:
 
     def _on_start(self, renderer: Any) -> None:
         self._watch_mark = _WATCH.count
+        if self.key.shading == "gouraud" and self._culled() != self.key.backface_culling:
+            # culling turned on or off since the last render: the variant that lights one side or both
+            self.update(self.material, self.lights, shadow_index=self.shadow_index)
         self._set_view_uniforms(renderer)
 
     def _on_end(self, window: Any) -> None:

@@ -4,13 +4,11 @@ With the property's BackfaceCulling on, every face GL draws is a front face as i
 the back sums Gouraud keeps per vertex are never picked: the variant with ``backface_culling``
 lights the one side drawn (the outer, or the inner where the actor's matrix mirrors) and must
 draw exactly the two-sided variant's image, which the rest of the suite checks against
-``lm.shade``. The shader backend is handed the culled variant here by its ``plan`` (the key is
-what is under test); which actors get it is the backend's choice.
+``lm.shade``. The shader backend chooses it from the property (BackfaceCulling on, FrontfaceCulling
+off), again at the first render after a change; the image tests force its choice either way.
 """
 
 from __future__ import annotations
-
-import functools
 
 import numpy as np
 import pytest
@@ -18,7 +16,7 @@ import pytest
 import lightmodel as lm
 from lightmodel.backends import shader as shader_backend
 from lightmodel.backends.shader import ShaderBackend
-from lightmodel.shaders import SHADINGS, VariantKey, assemble, glsl, plan, variant_key
+from lightmodel.shaders import SHADINGS, VariantKey, assemble, glsl, variant_key
 from tests.support.render import offscreen_plotter
 from tests.support.scenes import SCENE_LIGHTS, SCENE_MATERIAL, compare, scene_camera, snap, sphere
 
@@ -58,7 +56,7 @@ def test_the_culled_key_lights_one_side_in_gouraud_only():
 
 def _image(monkeypatch, mesh, material, lights, one_side, mirror=False, **kw):
     """The shader backend's Gouraud image with back faces culled, its key one- or two-sided."""
-    monkeypatch.setattr(shader_backend, "plan", functools.partial(plan, backface_culling=one_side))
+    monkeypatch.setattr(ShaderBackend, "_culled", lambda self: one_side)  # the backend's choice, forced
     pl = offscreen_plotter(SIZE)
     try:
         scene_camera(pl)
@@ -134,3 +132,31 @@ def test_without_the_flip_a_mirrored_actor_would_be_lit_on_the_wrong_side(monkey
     monkeypatch.setattr(shader_backend, "assemble", unflipped)
     wrong = _image(monkeypatch, s["mesh"](), mat, s["lights"], True, True, color="white", smooth_shading=True)
     assert np.abs(right.astype(int) - wrong).max() > 20
+
+
+def test_the_backend_follows_the_property_s_culling_at_the_next_render():
+    """``lm.apply`` on a culled actor lights one side; culling turned off (or front faces culled
+    too) gives the two-sided variant at the next render, and back again; the picture is the one
+    the two-sided variant draws with the same culling."""
+    pl = offscreen_plotter(SIZE)
+    try:
+        scene_camera(pl)
+        actor = pl.add_mesh(sphere(30).clip((1, 1, 1)), color="white", smooth_shading=True, culling="back")
+        lit = lm.apply(actor, SCENE_MATERIAL, SCENE_LIGHTS, shading="gouraud")
+        assert lit.implementation.key.backface_culling
+        one = snap(pl)
+        actor.prop.culling = "none"
+        snap(pl)
+        assert not lit.implementation.key.backface_culling
+        actor.prop.culling = "back"
+        again = snap(pl)
+        assert lit.implementation.key.backface_culling
+        actor.GetProperty().FrontfaceCullingOn()  # both culled: lines and points only (none here)
+        snap(pl)
+        assert not lit.implementation.key.backface_culling
+        lm.apply(actor, SCENE_MATERIAL, SCENE_LIGHTS, shading="phong")  # per fragment: one side anyway
+        assert not lit.implementation.key.backface_culling
+    finally:
+        pl.close()
+    assert np.array_equal(one, again)
+    assert (one.max(axis=-1) > 0).sum() > 1000
