@@ -464,7 +464,7 @@ def _hook_vtkjs(module: ModuleType) -> None:
                 return original(protocol, *args, **kwargs)
             finally:
                 _STANDALONE.reset(token)
-                if saved is not None:
+                if saved is not None and context is not None:
                     context.last_dependencies_mapping = saved
 
         return get_standalone_state
