@@ -261,11 +261,11 @@ def _used_lights(impl: Any) -> list[Any]:
                 vtk_material=impl.key.vtk_material)[2]
 
 
-def _constants(key: Any, values: Mapping[str, Any], mirror: bool, parallel: bool) -> str:
+def _constants(key: Any, values: Mapping[str, Any]) -> str:
     """The values of the variant's static uniforms, as GLSL constants."""
     from .shaders import UNIFORMS, declared
 
-    lines = [f"const int lm_mirror = {1 if mirror else 0};", f"const int lm_parallel = {1 if parallel else 0};"]
+    lines: list[str] = []  # (mirror and parallel projection are the key's: #define lm_mirror, lm_parallel)
     for u in UNIFORMS:
         if u.per_render or u.type == "mat4[]" or not declared(u, key):
             continue
@@ -348,12 +348,13 @@ def replacements(actor: Any, lit: Any, twinned: bool = False) -> list[dict[str, 
     if reason is not None:
         raise ValueError(f"this actor cannot be drawn live by vtk.js: {reason}")
     impl = lit.implementation
-    key, values, used = plan(impl.material, impl.lights, impl.key.shading, loop=LOOP,
-                             color_space=impl.color_space, vtk_material=impl.key.vtk_material)
-    defs = defines(key)
     model = vtk_to_numpy_matrix(actor.GetMatrix())
-    mirror = bool(np.linalg.det(model[:3, :3]) < 0)
+    mirror = bool(np.linalg.det(model[:3, :3]) < 0)  # (vtk.js's view matrix never mirrors)
     camera = lit.renderer.GetActiveCamera()
+    key, values, used = plan(impl.material, impl.lights, impl.key.shading, loop=LOOP,
+                             color_space=impl.color_space, vtk_material=impl.key.vtk_material,
+                             parallel=bool(camera.GetParallelProjection()), mirror=mirror)
+    defs = defines(key)
     to_vbo = shift_scale(_surface_points(actor.GetMapper())) @ np.linalg.inv(model)
     from .convert import scalars_shown
 
@@ -361,7 +362,7 @@ def replacements(actor: Any, lit: Any, twinned: bool = False) -> list[dict[str, 
                      if scalars_shown(actor) else "  const vec3 lm_c = vec3(1.0);")
     subs: dict[str, object] = {
         "defines": "\n".join(f"#define {n} {v}" for n, v in defs.items()),
-        "constants": _constants(key, values, mirror, bool(camera.GetParallelProjection())),
+        "constants": _constants(key, values),
         "arrays": _arrays(key, values, used, to_vbo),
         "scalar_colour": scalar_colour,
     }

@@ -92,11 +92,14 @@ class TestAssembly:
         vals = uniform_values(material, lights, key)
         for stage in ("vertex", "fragment"):
             code = code_only("\n".join(r.code for r in a["replacements"] if r.stage == stage))
-            used = set(re.findall(r"\blm_(?:dir|pt|fo|hemi|ka|kd|ks|ns|kaLa|La|parallel|mirror|nm\d)\b", code))
+            used = set(re.findall(r"\blm_(?:dir|pt|fo|hemi|ka|kd|ks|ns|kaLa|La|nm\d)\b", code))
             declared = set(a["uniforms"][stage])
             assert used == declared, (stage, used ^ declared)
+            # the view as compiled for (the key's parallel and mirror): defined where used, never uniforms
+            for name in set(re.findall(r"\blm_(?:parallel|mirror)\b", code)):
+                assert f"#define {name} 0" in code and name not in declared, (stage, name)
             for name in declared:  # every declared uniform gets a value (static or per render)
-                assert name in vals or re.match(r"lm_(parallel|mirror|nm\d)$", name), name
+                assert name in vals or re.match(r"lm_nm\d$", name), name
                 typ = a["uniforms"][stage][name]
                 if typ.startswith("mat4["):  # a light array: one mat4 per light, two per fall-off light
                     assert vals[name].shape == (int(typ[5:-1]), 4, 4)

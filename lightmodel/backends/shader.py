@@ -591,8 +591,21 @@ class ShaderBackend:
             b = material_from_property(back, scalars=scalars_shown(self.actor))
             material = material.replace(ambient=_top(material.ka, b.ka), diffuse=_top(material.kd, b.kd),
                                         specular=_top(material.ks, b.ks))
+        parallel, mirror = self._view_flags(self.renderer)
         return plan(material, lights, shading, loop=self.loop, color_space=self.color_space,
-                    vtk_material=vtk_material, shadow_index=self.shadow_index, backface_culling=self._culled())
+                    vtk_material=vtk_material, shadow_index=self.shadow_index, backface_culling=self._culled(),
+                    parallel=parallel, mirror=mirror)
+
+    def _view_flags(self, renderer: Any) -> tuple[bool, bool]:
+        """(the camera's parallel projection, the view or the actor's matrix mirrors): compiled into
+        the variant (the key's ``parallel`` and ``mirror``)."""
+        if renderer is None:
+            return False, False
+        cam = renderer.GetActiveCamera()
+        view = vtk_to_numpy_matrix(cam.GetViewTransformMatrix())
+        model = vtk_to_numpy_matrix(self.actor.GetMatrix())
+        mirror = np.linalg.slogdet(view[:3, :3])[0] * np.linalg.slogdet(model[:3, :3])[0] < 0
+        return bool(cam.GetParallelProjection()), bool(mirror)
 
     def _culled(self) -> bool:
         """Back faces are culled and front faces are not: every face drawn is a front face, so Gouraud
@@ -729,8 +742,6 @@ class ShaderBackend:
         if state != self._view_state:
             self._view_state = state
             self._lights_state = None
-            mirror = np.linalg.slogdet(view[:3, :3])[0] * np.linalg.slogdet(model[:3, :3])[0] < 0
-            self._set("lm_mirror", 1 if mirror else 0)
             # the product of the two normal matrices: the same up to a positive scale, and no huge
             # actor scale overflows a product of the matrices first
             nm = normal_matrix(view, name="the camera's view matrix") @ normal_matrix(
@@ -765,7 +776,6 @@ class ShaderBackend:
             for k in range(self.key.hemispheres):
                 m[k, 0, :3] = unit(r @ np.asarray(cast(HemisphereLight, used[first + k]).up, float))
             self._set("lm_hemi", m)
-        self._set("lm_parallel", 1 if parallel else 0)
 
     # ------------------------------------------------------------------ observers
     def _observe(self) -> None:
@@ -810,8 +820,10 @@ class ShaderBackend:
 
     def _on_start(self, renderer: Any) -> None:
         self._watch_mark = _WATCH.count
-        if self.key.shading == "gouraud" and self._culled() != self.key.backface_culling:
-            # culling turned on or off since the last render: the variant that lights one side or both
+        culling = self.key.shading == "gouraud" and self._culled() != self.key.backface_culling
+        if culling or self._view_flags(renderer) != (self.key.parallel, self.key.mirror):
+            # culling turned on or off, the projection switched or the mirroring changed since the last
+            # render: the variant compiled for it
             self.update(self.material, self.lights, shadow_index=self.shadow_index)
         self._set_view_uniforms(renderer)
 

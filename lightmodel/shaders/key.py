@@ -130,6 +130,14 @@ class VariantKey:
         Measured on llvmpipe (callgrind, 1e6-vertex sphere at 800x600, 10 vertices per covered
         pixel, culled): Gouraud's shading cost 1.041 → 1.001 of VTK's at 1 light, 1.139 → 1.063 at 8
         (the back sums' arithmetic, their three varyings per term, their set-up per triangle).
+    parallel, mirror : bool
+        The view as the program is compiled for: the camera's parallel projection (V is the
+        view axis, not towards the eye) and a mirroring actor or view matrix (what faces the
+        viewer is rasterised as a back face). They are ``#define lm_parallel`` and ``lm_mirror``
+        (0 or 1), so the choices fold away; the backend compiles the variant again at the first
+        render after either changes (rare: a projection switched, an actor mirrored). As uniforms
+        they cost, per fragment of the drop-in (callgrind, 1e3-vertex sphere at 800x600, 1 light):
+        V's choice 1.4 % and the mirror test 1.2 % of VTK's shading cost.
     """
 
     shading: str
@@ -149,6 +157,8 @@ class VariantKey:
     dot_specular: bool = False
     unit_ambient: bool = False
     backface_culling: bool = False
+    parallel: bool = False
+    mirror: bool = False
 
     def __post_init__(self) -> None:
         if self.shading not in SHADINGS:
@@ -211,14 +221,15 @@ def contributing_lights(material: Material, lights: Light | Sequence[Light]) -> 
 
 def variant_key(material: Material, lights: Light | Sequence[Light], shading: str = "phong", *,
                 loop: str = DEFAULT_LOOP, color_space: str = "srgb", vtk_material: bool = False,
-                shadow_index: Sequence[int | None] | None = None, backface_culling: bool = False) -> VariantKey:
+                shadow_index: Sequence[int | None] | None = None, backface_culling: bool = False,
+                parallel: bool = False, mirror: bool = False) -> VariantKey:
     """The variant a material, lights and shading mode need.
 
     Parameters
     ----------
     material, lights, shading, loop, color_space
         As for :func:`lightmodel.shaders.plan`.
-    vtk_material, shadow_index, backface_culling
+    vtk_material, shadow_index, backface_culling, parallel, mirror
         As for :func:`lightmodel.shaders.plan`.
 
     Examples
@@ -237,7 +248,7 @@ def variant_key(material: Material, lights: Light | Sequence[Light], shading: st
     """
     material, lights = check_scene(material, lights, shading, color_space, shadow_index)
     return key_of(light_plan(material, lights, color_space), shading, loop, vtk_material, shadow_index,
-                  backface_culling)
+                  backface_culling, parallel, mirror)
 
 
 def _precise_specular(ns: float, vtk_material: bool) -> bool:
@@ -252,7 +263,8 @@ def _unit(rgb: Sequence[float]) -> bool:
 
 
 def key_of(plan: LightPlan, shading: str, loop: str = DEFAULT_LOOP, vtk_material: bool = False,
-           shadow_index: Sequence[int | None] | None = None, backface_culling: bool = False) -> VariantKey:
+           shadow_index: Sequence[int | None] | None = None, backface_culling: bool = False,
+           parallel: bool = False, mirror: bool = False) -> VariantKey:
     """The key of a light plan (its colour space is the key's; ``backface_culling`` counts for
     Gouraud only: the other modes light per fragment, one side already)."""
     specular = plan.any_specular
@@ -282,6 +294,8 @@ def key_of(plan: LightPlan, shading: str, loop: str = DEFAULT_LOOP, vtk_material
         dot_specular=specular and vtk_material,
         unit_ambient=vtk_material and ambient and _unit(plan.La),
         backface_culling=bool(backface_culling) and shading == "gouraud",
+        parallel=bool(parallel),
+        mirror=bool(mirror),
     )
 
 
@@ -376,6 +390,8 @@ def defines(key: VariantKey) -> dict[str, int | str]:
         "LM_HEMI": key.hemispheres > 0,
     }
     out: dict[str, int | str] = {name: 1 for name, on in flags.items() if on}
+    out["lm_parallel"] = 1 if key.parallel else 0  # used as values, not in #if: the compiler folds them
+    out["lm_mirror"] = 1 if key.mirror else 0
     groups = light_groups(key)
     for group, idx in groups.items():
         out[f"LM_N_{group.upper()}"] = len(idx) if lit else 0

@@ -63,16 +63,11 @@ UNIFORMS = (
     Uniform("lm_nm0", "vec3", "vertex", per_render=True),  # the normal matrix, by columns
     Uniform("lm_nm1", "vec3", "vertex", per_render=True),
     Uniform("lm_nm2", "vec3", "vertex", per_render=True),
-    Uniform("lm_mirror", "int", "fragment", per_render=True),  # the actor's matrix mirrors: glsl/mirror_fs.glsl
-    Uniform("lm_mirror", "int", "vertex", "defined(LM_ONE_SIDE)", per_render=True),  # the side Gouraud lights
     Uniform("lm_La", "vec3", "fragment",  # Σ La·i
             "defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT) && !defined(LM_UNIT_AMBIENT)"),
     Uniform("lm_kaLa", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT)"),  # ka ⊙ Σ La·i
     Uniform("lm_kd", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_DIFFUSE)"),
     Uniform("lm_ks", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_SPECULAR)"),
-    # V, and the orientation of flat's face normal
-    Uniform("lm_parallel", "int", "light", "defined(LM_LIT) || defined(LM_HEMI) || !defined(LM_SHADING_GOURAUD)",
-            per_render=True),
     Uniform("lm_dir", "mat4[]", "light", "LM_N_DIR > 0"),  # the light arrays: LAYOUT
     Uniform("lm_pt", "mat4[]", "light", "LM_N_PT > 0"),
     Uniform("lm_fo", "mat4[]", "light", "LM_N_FO > 0"),
@@ -102,7 +97,8 @@ def declarations(key: VariantKey, defs: Mapping[str, int | str]) -> dict[str, di
 def plan(material: Material, lights: Light | Sequence[Light], shading: str = "phong", *, loop: str = DEFAULT_LOOP,
          color_space: str = "srgb", vtk_material: bool = False,
          shadow_index: Sequence[int | None] | None = None,
-         backface_culling: bool = False) -> tuple[VariantKey, Values, list[Light]]:
+         backface_culling: bool = False, parallel: bool = False,
+         mirror: bool = False) -> tuple[VariantKey, Values, list[Light]]:
     """Key, static uniform values and contributing lights in one pass (what ``update`` needs).
 
     Parameters
@@ -123,6 +119,9 @@ def plan(material: Material, lights: Light | Sequence[Light], shading: str = "ph
         Back faces are culled (the property's BackfaceCulling on, FrontfaceCulling off): Gouraud
         lights the one side drawn (see :class:`~lightmodel.shaders.VariantKey`); the other modes
         are the same either way.
+    parallel, mirror : bool
+        The camera's parallel projection; a mirroring actor or view matrix (compiled in, see
+        :class:`~lightmodel.shaders.VariantKey`).
 
     Returns
     -------
@@ -132,7 +131,7 @@ def plan(material: Material, lights: Light | Sequence[Light], shading: str = "ph
     """
     material, lights = check_scene(material, lights, shading, color_space, shadow_index)
     lp = light_plan(material, lights, color_space)
-    key = key_of(lp, shading, loop, vtk_material, shadow_index, backface_culling)
+    key = key_of(lp, shading, loop, vtk_material, shadow_index, backface_culling, parallel, mirror)
     return key, values_of(lp, key), [t.light for t in lp.lit] + [t.light for t in lp.hemisphere]
 
 

@@ -16,7 +16,7 @@ import pytest
 import lightmodel as lm
 from lightmodel.backends import shader as shader_backend
 from lightmodel.backends.shader import ShaderBackend
-from lightmodel.shaders import SHADINGS, VariantKey, assemble, glsl, variant_key
+from lightmodel.shaders import SHADINGS, VariantKey, glsl, variant_key
 from tests.support.render import offscreen_plotter
 from tests.support.scenes import SCENE_LIGHTS, SCENE_MATERIAL, compare, scene_camera, snap, sphere
 
@@ -42,8 +42,8 @@ def test_the_culled_key_lights_one_side_in_gouraud_only():
         assert "gl_FrontFacing ?" not in code
     assert "lm_DfVSOutput" in src["vertex"] and "lm_AfVSOutput" in src["vertex"]
     # the side drawn is the inner one where the matrix mirrors: the vertex stage reads lm_mirror
-    assert assemble(one)["uniforms"]["vertex"]["lm_mirror"] == "int"
-    assert "lm_mirror" not in assemble(two)["uniforms"]["vertex"]
+    assert "if (lm_mirror != 0) { N = -N; }" in src["vertex"]
+    assert "if (lm_mirror != 0)" not in code_only(glsl(mat, HEMI, "gouraud")["vertex"])
     two_src = glsl(mat, HEMI, "gouraud")
     assert all(name in code_only(two_src["vertex"]) for name in BACK_NAMES[:3])
     # per fragment, one side is lit already: culling changes nothing there

@@ -33,7 +33,8 @@ def test_the_variant():
     np.testing.assert_allclose(v["lm_hemi"][0, 2, :3], np.array(HEMI.ground) * 0.9)
     # Gouraud lights per vertex even with no diffuse or specular light: both sides' sums
     g = assemble(variant_key(MAT, [HEMI], "gouraud"))
-    assert "lm_hemi" in g["uniforms"]["vertex"] and "lm_parallel" in g["uniforms"]["vertex"]
+    vertex = "\n".join(r.code for r in g["replacements"] if r.stage == "vertex")
+    assert "lm_hemi" in g["uniforms"]["vertex"] and "#define lm_parallel 0" in vertex
 
 
 @pytest.mark.parametrize("shading", ["phong", "flat"])
