@@ -91,8 +91,21 @@ cost), each removed alone from the new drop-in (1.046): V's choice between paral
 perspective projection (``lm_parallel``, per fragment) 1.4 %, the mirror test of
 ``gl_FrontFacing`` (``lm_mirror``) 1.2 %, renormalising VTK's normal 0.7 % (VTK's tube, edge and
 glyph normals are not unit), the clamp 0.5 %, lm_normalize's zero guard on V 0.4 %, the V = 0 mask
-0.1 %; all of them together 0.996. The first two are per-render values read per fragment; as key
-flags (a program per projection and per mirroring) they would cost nothing per fragment. The
+0.1 %; all of them together 0.996. The first two were per-render values read per fragment; they
+are now the key's ``parallel`` and ``mirror`` (``#define lm_parallel``, ``lm_mirror``: a program
+per projection and per mirroring, compiled again at the first render after a change). Measured
+after that (same command, 2 frames):
+
+=====================  ========  ========
+point                  1 light   8 lights
+=====================  ========  ========
+dropin, 10k, 300x300   1.011     1.011
+dropin, 1e3, 800x600   1.022     1.016
+phong, 10k, 300x300    0.992     1.006
+phong, 1e3, 800x600    0.984     1.009
+=====================  ========  ========
+
+The
 masked ``if (N·L > 0)`` of the light block as selects saves 0.6 % at 8 lights but is not exact
 (0·Ld gives NaN where a light's colour overflows float32), so it is not used.
 
@@ -129,8 +142,9 @@ gouraud, both sides                  1.041     1.139
 gouraud, one side (``LM_ONE_SIDE``)  1.001     1.063
 ===================================  ========  ========
 
-and the same pixels (tests/backends/test_shader_culling.py). Which actors get the one-sided
-variant is the shader backend's choice (the property's culling, read where it plans the key).
+and the same pixels (tests/backends/test_shader_culling.py). The shader backend gives the
+one-sided variant to actors whose property culls back faces (and not front faces), and follows a
+change of the culling at the next render.
 """
 
 from __future__ import annotations
