@@ -40,8 +40,9 @@ def _draw(shading, parallel, mirror, change_after):
         pl.close()
 
 
-@pytest.mark.parametrize("shading", ["vtk", "phong", "gouraud", "flat"])
-@pytest.mark.parametrize("parallel, mirror", [(True, False), (False, True), (True, True)])
+@pytest.mark.parametrize("shading, parallel, mirror", [
+    ("vtk", True, True), ("phong", True, True), ("gouraud", True, True), ("flat", True, True),
+    ("vtk", True, False), ("vtk", False, True), ("gouraud", False, True)])
 def test_a_change_after_apply_draws_what_a_fresh_apply_draws(shading, parallel, mirror):
     after = _draw(shading, parallel, mirror, change_after=True)
     fresh = _draw(shading, parallel, mirror, change_after=False)

@@ -145,58 +145,36 @@ def _wait_for_change(page, before, timeout_ms=int(WAIT_S * 1000)):
 
 
 def test_client_mode_matches_the_desktop_and_rebakes(served, tmp_path):
+    """The client mode draws lightmodel's shaders live (WebGL2), and a browser without WebGL2
+    (vtk.js then opens WebGL1, where lightmodel's GLSL ES 3.00 cannot run) shows each live actor's
+    baked twin (lightmodel.twins): the desktop's picture at the view's camera, never vtk.js's own
+    lighting (pyvista's light kit here, not the scene's lights: far from the desktop). A change in
+    Python reaches both at the next update."""
     scene = served("client")
     desktop, info = scene.shot("desktop")
     assert info["backend"] == "shader"
     with chromium() as browser:
-        page = browser.page(*SIZE)
-        page.goto(scene.url)
-        first = wait_until_drawn(page)
-        assert page.locator("canvas").count() >= 1  # vtk.js draws it, in the browser
-        scene.send("diffuse tab:blue")  # a change in Python reaches the view at its next update
-        moved = _wait_for_change(page, first)
+        pages = {"webgl2": browser.page(*SIZE), "webgl1": browser.page(*SIZE, webgl2=False)}
+        first = {}
+        for name, page in pages.items():
+            page.goto(scene.url)
+            first[name] = wait_until_drawn(page)
+            assert page.evaluate(CONTEXT_JS) == name.replace("webgl1", "webgl")
+        assert pages["webgl2"].locator("canvas").count() >= 1  # vtk.js draws it, in the browser
+        scene.send("diffuse tab:blue")  # a change in Python reaches the views at their next update
+        moved = {name: _wait_for_change(page, first[name]) for name, page in pages.items()}
         desktop_moved, _ = scene.shot("desktop_moved")
-    for name, img in (("browser_client", first), ("browser_client_moved", moved)):
-        _save(img, tmp_path / f"{name}.png")
-    at_start = delta_e_covered(desktop, first)
-    after = delta_e_covered(desktop_moved, moved)
-    print(f"client mode vs desktop: {at_start}; after a material change in Python: {after} ({tmp_path})")
-    assert at_start["mean"] < 1.0 and at_start["p95"] < 2.0
-    assert after["mean"] < 1.0 and after["p95"] < 2.0
-    assert delta_e_covered(desktop, desktop_moved)["mean"] > 3.0  # the change shows
-
-
-def test_client_mode_without_webgl2_shows_the_bake_and_rebakes(served, tmp_path):
-    """A browser without WebGL2: vtk.js opens WebGL1, where lightmodel's GLSL ES 3.00 cannot run.
-    The page shows each live actor's baked twin (lightmodel.twins): the desktop's picture at the
-    view's camera, re-baked at the next update after a change in Python; never vtk.js's own
-    lighting (pyvista's light kit here, not the scene's lights: far from the desktop)."""
-    scene = served("client")
-    desktop, info = scene.shot("desktop")
-    assert info["backend"] == "shader"
-    with chromium() as browser:
-        page = browser.page(*SIZE, webgl2=False)
-        page.goto(scene.url)
-        first = wait_until_drawn(page)
-        assert page.evaluate(CONTEXT_JS) == "webgl"
-        scene.send("diffuse tab:blue")
-        moved = _wait_for_change(page, first)
-        desktop_moved, _ = scene.shot("desktop_moved")
-        live = browser.page(*SIZE)  # the same served view with WebGL2: live, the twin hidden
-        live.goto(scene.url)
-        live_img = wait_until_drawn(live)
-        assert live.evaluate(CONTEXT_JS) == "webgl2"
-    for name, img in (("webgl1_client", first), ("webgl1_client_moved", moved), ("webgl2_client", live_img)):
-        _save(img, tmp_path / f"{name}.png")
-    at_start = delta_e_covered(desktop, first)
-    after = delta_e_covered(desktop_moved, moved)
-    with_webgl2 = delta_e_covered(desktop_moved, live_img)
-    print(f"client mode without WebGL2 vs desktop: {at_start}; after a material change in Python: {after}; "
-          f"with WebGL2: {with_webgl2} ({tmp_path})")
-    assert at_start["pixels"] > 15000
-    assert at_start["mean"] < 1.0 and at_start["p95"] < 2.0
-    assert after["mean"] < 1.0 and after["p95"] < 2.0
-    assert with_webgl2["mean"] < 1.0 and with_webgl2["p95"] < 2.0
+    for name in pages:
+        _save(first[name], tmp_path / f"browser_client_{name}.png")
+        _save(moved[name], tmp_path / f"browser_client_{name}_moved.png")
+    for name in pages:
+        at_start = delta_e_covered(desktop, first[name])
+        after = delta_e_covered(desktop_moved, moved[name])
+        print(f"client mode ({name}) vs desktop: {at_start}; after a material change in Python: {after} "
+              f"({tmp_path})")
+        assert at_start["pixels"] > 15000
+        assert at_start["mean"] < 1.0 and at_start["p95"] < 2.0, name
+        assert after["mean"] < 1.0 and after["p95"] < 2.0, name
     assert delta_e_covered(desktop, desktop_moved)["mean"] > 3.0  # the change shows
 
 
