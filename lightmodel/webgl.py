@@ -423,7 +423,7 @@ def view_specific_properties(actor: Any) -> dict[str, Any] | None:
     """vtk.js's ``viewSpecificProperties`` of a mapper drawing ``actor``, or None (nothing to add)."""
     from .bindings import lighting_of
 
-    if actor in _TWINS:
+    if actor in _TWIN_ACTORS:
         return {"OpenGL": {"ShaderReplacements": twin_replacements()}}
     lit = lighting_of(actor)
     if lit is None or why_baked(actor, lit) is not None:
@@ -433,14 +433,14 @@ def view_specific_properties(actor: Any) -> dict[str, Any] | None:
 
 # The baked twins lightmodel.twins made (weakly: a twin lives as long as its actor's Lighting), and the
 # live actors whose twin is in the scene being serialised
-_TWINS: weakref.WeakSet[Any] = weakref.WeakSet()
+_TWIN_ACTORS: weakref.WeakSet[Any] = weakref.WeakSet()
 _TWINNED: weakref.WeakSet[Any] = weakref.WeakSet()
 
 
 def mark_twin(twin: Any, actor: Any, present: bool = True) -> None:
     """``twin`` is serialised as the baked twin of ``actor`` (:func:`twin_replacements`), and
     ``actor`` hides without WebGL2 while ``present`` (False: the twin left the scene)."""
-    _TWINS.add(twin)
+    _TWIN_ACTORS.add(twin)
     if present:
         _TWINNED.add(actor)
     else:

@@ -374,6 +374,11 @@ def _poly_mapper(mapper: Any) -> Any:
     return mapper
 
 
+def _mirrors(view: np.ndarray, model: np.ndarray) -> bool:
+    """Whether the view and model matrices together mirror (what faces the viewer is wound as a back face)."""
+    return bool(np.linalg.slogdet(view[:3, :3])[0] * np.linalg.slogdet(model[:3, :3])[0] < 0)
+
+
 def _top(a: tuple, b: tuple) -> tuple:
     return tuple(max(x, y) for x, y in zip(a, b, strict=True))
 
@@ -603,9 +608,7 @@ class ShaderBackend:
             return False, False
         cam = renderer.GetActiveCamera()
         view = vtk_to_numpy_matrix(cam.GetViewTransformMatrix())
-        model = vtk_to_numpy_matrix(self.actor.GetMatrix())
-        mirror = np.linalg.slogdet(view[:3, :3])[0] * np.linalg.slogdet(model[:3, :3])[0] < 0
-        return bool(cam.GetParallelProjection()), bool(mirror)
+        return bool(cam.GetParallelProjection()), _mirrors(view, vtk_to_numpy_matrix(self.actor.GetMatrix()))
 
     def _culled(self) -> bool:
         """Back faces are culled and front faces are not: every face drawn is a front face, so Gouraud
@@ -740,6 +743,11 @@ class ShaderBackend:
         # view matrix does not hold
         state = (view.tobytes(), model.tobytes(), parallel, cam.GetDistance() if self._camera_lights else None)
         if state != self._view_state:
+            if (parallel, _mirrors(view, model)) != (self.key.parallel, self.key.mirror):
+                # the projection switched or the mirroring changed: the variant compiled for it (its
+                # install sets these uniforms)
+                self.update(self.material, self.lights, shadow_index=self.shadow_index)
+                return
             self._view_state = state
             self._lights_state = None
             # the product of the two normal matrices: the same up to a positive scale, and no huge
@@ -820,10 +828,8 @@ class ShaderBackend:
 
     def _on_start(self, renderer: Any) -> None:
         self._watch_mark = _WATCH.count
-        culling = self.key.shading == "gouraud" and self._culled() != self.key.backface_culling
-        if culling or self._view_flags(renderer) != (self.key.parallel, self.key.mirror):
-            # culling turned on or off, the projection switched or the mirroring changed since the last
-            # render: the variant compiled for it
+        if self.key.shading == "gouraud" and self._culled() != self.key.backface_culling:
+            # culling turned on or off since the last render: the variant that lights one side or both
             self.update(self.material, self.lights, shadow_index=self.shadow_index)
         self._set_view_uniforms(renderer)
 
