@@ -57,7 +57,9 @@ def falloff_scenes(draw):
                 light = lm.SpotLight(light.position, tuple(axis), cone_angle=draw(st.floats(5, 80)),
                                      exponent=draw(st.sampled_from([0.0, 0.5, 1.0, 8.0, 64.0])), **common)
             elif how == "attenuated":
-                att = (draw(st.floats(0.5, 2)), draw(st.floats(0, 1)) / scale, draw(st.floats(0, 1)) / scale**2)
+                # terms are 0 or >= ATTENUATION_MIN (lm.PointLight refuses 0 < a < 1e-300): no subnormal draws
+                term = st.one_of(st.just(0.0), st.floats(1e-6, 1))
+                att = (draw(st.floats(0.5, 2)), draw(term) / scale, draw(term) / scale**2)
                 light = lm.PointLight(light.position, attenuation=att, **common)
         out.append(light)
     colors = np.array(draw(st.lists(st.tuples(*[st.floats(0, 1)] * 3), min_size=len(pts), max_size=len(pts))))
