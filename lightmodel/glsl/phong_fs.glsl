@@ -10,6 +10,11 @@
   vec3 N = lm_normalize(cross(lm_dPdx, lm_dPdy));
   if ((lm_parallel != 0) ? (N.z < 0.0) : (dot(N, P) > 0.0)) { N = -N; }
   if (dot(N, N) == 0.0) { N = lm_normalize(normalVCVSOutput); }
+#elif defined(LM_UNIT_N) && !defined(LM_HEMI)
+  // VTK's normal, two-sided, as VTK normalised it (LM_UNIT_N: its Normal::Impl has the line):
+  // unit, or NaN for a zero normal, which every N.L > 0 test below rejects (only the
+  // hemisphere lights read N untested). A second normalisation cost 5 % of a 1-light frame.
+  vec3 N = normalVCVSOutput;
 #else
   vec3 N = lm_normalize(normalVCVSOutput);  // VTK's normal, two-sided
 #endif

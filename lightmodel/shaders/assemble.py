@@ -92,6 +92,11 @@ class _Part:
         return expand(self.template, subs).rstrip("\n")
 
 
+#: VTK's Normal::Impl where the mapper has point normals: the normal it hands on is unit length
+#: (NaN for a zero normal) and only flipped after
+_VTK_UNIT_N = ("vec3 normalVCVSOutput = normalize(normalVCVSOutput);\n"
+               "  if (gl_FrontFacing == false) { normalVCVSOutput = -normalVCVSOutput; }")
+
 _GOURAUD_LIT = "defined(LM_SHADING_GOURAUD) && (defined(LM_LIT) || defined(LM_HEMI))"
 
 #: What :func:`assemble` adds to VTK's shaders, in order (see its notes).
@@ -110,6 +115,8 @@ _PARTS = (
     _Part("fragment", "//VTK::Light::Impl", "light_impl_fs", replace_first=False),
     _Part("fragment", "vec4(ambientColor + diffuseColor, opacity)", replace_first=False, define="LM_UNLIT"),
     _Part("fragment", "in vec4 vertexVCGSOutput;", replace_first=False, define="LM_GS"),
+    _Part("fragment", _VTK_UNIT_N, replace_first=False, define="LM_UNIT_N",
+          when="!defined(LM_SHADING_GOURAUD) && !defined(LM_HEMI)"),
     _Part("fragment", "uniform float edgeOpacity;", replace_first=False, define="LM_EDGES"),
     _Part("fragment", "vec2 calcShadow(", replace_first=False, define="LM_SHADOWS", before=True,
           when="defined(LM_SH_DIR) || defined(LM_SH_PT) || defined(LM_SH_FO)"),
