@@ -451,20 +451,24 @@ def lights_from_vtk(light: Any, *, follow_camera: bool = True) -> Light | None:
     return SpotLight(pos, direction, cone_angle=cone, exponent=exponent, attenuation=tuple(att), **common)
 
 
-_RendererKey = tuple[int, bool, tuple[tuple[int, str], ...]]
+_RendererKey = tuple[int, bool, tuple[int, ...]]
 _Converted = tuple[tuple[Light, ...], tuple[int | None, ...]]
 _CACHE: weakref.WeakKeyDictionary[Any, tuple[_RendererKey, _Converted]] = weakref.WeakKeyDictionary()
 
 
-def _renderer_key(renderer: Any) -> _RendererKey:
+def renderer_key(renderer: Any) -> _RendererKey:
+    """What the renderer's lights were converted from: VTK's modification times of the light
+    collection and of each light, and ``LightFollowCamera``.
+
+    VTK stamps every change from one global counter, so these times name the
+    state: a light added, removed or put in another's place changes the
+    collection's time.
+    """
     # GetItemAsObject, not InitTraversal/GetNextItem: this runs inside VTK's
     # render, and the collection's shared iterator is not ours to move.
     lights = renderer.GetLights()
-    items = []
-    for i in range(lights.GetNumberOfItems()):
-        light = lights.GetItemAsObject(i)
-        items.append((light.GetMTime(), light.GetAddressAsString("vtkObject")))
-    return (lights.GetMTime(), bool(renderer.GetLightFollowCamera()), tuple(items))
+    stamps = tuple(lights.GetItemAsObject(i).GetMTime() for i in range(lights.GetNumberOfItems()))
+    return (lights.GetMTime(), bool(renderer.GetLightFollowCamera()), stamps)
 
 
 def lights_from_renderer(renderer: Any) -> tuple[Light, ...]:
@@ -535,7 +539,7 @@ def _converted(renderer: Any) -> _Converted:
 
     if not isinstance(renderer, vtk.vtkRenderer):
         raise TypeError(f"renderer must be a pyvista.Renderer or a vtkRenderer, got {renderer!r}")
-    key = _renderer_key(renderer)
+    key = renderer_key(renderer)
     cached = _CACHE.get(renderer)
     if cached is not None and cached[0] == key:
         return cached[1]

@@ -147,6 +147,8 @@ class Lighting:
         self._watch: tuple[Any, int] | None = None
         self._kind: str | None = None
         self._state: tuple = ()
+        self._seen: tuple = ()  # what _on_render last read the settings from (see _read_at)
+        self._input: tuple | None = None  # (mapper, its time, pipeline_stamps, the dataset it drew then)
         self._settings: tuple | None = None
         self.material: Material | None = None
         self.lights: tuple[Light, ...] = ()
@@ -240,6 +242,26 @@ class Lighting:
         if not holds(self.renderer, self.actor):
             self._left_renderer()
             return
+        if not self.actor.GetVisibility():
+            return  # not drawn: caught up at the first render that shows it (SetVisibility is a change)
+        self.sync()
+
+    def sync(self) -> None:
+        """Bring the lighting up to date with the actor, its property and the renderer's lights now.
+
+        Every render does this for a visible actor (and skips it for a hidden
+        one); call it to read the settings of a hidden actor without rendering
+        (the browser views serialise hidden actors too). Cheap when nothing
+        changed: VTK's modification times say so (:meth:`_read_at`).
+        """
+        seen = self._read_at()
+        if seen and self._seen and seen[1] == self._seen[1] and all(
+                x is y for x, y in zip(seen[0], self._seen[0], strict=True)):
+            return  # nothing read below has changed since the last time
+        self._follow()
+        self._seen = self._read_at() if seen else ()
+
+    def _follow(self) -> None:
         if (self._kind_now() is None) != (self._kind is None) and self._settings is not None:
             # switched to or from a kind left to VTK (a PBR interpolation): start again with the settings
             if self._impl is not None:
@@ -258,6 +280,49 @@ class Lighting:
         if (material, lights, shading, state) != (self.material, self.lights, self._impl_shading, self._state):
             self.material, self.lights = material, lights
             self._update_impl(shading)
+
+    def _read_at(self) -> tuple:
+        """Where the settings of the last render came from: () where that is not known cheaply.
+
+        lightmodel's own state (objects, compared by identity), then VTK's modification
+        times of everything :meth:`sync` reads (the kind of actor, :meth:`_resolve`,
+        :meth:`_drawn_shading`, :meth:`_vtk_state`): the actor (its mapper; its
+        property, backface property and texture are in its time), the user's
+        property and mapper, the dataset drawn, the renderer's lights
+        (:func:`lightmodel.convert.renderer_key`) and whether shadows are on.
+        VTK stamps every change from one global counter, so equal times mean
+        nothing was changed. () for the NumPy backend (its property is
+        synchronised on every render), for props other than actors and for
+        composite datasets (a block's change need not reach the set's time).
+        """
+        from . import convert
+        from .plumbing import mapper_input, pipeline_stamps
+
+        if getattr(self._impl, "sync_property", None) is not None or self._user_prop is None \
+                or not isinstance(self.actor, vtk.vtkActor):
+            return ()
+        # Every VTK call made here costs ~10 us the first time in a frame (the caches are cold after
+        # rasterising), and updating the pipeline (pyvista's smooth shading is a Python algorithm)
+        # ~100 us: the mapper's input is updated and looked up again only where the mapper or
+        # something upstream changed (plumbing.pipeline_stamps).
+        mapper = self.actor.GetMapper()  # the user's: the shader backend draws through it
+        if mapper is None:
+            return ()
+        m_time = mapper.GetMTime()
+        held = self._input
+        if held is not None and held[0] is mapper and held[1] == m_time and all(
+                obj.GetMTime() == t for obj, t in held[2]):
+            data = held[3]
+        else:
+            data = mapper_input(mapper)
+            stamps = pipeline_stamps(mapper)
+            self._input = None if stamps is None else (mapper, m_time, stamps, data)
+        if data is None or data.IsA("vtkCompositeDataSet"):
+            return ()
+        return ((self._impl, self._material, self._lights, self.shading, self.material, self.lights,
+                 self._impl_shading, self._state, mapper, data),
+                (self.actor.GetMTime(), self._user_prop.GetMTime(), m_time, data.GetMTime(),
+                 convert.renderer_key(self.renderer), _shadows_on(self.renderer)))
 
     def _left_renderer(self) -> None:
         """The actor was removed (``pl.remove_actor``, ``pl.clear``): nothing of lightmodel's stays.
@@ -451,6 +516,7 @@ class Lighting:
         unbind(self.actor, self)  # first: what detaching does to the renderer's props finds nothing to do
         self._unwatch()
         self.suspend()
+        self._input, self._seen = None, ()  # no VTK object of the user's held
         twins.forget(self)  # its baked twin for vtk.js pages, if a serialisation made one
 
     def _bind(self) -> None:

@@ -140,6 +140,34 @@ def mapper_input(mapper: vtk.vtkMapper) -> Any:
     return mapper.GetInput() if hasattr(mapper, "GetInput") else None
 
 
+def pipeline_stamps(mapper: vtk.vtkMapper, limit: int = 8) -> tuple[tuple[Any, int], ...] | None:
+    """The algorithms upstream of ``mapper`` and the datasets their sources hold, with their VTK
+    modification times; None past ``limit`` objects or without an input connection.
+
+    While every one of them keeps its time, updating the pipeline would run
+    nothing (VTK's executive decides by these times), so the mapper's input is
+    the dataset it was: :func:`mapper_input` need not update it again (an
+    update passes through every algorithm, pyvista's Python ones included).
+    A connection changed is a change of the algorithm that holds it.
+    """
+    if not (mapper.GetNumberOfInputPorts() and mapper.GetNumberOfInputConnections(0)):
+        return None
+    out: list[tuple[Any, int]] = []
+    todo = [mapper.GetInputAlgorithm()]
+    while todo:
+        alg = todo.pop()
+        out.append((alg, alg.GetMTime()))
+        if alg.IsA("vtkTrivialProducer"):
+            data = alg.GetOutputDataObject(0)
+            if data is not None:
+                out.append((data, data.GetMTime()))
+        for port in range(alg.GetNumberOfInputPorts()):
+            todo.extend(alg.GetInputAlgorithm(port, c) for c in range(alg.GetNumberOfInputConnections(port)))
+        if len(out) > limit:
+            return None
+    return tuple(out)
+
+
 def surface_of(mapper: vtk.vtkMapper) -> vtk.vtkPolyData:
     """The polygonal surface ``mapper`` draws, as a new object (the input is not touched).
 

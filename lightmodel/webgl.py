@@ -426,6 +426,8 @@ def view_specific_properties(actor: Any) -> dict[str, Any] | None:
     if actor in _TWIN_ACTORS:
         return {"OpenGL": {"ShaderReplacements": twin_replacements()}}
     lit = lighting_of(actor)
+    if lit is not None and not actor.GetVisibility():
+        lit.sync()  # renders skip a hidden actor; the view may show it
     if lit is None or why_baked(actor, lit) is not None:
         return None
     return {"OpenGL": {"ShaderReplacements": replacements(actor, lit, twinned=actor in _TWINNED)}}

@@ -470,6 +470,8 @@ class ShaderBackend:
         self._uniform_names: dict[str, set[str]] = {"vertex": set(), "fragment": set()}
         self._values: dict[str, object] = {}  # name -> last value set (unchanged values are not set again)
         self._view_state: tuple[object, ...] | None = None
+        self._view_stamp: tuple[int, int, int] | None = None  # VTK's modification times behind _view_state
+        self._view: np.ndarray = np.eye(4)  # the view matrix _view_state holds
         self._lights_state: list[Light] | None = None
         self._observers: list[tuple[Any, int]] = []
         self._poly: Any = None
@@ -663,6 +665,7 @@ class ShaderBackend:
             self._uniform_names[stage] = set()
         self._values = {}
         self._view_state = None
+        self._view_stamp = None
         self._lights_state = None
 
     def _teardown(self) -> None:
@@ -736,33 +739,40 @@ class ShaderBackend:
         if renderer is None:
             return
         cam = renderer.GetActiveCamera()
-        view = vtk_to_numpy_matrix(cam.GetViewTransformMatrix())
-        model = vtk_to_numpy_matrix(self.actor.GetMatrix())
-        parallel = bool(cam.GetParallelProjection())
-        # camera lights' positions scale with the distance to the focal point, which the
-        # view matrix does not hold
-        state = (view.tobytes(), model.tobytes(), parallel, cam.GetDistance() if self._camera_lights else None)
-        if state != self._view_state:
-            if (parallel, _mirrors(view, model)) != (self.key.parallel, self.key.mirror):
-                # the projection switched or the mirroring changed: the variant compiled for it (its
-                # install sets these uniforms)
-                self.update(self.material, self.lights, shadow_index=self.shadow_index)
-                return
-            self._view_state = state
-            self._lights_state = None
-            # the product of the two normal matrices: the same up to a positive scale, and no huge
-            # actor scale overflows a product of the matrices first
-            nm = normal_matrix(view, name="the camera's view matrix") @ normal_matrix(
-                model, name="the actor's matrix (actor.scale, orientation, user_matrix)")
-            s = np.abs(nm).max()
-            if s > 0:
-                nm = nm / s  # a positive scale keeps directions and float32 range
-            for j in range(3):
-                self._set(f"lm_nm{j}", nm[:, j])  # columns: mat3(c0, c1, c2)
+        view_m, model_m = cam.GetViewTransformMatrix(), self.actor.GetMatrix()
+        # VTK's modification times are stamps of one global counter: equal stamps, the same camera and
+        # matrices (a camera put in its place has stamps of its own), so nothing below is read again
+        stamp = (cam.GetMTime(), view_m.GetMTime(), model_m.GetMTime())
+        if stamp != self._view_stamp:
+            view = vtk_to_numpy_matrix(view_m)
+            model = vtk_to_numpy_matrix(model_m)
+            parallel = bool(cam.GetParallelProjection())
+            # camera lights' positions scale with the distance to the focal point, which the
+            # view matrix does not hold
+            state = (view.tobytes(), model.tobytes(), parallel, cam.GetDistance() if self._camera_lights else None)
+            if state != self._view_state:
+                if (parallel, _mirrors(view, model)) != (self.key.parallel, self.key.mirror):
+                    # the projection switched or the mirroring changed: the variant compiled for it (its
+                    # install sets these uniforms)
+                    self.update(self.material, self.lights, shadow_index=self.shadow_index)
+                    return
+                self._view_state, self._view = state, view
+                self._lights_state = None
+                # the product of the two normal matrices: the same up to a positive scale, and no huge
+                # actor scale overflows a product of the matrices first
+                nm = normal_matrix(view, name="the camera's view matrix") @ normal_matrix(
+                    model, name="the actor's matrix (actor.scale, orientation, user_matrix)")
+                s = np.abs(nm).max()
+                if s > 0:
+                    nm = nm / s  # a positive scale keeps directions and float32 range
+                for j in range(3):
+                    self._set(f"lm_nm{j}", nm[:, j])  # columns: mat3(c0, c1, c2)
+            self._view_stamp = stamp
         if self._lights_state is self._used:
             return  # neither the camera nor the lights changed
         self._lights_state = self._used
         used = lights_in_world(tuple(self._used), cam) if self._camera_lights else self._used
+        view = self._view
         r = view[:3, :3]
         for group, idx in light_groups(self.key).items():
             if not idx:
@@ -816,11 +826,17 @@ class ShaderBackend:
 
         me = weakref.ref(self)
 
+        seen: list[tuple[int, int]] = [(0, 0)]
+
         @vtk.calldata_type(vtk.VTK_OBJECT)
         def on_shader(_obj: Any, _event: str, program: Any) -> None:
             b = me()
-            if b is not None and program is not None:
-                b._programs.setdefault(_address(program), program.GetHandle())
+            if b is None or program is None:
+                return
+            stamp = (program.GetHandle(), program.GetMTime())  # a new program has a new time
+            if stamp != seen[0]:  # (the same program is bound at every render)
+                seen[0] = stamp
+                b._programs.setdefault(_address(program), stamp[0])
 
         self._poly = poly
         self._poly_address = _address(poly)
@@ -828,12 +844,18 @@ class ShaderBackend:
 
     def _on_start(self, renderer: Any) -> None:
         self._watch_mark = _WATCH.count
+        if not self.actor.GetVisibility():
+            return  # not drawn: brought up to date at the first render that shows it (the stamps differ)
         if self.key.shading == "gouraud" and self._culled() != self.key.backface_culling:
             # culling turned on or off since the last render: the variant that lights one side or both
             self.update(self.material, self.lights, shadow_index=self.shadow_index)
         self._set_view_uniforms(renderer)
 
     def _on_end(self, window: Any) -> None:
+        if self._poly is not None and _WATCH.count == self._watch_mark:
+            return  # no VTK error during this render (the common case, checked first: every frame)
+        if not self.actor.GetVisibility():
+            return  # not drawn: no program of its compiled
         self._hook_poly_mapper()
         if self._poly is None or self.failed:
             return
