@@ -10,30 +10,42 @@ Method
   actor of the same mesh in that window; only one is visible at a time, so
   all programs are compiled before timing starts and nothing is rebuilt.
   The contenders: ``empty`` (nothing visible), ``vtk`` (VTK's Phong with the
-  same number of directional lights), ``phong``, ``gouraud`` (both with the
-  lights given as lightmodel lights), ``dropin`` (plain ``lm.apply(actor)`` on
-  the actor pyvista drew: VTK's colours and the renderer's lights, read on
-  every render) and, where asked, ``phong-diffuse`` (ks = 0), ``phong-unrolled``
-  (lights written out instead of the default fixed-count loops) and
-  ``phong-moving`` (a light moved every frame through ``update``).
+  same number of directional lights), ``vtk-again`` (a second VTK actor: the
+  ratio an identical program measures, which shows the method's resolution),
+  ``phong``, ``gouraud`` (both with the lights given as lightmodel lights),
+  ``dropin`` (plain ``lm.apply(actor)`` on the actor pyvista drew: VTK's
+  colours and the renderer's lights, followed on every render) and, where
+  asked, ``phong-diffuse`` (ks = 0), ``phong-unrolled`` (lights written out
+  instead of the default fixed-count loops) and ``phong-moving`` (a light
+  moved every frame through ``update``). lightmodel's per-render Python runs
+  for the visible actor only (a hidden actor's observers return at once), so
+  each contender's frame holds its own Python and no other's.
 * A row with shadows on (``pl.enable_shadows()``, 1 light) per mesh size and
   window: ``vtk`` against ``dropin`` (lights given to ``apply`` cast no
   shadows, so ``phong`` and ``gouraud`` are not in it); the empty frame runs the
   shadow pass too.
-* Interleaved: each run visits every contender in turn (A B C ... A B C ...);
-  a run renders one warm-up frame then ``--frames`` timed frames, each
-  followed by ``glFinish`` (``WaitForCompletion``).
+* Rounds (``--runs``: 21, or 41 with ``--quick``): each round visits every
+  contender once, in an order drawn anew per round; a visit shows the
+  contender, draws one untimed frame (the first after a switch binds another
+  program) and then ``--frames`` timed frames (default 1), each followed by
+  ``glFinish`` (``WaitForCompletion``). A round is short (tens of ms on small
+  meshes), so every contender of a round meets the same machine.
 * Clock: by default llvmpipe rasterises in the calling thread
   (``LP_NUM_THREADS=0``, set before the first context) and the process's CPU
-  time is measured. On a shared 2-core machine wall time drifted by ±30 %
-  between identical runs while CPU time stayed within ±2 %; ``--wall`` uses
-  wall time and llvmpipe's own threads instead. Multisampling is off
-  (``--msaa N`` to change): pyvista's default of 8 samples multiplies the
-  rasteriser's cost on llvmpipe for both contenders alike.
-* Shading cost = frame time − the empty-scene frame time of the same run.
-  For each contender the ratio cost / cost(vtk) is formed per run; the report
-  gives the median over ``--runs`` runs (at least 7) and a bootstrap 95 %
-  interval of that median (resampling runs, 2000 resamples).
+  time is measured; ``--wall`` uses wall time and llvmpipe's own threads
+  instead. Multisampling is off (``--msaa N`` to change): pyvista's default of
+  8 samples multiplies the rasteriser's cost on llvmpipe for both contenders
+  alike. Why rounds this short: on the shared 2-core VM the same frame's CPU
+  time switches between two levels (e.g. 7 and 12 ms) in spells of about
+  0.2-0.6 s (the thread's CPU time and wall time alike: the host, not the
+  process). Blocks of 1 + 3 frames per contender and 7 runs left ratios of
+  identical programs 0.93-1.03 and moved a grid point's median by up to 0.08
+  between two runs of the bench; with these rounds ``vtk-again`` measures
+  1.00 with an interval of about ±0.01 (1e3 vertices, 800x600, 150 rounds).
+* Shading cost = frame time − the empty-scene frame time of the same round.
+  For each contender the ratio cost / cost(vtk) is formed per round; the report
+  gives the median over the rounds and a bootstrap 95 % interval of that
+  median (resampling rounds, 2000 resamples).
 * Recompile cost at a structural transition: the time of the first frame
   after an ``update`` that changes the variant (a new program is compiled:
   VTK caches programs by source, so each transition goes to a source not seen
@@ -133,13 +145,16 @@ def light_directions(n: int) -> np.ndarray:
 _clock = time.process_time
 
 
-def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Sequence[str], runs: int = 7,
-                   frames: int = 3, msaa: int = 0,
-                   shadows: bool = False) -> tuple[dict[str, list[float]], dict[str, int], int]:
+def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, contenders: Sequence[str], runs: int = 21,
+                   frames: int = 1, msaa: int = 0, shadows: bool = False,
+                   seed: int = 0) -> tuple[dict[str, list[float]], dict[str, int], int]:
     """Time the contenders on one mesh/window/light count (``shadows``: with VTK's shadow pass).
 
-    Returns per-run frame times (s) per contender, the backends' program
-    counts and the number of pixels the mesh covers.
+    ``runs`` rounds; each visits every contender once, in an order drawn anew
+    per round (``seed``): the contender is shown, one frame is drawn untimed,
+    then ``frames`` frames are timed. Returns per-round frame times (s) per
+    contender, the backends' program counts and the number of pixels the mesh
+    covers.
     """
     import pyvista as pv
 
@@ -169,7 +184,7 @@ def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, cont
             continue
         a = pl.add_mesh(mesh, **kw)
         actors[name] = a
-        if name == "vtk":
+        if name in ("vtk", "vtk-again"):
             continue
         if name == "dropin":
             lit = lm.apply(a)
@@ -205,11 +220,12 @@ def run_grid_point(n_vertices: int, window: tuple[int, int], n_lights: int, cont
         win.Render()
         win.WaitForCompletion()
 
-    for _run in range(runs):
-        for name in contenders:
+    rng = np.random.default_rng(seed)
+    for _round in range(runs):
+        for name in rng.permutation(list(contenders)):
             for key, a in actors.items():
                 a.SetVisibility(key == name)
-            step(name)  # warm-up
+            step(name)  # untimed: the first frame after a switch (a program bound anew, a changed actor)
             t0 = _clock()
             for _ in range(frames):
                 step(name)
@@ -298,7 +314,8 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     """Command line: ``python -m lightmodel.tools.bench.framerate [--quick] [--json PATH]``."""
     p = argparse.ArgumentParser(prog="python -m lightmodel.tools.bench.framerate", description=(__doc__ or "").split("\n")[0])
     p.add_argument("--quick", action="store_true", help="a small grid, under ~2 minutes")
-    p.add_argument("--runs", type=int, default=7, help="interleaved runs per grid point (>= 7)")
+    p.add_argument("--runs", type=int, default=None, help="rounds per grid point (>= 7; default 41 with --quick, "
+                   "else 21)")
     p.add_argument("--frames", type=int, default=None, help="timed frames per run and contender")
     p.add_argument("--sizes", type=str, default=None, help="comma-separated vertex counts")
     p.add_argument("--lights", type=str, default=None, help="comma-separated light counts")
@@ -321,12 +338,13 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
         os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
     global _clock
     _clock = time.perf_counter if args.wall else time.process_time
-    runs = max(7, args.runs)
     if args.quick:
-        sizes, lights, windows, frames = [1_000, 100_000], [1, 8], [(800, 600)], 1
+        sizes, lights, windows, frames, runs = [1_000, 100_000], [1, 8], [(800, 600)], 1, 41
     else:
-        sizes, lights, windows, frames = [1_000, 10_000, 100_000, 1_000_000], [1, 2, 4, 8], \
-            [(800, 600), (1920, 1080)], 3
+        sizes, lights, windows, frames, runs = [1_000, 10_000, 100_000, 1_000_000], [1, 2, 4, 8], \
+            [(800, 600), (1920, 1080)], 1, 21
+    if args.runs is not None:
+        runs = max(7, args.runs)
     if args.sizes:
         sizes = [int(float(s)) for s in args.sizes.split(",")]
     if args.lights:
@@ -339,7 +357,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     grid: list[dict[str, Any]] = []
     results: dict[str, Any] = {"grid": grid, "runs": runs, "frames": frames}
     hdr = (f"{'verts':>8} {'window':>10} {'pixels':>7} {'L':>3} {'empty':>7} {'vtk':>7}  "
-           f"{'phong/vtk [95% CI]':>22}  {'gouraud/vtk [95% CI]':>22}  {'dropin/vtk [95% CI]':>22}  "
+           f"{'vtk again/vtk [95% CI]':>22}  {'phong/vtk [95% CI]':>22}  {'gouraud/vtk [95% CI]':>22}  {'dropin/vtk [95% CI]':>22}  "
            f"{'diffuse/vtk':>12} {'unroll/vtk':>10} {'moving/vtk':>10}")
     print(hdr)
     points = [(window, n, k, False) for window in windows for n in sizes for k in lights]
@@ -347,13 +365,13 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
         points = [p for w in windows for p in [q for q in points if q[0] == w] + [(w, n, 1, True) for n in sizes]]
     for window, n, k, shadows in points:
         if shadows:
-            contenders = ["empty", "vtk", "dropin"]
+            contenders = ["empty", "vtk", "vtk-again", "dropin"]
         else:
-            contenders = ["empty", "vtk", "phong", "gouraud", "dropin"]
+            contenders = ["empty", "vtk", "vtk-again", "phong", "gouraud", "dropin"]
             if k == max(lights):
                 contenders += ["phong-diffuse", "phong-unrolled", "phong-moving"]
         times, comps, covered = run_grid_point(n, window, k, contenders, runs=runs, frames=frames,
-                                               msaa=args.msaa, shadows=shadows)
+                                               msaa=args.msaa, shadows=shadows, seed=len(grid))
         s = summarize_point(times)
         grid.append({"vertices": n, "window": window, "lights": k, "shadows": shadows,
                      "covered_pixels": covered, "summary": s, "times_s": times, "compilations": comps})
@@ -368,7 +386,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
 
         tag = f"{k}s" if shadows else str(k)
         print(f"{n:>8} {window[0]:>4}x{window[1]:<5} {covered:>7} {tag:>3} {s['empty_ms']:7.1f} "
-              f"{s['vtk']['frame_ms']:7.1f}  "
+              f"{s['vtk']['frame_ms']:7.1f}  {fmt('vtk-again')}  "
               f"{fmt('phong')}  {fmt('gouraud')}  {fmt('dropin')}  {fmt('phong-diffuse', 12)} "
               f"{fmt('phong-unrolled', 10)} {fmt('phong-moving', 10)}", flush=True)
     rc = recompile_cost()
@@ -381,7 +399,8 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     results["elapsed_s"] = time.perf_counter() - t_start
     print(f"elapsed {results['elapsed_s']:.0f} s; costs are frame minus empty-scene frame "
           f"({'wall' if args.wall else 'CPU'} time, ms); ratios are medians of "
-          f"per-run cost ratios over {runs} interleaved runs, {frames} frames each, [bootstrap 95% CI]")
+          f"per-round cost ratios over {runs} rounds, {frames} timed frame(s) each, [bootstrap 95% CI]; "
+          f"'vtk again' is VTK's actor once more: the ratio an identical program measures")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=1, default=float)

@@ -13,9 +13,9 @@ def test_dropin_and_shadow_rows_run():
     shadow pass; each contender gets one frame time per run."""
     require_gl()
     for shadows in (False, True):
-        times, comps, covered = framerate.run_grid_point(300, (64, 48), 2, ["empty", "vtk", "phong", "dropin"],
+        times, comps, covered = framerate.run_grid_point(300, (64, 48), 2, ["empty", "vtk", "vtk-again", "phong", "dropin"],
                                                          runs=2, frames=1, shadows=shadows)
-        assert set(times) == {"empty", "vtk", "phong", "dropin"}
+        assert set(times) == {"empty", "vtk", "vtk-again", "phong", "dropin"}
         assert all(len(t) == 2 and np.isfinite(t).all() for t in times.values())
         # one program each; VTK's shadow pass draws each actor with programs of its own too (the same for both)
         assert comps["dropin"] == comps["phong"] and (comps["dropin"] == 1) is not shadows
