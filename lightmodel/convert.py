@@ -465,7 +465,9 @@ def renderer_key(renderer: Any) -> _RendererKey:
     collection's time.
     """
     # GetItemAsObject, not InitTraversal/GetNextItem: this runs inside VTK's
-    # render, and the collection's shared iterator is not ours to move.
+    # render, and the collection's shared iterator is not ours to move. (Nothing is held between
+    # calls: a cache of the lights per renderer would keep pyvista's lights, which hold their
+    # renderer, and so the renderer, alive.)
     lights = renderer.GetLights()
     stamps = tuple(lights.GetItemAsObject(i).GetMTime() for i in range(lights.GetNumberOfItems()))
     return (lights.GetMTime(), bool(renderer.GetLightFollowCamera()), stamps)

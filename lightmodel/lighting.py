@@ -238,13 +238,17 @@ class Lighting:
         return unsupported_kind(self.actor)
 
     def _on_render(self, _obj: Any, _event: str) -> None:
-        # Runs before the backend's own StartEvent observer (higher priority).
+        # The renderer's StartEvent: follows VTK's state, then hands the frame's start to the
+        # shader backend (driven); another backend's own observer runs after (lower priority).
         if not holds(self.renderer, self.actor):
             self._left_renderer()
             return
         if not self.actor.GetVisibility():
             return  # not drawn: caught up at the first render that shows it (SetVisibility is a change)
         self.sync()
+        impl = self._impl
+        if getattr(impl, "driven", False):
+            impl.render_started(self.renderer)  # (one Python call from VTK a frame, not two)
 
     def sync(self) -> None:
         """Bring the lighting up to date with the actor, its property and the renderer's lights now.
@@ -312,13 +316,14 @@ class Lighting:
         held = self._input
         if held is not None and held[0] is mapper and held[1] == m_time and all(
                 obj.GetMTime() == t for obj, t in held[2]):
-            data = held[3]
+            data = held[3]  # (a dataset, not a composite one: checked when it was held)
         else:
             data = mapper_input(mapper)
+            if data is None or data.IsA("vtkCompositeDataSet"):
+                self._input = None
+                return ()
             stamps = pipeline_stamps(mapper)
             self._input = None if stamps is None else (mapper, m_time, stamps, data)
-        if data is None or data.IsA("vtkCompositeDataSet"):
-            return ()
         return ((self._impl, self._material, self._lights, self.shading, self.material, self.lights,
                  self._impl_shading, self._state, mapper, data),
                 (self.actor.GetMTime(), self._user_prop.GetMTime(), m_time, data.GetMTime(),
@@ -372,7 +377,7 @@ class Lighting:
             try:
                 self._attach(ShaderBackend, on_failure=self._on_shader_failure,
                              vtk_material=self._material is None, shadow_index=self._shadow_index(),
-                             own_lights=self._lights is not None)
+                             own_lights=self._lights is not None, driven=True)
                 return
             except BackendUnavailable as exc:
                 if self.requested_backend == "shader":

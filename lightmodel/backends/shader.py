@@ -115,6 +115,7 @@ from ..shaders import (
 from ..transforms import normal_matrix, vtk_to_numpy_matrix
 from ..userwarn import warn
 from . import BackendUnavailable
+from .errorwatch import WATCH as _WATCH
 
 __all__ = ["ShaderBackend", "BackendUnavailable", "add_replacement", "clear_replacements", "FEATURE",
            "unsupported_kind", "uniform_limit", "check_light_limit", "GL_MIN_UNIFORM_COMPONENTS", "UNIFORM_RESERVE"]
@@ -154,56 +155,6 @@ def clear_replacements(actor: Any, replacements: Iterable[Replacement]) -> None:
         clear = {"vertex": sp.ClearVertexShaderReplacement, "fragment": sp.ClearFragmentShaderReplacement,
                  "geometry": sp.ClearGeometryShaderReplacement}[r.stage]
         clear(r.tag, r.replace_first)
-
-
-# --------------------------------------------------------------------------- VTK error watch
-class _ErrorWatch:
-    """Collects VTK error messages (compiler logs) from the vtkOutputWindow.
-
-    One observer for the process, added while any shader backend is attached;
-    each backend reads the messages that arrived during its own renders.
-    """
-
-    def __init__(self) -> None:
-        self.messages: list[str] = []
-        self.count = 0  # messages ever seen (index base of self.messages)
-        self._tag: int | None = None
-        self._users = 0
-        self._window: Any = None
-        self._callback: Callable[..., None] | None = None
-
-    def acquire(self) -> None:
-        import vtk
-
-        self._users += 1
-        if self._tag is None:
-            ow = vtk.vtkOutputWindow.GetInstance()
-
-            @vtk.calldata_type(vtk.VTK_STRING)
-            def on_error(_obj: Any, _event: str, text: str) -> None:
-                self.messages.append(str(text))
-                self.count += 1
-                if len(self.messages) > 200:
-                    del self.messages[:100]
-
-            self._callback = on_error
-            self._window = ow
-            self._tag = ow.AddObserver("ErrorEvent", on_error)
-
-    def release(self) -> None:
-        self._users -= 1
-        if self._users <= 0 and self._tag is not None:
-            self._window.RemoveObserver(self._tag)
-            self._tag = None
-            self._users = 0
-            self._window = self._callback = None  # keep no VTK object alive once unused
-
-    def since(self, count: int) -> list[str]:
-        new = self.count - count
-        return self.messages[-new:] if new > 0 else []
-
-
-_WATCH = _ErrorWatch()
 
 
 def _address(obj: Any) -> str:
@@ -450,7 +401,8 @@ class ShaderBackend:
     def __init__(self, actor: Any, renderer: Any, material: Material, lights: Light | Sequence[Light],
                  shading: str = "vtk", *, on_failure: Callable[[str], object] | None = None,
                  loop: str = DEFAULT_LOOP, color_space: str = "srgb", vtk_material: bool = False,
-                 shadow_index: Sequence[int | None] | None = None, own_lights: bool = True) -> None:
+                 shadow_index: Sequence[int | None] | None = None, own_lights: bool = True,
+                 driven: bool = False) -> None:
         material = as_material(material)
         lights = as_lights(lights)
         check_choice(color_space, "color_space", COLOR_SPACES)
@@ -458,6 +410,7 @@ class ShaderBackend:
         self.mapper = _check_actor(actor, renderer, shading, own_lights)
         self.user_mapper = self.mapper
         self.own_lights = own_lights
+        self.driven = bool(driven)  # the owner calls render_started (lightmodel.Lighting: one observer)
         self.actor = actor
         self.renderer = renderer
         self.on_failure = on_failure
@@ -474,6 +427,8 @@ class ShaderBackend:
         self._view: np.ndarray = np.eye(4)  # the view matrix _view_state holds
         self._lights_state: list[Light] | None = None
         self._observers: list[tuple[Any, int]] = []
+        self._end: Callable[[Any, str], None] | None = None
+        self._end_tag: tuple[Any, int] | None = None  # the window's EndEvent observer while armed
         self._poly: Any = None
         self._poly_tag: int | None = None
         self.key: VariantKey
@@ -673,6 +628,8 @@ class ShaderBackend:
         for obj, tag in self._observers:
             obj.RemoveObserver(tag)
         self._observers = []
+        self._disarm()
+        _WATCH.listeners.discard(self)
         if self._poly is not None and self._poly_tag is not None:
             self._poly.RemoveObserver(self._poly_tag)
         self._poly, self._poly_tag = None, None
@@ -809,12 +766,26 @@ class ShaderBackend:
             if b is not None and b.attached:
                 b._on_end(obj)
 
-        if self.renderer is not None:
+        self._end = end
+        if self.renderer is not None and not self.driven:
             self._observers.append((self.renderer, self.renderer.AddObserver("StartEvent", start)))
-            win = self.renderer.GetRenderWindow()
-            if win is not None:
-                self._observers.append((win, win.AddObserver("EndEvent", end)))
+        _WATCH.listeners.add(self)  # armed by a VTK error, or by a render start before the hook
         self._hook_poly_mapper()
+
+    def _arm(self) -> None:
+        """Observe the end of the render under way (or the next): a VTK error came, or the mapper's
+        OpenGL mapper is not hooked yet. Not observed otherwise: nothing runs at a frame's end."""
+        if self._end_tag is not None or self.renderer is None:
+            return
+        win = self.renderer.GetRenderWindow()
+        if win is not None:
+            self._end_tag = (win, win.AddObserver("EndEvent", self._end))
+
+    def _disarm(self) -> None:
+        if self._end_tag is not None:
+            win, tag = self._end_tag
+            win.RemoveObserver(tag)
+            self._end_tag = None
 
     def _hook_poly_mapper(self) -> None:
         if self._poly is not None:
@@ -842,8 +813,16 @@ class ShaderBackend:
         self._poly_address = _address(poly)
         self._poly_tag = poly.AddObserver(vtk.vtkCommand.UpdateShaderEvent, on_shader)
 
+    def render_started(self, renderer: Any) -> None:
+        """What the renderer's StartEvent does (for a backend made with ``driven=True``, whose owner
+        observes that event once for both): the view's uniforms brought up to date."""
+        if self.attached:
+            self._on_start(renderer)
+
     def _on_start(self, renderer: Any) -> None:
         self._watch_mark = _WATCH.count
+        if self._poly is None:
+            self._arm()  # the mapper's OpenGL mapper is made in this render: hooked at its end
         if not self.actor.GetVisibility():
             return  # not drawn: brought up to date at the first render that shows it (the stamps differ)
         if self.key.shading == "gouraud" and self._culled() != self.key.backface_culling:
@@ -852,15 +831,12 @@ class ShaderBackend:
         self._set_view_uniforms(renderer)
 
     def _on_end(self, window: Any) -> None:
-        if self._poly is not None and _WATCH.count == self._watch_mark:
-            return  # no VTK error during this render (the common case, checked first: every frame)
-        if not self.actor.GetVisibility():
-            return  # not drawn: no program of its compiled
         self._hook_poly_mapper()
-        if self._poly is None or self.failed:
-            return
+        if self._poly is None:
+            return  # not drawn yet: stay armed
         msgs = _WATCH.since(self._watch_mark)
-        if not msgs:
+        self._disarm()
+        if not msgs or self.failed or not self.actor.GetVisibility():
             return
         failed_at = None
         for i, m in enumerate(msgs):

@@ -172,3 +172,48 @@ def test_zero_normals_in_the_drop_in_draw_as_vtk_draws_them():
     img = grab(pl)
     pl.close()
     assert np.abs(img.astype(int) - vtk_img).max() <= 1
+
+
+def test_nothing_observes_a_frame_end_once_the_program_compiled():
+    """The window's EndEvent is observed only until the first render compiled the program (and
+    again when a VTK error arrives): a quiet frame runs no lightmodel code at its end."""
+    pl, actor, _mesh = _scene(True)
+    win = pl.render_window
+    grab(pl)
+    before = win.HasObserver("EndEvent")
+    lm.apply(actor)
+    assert win.HasObserver("EndEvent") == before  # armed at a render's start, until its end
+    grab(pl)
+    grab(pl)
+    assert win.HasObserver("EndEvent") == before
+    pl.close()
+
+
+def test_a_program_failing_after_quiet_frames_is_still_caught(monkeypatch):
+    """Once nothing observes the frame's end, a later variant that does not compile (here: a
+    light added, so a new program) is still found at the end of that render: VTK's error arms the
+    check. Another backend then draws the actor, as at a first-frame failure."""
+    import dataclasses
+
+    import lightmodel.backends.shader as shader_mod
+
+    pl, actor, _mesh = _scene(True)
+    lit = lm.apply(actor)
+    for _ in range(3):
+        grab(pl)
+    real = shader_mod.assemble
+
+    def broken(key):
+        a = real(key)
+        a["replacements"] = [dataclasses.replace(r, code=r.code + "\n  this_does_not_compile;\n")
+                             if r.stage == "fragment" and r.tag == "//VTK::Light::Impl" else r
+                             for r in a["replacements"]]
+        return a
+
+    monkeypatch.setattr(shader_mod, "assemble", broken)
+    pl.add_light(pv.Light(position=(1, 1, 1), light_type="scene light"))
+    with pytest.warns(RuntimeWarning, match="did not compile"):
+        img = grab(pl)
+    assert lit.backend in ("numpy", "vtk")  # the shader gave way (lm.apply's fallback order)
+    assert img.std() > 5  # drawn, not blank
+    pl.close()
