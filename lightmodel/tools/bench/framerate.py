@@ -86,6 +86,16 @@ directional lights; ratio = shading cost / VTK's, median [95 % CI])
   1.018 of VTK's cost at 8 lights, 1.009 → 1.007 at 1; ``dropin`` 1.058 → 1.047 and 1.053 → 1.047;
   Gouraud 0.708 → 0.675 and 0.938 → 0.937. Gouraud at 1e6 vertices, 800x600 (10 vertices per
   covered pixel; timed, one pair): 1.17 → 0.98 at 1 light, 1.47 → 1.22 at 8 lights.
+* Re-measured 2026-12-20 with the rounds method above (full grid, 21 rounds; ``vtk-again`` median
+  1.000, its intervals mostly within ±0.02; medians / maxima over the 32 points without shadows):
+  before (9e95958, this file copied in; there every contender's per-frame Python ran in every
+  frame and was subtracted with the empty frame) Phong 1.030 / 1.06, drop-in 1.033 / 1.10, Gouraud
+  max 1.17; after (VTK's normal taken as VTK normalised it, the drop-in's per-frame reads keyed on
+  VTK's modification times, one observer a frame; two runs, the second on a noisier host: its
+  ``vtk-again`` reached 1.12) Phong 1.005 and 1.002 / 1.03 and 1.05, drop-in 1.015 / 1.07 and
+  1.06, Gouraud max 1.20 and 1.29 (1e6 vertices at 800x600: 10 vertices per covered pixel). The
+  drop-in stays above 1.03 at 1e3-1e4 vertices: ~120-150 us of Python a frame (2-3 % of a 5-7 ms
+  frame) and a fragment path 1.5-3 % above lightmodel's Phong at 4-8 lights.
 * Recompile at a structural transition (800x600, 1e4 vertices): 139 and
   166 ms in two runs (median of 6 transitions, each to a new light count
   from 2 to 7 lights; it grows with the count, 117-219 ms) on top of a
