@@ -204,17 +204,8 @@ def baked(actors: Mapping[Any, tuple[Any, ...]] | Iterable[Any],
                 producer=(mapper.GetInputAlgorithm(), mapper.GetInputConnection(0, 0).GetIndex())
                 if mapper.GetNumberOfInputConnections(0) and mapper.GetInputAlgorithm() is not None
                 else None,
-                scalar_visibility=mapper.GetScalarVisibility(),
-                scalar_mode=mapper.GetScalarMode(),
-                color_mode=mapper.GetColorMode(),
-                array_name=mapper.GetArrayName(),
-                array_access=mapper.GetArrayAccessMode(),
-                interpolate=mapper.GetInterpolateScalarsBeforeMapping(),
-                lighting=prop.GetLighting(),
-                diffuse_color=prop.GetDiffuseColor(),
-                ambient=prop.GetAmbient(),
-                diffuse=prop.GetDiffuse(),
-                specular=prop.GetSpecular(),
+                mapper={name: getattr(mapper, "Get" + name)() for name in _MAPPER_SETTINGS},
+                prop={name: getattr(prop, "Get" + name)() for name in _PROPERTY_SETTINGS},
             )
             saved.append((actor, state))
             show_colors(mapper, prop, copy)
@@ -227,17 +218,15 @@ def baked(actors: Mapping[Any, tuple[Any, ...]] | Iterable[Any],
                 mapper.SetInputConnection(algorithm.GetOutputPort(port))
             else:
                 mapper.SetInputData(s["input"])
-            mapper.SetScalarVisibility(s["scalar_visibility"])
-            mapper.SetScalarMode(s["scalar_mode"])
-            mapper.SetColorMode(s["color_mode"])
-            mapper.SetArrayName(s["array_name"])
-            mapper.SetArrayAccessMode(s["array_access"])
-            mapper.SetInterpolateScalarsBeforeMapping(s["interpolate"])
-            prop.SetLighting(s["lighting"])
-            prop.SetDiffuseColor(s["diffuse_color"])
-            prop.SetAmbient(s["ambient"])
-            prop.SetDiffuse(s["diffuse"])
-            prop.SetSpecular(s["specular"])
+            for obj, settings in ((mapper, s["mapper"]), (prop, s["prop"])):
+                for name, value in settings.items():
+                    getattr(obj, "Set" + name)(value)
+
+
+#: What showing baked colours changes on the mapper and the property, put back on exit (Get/Set names)
+_MAPPER_SETTINGS = ("ScalarVisibility", "ScalarMode", "ColorMode", "ArrayName", "ArrayAccessMode",
+                    "InterpolateScalarsBeforeMapping")
+_PROPERTY_SETTINGS = ("Lighting", "DiffuseColor", "Ambient", "Diffuse", "Specular")
 
 
 # One shown copy per actor, refilled at every bake: a vtk.js view that is updated

@@ -55,7 +55,7 @@ from .backends import Backend as BackendProtocol
 from .backends import BackendUnavailable, VtkBackend
 from .bindings import bind, bound, key, lighting_of, unbind
 from .options import BACKENDS, COLOR_SPACES, SHADINGS, Backend, ColorSpace, Shading, check_choice
-from .plumbing import holds, plotter_of, renderer_of
+from .plumbing import holds, mapper_input, pipeline_stamps, plotter_of, renderer_of
 from .scene import Light, Material, as_lights, as_material
 from .userwarn import warn
 
@@ -300,7 +300,6 @@ class Lighting:
         composite datasets (a block's change need not reach the set's time).
         """
         from . import convert
-        from .plumbing import mapper_input, pipeline_stamps
 
         if getattr(self._impl, "sync_property", None) is not None or self._user_prop is None \
                 or not isinstance(self.actor, vtk.vtkActor):
