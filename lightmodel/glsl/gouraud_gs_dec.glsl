@@ -25,3 +25,9 @@ in vec3 lm_AbVSOutput[];
 out vec3 lm_AbGSOutput;
 #endif
 #endif
+in vec3 lm_IfVSOutput[];
+out vec3 lm_IfGSOutput;
+#ifndef LM_ONE_SIDE
+in vec3 lm_IbVSOutput[];
+out vec3 lm_IbGSOutput;
+#endif

@@ -17,3 +17,7 @@
     lm_AbGSOutput = lm_AbVSOutput[i];
 #endif
 #endif
+    lm_IfGSOutput = lm_IfVSOutput[i];
+#ifndef LM_ONE_SIDE
+    lm_IbGSOutput = lm_IbVSOutput[i];
+#endif

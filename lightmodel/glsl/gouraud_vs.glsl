@@ -31,3 +31,4 @@
 ${lights}
 #include <specular_mask>
 #include <gouraud_write_vs>
+#include <gouraud_sum_vs>

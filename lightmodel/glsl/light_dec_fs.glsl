@@ -65,3 +65,21 @@ in vec3 lm_AbVSOutput;
 #endif
 #endif
 #endif
+#if defined(LM_SHADING_GOURAUD) && (defined(LM_LIT) || defined(LM_HEMI))
+// and its intensity per side with c = 1 (read where VTK's colour is the property's alone)
+#ifdef LM_GS
+in vec3 lm_IfGSOutput;
+#define lm_If lm_IfGSOutput
+#ifndef LM_ONE_SIDE
+in vec3 lm_IbGSOutput;
+#define lm_Ib lm_IbGSOutput
+#endif
+#else
+in vec3 lm_IfVSOutput;
+#define lm_If lm_IfVSOutput
+#ifndef LM_ONE_SIDE
+in vec3 lm_IbVSOutput;
+#define lm_Ib lm_IbVSOutput
+#endif
+#endif
+#endif

@@ -13,4 +13,5 @@ ${defines}
 #include <falloff>
 #endif
 #include <gouraud_out_vs>
+#include <gouraud_sum_out_vs>
 #endif

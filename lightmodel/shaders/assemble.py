@@ -97,6 +97,11 @@ class _Part:
 _VTK_UNIT_N = ("vec3 normalVCVSOutput = normalize(normalVCVSOutput);\n"
                "  if (gl_FrontFacing == false) { normalVCVSOutput = -normalVCVSOutput; }")
 
+#: VTK's Color::Impl where the colour is the property's (its last branch), and the backface
+#: property's line in that branch
+_VTK_UNIFORM_C = "vec3 diffuseColor = diffuseIntensity * diffuseColorUniform;"
+_VTK_BACK_C = "diffuseColor = diffuseIntensityBF * diffuseColorUniformBF;"
+
 _GOURAUD_LIT = "defined(LM_SHADING_GOURAUD) && (defined(LM_LIT) || defined(LM_HEMI))"
 
 #: What :func:`assemble` adds to VTK's shaders, in order (see its notes).
@@ -118,6 +123,10 @@ _PARTS = (
     _Part("fragment", _VTK_UNIT_N, replace_first=False, define="LM_UNIT_N",
           when="!defined(LM_SHADING_GOURAUD) && !defined(LM_HEMI)"),
     _Part("fragment", "uniform float edgeOpacity;", replace_first=False, define="LM_EDGES"),
+    # VTK's colour is the property's (not scalars, a colour texture or cell colours), and no backface
+    # property recolours the back: c = 1 on every fragment, so Gouraud reads its summed intensity
+    _Part("fragment", _VTK_UNIFORM_C, replace_first=False, define="LM_UNIFORM_C", when=_GOURAUD_LIT),
+    _Part("fragment", _VTK_BACK_C, replace_first=False, define="LM_BACK_C", when="!defined(LM_VTK_MATERIAL)"),
     _Part("fragment", "vec2 calcShadow(", replace_first=False, define="LM_SHADOWS", before=True,
           when="defined(LM_SH_DIR) || defined(LM_SH_PT) || defined(LM_SH_FO)"),
 )
@@ -196,8 +205,17 @@ def assemble(key: VariantKey) -> Assembly:
     * Post-replacements detect what VTK emitted, as ``#define``: the unlit
       colour (``LM_UNLIT``), the view position (``LM_VERTEX_VC``), point
       normals in the VS (``LM_VS_NORMALS``), a
-      geometry shader (``LM_GS``), surface edges (``LM_EDGES``) and the shadow
-      pass (``LM_SHADOWS``: its ``calcShadow``).
+      geometry shader (``LM_GS``), surface edges (``LM_EDGES``), the shadow
+      pass (``LM_SHADOWS``: its ``calcShadow``), VTK's normalised normal
+      (``LM_UNIT_N``) and, for Gouraud, a colour that is the property's alone
+      (``LM_UNIFORM_C``, unless a backface property recolours the back:
+      ``LM_BACK_C``).
+    * Gouraud: the vertex stage writes both the light sums per side and the
+      intensity per side with c = 1; the fragment stage reads the intensity
+      where ``LM_UNIFORM_C`` holds, else the sums, and the linker drops what it
+      does not read (3 floats a side instead of 6: measured, 1e6 vertices at
+      800x600, 1 light, Gouraud's shading cost went from 1.11x VTK's to
+      0.97-1.03x).
     """
     reps, uniforms = _assembled(key)
     return {"replacements": list(reps), "uniforms": {stage: dict(names) for stage, names in uniforms.items()}}

@@ -45,7 +45,8 @@ class Uniform:
     """One custom uniform: its GLSL type, its stage and when a variant has it.
 
     ``stage`` ``"light"`` is where the lights are summed: the vertex shader for Gouraud, the
-    fragment shader otherwise. ``when`` is a condition on :func:`defines`, as in the templates
+    fragment shader otherwise. ``"material"``: the fragment shader, and for Gouraud the vertex
+    shader too (it sums the intensity per side, ``glsl/gouraud_write_vs.glsl``). ``when`` is a condition on :func:`defines`, as in the templates
     (empty: always). ``per_render``: set by the backend before each render (view-dependent);
     the others come from :func:`uniform_values`. The light arrays' type ``mat4[]`` gets its
     length from the array's light count and :data:`~lightmodel.shaders.LAYOUT`.
@@ -65,15 +66,15 @@ UNIFORMS = (
     Uniform("lm_nm2", "vec3", "vertex", per_render=True),
     Uniform("lm_La", "vec3", "fragment",  # Σ La·i
             "defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT) && !defined(LM_UNIT_AMBIENT)"),
-    Uniform("lm_kaLa", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT)"),  # ka ⊙ Σ La·i
-    Uniform("lm_kd", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_DIFFUSE)"),
-    Uniform("lm_ks", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_SPECULAR)"),
+    Uniform("lm_kaLa", "vec3", "material", "!defined(LM_VTK_MATERIAL) && defined(LM_AMBIENT)"),  # ka ⊙ Σ La·i
+    Uniform("lm_kd", "vec3", "material", "!defined(LM_VTK_MATERIAL) && defined(LM_DIFFUSE)"),
+    Uniform("lm_ks", "vec3", "material", "!defined(LM_VTK_MATERIAL) && defined(LM_SPECULAR)"),
     Uniform("lm_dir", "mat4[]", "light", "LM_N_DIR > 0"),  # the light arrays: LAYOUT
     Uniform("lm_pt", "mat4[]", "light", "LM_N_PT > 0"),
     Uniform("lm_fo", "mat4[]", "light", "LM_N_FO > 0"),
     # hemisphere lights: m[0].xyz unit(up) in view coordinates (per render), m[1].rgb sky·i, m[2].rgb ground·i
     Uniform("lm_hemi", "mat4[]", "light", "defined(LM_HEMI)"),
-    Uniform("lm_ka", "vec3", "fragment", "!defined(LM_VTK_MATERIAL) && defined(LM_HEMI)"),
+    Uniform("lm_ka", "vec3", "material", "!defined(LM_VTK_MATERIAL) && defined(LM_HEMI)"),
     Uniform("lm_ns", "float", "light", "defined(LM_SPECULAR) && !defined(LM_VTK_MATERIAL)"),
 )
 
@@ -90,7 +91,14 @@ def declarations(key: VariantKey, defs: Mapping[str, int | str]) -> dict[str, di
             group = u.name[3:]
             per = 1 if group == "hemi" else LAYOUT[group][1]
             typ = f"mat4[{int(defs[f'LM_N_{group.upper()}']) * per}]"
-        out[light_stage if u.stage == "light" else u.stage][u.name] = typ
+        if u.stage == "light":
+            out[light_stage][u.name] = typ
+        elif u.stage == "material":
+            out["fragment"][u.name] = typ
+            if key.shading == "gouraud":
+                out["vertex"][u.name] = typ
+        else:
+            out[u.stage][u.name] = typ
     return out
 
 
