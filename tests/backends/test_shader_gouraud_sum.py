@@ -139,3 +139,31 @@ def test_a_backface_property_keeps_the_back_drawn_under_lightmodels_material(sha
     vtk_img = grab(pl)[..., :3].astype(int)
     pl.close()
     assert covered_mask(b).sum() == covered_mask(vtk_img).sum()
+
+
+@pytest.mark.parametrize("normal", [0.0, np.nan], ids=["zero", "nan"])
+@pytest.mark.parametrize("how", ["plain", "point scalars"], ids=["summed", "sums"])
+def test_gouraud_lights_a_zero_or_nan_normal_with_the_ambient_alone(normal, how):
+    """The light block has no branch: |N.L| is taken as 0 where N.L is 0 or NaN, and the specular
+    factor only where |N.L| is not 0. A plane whose normals are all 0 (lightmodel's normalise
+    gives 0) or all NaN (likewise: its length test fails) gets ka·ΣLa exactly on both paths:
+    0.3 of the colour under an ambient light of 1, never black, never a NaN."""
+    from tests.support.scenes import plane_scene
+
+    plane = plane_scene(True)
+    plane.point_data["Normals"] = np.full((plane.n_points, 3), normal, dtype=np.float32)
+    pl = offscreen_plotter((60, 60))
+    pl.set_background("black")
+    if how == "plain":
+        actor = pl.add_mesh(plane, color="white")
+    else:  # a colour map whose every entry is white: c = 1 per fragment, by the sums path
+        plane["h"] = plane.points[:, 0]
+        actor = pl.add_mesh(plane, scalars="h", cmap=["white", "white"], show_scalar_bar=False)
+    pl.camera_position = [(0, 0, 3), (0, 0, 0), (0, 1, 0)]
+    lm.apply(actor, lm.Material(ambient=0.3, diffuse=0.8, specular=0.5, shininess=10),
+             [lm.AmbientLight(1.0), lm.DirectionalLight((0, 0, -1)), lm.PointLight((0.2, 0.1, 1.0))],
+             shading="gouraud")
+    img = grab(pl)[..., :3].astype(int)
+    pl.close()
+    centre = img[20:40, 20:40]
+    assert (np.abs(centre - round(0.3 * 255)) <= 1).all(), np.unique(centre)
