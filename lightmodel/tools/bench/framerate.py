@@ -96,6 +96,15 @@ directional lights; ratio = shading cost / VTK's, median [95 % CI])
   1.06, Gouraud max 1.20 and 1.29 (1e6 vertices at 800x600: 10 vertices per covered pixel). The
   drop-in stays above 1.03 at 1e3-1e4 vertices: ~120-150 us of Python a frame (2-3 % of a 5-7 ms
   frame) and a fragment path 1.5-3 % above lightmodel's Phong at 4-8 lights.
+* Re-measured 2026-12-20 after Gouraud's fragment stage took one summed colour per side where
+  VTK's colour is the property's (3 floats a side handed on instead of 6) and its light block lost
+  its branch: 1e6 vertices at 800x600 (10 vertices per covered pixel), 1/2/4/8 lights, back to
+  back (21 rounds): Gouraud 1.08/1.16/1.13/1.21 before, 1.03/1.09/1.08/1.07 after. Full grid after
+  (medians / maxima over the 32 points without shadows; ``vtk-again`` 1.000 / 1.07): Gouraud
+  0.685 / 1.09 (1.03-1.09 at 10 vertices per pixel, 0.28-0.92 where vertices <= covered pixels),
+  Phong 0.991 / 1.11 (its maximum at 1e6 vertices, 4 lights, [0.97, 1.16]), drop-in 1.014 / 1.06.
+  The drop-in's 1e3-vertex, 8-light residue (1.05-1.06): ~290 us of Python a frame (~20 us a
+  light, polling each light's modification time) and ~230 us of fragment work above Phong's.
 * Recompile at a structural transition (800x600, 1e4 vertices): 139 and
   166 ms in two runs (median of 6 transitions, each to a new light count
   from 2 to 7 lights; it grows with the count, 117-219 ms) on top of a
