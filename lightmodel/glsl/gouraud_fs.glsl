@@ -9,7 +9,7 @@
 #ifdef LM_SUMMED
   // lightmodel: Gouraud where VTK's colour is the property's alone (its colour code reads the
   // uniform diffuse colour, and no backface property: c = 1 on every fragment): the intensity
-  // summed per vertex (gouraud_write_vs.glsl), interpolated, picked per side, clamped.
+  // summed per vertex (gouraud_sum_vs.glsl), interpolated, picked per side, clamped.
 #ifdef LM_ONE_SIDE
   vec3 lm_rgb = lm_If;  // back faces culled: the side drawn
 #else

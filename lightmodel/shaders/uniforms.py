@@ -46,10 +46,11 @@ class Uniform:
 
     ``stage`` ``"light"`` is where the lights are summed: the vertex shader for Gouraud, the
     fragment shader otherwise. ``"material"``: the fragment shader, and for Gouraud the vertex
-    shader too (it sums the intensity per side, ``glsl/gouraud_write_vs.glsl``). ``when`` is a condition on :func:`defines`, as in the templates
-    (empty: always). ``per_render``: set by the backend before each render (view-dependent);
-    the others come from :func:`uniform_values`. The light arrays' type ``mat4[]`` gets its
-    length from the array's light count and :data:`~lightmodel.shaders.LAYOUT`.
+    shader too (it sums the intensity per side, ``glsl/gouraud_sum_vs.glsl``). ``when`` is a
+    condition on :func:`defines`, as in the templates (empty: always). ``per_render``: set by the
+    backend before each render (view-dependent); the others come from :func:`uniform_values`. The
+    light arrays' type ``mat4[]`` gets its length from the array's light count and
+    :data:`~lightmodel.shaders.LAYOUT`.
     """
 
     name: str
