@@ -50,10 +50,3 @@
 #else
   vec3 lm_rgb = vec3(0.0);
 #endif
-// the ladder's names are its own (Gouraud's vertex stage includes it once per side)
-#undef LM_C
-#undef LM_KALA
-#undef LM_KA
-#undef LM_KD
-#undef LM_KS
-#undef LM_A
