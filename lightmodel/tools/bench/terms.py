@@ -22,8 +22,9 @@ compared):
 ``dropin-q``     the drop-in as it was before 2026-12-20: the ``|V − R|²`` specular form and the
                  product ka·La per fragment (no ``dot_specular``, no ``unit_ambient``)
 ``gouraud``      per-vertex lighting (``gouraud-precise``: with the precise specular form)
-``gouraud-front`` one side lit per vertex, the back sums dropped (measurement only: back faces
-                 would show the front sums)
+``gouraud-front`` one side lit per vertex: the key's one-sided variant (``LM_ONE_SIDE``) on an
+                 actor that does not cull back faces (measurement only: back faces would show the
+                 front side's light)
 ``gouraud-skip`` the lights of vertices facing away from the eye (N·V < 0) skipped (measurement
                  only: wrong at silhouettes)
 
@@ -169,12 +170,8 @@ EDITS: dict[str, list[tuple[str, str, str, str]]] = {
                       "vec3 N = normalVCVSOutput;"),
                      ("fragment", "//VTK::Light::Impl", "lm_normalize(-P)", "normalize(-P)")],
     "no-colour": [("fragment", "//VTK::Color::Impl", "", "//VTK::Color::Impl\n  vec3 lm_c = vec3(1.0);")],
-    # measurement only (the pictures differ where back faces or silhouettes show): Gouraud lighting
-    # one side (no back sums: neither their arithmetic nor their varyings), and skipping the lights
-    # of vertices facing away from the eye
-    "gouraud-front": [("vertex", "//VTK::Light::Dec", "#define LM_BOTH_SIDES 1", ""),
-                      ("fragment", "//VTK::Light::Impl", "vec3 D = gl_FrontFacing ? lm_Df : lm_Db;", "vec3 D = lm_Df;"),
-                      ("fragment", "//VTK::Light::Impl", "vec3 S = gl_FrontFacing ? lm_Sf : lm_Sb;", "vec3 S = lm_Sf;")],
+    # measurement only (the pictures differ where back faces or silhouettes show): skipping the
+    # lights of vertices facing away from the eye (gouraud-front is a key, in _edited)
     "gouraud-skip": [("vertex", "//VTK::Light::Impl", "  for (int k = 0; k < ",
                       "  if (dot(N, V) >= 0.0) for (int k = 0; k < ")],
 }
@@ -195,6 +192,8 @@ def _edited(name: str, precise: bool) -> Iterator[None]:
             key = dataclasses.replace(key, precise_specular=True, dot_specular=False)
         if name == "dropin-q":
             key = dataclasses.replace(key, dot_specular=False, unit_ambient=False)
+        if name == "gouraud-front":  # the one-sided program (LM_ONE_SIDE) on an actor that culls nothing
+            key = dataclasses.replace(key, backface_culling=True)
         a = original(key)
         reps = []
         for r in a["replacements"]:
